@@ -1,0 +1,475 @@
+"""Fast numerical inverse Laplace transforms and the hereditary response g(t).
+
+Two double-precision, vectorised contour methods (facts and pitfalls: NUMERICS.md):
+
+``"hyperbola"`` (default)
+    Weideman & Trefethen (2007), *Parabolic and hyperbolic contours for computing the
+    Bromwich integral*, Math. Comp. 76, 1341-1356. Contour
+    :math:`z(u) = \\mu(1 + \\sin(iu - \\alpha))`, midpoint rule with step ``h`` on
+    ``u > 0`` (conjugate symmetry halves the work), one contour per window
+    :math:`[t_0, \\Lambda t_0]` whose ``N`` nodes are shared by every ``t`` in the window.
+    With the analyticity strip's left edge kept an angle ``delta`` off the negative real
+    axis, W&T's balance of the discretisation and truncation errors gives
+
+    .. math:: d = \\pi/2 - \\delta - \\alpha,\\quad
+              a = \\operatorname{arccosh}\\frac{\\Lambda d + (\\alpha - d)}{(\\alpha - d)\\sin\\alpha},
+              \\quad h = a/N,\\quad \\mu = \\frac{2\\pi(\\alpha - d)N}{a\\Lambda t_0},
+
+    error :math:`\\approx e^{-2\\pi d N/a}`; ``alpha`` is chosen to minimise that plus the
+    rounding error :math:`\\epsilon\\,e^{\\mu\\Lambda t_0(1-\\sin\\alpha)}`.
+    ``delta = 0.25`` keeps the strip away from ``p = 0``, where the transforms of
+    interest behave like :math:`p^{\\gamma-1}` and :math:`p^{\\gamma-2}` (with
+    ``delta = 0`` the ramp transform loses ~3 digits).
+
+``"talbot"``
+    Fixed Talbot (Abate & Valkó 2004), ``M`` nodes per time point, nodes depend on ``t``.
+
+Neither method may see a delay factor :math:`e^{-pT}`: :func:`response` splits loads into
+delayed steps and ramps and shifts time instead.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .kernels import Kernel
+from .loads import Load
+
+__all__ = ["invert", "response", "invert_mpmath", "DEFAULT_N", "DEFAULT_M"]
+
+ComplexFn = Callable[[NDArray[np.complex128]], Any]
+
+#: Hyperbola nodes per window: measured max relative error 6e-15 for the Rabotnov
+#: relaxation transform (gamma=0.3, tau=550 s) over 1 s - 10 h (N=32 gives 4e-13).
+DEFAULT_N = 40
+#: Fixed-Talbot nodes: M ~ 20 is the double-precision optimum (rounding grows ~e^{0.4M}).
+DEFAULT_M = 20
+_DEFAULT_WINDOW = 10.0
+_DEFAULT_DELTA = 0.25
+_EPS = float(np.finfo(np.float64).eps)
+# Coarser rule used for the a-posteriori error estimate.
+_COARSER_BY = 4
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def _positive_times(t: ArrayLike) -> NDArray[np.float64]:
+    try:
+        x = np.asarray(t, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"t={t!r} is not an array of real numbers") from None
+    if not np.all(np.isfinite(x)):
+        raise ValueError("t contains non-finite values: need finite t > 0")
+    if np.any(x <= 0):
+        raise ValueError(
+            f"t={float(x.min())!r} is out of range: need t > 0 (contour methods fail at "
+            "t = 0; use the initial-value theorem)"
+        )
+    return x
+
+
+def _nonneg_times(t: ArrayLike) -> NDArray[np.float64]:
+    try:
+        x = np.asarray(t, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"t={t!r} is not an array of real numbers") from None
+    if not np.all(np.isfinite(x)):
+        raise ValueError("t contains non-finite values: need finite t >= 0")
+    if np.any(x < 0):
+        raise ValueError(f"t={float(x.min())!r} is out of range: need t >= 0")
+    return x
+
+
+def _int_param(name: str, value: Any, lo: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < lo:
+        raise ValueError(f"{name}={value!r} is out of range: need an integer {name} >= {lo}")
+    return int(value)
+
+
+def _evaluate(F: ComplexFn, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    out = np.asarray(F(z), dtype=np.complex128)
+    if out.shape != z.shape:
+        raise ValueError(f"F returned shape {out.shape} for input shape {z.shape}: need equal")
+    return out
+
+
+# --------------------------------------------------------------------------- hyperbola
+
+
+def _wt_terms(alpha: float, window: float, delta: float) -> tuple[float, float]:
+    """Return (d, a) of the W&T hyperbola for a given alpha."""
+    d = math.pi / 2 - delta - alpha
+    a = math.acosh((window * d + (alpha - d)) / ((alpha - d) * math.sin(alpha)))
+    return d, a
+
+
+@functools.lru_cache(maxsize=128)
+def _hyperbola_design(n: int, window: float, delta: float) -> tuple[float, float, float]:
+    """Optimal (alpha, h, mu*t0) for ``n`` nodes on the window ``[t0, window*t0]``.
+
+    Minimises the modelled error  e^{-2 pi d n/a} + eps e^{mu window t0 (1 - sin alpha)}
+    over alpha in (pi/4 - delta/2, pi/2 - delta) (the range where both strip edges exist).
+    """
+    from scipy.optimize import minimize_scalar
+
+    def log_err(alpha: float) -> float:
+        d, a = _wt_terms(alpha, window, delta)
+        growth = 2 * math.pi * (alpha - d) * n * (1 - math.sin(alpha)) / a
+        return float(np.logaddexp(-2 * math.pi * d * n / a, math.log(_EPS) + growth))
+
+    lo, hi = math.pi / 4 - delta / 2, math.pi / 2 - delta
+    grid = np.linspace(lo, hi, 202)[1:-1]
+    k = int(np.argmin([log_err(x) for x in grid]))  # global search, then local polish
+    res = minimize_scalar(
+        log_err,
+        bounds=(grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]),
+        method="bounded",
+        options={"xatol": 1e-10},
+    )
+    alpha = float(res.x)
+    d, a = _wt_terms(alpha, window, delta)
+    return alpha, a / n, 2 * math.pi * (alpha - d) * n / (a * window)
+
+
+def _windows(ts: NDArray[np.float64], window: float) -> list[tuple[int, int]]:
+    """Greedy split of sorted times into groups with t_max <= window * t_min."""
+    bounds = []
+    i, n = 0, ts.size
+    while i < n:
+        j = int(np.searchsorted(ts, ts[i] * window, side="right"))
+        bounds.append((i, j))
+        i = j
+    return bounds
+
+
+def _hyperbola(
+    Fs: Sequence[ComplexFn],
+    t: NDArray[np.float64],
+    n: int,
+    window: float,
+    delta: float,
+    want_abs: bool = False,
+) -> tuple[list[NDArray[np.float64]], NDArray[np.float64] | None]:
+    """Invert several transforms at the flat times ``t`` (> 0) sharing contours and exps.
+
+    Returns the list of results and, if ``want_abs``, ``(h/pi) sum |term|`` for the first
+    transform (the scale of the rounding error).
+    """
+    alpha, h, mu_t0 = _hyperbola_design(n, window, delta)
+    order = np.argsort(t, kind="stable")
+    ts = t[order]
+    bounds = _windows(ts, window)
+    u = (np.arange(n) + 0.5) * h  # midpoint rule on u > 0 only (conjugate symmetry)
+    z_unit = 1.0 + np.sin(1j * u - alpha)
+    dz_unit = 1j * np.cos(1j * u - alpha)
+    mu = mu_t0 / ts[[i for i, _ in bounds]]  # one contour per window
+    z = mu[:, None] * z_unit  # (windows, n): all nodes in one call of each F
+    weights = [_evaluate(F, z) * (mu[:, None] * dz_unit) * (h / math.pi) for F in Fs]
+    outs = [np.empty(ts.size) for _ in Fs]
+    absum = np.empty(ts.size) if want_abs else None
+    for w, (i, j) in enumerate(bounds):
+        e = np.exp(np.outer(ts[i:j], z[w]))
+        er, ei = e.real, e.imag
+        for out, wt in zip(outs, weights, strict=True):
+            # Im(e @ wt) via einsum, not BLAS: a threaded zgemv between big exps costs
+            # milliseconds of thread wake-up on a busy machine.
+            out[i:j] = np.einsum("ij,j->i", er, wt[w].imag) + np.einsum("ij,j->i", ei, wt[w].real)
+        if absum is not None:
+            absum[i:j] = np.einsum("ij,j->i", np.abs(e), np.abs(weights[0][w]))
+    res = []
+    for out in outs:
+        r = np.empty_like(out)
+        r[order] = out
+        res.append(r)
+    if absum is not None:
+        a = np.empty_like(absum)
+        a[order] = absum
+        absum = a
+    return res, absum
+
+
+# --------------------------------------------------------------------------- Talbot
+
+
+def _talbot(
+    Fs: Sequence[ComplexFn], t: NDArray[np.float64], m: int, want_abs: bool = False
+) -> tuple[list[NDArray[np.float64]], NDArray[np.float64] | None]:
+    """Fixed Talbot (Abate & Valkó 2004) at flat times ``t`` (> 0)."""
+    theta = np.arange(1, m) * (math.pi / m)
+    cot = 1.0 / np.tan(theta)
+    sigma = theta + (theta * cot - 1.0) * cot
+    r = 2.0 * m / (5.0 * t)
+    nodes = np.empty((t.size, m), dtype=np.complex128)
+    nodes[:, 0] = r
+    nodes[:, 1:] = r[:, None] * (theta * (cot + 1j))
+    weights = np.empty_like(nodes)
+    weights[:, 0] = 0.5 * np.exp(r * t)
+    weights[:, 1:] = np.exp(t[:, None] * nodes[:, 1:]) * (1.0 + 1j * sigma)
+    scale = r / m
+    res = [scale * (weights * _evaluate(F, nodes)).real.sum(axis=1) for F in Fs]
+    absum = None
+    if want_abs:
+        absum = scale * np.abs(weights * _evaluate(Fs[0], nodes)).sum(axis=1)
+    return res, absum
+
+
+# --------------------------------------------------------------------------- public API
+
+
+def _invert_many(
+    Fs: Sequence[ComplexFn],
+    t: NDArray[np.float64],
+    method: str,
+    N: int | None,
+    M: int | None,
+    window: float,
+    delta: float,
+) -> list[NDArray[np.float64]]:
+    """Invert several transforms at flat positive times with one shared set of exps."""
+    if method == "hyperbola":
+        n = DEFAULT_N if N is None else _int_param("N", N, 8)
+        return _hyperbola(Fs, t, n, window, delta)[0]
+    if method == "talbot":
+        m = DEFAULT_M if M is None else _int_param("M", M, 8)
+        return _talbot(Fs, t, m)[0]
+    raise ValueError(f"method={method!r} is out of range: need 'hyperbola' or 'talbot'")
+
+
+def _check_contour_options(window: Any, delta: Any) -> tuple[float, float]:
+    try:
+        w, dl = float(window), float(delta)
+    except (TypeError, ValueError):
+        raise ValueError(f"window={window!r}, delta={delta!r}: need real numbers") from None
+    if not (math.isfinite(w) and w > 1.0):
+        raise ValueError(f"window={window!r} is out of range: need 1 < window < inf")
+    if not (math.isfinite(dl) and 0.0 <= dl < math.pi / 2):
+        raise ValueError(f"delta={delta!r} is out of range: need 0 <= delta < pi/2")
+    return w, dl
+
+
+def invert(
+    F: ComplexFn,
+    t: ArrayLike,
+    *,
+    method: str = "hyperbola",
+    N: int | None = None,
+    M: int | None = None,
+    window: float = _DEFAULT_WINDOW,
+    delta: float = _DEFAULT_DELTA,
+    return_error: bool = False,
+) -> Any:
+    """Numerical inverse Laplace transform :math:`f(t) = \\mathcal L^{-1}[F](t)`, t > 0.
+
+    ``f`` is assumed real (``F(conj p) = conj F(p)``), and ``F`` analytic off the negative
+    real axis (poles and branch cuts on it are fine; principal branches).
+
+    Parameters
+    ----------
+    F : callable
+        Vectorised transform: complex ndarray (any shape) in, complex ndarray of the same
+        shape out. It is called once (all nodes of all windows in one array).
+    t : array_like of float
+        Times, any shape, finite and ``> 0``. (At ``t = 0`` use the initial-value theorem
+        :math:`f(0^+) = \\lim_{p\\to\\infty} pF(p)`.)
+    method : {"hyperbola", "talbot"}
+        Weideman–Trefethen hyperbola with shared nodes per window (default) or fixed
+        Talbot (Abate–Valkó).
+    N : int, optional
+        Hyperbola nodes per window (default :data:`DEFAULT_N` = 40, ``N >= 8``).
+    M : int, optional
+        Talbot nodes per time (default :data:`DEFAULT_M` = 20, ``M >= 8``).
+    window : float
+        Hyperbola window ratio :math:`\\Lambda = t_{max}/t_{min}` (default 10: one decade).
+        ``t`` is split greedily into windows automatically.
+    delta : float
+        Hyperbola: angle (rad) kept between the strip of analyticity and the negative real
+        axis, ``0 <= delta < pi/2`` (default 0.25).
+    return_error : bool
+        Also return an absolute error estimate (see Returns).
+
+    Returns
+    -------
+    f : ndarray of float
+        Shape of ``t`` (a NumPy scalar for scalar ``t``).
+    err : ndarray of float, only if ``return_error``
+        :math:`|f_N - f_{N-4}| + \\sqrt{N}\\,\\epsilon\\sum_k|\\text{term}_k|` (absolute,
+        per time point; an estimate, not a bound). The first part is the difference from
+        the same method with 4 fewer nodes (``N - 4`` resp. ``M - 4``, its own optimal
+        contour): it estimates the error of the *coarser* rule and so normally
+        over-estimates the truncation error of ``f`` (by ~5x at N = 40); the second is the
+        rounding-error scale of the quadrature sum, which dominates near the optimal N.
+        It costs a second inversion.
+
+    Raises
+    ------
+    ValueError
+        On non-finite or non-positive ``t``, bad options, or if ``F`` changes the shape.
+    """
+    x = _positive_times(t)
+    w, dl = _check_contour_options(window, delta)
+    flat = x.ravel()
+    if method == "hyperbola":
+        n = DEFAULT_N if N is None else _int_param("N", N, 8)
+        if not return_error:
+            f = _hyperbola([F], flat, n, w, dl)[0][0]
+        else:
+            (f,), absum = _hyperbola([F], flat, n, w, dl, want_abs=True)
+            (fc,), _ = _hyperbola([F], flat, n - _COARSER_BY, w, dl)
+    elif method == "talbot":
+        m = DEFAULT_M if M is None else _int_param("M", M, 8)
+        if not return_error:
+            f = _talbot([F], flat, m)[0][0]
+        else:
+            (f,), absum = _talbot([F], flat, m, want_abs=True)
+            (fc,), _ = _talbot([F], flat, m - _COARSER_BY)
+    else:
+        raise ValueError(f"method={method!r} is out of range: need 'hyperbola' or 'talbot'")
+    f = f.reshape(x.shape)
+    if not return_error:
+        return f[()] if f.ndim == 0 else f
+    assert absum is not None
+    nodes = n if method == "hyperbola" else m
+    # sqrt(nodes): rounding errors of the node terms add up like a random walk.
+    err = (np.abs(f.ravel() - fc) + math.sqrt(nodes) * _EPS * absum).reshape(x.shape)
+    if f.ndim == 0:
+        return f[()], err[()]
+    return f, err
+
+
+def response(
+    kernel: Kernel,
+    load: Load,
+    t: ArrayLike,
+    *,
+    method: str = "hyperbola",
+    N: int | None = None,
+    M: int | None = None,
+    window: float = _DEFAULT_WINDOW,
+    delta: float = _DEFAULT_DELTA,
+) -> Any:
+    """Hereditary response :math:`g(t) = \\mathcal L^{-1}[(1 - K^*(p))\\,\\hat u_0(p)](t)`.
+
+    Equivalently :math:`g(t) = \\int_0^t R(t-s)\\,du_0(s)`. With the load's pieces
+    :math:`(t_i, J_i, S_i)`,
+
+    .. math:: g(t) = \\sum_i J_i\\,R(t - t_i) + S_i \\int_0^{t - t_i} R,
+
+    where :math:`R` and :math:`\\int R` come from inverting :math:`(1-K^*)/p` and
+    :math:`(1-K^*)/p^2` at the shifted times (all shifted times of all pieces share one
+    set of contours). Terms with :math:`t < t_i` vanish; at :math:`t = t_i` the jump gives
+    ``J_i * kernel.initial`` (initial-value theorem) and the ramp 0, so ``t = 0`` gives the
+    instantaneous elastic response.
+
+    Parameters
+    ----------
+    kernel : Kernel
+    load : Load
+        Displacement in m; ``g`` is in m (multiply by the elastic field S to get stress).
+    t : array_like of float
+        Times in s, any shape, finite and ``>= 0``.
+    method : {"hyperbola", "talbot", "closed"}
+        Contour inversion (see :func:`invert`) or ``"closed"``: ``kernel.relaxation`` and
+        ``kernel.relaxation_integral`` (closed forms; the base-class integral falls back to
+        quadrature), for tests and benchmarks.
+    N, M, window, delta
+        Passed to the contour method (see :func:`invert`).
+
+    Returns
+    -------
+    ndarray of float
+        ``g`` with the shape of ``t`` (a NumPy scalar for scalar ``t``).
+
+    Notes
+    -----
+    After a ramp, :math:`S(\\int_0^{t} R - \\int_0^{t-T} R)` is a difference of two
+    growing terms, so the relative accuracy for ``t >> T`` degrades by about
+    :math:`\\int_0^t R / (T R(t))`: ~3e-12 relative for T = 10 s at t = 10 h (Rabotnov
+    gamma = 0.3, tau = 550 s), whatever the inversion method.
+    """
+    if not isinstance(kernel, Kernel):
+        raise ValueError(f"kernel={kernel!r} is out of range: need a pdlsym.kernels.Kernel")
+    if not isinstance(load, Load):
+        raise ValueError(f"load={load!r} is out of range: need a pdlsym.loads.Load")
+    x = _nonneg_times(t)
+    w, dl = _check_contour_options(window, delta)
+    if method not in ("hyperbola", "talbot", "closed"):
+        raise ValueError(
+            f"method={method!r} is out of range: need 'hyperbola', 'talbot' or 'closed'"
+        )
+    flat = x.ravel()
+    g = np.zeros(flat.size)
+    pieces = load.pieces()
+    # Gather every positive shifted time of every piece so one inversion serves all.
+    idx_parts, s_parts, j_parts, sl_parts = [], [], [], []
+    for ti, ji, si in pieces:
+        s = flat - ti
+        at = s == 0.0
+        if ji != 0.0 and np.any(at):
+            g[at] += ji * kernel.initial  # R(0+) by the initial-value theorem
+        pos = np.nonzero(s > 0.0)[0]
+        if pos.size:
+            idx_parts.append(pos)
+            s_parts.append(s[pos])
+            j_parts.append(np.full(pos.size, ji))
+            sl_parts.append(np.full(pos.size, si))
+    if idx_parts:
+        idx = np.concatenate(idx_parts)
+        s = np.concatenate(s_parts)
+        jumps = np.concatenate(j_parts)
+        slopes = np.concatenate(sl_parts)
+        need_r, need_i = bool(np.any(jumps != 0.0)), bool(np.any(slopes != 0.0))
+        if method == "closed":
+            rel = np.asarray(kernel.relaxation(s)) if need_r else np.zeros(s.size)
+            integ = np.asarray(kernel.relaxation_integral(s)) if need_i else np.zeros(s.size)
+        else:
+
+            def r_hat(p: NDArray[np.complex128]) -> NDArray[np.complex128]:
+                return kernel.relaxation_transform(p)
+
+            def i_hat(p: NDArray[np.complex128]) -> NDArray[np.complex128]:
+                return kernel.relaxation_transform(p) / p
+
+            Fs = [f for f, need in ((r_hat, need_r), (i_hat, need_i)) if need]
+            outs = iter(_invert_many(Fs, s, method, N, M, w, dl))
+            rel = next(outs) if need_r else np.zeros(s.size)
+            integ = next(outs) if need_i else np.zeros(s.size)
+        g += np.bincount(idx, weights=jumps * rel + slopes * integ, minlength=flat.size)
+    g = g.reshape(x.shape)
+    return g[()] if g.ndim == 0 else g
+
+
+def invert_mpmath(F_mp: Callable[[Any], Any], t: ArrayLike, dps: int = 30) -> Any:
+    """Reference inverse Laplace transform with ``mpmath.invertlaplace`` (Talbot).
+
+    Slow (milliseconds per point): for tests only.
+
+    Parameters
+    ----------
+    F_mp : callable
+        Transform taking and returning mpmath numbers.
+    t : array_like of float
+        Times, finite and ``> 0``.
+    dps : int
+        Working decimal digits (``dps >= 15``); mpmath raises precision internally.
+
+    Returns
+    -------
+    ndarray of float
+        Shape of ``t``, rounded to double.
+    """
+    import mpmath
+
+    x = _positive_times(t)
+    d = _int_param("dps", dps, 15)
+    out = np.empty(x.shape)
+    with mpmath.workdps(d):
+        for i, ti in np.ndenumerate(x):
+            out[i] = float(mpmath.invertlaplace(F_mp, mpmath.mpf(float(ti)), method="talbot"))
+    return out[()] if out.ndim == 0 else out

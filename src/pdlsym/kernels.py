@@ -1,0 +1,389 @@
+"""Relaxation kernels of the hereditary (Boltzmann–Volterra) PDL model.
+
+The stress relaxation law is written with a kernel :math:`K(t)`,
+
+.. math:: \\sigma(t) = E_0\\Big[\\varepsilon(t) - \\int_0^t K(t-s)\\,\\varepsilon(s)\\,ds\\Big],
+
+so the dimensionless relaxation function is :math:`R(t) = 1 - \\int_0^t K`, and in the
+Laplace domain :math:`\\hat R(p) = (1 - K^*(p))/p`. Time is in seconds and ``p`` in 1/s.
+
+All transforms are vectorised over complex NumPy arrays and use the principal branch of
+complex powers (cut on the negative real axis), which is what left-going Bromwich contours
+require (see ``/work/shared/NUMERICS.md``).
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from pymittagleffler import mittag_leffler
+
+__all__ = ["Kernel", "Rabotnov", "Prony", "Elastic"]
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _real(name: str, value: Any) -> float:
+    """Convert a scalar parameter to a finite float or raise a ValueError naming it."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}={value!r} is not a real number") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{name}={x!r} is out of range: need a finite value")
+    return x
+
+
+def _as_complex(p: ArrayLike) -> NDArray[np.complex128]:
+    """Cast ``p`` to complex128 (real dtype would give NaN for p**gamma with p < 0)."""
+    z = np.asarray(p, dtype=np.complex128)
+    if not np.all(np.isfinite(z)):
+        raise ValueError("p contains non-finite values: need finite complex p")
+    return z
+
+
+def _as_times(t: ArrayLike) -> NDArray[np.float64]:
+    """Validate times: real, finite and t >= 0."""
+    try:
+        x = np.asarray(t, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"t={t!r} is not an array of real numbers") from None
+    if not np.all(np.isfinite(x)):
+        raise ValueError("t contains non-finite values: need finite t >= 0")
+    if np.any(x < 0):
+        raise ValueError(f"t={float(x.min())!r} is out of range: need t >= 0")
+    return x
+
+
+def _scalar(x: NDArray[Any]) -> Any:
+    """Return a NumPy scalar for 0-d results, the array otherwise."""
+    return x[()] if x.ndim == 0 else x
+
+
+# --------------------------------------------------------------------------- base
+
+
+class Kernel(ABC):
+    """Relaxation kernel :math:`K(t)` of a linear hereditary material.
+
+    Subclasses implement :meth:`K_star` (or the cancellation-free complement
+    :meth:`_one_minus_K_star`), :attr:`initial` and :attr:`relaxed`; where a closed form of
+    the relaxation function exists they implement :meth:`relaxation` too.
+    """
+
+    @abstractmethod
+    def K_star(self, p: ArrayLike) -> Any:
+        """Laplace transform :math:`K^*(p)` of the kernel.
+
+        Parameters
+        ----------
+        p : array_like of complex
+            Laplace variable in 1/s (any shape, finite). Real input is cast to complex.
+
+        Returns
+        -------
+        ndarray of complex128
+            :math:`K^*(p)` with the shape of ``p``.
+        """
+
+    def _one_minus_K_star(self, p: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        # Default; subclasses override it with a form free of cancellation at small p.
+        return 1.0 - np.asarray(self.K_star(p), dtype=np.complex128)
+
+    def relaxation_transform(self, p: ArrayLike) -> Any:
+        """Transform of the relaxation function, :math:`\\hat R(p) = (1 - K^*(p))/p`.
+
+        Parameters
+        ----------
+        p : array_like of complex
+            Laplace variable in 1/s, finite and nonzero (``p = 0`` is a pole).
+
+        Returns
+        -------
+        ndarray of complex128
+        """
+        z = _as_complex(p)
+        if np.any(z == 0):
+            raise ValueError("p=0 is out of range: (1 - K*(p))/p has a pole at p = 0")
+        return _scalar(self._one_minus_K_star(z) / z)
+
+    def relaxation(self, t: ArrayLike) -> Any:
+        """Closed-form relaxation function :math:`R(t) = 1 - \\int_0^t K(s)\\,ds`.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Raises
+        ------
+        NotImplementedError
+            If the kernel has no closed form.
+        """
+        raise NotImplementedError(f"{type(self).__name__} has no closed-form relaxation")
+
+    def relaxation_integral(self, t: ArrayLike) -> Any:
+        """:math:`\\int_0^t R(s)\\,ds` (units of s).
+
+        The default integrates :meth:`relaxation` with adaptive quadrature
+        (``scipy.integrate.quad``, slow: reference use only); kernels with a closed form
+        override it.
+        """
+        from scipy.integrate import quad
+
+        x = _as_times(t)
+        out = np.empty(x.shape)
+        for i, ti in np.ndenumerate(x):
+            if ti == 0.0:
+                out[i] = 0.0
+                continue
+            val, _ = quad(
+                lambda s: float(self.relaxation(s)), 0.0, ti, epsabs=0.0, epsrel=1e-13, limit=200
+            )
+            out[i] = val
+        return _scalar(out)
+
+    @property
+    @abstractmethod
+    def initial(self) -> float:
+        """Instantaneous value :math:`R(0^+) = \\lim_{p\\to\\infty} (1 - K^*(p))`."""
+
+    @property
+    @abstractmethod
+    def relaxed(self) -> float:
+        """Long-time value :math:`R(\\infty) = 1 - K^*(0)`."""
+
+
+# --------------------------------------------------------------------------- Rabotnov
+
+
+@dataclass(frozen=True)
+class Rabotnov(Kernel):
+    """Rabotnov fractional-exponential kernel.
+
+    .. math:: K(t) = (1 - E_\\infty/E_0)\\,Э_\\gamma(-t/\\tau),\\qquad
+              K^*(p) = \\frac{1 - E_\\infty/E_0}{1 + (\\tau p)^\\gamma},
+
+    with Rabotnov's normalisation
+    :math:`Э_\\gamma(-t/\\tau) = t^{\\gamma-1}\\tau^{-\\gamma}\\sum_n (-1)^n (t/\\tau)^{\\gamma n}
+    /\\Gamma(\\gamma(n+1))`. The relaxation function is
+    :math:`R(t) = 1 - (1 - E_\\infty/E_0)\\,(1 - E_\\gamma(-(t/\\tau)^\\gamma))`.
+    ``gamma = 1`` is the standard linear solid (Maxwell element in parallel with a spring).
+
+    Parameters
+    ----------
+    gamma : float
+        Fractional order, ``0 < gamma <= 1``.
+    tau : float
+        Relaxation time in s, ``tau > 0``.
+    relaxed_ratio : float
+        :math:`E_\\infty/E_0`, ``0 <= relaxed_ratio < 1``.
+    """
+
+    gamma: float = 0.3
+    tau: float = 550.0
+    relaxed_ratio: float = 0.0
+
+    def __post_init__(self) -> None:
+        g = _real("gamma", self.gamma)
+        tau = _real("tau", self.tau)
+        r = _real("relaxed_ratio", self.relaxed_ratio)
+        if not 0.0 < g <= 1.0:
+            raise ValueError(f"gamma={g!r} is out of range: need 0 < gamma <= 1")
+        if not tau > 0.0:
+            raise ValueError(f"tau={tau!r} is out of range: need 0 < tau < inf")
+        if not 0.0 <= r < 1.0:
+            raise ValueError(f"relaxed_ratio={r!r} is out of range: need 0 <= relaxed_ratio < 1")
+        # Store plain floats so equal kernels hash equal whatever was passed in.
+        object.__setattr__(self, "gamma", g)
+        object.__setattr__(self, "tau", tau)
+        object.__setattr__(self, "relaxed_ratio", r)
+
+    def _x(self, p: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        # Principal branch of (tau p)^gamma; never rewrite as (p*p)**(g/2) etc. (moves the cut).
+        return np.power(self.tau * p, self.gamma)
+
+    def K_star(self, p: ArrayLike) -> Any:
+        """:math:`K^*(p) = (1 - E_\\infty/E_0)/(1 + (\\tau p)^\\gamma)`, vectorised."""
+        z = _as_complex(p)
+        return _scalar((1.0 - self.relaxed_ratio) / (1.0 + self._x(z)))
+
+    def _one_minus_K_star(self, p: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        x = self._x(p)
+        r = self.relaxed_ratio
+        # (r + x)/(1 + x) avoids 1 - (1 - r)/(1 + x) cancelling at small |x|; for huge |x|
+        # (possibly inf) the subtraction form is exact enough and avoids inf/inf.
+        with np.errstate(invalid="ignore", over="ignore"):
+            small = (r + x) / (1.0 + x)
+            large = 1.0 - (1.0 - r) / (1.0 + x)
+        return np.where(np.abs(x) <= 1.0, small, large)
+
+    def relaxation(self, t: ArrayLike) -> Any:
+        """:math:`R(t) = E_\\infty/E_0 + (1 - E_\\infty/E_0)\\,E_\\gamma(-(t/\\tau)^\\gamma)`.
+
+        :math:`E_\\gamma` is evaluated with ``pymittagleffler`` (Garrappa's algorithm).
+        """
+        x = _as_times(t)
+        e = np.asarray(mittag_leffler(-((x / self.tau) ** self.gamma), self.gamma, 1.0)).real
+        r = self.relaxed_ratio
+        return _scalar(r + (1.0 - r) * e)
+
+    def relaxation_integral(self, t: ArrayLike) -> Any:
+        """:math:`\\int_0^t R = (E_\\infty/E_0)\\,t + (1 - E_\\infty/E_0)\\,t\\,
+        E_{\\gamma,2}(-(t/\\tau)^\\gamma)`."""
+        x = _as_times(t)
+        e2 = np.asarray(mittag_leffler(-((x / self.tau) ** self.gamma), self.gamma, 2.0)).real
+        r = self.relaxed_ratio
+        return _scalar(x * (r + (1.0 - r) * e2))
+
+    @property
+    def initial(self) -> float:
+        """:math:`R(0^+) = 1` (the kernel is integrable)."""
+        return 1.0
+
+    @property
+    def relaxed(self) -> float:
+        """:math:`R(\\infty) = E_\\infty/E_0`."""
+        return self.relaxed_ratio
+
+
+# --------------------------------------------------------------------------- Prony
+
+
+@dataclass(frozen=True)
+class Prony(Kernel):
+    """Generalised Maxwell (Prony series) kernel.
+
+    .. math:: R(t) = 1 - \\sum_i g_i\\,(1 - e^{-t/\\tau_i}),\\qquad
+              K^*(p) = \\sum_i \\frac{g_i}{1 + \\tau_i p}.
+
+    Parameters
+    ----------
+    moduli : sequence of float
+        :math:`g_i`, fractions of :math:`E_0` (dimensionless): ``g_i >= 0`` and
+        ``0 < sum(g_i) <= 1`` (a rounding excess of a few ulps over 1 is accepted).
+    times : sequence of float
+        :math:`\\tau_i > 0` in s, same length as ``moduli`` (at least one term).
+    """
+
+    moduli: tuple[float, ...]
+    times: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        g = self._vector("moduli", self.moduli)
+        tau = self._vector("times", self.times)
+        if len(g) != len(tau):
+            raise ValueError(
+                f"moduli has length {len(g)} but times has length {len(tau)}: need equal lengths"
+            )
+        for i, gi in enumerate(g):
+            if gi < 0.0:
+                raise ValueError(f"moduli[{i}]={gi!r} is out of range: need moduli[i] >= 0")
+        for i, ti in enumerate(tau):
+            if not ti > 0.0:
+                raise ValueError(f"times[{i}]={ti!r} is out of range: need 0 < times[i] < inf")
+        total = math.fsum(g)
+        if not 0.0 < total <= 1.0 + 4 * len(g) * np.finfo(float).eps:
+            raise ValueError(f"sum(moduli)={total!r} is out of range: need 0 < sum(moduli) <= 1")
+        # Tuples of floats make the frozen dataclass hashable.
+        object.__setattr__(self, "moduli", g)
+        object.__setattr__(self, "times", tau)
+
+    @staticmethod
+    def _vector(name: str, value: Any) -> tuple[float, ...]:
+        try:
+            arr = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}={value!r} is not a sequence of real numbers") from None
+        if arr.ndim != 1 or arr.size == 0:
+            raise ValueError(f"{name}={value!r} is out of range: need a non-empty 1-D sequence")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name}={value!r} is out of range: need finite values")
+        return tuple(float(v) for v in arr)
+
+    def _arrays(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return np.asarray(self.moduli), np.asarray(self.times)
+
+    def K_star(self, p: ArrayLike) -> Any:
+        """:math:`K^*(p) = \\sum_i g_i/(1 + \\tau_i p)`, vectorised."""
+        z = _as_complex(p)
+        out = np.zeros(z.shape, dtype=np.complex128)
+        for gi, ti in zip(self.moduli, self.times, strict=True):
+            out += gi / (1.0 + ti * z)
+        return _scalar(out)
+
+    def _one_minus_K_star(self, p: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        # 1 - sum g_i/(1 + tau_i p) = (1 - sum g) + sum g_i tau_i p/(1 + tau_i p): no cancellation.
+        out = np.full(p.shape, self.relaxed, dtype=np.complex128)
+        for gi, ti in zip(self.moduli, self.times, strict=True):
+            tp = ti * p
+            out += gi * tp / (1.0 + tp)
+        return out
+
+    def relaxation(self, t: ArrayLike) -> Any:
+        """:math:`R(t) = 1 - \\sum_i g_i (1 - e^{-t/\\tau_i})`."""
+        x = _as_times(t)
+        out = np.full(x.shape, self.relaxed)
+        for gi, ti in zip(self.moduli, self.times, strict=True):
+            out += gi * np.exp(-x / ti)
+        return _scalar(out)
+
+    def relaxation_integral(self, t: ArrayLike) -> Any:
+        """:math:`\\int_0^t R = (1 - \\sum g_i)\\,t + \\sum_i g_i\\tau_i(1 - e^{-t/\\tau_i})`."""
+        x = _as_times(t)
+        out = self.relaxed * x
+        for gi, ti in zip(self.moduli, self.times, strict=True):
+            out = out - gi * ti * np.expm1(-x / ti)
+        return _scalar(np.asarray(out, dtype=np.float64))
+
+    @property
+    def initial(self) -> float:
+        """:math:`R(0^+) = 1`."""
+        return 1.0
+
+    @property
+    def relaxed(self) -> float:
+        """:math:`R(\\infty) = 1 - \\sum_i g_i` (clipped at 0 against rounding)."""
+        return max(0.0, 1.0 - math.fsum(self.moduli))
+
+
+# --------------------------------------------------------------------------- Elastic
+
+
+@dataclass(frozen=True)
+class Elastic(Kernel):
+    """Purely elastic material: :math:`K = 0`, :math:`R = 1`."""
+
+    def K_star(self, p: ArrayLike) -> Any:
+        """:math:`K^*(p) = 0`."""
+        z = _as_complex(p)
+        return _scalar(np.zeros(z.shape, dtype=np.complex128))
+
+    def _one_minus_K_star(self, p: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        return np.ones(p.shape, dtype=np.complex128)
+
+    def relaxation(self, t: ArrayLike) -> Any:
+        """:math:`R(t) = 1`."""
+        x = _as_times(t)
+        return _scalar(np.ones(x.shape))
+
+    def relaxation_integral(self, t: ArrayLike) -> Any:
+        """:math:`\\int_0^t R = t`."""
+        x = _as_times(t)
+        return _scalar(x.copy())
+
+    @property
+    def initial(self) -> float:
+        """:math:`R(0^+) = 1`."""
+        return 1.0
+
+    @property
+    def relaxed(self) -> float:
+        """:math:`R(\\infty) = 1`."""
+        return 1.0
