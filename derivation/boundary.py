@@ -1,0 +1,44 @@
+"""Step 7, boundary conditions: rigid root translated by u0(t) along x, outer surface bonded.
+
+u_r(b) = u0 cos(phi), u_phi(b) = -u0 sin(phi), u_r(b1) = u_phi(b1) = 0 for all t >= 0, i.e.
+for the harmonic n: u1(b) = u0, v1(b) = -u0, u1(b1) = v1(b1) = 0.  In the Laplace domain the
+order-0 data are the transform of u0 (``U0hat``); every higher order has homogeneous data.
+The alternative set "as-printed" takes the paper's (2.14) literally: v1(b) = +u0 (and its last
+condition, printed v1(b, 0) = 0, which contradicts the second, read as v1(b1) = 0).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from . import symbols as S
+from .homogeneous import HomogeneousSolution
+
+#: sign of v1(b) relative to u1(b) in each boundary-condition set
+V_SIGN = {"rigid": -1, "as-printed": +1}
+
+
+def basis_matrix(hom: HomogeneousSolution) -> sp.Matrix:
+    """Rows u(b), v(b), u(b1), v(b1); one column per basis function of (2.12)."""
+    rows = []
+    for rad in (S.b, S.b1):
+        comps = [bf.components(rad) for bf in hom.basis]
+        rows.append([c[0] for c in comps])
+        rows.append([c[1] for c in comps])
+    return sp.Matrix(rows)
+
+
+def boundary_data(boundary: str) -> sp.Matrix:
+    """Unit data (per unit u0) for the order-0 problem."""
+    return sp.Matrix([1, V_SIGN[boundary], 0, 0])
+
+
+def solve_constants(hom: HomogeneousSolution, rhs: sp.Matrix) -> list[sp.Expr]:
+    """Constants c_k with basis_matrix . c = rhs, by fraction-free Gaussian elimination.
+
+    The system is solved symbolically -- not numerically -- because near incompressibility it
+    is ill-conditioned (condition number ~1e5 at nu = 0.49); see NUMERICS.md.
+    """
+    M = basis_matrix(hom)
+    sol = M.LUsolve(rhs)
+    return [sp.factor(sp.cancel(sp.together(x))) for x in sol]
