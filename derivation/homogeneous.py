@@ -74,6 +74,8 @@ def log_coefficients(expr: sp.Expr, exponent: sp.Expr) -> sp.Poly:
     """expr = r^(exponent) * P(ln r): return P as a polynomial in L."""
     e = sp.expand(sp.powsimp(sp.expand(expr * S.r ** (-exponent)), force=True))
     e = sp.expand(e.subs(sp.log(S.r), L_))
+    if e.has(S.r):  # r hidden in unexpanded denominators such as 1/(2 r^2 (nu - 1))
+        e = sp.expand(sp.cancel(e))
     if e.has(S.r):
         raise AssertionError(f"not of the form r^{exponent} P(ln r): {expr}")
     return sp.Poly(e, L_)
