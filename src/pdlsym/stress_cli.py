@@ -1,0 +1,97 @@
+"""``pdlsym stress``: one-off stress values with units on input and in the headers."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+
+import numpy as np
+
+from .loads import Ramp, Step
+from .model import Model
+from .units import parse_angle, parse_list, parse_quantity
+
+HELP_LOAD = (
+    "step:U0 or ramp:U0:T; a bare U0 is the paper's dimensionless displacement u0/h "
+    "(18.15e-6 for 1 N), with a length unit it is metres (e.g. step:0.236um); T with a time unit"
+)
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("stress", help="evaluate stresses at given times, radii and angles")
+    p.add_argument("--t", default="0.25h,1h,2h,5h", help="times, e.g. 0,15min,2h (default: the paper's)")
+    p.add_argument("--r", default="inner,outer", help="radii: inner, outer, or lengths (e.g. 2.8mm)")
+    p.add_argument("--phi", default="0", help="angles in rad: 0,pi/4,-pi/2 or 45deg")
+    p.add_argument("--nu", default=None, help="Poisson's ratio (default 0.49)")
+    p.add_argument("--E0", default=None, help="instantaneous modulus (default 680kPa)")
+    p.add_argument("--b", default=None, help="inner radius (default 3.9mm/sqrt(2))")
+    p.add_argument("--thickness", default=None, help="ligament thickness b1 - b (default 0.229mm)")
+    p.add_argument("--boundary", default="rigid", choices=("rigid", "as-printed"))
+    p.add_argument("--load", default="step:18.15e-6", help=HELP_LOAD)
+    p.add_argument("--format", default="csv", choices=("csv", "json"))
+    p.set_defaults(func=run)
+
+
+def parse_load(text: str, h: float):
+    parts = text.split(":")
+    kind = parts[0].strip().lower()
+
+    def amplitude(s: str) -> float:
+        s = s.strip()
+        if s and s[-1].isalpha():  # has a unit: metres
+            return parse_quantity(s, "length", name="load amplitude")
+        return parse_quantity(s, "length", name="load amplitude") * h  # dimensionless u0/h
+
+    if kind == "step" and len(parts) == 2:
+        return Step(amplitude(parts[1]))
+    if kind == "ramp" and len(parts) == 3:
+        return Ramp(amplitude(parts[1]), parse_quantity(parts[2], "time", name="ramp time"))
+    raise ValueError(f"load={text!r} is invalid: need {HELP_LOAD}")
+
+
+def build_model(args) -> Model:
+    m = Model()
+    changes = {"boundary": args.boundary}
+    if args.nu is not None:
+        try:
+            changes["nu"] = float(args.nu)
+        except ValueError:
+            raise ValueError(f"nu={args.nu!r} is invalid: need a number in (-1, 0.5)") from None
+    if args.E0 is not None:
+        changes["E0"] = parse_quantity(args.E0, "pressure", name="E0")
+    b = parse_quantity(args.b, "length", name="b") if args.b else m.b
+    thick = parse_quantity(args.thickness, "length", name="thickness") if args.thickness else m.b1 - m.b
+    changes.update(b=b, b1=b + thick)
+    return m.replace(**changes)
+
+
+def run(args) -> int:
+    model = build_model(args)
+    times = parse_list(args.t, "time", name="t")
+    radii = []
+    for item in args.r.split(","):
+        s = item.strip()
+        radii.append(model.b if s == "inner" else model.b1 if s == "outer" else parse_quantity(s, "length", name="r"))
+    phis = [parse_angle(s) for s in args.phi.split(",") if s.strip()]
+    load = parse_load(args.load, model.h)
+    R, P, T = np.meshgrid(np.array(radii), np.array(phis), np.array(times), indexing="ij")
+    s = model.stress(R, P, T, load)
+    rows = [
+        {"t_s": float(T[idx]), "r_m": float(R[idx]), "phi_rad": float(P[idx]) + 0.0,
+         "sigma_rr_Pa": float(s.rr[idx]) + 0.0, "sigma_phiphi_Pa": float(s.pp[idx]) + 0.0,
+         "sigma_rphi_Pa": float(s.rp[idx]) + 0.0, "sigma_zz_Pa": float(s.zz[idx]) + 0.0}
+        for idx in np.ndindex(R.shape)
+    ]
+    if args.format == "json":
+        json.dump(rows, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: repr(v) for k, v in row.items()})
+        sys.stdout.write(buf.getvalue())
+    return 0

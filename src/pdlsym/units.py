@@ -1,0 +1,54 @@
+"""Parsing of quantities with units for the command line: ``2h``, ``680kPa``, ``0.229mm``."""
+
+from __future__ import annotations
+
+import math
+import re
+
+UNITS = {
+    "time": {"s": 1.0, "min": 60.0, "h": 3600.0},
+    "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
+    "length": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
+}
+DEFAULT_UNIT = {"time": "s", "pressure": "Pa", "length": "m"}
+_NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z]*)\s*$")
+
+
+def parse_quantity(text: str, kind: str, *, name: str) -> float:
+    """SI value of ``text`` (a number with an optional unit of the given kind)."""
+    m = _NUM.match(text)
+    if not m:
+        raise ValueError(f"{name}={text!r} is invalid: need a number with an optional unit ({', '.join(UNITS[kind])})")
+    value, unit = float(m.group(1)), m.group(2) or DEFAULT_UNIT[kind]
+    if unit not in UNITS[kind]:
+        raise ValueError(f"{name}={text!r} has unknown unit {unit!r}: need one of {', '.join(UNITS[kind])}")
+    x = value * UNITS[kind][unit]
+    if not math.isfinite(x):
+        raise ValueError(f"{name}={text!r} is invalid: need a finite number")
+    return x
+
+
+def parse_list(text: str, kind: str, *, name: str) -> list[float]:
+    items = [s for s in text.split(",") if s.strip()]
+    if not items:
+        raise ValueError(f"{name}={text!r} is empty: need a comma-separated list")
+    return [parse_quantity(s, kind, name=name) for s in items]
+
+
+def parse_angle(text: str, *, name: str = "phi") -> float:
+    """Radians from ``0``, ``pi/4``, ``-pi/2``, ``3*pi/4``, ``0.5``, or ``45deg``."""
+    s = text.strip().replace(" ", "")
+    if s.endswith("deg"):
+        return math.radians(parse_quantity(s[:-3], "length", name=name))
+    m = re.fullmatch(r"([-+]?(?:\d+\.?\d*|\.\d+)?)\*?pi(?:/(\d+\.?\d*))?", s)
+    if m:
+        coef = m.group(1)
+        c = -1.0 if coef == "-" else 1.0 if coef in ("", "+") else float(coef)
+        return c * math.pi / (float(m.group(2)) if m.group(2) else 1.0)
+    try:
+        x = float(s)
+    except ValueError:
+        raise ValueError(f"{name}={text!r} is invalid: need radians such as 0, pi/4, -pi/2, 0.3 or 45deg") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{name}={text!r} is invalid: need a finite angle")
+    return x
