@@ -33,12 +33,21 @@ def boundary_data(boundary: str) -> sp.Matrix:
     return sp.Matrix([1, V_SIGN[boundary], 0, 0])
 
 
-def solve_constants(hom: HomogeneousSolution, rhs: sp.Matrix) -> list[sp.Expr]:
-    """Constants c_k with basis_matrix . c = rhs, by fraction-free Gaussian elimination.
+def inverse_matrix(hom: HomogeneousSolution) -> list[list[sp.Expr]]:
+    """Inverse of the basis matrix by Cramer's rule: cofactors over the factored determinant.
 
-    The system is solved symbolically -- not numerically -- because near incompressibility it
-    is ill-conditioned (condition number ~1e5 at nu = 0.49); see NUMERICS.md.
-    """
+    Symbolic, not numeric, because near incompressibility the system is ill-conditioned
+    (condition number ~1e5 at nu = 0.49, NUMERICS.md).  Cofactors and determinant are each
+    small; a generic LU solve followed by simplification costs ~30x more."""
     M = basis_matrix(hom)
-    sol = M.LUsolve(rhs)
-    return [sp.factor(sp.cancel(sp.together(x))) for x in sol]
+    D = sp.factor(sp.expand(M.det(method="berkowitz")))
+    if D == 0:
+        raise ArithmeticError("the boundary-value problem is singular")
+    cof = [[sp.factor(sp.expand(M.cofactor(i, j))) for j in range(4)] for i in range(4)]
+    return [[sp.cancel(cof[j][i] / D) for j in range(4)] for i in range(4)]
+
+
+def solve_constants(hom: HomogeneousSolution, rhs, inverse=None) -> list[sp.Expr]:
+    """Constants c_k with basis_matrix . c = rhs (rhs may be symbolic)."""
+    inv = inverse if inverse is not None else inverse_matrix(hom)
+    return [sp.Add(*[rhs[j] * inv[i][j] for j in range(4) if rhs[j] != 0]) for i in range(4)]

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from . import symbols as S
-from .boundary import boundary_data, solve_constants
+from .boundary import boundary_data, inverse_matrix, solve_constants
 from .homogeneous import HomogeneousSolution, apply_C, homogeneous_solution
 from .laplace import Hierarchy, LaplaceSystem, expand_in_eps, laplace_system
 from .motion import DimensionlessMotion, SeparatedMotion, dimensionless_operators, separate
@@ -115,11 +115,9 @@ class Derivation:
 def unit_fields(spec: Spec, hier: Hierarchy, hom: HomogeneousSolution):
     n, plane = spec.harmonic, spec.plane
     R = sp.symbols("R1:5")
-    inverse = solve_constants(hom, sp.Matrix(R))  # M^-1 R, linear in R
-    gamma = tuple(
-        sp.factor(x.subs(dict(zip(R, boundary_data(spec.boundary), strict=True))))
-        for x in inverse
-    )
+    inv = inverse_matrix(hom)
+    inverse = solve_constants(hom, sp.Matrix(R), inv)  # M^-1 R, linear in R
+    gamma = tuple(sp.factor(x) for x in solve_constants(hom, boundary_data(spec.boundary), inv))
     comps = [bf.components() for bf in hom.basis]
     W = tuple(sum(GAMMA[j] * comps[j][i] for j in range(4)) for i in range(2))
     zero = (sp.Integer(0), sp.Integer(0))
