@@ -29,6 +29,8 @@ HERE = Path(__file__).parent
 TEMPLATES = HERE / "templates"
 DEFAULT_OUT = HERE.parent / "generated"
 CACHE_DIR = HERE.parent / ".cache" / "generate"
+#: derivation modules the generated code does not depend on (kept out of the input hash)
+NOT_INPUTS = {"audit.py"}
 L1 = sp.Symbol("L1")  # log(b1) - log(b), printed as np.log1p((b1 - b)/b)
 ETA = sp.Symbol("eta")  # 1/2 - nu, exact in floating point for 1/4 <= nu < 1/2 (Sterbenz)
 
@@ -51,7 +53,8 @@ def input_hash(spec: Spec | None) -> str:
     h.update(sp.__version__.encode())
     if spec is not None:
         h.update(spec.to_toml().encode())
-    for path in sorted(TEMPLATES.glob("*.jinja")) + sorted(HERE.glob("*.py")):
+    sources = [p for p in sorted(HERE.glob("*.py")) if p.name not in NOT_INPUTS]
+    for path in sorted(TEMPLATES.glob("*.jinja")) + sources:
         h.update(path.name.encode())
         h.update(path.read_bytes())
     return h.hexdigest()

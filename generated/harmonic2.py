@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: 0625a769e7b5ed5e506f665709b4dd9a05ecd07cc8579fa06aa72a5371ea52fa
+# inputs-sha256: fd62f5c9ddeee0f8a782aefd1e4453e50ccac74663c208013c95f7537c6f6ed1
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::

@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: 71ba26b462eb864799024fc582560e15d473ddb2f7d1c7f2a66b84185b9e202c
+# inputs-sha256: a47c2b2f4e9bc1a6983fb2f37b80c28d49e772027801cc18724c660eaf53e4be
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
