@@ -1,0 +1,165 @@
+"""Figures 2-4 of the paper, recomputed: each as PNG + SVG with the data behind it as CSV."""
+
+from __future__ import annotations
+
+import csv
+import os
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .claims import FIG4_NU, FIG_TIMES_H, HOUR, U0_1N, U0_5N, step  # noqa: E402
+from .model import Model  # noqa: E402
+
+STYLE = {"rigid": "-", "as-printed": "--"}
+
+
+def _atomic(path: Path, writer) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        writer(tmp)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save(fig, out: Path, stem: str) -> list[Path]:
+    paths = []
+    for ext in ("png", "svg"):
+        p = out / f"{stem}.{ext}"
+        _atomic(p, lambda tmp, ext=ext: fig.savefig(tmp, format=ext, dpi=150, bbox_inches="tight"))
+        paths.append(p)
+    plt.close(fig)
+    return paths
+
+
+def write_csv(out: Path, stem: str, header: list[str], rows) -> Path:
+    p = out / f"{stem}.csv"
+
+    def w(tmp):
+        with open(tmp, "w", newline="") as fh:
+            wr = csv.writer(fh, lineterminator="\n")
+            wr.writerow(header)
+            for row in rows:
+                wr.writerow([f"{x:.10g}" if isinstance(x, float) else x for x in row])
+
+    _atomic(p, w)
+    return p
+
+
+def figure2(models: dict[str, Model], out: Path) -> list[Path]:
+    """sigma_rr over -pi/2 <= phi <= pi/2 and across the thickness at 0.25, 1, 2, 5 h (1 N)."""
+    m = models["rigid"]
+    phi = np.linspace(-np.pi / 2, np.pi / 2, 91)
+    r = np.linspace(m.b, m.b1, 31)
+    t = np.array(FIG_TIMES_H) * HOUR
+    s = m.stress(r[:, None, None], phi[None, :, None], t[None, None, :], step(m)).rr / 1e3
+    fig = plt.figure(figsize=(13, 7.5), layout="constrained")
+    gs = fig.add_gridspec(2, 4, height_ratios=[1.1, 1])
+    lim = float(np.max(np.abs(s)))
+    axes = [fig.add_subplot(gs[0, k]) for k in range(4)]
+    for k, ax in enumerate(axes):
+        # phi in [-pi/2, pi/2] is the compressive side for a root pushed in +x: sigma_rr <= 0
+        pc = ax.pcolormesh(np.degrees(phi), (r - m.b) * 1e6, s[:, :, k], cmap="Blues_r", vmin=-lim, vmax=0.0,
+                           shading="auto", rasterized=True)
+        ax.set_title(f"t = {FIG_TIMES_H[k]:g} h")
+        ax.set_xlabel("polar angle φ (deg)")
+        ax.set_xticks([-90, -45, 0, 45, 90])
+        if k == 0:
+            ax.set_ylabel("distance from root surface r − b (µm)")
+    fig.colorbar(pc, ax=axes, label="σ_rr (kPa)", shrink=0.9)
+    ax1 = fig.add_subplot(gs[1, :2])
+    ax2 = fig.add_subplot(gs[1, 2:])
+    colors = plt.cm.viridis(np.linspace(0, 0.85, len(t)))
+    for name, mm in models.items():
+        if name not in STYLE:
+            continue
+        sb = mm.stress(mm.b, phi[:, None], t[None, :], step(mm)).rr / 1e3
+        rr = np.linspace(mm.b, mm.b1, 31)
+        sr = mm.stress(rr[:, None], 0.0, t[None, :], step(mm)).rr / 1e3
+        for k in range(len(t)):
+            lab = f"{FIG_TIMES_H[k]:g} h, {name}"
+            ax1.plot(np.degrees(phi), sb[:, k], STYLE[name], color=colors[k], label=lab)
+            ax2.plot((rr - mm.b) * 1e6, sr[:, k], STYLE[name], color=colors[k], label=lab)
+    ax1.set(xlabel="polar angle φ (deg)", ylabel="σ_rr(b, φ, t) (kPa)", title="on the root surface r = b")
+    ax2.set(xlabel="distance from root surface r − b (µm)", ylabel="σ_rr(r, 0, t) (kPa)", title="across the ligament at φ = 0")
+    ax1.grid(alpha=0.3)
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=7, ncol=2, loc="center", title="solid: rigid translation, dashed: as-printed (2.14)",
+               title_fontsize=7)
+    fig.suptitle(f"Fig. 2 — radial stress σ_rr for a 1 N load (u0/h = {U0_1N:g}), ν = {m.nu}, b = {m.b * 1e3:.3f} mm")
+    paths = save(fig, out, "fig2")
+    rows = [
+        (float(t[k] / HOUR), float(r[i]), float(phi[j]), float(s[i, j, k] * 1e3))
+        for k in range(len(t)) for i in range(len(r)) for j in range(len(phi))
+    ]
+    paths.append(write_csv(out, "fig2", ["t_h", "r_m", "phi_rad", "sigma_rr_Pa"], rows))
+    return paths
+
+
+def figure3(models: dict[str, Model], out: Path) -> list[Path]:
+    """sigma_rr(b, 0, t) against time for u0/h = 18.15e-6 (1 N) and 90.75e-6 (5 N)."""
+    t = np.concatenate([[0.0], np.geomspace(1.0, 10 * HOUR, 300)])
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+    header, cols = ["t_h"], [t / HOUR]
+    for name, mm in models.items():
+        if name not in STYLE:
+            continue
+        for u0, lab, c in ((U0_1N, "1 N", "C0"), (U0_5N, "5 N", "C3")):
+            s = mm.stress(mm.b, 0.0, t, step(mm, u0)).rr
+            ax1.plot(t / HOUR, s / 1e3, STYLE[name], color=c, label=f"u0/h = {u0:g} ({lab}), {name}")
+            ax2.plot(t[1:] / HOUR, s[1:] / s[0], STYLE[name], color=c, label=f"{lab}, {name}")
+            header.append(f"sigma_rr_Pa_{lab.replace(' ', '')}_{name}")
+            cols.append(s)
+    ax1.set(xlabel="time t (h)", ylabel="σ_rr(b, 0, t) (kPa)", title="radial stress on the root surface at φ = 0")
+    ax2.set(xlabel="time t (h, log scale)", ylabel="σ_rr(t) / σ_rr(0)", xscale="log",
+            title="normalised: all four curves coincide (linear model)")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.axvline(5, color="grey", lw=0.8, ls=":")
+    ax1.text(5.1, ax1.get_ylim()[0] * 0.95, "5 h", color="grey")
+    ax1.legend(fontsize=8)
+    ax2.legend(fontsize=8)
+    fig.suptitle("Fig. 3 — stress relaxation for 1 N and 5 N (Rabotnov kernel γ = 0.3, τ = 550 s)")
+    paths = save(fig, out, "fig3")
+    paths.append(write_csv(out, "fig3", header, zip(*[list(map(float, c)) for c in cols], strict=True)))
+    return paths
+
+
+def figure4(models: dict[str, Model], out: Path) -> list[Path]:
+    """sigma_rr at t = 2 h for nu = 0.49, 0.45, 0.30."""
+    t = 2 * HOUR
+    phi = np.linspace(-np.pi / 2, np.pi / 2, 91)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+    rows = []
+    for name, base in models.items():
+        if name not in STYLE:
+            continue
+        for nu, c in zip(FIG4_NU, ("C0", "C1", "C2"), strict=True):
+            mm = base.replace(nu=nu)
+            r = np.linspace(mm.b, mm.b1, 31)
+            sr = mm.stress(r, 0.0, t, step(mm)).rr
+            sp_ = mm.stress(mm.b, phi, t, step(mm)).rr
+            diff = (sr[0] - sr[-1]) / sr[0] * 100
+            ax1.plot((r - mm.b) * 1e6, sr / sr[0], STYLE[name], color=c, label=f"ν = {nu}, {name}: {diff:.2f} %")
+            ax2.plot(np.degrees(phi), sp_ / 1e3, STYLE[name], color=c, label=f"ν = {nu}, {name}")
+            rows += [(name, nu, float(ri), 0.0, float(si)) for ri, si in zip(r, sr, strict=True)]
+            rows += [(name, nu, float(mm.b), float(pj), float(sj)) for pj, sj in zip(phi, sp_, strict=True)]
+    ax1.set(xlabel="distance from root surface r − b (µm)", ylabel="σ_rr(r, 0) / σ_rr(b, 0)",
+            title="across the ligament at φ = 0 (legend: inner-to-outer difference)")
+    ax2.set(xlabel="polar angle φ (deg)", ylabel="σ_rr(b, φ) (kPa)", title="on the root surface")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Fig. 4 — effect of Poisson's ratio on σ_rr at t = 2 h (1 N displacement)")
+    paths = save(fig, out, "fig4")
+    paths.append(write_csv(out, "fig4", ["boundary", "nu", "r_m", "phi_rad", "sigma_rr_Pa"], rows))
+    return paths

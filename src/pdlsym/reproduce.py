@@ -1,0 +1,133 @@
+"""``pdlsym reproduce``: the main job -- figures 2-4, the paper's numbers, the audit, a report."""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from . import figures
+from .claims import Claim, evaluate_claims, variants
+from .model import Model
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("reproduce", help="reproduce the paper's figures and numbers into a directory")
+    p.add_argument("--out", default="out", help="output directory (default: out/)")
+    p.add_argument("--no-audit", action="store_true", help="skip the symbolic audit (needs SymPy; ~20 s)")
+    p.set_defaults(func=run)
+
+
+def _progress(i: int, n: int, what: str, t0: float) -> None:
+    print(f"[{i}/{n}] {what} ({time.perf_counter() - t0:.1f} s)", file=sys.stderr, flush=True)
+
+
+def _write_text(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)
+
+
+def claims_table(claims: list[Claim], keys: list[str]) -> str:
+    head = "| claim | paper | " + " | ".join(keys) + " | verdict | note |\n"
+    head += "|---|---|" + "---|" * len(keys) + "---|---|\n"
+    rows = []
+    for c in claims:
+        vals = " | ".join(c.values.get(k, "") for k in keys)
+        rows.append(f"| **{c.label}**: {c.statement} | {c.paper} | {vals} | {c.verdict} | {c.note} |")
+    return head + "\n".join(rows) + "\n"
+
+
+def report(models: dict[str, Model], claims: list[Claim], audit_summary: str, elapsed: float) -> str:
+    m = models["rigid"]
+    keys = list(models)
+    counts = {v: sum(c.verdict == v for c in claims) for v in dict.fromkeys(c.verdict for c in claims)}
+    fit = models.get("as-printed, b fitted")
+    lines = [
+        "# pdlsym — reproduction of Bosiakov, Mikhasev & Rogosin",
+        "",
+        "Every number below is computed by this run from the generated solvers (no value is typed in).",
+        "Three variants of the model are evaluated:",
+        "",
+        "* **rigid** — the corrected boundary conditions of a rigid translation, u_r(b) = u0 cos φ,",
+        "  u_φ(b) = −u0 sin φ, u = 0 at b1; inner radius b = 3.9 mm/√2 = "
+        f"{m.b * 1e3:.3f} mm (centre of the middle third of a paraboloid root), b1 − b = 0.229 mm;",
+        "* **as-printed** — the paper's (2.14) taken literally, v1(b) = +u0 (last condition read as v1(b1) = 0), same b;",
+        "* **as-printed, b fitted** — as-printed with b chosen so that u0/h = 18.15e-6 gives 1 N"
+        + (f" (b = {fit.b * 1e3:.3f} mm)." if fit else " (no such b found)."),
+        "",
+        f"Material: E0 = {m.E0 / 1e3:g} kPa, ν = {m.nu}, ρ = {m.rho:g} kg/m³, h = {m.h * 1e3:g} mm, "
+        f"t0 = {m.t0 / 3600:g} h, kernel = {m.kernel}.",
+        "",
+        "## Claims of the paper",
+        "",
+        "Verdicts: " + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".",
+        "",
+        claims_table(claims, keys),
+        "## Figures",
+        "",
+        "Solid lines: rigid translation; dashed: as-printed (2.14). Data behind each figure: the CSV of the same name.",
+        "",
+        "![Fig. 2](fig2.png)",
+        "",
+        "![Fig. 3](fig3.png)",
+        "",
+        "![Fig. 4](fig4.png)",
+        "",
+        "## Audit of the printed derivation",
+        "",
+        audit_summary,
+        "",
+        f"_Run time: {elapsed:.1f} s._",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _audit(out: Path) -> str:
+    try:
+        from pdlsym_derivation import audit as audit_mod
+    except ImportError as exc:  # the SymPy layer is part of the install; say so if it is not
+        return f"Audit not run: {exc}."
+    results = audit_mod.run_audit()
+    md = audit_mod.to_markdown(results)
+    _write_text(out / "audit.md", md)
+    counts: dict[str, int] = {}
+    for r in results:
+        counts[r.status] = counts.get(r.status, 0) + 1
+    bad = [r for r in results if r.status == "mismatch"]
+    lines = [
+        f"{len(results)} printed items compared with the rederivation: "
+        + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())) + ". Full report: [audit.md](audit.md).",
+        "",
+        "| item | what differs |",
+        "|---|---|",
+    ]
+    lines += [f"| `{r.label}` | {r.note} |" for r in bad]
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    t0 = time.perf_counter()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    n = 6
+    _progress(1, n, "model variants and the paper's claims", t0)
+    models = variants()
+    claims = evaluate_claims(models["rigid"])
+    _progress(2, n, "figure 2", t0)
+    figures.figure2(models, out)
+    _progress(3, n, "figure 3", t0)
+    figures.figure3(models, out)
+    _progress(4, n, "figure 4", t0)
+    figures.figure4(models, out)
+    _progress(5, n, "audit of the printed equations" + (" (skipped)" if args.no_audit else ""), t0)
+    summary = "Audit skipped (--no-audit)." if args.no_audit else _audit(out)
+    _progress(6, n, "report", t0)
+    _write_text(out / "report.md", report(models, claims, summary, time.perf_counter() - t0))
+    print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    return 0
