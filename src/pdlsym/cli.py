@@ -21,7 +21,7 @@ def build_parser() -> argparse.ArgumentParser:
     from . import generate_cli
 
     generate_cli.add_parser(sub)
-    for name in ("audit_cli", "stress_cli", "reproduce"):
+    for name in ("audit_cli", "stress_cli", "reproduce", "sweep_cli"):
         try:
             mod = __import__(f"pdlsym.{name}", fromlist=["add_parser"])
         except ImportError:
