@@ -50,8 +50,10 @@ class PdlsymPrinter(NumPyPrinter):
         # small integer powers as products: cheaper than np.power and exact to the same ulp
         if exp.is_Integer and 2 <= abs(int(exp)) <= 4:
             b = self.parenthesize(base, 100)
-            prod = "*".join([b] * abs(int(exp)))
-            return prod if exp > 0 else f"1/({prod})"
+            # always parenthesised: the Mul printer may put this power in a denominator,
+            # where a bare r*r*r would print as -2/r*r*r
+            prod = "(" + "*".join([b] * abs(int(exp))) + ")"
+            return prod if exp > 0 else f"(1/{prod})"
         if exp == -1:
             return f"1/{self.parenthesize(base, 100)}"
         return super()._print_Pow(expr, rational=rational)

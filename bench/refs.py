@@ -1,0 +1,150 @@
+"""High-precision references for the benchmarks (mpmath; slow, never used at run time).
+
+* :func:`ml_series` -- the two-parameter Mittag-Leffler function E_{a,b}(-x) by its power series,
+  with the guard digits its cancellation needs (terms reach ~1e28 for t of hours; NUMERICS.md).
+* :func:`mp_fields` -- the *generated* elastic fields S_1(r) evaluated in mpmath: the body of
+  ``fields()`` of a generated module is executed with mpmath numbers (``np.log`` ->
+  ``mpmath.log`` ...), so the reference is the same symbolic expression without double rounding.
+* :func:`step_transform`, :func:`ramp_piece_transform` -- the Laplace-domain stress of the
+  benchmarks, built with mpmath for ``mpmath.invertlaplace``.
+"""
+
+from __future__ import annotations
+
+import ast
+import inspect
+import math
+import textwrap
+from collections.abc import Callable, Sequence
+from types import SimpleNamespace
+from typing import Any
+
+import mpmath as mp
+
+MPF = mp.mpf
+
+
+def ml_series(alpha: float, beta: float, xs: Sequence[Any], digits: int = 30) -> list[Any]:
+    """E_{alpha,beta}(-x) for every x >= 0 in ``xs`` (mpf or float) to ~``digits`` digits.
+
+    ``alpha`` and ``beta`` are the exact binary values of the floats passed.  The largest term
+    of the series is ~exp(x^(1/alpha)) (~1e28 for t = 10 h), so the working precision is
+    ``digits + x_max^(1/alpha)/ln 10 + 15``; 1/Gamma(alpha k + beta) is shared by all x.
+    """
+    xmax = max([float(x) for x in xs] + [0.0])
+    guard = int(xmax ** (1.0 / alpha) / math.log(10.0)) + 15
+    out = []
+    with mp.workdps(digits + guard):
+        a, b = MPF(alpha), MPF(beta)
+        tol = MPF(10) ** (-(digits + guard))
+        rgam: list[Any] = []
+        for x in xs:
+            z = -MPF(x)
+            peak = float(x) ** (1.0 / alpha) / alpha  # index of the largest term
+            total, power, k = MPF(0), MPF(1), 0
+            while True:
+                while len(rgam) <= k:
+                    rgam.append(mp.rgamma(a * len(rgam) + b))
+                term = power * rgam[k]
+                total += term
+                if k > peak + 10 and abs(term) < tol:
+                    break
+                power *= z
+                k += 1
+            out.append(+total)
+    return out
+
+
+def _arguments(gamma: float, tau: float, t: Sequence[float], digits: int) -> list[Any]:
+    with mp.workdps(digits + 20):
+        return [(MPF(float(ti)) / MPF(tau)) ** MPF(gamma) for ti in t]
+
+
+def rabotnov_R(gamma: float, tau: float, rr: float, t: Sequence[float], digits: int = 30) -> list:
+    """R(t) = r + (1 - r) E_gamma(-(t/tau)^gamma), r = E_inf/E0 (mpf list)."""
+    e = ml_series(gamma, 1.0, _arguments(gamma, tau, t, digits), digits)
+    with mp.workdps(digits + 10):
+        return [MPF(rr) + (1 - MPF(rr)) * v for v in e]
+
+
+def rabotnov_int_R(gamma: float, tau: float, rr: float, t: Sequence[float], digits: int = 30):
+    """int_0^t R = t (r + (1 - r) E_{gamma,2}(-(t/tau)^gamma)) (mpf list, seconds)."""
+    e = ml_series(gamma, 2.0, _arguments(gamma, tau, t, digits), digits)
+    with mp.workdps(digits + 10):
+        return [MPF(float(ti)) * (MPF(rr) + (1 - MPF(rr)) * v) for ti, v in zip(t, e, strict=True)]
+
+
+# ----------------------------------------------------------------------------- fields
+
+
+class _MpNumpy(SimpleNamespace):
+    """The few ``np.*`` functions the generated scalar expressions use, in mpmath."""
+
+    def __init__(self) -> None:
+        super().__init__(
+            log=mp.log, log1p=mp.log1p, exp=mp.exp, sqrt=mp.sqrt, sin=mp.sin, cos=mp.cos, pi=mp.pi
+        )
+
+
+def mp_fields(module: Any, r: float, nu: float, b: float, b1: float, dps: int = 40) -> dict:
+    """Every scalar assigned in ``module.fields`` (W1_u, S1_rr, ...), evaluated in mpmath.
+
+    The docstring, the ``_inputs`` broadcast and the final ``np.stack`` of ``fields`` are
+    dropped; every other statement is executed with r, nu, b, b1 as mpf at ``dps`` digits.
+    """
+    fn = ast.parse(textwrap.dedent(inspect.getsource(module.fields))).body[0]
+    assert isinstance(fn, ast.FunctionDef)
+    body = []
+    for stmt in fn.body:
+        if isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant):
+            continue  # docstring
+        if isinstance(stmt, ast.Return):
+            continue
+        if isinstance(stmt, ast.Assign):
+            tgt = stmt.targets[0]
+            if isinstance(tgt, ast.Tuple):
+                continue  # r, nu, b, b1 = _inputs(...)
+            if isinstance(tgt, ast.Name) and tgt.id in ("disp", "stress"):
+                continue
+        body.append(stmt)
+    code = compile(ast.Module(body=body, type_ignores=[]), f"<mp {module.__name__}.fields>", "exec")
+    with mp.workdps(dps):
+        ns: dict[str, Any] = {"np": _MpNumpy(), "r": MPF(r), "nu": MPF(nu), "b": MPF(b)}
+        ns["b1"] = MPF(b1)
+        exec(code, ns)  # noqa: S102 - our own generated source
+    return {k: v for k, v in ns.items() if isinstance(v, mp.mpf)}
+
+
+# ----------------------------------------------------------------------------- transforms
+
+
+def one_minus_K(p: Any, gamma: float, tau: float, rr: float) -> Any:
+    """1 - K*(p) = (r + x)/(1 + x), x = (tau p)^gamma (principal branch), in mpmath."""
+    x = (MPF(tau) * p) ** MPF(gamma)
+    return (MPF(rr) + x) / (1 + x)
+
+
+def step_transform(scale: float, gamma: float, tau: float, rr: float) -> Callable[[Any], Any]:
+    """F(p) = scale (1 - K*(p)) / p with scale = E0 S1(b) u0 / h (Pa s)."""
+
+    def F(p: Any) -> Any:
+        return MPF(scale) * one_minus_K(p, gamma, tau, rr) / p
+
+    return F
+
+
+def ramp_piece_transform(scale: float, gamma: float, tau: float, rr: float) -> Callable:
+    """F(p) = scale (1 - K*(p)) / p^2: one ramp piece; the delay is a time shift."""
+
+    def F(p: Any) -> Any:
+        return MPF(scale) * one_minus_K(p, gamma, tau, rr) / (p * p)
+
+    return F
+
+
+def invert(F: Callable[[Any], Any], t: Sequence[float], dps: int | None = None) -> list[Any]:
+    """mpmath.invertlaplace (talbot) at each t (> 0), at ``dps`` digits (None: the current)."""
+    if dps is None:
+        return [mp.invertlaplace(F, float(ti), method="talbot") for ti in t]
+    with mp.workdps(dps):
+        return [mp.invertlaplace(F, MPF(float(ti)), method="talbot") for ti in t]

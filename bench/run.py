@@ -1,0 +1,781 @@
+"""pdlsym benchmarks: ``make bench`` = ``python bench/run.py [--quick] [--out FILE] [--profile]``.
+
+Sections (each measured within one run, competitors interleaved repeat by repeat, medians):
+
+1. ``step``  -- sigma_rr(b, 0, t) for a step load at 100 times 1 s .. 10 h: pdlsym vs
+   mpmath.invertlaplace (talbot, default precision) of the same Laplace-domain stress vs the
+   closed form (elastic field x Mittag-Leffler relaxation); errors against a 30-digit
+   reference (Mittag-Leffler series at 30 + guard digits, cross-checked with invertlaplace at
+   dps = 30).
+2. ``grid``  -- all four stresses on a 200 x 361 x 100 (r, phi, t) grid: wall time, peak
+   memory, error on a subsample against mpmath evaluation of the generated fields x R(t).
+3. ``ramp``  -- ramp-and-hold (T = 600 s): pdlsym vs invertlaplace with the time-shift split,
+   errors against invertlaplace at dps = 30.
+4. ``regen`` -- ``pdlsym generate`` cold (--no-cache) and no-op, import time of the generated
+   module, and a run-time check that SymPy is never imported.
+
+Results go to bench/results.json (atomically).  Exit status 1 if any section failed or
+produced a non-finite figure (missed targets do not change the exit status).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import cProfile
+import io
+import json
+import math
+import os
+import platform
+import pstats
+import re
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+import tracemalloc
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mpmath as mp
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import refs  # noqa: E402
+
+from pdlsym import Model, Ramp, Step  # noqa: E402
+
+#: the paper's step: 18.15 um per metre of root height, times h
+U0_PER_H = 18.15e-6
+T_END = 36000.0  # 10 h
+RAMP_T = 600.0
+COMPONENTS = ("rr", "pp", "rp", "zz")
+N_SMALL = 28  # hyperbola nodes of a cheaper variant (NUMERICS.md quotes 3e-13 for R(t) at N = 28)
+
+
+@dataclass(frozen=True)
+class Config:
+    quick: bool
+    n_times: int  # section 1 and 3 time points
+    n_times_large: int  # section 1: per-point cost with the fixed cost per call amortised
+    n_mp_times: int  # of which mpmath inverts (all in a full run)
+    repeats: int  # repeats of the fast methods
+    mp_repeats: int  # passes of mpmath over its points
+    inner_time: float  # seconds of calls per timed block of a fast method
+    grid: tuple[int, int, int]
+    grid_repeats: int
+    import_runs: int
+    noop_runs: int
+
+
+FULL = Config(
+    quick=False, n_times=100, n_times_large=2004, n_mp_times=100, repeats=9, mp_repeats=3,
+    inner_time=0.05, grid=(200, 361, 100), grid_repeats=5, import_runs=7, noop_runs=3,
+)  # fmt: skip
+QUICK = Config(
+    quick=True, n_times=12, n_times_large=50, n_mp_times=6, repeats=2, mp_repeats=1,
+    inner_time=0.005, grid=(6, 9, 5), grid_repeats=1, import_runs=1, noop_runs=1,
+)  # fmt: skip
+
+
+# ----------------------------------------------------------------------------- utilities
+
+
+def model() -> Model:
+    return Model()
+
+
+def times(n: int) -> np.ndarray:
+    return np.logspace(0.0, math.log10(T_END), n)
+
+
+def per_call(fn: Callable[[], Any], n: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return (time.perf_counter() - t0) / n
+
+
+def calibrate(fn: Callable[[], Any], budget: float) -> int:
+    """Calls per timed block so that a block takes about ``budget`` seconds (after warm-up)."""
+    fn()
+    one = per_call(fn, 3)
+    return max(1, int(budget / max(one, 1e-7)))
+
+
+def interleave(fast: dict[str, Callable[[], Any]], slow: dict[str, Callable[[], Any]], cfg: Config):
+    """Median seconds per call of each function; blocks run back to back, repeat by repeat."""
+    inner = {k: calibrate(f, cfg.inner_time) for k, f in fast.items()}
+    for f in slow.values():
+        f()  # warm-up (mpmath caches its Talbot coefficients)
+    samples: dict[str, list[float]] = {k: [] for k in (*fast, *slow)}
+    for rep in range(max(cfg.repeats, cfg.mp_repeats)):
+        if rep < cfg.repeats:
+            for k, f in fast.items():
+                samples[k].append(per_call(f, inner[k]))
+        if rep < cfg.mp_repeats:
+            for k, f in slow.items():
+                samples[k].append(per_call(f, 1))
+        if rep < cfg.repeats:  # again after the slow block: the fast ones bracket it
+            for k, f in reversed(fast.items()):
+                samples[k].append(per_call(f, inner[k]))
+    return {k: statistics.median(v) for k, v in samples.items()}, samples
+
+
+def max_rel(values: Any, ref: list[Any]) -> float:
+    """max |v/ref - 1| in high precision (the reference is mpf)."""
+    with mp.workdps(40):
+        return float(max(abs(mp.mpf(float(v)) / r - 1) for v, r in zip(values, ref, strict=True)))
+
+
+def field_scale(m: Model, r: float) -> np.ndarray:
+    _, S = m.generated.fields(np.asarray(r / m.h), m.nu, m.b / m.h, m.b1 / m.h)
+    return S[0]  # order-0 (rr, pp, rp, zz) at r, per unit E0 and unit u0/h
+
+
+def profile(fn: Callable[[], Any], top: int = 15) -> str:
+    prof = cProfile.Profile()
+    prof.enable()
+    fn()
+    prof.disable()
+    buf = io.StringIO()
+    pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(top)
+    return buf.getvalue()
+
+
+# ----------------------------------------------------------------------------- section 1
+
+
+def bench_step(cfg: Config, ctx: dict) -> dict:
+    m = model()
+    load = Step(U0_PER_H * m.h)
+    k = m.kernel
+    t = times(cfg.n_times)
+    t_mp = (
+        t if cfg.n_mp_times >= t.size else t[np.linspace(0, t.size - 1, cfg.n_mp_times).astype(int)]
+    )
+    S1 = float(field_scale(m, m.b)[0])
+    scale = m.E0 * S1 * load.u0 / m.h  # Pa: sigma_rr(b, 0, t) = scale * R(t)
+    F = refs.step_transform(scale, k.gamma, k.tau, k.relaxed_ratio)
+    g = m.generated
+
+    def pdlsym() -> np.ndarray:
+        return m.stress(m.b, 0.0, t, load).rr
+
+    def closed() -> np.ndarray:
+        _, S = g.fields(np.asarray(m.b / m.h), m.nu, m.b / m.h, m.b1 / m.h)
+        return m.E0 * S[0, 0] * load.u0 * k.relaxation(t) / m.h
+
+    def pdlsym_factor() -> np.ndarray:  # time factor only (no field, no validation of r)
+        return m.stress_time_factor(t, load)
+
+    def closed_factor() -> np.ndarray:
+        return load.u0 * k.relaxation(t)
+
+    def mpmath_talbot() -> list:
+        return refs.invert(F, t_mp)
+
+    t_big = times(cfg.n_times_large)  # per-point cost once the fixed cost per call is amortised
+
+    def pdlsym_large() -> np.ndarray:
+        return m.stress(m.b, 0.0, t_big, load).rr
+
+    def closed_large() -> np.ndarray:
+        _, S = g.fields(np.asarray(m.b / m.h), m.nu, m.b / m.h, m.b1 / m.h)
+        return m.E0 * S[0, 0] * load.u0 * k.relaxation(t_big) / m.h
+
+    def pdlsym_n28() -> np.ndarray:  # fewer hyperbola nodes: the accuracy/speed trade-off
+        return m.stress(m.b, 0.0, t, load, N=N_SMALL).rr
+
+    def fields_only() -> Any:
+        return g.fields(np.asarray(m.b / m.h), m.nu, m.b / m.h, m.b1 / m.h)
+
+    fast = {
+        "pdlsym": pdlsym,
+        "closed": closed,
+        "pdlsym_factor": pdlsym_factor,
+        "closed_factor": closed_factor,
+        "fields": fields_only,
+        "pdlsym_n28": pdlsym_n28,
+        "pdlsym_large": pdlsym_large,
+        "closed_large": closed_large,
+    }
+    med, _ = interleave(fast, {"mpmath": mpmath_talbot}, cfg)
+    ctx["step_profile"] = lambda: profile(lambda: [pdlsym() for _ in range(200)])
+
+    ref = [scale * R for R in refs.rabotnov_R(k.gamma, k.tau, k.relaxed_ratio, t, digits=30)]
+    ref_mp = [ref[int(np.searchsorted(t, x))] for x in t_mp]
+    mp30 = refs.invert(F, t_mp, dps=30)
+    with mp.workdps(40):
+        ref_check = float(max(abs(a / b - 1) for a, b in zip(mp30, ref_mp, strict=True)))
+    n_of = {
+        "mpmath": t_mp.size,
+        "pdlsym_large": t_big.size,
+        "closed_large": t_big.size,
+        "fields": 1,
+    }
+    us = {key: 1e6 * v / n_of.get(key, t.size) for key, v in med.items()}
+    return {
+        "n_times": int(t.size),
+        "n_mpmath_times": int(t_mp.size),
+        "pdlsym_us_per_point": us["pdlsym"],
+        "closed_us_per_point": us["closed"],
+        "mpmath_us_per_point": us["mpmath"],
+        "pdlsym_factor_us_per_point": us["pdlsym_factor"],
+        "closed_factor_us_per_point": us["closed_factor"],
+        "speedup_vs_mpmath": us["mpmath"] / us["pdlsym"],
+        "ratio_pdlsym_over_closed": us["pdlsym"] / us["closed"],
+        "ratio_factor_pdlsym_over_closed": us["pdlsym_factor"] / us["closed_factor"],
+        "fields_us_per_call": us["fields"],
+        "pdlsym_N28_us_per_point": us["pdlsym_n28"],
+        "speedup_vs_mpmath_N28": us["mpmath"] / us["pdlsym_n28"],
+        "n_times_large": int(t_big.size),
+        "pdlsym_us_per_point_large": us["pdlsym_large"],
+        "closed_us_per_point_large": us["closed_large"],
+        "speedup_vs_mpmath_large": us["mpmath"] / us["pdlsym_large"],
+        "ratio_pdlsym_over_closed_large": us["pdlsym_large"] / us["closed_large"],
+        "err_pdlsym": max_rel(pdlsym(), ref),
+        "err_closed": max_rel(closed(), ref),
+        "err_pdlsym_N28": max_rel(pdlsym_n28(), ref),
+        "err_mpmath": max_rel([float(v) for v in mpmath_talbot()], ref_mp),
+        "reference_check_mp30_vs_series": ref_check,
+    }
+
+
+# ----------------------------------------------------------------------------- section 2
+
+
+def bench_grid(cfg: Config, ctx: dict) -> dict:
+    m = model()
+    load = Step(U0_PER_H * m.h)
+    nr, nphi, nt = cfg.grid
+    r = np.linspace(m.b, m.b1, nr)
+    phi = np.linspace(0.0, 2 * np.pi, nphi)
+    t = times(nt)
+    R, P, T = r[:, None, None], phi[None, :, None], t[None, None, :]
+    m.stress(r[:2, None, None], phi[None, :3, None], T, load)  # warm-up: imports, contour design
+
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    t0 = time.perf_counter()
+    s = m.stress(R, P, T, load)
+    first = time.perf_counter() - t0
+    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    walls = [first]
+    for _ in range(cfg.grid_repeats - 1):
+        del s
+        t0 = time.perf_counter()
+        s = m.stress(R, P, T, load)
+        walls.append(time.perf_counter() - t0)
+    out_bytes = sum(getattr(s, c).nbytes for c in COMPONENTS)
+
+    # error on a subsample: mpmath evaluation of the generated fields x 30-digit R(t) x angle
+    ir = np.unique(np.linspace(0, nr - 1, min(nr, 5)).astype(int))
+    ip = np.unique(np.linspace(0, nphi - 1, min(nphi, 9)).astype(int))
+    it = np.unique(np.linspace(0, nt - 1, min(nt, 10)).astype(int))
+    k = m.kernel
+    Rt = refs.rabotnov_R(k.gamma, k.tau, k.relaxed_ratio, t[it], digits=30)
+    errs = {}
+    with mp.workdps(40):
+        for c in COMPONENTS:
+            ang_f = mp.sin if c == "rp" else mp.cos
+            ref, got = [], []
+            for i in ir:
+                Sc = refs.mp_fields(m.generated, r[i] / m.h, m.nu, m.b / m.h, m.b1 / m.h)[f"S1_{c}"]
+                amp = mp.mpf(m.E0) * Sc * mp.mpf(load.u0) / mp.mpf(m.h)
+                for j in ip:
+                    a = ang_f(mp.mpf(float(phi[j])))
+                    for n, tn in enumerate(it):
+                        ref.append(amp * Rt[n] * a)
+                        got.append(float(getattr(s, c)[i, j, tn]))
+            scale = max(abs(x) for x in ref)
+            errs[c] = float(max(abs(mp.mpf(g) - x) for g, x in zip(got, ref, strict=True)) / scale)
+    del s
+
+    tracemalloc.start()
+    s = m.stress(R, P, T, load)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    del s
+    ctx["grid_profile"] = lambda: profile(lambda: m.stress(R, P, T, load))
+    return {
+        "shape": [nr, nphi, nt],
+        "n_values": int(4 * nr * nphi * nt),
+        "wall_first_s": first,
+        "wall_median_s": statistics.median(walls),
+        "output_mib": out_bytes / 2**20,
+        "tracemalloc_peak_mib": peak / 2**20,
+        "maxrss_delta_mib": (rss1 - rss0) / 1024,
+        "subsample_points": int(ir.size * ip.size * it.size),
+        **{f"err_{c}": errs[c] for c in COMPONENTS},
+        "err_max": max(errs.values()),
+    }
+
+
+# ----------------------------------------------------------------------------- section 3
+
+
+def bench_ramp(cfg: Config, ctx: dict) -> dict:
+    m = model()
+    load = Ramp(U0_PER_H * m.h, RAMP_T)
+    k = m.kernel
+    t = times(cfg.n_times)
+    t_mp = (
+        t if cfg.n_mp_times >= t.size else t[np.linspace(0, t.size - 1, cfg.n_mp_times).astype(int)]
+    )
+    S1 = float(field_scale(m, m.b)[0])
+    # sigma_rr(b, 0, t) = E0 S1 (u0/T)/h [I(t) - I(t - T) H(t - T)],  I = L^-1[(1 - K*)/p^2]
+    scale = m.E0 * S1 * (load.u0 / load.T) / m.h
+    F = refs.ramp_piece_transform(scale, k.gamma, k.tau, k.relaxed_ratio)
+
+    def split(ts: np.ndarray, dps: int | None) -> list:
+        head = refs.invert(F, ts, dps)
+        late = [(i, x - load.T) for i, x in enumerate(ts) if x > load.T]
+        tail = refs.invert(F, [x for _, x in late], dps)
+        out = list(head)
+        with mp.workdps(dps or mp.mp.dps):
+            for (i, _), v in zip(late, tail, strict=True):
+                out[i] = head[i] - v
+        return out
+
+    def pdlsym() -> np.ndarray:
+        return m.stress(m.b, 0.0, t, load).rr
+
+    def mpmath_split() -> list:
+        return split(t_mp, None)
+
+    med, _ = interleave({"pdlsym": pdlsym}, {"mpmath": mpmath_split}, cfg)
+    ctx["ramp_profile"] = lambda: profile(lambda: [pdlsym() for _ in range(200)])
+    ref = split(t, 30)
+    ref_mp = [ref[int(np.searchsorted(t, x))] for x in t_mp]
+    # cross-check of the reference: closed form t E_{gamma,2} by its series, same split
+    I = refs.rabotnov_int_R(k.gamma, k.tau, k.relaxed_ratio, t, digits=30)
+    Is = refs.rabotnov_int_R(k.gamma, k.tau, k.relaxed_ratio, [x - load.T for x in t if x > load.T])
+    with mp.workdps(40):
+        series = [mp.mpf(scale) * v for v in I]
+        late = [i for i, x in enumerate(t) if x > load.T]
+        for i, v in zip(late, Is, strict=True):
+            series[i] -= mp.mpf(scale) * v
+        ref_check = float(max(abs(a / b - 1) for a, b in zip(ref, series, strict=True)))
+    us_pd = 1e6 * med["pdlsym"] / t.size
+    us_mp = 1e6 * med["mpmath"] / t_mp.size
+    return {
+        "n_times": int(t.size),
+        "n_mpmath_times": int(t_mp.size),
+        "pdlsym_us_per_point": us_pd,
+        "mpmath_us_per_point": us_mp,
+        "speedup_vs_mpmath": us_mp / us_pd,
+        "err_pdlsym_vs_mp30": max_rel(pdlsym(), ref),
+        "err_mpmath_vs_mp30": max_rel([float(v) for v in mpmath_split()], ref_mp),
+        "reference_check_mp30_vs_series": ref_check,
+    }
+
+
+# ----------------------------------------------------------------------------- section 4
+
+_CHANGED = re.compile(r"(\d+) of (\d+) files changed \(([\d.]+) s\)")
+_RUNTIME_CHECK = """
+import importlib.util, json, sys
+from pdlsym import Model, Ramp, Step
+m = Model()
+m.stress(m.b, 0.0, [0.0, 1.0, 3600.0], Step(18.15e-6 * m.h))
+m.stress([m.b, m.b1], [0.0, 1.0], 700.0, Ramp(18.15e-6 * m.h, 600.0))
+m.displacement(m.b, 0.0, [1.0, 700.0], Ramp(18.15e-6 * m.h, 600.0))
+m.reaction_force([1.0, 10.0], Step(1e-6))
+roots = {k.split(".")[0] for k in sys.modules}
+print(json.dumps({
+    "sympy_modules": sum(k.split(".")[0] == "sympy" for k in sys.modules),
+    "jinja2_modules": sum(k.split(".")[0] == "jinja2" for k in sys.modules),
+    "derivation_modules": sum(k.split(".")[0] == "pdlsym_derivation" for k in sys.modules),
+    "sympy_installed": importlib.util.find_spec("sympy") is not None,
+}))
+"""
+
+
+@dataclass
+class Proc:
+    """A finished child: wall and CPU (user + sys, of the child alone via wait4) seconds."""
+
+    wall: float
+    cpu: float
+    stdout: str
+    stderr: str
+
+
+class _Child:
+    """``python *args`` started from the repo root; :meth:`wait` returns a :class:`Proc`.
+
+    Bytecode is never written into the repository: PYTHONDONTWRITEBYTECODE=1 (as in this
+    sandbox), or, with ``pycache``, a bytecode cache under that temporary directory.
+    """
+
+    def __init__(self, *args: str, pycache: Path | None = None) -> None:
+        env = dict(os.environ)
+        if pycache is None:
+            env["PYTHONDONTWRITEBYTECODE"] = "1"
+        else:
+            env.pop("PYTHONDONTWRITEBYTECODE", None)
+            env["PYTHONPYCACHEPREFIX"] = str(pycache)
+        self.args = args
+        self.out, self.err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")
+        self.t0 = time.perf_counter()
+        self.popen = subprocess.Popen(
+            [sys.executable, *args], stdout=self.out, stderr=self.err, cwd=ROOT, env=env
+        )
+
+    def wait(self) -> Proc:
+        _, status, ru = os.wait4(self.popen.pid, 0)
+        wall = time.perf_counter() - self.t0
+        self.popen.returncode = os.waitstatus_to_exitcode(status)
+        texts = []
+        for fh in (self.out, self.err):
+            fh.seek(0)
+            texts.append(fh.read())
+            fh.close()
+        if self.popen.returncode != 0:
+            cmd = " ".join(self.args)[:120]
+            raise RuntimeError(f"{cmd} exited {self.popen.returncode}: {texts[1][-2000:]}")
+        return Proc(wall, ru.ru_utime + ru.ru_stime, *texts)
+
+
+def _python(*args: str, pycache: Path | None = None) -> Proc:
+    return _Child(*args, pycache=pycache).wait()
+
+
+def _generate_start(spec: Path, out: Path, *extra: str) -> _Child:
+    return _Child("-m", "pdlsym.cli", "generate", *extra, "--spec", str(spec), "--out", str(out))
+
+
+def _generate_wait(child: _Child) -> tuple[float, float, int, float]:
+    """(wall s, CPU s, files changed, the CLI's own render time s) of ``pdlsym generate``."""
+    proc = child.wait()
+    found = _CHANGED.search(proc.stderr)
+    if not found:
+        raise RuntimeError(f"unexpected `pdlsym generate` output: {proc.stderr!r}")
+    return proc.wall, proc.cpu, int(found.group(1)), float(found.group(3))
+
+
+def _generate(spec: Path, out: Path, *extra: str) -> tuple[float, float, int, float]:
+    return _generate_wait(_generate_start(spec, out, *extra))
+
+
+def _snapshot(d: Path) -> dict[str, tuple[int, int, bytes]]:
+    return {p.name: (p.stat().st_mtime_ns, p.stat().st_ino, p.read_bytes()) for p in d.iterdir()}
+
+
+def _importtime(stderr: str, name: str) -> float:
+    for line in stderr.splitlines():
+        parts = [x.strip() for x in line.split("|")]
+        if len(parts) == 3 and parts[2] == name:
+            return int(parts[1]) / 1000.0  # cumulative, ms
+    raise RuntimeError(f"{name} not in -X importtime output")
+
+
+def bench_regen(cfg: Config, ctx: dict) -> dict:
+    paper_spec = ROOT / "derivation" / "specs" / "paper.toml"
+    res: dict[str, Any] = {}
+    with tempfile.TemporaryDirectory(prefix="pdlsym-bench-") as tmp:
+        tmpd = Path(tmp)
+        if cfg.quick:
+            # The cheapest real derivation (1 eps-order), run in the background while the
+            # rest of this section runs, so that the smoke test stays short.
+            cold_spec = tmpd / "quick1.toml"
+            cold_spec.write_text('harmonic = 1\norders = 1\nplane = "strain"\nboundary = "rigid"\n')
+        else:
+            cold_spec = paper_spec  # alone on the machine: nothing else runs meanwhile
+        cold_out = tmpd / "cold"
+        cold_child = _generate_start(cold_spec, cold_out, "--no-cache")
+        try:
+            cold = None if cfg.quick else _generate_wait(cold_child)
+            res.update(_noop_and_imports(cfg, tmpd, paper_spec, cold_out))
+            if cold is None:
+                cold = _generate_wait(cold_child)
+        finally:
+            if cold_child.popen.returncode is None:  # a failure above: stop our own child
+                cold_child.popen.kill()
+                cold_child.popen.wait()
+        wall, cpu, changed, inner = cold
+        res.update(cold_spec=cold_spec.name, cold_s=wall, cold_cpu_s=cpu, cold_render_s=inner)
+        res["cold_files_written"] = changed
+        res["cold_output_identical_to_committed"] = (cold_out / "paper.py").exists() and (
+            (cold_out / "paper.py").read_bytes() == (ROOT / "generated" / "paper.py").read_bytes()
+        )
+    ctx["cold_spec"] = None if cfg.quick else cold_spec
+    return res
+
+
+def _noop_and_imports(cfg: Config, tmpd: Path, paper_spec: Path, cold_out: Path) -> dict:
+    """No-op regeneration, import times and the no-SymPy run-time check."""
+    res: dict[str, Any] = {}
+    noop_out = tmpd / "noop" if cfg.quick else cold_out
+    # First cached run: renders and fills .cache/generate when the cache lacks the current
+    # input hash (derivation sources edited since the last `make generate`); otherwise it
+    # is a no-op already.  Only the runs after it are timed as no-ops.
+    wall, _, _, inner = _generate(paper_spec, noop_out)
+    res.update(first_cached_run_s=wall, first_cached_run_render_s=inner)
+    before = _snapshot(noop_out)
+    walls, cpus, inners, rewrites = [], [], [], 0
+    for _ in range(cfg.noop_runs):
+        wall, cpu, changed, inner = _generate(paper_spec, noop_out)
+        walls.append(wall)
+        cpus.append(cpu)
+        inners.append(inner)
+        rewrites += changed
+    after = _snapshot(noop_out)
+    res["noop_s"] = statistics.median(walls)
+    res["noop_cpu_s"] = statistics.median(cpus)
+    res["noop_render_s"] = statistics.median(inners)
+    res["noop_files_rewritten"] = rewrites + sum(before[k] != after.get(k) for k in before)
+
+    pyc = tmpd / "pycache"
+    probe = "import time, {pre}; t0 = time.perf_counter(); import {mod}; print(time.perf_counter() - t0)"
+    gen, gen_np, gen_pyc, rt, self_ms, np_ms = [], [], [], [], [], []
+    _python("-c", "import pdlsym_generated.paper", pycache=pyc)  # fill the bytecode cache
+
+    def run(pre: str, mod: str, **kw: Any) -> float:
+        return float(_python("-c", probe.format(pre=pre, mod=mod), **kw).stdout)
+
+    for _ in range(cfg.import_runs):
+        gen.append(run("numpy", "pdlsym_generated.paper"))
+        gen_pyc.append(run("numpy", "pdlsym_generated.paper", pycache=pyc))
+        gen_np.append(run("sys", "pdlsym_generated.paper"))
+        rt.append(run("sys", "pdlsym"))
+        proc = _python("-X", "importtime", "-c", "import pdlsym_generated.paper")
+        cum, npy = (_importtime(proc.stderr, n) for n in ("pdlsym_generated.paper", "numpy"))
+        self_ms.append(cum - npy)
+        np_ms.append(npy)
+    check = json.loads(_python("-c", _RUNTIME_CHECK).stdout)
+    res.update(
+        import_generated_ms=1e3 * statistics.median(gen),
+        import_generated_pyc_ms=1e3 * statistics.median(gen_pyc),
+        import_generated_with_numpy_ms=1e3 * statistics.median(gen_np),
+        importtime_generated_excl_numpy_ms=statistics.median(self_ms),
+        importtime_numpy_ms=statistics.median(np_ms),
+        import_pdlsym_runtime_ms=1e3 * statistics.median(rt),
+        **check,
+    )
+    return res
+
+
+def _cprofile_cli(*cli: str, top: int = 20) -> str:
+    """cProfile a ``python -m pdlsym.cli ...`` subprocess; top entries by cumulative and own time."""
+    with tempfile.TemporaryDirectory(prefix="pdlsym-prof-") as tmp:
+        prof = Path(tmp) / "cli.prof"
+        _python("-m", "cProfile", "-o", str(prof), "-m", "pdlsym.cli", *cli)
+        buf = io.StringIO()
+        st = pstats.Stats(str(prof), stream=buf)
+        st.sort_stats("cumulative").print_stats(top)
+        st.sort_stats("tottime").print_stats(top)
+    return buf.getvalue()
+
+
+def regen_profiles(keys: set[str], spec: Path) -> dict[str, str]:
+    """Profiles for the missed regen targets: cold / no-op generate, import time."""
+    out = {}
+    with tempfile.TemporaryDirectory(prefix="pdlsym-prof-") as tmp:
+        d = str(Path(tmp) / "out")
+        if "cold_s" in keys:
+            out["regen_cold"] = _cprofile_cli(
+                "generate", "--no-cache", "--spec", str(spec), "--out", d
+            )
+        if "noop_s" in keys:
+            _generate(spec, Path(d))
+            out["regen_noop"] = _cprofile_cli("generate", "--spec", str(spec), "--out", d)
+            proc = _python(
+                "-X", "importtime", "-m", "pdlsym.cli", "generate", "--spec", str(spec), "--out", d
+            )
+            out["regen_noop_importtime"] = _top_imports(proc.stderr)
+    if keys & {"import_generated_ms", "import_generated_with_numpy_ms"}:
+        proc = _python("-X", "importtime", "-c", "import pdlsym_generated.paper")
+        out["import"] = _top_imports(proc.stderr)
+    return out
+
+
+def _top_imports(stderr: str, n: int = 25) -> str:
+    lines = [x for x in stderr.splitlines() if x.startswith("import time:") and "|" in x]
+    rows = [x for x in lines if x.split("|")[1].strip().isdigit()]
+    rows.sort(key=lambda x: -int(x.split("|")[1]))
+    return "import time: self [us] | cumulative | imported package\n" + "\n".join(rows[:n])
+
+
+# ----------------------------------------------------------------------------- driver
+
+
+@dataclass(frozen=True)
+class Target:
+    name: str
+    section: str
+    key: str
+    op: str  # "<=" or ">="
+    limit: float
+    unit: str
+
+
+TARGETS = (
+    Target("step: speedup vs mpmath per point", "step", "speedup_vs_mpmath", ">=", 1000.0, "x"),
+    Target("step: pdlsym error vs 30-digit ref", "step", "err_pdlsym", "<=", 1e-12, ""),
+    Target("step: pdlsym time / closed form", "step", "ratio_pdlsym_over_closed", "<=", 3.0, "x"),
+    Target("grid: wall time (first call)", "grid", "wall_first_s", "<", 1.0, "s"),
+    Target("grid: wall time (median)", "grid", "wall_median_s", "<", 1.0, "s"),
+    Target("regen: cold", "regen", "cold_s", "<", 30.0, "s"),
+    Target("regen: no-op", "regen", "noop_s", "<", 3.0, "s"),
+    Target("regen: no-op rewrote no file", "regen", "noop_files_rewritten", "<=", 0, ""),
+    Target("import generated (numpy loaded)", "regen", "import_generated_ms", "<", 100.0, "ms"),
+    Target(
+        "import generated incl. numpy", "regen", "import_generated_with_numpy_ms", "<", 100.0, "ms"
+    ),
+    Target("runtime imports no sympy", "regen", "sympy_modules", "<=", 0, "modules"),
+)
+
+SECTIONS = {"step": bench_step, "grid": bench_grid, "ramp": bench_ramp, "regen": bench_regen}
+PROFILE_OF = {"step": "step_profile", "grid": "grid_profile", "ramp": "ramp_profile"}
+
+
+def _check(t: Target, v: float) -> bool:
+    return {"<": v < t.limit, "<=": v <= t.limit, ">=": v >= t.limit}[t.op]
+
+
+def _numbers(obj: Any, path: str = "") -> list[tuple[str, Any]]:
+    if isinstance(obj, dict):
+        return [x for k, v in obj.items() for x in _numbers(v, f"{path}.{k}" if path else k)]
+    if isinstance(obj, list):
+        return [x for i, v in enumerate(obj) for x in _numbers(v, f"{path}[{i}]")]
+    return [(path, obj)] if isinstance(obj, int | float) else []
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return f"{v:.3g}" if (v == 0 or 1e-3 <= abs(v) < 1e5) else f"{v:.2e}"
+    return str(v)
+
+
+def write_json(path: Path, data: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(data, fh, indent=2, sort_keys=False)
+            fh.write("\n")
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _git(*args: str) -> str:
+    with contextlib.suppress(Exception):
+        return subprocess.run(
+            ["git", *args], cwd=ROOT, capture_output=True, text=True
+        ).stdout.strip()
+    return ""
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument(
+        "--quick", action="store_true", help="tiny sizes (smoke test; figures meaningless)"
+    )
+    ap.add_argument("--out", type=Path, default=HERE / "results.json", help="results JSON")
+    ap.add_argument(
+        "--profile", action="store_true", help="cProfile the sections whose targets miss"
+    )
+    ap.add_argument(
+        "--only", action="append", choices=sorted(SECTIONS), help="run only this section"
+    )
+    args = ap.parse_args(argv)
+    cfg = QUICK if args.quick else FULL
+    t_start = time.perf_counter()
+    results: dict[str, Any] = {
+        "meta": {
+            "quick": cfg.quick,
+            "python": platform.python_version(),
+            "numpy": np.__version__,
+            "mpmath": mp.__version__,
+            "machine": platform.machine(),
+            "cpus": os.cpu_count(),
+            "loadavg_start": list(os.getloadavg()),
+            "git_head": _git("rev-parse", "HEAD"),
+            "git_dirty_files": len(_git("status", "--porcelain").splitlines()),
+            "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(cfg).items()},
+        },
+        "errors": [],
+    }
+    ctx: dict[str, Any] = {}
+    for name, fn in SECTIONS.items():
+        if args.only and name not in args.only:
+            continue
+        print(f"[bench] {name} ...", file=sys.stderr, flush=True)
+        t0 = time.perf_counter()
+        try:
+            results[name] = fn(cfg, ctx)
+            results[name]["section_wall_s"] = time.perf_counter() - t0
+        except Exception:
+            results["errors"].append(f"{name}: {traceback.format_exc()}")
+            print(traceback.format_exc(), file=sys.stderr)
+    for path, v in _numbers({k: v for k, v in results.items() if k != "meta"}):
+        if not math.isfinite(v):
+            results["errors"].append(f"{path} is not finite: {v!r}")
+
+    rows = []
+    active = [t for t in TARGETS if t.key in results.get(t.section, {})]
+    for t in active:
+        sec = results[t.section]
+        v = sec[t.key]
+        rows.append({"target": t.name, "section": t.section, "figure": v, "op": t.op,
+                     "limit": t.limit, "unit": t.unit, "pass": _check(t, v)})  # fmt: skip
+    results["targets"] = rows
+    missed = {r["section"] for r in rows if not r["pass"]}
+    if args.profile and missed:
+        results["profiles"] = {}
+        for sec in sorted(missed):
+            if sec in PROFILE_OF and PROFILE_OF[sec] in ctx:
+                results["profiles"][sec] = ctx[PROFILE_OF[sec]]()
+            elif sec == "regen":
+                keys = {t.key for t, r in zip(active, rows, strict=True) if not r["pass"]}
+                spec = ctx.get("cold_spec") or ROOT / "derivation" / "specs" / "paper.toml"
+                results["profiles"].update(regen_profiles(keys, spec))
+    results["meta"]["loadavg_end"] = list(os.getloadavg())
+    results["meta"]["wall_s"] = time.perf_counter() - t_start
+    write_json(args.out, results)
+    report(results)
+    print(f"\nwrote {args.out}", file=sys.stderr)
+    return 1 if results["errors"] else 0
+
+
+def report(results: dict) -> None:
+    print(
+        f"pdlsym benchmarks{' (--quick: sizes too small for meaningful figures)' if results['meta']['quick'] else ''}"
+    )
+    for name in SECTIONS:
+        sec = results.get(name)
+        if sec is None:
+            continue
+        print(f"\n[{name}]")
+        for k, v in sec.items():
+            print(f"  {k:<40} {_fmt(v) if not isinstance(v, list) else v}")
+    print("\ntargets")
+    for r in results["targets"]:
+        unit = f" {r['unit']}" if r["unit"] else ""
+        print(f"  {'PASS' if r['pass'] else 'MISS'}  {r['target']:<40} {_fmt(r['figure'])}{unit} "
+              f"(target {r['op']} {_fmt(r['limit'])}{unit})")  # fmt: skip
+    for sec, text in results.get("profiles", {}).items():
+        print(f"\nprofile [{sec}]\n{text}")
+    for e in results["errors"]:
+        print(f"\nERROR {e}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
