@@ -115,6 +115,13 @@ def context(spec: Spec) -> dict:
     blocks.append((names, [_stable(e) for e in exprs]))
     field_lines = cse_blocks(blocks)
 
+    f0 = d.fields[0]
+    order0_lines = cse_blocks([
+        (gnames, [_stable(g) for g in d.gamma]),
+        (["W1_u", "W1_v", "S1_rr", "S1_pp", "S1_rp", "S1_zz"],
+         [_stable(e) for e in (f0.u, f0.v, f0.stress["rr"], f0.stress["pp"], f0.stress["rp"], f0.stress["zz"])]),
+    ])
+
     tnames = [f"T{k + 1}" for k in range(spec.orders)]
     time_lines = cse_blocks([(tnames, list(d.time_factors))])
 
@@ -135,6 +142,7 @@ def context(spec: Spec) -> dict:
         "basis_dr_lines": basis_dr_lines,
         "basis_dr_names": [", ".join(p) for p in dnames],
         "field_lines": field_lines,
+        "order0_lines": order0_lines,
         "time_lines": time_lines,
         "time_names": tnames,
         "basis_desc": _basis_desc(d),

@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=as_printed harmonic=1 orders=2 plane=strain boundary=as-printed
 # sympy: 1.14.0
-# inputs-sha256: a4262f0ec434883af81cd096177ecc8fb0d934441741aa0f76dac1725d9b50ea
+# inputs-sha256: a9b6871211a52930e20377868274efab9a22f3cea2a58ca8906ebe8b2f0f392d
 """Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain, boundary conditions "as-printed".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
@@ -51,12 +51,12 @@ def order0_constants(nu, b, b1):
     nu, b, b1 = _inputs(nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = b*b
+    _x0 = (b*b)
     _x1 = 4*eta + 1
-    _x2 = b*b*b*b
-    _x3 = b1*b1*b1*b1
-    _x4 = b1*b1
-    _x5 = _x1*_x1
+    _x2 = (b*b*b*b)
+    _x3 = (b1*b1*b1*b1)
+    _x4 = (b1*b1)
+    _x5 = (_x1*_x1)
     _x6 = L1*_x5
     _x7 = 1/(L1*_x3*_x5 + 2*_x0*_x4 - _x2*_x6 - _x2 - _x3)
     _x8 = _x0*_x3
@@ -76,7 +76,7 @@ def basis(r, nu):
     .. math:: \phi_1 = \left(r^{2} \left(1 - 4 \nu\right),\; r^{2} \left(5 - 4 \nu\right)\right),\quad \phi_2 = \left(\frac{1}{r^{2}},\; \frac{1}{r^{2}}\right),\quad \phi_3 = \left(\log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)},\; - \log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)}\right),\quad \phi_4 = \left(1,\; -1\right)
     """
     r, nu = _inputs(r, nu)
-    _x0 = r*r
+    _x0 = (r*r)
     _x1 = 4*nu
     _x2 = 1/_x0
     _x3 = np.log(r)
@@ -98,7 +98,7 @@ def basis_dr(r, nu):
     r, nu = _inputs(r, nu)
     _x0 = 4*nu
     _x1 = 2*r
-    _x2 = -2/r*r*r
+    _x2 = -2/(r*r*r)
     _x3 = 1/r
     dphi1_u = _x1*(1 - _x0)
     dphi1_v = _x1*(5 - _x0)
@@ -125,12 +125,12 @@ def fields(r, nu, b, b1):
     r, nu, b, b1 = _inputs(r, nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = b*b
+    _x0 = (b*b)
     _x1 = 4*eta + 1
-    _x2 = b*b*b*b
-    _x3 = b1*b1*b1*b1
-    _x4 = b1*b1
-    _x5 = _x1*_x1
+    _x2 = (b*b*b*b)
+    _x3 = (b1*b1*b1*b1)
+    _x4 = (b1*b1)
+    _x5 = (_x1*_x1)
     _x6 = L1*_x5
     _x7 = 1/(L1*_x3*_x5 + 2*_x0*_x4 - _x2*_x6 - _x2 - _x3)
     _x8 = _x0*_x3
@@ -140,32 +140,32 @@ def fields(r, nu, b, b1):
     gamma2 = _x7*(_x2*_x4 + _x6*_x8 - _x8)
     gamma3 = 2*_x0*_x1/(-_x0*_x6 - _x0 - _x4*_x6 + _x4)
     gamma4 = _x7*(-L1*_x9 + 2*_x0*_x1*_x10*_x4 - _x10*_x9)
-    _x11 = eta*eta*eta
+    _x11 = (eta*eta*eta)
     _x12 = 2*eta + 1
-    _x13 = _x12*_x12*_x12
+    _x13 = (_x12*_x12*_x12)
     _x14 = _x11*_x13
     _x15 = 768*_x14
     _x16 = 4*eta
     _x17 = _x16 + 1
-    _x18 = _x17*_x17
-    _x19 = b*b*b*b
-    _x20 = eta*eta
+    _x18 = (_x17*_x17)
+    _x19 = (b*b*b*b)
+    _x20 = (eta*eta)
     _x21 = 16*_x20
     _x22 = _x21 + 8*eta
     _x23 = _x22 + 5
     _x24 = _x19*_x23
     _x25 = _x18*_x24
     _x26 = _x15*_x25
-    _x27 = b1*b1*b1*b1
+    _x27 = (b1*b1*b1*b1)
     _x28 = _x18*_x23
     _x29 = _x27*_x28
     _x30 = _x15*_x29
-    _x31 = _x17*_x17*_x17*_x17
+    _x31 = (_x17*_x17*_x17*_x17)
     _x32 = L1*_x31
-    _x33 = b*b
-    _x34 = b1*b1
+    _x33 = (b*b)
+    _x34 = (b1*b1)
     _x35 = 1/(768*L1*_x11*_x13*_x23*_x27*_x31 + 1536*_x11*_x13*_x18*_x23*_x33*_x34 - _x15*_x24*_x32 - _x26 - _x30)
-    _x36 = _x17*_x17*_x17
+    _x36 = (_x17*_x17*_x17)
     _x37 = _x19*_x36
     _x38 = 384*_x14
     _x39 = _x38*gamma4
@@ -178,7 +178,7 @@ def fields(r, nu, b, b1):
     _x46 = _x15*_x36
     _x47 = 32*_x20 + 16*eta
     _x48 = _x47 + 1
-    _x49 = _x12*_x12
+    _x49 = (_x12*_x12)
     _x50 = _x20*_x49
     _x51 = _x50*gamma3
     _x52 = _x48*_x51
@@ -197,7 +197,7 @@ def fields(r, nu, b, b1):
     _x65 = _x28*_x34
     _x66 = _x62*_x65
     _x67 = _x23*_x40
-    _x68 = L1*L1
+    _x68 = (L1*L1)
     _x69 = 96*_x51
     _x70 = _x68*_x69
     _x71 = 48*_x57
@@ -237,23 +237,23 @@ def fields(r, nu, b, b1):
     _x105 = _x104*_x71
     _x106 = _x23*_x36
     _x107 = _x26*gamma2
-    _x108 = _x75*_x75
+    _x108 = (_x75*_x75)
     _x109 = _x41*_x72
     _x110 = _x34*_x75
     _x111 = _x103*_x108
     _x112 = _x100*_x106*_x99
     _x113 = _x75*_x91
-    q2_1 = _x35*(384*L1*_x27*_x82*(96*_x11 + 22*_x20 + 96*eta*eta*eta*eta - eta - 1) - L1*_x64 + L1*_x66 - _x24*_x86 - _x37*_x39 + _x37*_x53 - _x41 + _x42*_x43 - _x42*_x44 - 96*_x43*_x52 + _x45*_x46*gamma4 - _x45*_x52*_x56 + _x55*_x58 + _x58*_x61 - _x58*_x74 + _x59 + _x67*_x70 - _x71*_x73 + 192*_x75*_x82*_x84*_x93 + _x78*_x85*_x93 - _x79 + _x80*_x81 - _x86*_x87 + _x88*_x90 - _x92)
+    q2_1 = _x35*(384*L1*_x27*_x82*(96*_x11 + 22*_x20 + 96*(eta*eta*eta*eta) - eta - 1) - L1*_x64 + L1*_x66 - _x24*_x86 - _x37*_x39 + _x37*_x53 - _x41 + _x42*_x43 - _x42*_x44 - 96*_x43*_x52 + _x45*_x46*gamma4 - _x45*_x52*_x56 + _x55*_x58 + _x58*_x61 - _x58*_x74 + _x59 + _x67*_x70 - _x71*_x73 + 192*_x75*_x82*_x84*_x93 + _x78*_x85*_x93 - _x79 + _x80*_x81 - _x86*_x87 + _x88*_x90 - _x92)
     q2_2 = _x35*(384*L1*_x11*_x13*_x18*_x19*_x23*_x27*gamma3 + 768*L1*_x11*_x13*_x23*_x27*_x33*_x36*gamma2 + 64*L1*_x19*_x20*_x23*_x31*_x49*_x60*_x84*gamma1 - L1*_x46*_x74*gamma2 - L1*_x96 + 16*_x100*_x18*_x20*_x23*_x34*_x49*_x98*gamma1 + 768*_x11*_x13*_x18*_x19*_x23*_x27*_x75*gamma3 + 768*_x11*_x13*_x18*_x19*_x23*_x27*gamma4 + 24*_x18*_x20*_x23*_x33*_x48*_x49*_x60*gamma3 + 16*_x18*_x20*_x23*_x33*_x49*_x97*_x98*gamma1 + 24*_x18*_x20*_x23*_x34*_x48*_x49*_x54*gamma3 - _x24*_x27*_x31*_x70 - 48*_x25*_x27*_x52 - _x25*_x60*_x99 - _x29*_x54*_x99 - _x32*_x54*_x87*_x88 - _x34*_x54*_x75*_x94*gamma3 - _x39*_x54*_x65 - _x39*_x60*_x63 - _x75*_x96)
     q2_3 = (-_x102 + _x103*_x67*_x75 - _x103*_x77 + _x103*_x80 - _x105*_x33*_x87 + _x105*_x74 + _x106*_x45*_x78*_x84 + _x23*_x41 - _x23*_x59 + _x53*_x76 + _x64 - _x66 + _x89*_x99 - _x91*_x99)/(-_x101*_x23*_x34 - _x101*_x72 + 384*_x11*_x13*_x18*_x23*_x34 - _x95)
     q2_4 = (48*L1*_x104*_x19*_x20*_x23*_x27*_x49*gamma1 - L1*_x107 - L1*_x109 + 768*L1*_x11*_x13*_x18*_x23*_x33*_x34*gamma2 + 384*L1*_x11*_x13*_x23*_x36*_x54*_x75*gamma3 + 384*L1*_x11*_x13*_x23*_x36*_x54*gamma4 + 384*L1*_x11*_x13*_x23*_x36*_x60*_x75*gamma3 - L1*_x112 + 96*L1*_x17*_x19*_x20*_x23*_x34*_x49*_x84*gamma3 + 24*L1*_x17*_x20*_x23*_x27*_x33*_x49*_x98*gamma3*(_x47 + 3) - _x102*_x110 + 96*_x104*_x19*_x20*_x23*_x27*_x49*_x75*gamma1 - _x106*_x75*_x97*_x99 - _x107*_x75 + 384*_x108*_x11*_x13*_x23*_x36*_x54*gamma3 + 384*_x108*_x11*_x13*_x23*_x36*_x60*gamma3 - _x109*_x75 + 1536*_x11*_x13*_x18*_x23*_x33*_x34*_x75*gamma2 + 384*_x11*_x13*_x23*_x36*_x54*_x75*gamma4 + 384*_x11*_x13*_x23*_x36*_x60*_x75*gamma4 - _x110*_x88*_x89 - _x111*_x34*_x76 - _x111*_x73 - _x112*_x75 - _x113*_x33*_x88 - _x113*_x53 + 24*_x19*_x20*_x23*_x34*_x36*_x48*_x49*_x75*gamma3 + 24*_x20*_x23*_x27*_x33*_x36*_x48*_x49*_x75*gamma3 + 96*_x20*_x23*_x27*_x33*_x36*_x49*_x68*gamma3 + 48*_x20*_x23*_x33*_x36*_x49*_x60*gamma1 + 48*_x20*_x23*_x34*_x36*_x49*_x54*gamma1 - 96*_x24*_x40*_x57 - _x30*_x75*gamma2 - _x33*_x92 - _x34*_x79*_x84 - _x44*_x72*_x81*(_x16 + _x83 - 1) - _x53*_x75*_x89 - _x53*_x90)/(384*L1*_x11*_x13*_x23*_x27*_x31 - _x101*_x24 + 768*_x11*_x13*_x18*_x23*_x33*_x34 - _x25*_x38 - _x29*_x38)
-    _x114 = r*r
+    _x114 = (r*r)
     _x115 = 4*eta
     _x116 = _x115 + 1
     _x117 = 2*_x116
     _x118 = _x117*gamma2
     _x119 = _x115 - 1
-    _x120 = r*r*r*r
+    _x120 = (r*r*r*r)
     _x121 = _x120*gamma1
     _x122 = _x117*_x121
     _x123 = _x114*gamma4
@@ -267,19 +267,19 @@ def fields(r, nu, b, b1):
     _x131 = _x115 + 3
     _x132 = 2*eta
     _x133 = _x132 - 3
-    _x134 = _x133*_x133*_x133
-    _x135 = eta*eta
-    _x136 = _x133*_x133
+    _x134 = (_x133*_x133*_x133)
+    _x135 = (eta*eta)
+    _x136 = (_x133*_x133)
     _x137 = eta + 1
     _x138 = 16*_x135
     _x139 = _x136*_x138
-    _x140 = 1/(r*r*r)
+    _x140 = (1/(r*r*r))
     _x141 = _x129*_x140
     _x142 = (0.25)/_x135
-    _x143 = _x133*_x133*_x133*_x133
-    _x144 = _x116*_x116
+    _x143 = (_x133*_x133*_x133*_x133)
+    _x144 = (_x116*_x116)
     _x145 = _x134*_x144
-    _x146 = eta*eta*eta
+    _x146 = (eta*eta*eta)
     _x147 = 48*_x135
     _x148 = 1/_x144
     _x149 = _x140*_x148
@@ -293,7 +293,7 @@ def fields(r, nu, b, b1):
     _x157 = _x114*_x116
     _x158 = 192*_x146
     _x159 = _x132 + 1
-    _x160 = _x159*_x159*_x159
+    _x160 = (_x159*_x159*_x159)
     _x161 = 8*eta
     _x162 = _x138 + 5
     _x163 = _x161 + _x162
@@ -308,7 +308,7 @@ def fields(r, nu, b, b1):
     _x172 = _x131*_x171
     _x173 = _x158*_x160*gamma4
     _x174 = _x156 + 16*eta + 1
-    _x175 = _x159*_x159
+    _x175 = (_x159*_x159)
     _x176 = _x175*gamma3
     _x177 = r**6
     _x178 = _x177*gamma1
@@ -324,12 +324,12 @@ def fields(r, nu, b, b1):
     _x188 = 1/_x163
     _x189 = _x187*_x188/_x146
     _x190 = (0.005208333333333333)*_x128*_x148*_x189
-    _x191 = _x116*_x116*_x116
+    _x191 = (_x116*_x116*_x116)
     _x192 = _x133**9
     _x193 = eta**11
     _x194 = _x133**8
     _x195 = _x159**6
-    _x196 = _x163*_x163
+    _x196 = (_x163*_x163)
     _x197 = _x191*_x196
     _x198 = _x194*_x197
     _x199 = _x193*_x195
@@ -348,9 +348,9 @@ def fields(r, nu, b, b1):
     _x212 = _x153 + 1
     _x213 = _x210*gamma3
     _x214 = 12288*_x124*_x213
-    _x215 = eta*eta*eta*eta
+    _x215 = (eta*eta*eta*eta)
     _x216 = (4.0690104166666664e-05)*_x140/(_x193*_x195*_x196)
-    _x217 = _x116*_x116*_x116*_x116
+    _x217 = (_x116*_x116*_x116*_x116)
     _x218 = _x192*_x217
     _x219 = _x196*_x218
     _x220 = _x114*_x192*_x197
@@ -382,6 +382,64 @@ def fields(r, nu, b, b1):
     return disp, stress
 
 
+def order0_fields(r, nu, b, b1):
+    r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
+    evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+    """
+    r, nu, b, b1 = _inputs(r, nu, b, b1)
+    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
+    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
+    _x0 = (b*b)
+    _x1 = 4*eta + 1
+    _x2 = (b*b*b*b)
+    _x3 = (b1*b1*b1*b1)
+    _x4 = (b1*b1)
+    _x5 = (_x1*_x1)
+    _x6 = L1*_x5
+    _x7 = 1/(L1*_x3*_x5 + 2*_x0*_x4 - _x2*_x6 - _x2 - _x3)
+    _x8 = _x0*_x3
+    _x9 = 2*_x1*_x2
+    _x10 = np.log(b)
+    gamma1 = -L1*_x0*_x1*_x7
+    gamma2 = _x7*(_x2*_x4 + _x6*_x8 - _x8)
+    gamma3 = 2*_x0*_x1/(-_x0*_x6 - _x0 - _x4*_x6 + _x4)
+    gamma4 = _x7*(-L1*_x9 + 2*_x0*_x1*_x10*_x4 - _x10*_x9)
+    _x11 = (r*r)
+    _x12 = 4*eta
+    _x13 = _x12 + 1
+    _x14 = 2*_x13
+    _x15 = _x14*gamma2
+    _x16 = (r*r*r*r)
+    _x17 = _x16*gamma1
+    _x18 = _x14*_x17
+    _x19 = _x11*gamma3
+    _x20 = _x11*_x14*gamma4 + _x14*_x19*np.log(r)
+    _x21 = 1/_x13
+    _x22 = (0.5)*_x21/_x11
+    _x23 = 2*eta
+    _x24 = _x23 - 3
+    _x25 = (_x24*_x24*_x24)
+    _x26 = (eta*eta)
+    _x27 = (_x24*_x24)
+    _x28 = 16*_x26
+    _x29 = _x27*_x28
+    _x30 = (1/(r*r*r))
+    _x31 = _x21*_x30
+    _x32 = (0.25)/_x26
+    _x33 = (_x13*_x13)
+    _x34 = _x25*_x33
+    _x35 = 1/_x27
+    _x36 = _x24*_x26*(_x23 - 1)
+    W1_u = -_x22*(_x11*gamma3 - _x15 - _x18*(_x12 - 1) - _x20)
+    W1_v = -_x22*(-_x15 - _x18*(_x12 + 3) + _x19 + _x20)
+    S1_rr = _x31*_x32*(-_x13*_x17*_x29 + 16*_x13*_x26*_x27*gamma2 - _x19*_x29*(eta + 1))/_x25
+    S1_pp = _x30*_x32*(16*_x11*_x13*_x25*(eta*eta*eta)*gamma3 - 48*_x17*_x26*_x34 - _x28*_x34*gamma2)/((_x24*_x24*_x24*_x24)*_x33)
+    S1_rp = -_x31*_x35*(-_x12*_x19*_x24 + 4*_x13*_x16*_x24*gamma1 - 4*_x13*_x24*gamma2)
+    S1_zz = -_x21*_x32*_x35*(-32*_x11*_x13*_x36*gamma1 - 8*_x36*gamma3)/r
+
+    return _stack(W1_u, W1_v, shape=r.shape), _stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape)
+
+
 def time_factors(p, f, U0hat, U0init):
     r"""Laplace-domain time factors T_k(p) of the displacement, shape (ORDERS, *shape).
 
@@ -390,7 +448,7 @@ def time_factors(p, f, U0hat, U0init):
     """
     p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
     T1 = U0hat
-    T2 = (-U0hat*p*p + U0init*p)/f
+    T2 = (-U0hat*(p*p) + U0init*p)/f
 
     return _stack(T1, T2, shape=p.shape)
 

@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: fd62f5c9ddeee0f8a782aefd1e4453e50ccac74663c208013c95f7537c6f6ed1
+# inputs-sha256: 6f46619f1a097e727dc9f070decb4ce6a5ae8819c01bfcf6e2d525223fa78c43
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
@@ -51,20 +51,20 @@ def order0_constants(nu, b, b1):
     nu, b, b1 = _inputs(nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = b1*b1*b1*b1
-    _x1 = b1*b1
+    _x0 = (b1*b1*b1*b1)
+    _x1 = (b1*b1)
     _x2 = 4*eta + 1
-    _x3 = _x2*_x2
+    _x3 = (_x2*_x2)
     _x4 = b1**6
-    _x5 = 1/(3*_x0*b*b - 3*_x1*b*b*b*b - _x3*_x4 + _x3*b**6)
+    _x5 = 1/(3*_x0*(b*b) - 3*_x1*(b*b*b*b) - _x3*_x4 + _x3*b**6)
     _x6 = 2*b
-    _x7 = b*b*b
+    _x7 = (b*b*b)
     _x8 = _x2*_x4
     _x9 = b**5
     _x10 = _x0*_x2
     gamma1 = -_x1*_x5*_x6
     gamma2 = _x5*(_x10*_x9 + _x7*_x8)
-    gamma3 = _x5*(4*_x0*b*(4*eta*eta + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
+    gamma3 = _x5*(4*_x0*b*(4*(eta*eta) + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
     gamma4 = _x5*(-2*_x1*_x2*_x9 - 2*_x10*_x7 - _x6*_x8)
 
     return _stack(gamma1, gamma2, gamma3, gamma4, shape=nu.shape)
@@ -76,7 +76,7 @@ def basis(r, nu):
     .. math:: \phi_1 = \left(2 \nu r^{3},\; r^{3} \left(2 \nu - 3\right)\right),\quad \phi_2 = \left(\frac{1}{r^{3}},\; \frac{1}{r^{3}}\right),\quad \phi_3 = \left(r,\; - r\right),\quad \phi_4 = \left(\frac{2 - 2 \nu}{r},\; \frac{2 \nu - 1}{r}\right)
     """
     r, nu = _inputs(r, nu)
-    _x0 = r*r*r
+    _x0 = (r*r*r)
     _x1 = 2*nu
     _x2 = 1/_x0
     _x3 = 1/r
@@ -95,9 +95,9 @@ def basis(r, nu):
 def basis_dr(r, nu):
     r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape)."""
     r, nu = _inputs(r, nu)
-    _x0 = r*r
+    _x0 = (r*r)
     _x1 = 2*nu
-    _x2 = -3/r*r*r*r
+    _x2 = -3/(r*r*r*r)
     _x3 = 1/_x0
     dphi1_u = 6*_x0*nu
     dphi1_v = 3*_x0*(_x1 - 3)
@@ -124,27 +124,27 @@ def fields(r, nu, b, b1):
     r, nu, b, b1 = _inputs(r, nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = b1*b1*b1*b1
-    _x1 = b1*b1
+    _x0 = (b1*b1*b1*b1)
+    _x1 = (b1*b1)
     _x2 = 4*eta + 1
-    _x3 = _x2*_x2
+    _x3 = (_x2*_x2)
     _x4 = b1**6
-    _x5 = 1/(3*_x0*b*b - 3*_x1*b*b*b*b - _x3*_x4 + _x3*b**6)
+    _x5 = 1/(3*_x0*(b*b) - 3*_x1*(b*b*b*b) - _x3*_x4 + _x3*b**6)
     _x6 = 2*b
-    _x7 = b*b*b
+    _x7 = (b*b*b)
     _x8 = _x2*_x4
     _x9 = b**5
     _x10 = _x0*_x2
     gamma1 = -_x1*_x5*_x6
     gamma2 = _x5*(_x10*_x9 + _x7*_x8)
-    gamma3 = _x5*(4*_x0*b*(4*eta*eta + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
+    gamma3 = _x5*(4*_x0*b*(4*(eta*eta) + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
     gamma4 = _x5*(-2*_x1*_x2*_x9 - 2*_x10*_x7 - _x6*_x8)
     _x11 = 2*eta + 1
     _x12 = _x11*eta
     _x13 = 96*_x12
-    _x14 = b*b
-    _x15 = b1*b1*b1*b1
-    _x16 = eta*eta
+    _x14 = (b*b)
+    _x15 = (b1*b1*b1*b1)
+    _x16 = (eta*eta)
     _x17 = 8*_x16
     _x18 = 4*eta
     _x19 = _x18 + 1
@@ -154,12 +154,12 @@ def fields(r, nu, b, b1):
     _x23 = _x20*_x22
     _x24 = _x15*_x23
     _x25 = _x14*_x24
-    _x26 = b1*b1
-    _x27 = b*b*b*b
+    _x26 = (b1*b1)
+    _x27 = (b*b*b*b)
     _x28 = _x23*_x27
     _x29 = _x26*_x28
     _x30 = 32*_x12
-    _x31 = _x19*_x19
+    _x31 = (_x19*_x19)
     _x32 = b**6
     _x33 = _x23*_x32
     _x34 = _x31*_x33
@@ -172,7 +172,7 @@ def fields(r, nu, b, b1):
     _x41 = _x20*gamma3
     _x42 = 16*_x14
     _x43 = _x12*_x42
-    _x44 = _x20*_x20
+    _x44 = (_x20*_x20)
     _x45 = _x22*_x44
     _x46 = L1*_x45
     _x47 = _x26*gamma4
@@ -218,15 +218,15 @@ def fields(r, nu, b, b1):
     q2_2 = _x38*(_x19*_x68*_x69 - _x24*_x51*_x57 - _x24*_x64*_x66 + _x27*_x58*_x59 + _x28*_x65 + _x34*_x54*_x74 - _x37*_x51*_x74 + _x55*_x57 - _x58*_x72 + _x59*_x60*_x61 + _x60*_x73*gamma4 - _x67*gamma2)
     q2_3 = _x38*(_x14*_x15*_x80 + _x14*_x52*_x54*_x84 - _x14*_x61*_x78 - _x24*_x75 - _x25*_x76 - _x26*_x53*_x84 + _x27*_x47*_x78 + 32*_x27*_x48*_x70 + _x28*_x75 + _x29*_x76 - _x32*_x52*_x73 - _x32*_x81 + _x33*_x76 + _x35*_x52*_x72 + _x35*_x80 + _x35*_x81 - _x36*_x76 - _x51*_x83 + _x54*_x83 + _x62*_x85 - _x66*_x85 + _x67*gamma3 - _x68*_x82)
     q2_4 = _x38*(48*_x11*_x14*_x15*_x19*_x22*eta*gamma2 + 16*_x11*_x19*_x22*_x35*eta*gamma2 + 32*_x11*_x20*_x22*_x26*_x51*eta*gamma3 + 12*_x14*_x19*_x20*_x22*_x35*gamma4 + 4*_x15*_x20*_x22*_x31*_x51*gamma1 - _x19*_x22*_x26*_x27*_x75 - 16*_x19*_x27*_x46*_x61 - 12*_x19*_x33*_x47 + 2*_x20*_x22*_x26*_x63*_x66*gamma1 - _x22*_x60*_x69 - _x30*_x49*_x54*gamma3 - 4*_x31*_x55*gamma1 - _x42*_x46*_x58 - 16*_x48*_x60 - 2*_x49*_x65)
-    _x86 = 1/(r*r*r)
-    _x87 = r*r*r*r
+    _x86 = (1/(r*r*r))
+    _x87 = (r*r*r*r)
     _x88 = _x87*gamma3
     _x89 = 2*eta
     _x90 = _x89 - 1
     _x91 = r**6
     _x92 = _x91*gamma1
     _x93 = _x89 + 1
-    _x94 = r*r
+    _x94 = (r*r)
     _x95 = _x94*gamma4
     _x96 = eta + 1
     _x97 = _x89 - 3
@@ -238,10 +238,10 @@ def fields(r, nu, b, b1):
     _x103 = 1/_x87
     _x104 = 1/eta
     _x105 = (0.5)*_x104
-    _x106 = _x103*_x105/_x97*_x97
+    _x106 = _x103*_x105/(_x97*_x97)
     _x107 = 1/_x94
     _x108 = _x87*_x90
-    _x109 = eta*eta
+    _x109 = (eta*eta)
     _x110 = -8*_x109
     _x111 = _x100 + 1
     _x112 = 8*_x109
@@ -262,12 +262,12 @@ def fields(r, nu, b, b1):
     _x127 = _x116*_x126
     _x128 = _x91*_x96
     _x129 = _x113*gamma3
-    _x130 = _x93*_x93
+    _x130 = (_x93*_x93)
     _x131 = _x130*eta
     _x132 = _x94*q2_4
     _x133 = _x116*_x132
     _x134 = _x90*_x91
-    _x135 = _x113*_x113
+    _x135 = (_x113*_x113)
     _x136 = _x115*_x135
     _x137 = _x123*np.log(r)
     _x138 = 8*_x137
@@ -282,7 +282,7 @@ def fields(r, nu, b, b1):
     _x147 = _x113**5
     _x148 = eta**7
     _x149 = _x97**8
-    _x150 = _x115*_x115
+    _x150 = (_x115*_x115)
     _x151 = _x149*_x150
     _x152 = _x130*_x151
     _x153 = _x147*_x152
@@ -293,7 +293,7 @@ def fields(r, nu, b, b1):
     _x158 = _x156*_x157
     _x159 = 2048*_x139
     _x160 = _x137*_x156*_x93
-    _x161 = _x113*_x113*_x113*_x113
+    _x161 = (_x113*_x113*_x113*_x113)
     _x162 = _x152*_x161
     _x163 = _x121*_x156*_x162
     _x164 = _x147*_x151
@@ -305,8 +305,8 @@ def fields(r, nu, b, b1):
     _x170 = (0.0009765625)*_x103/(_x130*_x148*_x150*_x97**9)
     _x171 = _x148*_x162
     _x172 = _x91*q2_1
-    _x173 = _x113*_x113*_x113
-    _x174 = _x97*_x97*_x97*_x97
+    _x173 = (_x113*_x113*_x113)
+    _x174 = (_x97*_x97*_x97*_x97)
     _x175 = _x115*_x174
     _x176 = _x173*_x175
     _x177 = 96*_x144*_x176
@@ -334,6 +334,54 @@ def fields(r, nu, b, b1):
     return disp, stress
 
 
+def order0_fields(r, nu, b, b1):
+    r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
+    evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+    """
+    r, nu, b, b1 = _inputs(r, nu, b, b1)
+    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
+    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
+    _x0 = (b1*b1*b1*b1)
+    _x1 = (b1*b1)
+    _x2 = 4*eta + 1
+    _x3 = (_x2*_x2)
+    _x4 = b1**6
+    _x5 = 1/(3*_x0*(b*b) - 3*_x1*(b*b*b*b) - _x3*_x4 + _x3*b**6)
+    _x6 = 2*b
+    _x7 = (b*b*b)
+    _x8 = _x2*_x4
+    _x9 = b**5
+    _x10 = _x0*_x2
+    gamma1 = -_x1*_x5*_x6
+    gamma2 = _x5*(_x10*_x9 + _x7*_x8)
+    gamma3 = _x5*(4*_x0*b*(4*(eta*eta) + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
+    gamma4 = _x5*(-2*_x1*_x2*_x9 - 2*_x10*_x7 - _x6*_x8)
+    _x11 = (1/(r*r*r))
+    _x12 = (r*r*r*r)
+    _x13 = _x12*gamma3
+    _x14 = 2*eta
+    _x15 = _x14 - 1
+    _x16 = gamma1*r**6
+    _x17 = (r*r)
+    _x18 = _x17*gamma4
+    _x19 = _x14 - 3
+    _x20 = _x19*eta
+    _x21 = 12*_x20*gamma2
+    _x22 = 4*_x13*_x20
+    _x23 = 1/_x12
+    _x24 = (0.5)/eta
+    _x25 = _x23*_x24/(_x19*_x19)
+    _x26 = _x15*eta
+    W1_u = _x11*(_x13 - _x15*_x16 + _x18*(_x14 + 1) + gamma2)
+    W1_v = _x11*(-_x13 - _x14*_x18 - 2*_x16*(eta + 1) + gamma2)
+    S1_rr = _x25*(8*_x18*_x20 + _x21 - _x22)
+    S1_pp = _x25*(24*_x16*_x20 - _x21 + _x22)
+    S1_rp = -_x23*(-2*_x13 - 6*_x16 - 2*_x18 - 6*gamma2)/_x19
+    S1_zz = -_x24*(12*_x12*_x26*gamma1 + 4*_x26*gamma4)/(_x17*_x19)
+
+    return _stack(W1_u, W1_v, shape=r.shape), _stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape)
+
+
 def time_factors(p, f, U0hat, U0init):
     r"""Laplace-domain time factors T_k(p) of the displacement, shape (ORDERS, *shape).
 
@@ -342,7 +390,7 @@ def time_factors(p, f, U0hat, U0init):
     """
     p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
     T1 = U0hat
-    T2 = (-U0hat*p*p + U0init*p)/f
+    T2 = (-U0hat*(p*p) + U0init*p)/f
 
     return _stack(T1, T2, shape=p.shape)
 

@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=paper harmonic=1 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: 77c4e084bf84bd95a17fa86851114d273f1cf90e470b01c2686bb43c8a6e9bb1
+# inputs-sha256: fec907dec8941f29a0aba91b52b4000844e13b6c2a3410770f2801fdc2356abf
 """Evaluators for the spec ``paper``: harmonic n = 1, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
@@ -51,11 +51,11 @@ def order0_constants(nu, b, b1):
     nu, b, b1 = _inputs(nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = b*b
+    _x0 = (b*b)
     _x1 = 2*_x0
-    _x2 = b1*b1
+    _x2 = (b1*b1)
     _x3 = 4*eta + 1
-    _x4 = _x3*_x3
+    _x4 = (_x3*_x3)
     _x5 = L1*_x4
     _x6 = 1/(-_x1*_x5 - _x1 - 2*_x2*_x5 + 2*_x2)
     _x7 = _x0*_x4
@@ -77,7 +77,7 @@ def basis(r, nu):
     .. math:: \phi_1 = \left(r^{2} \left(1 - 4 \nu\right),\; r^{2} \left(5 - 4 \nu\right)\right),\quad \phi_2 = \left(\frac{1}{r^{2}},\; \frac{1}{r^{2}}\right),\quad \phi_3 = \left(\log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)},\; - \log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)}\right),\quad \phi_4 = \left(1,\; -1\right)
     """
     r, nu = _inputs(r, nu)
-    _x0 = r*r
+    _x0 = (r*r)
     _x1 = 4*nu
     _x2 = 1/_x0
     _x3 = np.log(r)
@@ -99,7 +99,7 @@ def basis_dr(r, nu):
     r, nu = _inputs(r, nu)
     _x0 = 4*nu
     _x1 = 2*r
-    _x2 = -2/r*r*r
+    _x2 = -2/(r*r*r)
     _x3 = 1/r
     dphi1_u = _x1*(1 - _x0)
     dphi1_v = _x1*(5 - _x0)
@@ -126,11 +126,11 @@ def fields(r, nu, b, b1):
     r, nu, b, b1 = _inputs(r, nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = b*b
+    _x0 = (b*b)
     _x1 = 2*_x0
-    _x2 = b1*b1
+    _x2 = (b1*b1)
     _x3 = 4*eta + 1
-    _x4 = _x3*_x3
+    _x4 = (_x3*_x3)
     _x5 = L1*_x4
     _x6 = 1/(-_x1*_x5 - _x1 - 2*_x2*_x5 + 2*_x2)
     _x7 = _x0*_x4
@@ -142,32 +142,32 @@ def fields(r, nu, b, b1):
     gamma2 = _x0*_x2*_x3*_x6
     gamma3 = _x10*(_x7 + _x8)
     gamma4 = _x10*(-_x11*_x7 - _x11*_x8 - _x9)
-    _x12 = eta*eta*eta
+    _x12 = (eta*eta*eta)
     _x13 = 2*eta + 1
-    _x14 = _x13*_x13*_x13
+    _x14 = (_x13*_x13*_x13)
     _x15 = _x12*_x14
     _x16 = 768*_x15
     _x17 = 4*eta
     _x18 = _x17 + 1
-    _x19 = _x18*_x18
-    _x20 = b*b*b*b
-    _x21 = eta*eta
+    _x19 = (_x18*_x18)
+    _x20 = (b*b*b*b)
+    _x21 = (eta*eta)
     _x22 = 16*_x21
     _x23 = _x22 + 8*eta
     _x24 = _x23 + 5
     _x25 = _x20*_x24
     _x26 = _x19*_x25
     _x27 = _x16*_x26
-    _x28 = b1*b1*b1*b1
+    _x28 = (b1*b1*b1*b1)
     _x29 = _x19*_x24
     _x30 = _x28*_x29
     _x31 = _x16*_x30
-    _x32 = _x18*_x18*_x18*_x18
+    _x32 = (_x18*_x18*_x18*_x18)
     _x33 = L1*_x32
-    _x34 = b*b
-    _x35 = b1*b1
+    _x34 = (b*b)
+    _x35 = (b1*b1)
     _x36 = 1/(768*L1*_x12*_x14*_x24*_x28*_x32 + 1536*_x12*_x14*_x19*_x24*_x34*_x35 - _x16*_x25*_x33 - _x27 - _x31)
-    _x37 = _x18*_x18*_x18
+    _x37 = (_x18*_x18*_x18)
     _x38 = _x20*_x37
     _x39 = 384*_x15
     _x40 = _x39*gamma4
@@ -180,7 +180,7 @@ def fields(r, nu, b, b1):
     _x47 = _x16*_x37
     _x48 = 32*_x21 + 16*eta
     _x49 = _x48 + 1
-    _x50 = _x13*_x13
+    _x50 = (_x13*_x13)
     _x51 = _x21*_x50
     _x52 = _x51*gamma3
     _x53 = _x49*_x52
@@ -199,7 +199,7 @@ def fields(r, nu, b, b1):
     _x66 = _x29*_x35
     _x67 = _x63*_x66
     _x68 = _x24*_x41
-    _x69 = L1*L1
+    _x69 = (L1*L1)
     _x70 = 96*_x52
     _x71 = _x69*_x70
     _x72 = 48*_x58
@@ -239,23 +239,23 @@ def fields(r, nu, b, b1):
     _x106 = _x105*_x72
     _x107 = _x24*_x37
     _x108 = _x27*gamma2
-    _x109 = _x76*_x76
+    _x109 = (_x76*_x76)
     _x110 = _x42*_x73
     _x111 = _x35*_x76
     _x112 = _x104*_x109
     _x113 = _x100*_x101*_x107
     _x114 = _x76*_x92
-    q2_1 = _x36*(384*L1*_x28*_x83*(96*_x12 + 22*_x21 + 96*eta*eta*eta*eta - eta - 1) - L1*_x65 + L1*_x67 - _x25*_x87 - _x38*_x40 + _x38*_x54 - _x42 + _x43*_x44 - _x43*_x45 - 96*_x44*_x53 + _x46*_x47*gamma4 - _x46*_x53*_x57 + _x56*_x59 + _x59*_x62 - _x59*_x75 + _x60 + _x68*_x71 - _x72*_x74 + 192*_x76*_x83*_x85*_x94 + _x79*_x86*_x94 - _x80 + _x81*_x82 - _x87*_x88 + _x89*_x91 - _x93)
+    q2_1 = _x36*(384*L1*_x28*_x83*(96*_x12 + 22*_x21 + 96*(eta*eta*eta*eta) - eta - 1) - L1*_x65 + L1*_x67 - _x25*_x87 - _x38*_x40 + _x38*_x54 - _x42 + _x43*_x44 - _x43*_x45 - 96*_x44*_x53 + _x46*_x47*gamma4 - _x46*_x53*_x57 + _x56*_x59 + _x59*_x62 - _x59*_x75 + _x60 + _x68*_x71 - _x72*_x74 + 192*_x76*_x83*_x85*_x94 + _x79*_x86*_x94 - _x80 + _x81*_x82 - _x87*_x88 + _x89*_x91 - _x93)
     q2_2 = _x36*(384*L1*_x12*_x14*_x19*_x20*_x24*_x28*gamma3 + 768*L1*_x12*_x14*_x24*_x28*_x34*_x37*gamma2 + 64*L1*_x20*_x21*_x24*_x32*_x50*_x61*_x85*gamma1 - L1*_x47*_x75*gamma2 - L1*_x97 - _x100*_x26*_x61 - _x100*_x30*_x55 + 16*_x101*_x19*_x21*_x24*_x35*_x50*_x99*gamma1 + 768*_x12*_x14*_x19*_x20*_x24*_x28*_x76*gamma3 + 768*_x12*_x14*_x19*_x20*_x24*_x28*gamma4 + 24*_x19*_x21*_x24*_x34*_x49*_x50*_x61*gamma3 + 16*_x19*_x21*_x24*_x34*_x50*_x98*_x99*gamma1 + 24*_x19*_x21*_x24*_x35*_x49*_x50*_x55*gamma3 - _x25*_x28*_x32*_x71 - 48*_x26*_x28*_x53 - _x33*_x55*_x88*_x89 - _x35*_x55*_x76*_x95*gamma3 - _x40*_x55*_x66 - _x40*_x61*_x64 - _x76*_x97)
     q2_3 = (_x100*_x90 - _x100*_x92 - _x103 + _x104*_x68*_x76 - _x104*_x78 + _x104*_x81 - _x106*_x34*_x88 + _x106*_x75 + _x107*_x46*_x79*_x85 + _x24*_x42 - _x24*_x60 + _x54*_x77 + _x65 - _x67)/(-_x102*_x24*_x35 - _x102*_x73 + 384*_x12*_x14*_x19*_x24*_x35 - _x96)
     q2_4 = (48*L1*_x105*_x20*_x21*_x24*_x28*_x50*gamma1 - L1*_x108 - L1*_x110 - L1*_x113 + 768*L1*_x12*_x14*_x19*_x24*_x34*_x35*gamma2 + 384*L1*_x12*_x14*_x24*_x37*_x55*_x76*gamma3 + 384*L1*_x12*_x14*_x24*_x37*_x55*gamma4 + 384*L1*_x12*_x14*_x24*_x37*_x61*_x76*gamma3 + 96*L1*_x18*_x20*_x21*_x24*_x35*_x50*_x85*gamma3 + 24*L1*_x18*_x21*_x24*_x28*_x34*_x50*_x99*gamma3*(_x48 + 3) - _x100*_x107*_x76*_x98 - _x103*_x111 + 96*_x105*_x20*_x21*_x24*_x28*_x50*_x76*gamma1 - _x108*_x76 + 384*_x109*_x12*_x14*_x24*_x37*_x55*gamma3 + 384*_x109*_x12*_x14*_x24*_x37*_x61*gamma3 - _x110*_x76 - _x111*_x89*_x90 - _x112*_x35*_x77 - _x112*_x74 - _x113*_x76 - _x114*_x34*_x89 - _x114*_x54 + 1536*_x12*_x14*_x19*_x24*_x34*_x35*_x76*gamma2 + 384*_x12*_x14*_x24*_x37*_x55*_x76*gamma4 + 384*_x12*_x14*_x24*_x37*_x61*_x76*gamma4 + 24*_x20*_x21*_x24*_x35*_x37*_x49*_x50*_x76*gamma3 + 24*_x21*_x24*_x28*_x34*_x37*_x49*_x50*_x76*gamma3 + 96*_x21*_x24*_x28*_x34*_x37*_x50*_x69*gamma3 + 48*_x21*_x24*_x34*_x37*_x50*_x61*gamma1 + 48*_x21*_x24*_x35*_x37*_x50*_x55*gamma1 - 96*_x25*_x41*_x58 - _x31*_x76*gamma2 - _x34*_x93 - _x35*_x80*_x85 - _x45*_x73*_x82*(_x17 + _x84 - 1) - _x54*_x76*_x90 - _x54*_x91)/(384*L1*_x12*_x14*_x24*_x28*_x32 - _x102*_x25 + 768*_x12*_x14*_x19*_x24*_x34*_x35 - _x26*_x39 - _x30*_x39)
-    _x115 = r*r
+    _x115 = (r*r)
     _x116 = 4*eta
     _x117 = _x116 + 1
     _x118 = 2*_x117
     _x119 = _x118*gamma2
     _x120 = _x116 - 1
-    _x121 = r*r*r*r
+    _x121 = (r*r*r*r)
     _x122 = _x121*gamma1
     _x123 = _x118*_x122
     _x124 = _x115*gamma4
@@ -269,19 +269,19 @@ def fields(r, nu, b, b1):
     _x132 = _x116 + 3
     _x133 = 2*eta
     _x134 = _x133 - 3
-    _x135 = _x134*_x134*_x134
-    _x136 = eta*eta
-    _x137 = _x134*_x134
+    _x135 = (_x134*_x134*_x134)
+    _x136 = (eta*eta)
+    _x137 = (_x134*_x134)
     _x138 = eta + 1
     _x139 = 16*_x136
     _x140 = _x137*_x139
-    _x141 = 1/(r*r*r)
+    _x141 = (1/(r*r*r))
     _x142 = _x130*_x141
     _x143 = (0.25)/_x136
-    _x144 = _x134*_x134*_x134*_x134
-    _x145 = _x117*_x117
+    _x144 = (_x134*_x134*_x134*_x134)
+    _x145 = (_x117*_x117)
     _x146 = _x135*_x145
-    _x147 = eta*eta*eta
+    _x147 = (eta*eta*eta)
     _x148 = 48*_x136
     _x149 = 1/_x145
     _x150 = _x141*_x149
@@ -295,7 +295,7 @@ def fields(r, nu, b, b1):
     _x158 = _x115*_x117
     _x159 = 192*_x147
     _x160 = _x133 + 1
-    _x161 = _x160*_x160*_x160
+    _x161 = (_x160*_x160*_x160)
     _x162 = 8*eta
     _x163 = _x139 + 5
     _x164 = _x162 + _x163
@@ -310,7 +310,7 @@ def fields(r, nu, b, b1):
     _x173 = _x132*_x172
     _x174 = _x159*_x161*gamma4
     _x175 = _x157 + 16*eta + 1
-    _x176 = _x160*_x160
+    _x176 = (_x160*_x160)
     _x177 = _x176*gamma3
     _x178 = r**6
     _x179 = _x178*gamma1
@@ -326,12 +326,12 @@ def fields(r, nu, b, b1):
     _x189 = 1/_x164
     _x190 = _x188*_x189/_x147
     _x191 = (0.005208333333333333)*_x129*_x149*_x190
-    _x192 = _x117*_x117*_x117
+    _x192 = (_x117*_x117*_x117)
     _x193 = _x134**9
     _x194 = eta**11
     _x195 = _x134**8
     _x196 = _x160**6
-    _x197 = _x164*_x164
+    _x197 = (_x164*_x164)
     _x198 = _x192*_x197
     _x199 = _x195*_x198
     _x200 = _x194*_x196
@@ -350,9 +350,9 @@ def fields(r, nu, b, b1):
     _x213 = _x154 + 1
     _x214 = _x211*gamma3
     _x215 = 12288*_x125*_x214
-    _x216 = eta*eta*eta*eta
+    _x216 = (eta*eta*eta*eta)
     _x217 = (4.0690104166666664e-05)*_x141/(_x194*_x196*_x197)
-    _x218 = _x117*_x117*_x117*_x117
+    _x218 = (_x117*_x117*_x117*_x117)
     _x219 = _x193*_x218
     _x220 = _x197*_x219
     _x221 = _x115*_x193*_x198
@@ -384,6 +384,65 @@ def fields(r, nu, b, b1):
     return disp, stress
 
 
+def order0_fields(r, nu, b, b1):
+    r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
+    evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+    """
+    r, nu, b, b1 = _inputs(r, nu, b, b1)
+    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
+    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
+    _x0 = (b*b)
+    _x1 = 2*_x0
+    _x2 = (b1*b1)
+    _x3 = 4*eta + 1
+    _x4 = (_x3*_x3)
+    _x5 = L1*_x4
+    _x6 = 1/(-_x1*_x5 - _x1 - 2*_x2*_x5 + 2*_x2)
+    _x7 = _x0*_x4
+    _x8 = _x2*_x4
+    _x9 = L1*_x7 + L1*_x8 - _x2
+    _x10 = 1/(-_x0 - _x9)
+    _x11 = np.log(b)
+    gamma1 = _x6
+    gamma2 = _x0*_x2*_x3*_x6
+    gamma3 = _x10*(_x7 + _x8)
+    gamma4 = _x10*(-_x11*_x7 - _x11*_x8 - _x9)
+    _x12 = (r*r)
+    _x13 = 4*eta
+    _x14 = _x13 + 1
+    _x15 = 2*_x14
+    _x16 = _x15*gamma2
+    _x17 = (r*r*r*r)
+    _x18 = _x17*gamma1
+    _x19 = _x15*_x18
+    _x20 = _x12*gamma3
+    _x21 = _x12*_x15*gamma4 + _x15*_x20*np.log(r)
+    _x22 = 1/_x14
+    _x23 = (0.5)*_x22/_x12
+    _x24 = 2*eta
+    _x25 = _x24 - 3
+    _x26 = (_x25*_x25*_x25)
+    _x27 = (eta*eta)
+    _x28 = (_x25*_x25)
+    _x29 = 16*_x27
+    _x30 = _x28*_x29
+    _x31 = (1/(r*r*r))
+    _x32 = _x22*_x31
+    _x33 = (0.25)/_x27
+    _x34 = (_x14*_x14)
+    _x35 = _x26*_x34
+    _x36 = 1/_x28
+    _x37 = _x25*_x27*(_x24 - 1)
+    W1_u = -_x23*(_x12*gamma3 - _x16 - _x19*(_x13 - 1) - _x21)
+    W1_v = -_x23*(-_x16 - _x19*(_x13 + 3) + _x20 + _x21)
+    S1_rr = _x32*_x33*(-_x14*_x18*_x30 + 16*_x14*_x27*_x28*gamma2 - _x20*_x30*(eta + 1))/_x26
+    S1_pp = _x31*_x33*(16*_x12*_x14*_x26*(eta*eta*eta)*gamma3 - 48*_x18*_x27*_x35 - _x29*_x35*gamma2)/((_x25*_x25*_x25*_x25)*_x34)
+    S1_rp = -_x32*_x36*(-_x13*_x20*_x25 + 4*_x14*_x17*_x25*gamma1 - 4*_x14*_x25*gamma2)
+    S1_zz = -_x22*_x33*_x36*(-32*_x12*_x14*_x37*gamma1 - 8*_x37*gamma3)/r
+
+    return _stack(W1_u, W1_v, shape=r.shape), _stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape)
+
+
 def time_factors(p, f, U0hat, U0init):
     r"""Laplace-domain time factors T_k(p) of the displacement, shape (ORDERS, *shape).
 
@@ -392,7 +451,7 @@ def time_factors(p, f, U0hat, U0init):
     """
     p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
     T1 = U0hat
-    T2 = (-U0hat*p*p + U0init*p)/f
+    T2 = (-U0hat*(p*p) + U0init*p)/f
 
     return _stack(T1, T2, shape=p.shape)
 

@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: a47c2b2f4e9bc1a6983fb2f37b80c28d49e772027801cc18724c660eaf53e4be
+# inputs-sha256: f0c928fb2f8c0159d469af2ac4a592bdf09c88b2d02dcb7b5822754124ffaf2b
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
@@ -53,12 +53,12 @@ def order0_constants(nu, b, b1):
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
     _x0 = 2*eta
     _x1 = _x0 - 3
-    _x2 = b*b
-    _x3 = _x1*_x1
+    _x2 = (b*b)
+    _x3 = (_x1*_x1)
     _x4 = _x2*_x3
-    _x5 = b1*b1
+    _x5 = (b1*b1)
     _x6 = _x0 + 5
-    _x7 = _x6*_x6
+    _x7 = (_x6*_x6)
     _x8 = _x2*_x7
     _x9 = L1*_x8
     _x10 = _x5*_x7
@@ -80,7 +80,7 @@ def basis(r, nu):
     .. math:: \phi_1 = \left(r^{2} \left(1 - 3 \nu\right),\; r^{2} \left(\nu + 5\right)\right),\quad \phi_2 = \left(\frac{1}{r^{2}},\; \frac{1}{r^{2}}\right),\quad \phi_3 = \left(\log{\left(r \right)} + \frac{\nu + 1}{2 \left(\nu - 3\right)},\; - \log{\left(r \right)} + \frac{\nu + 1}{2 \left(\nu - 3\right)}\right),\quad \phi_4 = \left(1,\; -1\right)
     """
     r, nu = _inputs(r, nu)
-    _x0 = r*r
+    _x0 = (r*r)
     _x1 = 1/_x0
     _x2 = np.log(r)
     _x3 = nu + 1
@@ -101,7 +101,7 @@ def basis_dr(r, nu):
     r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape)."""
     r, nu = _inputs(r, nu)
     _x0 = 2*r
-    _x1 = -2/r*r*r
+    _x1 = -2/(r*r*r)
     _x2 = 1/r
     dphi1_u = _x0*(1 - 3*nu)
     dphi1_v = _x0*(nu + 5)
@@ -130,12 +130,12 @@ def fields(r, nu, b, b1):
     L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
     _x0 = 2*eta
     _x1 = _x0 - 3
-    _x2 = b*b
-    _x3 = _x1*_x1
+    _x2 = (b*b)
+    _x3 = (_x1*_x1)
     _x4 = _x2*_x3
-    _x5 = b1*b1
+    _x5 = (b1*b1)
     _x6 = _x0 + 5
-    _x7 = _x6*_x6
+    _x7 = (_x6*_x6)
     _x8 = _x2*_x7
     _x9 = L1*_x8
     _x10 = _x5*_x7
@@ -147,33 +147,33 @@ def fields(r, nu, b, b1):
     gamma2 = -_x1*_x2*_x5*_x6/(-2*_x11 + 2*_x3*_x5 - 2*_x4 - 2*_x9)
     gamma3 = _x13*(_x10 + _x8)
     gamma4 = _x13*(-_x10*_x14 - _x12 - _x14*_x8)
-    _x15 = b*b*b*b
-    _x16 = eta*eta*eta
+    _x15 = (b*b*b*b)
+    _x16 = (eta*eta*eta)
     _x17 = 28*eta
     _x18 = -_x17
-    _x19 = eta*eta
+    _x19 = (eta*eta)
     _x20 = _x18 + 20*_x19 + 61
     _x21 = _x16*_x20
     _x22 = 1536*_x21
     _x23 = _x15*_x22
     _x24 = 2*eta
     _x25 = _x24 + 5
-    _x26 = _x25*_x25*_x25
+    _x26 = (_x25*_x25*_x25)
     _x27 = L1*_x26
-    _x28 = b1*b1*b1*b1
+    _x28 = (b1*b1*b1*b1)
     _x29 = L1*_x28
     _x30 = _x26*_x29
     _x31 = _x24 - 3
-    _x32 = _x31*_x31
+    _x32 = (_x31*_x31)
     _x33 = _x25*_x32
     _x34 = _x28*_x33
     _x35 = 3072*_x21
-    _x36 = b1*b1
-    _x37 = b*b
+    _x36 = (b1*b1)
+    _x37 = (b*b)
     _x38 = _x36*_x37
     _x39 = _x33*_x38
     _x40 = 1/(-_x22*_x30 + _x22*_x34 + _x23*_x27 + _x23*_x33 - _x35*_x39)
-    _x41 = _x25*_x25
+    _x41 = (_x25*_x25)
     _x42 = _x19*_x31
     _x43 = _x41*_x42
     _x44 = _x15*_x43
@@ -195,7 +195,7 @@ def fields(r, nu, b, b1):
     _x60 = 24*gamma1
     _x61 = _x32*_x60
     _x62 = b1**6
-    _x63 = L1*L1
+    _x63 = (L1*L1)
     _x64 = np.log(b)
     _x65 = _x20*_x64
     _x66 = _x42*gamma3
@@ -225,23 +225,23 @@ def fields(r, nu, b, b1):
     _x90 = _x28*_x58
     _x91 = _x46*gamma3
     _x92 = _x64*_x91
-    _x93 = _x25*_x25*_x25*_x25
+    _x93 = (_x25*_x25*_x25*_x25)
     _x94 = 24*_x55
     _x95 = _x15*_x58*_x94
     _x96 = 96*gamma3
     _x97 = _x43*_x82
     _x98 = _x47*_x64
     _x99 = _x58*_x62
-    _x100 = _x64*_x64
+    _x100 = (_x64*_x64)
     _x101 = _x100*_x91
     _x102 = _x15*_x25*_x77
-    _x103 = _x31*_x31*_x31
+    _x103 = (_x31*_x31*_x31)
     _x104 = _x51*_x64
     _x105 = _x32*_x96
     _x106 = _x37*_x64
     _x107 = _x36*_x64
     _x108 = _x20*_x43*_x73*_x79
-    q2_1 = _x40*(3072*L1*_x15*_x19*_x31*_x41*_x45*gamma4 + 1536*L1*_x19*_x20*_x25*_x37*_x45*gamma2 + 96*L1*_x19*_x20*_x28*_x31*_x41*_x64*gamma3 + 96*L1*_x19*_x20*_x31*_x36*_x37*_x67*gamma3 + 32*L1*_x19*_x20*_x41*_x62*_x67*gamma1 + 24*_x15*_x19*_x20*_x32*_x36*_x41*gamma1 + 24*_x15*_x19*_x31*_x41*_x54*gamma3 + 96*_x19*_x20*_x28*_x31*_x41*_x63*gamma3 + 24*_x19*_x20*_x28*_x32*_x37*_x41*gamma1 + 192*_x19*_x20*_x31*_x36*_x37*_x64*_x67*gamma3 + 24*_x19*_x28*_x31*_x41*_x54*gamma3 + 1536*_x19*_x31*_x36*_x37*_x41*_x45*gamma4 - _x28*_x43*_x47 - _x28*_x67*_x70 - 3072*_x29*_x43*_x45*gamma4 - 384*_x29*_x66*(-80*_x16 - 208*_x19 + 16*eta*eta*eta*eta - 588*eta + 3) - 48*_x38*_x43*_x55 - _x44*_x47 - _x49*_x52 - _x55*_x56 - _x56*_x65*gamma3 - _x58*_x61*_x62 - _x59*_x61 - _x68*_x70 - _x71*_x73)
+    q2_1 = _x40*(3072*L1*_x15*_x19*_x31*_x41*_x45*gamma4 + 1536*L1*_x19*_x20*_x25*_x37*_x45*gamma2 + 96*L1*_x19*_x20*_x28*_x31*_x41*_x64*gamma3 + 96*L1*_x19*_x20*_x31*_x36*_x37*_x67*gamma3 + 32*L1*_x19*_x20*_x41*_x62*_x67*gamma1 + 24*_x15*_x19*_x20*_x32*_x36*_x41*gamma1 + 24*_x15*_x19*_x31*_x41*_x54*gamma3 + 96*_x19*_x20*_x28*_x31*_x41*_x63*gamma3 + 24*_x19*_x20*_x28*_x32*_x37*_x41*gamma1 + 192*_x19*_x20*_x31*_x36*_x37*_x64*_x67*gamma3 + 24*_x19*_x28*_x31*_x41*_x54*gamma3 + 1536*_x19*_x31*_x36*_x37*_x41*_x45*gamma4 - _x28*_x43*_x47 - _x28*_x67*_x70 - 3072*_x29*_x43*_x45*gamma4 - 384*_x29*_x66*(-80*_x16 - 208*_x19 + 16*(eta*eta*eta*eta) - 588*eta + 3) - 48*_x38*_x43*_x55 - _x44*_x47 - _x49*_x52 - _x55*_x56 - _x56*_x65*gamma3 - _x58*_x61*_x62 - _x59*_x61 - _x68*_x70 - _x71*_x73)
     q2_2 = (768*L1*_x15*_x19*_x20*_x25*_x28*_x31*_x45*gamma3 + 1536*L1*_x15*_x19*_x20*_x36*_x41*_x45*gamma2 + 32*L1*_x19*_x20*_x26*_x28*_x57*_x67*gamma1 - L1*_x20*_x66*_x81 + 1536*_x15*_x19*_x20*_x25*_x28*_x31*_x45*_x64*gamma3 + 1536*_x15*_x19*_x20*_x25*_x28*_x31*_x45*gamma4 - _x15*_x26*_x63*_x69*_x76 - _x15*_x33*_x48*_x62*_x86 + 24*_x19*_x20*_x25*_x31*_x36*_x54*_x57*gamma3 + 24*_x19*_x20*_x25*_x31*_x37*_x54*_x62*gamma3 + 8*_x19*_x20*_x25*_x32*_x36*_x85*_x87*gamma1 + 8*_x19*_x20*_x25*_x32*_x37*_x84*_x85*gamma1 - _x20*_x25*_x54*_x76*_x83 - _x27*_x48*_x62*_x68*_x72 - _x34*_x48*_x57*_x86 - _x37*_x51*_x75 - _x46*_x50*_x64*_x66*_x82 - _x50*_x57*_x78 - _x65*_x66*_x81 - _x78*_x80)/(-6144*_x21*_x39 + _x27*_x74 - _x30*_x35 + _x33*_x74 + _x34*_x35)
     q2_3 = (-L1*_x38*_x58*_x67*_x96 + 24*_x15*_x19*_x20*_x31*_x36*_x93*gamma1 + 768*_x15*_x19*_x20*_x41*_x45*_x64*gamma3 + 768*_x15*_x19*_x20*_x41*_x45*gamma4 + 1536*_x19*_x20*_x25*_x31*_x37*_x45*gamma2 + 24*_x19*_x20*_x28*_x41*_x54*gamma3 + 8*_x19*_x20*_x31*_x41*_x62*_x85*gamma1 - _x28*_x37*_x60*_x77*_x93 - _x47*_x90 - _x52*_x77 - _x75*_x91 - _x86*_x97 - _x90*_x92 - _x95)/(_x27*_x88 + _x27*_x89 + _x33*_x88 - _x33*_x89)
     q2_4 = _x40*(-L1*_x102*_x51 - L1*_x108 + 24*L1*_x15*_x19*_x20*_x28*_x31*_x93*gamma1 + 96*L1*_x15*_x19*_x20*_x36*_x41*_x64*_x67*gamma3 + 1536*L1*_x19*_x20*_x25*_x31*_x36*_x37*_x45*gamma2 + 768*L1*_x19*_x20*_x28*_x37*_x41*_x45*gamma4 + 24*L1*_x19*_x20*_x28*_x37*_x85*gamma3*(_x17 + 12*_x19 + 59) + 8*L1*_x19*_x20*_x31*_x41*_x85*_x87*gamma1 + 24*L1*_x19*_x20*_x41*_x54*_x57*gamma3 - L1*_x92*_x99 + 768*_x100*_x15*_x19*_x20*_x36*_x41*_x45*gamma3 + 768*_x100*_x19*_x20*_x28*_x37*_x41*_x45*gamma3 - _x101*_x59 - _x101*_x99 - _x102*_x104 + 24*_x103*_x19*_x20*_x36*_x41*_x57*gamma1 + 24*_x103*_x19*_x20*_x37*_x41*_x62*gamma1 - _x103*_x83*_x90*gamma1 - _x104*_x25*_x28*_x77 - _x105*_x36*_x49*_x68 - _x105*_x37*_x63*_x90 - _x106*_x75*_x96*(_x18 + _x53 + 1) - _x106*_x90*_x94 - _x107*_x73*_x97 - _x107*_x95 - _x108*_x64 + 48*_x15*_x19*_x20*_x28*_x31*_x64*_x93*gamma1 + 768*_x15*_x19*_x20*_x36*_x41*_x45*_x64*gamma4 + 3072*_x19*_x20*_x25*_x31*_x36*_x37*_x45*_x64*gamma2 + 768*_x19*_x20*_x28*_x37*_x41*_x45*_x64*gamma4 + 8*_x19*_x20*_x31*_x41*_x64*_x84*_x85*gamma1 + 8*_x19*_x20*_x31*_x41*_x64*_x85*_x87*gamma1 + 24*_x19*_x20*_x41*_x54*_x57*_x64*gamma3 + 24*_x19*_x20*_x41*_x54*_x62*_x64*gamma3 - _x47*_x71 - _x59*_x98 - _x71*_x92 - _x98*_x99)
@@ -249,11 +249,11 @@ def fields(r, nu, b, b1):
     _x110 = _x109 + 5
     _x111 = 2*_x110
     _x112 = _x111*gamma2
-    _x113 = r*r
+    _x113 = (r*r)
     _x114 = _x109 - 3
     _x115 = -_x114
     _x116 = 6*eta - 1
-    _x117 = r*r*r*r
+    _x117 = (r*r*r*r)
     _x118 = _x117*gamma1
     _x119 = _x110*_x118
     _x120 = np.log(r)
@@ -265,24 +265,24 @@ def fields(r, nu, b, b1):
     _x126 = (0.5)*_x124*_x125
     _x127 = _x109 - 11
     _x128 = _x109 + 1
-    _x129 = _x128*_x128
+    _x129 = (_x128*_x128)
     _x130 = 1/_x129
-    _x131 = _x114*_x114*_x114
-    _x132 = _x114*_x114
+    _x131 = (_x114*_x114*_x114)
+    _x132 = (_x114*_x114)
     _x133 = 4*gamma2
     _x134 = _x129*_x133
     _x135 = _x111*_x118
     _x136 = _x109 - 7
     _x137 = 2*_x121
-    _x138 = 1/(r*r*r)
+    _x138 = (1/(r*r*r))
     _x139 = _x125*_x138
-    _x140 = _x114*_x114*_x114*_x114
-    _x141 = _x110*_x110
+    _x140 = (_x114*_x114*_x114*_x114)
+    _x141 = (_x110*_x110)
     _x142 = 1/_x141
     _x143 = _x138*_x142
     _x144 = _x110*_x114
-    _x145 = eta*eta*eta
-    _x146 = eta*eta
+    _x145 = (eta*eta*eta)
+    _x146 = (eta*eta)
     _x147 = 20*_x146
     _x148 = _x147 - 28*eta + 61
     _x149 = _x141*_x148
@@ -317,11 +317,11 @@ def fields(r, nu, b, b1):
     _x178 = 4*eta
     _x179 = _x160 + _x178
     _x180 = _x114**9
-    _x181 = _x110*_x110*_x110
+    _x181 = (_x110*_x110*_x110)
     _x182 = _x128**5
     _x183 = _x114**8*_x182
     _x184 = eta**6
-    _x185 = _x148*_x148
+    _x185 = (_x148*_x148)
     _x186 = _x181*_x184*_x185
     _x187 = 6144*q2_2
     _x188 = _x180*_x182
@@ -340,10 +340,10 @@ def fields(r, nu, b, b1):
     _x201 = _x193*_x200
     _x202 = _x120*_x185
     _x203 = 80*_x145
-    _x204 = eta*eta*eta*eta
+    _x204 = (eta*eta*eta*eta)
     _x205 = (0.0006510416666666666)*_x138/(_x182*_x184*_x185)
     _x206 = _x114**10
-    _x207 = _x110*_x110*_x110*_x110
+    _x207 = (_x110*_x110*_x110*_x110)
     _x208 = _x188*_x207
     _x209 = _x188*_x196
     _x210 = _x192*_x208
@@ -353,7 +353,7 @@ def fields(r, nu, b, b1):
     W1_u = -_x126*(-_x112 + _x113*_x115*gamma3 - _x116*_x119 - _x123)
     W1_v = -_x126*(-_x112 + _x115*_x121 + _x119*_x127 + _x123)
     S1_rr = _x130*_x139*(_x110*_x132*_x134 + _x129*_x131*_x135 + _x129*_x132*_x136*_x137)/_x131
-    S1_pp = _x130*_x143*(6*_x118*_x129*_x140*_x141 + _x122*_x128*_x128*_x128*_x131 - _x131*_x134*_x141)/_x140
+    S1_pp = _x130*_x143*(6*_x118*_x129*_x140*_x141 + _x122*(_x128*_x128*_x128)*_x131 - _x131*_x134*_x141)/_x140
     S1_rp = -_x139*(-_x114*_x128*_x137 - _x132*_x135 - _x133*_x144)/_x132
     S1_zz = 0
     W2_u = _x177*(_x116*_x167 + _x144*_x153*_x169 + _x151*q2_2 - _x155 - _x156*_x158 + _x156*_x164*_x165*_x166 + _x163*(_x147 + _x159 - 11) + _x173*(_x165 + _x170 + 19) + _x175)
@@ -368,6 +368,71 @@ def fields(r, nu, b, b1):
     return disp, stress
 
 
+def order0_fields(r, nu, b, b1):
+    r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
+    evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+    """
+    r, nu, b, b1 = _inputs(r, nu, b, b1)
+    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
+    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
+    _x0 = 2*eta
+    _x1 = _x0 - 3
+    _x2 = (b*b)
+    _x3 = (_x1*_x1)
+    _x4 = _x2*_x3
+    _x5 = (b1*b1)
+    _x6 = _x0 + 5
+    _x7 = (_x6*_x6)
+    _x8 = _x2*_x7
+    _x9 = L1*_x8
+    _x10 = _x5*_x7
+    _x11 = L1*_x10
+    _x12 = _x11 - _x3*_x5 + _x9
+    _x13 = 1/(-_x12 - _x4)
+    _x14 = np.log(b)
+    gamma1 = -_x1*_x13
+    gamma2 = -_x1*_x2*_x5*_x6/(-2*_x11 + 2*_x3*_x5 - 2*_x4 - 2*_x9)
+    gamma3 = _x13*(_x10 + _x8)
+    gamma4 = _x13*(-_x10*_x14 - _x12 - _x14*_x8)
+    _x15 = 2*eta
+    _x16 = _x15 + 5
+    _x17 = 2*_x16
+    _x18 = _x17*gamma2
+    _x19 = (r*r)
+    _x20 = _x15 - 3
+    _x21 = -_x20
+    _x22 = gamma1*(r*r*r*r)
+    _x23 = _x16*_x22
+    _x24 = _x19*gamma3
+    _x25 = _x17*_x24
+    _x26 = _x17*_x19*gamma4 + _x25*np.log(r)
+    _x27 = 1/_x16
+    _x28 = (0.5)*_x27/_x19
+    _x29 = _x15 + 1
+    _x30 = (_x29*_x29)
+    _x31 = 1/_x30
+    _x32 = (_x20*_x20*_x20)
+    _x33 = 4*gamma2
+    _x34 = _x16*_x33
+    _x35 = (_x20*_x20)
+    _x36 = _x30*_x35
+    _x37 = _x30*_x32
+    _x38 = _x17*_x22
+    _x39 = 2*_x24
+    _x40 = (1/(r*r*r))
+    _x41 = _x27*_x40
+    _x42 = (_x20*_x20*_x20*_x20)
+    _x43 = (_x16*_x16)
+    W1_u = -_x28*(-_x18 + _x19*_x21*gamma3 - _x23*(6*eta - 1) - _x26)
+    W1_v = -_x28*(-_x18 + _x21*_x24 + _x23*(_x15 - 11) + _x26)
+    S1_rr = _x31*_x41*(_x34*_x36 + _x36*_x39*(_x15 - 7) + _x37*_x38)/_x32
+    S1_pp = _x31*_x40*(6*_x22*_x30*_x42*_x43 + _x25*(_x29*_x29*_x29)*_x32 - _x33*_x37*_x43)/(_x42*_x43)
+    S1_rp = -_x41*(-_x20*_x29*_x39 - _x20*_x34 - _x35*_x38)/_x35
+    S1_zz = 0
+
+    return _stack(W1_u, W1_v, shape=r.shape), _stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape)
+
+
 def time_factors(p, f, U0hat, U0init):
     r"""Laplace-domain time factors T_k(p) of the displacement, shape (ORDERS, *shape).
 
@@ -376,7 +441,7 @@ def time_factors(p, f, U0hat, U0init):
     """
     p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
     T1 = U0hat
-    T2 = (-U0hat*p*p + U0init*p)/f
+    T2 = (-U0hat*(p*p) + U0init*p)/f
 
     return _stack(T1, T2, shape=p.shape)
 

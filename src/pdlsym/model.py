@@ -199,6 +199,11 @@ class Model:
         g = self.generated
         return g.fields(r / self.h, self.nu, self.b / self.h, self.b1 / self.h)
 
+    def _order0(self, r: np.ndarray):
+        """(W_1, S_1) only: a quarter of the statements of the full ``fields``."""
+        g = self.generated
+        return g.order0_fields(r / self.h, self.nu, self.b / self.h, self.b1 / self.h)
+
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
         try:
@@ -225,7 +230,7 @@ class Model:
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
-        _, S = self._fields(R)
+        _, S1 = self._order0(R)
         g = self.stress_time_factor(T, load, **inversion_options) / self.h
         n = self.generated.HARMONIC
         c, s = np.cos(n * P), np.sin(n * P)
@@ -233,7 +238,7 @@ class Model:
         out = {}
         for i, key in enumerate(("rr", "pp", "rp", "zz")):
             ang = s if key == "rp" else c
-            val = (S[0, i] * amp) * ang  # r x t first: the smaller product
+            val = (S1[i] * amp) * ang  # r x t first: the smaller product
             out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
         return StressField(**out)
 
@@ -244,15 +249,17 @@ class Model:
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
-        W, _ = self._fields(R)
+        W1, _ = self._order0(R)
         n = self.generated.HARMONIC
         u0t = np.asarray(load.value(T), dtype=float)
-        U = W[0, 0] * u0t
-        V = W[0, 1] * u0t
+        U = W1[0] * u0t
+        V = W1[1] * u0t
         if self.orders >= 2:
             corr = self._order2_displacement_factor(T, load, **inversion_options)
-            U = U + self.eps * W[1, 0] * corr
-            V = V + self.eps * W[1, 1] * corr
+            if np.any(corr != 0):
+                W, _ = self._fields(R)
+                U = U + self.eps * W[1, 0] * corr
+                V = V + self.eps * W[1, 1] * corr
         return DisplacementField(
             ur=np.broadcast_to(U * np.cos(n * P), shape).copy(),
             uphi=np.broadcast_to(V * np.sin(n * P), shape).copy(),
@@ -290,11 +297,11 @@ class Model:
         if self.generated.HARMONIC != 1:
             raise ValueError("reaction_force needs the first harmonic (n = 1)")
         T = self._times(t)
-        _, S = self._fields(np.asarray(self.b))
+        _, S = self._order0(np.asarray(self.b))
         g = self.stress_time_factor(T, load, **inversion_options) / self.h
-        return np.pi * self.b * self.E0 * (S[0, 0] - S[0, 2]) * g
+        return np.pi * self.b * self.E0 * (S[0] - S[2]) * g
 
     def elastic_stiffness(self) -> float:
         """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2."""
-        _, S = self._fields(np.asarray(self.b))
-        return float(abs(np.pi * self.b * self.E0 * (S[0, 0] - S[0, 2]) / self.h))
+        _, S = self._order0(np.asarray(self.b))
+        return float(abs(np.pi * self.b * self.E0 * (S[0] - S[2]) / self.h))

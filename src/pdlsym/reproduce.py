@@ -8,7 +8,6 @@ import tempfile
 import time
 from pathlib import Path
 
-from . import figures
 from .claims import Claim, evaluate_claims, variants
 from .model import Model
 
@@ -112,6 +111,8 @@ def _audit(out: Path) -> str:
 
 
 def run(args) -> int:
+    from . import figures  # matplotlib: imported only when figures are drawn
+
     t0 = time.perf_counter()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
