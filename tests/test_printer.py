@@ -1,0 +1,59 @@
+"""The NumPy printer: printed code evaluates to the expression, for random expressions."""
+
+import math
+
+import numpy as np
+import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pdlsym_derivation.printer import cse_blocks, print_expr
+
+r, nu, b = sp.symbols("r nu b", positive=True)
+LEAVES = [r, nu, b, sp.Integer(3), sp.Rational(1, 3), sp.Float(0.1)]
+
+
+def exprs():
+    leaf = st.sampled_from(LEAVES)
+
+    def extend(children):
+        return st.one_of(
+            st.tuples(children, children).map(lambda ab: ab[0] + ab[1]),
+            st.tuples(children, children).map(lambda ab: ab[0] * ab[1]),
+            st.tuples(children, children).map(lambda ab: ab[0] / (ab[1] + 2)),
+            st.tuples(children, st.integers(-4, 4)).map(lambda ae: ae[0] ** ae[1]),
+            children.map(lambda a: sp.log(a + 1)),
+        )
+
+    return st.recursive(leaf, extend, max_leaves=8)
+
+
+def _eval(code: str, env: dict) -> float:
+    return float(eval(code, {"np": np}, dict(env)))  # noqa: S307 -- our own printed code
+
+
+@settings(max_examples=200, deadline=None)
+@given(exprs())
+def test_printed_code_evaluates_to_the_expression(e):
+    env = {"r": 0.37, "nu": 0.29, "b": 1.7}
+    want = complex(e.subs({r: env["r"], nu: env["nu"], b: env["b"]}).evalf(30))
+    if not math.isfinite(abs(want)) or want.imag != 0:
+        return
+    got = _eval(print_expr(e), env)
+    assert math.isclose(got, want.real, rel_tol=1e-12, abs_tol=1e-12)
+
+
+def test_floats_round_trip():
+    x = sp.Float(0.1) * r
+    assert "0.1" in print_expr(x) and eval(print_expr(sp.Float(2.0) / 3), {"np": np}) == 2.0 / 3
+
+
+def test_cse_is_deterministic_and_correct():
+    es = [(r + nu) ** 2 / (r + nu + 1), sp.log(r + nu) * (r + nu) ** 2]
+    a = cse_blocks([(["y0", "y1"], es)])
+    assert a == cse_blocks([(["y0", "y1"], es)])
+    env = {"r": 0.3, "nu": 0.2, "b": 1.0, "np": np}
+    for target, code in a:
+        env[target] = eval(code, {"np": np}, env)  # noqa: S307
+    for name, e in zip(["y0", "y1"], es, strict=True):
+        assert math.isclose(env[name], float(e.subs({r: 0.3, nu: 0.2})), rel_tol=1e-14)
