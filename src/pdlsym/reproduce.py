@@ -89,11 +89,13 @@ def report(models: dict[str, Model], claims: list[Claim], audit_summary: str, el
 
 def _audit(out: Path) -> str:
     try:
-        from pdlsym_derivation import audit as audit_mod
+        from pdlsym_derivation.audit import run_audit
+
+        from .audit_cli import render_markdown
     except ImportError as exc:  # the SymPy layer is part of the install; say so if it is not
         return f"Audit not run: {exc}."
-    results = audit_mod.run_audit()
-    md = audit_mod.to_markdown(results)
+    results = run_audit()
+    md = render_markdown(results)
     _write_text(out / "audit.md", md)
     counts: dict[str, int] = {}
     for r in results:
