@@ -6,6 +6,7 @@ Bad arguments print one line to stderr and exit 2, without a traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 
@@ -35,6 +36,10 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
+    except BrokenPipeError:  # e.g. `pdlsym audit --json | head`: stop quietly (Python docs' recipe)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
     except (ValueError, KeyError, FileNotFoundError) as exc:
         msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         print(f"pdlsym {args.command}: error: {msg}", file=sys.stderr)
