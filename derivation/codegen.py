@@ -70,7 +70,12 @@ def _factored_coefficients(p: sp.Expr) -> sp.Expr:
     if not gens:
         return sp.factor(p)
     poly = sp.Poly(p, *gens)
-    return sp.Add(*[sp.factor(c) * sp.Mul(*[g**k for g, k in zip(gens, m)]) for m, c in poly.terms()])
+    return sp.Add(
+        *[
+            sp.factor(c) * sp.Mul(*[g**k for g, k in zip(gens, m, strict=True)])
+            for m, c in poly.terms()
+        ]
+    )
 
 
 def _stable(e: sp.Expr) -> sp.Expr:
@@ -98,7 +103,9 @@ def context(spec: Spec) -> dict:
 
     comps = [bf.components() for bf in d.homogeneous.basis]
     bnames = [(f"phi{k + 1}_u", f"phi{k + 1}_v") for k in range(4)]
-    basis_lines = cse_blocks([([n for pair in bnames for n in pair], [c for pair in comps for c in pair])])
+    basis_lines = cse_blocks(
+        [([n for pair in bnames for n in pair], [c for pair in comps for c in pair])]
+    )
     dnames = [(f"dphi{k + 1}_u", f"dphi{k + 1}_v") for k in range(4)]
     dcomps = [sp.diff(c, S.r) for pair in comps for c in pair]
     basis_dr_lines = cse_blocks([([n for pair in dnames for n in pair], dcomps)])
@@ -116,17 +123,32 @@ def context(spec: Spec) -> dict:
     field_lines = cse_blocks(blocks)
 
     f0 = d.fields[0]
-    order0_lines = cse_blocks([
-        (gnames, [_stable(g) for g in d.gamma]),
-        (["W1_u", "W1_v", "S1_rr", "S1_pp", "S1_rp", "S1_zz"],
-         [_stable(e) for e in (f0.u, f0.v, f0.stress["rr"], f0.stress["pp"], f0.stress["rp"], f0.stress["zz"])]),
-    ])
+    order0_lines = cse_blocks(
+        [
+            (gnames, [_stable(g) for g in d.gamma]),
+            (
+                ["W1_u", "W1_v", "S1_rr", "S1_pp", "S1_rp", "S1_zz"],
+                [
+                    _stable(e)
+                    for e in (
+                        f0.u,
+                        f0.v,
+                        f0.stress["rr"],
+                        f0.stress["pp"],
+                        f0.stress["rp"],
+                        f0.stress["zz"],
+                    )
+                ],
+            ),
+        ]
+    )
 
     tnames = [f"T{k + 1}" for k in range(spec.orders)]
     time_lines = cse_blocks([(tnames, list(d.time_factors))])
 
     basis_latex = r",\quad ".join(
-        rf"\phi_{k + 1} = \left({sp.latex(c[0])},\; {sp.latex(c[1])}\right)" for k, c in enumerate(comps)
+        rf"\phi_{k + 1} = \left({sp.latex(c[0])},\; {sp.latex(c[1])}\right)"
+        for k, c in enumerate(comps)
     )
     return {
         "spec": spec,
@@ -166,7 +188,9 @@ def _render_one(args):
     return spec.name + ".py", render_spec(spec, use_cache)
 
 
-def render_all(specs: list[Spec] | None = None, *, use_cache: bool = True, jobs: int = 2) -> dict[str, str]:
+def render_all(
+    specs: list[Spec] | None = None, *, use_cache: bool = True, jobs: int = 2
+) -> dict[str, str]:
     """{filename: text} for every spec and the package __init__, rendered in memory."""
     specs = specs if specs is not None else builtin_specs()
     names = [s.name for s in specs]
@@ -177,11 +201,15 @@ def render_all(specs: list[Spec] | None = None, *, use_cache: bool = True, jobs:
             files = dict(pool.map(_render_one, [(s, use_cache) for s in specs]))
     else:
         files = dict(map(_render_one, [(s, use_cache) for s in specs]))
-    files["__init__.py"] = environment().get_template("__init__.py.jinja").render(
-        template="__init__.py.jinja",
-        sympy_version=sp.__version__,
-        input_hash=hashlib.sha256("".join(input_hash(s) for s in specs).encode()).hexdigest(),
-        names=sorted(names),
+    files["__init__.py"] = (
+        environment()
+        .get_template("__init__.py.jinja")
+        .render(
+            template="__init__.py.jinja",
+            sympy_version=sp.__version__,
+            input_hash=hashlib.sha256("".join(input_hash(s) for s in specs).encode()).hexdigest(),
+            names=sorted(names),
+        )
     )
     return dict(sorted(files.items()))
 

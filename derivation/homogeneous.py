@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import sympy as sp
 
 from . import symbols as S
-from .linop import LinOp
 
 k_ = sp.Symbol("k")
 L_ = sp.Symbol("L")  # stands for ln r while collecting powers of the logarithm

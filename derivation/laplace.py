@@ -59,7 +59,17 @@ def laplace_system(sep: SeparatedMotion) -> LaplaceSystem:
             4: eq.coeff(other),
             5: eq.coeff(sp.diff(other, S.r)),
         }
-        d[0] = sp.expand(eq - sum(d[k] * t for k, t in zip((1, 2, 3, 4, 5), (own, sp.diff(own, S.r), sp.diff(own, S.r, 2), other, sp.diff(other, S.r)), strict=True)))
+        d[0] = sp.expand(
+            eq
+            - sum(
+                d[k] * t
+                for k, t in zip(
+                    (1, 2, 3, 4, 5),
+                    (own, sp.diff(own, S.r), sp.diff(own, S.r, 2), other, sp.diff(other, S.r)),
+                    strict=True,
+                )
+            )
+        )
         if eq.coeff(sp.diff(other, S.r, 2)) != 0:
             raise AssertionError("unexpected second derivative of the coupled unknown")
         B.append({k: sp.simplify(v) for k, v in sorted(d.items())})

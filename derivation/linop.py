@@ -21,9 +21,7 @@ class LinOp:
 
     @classmethod
     def from_dict(cls, variables, coeffs: dict) -> LinOp:
-        items = tuple(
-            (k, sp.simplify(c)) for k, c in sorted(coeffs.items()) if sp.simplify(c) != 0
-        )
+        items = tuple((k, sp.simplify(c)) for k, c in sorted(coeffs.items()) if sp.simplify(c) != 0)
         return cls(tuple(variables), items)
 
     @classmethod
@@ -39,16 +37,18 @@ class LinOp:
         for d in derivs:
             if d.expr != func:
                 raise ValueError(f"unexpected derivative {d} while extracting operator on {func}")
-            orders = tuple(
-                sum(cnt for var, cnt in d.variable_count if var == x) for x in variables
-            )
+            orders = tuple(sum(cnt for var, cnt in d.variable_count if var == x) for x in variables)
             placeholders[d] = (sp.Dummy(), orders)
         z0 = sp.Dummy()
         e = expr.subs({d: s for d, (s, _) in placeholders.items()}).subs(func, z0)
         coeffs = {(0,) * len(variables): sp.diff(e, z0)}
         for s, orders in placeholders.values():
             coeffs[orders] = coeffs.get(orders, 0) + sp.diff(e, s)
-        rest = sp.simplify(e - sum(sp.diff(e, s) * s for s, _ in placeholders.values()) - coeffs[(0,) * len(variables)] * z0)
+        rest = sp.simplify(
+            e
+            - sum(sp.diff(e, s) * s for s, _ in placeholders.values())
+            - coeffs[(0,) * len(variables)] * z0
+        )
         if rest != 0:
             raise ValueError(f"expression is not linear homogeneous in {func}: remainder {rest}")
         return cls.from_dict(variables, coeffs)

@@ -16,7 +16,7 @@ from collections import defaultdict
 import sympy as sp
 
 from . import symbols as S
-from .homogeneous import BasisFunction, HomogeneousSolution, L_, apply_C, log_coefficients
+from .homogeneous import L_, BasisFunction, HomogeneousSolution, apply_C, log_coefficients
 
 
 def split_terms(expr: sp.Expr) -> dict[sp.Expr, dict[int, sp.Expr]]:

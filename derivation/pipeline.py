@@ -27,6 +27,8 @@ from .particular import collect_basis, particular_solution
 from .spec import Spec
 from .stresses import stress_amplitudes
 
+DEFAULT_SPEC = Spec()
+
 #: symbols standing for the order-0 unit constants gamma_k in later orders
 GAMMA = tuple(sp.Symbol(f"gamma{k}") for k in range(1, 5))
 
@@ -137,9 +139,9 @@ def unit_fields(spec: Spec, hier: Hierarchy, hom: HomogeneousSolution):
     return gamma, tuple(fields), tuple(T)
 
 
-@functools.lru_cache(maxsize=None)
-def derive(spec: Spec = Spec()) -> Derivation:
-    """Run steps 1-8 of the derivation for ``spec``."""
+@functools.cache
+def derive(spec: Spec = DEFAULT_SPEC) -> Derivation:
+    """Run steps 1-8 of the derivation for ``spec`` (default: the paper's model)."""
     motion = dimensionless_operators(spec.plane)  # step 1, (2.4)
     sep = separate(motion, spec.harmonic)  # step 2, (2.6)
     lap = laplace_system(sep)  # step 3, (2.8)

@@ -41,7 +41,9 @@ class Spec:
         for key, lo, hi in (("harmonic", 1, 8), ("orders", 1, 4)):
             val = getattr(self, key)
             if isinstance(val, bool) or not isinstance(val, int) or not lo <= val <= hi:
-                raise SpecError(f"{key}={val!r} is out of range: need an integer {lo} <= {key} <= {hi}")
+                raise SpecError(
+                    f"{key}={val!r} is out of range: need an integer {lo} <= {key} <= {hi}"
+                )
         if self.plane not in PLANES:
             raise SpecError(f"plane={self.plane!r} is invalid: need one of {', '.join(PLANES)}")
         if self.boundary not in BOUNDARIES:

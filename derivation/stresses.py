@@ -21,7 +21,12 @@ def stress_amplitudes(Uf: sp.Expr, Vf: sp.Expr, n: int, plane: str) -> dict[str,
     ur = Uf * sp.cos(n * S.phi)
     up = Vf * sp.sin(n * S.phi)
     sig = hooke(strains(ur, up, S.r), plane)
-    ang = {"rr": sp.cos(n * S.phi), "pp": sp.cos(n * S.phi), "zz": sp.cos(n * S.phi), "rp": sp.sin(n * S.phi)}
+    ang = {
+        "rr": sp.cos(n * S.phi),
+        "pp": sp.cos(n * S.phi),
+        "zz": sp.cos(n * S.phi),
+        "rp": sp.sin(n * S.phi),
+    }
     # Read the amplitude off where the angular factor is 1, then check the separation at a
     # second angle (cheaper than simplifying the quotient, which is large for higher orders).
     at = {"cos": sp.Integer(0), "sin": sp.pi / (2 * n)}

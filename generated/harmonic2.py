@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: 6f46619f1a097e727dc9f070decb4ce6a5ae8819c01bfcf6e2d525223fa78c43
+# inputs-sha256: 0388bd1cadaddb3af195e09fbaf6eb28e8eebd17592f170aedbd462961fbf43c
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::

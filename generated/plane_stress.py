@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: f0c928fb2f8c0159d469af2ac4a592bdf09c88b2d02dcb7b5822754124ffaf2b
+# inputs-sha256: d41e0b7b79374101a9c988a2128f056e70d3272754f4585111d131085fc654ce
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::

@@ -6,7 +6,6 @@ import numpy as np
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
 from pdlsym_derivation.printer import cse_blocks, print_expr
 
 r, nu, b = sp.symbols("r nu b", positive=True)

@@ -130,36 +130,78 @@ def evaluate_claims(rigid: Model | None = None) -> list[Claim]:
     rigid = models["rigid"]
     bfit = models.get("as-printed, b fitted")
     claims = [
-        _claim("eps", "eps is approximately 6.06e-16 for the stated constants", "6.06e-16", models,
-               lambda m: m.eps, lambda v: f"{v:.4e}", lambda v: _close(v * 1e16, 6.06, 2),
-               "eps depends on rho, h, E0, nu, t0 only"),
-        _claim("u0:1N", "a 1 N load gives the dimensionless displacement u0 = 18.15e-6", "1 N", models,
-               force_newton, lambda v: f"{v:.3f} N", lambda v: _close(v, 1.0, 2),
-               "force = reaction per unit height x h at t = 0+; the default b = 3.9 mm/sqrt(2) = "
-               f"{rigid.b * 1e3:.3f} mm; rigid conditions give 1 N at b = "
-               f"{(b_for(1.0, force_newton, rigid) or float('nan')) * 1e3:.3f} mm"
-               + (f"; 'b fitted' = {bfit.b * 1e3:.3f} mm is fitted to this very claim" if bfit else ""),
-               circular=("as-printed, b fitted",)),
-        _claim("u0:5N", "5 N gives u0 = 90.75e-6, five times the 1 N displacement", "5 x (1 N)", models,
-               lambda m: force_newton(m, U0_5N) / force_newton(m, U0_1N), lambda v: f"{v:.6f} x",
-               lambda v: _close(v, 5.0, 6), "linear model: the ratio holds whatever b is"),
+        _claim(
+            "eps",
+            "eps is approximately 6.06e-16 for the stated constants",
+            "6.06e-16",
+            models,
+            lambda m: m.eps,
+            lambda v: f"{v:.4e}",
+            lambda v: _close(v * 1e16, 6.06, 2),
+            "eps depends on rho, h, E0, nu, t0 only",
+        ),
+        _claim(
+            "u0:1N",
+            "a 1 N load gives the dimensionless displacement u0 = 18.15e-6",
+            "1 N",
+            models,
+            force_newton,
+            lambda v: f"{v:.3f} N",
+            lambda v: _close(v, 1.0, 2),
+            "force = reaction per unit height x h at t = 0+; the default b = 3.9 mm/sqrt(2) = "
+            f"{rigid.b * 1e3:.3f} mm; rigid conditions give 1 N at b = "
+            f"{(b_for(1.0, force_newton, rigid) or float('nan')) * 1e3:.3f} mm"
+            + (
+                f"; 'b fitted' = {bfit.b * 1e3:.3f} mm is fitted to this very claim" if bfit else ""
+            ),
+            circular=("as-printed, b fitted",),
+        ),
+        _claim(
+            "u0:5N",
+            "5 N gives u0 = 90.75e-6, five times the 1 N displacement",
+            "5 x (1 N)",
+            models,
+            lambda m: force_newton(m, U0_5N) / force_newton(m, U0_1N),
+            lambda v: f"{v:.6f} x",
+            lambda v: _close(v, 5.0, 6),
+            "linear model: the ratio holds whatever b is",
+        ),
     ]
     for nu in FIG4_NU:
         paper = FIG4_DIFF_PAPER[nu]
-        bb = {k: b_for(paper, inner_outer_difference, m.replace(nu=nu)) for k, m in models.items() if k != "as-printed, b fitted"}
-        claims.append(_claim(
-            f"fig4:diff_nu{nu:.2f}", f"inner-to-outer difference of sigma_rr at t = 2 h, nu = {nu}", f"{paper} %",
-            {k: m.replace(nu=nu) for k, m in models.items()}, inner_outer_difference,
-            lambda v: f"{v:.2f} %", lambda v, p=paper: _close(v, p, 1),
-            "time-independent for a step load; b reproducing the printed value: "
-            + ", ".join(f"{k} {v * 1e3:.3f} mm" if v else f"{k} none" for k, v in bb.items())))
+        bb = {
+            k: b_for(paper, inner_outer_difference, m.replace(nu=nu))
+            for k, m in models.items()
+            if k != "as-printed, b fitted"
+        }
+        claims.append(
+            _claim(
+                f"fig4:diff_nu{nu:.2f}",
+                f"inner-to-outer difference of sigma_rr at t = 2 h, nu = {nu}",
+                f"{paper} %",
+                {k: m.replace(nu=nu) for k, m in models.items()},
+                inner_outer_difference,
+                lambda v: f"{v:.2f} %",
+                lambda v, p=paper: _close(v, p, 1),
+                "time-independent for a step load; b reproducing the printed value: "
+                + ", ".join(f"{k} {v * 1e3:.3f} mm" if v else f"{k} none" for k, v in bb.items()),
+            )
+        )
 
     t90 = time_to_fraction(rigid, 0.1)
-    claims.append(_claim(
-        "relax_hours", "stresses relax within about five hours", "~5 h", models,
-        lambda m: relaxed_fraction(m, 5 * HOUR), lambda v: f"{v * 100:.1f} % left at 5 h", lambda v: v < 0.1,
-        (f"90 % relaxation takes {t90 / HOUR:.0f} h" if t90 else "never 90 % relaxed")
-        + " with gamma = 0.3, tau = 550 s; the time dependence is the same in every variant"))
+    claims.append(
+        _claim(
+            "relax_hours",
+            "stresses relax within about five hours",
+            "~5 h",
+            models,
+            lambda m: relaxed_fraction(m, 5 * HOUR),
+            lambda v: f"{v * 100:.1f} % left at 5 h",
+            lambda v: v < 0.1,
+            (f"90 % relaxation takes {t90 / HOUR:.0f} h" if t90 else "never 90 % relaxed")
+            + " with gamma = 0.3, tau = 550 s; the time dependence is the same in every variant",
+        )
+    )
 
     t = np.geomspace(1.0, 10 * HOUR, 200)
 
@@ -168,38 +210,81 @@ def evaluate_claims(rigid: Model | None = None) -> list[Claim]:
         s5 = m.stress(m.b, 0.0, t, step(m, U0_5N)).rr
         return float(np.max(np.abs(s5 / s5[0] - s1 / s1[0])))
 
-    claims.append(_claim(
-        "fig3:load_slower", "the larger the load, the longer the relaxation", "5 N relaxes more slowly", models,
-        shape_gap, lambda v: f"max normalised gap {v:.1e}", lambda v: v > 1e-3,
-        "a linear hereditary model scales the response with the load: its relaxation cannot depend on it"))
+    claims.append(
+        _claim(
+            "fig3:load_slower",
+            "the larger the load, the longer the relaxation",
+            "5 N relaxes more slowly",
+            models,
+            shape_gap,
+            lambda v: f"max normalised gap {v:.1e}",
+            lambda v: v > 1e-3,
+            "a linear hereditary model scales the response with the load: its relaxation cannot depend on it",
+        )
+    )
 
     def extrema(m):
         return m.stress(m.b, np.array([0.0, np.pi]), 2 * HOUR, step(m)).rr
 
-    claims.append(_claim(
-        "fig2:extrema", "min and max of sigma_rr on the inner surface at phi = 0 and phi = pi",
-        "min at 0, max at pi", models, extrema, lambda v: f"{v[0]:.0f} / {v[1]:.0f} Pa",
-        lambda v: v[0] < 0 < v[1], "t = 2 h; the field is proportional to cos(phi)"))
+    claims.append(
+        _claim(
+            "fig2:extrema",
+            "min and max of sigma_rr on the inner surface at phi = 0 and phi = pi",
+            "min at 0, max at pi",
+            models,
+            extrema,
+            lambda v: f"{v[0]:.0f} / {v[1]:.0f} Pa",
+            lambda v: v[0] < 0 < v[1],
+            "t = 2 h; the field is proportional to cos(phi)",
+        )
+    )
 
     def hoop(m):
         s = m.stress(np.array([m.b, m.b1]), 0.0, 2 * HOUR, step(m))
         return float(abs(s.pp[1] / s.rr[0]))
 
-    claims.append(_claim(
-        "fig2:outer_hoop", "the circular stresses at the outer surface are almost zero", "~0", models,
-        hoop, lambda v: f"|s_pp(b1)/s_rr(b)| = {v:.3f}", lambda v: v < 0.05,
-        "at a bonded surface e_pp = 0 but sigma_pp = lambda e_rr, large near nu = 1/2"))
+    claims.append(
+        _claim(
+            "fig2:outer_hoop",
+            "the circular stresses at the outer surface are almost zero",
+            "~0",
+            models,
+            hoop,
+            lambda v: f"|s_pp(b1)/s_rr(b)| = {v:.3f}",
+            lambda v: v < 0.05,
+            "at a bonded surface e_pp = 0 but sigma_pp = lambda e_rr, large near nu = 1/2",
+        )
+    )
 
     def magnitudes(m):
-        return [abs(float(m.replace(nu=nu).stress(m.b, 0.0, 2 * HOUR, step(m)).rr)) for nu in FIG4_NU]
+        return [
+            abs(float(m.replace(nu=nu).stress(m.b, 0.0, 2 * HOUR, step(m)).rr)) for nu in FIG4_NU
+        ]
 
-    claims.append(_claim(
-        "fig4:magnitude", "the lower Poisson's ratio, the smaller the stress magnitude", "decreasing", models,
-        magnitudes, lambda v: " > ".join(f"{x:.0f}" for x in v) + " Pa", lambda v: bool(np.all(np.diff(v) < 0)),
-        "|sigma_rr(b, 0, 2 h)| for nu = 0.49, 0.45, 0.30 at the same u0"))
-    claims.append(_claim(
-        "u0:ratio_nu", "u0 changes about four times from nu = 0.30 to 0.49 at the same load [14]", "~4", models,
-        lambda m: m.replace(nu=0.49).elastic_stiffness() / m.replace(nu=0.30).elastic_stiffness(),
-        lambda v: f"{v:.2f}", lambda v: abs(v - 4) < 0.5,
-        "stiffness ratio k(0.49)/k(0.30) = u0(0.30)/u0(0.49) at equal force"))
+    claims.append(
+        _claim(
+            "fig4:magnitude",
+            "the lower Poisson's ratio, the smaller the stress magnitude",
+            "decreasing",
+            models,
+            magnitudes,
+            lambda v: " > ".join(f"{x:.0f}" for x in v) + " Pa",
+            lambda v: bool(np.all(np.diff(v) < 0)),
+            "|sigma_rr(b, 0, 2 h)| for nu = 0.49, 0.45, 0.30 at the same u0",
+        )
+    )
+    claims.append(
+        _claim(
+            "u0:ratio_nu",
+            "u0 changes about four times from nu = 0.30 to 0.49 at the same load [14]",
+            "~4",
+            models,
+            lambda m: (
+                m.replace(nu=0.49).elastic_stiffness() / m.replace(nu=0.30).elastic_stiffness()
+            ),
+            lambda v: f"{v:.2f}",
+            lambda v: abs(v - 4) < 0.5,
+            "stiffness ratio k(0.49)/k(0.30) = u0(0.30)/u0(0.49) at equal force",
+        )
+    )
     return claims

@@ -68,8 +68,16 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
     axes = [fig.add_subplot(gs[0, k]) for k in range(4)]
     for k, ax in enumerate(axes):
         # phi in [-pi/2, pi/2] is the compressive side for a root pushed in +x: sigma_rr <= 0
-        pc = ax.pcolormesh(np.degrees(phi), (r - m.b) * 1e6, s[:, :, k], cmap="Blues_r", vmin=-lim, vmax=0.0,
-                           shading="auto", rasterized=True)
+        pc = ax.pcolormesh(
+            np.degrees(phi),
+            (r - m.b) * 1e6,
+            s[:, :, k],
+            cmap="Blues_r",
+            vmin=-lim,
+            vmax=0.0,
+            shading="auto",
+            rasterized=True,
+        )
         ax.set_title(f"t = {FIG_TIMES_H[k]:g} h")
         ax.set_xlabel("polar angle φ (deg)")
         ax.set_xticks([-90, -45, 0, 45, 90])
@@ -89,17 +97,34 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
             lab = f"{FIG_TIMES_H[k]:g} h, {name}"
             ax1.plot(np.degrees(phi), sb[:, k], STYLE[name], color=colors[k], label=lab)
             ax2.plot((rr - mm.b) * 1e6, sr[:, k], STYLE[name], color=colors[k], label=lab)
-    ax1.set(xlabel="polar angle φ (deg)", ylabel="σ_rr(b, φ, t) (kPa)", title="on the root surface r = b")
-    ax2.set(xlabel="distance from root surface r − b (µm)", ylabel="σ_rr(r, 0, t) (kPa)", title="across the ligament at φ = 0")
+    ax1.set(
+        xlabel="polar angle φ (deg)",
+        ylabel="σ_rr(b, φ, t) (kPa)",
+        title="on the root surface r = b",
+    )
+    ax2.set(
+        xlabel="distance from root surface r − b (µm)",
+        ylabel="σ_rr(r, 0, t) (kPa)",
+        title="across the ligament at φ = 0",
+    )
     ax1.grid(alpha=0.3)
     ax2.grid(alpha=0.3)
-    ax2.legend(fontsize=7, ncol=2, loc="center", title="solid: rigid translation, dashed: as-printed (2.14)",
-               title_fontsize=7)
-    fig.suptitle(f"Fig. 2 — radial stress σ_rr for a 1 N load (u0/h = {U0_1N:g}), ν = {m.nu}, b = {m.b * 1e3:.3f} mm")
+    ax2.legend(
+        fontsize=7,
+        ncol=2,
+        loc="center",
+        title="solid: rigid translation, dashed: as-printed (2.14)",
+        title_fontsize=7,
+    )
+    fig.suptitle(
+        f"Fig. 2 — radial stress σ_rr for a 1 N load (u0/h = {U0_1N:g}), ν = {m.nu}, b = {m.b * 1e3:.3f} mm"
+    )
     paths = save(fig, out, "fig2")
     rows = [
         (float(t[k] / HOUR), float(r[i]), float(phi[j]), float(s[i, j, k] * 1e3))
-        for k in range(len(t)) for i in range(len(r)) for j in range(len(phi))
+        for k in range(len(t))
+        for i in range(len(r))
+        for j in range(len(phi))
     ]
     paths.append(write_csv(out, "fig2", ["t_h", "r_m", "phi_rad", "sigma_rr_Pa"], rows))
     return paths
@@ -115,13 +140,23 @@ def figure3(models: dict[str, Model], out: Path) -> list[Path]:
             continue
         for u0, lab, c in ((U0_1N, "1 N", "C0"), (U0_5N, "5 N", "C3")):
             s = mm.stress(mm.b, 0.0, t, step(mm, u0)).rr
-            ax1.plot(t / HOUR, s / 1e3, STYLE[name], color=c, label=f"u0/h = {u0:g} ({lab}), {name}")
+            ax1.plot(
+                t / HOUR, s / 1e3, STYLE[name], color=c, label=f"u0/h = {u0:g} ({lab}), {name}"
+            )
             ax2.plot(t[1:] / HOUR, s[1:] / s[0], STYLE[name], color=c, label=f"{lab}, {name}")
             header.append(f"sigma_rr_Pa_{lab.replace(' ', '')}_{name}")
             cols.append(s)
-    ax1.set(xlabel="time t (h)", ylabel="σ_rr(b, 0, t) (kPa)", title="radial stress on the root surface at φ = 0")
-    ax2.set(xlabel="time t (h, log scale)", ylabel="σ_rr(t) / σ_rr(0)", xscale="log",
-            title="normalised: all four curves coincide (linear model)")
+    ax1.set(
+        xlabel="time t (h)",
+        ylabel="σ_rr(b, 0, t) (kPa)",
+        title="radial stress on the root surface at φ = 0",
+    )
+    ax2.set(
+        xlabel="time t (h, log scale)",
+        ylabel="σ_rr(t) / σ_rr(0)",
+        xscale="log",
+        title="normalised: all four curves coincide (linear model)",
+    )
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
         ax.axvline(5, color="grey", lw=0.8, ls=":")
@@ -130,7 +165,9 @@ def figure3(models: dict[str, Model], out: Path) -> list[Path]:
     ax2.legend(fontsize=8)
     fig.suptitle("Fig. 3 — stress relaxation for 1 N and 5 N (Rabotnov kernel γ = 0.3, τ = 550 s)")
     paths = save(fig, out, "fig3")
-    paths.append(write_csv(out, "fig3", header, zip(*[list(map(float, c)) for c in cols], strict=True)))
+    paths.append(
+        write_csv(out, "fig3", header, zip(*[list(map(float, c)) for c in cols], strict=True))
+    )
     return paths
 
 
@@ -149,12 +186,24 @@ def figure4(models: dict[str, Model], out: Path) -> list[Path]:
             sr = mm.stress(r, 0.0, t, step(mm)).rr
             sp_ = mm.stress(mm.b, phi, t, step(mm)).rr
             diff = (sr[0] - sr[-1]) / sr[0] * 100
-            ax1.plot((r - mm.b) * 1e6, sr / sr[0], STYLE[name], color=c, label=f"ν = {nu}, {name}: {diff:.2f} %")
+            ax1.plot(
+                (r - mm.b) * 1e6,
+                sr / sr[0],
+                STYLE[name],
+                color=c,
+                label=f"ν = {nu}, {name}: {diff:.2f} %",
+            )
             ax2.plot(np.degrees(phi), sp_ / 1e3, STYLE[name], color=c, label=f"ν = {nu}, {name}")
             rows += [(name, nu, float(ri), 0.0, float(si)) for ri, si in zip(r, sr, strict=True)]
-            rows += [(name, nu, float(mm.b), float(pj), float(sj)) for pj, sj in zip(phi, sp_, strict=True)]
-    ax1.set(xlabel="distance from root surface r − b (µm)", ylabel="σ_rr(r, 0) / σ_rr(b, 0)",
-            title="across the ligament at φ = 0 (legend: inner-to-outer difference)")
+            rows += [
+                (name, nu, float(mm.b), float(pj), float(sj))
+                for pj, sj in zip(phi, sp_, strict=True)
+            ]
+    ax1.set(
+        xlabel="distance from root surface r − b (µm)",
+        ylabel="σ_rr(r, 0) / σ_rr(b, 0)",
+        title="across the ligament at φ = 0 (legend: inner-to-outer difference)",
+    )
     ax2.set(xlabel="polar angle φ (deg)", ylabel="σ_rr(b, φ) (kPa)", title="on the root surface")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)

@@ -9,9 +9,16 @@ from pathlib import Path
 
 def add_parser(sub) -> None:
     p = sub.add_parser("generate", help="regenerate the NumPy evaluators from the derivation")
-    p.add_argument("--spec", action="append", metavar="FILE", help="spec TOML (repeatable); default: the built-in specs")
+    p.add_argument(
+        "--spec",
+        action="append",
+        metavar="FILE",
+        help="spec TOML (repeatable); default: the built-in specs",
+    )
     p.add_argument("--out", metavar="DIR", help="output directory (default: generated/)")
-    p.add_argument("--check", action="store_true", help="never write; exit 1 with a diff when stale")
+    p.add_argument(
+        "--check", action="store_true", help="never write; exit 1 with a diff when stale"
+    )
     p.add_argument("--no-cache", action="store_true", help="ignore the render cache in .cache/")
     p.set_defaults(func=run)
 
@@ -28,9 +35,14 @@ def run(args) -> int:
         diffs = codegen.stale(files, out)
         if diffs:
             sys.stdout.write("".join(diffs))
-            print(f"generated/ is stale ({len(diffs)} file(s)); run `make generate`", file=sys.stderr)
+            print(
+                f"generated/ is stale ({len(diffs)} file(s)); run `make generate`", file=sys.stderr
+            )
             return 1
-        print(f"{out}: up to date ({len(files)} files, {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
+        print(
+            f"{out}: up to date ({len(files)} files, {time.perf_counter() - t0:.1f} s)",
+            file=sys.stderr,
+        )
         return 0
     changed = codegen.write(files, out)
     print(

@@ -43,7 +43,11 @@ ROOT_HEIGHT = 13.0e-3
 #: not print b; this choice is tested against the paper's quoted numbers in the report.
 DEFAULT_B = CREST_RADIUS / math.sqrt(2.0)
 
-_MODULES = {("strain", "rigid"): "paper", ("strain", "as-printed"): "as_printed", ("stress", "rigid"): "plane_stress"}
+_MODULES = {
+    ("strain", "rigid"): "paper",
+    ("strain", "as-printed"): "as_printed",
+    ("stress", "rigid"): "plane_stress",
+}
 
 
 def _finite(name: str, value: Any) -> float:
@@ -131,7 +135,11 @@ class Model:
         for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
         if self.nu >= 0.5 or self.nu <= -1.0:
-            hint = " (nu = 0.5 is incompressible: the model's lambda is infinite; try 0.4999)" if self.nu == 0.5 else ""
+            hint = (
+                " (nu = 0.5 is incompressible: the model's lambda is infinite; try 0.4999)"
+                if self.nu == 0.5
+                else ""
+            )
             raise ValueError(f"nu={self.nu!r} is out of range: need -1 < nu < 0.5{hint}")
         for name in ("E0", "h", "rho", "t0"):
             if getattr(self, name) <= 0:
@@ -139,13 +147,17 @@ class Model:
         if not 0 < self.b < self.b1:
             raise ValueError(f"b={self.b!r}, b1={self.b1!r} are out of range: need 0 < b < b1")
         if not isinstance(self.kernel, Kernel):
-            raise ValueError(f"kernel={self.kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)")
+            raise ValueError(
+                f"kernel={self.kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
+            )
         if self.boundary not in ("rigid", "as-printed"):
             raise ValueError(f"boundary={self.boundary!r} is invalid: need 'rigid' or 'as-printed'")
         if self.plane not in ("strain", "stress"):
             raise ValueError(f"plane={self.plane!r} is invalid: need 'strain' or 'stress'")
         if isinstance(self.orders, bool) or self.orders not in (1, 2):
-            raise ValueError(f"orders={self.orders!r} is out of range: need 1 or 2 (the generated code has 2 eps-terms)")
+            raise ValueError(
+                f"orders={self.orders!r} is out of range: need 1 or 2 (the generated code has 2 eps-terms)"
+            )
         if (self.plane, self.boundary) not in _MODULES:
             raise ValueError(
                 f"plane={self.plane!r} with boundary={self.boundary!r} has no generated module; "
@@ -216,9 +228,13 @@ class Model:
     def stress_time_factor(self, t: ArrayLike, load: Load, **inversion_options: Any) -> np.ndarray:
         """g(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0)."""
         self._check_load(load)
-        return np.asarray(inversion.response(self.kernel, load, self._times(t), **inversion_options), dtype=float)
+        return np.asarray(
+            inversion.response(self.kernel, load, self._times(t), **inversion_options), dtype=float
+        )
 
-    def stress(self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any) -> StressField:
+    def stress(
+        self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any
+    ) -> StressField:
         """Stresses sigma_rr, sigma_phiphi, sigma_rphi, sigma_zz in Pa at (r [m], phi [rad], t [s]).
 
         The arrays broadcast, e.g. ``r[:, None, None], phi[None, :, None], t[None, None, :]``.
@@ -242,7 +258,9 @@ class Model:
             out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
         return StressField(**out)
 
-    def displacement(self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any) -> DisplacementField:
+    def displacement(
+        self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any
+    ) -> DisplacementField:
         """Displacements u_r, u_phi in m at (r [m], phi [rad], t [s]); arrays broadcast."""
         self._check_load(load)
         R = self._radius(r)

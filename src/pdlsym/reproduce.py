@@ -13,9 +13,13 @@ from .model import Model
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("reproduce", help="reproduce the paper's figures and numbers into a directory")
+    p = sub.add_parser(
+        "reproduce", help="reproduce the paper's figures and numbers into a directory"
+    )
     p.add_argument("--out", default="out", help="output directory (default: out/)")
-    p.add_argument("--no-audit", action="store_true", help="skip the symbolic audit (needs SymPy; ~20 s)")
+    p.add_argument(
+        "--no-audit", action="store_true", help="skip the symbolic audit (needs SymPy; ~20 s)"
+    )
     p.set_defaults(func=run)
 
 
@@ -37,14 +41,20 @@ def claims_table(claims: list[Claim], keys: list[str]) -> str:
     rows = []
     for c in claims:
         vals = " | ".join(c.values.get(k, "") for k in keys)
-        rows.append(f"| **{c.label}**: {c.statement} | {c.paper} | {vals} | {c.verdict} | {c.note} |")
+        rows.append(
+            f"| **{c.label}**: {c.statement} | {c.paper} | {vals} | {c.verdict} | {c.note} |"
+        )
     return head + "\n".join(rows) + "\n"
 
 
-def report(models: dict[str, Model], claims: list[Claim], audit_summary: str, elapsed: float) -> str:
+def report(
+    models: dict[str, Model], claims: list[Claim], audit_summary: str, elapsed: float
+) -> str:
     m = models["rigid"]
     keys = list(models)
-    counts = {v: sum(c.verdict == v for c in claims) for v in dict.fromkeys(c.verdict for c in claims)}
+    counts = {
+        v: sum(c.verdict == v for c in claims) for v in dict.fromkeys(c.verdict for c in claims)
+    }
     fit = models.get("as-printed, b fitted")
     lines = [
         "# pdlsym — reproduction of Bosiakov, Mikhasev & Rogosin",
@@ -103,7 +113,8 @@ def _audit(out: Path) -> str:
     bad = [r for r in results if r.status == "mismatch"]
     lines = [
         f"{len(results)} printed items compared with the rederivation: "
-        + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())) + ". Full report: [audit.md](audit.md).",
+        + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+        + ". Full report: [audit.md](audit.md).",
         "",
         "| item | what differs |",
         "|---|---|",

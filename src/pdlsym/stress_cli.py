@@ -21,8 +21,12 @@ HELP_LOAD = (
 
 def add_parser(sub) -> None:
     p = sub.add_parser("stress", help="evaluate stresses at given times, radii and angles")
-    p.add_argument("--t", default="0.25h,1h,2h,5h", help="times, e.g. 0,15min,2h (default: the paper's)")
-    p.add_argument("--r", default="inner,outer", help="radii: inner, outer, or lengths (e.g. 2.8mm)")
+    p.add_argument(
+        "--t", default="0.25h,1h,2h,5h", help="times, e.g. 0,15min,2h (default: the paper's)"
+    )
+    p.add_argument(
+        "--r", default="inner,outer", help="radii: inner, outer, or lengths (e.g. 2.8mm)"
+    )
     p.add_argument("--phi", default="0", help="angles in rad: 0,pi/4,-pi/2 or 45deg")
     p.add_argument("--nu", default=None, help="Poisson's ratio (default 0.49)")
     p.add_argument("--E0", default=None, help="instantaneous modulus (default 680kPa)")
@@ -62,7 +66,9 @@ def build_model(args) -> Model:
     if args.E0 is not None:
         changes["E0"] = parse_quantity(args.E0, "pressure", name="E0")
     b = parse_quantity(args.b, "length", name="b") if args.b else m.b
-    thick = parse_quantity(args.thickness, "length", name="thickness") if args.thickness else m.b1 - m.b
+    thick = (
+        parse_quantity(args.thickness, "length", name="thickness") if args.thickness else m.b1 - m.b
+    )
     changes.update(b=b, b1=b + thick)
     return m.replace(**changes)
 
@@ -73,15 +79,27 @@ def run(args) -> int:
     radii = []
     for item in args.r.split(","):
         s = item.strip()
-        radii.append(model.b if s == "inner" else model.b1 if s == "outer" else parse_quantity(s, "length", name="r"))
+        radii.append(
+            model.b
+            if s == "inner"
+            else model.b1
+            if s == "outer"
+            else parse_quantity(s, "length", name="r")
+        )
     phis = [parse_angle(s) for s in args.phi.split(",") if s.strip()]
     load = parse_load(args.load, model.h)
     R, P, T = np.meshgrid(np.array(radii), np.array(phis), np.array(times), indexing="ij")
     s = model.stress(R, P, T, load)
     rows = [
-        {"t_s": float(T[idx]), "r_m": float(R[idx]), "phi_rad": float(P[idx]) + 0.0,
-         "sigma_rr_Pa": float(s.rr[idx]) + 0.0, "sigma_phiphi_Pa": float(s.pp[idx]) + 0.0,
-         "sigma_rphi_Pa": float(s.rp[idx]) + 0.0, "sigma_zz_Pa": float(s.zz[idx]) + 0.0}
+        {
+            "t_s": float(T[idx]),
+            "r_m": float(R[idx]),
+            "phi_rad": float(P[idx]) + 0.0,
+            "sigma_rr_Pa": float(s.rr[idx]) + 0.0,
+            "sigma_phiphi_Pa": float(s.pp[idx]) + 0.0,
+            "sigma_rphi_Pa": float(s.rp[idx]) + 0.0,
+            "sigma_zz_Pa": float(s.zz[idx]) + 0.0,
+        }
         for idx in np.ndindex(R.shape)
     ]
     if args.format == "json":

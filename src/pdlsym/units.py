@@ -18,10 +18,14 @@ def parse_quantity(text: str, kind: str, *, name: str) -> float:
     """SI value of ``text`` (a number with an optional unit of the given kind)."""
     m = _NUM.match(text)
     if not m:
-        raise ValueError(f"{name}={text!r} is invalid: need a number with an optional unit ({', '.join(UNITS[kind])})")
+        raise ValueError(
+            f"{name}={text!r} is invalid: need a number with an optional unit ({', '.join(UNITS[kind])})"
+        )
     value, unit = float(m.group(1)), m.group(2) or DEFAULT_UNIT[kind]
     if unit not in UNITS[kind]:
-        raise ValueError(f"{name}={text!r} has unknown unit {unit!r}: need one of {', '.join(UNITS[kind])}")
+        raise ValueError(
+            f"{name}={text!r} has unknown unit {unit!r}: need one of {', '.join(UNITS[kind])}"
+        )
     x = value * UNITS[kind][unit]
     if not math.isfinite(x):
         raise ValueError(f"{name}={text!r} is invalid: need a finite number")
@@ -48,7 +52,9 @@ def parse_angle(text: str, *, name: str = "phi") -> float:
     try:
         x = float(s)
     except ValueError:
-        raise ValueError(f"{name}={text!r} is invalid: need radians such as 0, pi/4, -pi/2, 0.3 or 45deg") from None
+        raise ValueError(
+            f"{name}={text!r} is invalid: need radians such as 0, pi/4, -pi/2, 0.3 or 45deg"
+        ) from None
     if not math.isfinite(x):
         raise ValueError(f"{name}={text!r} is invalid: need a finite angle")
     return x
