@@ -88,7 +88,7 @@ class Derivation:
         vals: dict[sp.Symbol, sp.Expr] = {}
         for f in self.fields:
             for s_, e in zip(field_constants(f.order), f.constants, strict=True):
-                vals[s_] = e.subs(vals)
+                vals[s_] = e.xreplace(vals)
         return vals
 
     def displacement_hat(self) -> tuple[sp.Expr, sp.Expr]:
@@ -98,7 +98,7 @@ class Derivation:
             sum(
                 S.eps ** (f.order - 1) * self.time_factors[f.order - 1] * (f.u if i == 0 else f.v)
                 for f in self.fields
-            ).subs(sub)
+            ).xreplace(sub)
             for i in range(2)
         )
 
@@ -110,7 +110,7 @@ class Derivation:
             out[key] = sum(
                 S.eps ** (f.order - 1) * (-S.f * self.time_factors[f.order - 1]) * f.stress[key]
                 for f in self.fields
-            ).subs(sub)
+            ).xreplace(sub)
         return out
 
 

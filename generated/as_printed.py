@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=as_printed harmonic=1 orders=2 plane=strain boundary=as-printed
 # sympy: 1.14.0
-# inputs-sha256: e5314908ed0c6b7591e77562757d8e85bc34031ff3308c581e52a26846f111a7
+# inputs-sha256: 4b76e0d3e98773054e73727ceb4ced60255643218da0ae199c906d8977c0d0a2
 """Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain, boundary conditions "as-printed".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::

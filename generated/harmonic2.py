@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: 0388bd1cadaddb3af195e09fbaf6eb28e8eebd17592f170aedbd462961fbf43c
+# inputs-sha256: c811d4ca7af4ddc8b286659121abe8603b5282949f214c22230a7eafd5e31671
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::

@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=paper harmonic=1 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: bc947041575cc2050b72c0ee8c17270f9768114f9e28638093a39b15e1f4b3fe
+# inputs-sha256: acc3973f70b734bfecb64d7ca4790445f683568a040ea301a858b7edcd711f28
 """Evaluators for the spec ``paper``: harmonic n = 1, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::

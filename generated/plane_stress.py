@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: d41e0b7b79374101a9c988a2128f056e70d3272754f4585111d131085fc654ce
+# inputs-sha256: 3dda4f20c6e9ee85e74e0070e25185c4e2a1cf9549e3b364802b195da816c350
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::

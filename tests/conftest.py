@@ -1,0 +1,146 @@
+"""Session fixtures shared by tests/test_derivation.py and tests/test_codegen.py.
+
+The derivation of one spec takes ~10-15 s, so every expensive symbolic object is computed at
+most once per session and cached here:
+
+* ``derived`` -- ``derived(name)`` is the :class:`Derivation` of the built-in spec ``name``
+  (``derive`` is ``lru_cache``-d as well, so any code calling ``derive`` directly shares it);
+  ``derived.displacement_hat(name)``, ``derived.stress_hat(name)``,
+  ``derived.stress_hat_assembled(name)`` and ``derived.constant_values(name)`` cache the
+  (slow) resolved expressions;
+  ``derived.timings`` records the wall time of each first derivation.
+* ``rendered`` -- ``codegen.render_all(use_cache=False)``: all built-in specs regenerated
+  from the derivation, bypassing the render cache in ``.cache/`` (~1 min on 2 cores).
+
+Measured wall times are printed in the terminal summary (timing belongs to benchmarks; the
+tests never assert on it).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from pdlsym_derivation import symbols as S
+from pdlsym_derivation.pipeline import derive
+from pdlsym_derivation.spec import builtin_specs
+
+TESTS_DIR = Path(__file__).resolve().parent
+if str(TESTS_DIR) not in sys.path:  # for ``independent.annulus``
+    sys.path.insert(0, str(TESTS_DIR))
+
+#: the built-in specs by name (derivation/specs/*.toml)
+SPECS = {s.name: s for s in builtin_specs()}
+
+#: arguments of the Laplace-domain amplitudes, in the order of the generated modules
+HAT_ARGS = (S.r, S.p, S.nu, S.b, S.b1, S.f, S.U0hat, S.U0init, S.eps)
+#: label -> wall time (s), shown in the terminal summary
+TIMINGS: dict[str, float] = {}
+
+
+class DerivationCache:
+    """Lazily derives each built-in spec once and caches the slow resolved expressions."""
+
+    def __init__(self) -> None:
+        self._d: dict = {}
+        self._disp: dict = {}
+        self._stress: dict = {}
+        self._consts: dict = {}
+        self._assembled: dict = {}
+        self._disp_fn: dict = {}
+        self.timings = TIMINGS
+
+    def __call__(self, name: str):
+        if name not in self._d:
+            spec = SPECS[name]
+            before = derive.cache_info().hits
+            t0 = time.perf_counter()
+            d = derive(spec)
+            dt = time.perf_counter() - t0
+            if derive.cache_info().hits == before:  # a real derivation, not an lru hit
+                self.timings[f"derive({name})"] = dt
+            self._d[name] = d
+        return self._d[name]
+
+    def constant_values(self, name: str):
+        if name not in self._consts:
+            self._consts[name] = self(name).constant_values()
+        return self._consts[name]
+
+    def displacement_hat(self, name: str):
+        if name not in self._disp:
+            t0 = time.perf_counter()
+            self._disp[name] = self(name).displacement_hat()
+            self.timings[f"displacement_hat({name})"] = time.perf_counter() - t0
+        return self._disp[name]
+
+    def displacement_hat_mp(self, name: str):
+        """displacement_hat() lambdified for mpmath: f(r, p, nu, b, b1, f, U0hat, U0init, eps)."""
+        if name not in self._disp_fn:
+            import sympy as sp
+
+            self._disp_fn[name] = sp.lambdify(
+                HAT_ARGS, list(self.displacement_hat(name)), modules="mpmath", cse=True
+            )
+        return self._disp_fn[name]
+
+    def stress_hat(self, name: str):
+        """``Derivation.stress_hat()`` itself (~12 s per spec: ``.subs`` of the huge constants)."""
+        if name not in self._stress:
+            t0 = time.perf_counter()
+            self._stress[name] = self(name).stress_hat()
+            self.timings[f"stress_hat({name})"] = time.perf_counter() - t0
+        return self._stress[name]
+
+    def stress_hat_assembled(self, name: str):
+        """The documented assembly of ``stress_hat`` (pipeline module docstring),
+
+        sigma_hat / E0 = sum_k eps^(k-1) (-f T_k) S_k with the constants resolved, built here
+        with ``xreplace`` (milliseconds instead of ~12 s).  Checked against
+        ``Derivation.stress_hat()`` itself for the paper spec in test_codegen.py.
+        """
+        if name not in self._assembled:
+            d = self(name)
+            cv = self.constant_values(name)
+            self._assembled[name] = {
+                key: sum(
+                    S.eps ** (f.order - 1) * (-S.f * d.time_factors[f.order - 1]) * f.stress[key]
+                    for f in d.fields
+                ).xreplace(cv)
+                for key in d.fields[0].stress
+            }
+        return self._assembled[name]
+
+
+@pytest.fixture(scope="session")
+def derived() -> DerivationCache:
+    return DerivationCache()
+
+
+@pytest.fixture(scope="session")
+def spec_names() -> list[str]:
+    return sorted(SPECS)
+
+
+@pytest.fixture(scope="session")
+def rendered() -> dict[str, str]:
+    """{filename: text} of every built-in spec (and __init__.py), rendered without the cache.
+
+    Rendered in worker processes (``jobs=2``); on Linux they are forked and inherit any
+    derivation already cached in this process.
+    """
+    from pdlsym_derivation import codegen
+
+    t0 = time.perf_counter()
+    files = codegen.render_all(use_cache=False)
+    TIMINGS["render_all(use_cache=False)"] = time.perf_counter() - t0
+    return files
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if TIMINGS:
+        terminalreporter.section("pdlsym derivation timings (wall, not asserted)")
+        for label, dt in TIMINGS.items():
+            terminalreporter.write_line(f"{label:45s} {dt:8.2f} s")
