@@ -413,7 +413,7 @@ def test_bad_kernel_parameters(kwargs, fragment) -> None:
         ((5e-3, 0.0, 1.0), r"r=0\.005 m"),
         (("b-", 0.0, 1.0), r"r=0\.00275"),
         ((("b", "b"), (0.0, 1.0, 2.0), 1.0), r"shapes \(2,\), \(3,\)"),
-        (("b", 0.0, "soon"), "t must be real numbers"),
+        (("b", 0.0, "soon"), "t='soon' is not an array of real numbers"),
     ],
 )
 def test_bad_evaluation_input(which, args, fragment) -> None:

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import _validate as _v
 from .kernels import Kernel
 from .loads import Load
 
@@ -61,30 +62,12 @@ _COARSER_BY = 4
 
 
 def _positive_times(t: ArrayLike) -> NDArray[np.float64]:
-    try:
-        x = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"t={t!r} is not an array of real numbers") from None
-    if not np.all(np.isfinite(x)):
-        raise ValueError("t contains non-finite values: need finite t > 0")
-    if np.any(x <= 0):
-        raise ValueError(
-            f"t={float(x.min())!r} is out of range: need t > 0 (contour methods fail at "
-            "t = 0; use the initial-value theorem)"
-        )
-    return x
+    return _v.times(
+        t, strict=True, hint=" (contour methods fail at t = 0; use the initial-value theorem)"
+    )
 
 
-def _nonneg_times(t: ArrayLike) -> NDArray[np.float64]:
-    try:
-        x = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"t={t!r} is not an array of real numbers") from None
-    if not np.all(np.isfinite(x)):
-        raise ValueError("t contains non-finite values: need finite t >= 0")
-    if np.any(x < 0):
-        raise ValueError(f"t={float(x.min())!r} is out of range: need t >= 0")
-    return x
+_nonneg_times = _v.times
 
 
 def _int_param(name: str, value: Any, lo: int) -> int:

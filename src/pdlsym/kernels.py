@@ -23,42 +23,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pymittagleffler import mittag_leffler
 
+from . import _validate as _v
+
 __all__ = ["Kernel", "Rabotnov", "Prony", "Elastic"]
 
 
 # --------------------------------------------------------------------------- helpers
 
 
-def _real(name: str, value: Any) -> float:
-    """Convert a scalar parameter to a finite float or raise a ValueError naming it."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is not a real number") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name}={x!r} is out of range: need a finite value")
-    return x
-
-
-def _as_complex(p: ArrayLike) -> NDArray[np.complex128]:
-    """Cast ``p`` to complex128 (real dtype would give NaN for p**gamma with p < 0)."""
-    z = np.asarray(p, dtype=np.complex128)
-    if not np.all(np.isfinite(z)):
-        raise ValueError("p contains non-finite values: need finite complex p")
-    return z
-
-
-def _as_times(t: ArrayLike) -> NDArray[np.float64]:
-    """Validate times: real, finite and t >= 0."""
-    try:
-        x = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"t={t!r} is not an array of real numbers") from None
-    if not np.all(np.isfinite(x)):
-        raise ValueError("t contains non-finite values: need finite t >= 0")
-    if np.any(x < 0):
-        raise ValueError(f"t={float(x.min())!r} is out of range: need t >= 0")
-    return x
+_real = _v.real
+_as_complex = _v.complex_p
+_as_times = _v.times
 
 
 def _scalar(x: NDArray[Any]) -> Any:
@@ -295,17 +270,7 @@ class Prony(Kernel):
         object.__setattr__(self, "moduli", g)
         object.__setattr__(self, "times", tau)
 
-    @staticmethod
-    def _vector(name: str, value: Any) -> tuple[float, ...]:
-        try:
-            arr = np.asarray(value, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"{name}={value!r} is not a sequence of real numbers") from None
-        if arr.ndim != 1 or arr.size == 0:
-            raise ValueError(f"{name}={value!r} is out of range: need a non-empty 1-D sequence")
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}={value!r} is out of range: need finite values")
-        return tuple(float(v) for v in arr)
+    _vector = staticmethod(_v.vector)
 
     def _arrays(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return np.asarray(self.moduli), np.asarray(self.times)

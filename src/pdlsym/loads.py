@@ -23,35 +23,22 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import _validate as _v
+
 __all__ = ["Load", "Step", "Ramp", "History", "Superposition"]
 
 Piece = tuple[float, float, float]
 
 
-def _real(name: str, value: Any) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is not a real number") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name}={x!r} is out of range: need a finite value")
-    return x
+_real = _v.real
 
 
 def _times(t: ArrayLike) -> NDArray[np.float64]:
-    try:
-        x = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"t={t!r} is not an array of real numbers") from None
-    if not np.all(np.isfinite(x)):
-        raise ValueError("t contains non-finite values: need finite t")
-    return x
+    return _v.array("t", t)
 
 
 def _laplace(p: ArrayLike) -> NDArray[np.complex128]:
-    z = np.asarray(p, dtype=np.complex128)
-    if not np.all(np.isfinite(z)):
-        raise ValueError("p contains non-finite values: need finite complex p")
+    z = _v.complex_p(p)
     if np.any(z == 0):
         raise ValueError("p=0 is out of range: the transform of a held load has a pole at 0")
     return z
@@ -287,17 +274,7 @@ class History(Load):
         object.__setattr__(self, "times", t)
         object.__setattr__(self, "values", v)
 
-    @staticmethod
-    def _vector(name: str, value: Any) -> tuple[float, ...]:
-        try:
-            arr = np.asarray(value, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"{name}={value!r} is not a sequence of real numbers") from None
-        if arr.ndim != 1 or arr.size == 0:
-            raise ValueError(f"{name}={value!r} is out of range: need a non-empty 1-D sequence")
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{name}={value!r} is out of range: need finite values")
-        return tuple(float(x) for x in arr)
+    _vector = staticmethod(_v.vector)
 
     def pieces(self) -> tuple[Piece, ...]:
         t, v = self.times, self.values

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import _validate as _v
 from . import inversion
 from .kernels import Elastic, Kernel, Rabotnov
 from .loads import Load
@@ -50,24 +51,8 @@ _MODULES = {
 }
 
 
-def _finite(name: str, value: Any) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is invalid: need a finite real number") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name}={value!r} is invalid: need a finite real number")
-    return x
-
-
-def _array(name: str, value: ArrayLike) -> np.ndarray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be real numbers, got {value!r}") from None
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} contains non-finite values: need finite numbers")
-    return a
+_finite = _v.real
+_array = _v.array
 
 
 @dataclass(frozen=True)
@@ -198,10 +183,7 @@ class Model:
         return np.clip(a, self.b, self.b1)
 
     def _times(self, t: ArrayLike) -> np.ndarray:
-        a = _array("t", t)
-        if np.any(a < 0):
-            raise ValueError(f"t={float(a.min())!r} s is out of range: need t >= 0")
-        return a
+        return _v.array("t", t, lower=0.0, unit=" s")
 
     def _check_load(self, load: Load) -> None:
         if not isinstance(load, Load):
