@@ -132,6 +132,10 @@ def _windows(ts: NDArray[np.float64], window: float) -> list[tuple[int, int]]:
     return bounds
 
 
+#: above this many (time, node) pairs the per-window loop is faster than one big exp
+_VECTOR_LIMIT = 16384
+
+
 def _hyperbola(
     Fs: Sequence[ComplexFn],
     t: NDArray[np.float64],
@@ -155,17 +159,33 @@ def _hyperbola(
     mu = mu_t0 / ts[[i for i, _ in bounds]]  # one contour per window
     z = mu[:, None] * z_unit  # (windows, n): all nodes in one call of each F
     weights = [_evaluate(F, z) * (mu[:, None] * dz_unit) * (h / math.pi) for F in Fs]
-    outs = [np.empty(ts.size) for _ in Fs]
-    absum = np.empty(ts.size) if want_abs else None
-    for w, (i, j) in enumerate(bounds):
-        e = np.exp(np.outer(ts[i:j], z[w]))
+    win = np.repeat(np.arange(len(bounds)), [j - i for i, j in bounds])
+    # Im(e . wt) via einsum, not BLAS: a threaded zgemv between big exps costs
+    # milliseconds of thread wake-up on a busy machine.
+    if ts.size * n <= _VECTOR_LIMIT:
+        # few times: one exp over (times, nodes), every time with the nodes of its window --
+        # no per-window Python overhead (332 vs 364 us per 100-time call, measured)
+        e = np.exp(ts[:, None] * z[win])
         er, ei = e.real, e.imag
-        for out, wt in zip(outs, weights, strict=True):
-            # Im(e @ wt) via einsum, not BLAS: a threaded zgemv between big exps costs
-            # milliseconds of thread wake-up on a busy machine.
-            out[i:j] = np.einsum("ij,j->i", er, wt[w].imag) + np.einsum("ij,j->i", ei, wt[w].real)
-        if absum is not None:
-            absum[i:j] = np.einsum("ij,j->i", np.abs(e), np.abs(weights[0][w]))
+        outs = [
+            np.einsum("ij,ij->i", er, wt[win].imag) + np.einsum("ij,ij->i", ei, wt[win].real)
+            for wt in weights
+        ]
+        absum = np.einsum("ij,ij->i", np.abs(e), np.abs(weights[0][win])) if want_abs else None
+    else:
+        # many times: per window, without copying the weights for every time (1.2 vs 1.7 us
+        # per time at 2004 times, measured)
+        outs = [np.empty(ts.size) for _ in Fs]
+        absum = np.empty(ts.size) if want_abs else None
+        for w, (i, j) in enumerate(bounds):
+            e = np.exp(np.outer(ts[i:j], z[w]))
+            er, ei = e.real, e.imag
+            for out, wt in zip(outs, weights, strict=True):
+                out[i:j] = np.einsum("ij,j->i", er, wt[w].imag) + np.einsum(
+                    "ij,j->i", ei, wt[w].real
+                )
+            if absum is not None:
+                absum[i:j] = np.einsum("ij,j->i", np.abs(e), np.abs(weights[0][w]))
     res = []
     for out in outs:
         r = np.empty_like(out)
