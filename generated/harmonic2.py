@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: c811d4ca7af4ddc8b286659121abe8603b5282949f214c22230a7eafd5e31671
+# inputs-sha256: ff79c9817bfdfc64c02676274bcb9d2054687d42b5a633033a6d13e4f1f40a3e
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
@@ -117,6 +117,9 @@ def fields(r, nu, b, b1):
     W_1 = sum_k gamma_k phi_k (order 0, (2.12) with the boundary data); W_(k+1) solves
     C W_(k+1) = W_k ((2.11), (2.13): particular solution by undetermined coefficients) plus the
     homogeneous correction that restores zero boundary data.
+
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
+              W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
 
     Returns ``(disp, stress)`` with shapes (ORDERS, 2, *shape) -- (u, v) -- and
     (ORDERS, 4, *shape) -- (rr, pp, rp, zz).
@@ -337,6 +340,8 @@ def fields(r, nu, b, b1):
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
     evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility

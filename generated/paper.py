@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=paper harmonic=1 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: acc3973f70b734bfecb64d7ca4790445f683568a040ea301a858b7edcd711f28
+# inputs-sha256: ec2622b18dda9f182e1979de6bdfb1a743b3cb5c5f5fc60bef1bb517332427fe
 """Evaluators for the spec ``paper``: harmonic n = 1, 2 eps-order(s), plane strain, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
@@ -119,6 +119,9 @@ def fields(r, nu, b, b1):
     W_1 = sum_k gamma_k phi_k (order 0, (2.12) with the boundary data); W_(k+1) solves
     C W_(k+1) = W_k ((2.11), (2.13): particular solution by undetermined coefficients) plus the
     homogeneous correction that restores zero boundary data.
+
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
+              W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
 
     Returns ``(disp, stress)`` with shapes (ORDERS, 2, *shape) -- (u, v) -- and
     (ORDERS, 4, *shape) -- (rr, pp, rp, zz).
@@ -387,6 +390,8 @@ def fields(r, nu, b, b1):
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
     evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility

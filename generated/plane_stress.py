@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: 3dda4f20c6e9ee85e74e0070e25185c4e2a1cf9549e3b364802b195da816c350
+# inputs-sha256: fa2dd5d8ad8c65603ce2866c318f41b8eb252914be941c19f0f82e8fbb68bf3d
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress, boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
@@ -121,6 +121,9 @@ def fields(r, nu, b, b1):
     W_1 = sum_k gamma_k phi_k (order 0, (2.12) with the boundary data); W_(k+1) solves
     C W_(k+1) = W_k ((2.11), (2.13): particular solution by undetermined coefficients) plus the
     homogeneous correction that restores zero boundary data.
+
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
+              W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
 
     Returns ``(disp, stress)`` with shapes (ORDERS, 2, *shape) -- (u, v) -- and
     (ORDERS, 4, *shape) -- (rr, pp, rp, zz).
@@ -371,6 +374,8 @@ def fields(r, nu, b, b1):
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
     evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
     eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
