@@ -109,12 +109,16 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
     )
     ax1.grid(alpha=0.3)
     ax2.grid(alpha=0.3)
-    ax2.legend(
-        fontsize=7,
-        ncol=2,
-        loc="center",
+    # one legend for both line panels, below them, so that it hides no curve
+    handles, labels = ax2.get_legend_handles_labels()
+    fig.legend(
+        handles,
+        labels,
+        loc="outside lower center",
+        ncol=4,
+        fontsize=8,
         title="solid: rigid translation, dashed: as-printed (2.14)",
-        title_fontsize=7,
+        title_fontsize=8,
     )
     fig.suptitle(
         f"Fig. 2 — radial stress σ_rr for a 1 N load (u0/h = {U0_1N:g}), ν = {m.nu}, b = {m.b * 1e3:.3f} mm"
