@@ -111,9 +111,10 @@ CORNERS = [(nu, b, q) for nu in (0.25, 0.49) for b in (0.1, 0.3) for q in (1.02,
 #: ~1e-13 relative), so double precision can reach ~1e-13; 1e-10 is generous
 FIELD_TOL = 1e-10
 FIELD_BUG = (
-    "source bug (reported): the generated closed form cancels catastrophically for thin "
-    "ligaments -- W_2 loses up to ~10 digits (5e-3 relative at nu = 0.49, b1/b = 1.02), "
-    "as_printed W_1 ~4 digits (1e-9), although the fields are well conditioned"
+    "known limitation (open): the generated closed form cancels for thin ligaments -- W_2 "
+    "loses up to ~10 digits (5e-3 relative at nu = 0.49, b1/b = 1.02; its contribution is "
+    "scaled by eps ~ 6e-16 in the paper's model), as_printed W_1 ~4 digits (1e-9), although "
+    "the fields are well conditioned; strict, so a fix turns these into passes"
 )
 KNOWN_INACCURATE = {("as_printed", 1)} | {(n, 2) for n in NAMES}
 
