@@ -346,6 +346,39 @@ def invert(
     return f, err
 
 
+def shifted_pieces(load: Load, flat: NDArray[np.float64]):
+    """Split a load into delayed steps and ramps at the flat times ``flat``.
+
+    Returns ``(jump0, idx, s, jumps, slopes)``: ``jump0[i]`` sums the jumps that start exactly
+    at ``flat[i]`` (they contribute ``R(0+)``), and for every piece and every time after its
+    start, ``idx`` (index into ``flat``), the shifted time ``s > 0`` and the piece's jump and
+    slope -- so one inversion at all shifted times serves every piece, and no delay factor
+    e^{-pT} ever reaches a contour.
+    """
+    jump0 = np.zeros(flat.size)
+    idx_parts, s_parts, j_parts, sl_parts = [], [], [], []
+    for ti, ji, si in load.pieces():
+        s = flat - ti
+        if ji != 0.0:
+            jump0[s == 0.0] += ji
+        pos = np.nonzero(s > 0.0)[0]
+        if pos.size:
+            idx_parts.append(pos)
+            s_parts.append(s[pos])
+            j_parts.append(np.full(pos.size, ji))
+            sl_parts.append(np.full(pos.size, si))
+    if not idx_parts:
+        empty = np.zeros(0)
+        return jump0, np.zeros(0, dtype=np.intp), empty, empty, empty
+    return (
+        jump0,
+        np.concatenate(idx_parts),
+        np.concatenate(s_parts),
+        np.concatenate(j_parts),
+        np.concatenate(sl_parts),
+    )
+
+
 def response(
     kernel: Kernel,
     load: Load,
@@ -408,25 +441,9 @@ def response(
         )
     flat = x.ravel()
     g = np.zeros(flat.size)
-    pieces = load.pieces()
-    # Gather every positive shifted time of every piece so one inversion serves all.
-    idx_parts, s_parts, j_parts, sl_parts = [], [], [], []
-    for ti, ji, si in pieces:
-        s = flat - ti
-        at = s == 0.0
-        if ji != 0.0 and np.any(at):
-            g[at] += ji * kernel.initial  # R(0+) by the initial-value theorem
-        pos = np.nonzero(s > 0.0)[0]
-        if pos.size:
-            idx_parts.append(pos)
-            s_parts.append(s[pos])
-            j_parts.append(np.full(pos.size, ji))
-            sl_parts.append(np.full(pos.size, si))
-    if idx_parts:
-        idx = np.concatenate(idx_parts)
-        s = np.concatenate(s_parts)
-        jumps = np.concatenate(j_parts)
-        slopes = np.concatenate(sl_parts)
+    jump0, idx, s, jumps, slopes = shifted_pieces(load, flat)
+    g += jump0 * kernel.initial  # R(0+) by the initial-value theorem
+    if idx.size:
         need_r, need_i = bool(np.any(jumps != 0.0)), bool(np.any(slopes != 0.0))
         if method == "closed":
             rel = np.asarray(kernel.relaxation(s)) if need_r else np.zeros(s.size)

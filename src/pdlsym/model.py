@@ -276,15 +276,12 @@ class Model:
             k = np.asarray(kernel.K_star(p), dtype=complex)
             return k / (1.0 - k)
 
-        for t_i, _jump, slope in load.pieces():
-            if slope == 0.0:
-                continue
-            dt = T - t_i
-            mask = dt > 0
-            if np.any(mask):
-                q = np.zeros_like(out)
-                q[mask] = np.real(inversion.invert(F, dt[mask], **opts))
-                out = out + slope * self.t0**2 * q
+        _, idx, dt, _, slopes = inversion.shifted_pieces(load, T.ravel())
+        keep = slopes != 0.0
+        if np.any(keep):
+            q = np.real(inversion.invert(F, dt[keep], **opts))
+            flat = np.bincount(idx[keep], weights=slopes[keep] * self.t0**2 * q, minlength=T.size)
+            out = flat.reshape(T.shape)
         return out
 
     def reaction_force(self, t: ArrayLike, load: Load, **inversion_options: Any) -> np.ndarray:

@@ -179,24 +179,10 @@ def rabotnov_response(
     n, w, dl = _options(N, window, delta)
     K = g.size
     out = np.zeros((K, flat.size))
-    idx_parts, s_parts, j_parts, sl_parts = [], [], [], []
-    for ti, ji, si in load.pieces():
-        s = flat - ti
-        at = s == 0.0
-        if ji != 0.0 and np.any(at):
-            out[:, at] += ji * 1.0  # R(0+) = 1 for Rabotnov
-        pos = np.nonzero(s > 0.0)[0]
-        if pos.size:
-            idx_parts.append(pos)
-            s_parts.append(s[pos])
-            j_parts.append(np.full(pos.size, ji))
-            sl_parts.append(np.full(pos.size, si))
-    if not idx_parts:
+    jump0, idx, s, jumps, slopes = inversion.shifted_pieces(load, flat)
+    out += jump0  # R(0+) = 1 for Rabotnov
+    if not idx.size:
         return out
-    idx = np.concatenate(idx_parts)
-    s = np.concatenate(s_parts)
-    jumps = np.concatenate(j_parts)
-    slopes = np.concatenate(sl_parts)
     need_r, need_i = bool(np.any(jumps != 0.0)), bool(np.any(slopes != 0.0))
     hstep, mu_t0, z_unit, dz_unit = _contour(n, w, dl)
     order = np.argsort(s, kind="stable")
