@@ -19,7 +19,7 @@ def ml_reference(alpha: mp.mpf, beta: int, z: mp.mpf, digits: int = 40) -> mp.mp
     """E_{alpha,beta}(z) for real z < 0 by its power series, to ``digits`` digits.
 
     The terms reach ~exp(|z|^(1/alpha)) before the sum cancels down to O(1)
-    (NUMERICS.md), so that many guard digits are added; alpha and z are mpmath numbers.
+    (docs/numerics.md), so that many guard digits are added; alpha and z are mpmath numbers.
     """
     guard = int(float(abs(z)) ** (1 / float(alpha)) / math.log(10)) + 10
     with mp.workdps(digits + guard):

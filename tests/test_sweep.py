@@ -13,7 +13,21 @@ from pdlsym import Model, Prony, Rabotnov, Ramp, Step, Superposition, cli, sweep
 from pdlsym import sweep as sweep_mod
 from pdlsym.inversion import response
 from pdlsym.loads import History
-from pdlsym.sweep import QUANTITIES, rabotnov_response, relax_times, sweep
+from pdlsym.quantities import relaxation_time
+from pdlsym.solution import bind
+from pdlsym.sweep import QUANTITIES, sweep
+from pdlsym.timefactors import time_factors
+
+
+def rabotnov_response(g, tau, rr, load, t):
+    """The core's batched order-0 stress factor for many Rabotnov kernels, in m."""
+    ks = [Rabotnov(*k) for k in zip(g, tau, rr, strict=True)]
+    return time_factors(bind("paper"), ks, load, t, t0=3600.0, h=1.0, orders=1)[0]
+
+
+def relax_times(g, tau, rr, load, horizon):
+    ks = [Rabotnov(*k) for k in zip(g, tau, rr, strict=True)]
+    return relaxation_time(bind("paper"), ks, load, horizon)
 
 xr = pytest.importorskip("xarray")
 distributed = pytest.importorskip("distributed")
@@ -104,7 +118,7 @@ LOADS = {
 
 
 @pytest.mark.parametrize("name", list(LOADS))
-def test_vectorised_time_factor_matches_inversion_response(name):
+def test_batched_time_factor_matches_inversion_response(name):
     rng = np.random.default_rng(7)
     g = rng.uniform(0.1, 1.0, 40)
     tau = np.exp(rng.uniform(0.0, math.log(1e5), 40))

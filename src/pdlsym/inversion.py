@@ -1,6 +1,6 @@
 """Fast numerical inverse Laplace transforms and the hereditary response g(t).
 
-Two double-precision, vectorised contour methods (facts and pitfalls: NUMERICS.md):
+Two double-precision, vectorised contour methods (measured accuracy and pitfalls: ``docs/numerics.md``):
 
 ``"hyperbola"`` (default)
     Weideman & Trefethen (2007), *Parabolic and hyperbolic contours for computing the
@@ -42,7 +42,17 @@ from . import _validate as _v
 from .kernels import Kernel
 from .loads import Load
 
-__all__ = ["invert", "response", "invert_mpmath", "DEFAULT_N", "DEFAULT_M"]
+__all__ = [
+    "Contour",
+    "DEFAULT_DELTA",
+    "DEFAULT_M",
+    "DEFAULT_N",
+    "DEFAULT_WINDOW",
+    "invert",
+    "invert_mpmath",
+    "response",
+    "shifted_pieces",
+]
 
 ComplexFn = Callable[[NDArray[np.complex128]], Any]
 
@@ -51,8 +61,9 @@ ComplexFn = Callable[[NDArray[np.complex128]], Any]
 DEFAULT_N = 40
 #: Fixed-Talbot nodes: M ~ 20 is the double-precision optimum (rounding grows ~e^{0.4M}).
 DEFAULT_M = 20
-_DEFAULT_WINDOW = 10.0
-_DEFAULT_DELTA = 0.25
+#: hyperbola window ratio t_max/t_min (one decade) and strip angle off the negative axis
+DEFAULT_WINDOW = 10.0
+DEFAULT_DELTA = 0.25
 _EPS = float(np.finfo(np.float64).eps)
 # Coarser rule used for the a-posteriori error estimate.
 _COARSER_BY = 4
@@ -134,6 +145,156 @@ def _windows(ts: NDArray[np.float64], window: float) -> list[tuple[int, int]]:
 
 #: above this many (time, node) pairs the per-window loop is faster than one big exp
 _VECTOR_LIMIT = 16384
+#: exps of the per-window path are kept for reuse up to this many (time, node) pairs
+_CACHE_LIMIT = 1 << 22
+
+
+class Contour:
+    """Weideman-Trefethen hyperbola nodes for a set of times: the batched inversion API.
+
+    ``Contour(t)`` designs one hyperbola per window of the sorted times (``N`` nodes each,
+    shared by every time in the window).  Evaluate a transform at :attr:`nodes` -- any number
+    of transforms and parameter sets at once, as leading axes -- and :meth:`apply` returns the
+    inverse at every time.  The exps ``e^{t z}`` are computed once and reused by every call of
+    :meth:`apply`, so inverting ``K`` kernels costs one set of exps plus a matrix product.
+
+    Parameters
+    ----------
+    t : array_like of float
+        Times (any unit; the nodes are in the reciprocal unit), finite and ``> 0``; flattened.
+    N, window, delta
+        As in :func:`invert`.
+
+    Attributes
+    ----------
+    nodes : ndarray of complex, shape (W, N)
+        Node ``j`` of the contour of window ``w`` (upper half plane only: conjugate symmetry).
+    t : ndarray of float, shape (T,)
+        The flattened times, in the order given.
+    """
+
+    def __init__(
+        self,
+        t: ArrayLike,
+        *,
+        N: int | None = None,
+        window: float = DEFAULT_WINDOW,
+        delta: float = DEFAULT_DELTA,
+    ) -> None:
+        x = _positive_times(t).ravel()
+        w, dl = _check_contour_options(window, delta)
+        n = DEFAULT_N if N is None else _int_param("N", N, 8)
+        alpha, h, mu_t0 = _hyperbola_design(n, w, dl)
+        self.t = x
+        self.N = n
+        self._order = np.argsort(x, kind="stable")
+        ts = x[self._order]
+        self._ts = ts
+        self._bounds = _windows(ts, w)
+        u = (np.arange(n) + 0.5) * h  # midpoint rule on u > 0 only (conjugate symmetry)
+        z_unit = 1.0 + np.sin(1j * u - alpha)
+        dz_unit = 1j * np.cos(1j * u - alpha)
+        mu = mu_t0 / ts[[i for i, _ in self._bounds]] if ts.size else np.zeros(0)
+        self.nodes = mu[:, None] * z_unit  # (windows, n)
+        self._weights = mu[:, None] * dz_unit * (h / math.pi)
+        self._win = np.repeat(np.arange(len(self._bounds)), [j - i for i, j in self._bounds])
+        self._small = ts.size * n <= _VECTOR_LIMIT
+        self._exps: Any = None
+
+    def _exp_small(self) -> NDArray[np.complex128]:
+        if self._exps is None:
+            self._exps = np.exp(self._ts[:, None] * self.nodes[self._win])
+        return self._exps
+
+    def _exp_window(self, w: int) -> NDArray[np.complex128]:
+        i, j = self._bounds[w]
+        if self._exps is None:
+            self._exps = {}
+        e = self._exps.get(w)
+        if e is None:
+            e = np.exp(np.outer(self._ts[i:j], self.nodes[w]))
+            if self._ts.size * self.N <= _CACHE_LIMIT:
+                self._exps[w] = e
+        return e
+
+    def _per_time(self, a: NDArray[Any]) -> NDArray[Any]:
+        out = np.empty((self._ts.size, self.N), dtype=a.dtype)
+        out[self._order] = a[self._win]
+        return out
+
+    def nodes_per_time(self) -> NDArray[np.complex128]:
+        """The nodes of each time's window, shape (T, N), in the order of :attr:`t`."""
+        return self._per_time(self.nodes)
+
+    def apply_per_time(self, Fz: ArrayLike) -> NDArray[np.float64]:
+        """Inverse at each time from its own transform: ``Fz[i]`` at :meth:`nodes_per_time`
+        ``[i]`` (shape (T, N)), e.g. a different kernel for every time.  Returns shape (T,)."""
+        F = np.asarray(Fz, dtype=np.complex128)
+        if F.shape != (self._ts.size, self.N):
+            raise ValueError(f"Fz has shape {F.shape}: need ({self._ts.size}, {self.N})")
+        e = np.exp(self.t[:, None] * self.nodes_per_time())
+        return np.einsum("tn,tn->t", e, F * self._per_time(self._weights)).imag
+
+    def apply(self, Fz: ArrayLike, *, want_abs: bool = False) -> Any:
+        """Inverse transform at :attr:`t` from values ``Fz`` on the nodes.
+
+        Parameters
+        ----------
+        Fz : array_like of complex, shape (..., W, N)
+            Transform values at :attr:`nodes`; leading axes (kernels, orders, pieces) are kept.
+        want_abs : bool
+            Also return ``(h/pi) sum |term|`` per time (the scale of the rounding error).
+
+        Returns
+        -------
+        ndarray of float, shape (..., T)
+            (and the absolute sums of the same shape if ``want_abs``).
+        """
+        F = np.asarray(Fz, dtype=np.complex128)
+        if F.shape[-2:] != self.nodes.shape:
+            raise ValueError(
+                f"Fz has shape {F.shape}: need (..., {self.nodes.shape[0]}, {self.nodes.shape[1]})"
+                " (values at Contour.nodes)"
+            )
+        lead = F.shape[:-2]
+        wt = (F * self._weights).reshape(-1, *self.nodes.shape)  # (B, W, N)
+        B, T = wt.shape[0], self._ts.size
+        out = np.empty((B, T))
+        absum = np.empty((B, T)) if want_abs else None
+        # Im(e . wt) via einsum for one transform, BLAS for batches: a threaded matrix product
+        # between big exps costs milliseconds of thread wake-up on a busy machine.
+        if self._small:
+            # few times: one exp over (times, nodes), every time with the nodes of its window
+            # -- no per-window Python overhead
+            e = self._exp_small()
+            ww = wt[:, self._win]  # (B, T, N)
+            out[:] = np.einsum("btn,tn->bt", ww.imag, e.real) + np.einsum(
+                "btn,tn->bt", ww.real, e.imag
+            )
+            if absum is not None:
+                absum[:] = np.einsum("btn,tn->bt", np.abs(ww), np.abs(e))
+        else:
+            # many times: per window, without copying the weights for every time
+            for w, (i, j) in enumerate(self._bounds):
+                e = self._exp_window(w)
+                ww = wt[:, w]  # (B, N)
+                if B == 1:
+                    out[:, i:j] = (
+                        np.einsum("ij,j->i", e.real, ww[0].imag)
+                        + np.einsum("ij,j->i", e.imag, ww[0].real)
+                    )[None]
+                else:
+                    out[:, i:j] = ww.imag @ e.real.T + ww.real @ e.imag.T
+                if absum is not None:
+                    absum[:, i:j] = np.abs(ww) @ np.abs(e).T
+        res = np.empty_like(out)
+        res[:, self._order] = out
+        res = res.reshape(*lead, T)
+        if absum is None:
+            return res
+        a = np.empty_like(absum)
+        a[:, self._order] = absum
+        return res, a.reshape(*lead, T)
 
 
 def _hyperbola(
@@ -149,53 +310,13 @@ def _hyperbola(
     Returns the list of results and, if ``want_abs``, ``(h/pi) sum |term|`` for the first
     transform (the scale of the rounding error).
     """
-    alpha, h, mu_t0 = _hyperbola_design(n, window, delta)
-    order = np.argsort(t, kind="stable")
-    ts = t[order]
-    bounds = _windows(ts, window)
-    u = (np.arange(n) + 0.5) * h  # midpoint rule on u > 0 only (conjugate symmetry)
-    z_unit = 1.0 + np.sin(1j * u - alpha)
-    dz_unit = 1j * np.cos(1j * u - alpha)
-    mu = mu_t0 / ts[[i for i, _ in bounds]]  # one contour per window
-    z = mu[:, None] * z_unit  # (windows, n): all nodes in one call of each F
-    weights = [_evaluate(F, z) * (mu[:, None] * dz_unit) * (h / math.pi) for F in Fs]
-    win = np.repeat(np.arange(len(bounds)), [j - i for i, j in bounds])
-    # Im(e . wt) via einsum, not BLAS: a threaded zgemv between big exps costs
-    # milliseconds of thread wake-up on a busy machine.
-    if ts.size * n <= _VECTOR_LIMIT:
-        # few times: one exp over (times, nodes), every time with the nodes of its window --
-        # no per-window Python overhead (332 vs 364 us per 100-time call, measured)
-        e = np.exp(ts[:, None] * z[win])
-        er, ei = e.real, e.imag
-        outs = [
-            np.einsum("ij,ij->i", er, wt[win].imag) + np.einsum("ij,ij->i", ei, wt[win].real)
-            for wt in weights
-        ]
-        absum = np.einsum("ij,ij->i", np.abs(e), np.abs(weights[0][win])) if want_abs else None
-    else:
-        # many times: per window, without copying the weights for every time (1.2 vs 1.7 us
-        # per time at 2004 times, measured)
-        outs = [np.empty(ts.size) for _ in Fs]
-        absum = np.empty(ts.size) if want_abs else None
-        for w, (i, j) in enumerate(bounds):
-            e = np.exp(np.outer(ts[i:j], z[w]))
-            er, ei = e.real, e.imag
-            for out, wt in zip(outs, weights, strict=True):
-                out[i:j] = np.einsum("ij,j->i", er, wt[w].imag) + np.einsum(
-                    "ij,j->i", ei, wt[w].real
-                )
-            if absum is not None:
-                absum[i:j] = np.einsum("ij,j->i", np.abs(e), np.abs(weights[0][w]))
-    res = []
-    for out in outs:
-        r = np.empty_like(out)
-        r[order] = out
-        res.append(r)
-    if absum is not None:
-        a = np.empty_like(absum)
-        a[order] = absum
-        absum = a
-    return res, absum
+    c = Contour(t, N=n, window=window, delta=delta)
+    z = c.nodes  # (windows, n): all nodes in one call of each F
+    vals = np.stack([_evaluate(F, z) for F in Fs])
+    if want_abs:
+        res, absum = c.apply(vals, want_abs=True)
+        return list(res), absum[0]
+    return list(c.apply(vals)), None
 
 
 # --------------------------------------------------------------------------- Talbot
@@ -264,8 +385,8 @@ def invert(
     method: str = "hyperbola",
     N: int | None = None,
     M: int | None = None,
-    window: float = _DEFAULT_WINDOW,
-    delta: float = _DEFAULT_DELTA,
+    window: float = DEFAULT_WINDOW,
+    delta: float = DEFAULT_DELTA,
     return_error: bool = False,
 ) -> Any:
     """Numerical inverse Laplace transform :math:`f(t) = \\mathcal L^{-1}[F](t)`, t > 0.
@@ -387,8 +508,8 @@ def response(
     method: str = "hyperbola",
     N: int | None = None,
     M: int | None = None,
-    window: float = _DEFAULT_WINDOW,
-    delta: float = _DEFAULT_DELTA,
+    window: float = DEFAULT_WINDOW,
+    delta: float = DEFAULT_DELTA,
 ) -> Any:
     """Hereditary response :math:`g(t) = \\mathcal L^{-1}[(1 - K^*(p))\\,\\hat u_0(p)](t)`.
 

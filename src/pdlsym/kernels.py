@@ -9,13 +9,14 @@ Laplace domain :math:`\\hat R(p) = (1 - K^*(p))/p`. Time is in seconds and ``p``
 
 All transforms are vectorised over complex NumPy arrays and use the principal branch of
 complex powers (cut on the negative real axis), which is what left-going Bromwich contours
-require (see ``/work/shared/NUMERICS.md``).
+require (see ``docs/numerics.md``).
 """
 
 from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,7 +26,15 @@ from pymittagleffler import mittag_leffler
 
 from . import _validate as _v
 
-__all__ = ["Kernel", "Rabotnov", "Prony", "Elastic"]
+__all__ = [
+    "Kernel",
+    "Rabotnov",
+    "Prony",
+    "Elastic",
+    "one_minus_K_star",
+    "one_minus_K_star_rows",
+    "rabotnov_one_minus_K_star",
+]
 
 
 # --------------------------------------------------------------------------- helpers
@@ -190,14 +199,7 @@ class Rabotnov(Kernel):
         return _scalar((1.0 - self.relaxed_ratio) / (1.0 + self._x(z)))
 
     def _one_minus_K_star(self, p: NDArray[np.complex128]) -> NDArray[np.complex128]:
-        x = self._x(p)
-        r = self.relaxed_ratio
-        # (r + x)/(1 + x) avoids 1 - (1 - r)/(1 + x) cancelling at small |x|; for huge |x|
-        # (possibly inf) the subtraction form is exact enough and avoids inf/inf.
-        with np.errstate(invalid="ignore", over="ignore"):
-            small = (r + x) / (1.0 + x)
-            large = 1.0 - (1.0 - r) / (1.0 + x)
-        return np.where(np.abs(x) <= 1.0, small, large)
+        return rabotnov_one_minus_K_star(self.gamma, self.tau, self.relaxed_ratio, p)
 
     def relaxation(self, t: ArrayLike) -> Any:
         """:math:`R(t) = E_\\infty/E_0 + (1 - E_\\infty/E_0)\\,E_\\gamma(-(t/\\tau)^\\gamma)`.
@@ -226,6 +228,84 @@ class Rabotnov(Kernel):
     def relaxed(self) -> float:
         """:math:`R(\\infty) = E_\\infty/E_0`."""
         return self.relaxed_ratio
+
+
+def rabotnov_one_minus_K_star(
+    gamma: ArrayLike, tau: ArrayLike, relaxed_ratio: ArrayLike, p: ArrayLike
+):
+    """Rabotnov :math:`1 - K^*(p) = (r + x)/(1 + x)`, :math:`x = (\\tau p)^\\gamma`, batched.
+
+    ``gamma``, ``tau``, ``relaxed_ratio`` and ``p`` broadcast (e.g. kernel parameters of shape
+    ``(K, 1)`` against nodes of shape ``(n,)``), so many kernels share one ``log p``.  The power
+    is the principal branch, ``exp(gamma (log tau + log p))`` (never ``(p*p)**(gamma/2)``: that
+    moves the branch cut).  ``(r + x)/(1 + x)`` avoids the cancellation of
+    ``1 - (1 - r)/(1 + x)`` at small ``|x|``; for huge ``|x|`` (possibly inf) the subtraction
+    form avoids inf/inf.  No validation: :class:`Rabotnov` validates its parameters.
+    """
+    z = np.asarray(p, dtype=np.complex128)
+    g, ta, r = (np.asarray(a, dtype=np.float64) for a in (gamma, tau, relaxed_ratio))
+    lz = np.log(z)
+    with np.errstate(over="ignore", invalid="ignore"):
+        a = g * (np.log(ta) + lz.real)
+        th = g * lz.imag
+        mag = np.exp(a)
+        x = mag * np.cos(th) + 1j * (mag * np.sin(th))
+        small = (r + x) / (1.0 + x)
+        large = 1.0 - (1.0 - r) / (1.0 + x)
+    return np.where(mag <= 1.0, small, large)
+
+
+def one_minus_K_star(kernels: Kernel | Sequence[Kernel], p: ArrayLike) -> NDArray[np.complex128]:
+    """:math:`1 - K^*(p)` of several kernels at once: shape ``(len(kernels), *p.shape)``.
+
+    The batched form used by the evaluation core (one call for every unique kernel of a
+    parameter study).  Rabotnov kernels are evaluated together with
+    :func:`rabotnov_one_minus_K_star`; other kernels one by one.  ``p`` in 1/s.
+    """
+    ks = (kernels,) if isinstance(kernels, Kernel) else tuple(kernels)
+    for i, k in enumerate(ks):
+        if not isinstance(k, Kernel):
+            raise ValueError(f"kernels[{i}]={k!r} is invalid: need a pdlsym Kernel")
+    z = _as_complex(p)
+    out = np.empty((len(ks), *z.shape), dtype=np.complex128)
+    rab = [i for i, k in enumerate(ks) if isinstance(k, Rabotnov)]
+    if rab:
+        pad = (slice(None),) + (None,) * z.ndim
+        par = np.array([(ks[i].gamma, ks[i].tau, ks[i].relaxed_ratio) for i in rab])
+        out[rab] = rabotnov_one_minus_K_star(par[:, 0][pad], par[:, 1][pad], par[:, 2][pad], z)
+    for i, k in enumerate(ks):
+        if not isinstance(k, Rabotnov):
+            out[i] = k._one_minus_K_star(z)
+    return out
+
+
+def one_minus_K_star_rows(
+    kernels: Sequence[Kernel], owner: ArrayLike, p: ArrayLike
+) -> NDArray[np.complex128]:
+    """:math:`1 - K^*` of kernel ``kernels[owner[i]]`` at the row ``p[i]`` (shape of ``p``).
+
+    For root finding over many kernels, where every kernel has its own nodes.  Rabotnov
+    kernels are gathered into parameter columns (one vectorised call); others by kernel.
+    """
+    ks = tuple(kernels)
+    idx = np.asarray(owner, dtype=np.intp)
+    z = _as_complex(p)
+    out = np.empty(z.shape, dtype=np.complex128)
+    is_rab = np.array([isinstance(k, Rabotnov) for k in ks])
+    rows = is_rab[idx]
+    if np.any(rows):
+        par = np.array(
+            [
+                (k.gamma, k.tau, k.relaxed_ratio) if isinstance(k, Rabotnov) else (1, 1, 0)
+                for k in ks
+            ]
+        )
+        pr = par[idx[rows]].reshape(-1, 3, *([1] * (z.ndim - 1)))
+        out[rows] = rabotnov_one_minus_K_star(pr[:, 0], pr[:, 1], pr[:, 2], z[rows])
+    for k in np.unique(idx[~rows]):
+        m = idx == k
+        out[m] = ks[k]._one_minus_K_star(z[m])
+    return out
 
 
 # --------------------------------------------------------------------------- Prony

@@ -7,7 +7,7 @@ Every load is piecewise linear and is represented by its *pieces*
 a sum of delayed steps (jumps :math:`J_i`) and delayed ramps (slope changes :math:`S_i`).
 The hereditary response is then a sum of shifted step and ramp responses (time-shift
 theorem), so no delay factor :math:`e^{-p t_i}` is ever handed to a contour inversion
-(NUMERICS.md). Loads are right-continuous: ``value(t_i)`` is the value just after ``t_i``.
+(docs/numerics.md). Loads are right-continuous: ``value(t_i)`` is the value just after ``t_i``.
 Loads are causal: ``value(t) = 0`` for ``t < 0``.
 """
 

@@ -1,26 +1,23 @@
-"""``pdlsym.Model``: the paper's ligament model in SI units, evaluated in the time domain.
+"""``pdlsym.Model``: the ligament model in SI units, evaluated in the time domain.
 
-The runtime never touches SymPy: it evaluates the generated modules (``pdlsym_generated``),
-which expose the separated Laplace-domain solution
+The runtime never touches SymPy: a Model is bound to one generated module (a built-in spec, a
+generated module file, or a spec TOML generated on first use -- :mod:`pdlsym.solution`) and
+evaluates the separated Laplace-domain solution
 
     u1*(r, p) = sum_k eps^(k-1) T_k(p) W_k(r),   sigma*(r, p) = E0 sum_k eps^(k-1) G_k(p) S_k(r),
 
-and inverts only the scalar time factors:
-
-* order 0 (k = 1): G_1 = (1 - K*(p)) u0hat(p), whose inverse is the hereditary response
-  g(t) = int_0^t R(t - s) du0(s) (:func:`pdlsym.inversion.response`, fast contour inversion);
-  T_1 = u0hat, so the order-0 displacement is W_1(r) u0(t) exactly;
-* order 1 (k = 2): G_2 = p^2 u0hat - p u0(0+) is the transform of (t0^2) d^2u0/dt^2, which for
-  every load made of steps and ramps is a sum of Dirac impulses at the kinks: its regular part
-  vanishes, so the order-eps stress correction is exactly zero between kinks.  The displacement
-  factor T_2 = G_2/(1 - K*) is, between kinks, sum_i dslope_i * t0^2 * Q(t - t_i) with
-  Q = L^-1[K*/(1 - K*)], which we invert numerically.  Its size is eps ~ 6e-16 relative.
+through the evaluation core: unit fields W_k, S_k from the module, time factors T_k(t), G_k(t)
+from the module's ``time_factors`` inverted on contours (:mod:`pdlsym.timefactors`, which
+states which part -- order 1 in full, the regular part between kinks for orders >= 2 -- is
+evaluated), combined by :mod:`pdlsym.quantities`.  Harmonic, orders, plane, boundary, stress
+components and angular factors come from the module's manifest.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import types
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -28,9 +25,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _validate as _v
-from . import inversion
-from .kernels import Elastic, Kernel, Rabotnov
+from . import quantities, timefactors
+from .kernels import Kernel, Rabotnov
 from .loads import Load
+from .solution import Solution, bind, select
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
 CREST_RADIUS = 3.9e-3
@@ -43,13 +41,6 @@ ROOT_HEIGHT = 13.0e-3
 #: third of the root, whose centre z = h/2 gives b = R / sqrt(2) = 2.7577 mm.  The paper does
 #: not print b; this choice is tested against the paper's quoted numbers in the report.
 DEFAULT_B = CREST_RADIUS / math.sqrt(2.0)
-
-_MODULES = {
-    ("strain", "rigid"): "paper",
-    ("strain", "as-printed"): "as_printed",
-    ("stress", "rigid"): "plane_stress",
-}
-
 
 _finite = _v.real
 _array = _v.array
@@ -75,7 +66,7 @@ class DisplacementField:
 
 @dataclass(frozen=True)
 class Model:
-    """Viscoelastic periodontal ligament around a rigid root translated along x (SI units).
+    """Viscoelastic periodontal ligament around a rigid root (SI units), bound to one spec.
 
     Parameters
     ----------
@@ -91,17 +82,29 @@ class Model:
     rho : float
         Density, kg/m^3 (1.06 g/cm^3).
     t0 : float
-        Characteristic time, s (1 h); enters only through eps.
+        Characteristic time, s (1 h): time is tau = t/t0 in the generated factors, and t0
+        enters eps.
     kernel : Kernel
         Relaxation kernel; default ``Rabotnov(gamma=0.3, tau=550.0)``.
-    boundary : {"rigid", "as-printed"}
-        ``"rigid"``: u_r(b) = u0 cos(phi), u_phi(b) = -u0 sin(phi) (a rigid translation).
-        ``"as-printed"``: the sign of the paper's (2.14) taken literally, v1(b) = +u0, with its
-        last condition read as v1(b1) = 0 -- to reproduce the paper's figures.
-    orders : int
-        Number of eps-terms (1 or 2).
-    plane : {"strain", "stress"}
-        Plane strain (the paper) or plane stress (a model edit; rigid boundary only).
+    spec : str, path or module, optional
+        The generated module to evaluate: a built-in spec name (``"paper"``, ``"as_printed"``,
+        ``"plane_stress"``, ``"harmonic2"``), a generated module file (``.py``), a spec file
+        (``.toml``: generated into the user cache on first use, progress on stderr) or a
+        module.  Default: the built-in first-harmonic spec with ``plane`` and ``boundary``.
+    boundary : {"rigid", "as-printed"}, optional
+        Without ``spec``: selects the built-in module.  ``"rigid"`` (default):
+        u_r(b) = u0 cos(phi), u_phi(b) = -u0 sin(phi) (a rigid translation).  ``"as-printed"``:
+        the sign of the paper's (2.14) taken literally, v1(b) = +u0, with its last condition
+        read as v1(b1) = 0 -- to reproduce the paper's figures.  With ``spec``: read from the
+        module (passing a different value is an error).
+    plane : {"strain", "stress"}, optional
+        Like ``boundary``: plane strain (the paper, default) or plane stress.
+    orders : int, optional
+        Number of eps-terms evaluated, ``1 <= orders <= `` the module's (default: all).
+
+    ``replace(spec=...)`` takes plane, boundary and orders from the new module unless they
+    are given; ``replace(boundary=...)`` or ``replace(plane=...)`` re-selects the built-in
+    module.
     """
 
     E0: float = 680e3
@@ -112,9 +115,11 @@ class Model:
     rho: float = 1060.0
     t0: float = 3600.0
     kernel: Kernel = field(default_factory=Rabotnov)
-    boundary: str = "rigid"
-    orders: int = 2
-    plane: str = "strain"
+    boundary: str | None = None
+    orders: int | None = None
+    plane: str | None = None
+    spec: Any = None
+    _solution: Solution = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
@@ -135,19 +140,39 @@ class Model:
             raise ValueError(
                 f"kernel={self.kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
             )
-        if self.boundary not in ("rigid", "as-printed"):
-            raise ValueError(f"boundary={self.boundary!r} is invalid: need 'rigid' or 'as-printed'")
-        if self.plane not in ("strain", "stress"):
-            raise ValueError(f"plane={self.plane!r} is invalid: need 'strain' or 'stress'")
-        if isinstance(self.orders, bool) or self.orders not in (1, 2):
+        for name, allowed in (
+            ("boundary", ("rigid", "as-printed")),
+            ("plane", ("strain", "stress")),
+        ):
+            v = getattr(self, name)
+            if v is not None and v not in allowed:
+                raise ValueError(
+                    f"{name}={v!r} is invalid: need one of {', '.join(map(repr, allowed))}"
+                )
+        if self.spec is None:
+            spec = select(self.plane or "strain", self.boundary or "rigid")
+        else:
+            spec = self.spec
+        sol = bind(spec)
+        for name in ("plane", "boundary"):
+            v, have = getattr(self, name), getattr(sol, name)
+            if v is not None and v != have:
+                raise ValueError(
+                    f"{name}={v!r} conflicts with spec={sol.source!r}, whose {name} is {have!r}"
+                )
+        o = sol.orders if self.orders is None else self.orders
+        if isinstance(o, bool) or not isinstance(o, int | np.integer) or not 1 <= o <= sol.orders:
             raise ValueError(
-                f"orders={self.orders!r} is out of range: need 1 or 2 (the generated code has 2 eps-terms)"
+                f"orders={self.orders!r} is out of range: need 1 <= orders <= {sol.orders} "
+                f"(spec {sol.name!r} has {sol.orders} eps-terms; generate a spec with more, "
+                "e.g. `pdlsym generate --spec my.toml --out DIR`, and pass Model(spec=...))"
             )
-        if (self.plane, self.boundary) not in _MODULES:
-            raise ValueError(
-                f"plane={self.plane!r} with boundary={self.boundary!r} has no generated module; "
-                f"available: {sorted(_MODULES)}"
-            )
+        object.__setattr__(self, "orders", int(o))
+        object.__setattr__(self, "plane", sol.plane)
+        object.__setattr__(self, "boundary", sol.boundary)
+        keep = spec if isinstance(spec, types.ModuleType) else sol.source
+        object.__setattr__(self, "spec", keep)
+        object.__setattr__(self, "_solution", sol)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -156,20 +181,34 @@ class Model:
         return cls()
 
     def replace(self, **changes: Any) -> Model:
+        """A copy with ``changes`` (validated); see the class docstring for spec/plane/boundary."""
+        if "spec" in changes:
+            for k in ("plane", "boundary", "orders"):
+                changes.setdefault(k, None)
+        elif "plane" in changes or "boundary" in changes:
+            changes["spec"] = None
         return dataclasses.replace(self, **changes)
 
     # ------------------------------------------------------------------ derived numbers
     @property
     def eps(self) -> float:
         """eps = rho h^2 (1+nu)(1-2nu) / (E0 t0^2), the paper's small parameter after (2.4)."""
-        return self.rho * self.h**2 * (1 + self.nu) * (1 - 2 * self.nu) / (self.E0 * self.t0**2)
+        return float(quantities.eps(self.rho, self.h, self.nu, self.E0, self.t0))
+
+    @property
+    def solution(self) -> Solution:
+        """The bound generated module (manifest and evaluators)."""
+        return self._solution
 
     @property
     def generated(self):
         """The generated module this model evaluates."""
-        import pdlsym_generated
+        return self._solution.module
 
-        return pdlsym_generated.load(_MODULES[(self.plane, self.boundary)])
+    @property
+    def harmonic(self) -> int:
+        """Angular harmonic n of the bound spec (u ~ cos n phi, v ~ sin n phi)."""
+        return self._solution.harmonic
 
     # ------------------------------------------------------------------ evaluation helpers
     def _radius(self, r: ArrayLike) -> np.ndarray:
@@ -189,14 +228,29 @@ class Model:
         if not isinstance(load, Load):
             raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History)")
 
-    def _fields(self, r: np.ndarray):
-        g = self.generated
-        return g.fields(r / self.h, self.nu, self.b / self.h, self.b1 / self.h)
+    def _unit_fields(self, r: np.ndarray, orders: int):
+        return self._solution.unit_fields(
+            r / self.h, self.nu, self.b / self.h, self.b1 / self.h, orders
+        )
 
-    def _order0(self, r: np.ndarray):
-        """(W_1, S_1) only: a quarter of the statements of the full ``fields``."""
-        g = self.generated
-        return g.order0_fields(r / self.h, self.nu, self.b / self.h, self.b1 / self.h)
+    def _factors(self, T: np.ndarray, load: Load, kind: str, **opts: Any) -> np.ndarray:
+        """Time factors (orders, *T.shape), trailing orders that vanish identically dropped."""
+        self._check_load(load)
+        X = timefactors.time_factors(
+            self._solution,
+            self.kernel,
+            load,
+            T,
+            t0=self.t0,
+            h=self.h,
+            kind=kind,
+            orders=self.orders,
+            **opts,
+        )[:, 0]
+        k = X.shape[0]
+        while k > 1 and not np.any(X[k - 1]):
+            k -= 1  # e.g. a step: T_k = G_k = 0 for k >= 2
+        return X[:k]
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
@@ -207,12 +261,30 @@ class Model:
             raise ValueError(f"r, phi, t have shapes {shapes} that do not broadcast") from None
 
     # ------------------------------------------------------------------ results
-    def stress_time_factor(self, t: ArrayLike, load: Load, **inversion_options: Any) -> np.ndarray:
-        """g(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0)."""
+    def time_factors(
+        self, t: ArrayLike, load: Load, kind: str = "stress", **inversion_options: Any
+    ) -> np.ndarray:
+        """Dimensionless time factors G_k(t) (``kind="stress"``) or T_k(t) of every order.
+
+        Shape (orders, *t.shape); sigma = E0 sum_k eps^(k-1) G_k S_k and
+        u = h sum_k eps^(k-1) T_k W_k.  See :mod:`pdlsym.timefactors` for what is evaluated.
+        """
         self._check_load(load)
-        return np.asarray(
-            inversion.response(self.kernel, load, self._times(t), **inversion_options), dtype=float
-        )
+        return timefactors.time_factors(
+            self._solution,
+            self.kernel,
+            load,
+            self._times(t),
+            t0=self.t0,
+            h=self.h,
+            kind=kind,
+            orders=self.orders,
+            **inversion_options,
+        )[:, 0]
+
+    def stress_time_factor(self, t: ArrayLike, load: Load, **inversion_options: Any) -> np.ndarray:
+        """g(t) = h G_1(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0)."""
+        return self.h * self.time_factors(t, load, "stress", **inversion_options)[0]
 
     def stress(
         self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any
@@ -220,85 +292,63 @@ class Model:
         """Stresses sigma_rr, sigma_phiphi, sigma_rphi, sigma_zz in Pa at (r [m], phi [rad], t [s]).
 
         The arrays broadcast, e.g. ``r[:, None, None], phi[None, :, None], t[None, None, :]``.
-        Fields are evaluated on r's own shape and the time factor on t's, then multiplied.
-        t = 0 gives the instantaneous elastic response.  The order-eps correction of the stress
-        is zero between the kinks of the load (see the module docstring).
+        Fields are evaluated on r's own shape and the time factors on t's, then multiplied.
+        t = 0 gives the instantaneous elastic response.  All ``orders`` eps-terms are summed;
+        the order-eps stress factor is a sum of impulses at the kinks of the load, so its
+        regular part vanishes between kinks (see :mod:`pdlsym.timefactors`).
         """
         R = self._radius(r)
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
-        _, S1 = self._order0(R)
-        g = self.stress_time_factor(T, load, **inversion_options) / self.h
-        n = self.generated.HARMONIC
-        c, s = np.cos(n * P), np.sin(n * P)
-        amp = self.E0 * g
+        G = self._factors(T, load, "stress", **inversion_options)
+        _, S = self._unit_fields(R, G.shape[0])
+        sol = self._solution
         out = {}
-        for i, key in enumerate(("rr", "pp", "rp", "zz")):
-            ang = s if key == "rp" else c
-            val = (S1[i] * amp) * ang  # r x t first: the smaller product
+        for i, key in enumerate(sol.components):
+            val = quantities.field_sum(self.E0, self.eps, S[:, i], G) * sol.angular_factor(key, P)
             out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
         return StressField(**out)
 
     def displacement(
         self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any
     ) -> DisplacementField:
-        """Displacements u_r, u_phi in m at (r [m], phi [rad], t [s]); arrays broadcast."""
+        """Displacements u_r, u_phi in m at (r [m], phi [rad], t [s]); arrays broadcast.
+
+        Order 1 is W_1(r) u0(t) exactly; orders >= 2 add the regular part of the order-eps
+        factors (nonzero between the kinks of ramps and histories; zero for steps).
+        """
         self._check_load(load)
         R = self._radius(r)
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
-        W1, _ = self._order0(R)
-        n = self.generated.HARMONIC
-        u0t = np.asarray(load.value(T), dtype=float)
-        U = W1[0] * u0t
-        V = W1[1] * u0t
-        if self.orders >= 2:
-            corr = self._order2_displacement_factor(T, load, **inversion_options)
-            if np.any(corr != 0):
-                W, _ = self._fields(R)
-                U = U + self.eps * W[1, 0] * corr
-                V = V + self.eps * W[1, 1] * corr
+        X = self._factors(T, load, "displacement", **inversion_options)
+        W, _ = self._unit_fields(R, X.shape[0])
+        sol = self._solution
+        U = quantities.field_sum(self.h, self.eps, W[:, 0], X) * sol.angular_factor("u", P)
+        V = quantities.field_sum(self.h, self.eps, W[:, 1], X) * sol.angular_factor("v", P)
         return DisplacementField(
-            ur=np.broadcast_to(U * np.cos(n * P), shape).copy(),
-            uphi=np.broadcast_to(V * np.sin(n * P), shape).copy(),
+            ur=np.broadcast_to(U, shape).copy(), uphi=np.broadcast_to(V, shape).copy()
         )
-
-    def _order2_displacement_factor(self, T: np.ndarray, load: Load, **opts: Any) -> np.ndarray:
-        """Regular part of L^-1[T_2] in m: sum_i dslope_i t0^2 Q(t - t_i), Q = L^-1[K*/(1-K*)]."""
-        out = np.zeros_like(T, dtype=float)
-        if isinstance(self.kernel, Elastic):
-            return out
-        kernel = self.kernel
-
-        def F(p):
-            k = np.asarray(kernel.K_star(p), dtype=complex)
-            return k / (1.0 - k)
-
-        _, idx, dt, _, slopes = inversion.shifted_pieces(load, T.ravel())
-        keep = slopes != 0.0
-        if np.any(keep):
-            q = np.real(inversion.invert(F, dt[keep], **opts))
-            flat = np.bincount(idx[keep], weights=slopes[keep] * self.t0**2 * q, minlength=T.size)
-            out = flat.reshape(T.shape)
-        return out
 
     def reaction_force(self, t: ArrayLike, load: Load, **inversion_options: Any) -> np.ndarray:
         """x-force per unit root height (N/m) that the ligament exerts on the root.
 
         F_x = int_0^{2 pi} (sigma_rr cos(phi) - sigma_rphi sin(phi)) b dphi = pi b (A_rr - A_rphi)
-        for sigma_rr = A_rr cos(phi), sigma_rphi = A_rphi sin(phi) at r = b (first harmonic).
-        Negative for a root pushed in +x: the ligament pulls it back.
+        for sigma_rr = A_rr cos(phi), sigma_rphi = A_rphi sin(phi) at r = b (first harmonic;
+        :func:`pdlsym.quantities.reaction_force_factor`).  Negative for a root pushed in +x:
+        the ligament pulls it back.
         """
-        if self.generated.HARMONIC != 1:
-            raise ValueError("reaction_force needs the first harmonic (n = 1)")
         T = self._times(t)
-        _, S = self._order0(np.asarray(self.b))
-        g = self.stress_time_factor(T, load, **inversion_options) / self.h
-        return np.pi * self.b * self.E0 * (S[0] - S[2]) * g
+        quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
+        G = self._factors(T, load, "stress", **inversion_options)
+        _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
+        F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
+        return quantities.field_sum(self.E0, self.eps, F, G)
 
     def elastic_stiffness(self) -> float:
         """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2."""
-        _, S = self._order0(np.asarray(self.b))
-        return float(abs(np.pi * self.b * self.E0 * (S[0] - S[2]) / self.h))
+        _, S = self._unit_fields(np.asarray(self.b), 1)
+        F = quantities.reaction_force_factor(self._solution, self.b, S[0])
+        return float(abs(self.E0 * F / self.h))

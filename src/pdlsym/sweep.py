@@ -5,13 +5,11 @@
 >>> ds["srr_inner_peak"].dims
 ('nu', 'E0', 't')
 
-How it is fast: the order-0 stress separates, sigma(r, phi, t) = E0 S_1(r; nu, b, b1) g(t)/h cos(phi),
-so a chunk of parameter points costs one call of the generated ``fields`` on arrays of
-(nu, b/h, b1/h) plus one contour inversion of the time factor g per *unique* kernel
-(gamma, tau, relaxed_ratio).  The inversion (:func:`rabotnov_response`) evaluates the Rabotnov
-transform for all unique kernels at once on the hyperbola nodes that
-:func:`pdlsym.inversion.response` would use (same contour design and windows), so the exps
-``e^{t z}`` are shared by all kernels and the quadrature is one matrix product.
+How it is fast: the solution separates, sigma(r, phi, t) = E0 sum_k eps^(k-1) S_k(r; nu, b, b1)
+G_k(t) cos(phi), so a chunk of parameter points costs one call of the generated fields on arrays
+of (nu, b/h, b1/h) plus one contour inversion of the time factors per *unique* kernel, all
+kernels on one set of nodes -- the evaluation core (:mod:`pdlsym.quantities`,
+:mod:`pdlsym.timefactors`) that :class:`pdlsym.Model` uses too.
 
 Parameters that can be swept (SI units): ``nu``, ``E0`` (Pa), ``b``, ``b1`` or ``thickness``
 (= b1 - b), ``h`` (m), ``gamma``, ``tau`` (s), ``relaxed_ratio`` (Rabotnov kernel; needs a
@@ -40,15 +38,15 @@ import os
 import sys
 import time
 import uuid
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from . import inversion
+from . import inversion, quantities
 from .kernels import Rabotnov
 from .loads import Load, Step
 from .model import Model
@@ -58,8 +56,6 @@ __all__ = [
     "DEFAULT_U0_PER_H",
     "PARAMETERS",
     "QUANTITIES",
-    "rabotnov_response",
-    "relax_times",
     "sweep",
 ]
 
@@ -76,21 +72,9 @@ PARAMETERS: dict[str, tuple[str, str]] = {
     "relaxed_ratio": ("1", "relaxed-to-instantaneous modulus ratio E_inf/E0"),
     "u0": ("m", "load amplitude"),
 }
-#: quantity -> (units, description, has a time dimension)
+#: quantity -> (units, description, has a time dimension), from :data:`pdlsym.quantities.QUANTITIES`
 QUANTITIES: dict[str, tuple[str, str, bool]] = {
-    "srr_inner_peak": ("Pa", "sigma_rr(b, 0, t)", True),
-    "srr_outer": ("Pa", "sigma_rr(b1, 0, t)", True),
-    "inner_outer_diff": (
-        "1",
-        "(sigma_rr(b, 0, t) - sigma_rr(b1, 0, t)) / sigma_rr(b, 0, t)",
-        True,
-    ),
-    "reaction_force": ("N/m", "x-force per unit root height exerted on the root", True),
-    "relax_time": (
-        "s",
-        "first time |sigma_rr(b, 0, t)| < threshold * |sigma_rr(b, 0, 0)| (NaN: not within max(t))",
-        False,
-    ),
+    k: (q.units, q.description, q.timed) for k, q in quantities.QUANTITIES.items()
 }
 #: parameter points per chunk
 DEFAULT_CHUNK_SIZE = 10_000
@@ -101,240 +85,6 @@ _KERNEL_PARAMS = ("gamma", "tau", "relaxed_ratio")
 _FORMAT = "pdlsym-sweep/1"
 # kernel-batch size for the vectorised inversion: kernels x nodes per batch
 _BATCH_NODES = 1 << 19
-# relax_time: bracketing grid below the horizon (decades, points per decade)
-_RELAX_DECADES, _RELAX_PER_DECADE = 9, 8
-
-
-# =========================================================================== time factors
-
-
-def _one_minus_k(gamma, tau, rr, z: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """Rabotnov 1 - K*(z) = (r + x)/(1 + x), x = (tau z)^gamma, for broadcast parameter arrays.
-
-    Same formula and branch as :meth:`pdlsym.kernels.Rabotnov._one_minus_K_star`; the power is
-    exp(gamma (log tau + log z)) so log z is computed once for all kernels.
-    """
-    lz = np.log(z)
-    with np.errstate(over="ignore", invalid="ignore"):
-        a = gamma * (np.log(tau) + lz.real)
-        th = gamma * lz.imag
-        mag = np.exp(a)
-        x = np.empty(np.broadcast_shapes(a.shape, th.shape), dtype=np.complex128)
-        x.real = mag * np.cos(th)
-        x.imag = mag * np.sin(th)
-        small = (rr + x) / (1.0 + x)
-        large = 1.0 - (1.0 - rr) / (1.0 + x)
-    return np.where(np.abs(x) <= 1.0, small, large)
-
-
-def _kernel_arrays(gamma: ArrayLike, tau: ArrayLike, relaxed_ratio: ArrayLike):
-    arrs = [np.asarray(x, dtype=float) for x in (gamma, tau, relaxed_ratio)]
-    g, ta, r = (a.ravel() for a in np.broadcast_arrays(*(np.atleast_1d(a) for a in arrs)))
-    if not (np.all(np.isfinite(g)) and np.all(np.isfinite(ta)) and np.all(np.isfinite(r))):
-        raise ValueError("gamma, tau, relaxed_ratio must be finite")
-    if np.any(g <= 0) or np.any(g > 1):
-        raise ValueError("gamma is out of range: need 0 < gamma <= 1")
-    if np.any(ta <= 0):
-        raise ValueError("tau is out of range: need tau > 0")
-    if np.any(r < 0) or np.any(r >= 1):
-        raise ValueError("relaxed_ratio is out of range: need 0 <= relaxed_ratio < 1")
-    return g, ta, r
-
-
-def _contour(n: int, window: float, delta: float):
-    alpha, hstep, mu_t0 = inversion._hyperbola_design(n, window, delta)
-    u = (np.arange(n) + 0.5) * hstep
-    z_unit = 1.0 + np.sin(1j * u - alpha)
-    dz_unit = 1j * np.cos(1j * u - alpha)
-    return hstep, mu_t0, z_unit, dz_unit
-
-
-def _options(N, window, delta) -> tuple[int, float, float]:
-    n = inversion.DEFAULT_N if N is None else inversion._int_param("N", N, 8)
-    w, dl = inversion._check_contour_options(window, delta)
-    return n, w, dl
-
-
-def rabotnov_response(
-    gamma: ArrayLike,
-    tau: ArrayLike,
-    relaxed_ratio: ArrayLike,
-    load: Load,
-    t: ArrayLike,
-    *,
-    N: int | None = None,
-    window: float = inversion._DEFAULT_WINDOW,
-    delta: float = inversion._DEFAULT_DELTA,
-) -> NDArray[np.float64]:
-    """:func:`pdlsym.inversion.response` for many Rabotnov kernels at once.
-
-    ``gamma``, ``tau``, ``relaxed_ratio`` broadcast to K kernels; returns g of shape
-    ``(K, t.size)`` (m, for a load in m).  Uses the same hyperbola design, windows and node
-    count as ``response(Rabotnov(...), load, t)`` (agreement ~1e-15 relative).
-    """
-    if not isinstance(load, Load):
-        raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History)")
-    g, ta, r = _kernel_arrays(gamma, tau, relaxed_ratio)
-    flat = inversion._nonneg_times(t).ravel()
-    n, w, dl = _options(N, window, delta)
-    K = g.size
-    out = np.zeros((K, flat.size))
-    jump0, idx, s, jumps, slopes = inversion.shifted_pieces(load, flat)
-    out += jump0  # R(0+) = 1 for Rabotnov
-    if not idx.size:
-        return out
-    need_r, need_i = bool(np.any(jumps != 0.0)), bool(np.any(slopes != 0.0))
-    hstep, mu_t0, z_unit, dz_unit = _contour(n, w, dl)
-    order = np.argsort(s, kind="stable")
-    ts = s[order]
-    bounds = inversion._windows(ts, w)
-    mu = mu_t0 / ts[[i for i, _ in bounds]]
-    z = mu[:, None] * z_unit  # (windows, n), as in inversion._hyperbola
-    dzw = mu[:, None] * dz_unit
-    exps = []
-    for k, (i, j) in enumerate(bounds):
-        e = np.exp(np.outer(ts[i:j], z[k]))
-        exps.append((np.ascontiguousarray(e.real.T), np.ascontiguousarray(e.imag.T)))
-    rel = np.zeros((K, s.size))
-    integ = np.zeros((K, s.size))
-    step = max(1, _BATCH_NODES // z.size)
-    for k0 in range(0, K, step):
-        sl = slice(k0, min(K, k0 + step))
-        rhat = _one_minus_k(g[sl, None, None], ta[sl, None, None], r[sl, None, None], z) / z
-        for res, need, divide in ((rel, need_r, False), (integ, need_i, True)):
-            if not need:
-                continue
-            F = rhat / z if divide else rhat  # (1 - K*)/p resp. (1 - K*)/p^2
-            wt = F * dzw * (hstep / math.pi)
-            for k, (i, j) in enumerate(bounds):
-                er, ei = exps[k]
-                res[sl, order[i:j]] = wt[:, k].imag @ er + wt[:, k].real @ ei
-    contrib = jumps * rel + slopes * integ
-    acc = np.zeros((flat.size, K))
-    np.add.at(acc, idx, contrib.T)
-    out += acc.T
-    return out
-
-
-def _rabotnov_at(g, ta, r, load: Load, tk, n: int, w: float, dl: float) -> NDArray[np.float64]:
-    """g(t_k) of kernel k for one time per kernel (each on its own contour), shape (K,)."""
-    hstep, mu_t0, z_unit, dz_unit = _contour(n, w, dl)
-    out = np.zeros(tk.size)
-    for ti, ji, si in load.pieces():
-        s = tk - ti
-        at = s == 0.0
-        if ji != 0.0:
-            out[at] += ji
-        pos = np.nonzero(s > 0.0)[0]
-        if not pos.size:
-            continue
-        sp = s[pos]
-        mu = mu_t0 / sp
-        z = mu[:, None] * z_unit
-        rhat = _one_minus_k(g[pos, None], ta[pos, None], r[pos, None], z) / z
-        e = np.exp(sp[:, None] * z)
-        dzw = mu[:, None] * dz_unit * (hstep / math.pi)
-        val = np.zeros(sp.size)
-        if ji != 0.0:
-            wt = rhat * dzw
-            val += ji * np.sum(e.real * wt.imag + e.imag * wt.real, axis=1)
-        if si != 0.0:
-            wt = rhat / z * dzw
-            val += si * np.sum(e.real * wt.imag + e.imag * wt.real, axis=1)
-        out[pos] += val
-    return out
-
-
-def _illinois(f: Callable, lo, hi, flo, fhi, rtol: float = 1e-13, maxiter: int = 200):
-    """Vectorised Illinois (modified regula falsi) for f(active, x) with flo > 0 > fhi."""
-    lo, hi, flo, fhi = (np.array(a, dtype=float) for a in (lo, hi, flo, fhi))
-    x = hi.copy()
-    side = np.zeros(lo.size, dtype=int)
-    active = np.arange(lo.size)
-    for _ in range(maxiter):
-        if not active.size:
-            break
-        a, b, fa, fb = lo[active], hi[active], flo[active], fhi[active]
-        c = b - fb * (b - a) / (fb - fa)
-        bad = ~((c > a) & (c < b))
-        c[bad] = 0.5 * (a[bad] + b[bad])
-        fc = np.asarray(f(active, c), dtype=float)
-        x[active] = c
-        neg, pos = fc < 0, fc > 0
-        ia, ib = active[pos], active[neg]
-        # new point on the positive side: lo moves; if it moved last time too, halve f(hi)
-        lo[ia], flo[ia] = c[pos], fc[pos]
-        fhi[ia[side[ia] == 1]] *= 0.5
-        side[ia] = 1
-        hi[ib], fhi[ib] = c[neg], fc[neg]
-        flo[ib[side[ib] == -1]] *= 0.5
-        side[ib] = -1
-        done = ~(neg | pos) | (hi[active] - lo[active] <= rtol * hi[active])
-        active = active[~done]
-    return x
-
-
-def relax_times(
-    gamma: ArrayLike,
-    tau: ArrayLike,
-    relaxed_ratio: ArrayLike,
-    load: Load,
-    horizon: float,
-    threshold: float = 0.1,
-    *,
-    N: int | None = None,
-    window: float = inversion._DEFAULT_WINDOW,
-    delta: float = inversion._DEFAULT_DELTA,
-) -> NDArray[np.float64]:
-    """First t in (0, horizon] with |g(t)| < threshold |g(0+)| for each Rabotnov kernel (s).
-
-    The crossing is bracketed on a log grid (8 points per decade over 9 decades below the
-    horizon, and [0, first point]), then refined by vectorised Illinois iteration on the
-    inverted time factor to ~1e-13 relative.  NaN where no grid point is below the threshold
-    (a dip between grid points that recovers before the next one is missed).
-    """
-    g, ta, r = _kernel_arrays(gamma, tau, relaxed_ratio)
-    n, w, dl = _options(N, window, delta)
-    g0 = _initial_value(load)
-    if g0 == 0.0:
-        raise ValueError(
-            f"relax_time needs a load with a jump at t = 0: sigma_rr(b, 0, 0) = 0 for load={load!r}"
-        )
-    horizon = float(horizon)
-    if not (math.isfinite(horizon) and horizon > 0):
-        raise ValueError(f"horizon={horizon!r} is out of range: need max(t) > 0")
-    grid = horizon * np.logspace(-_RELAX_DECADES, 0.0, _RELAX_DECADES * _RELAX_PER_DECADE + 1)
-    grid[-1] = horizon
-    K = g.size
-    out = np.full(K, np.nan)
-    step = max(1, 20_000 // grid.size)
-    for k0 in range(0, K, step):
-        sl = slice(k0, min(K, k0 + step))
-        gs, ts_, rs = g[sl], ta[sl], r[sl]
-        fgrid = np.abs(rabotnov_response(gs, ts_, rs, load, grid, N=n, window=w, delta=dl) / g0)
-        fgrid -= threshold
-        below = fgrid < 0.0
-        has = np.nonzero(below.any(axis=1))[0]
-        if not has.size:
-            continue
-        first = np.argmax(below[has], axis=1)
-        lo = np.where(first > 0, grid[np.maximum(first - 1, 0)], 0.0)
-        flo = np.where(first > 0, fgrid[has, np.maximum(first - 1, 0)], 1.0 - threshold)
-        hi = grid[first]
-        fhi = fgrid[has, first]
-        kg, kt, kr = gs[has], ts_[has], rs[has]
-
-        def f(active, x, kg=kg, kt=kt, kr=kr):
-            v = _rabotnov_at(kg[active], kt[active], kr[active], load, x, n, w, dl)
-            return np.abs(v / g0) - threshold
-
-        out[np.arange(sl.start, sl.stop)[has]] = _illinois(f, lo, hi, flo, fhi)
-    return out
-
-
-def _initial_value(load: Load) -> float:
-    """u0(0+): the sum of the jumps at t = 0 (g(0+) for R(0+) = 1)."""
-    return math.fsum(j for ti, j, _ in load.pieces() if ti == 0.0)
 
 
 # =========================================================================== study definition
@@ -499,7 +249,9 @@ def _build_study(quantity, params, t, load, base, samples, seed, chunk_size, thr
         if amplitude == 0.0:
             raise ValueError(f"u0 cannot scale load={load!r}: its held value is 0")
     if quantity == "relax_time":
-        if _initial_value(Step(1.0) if load is None else load) == 0.0:
+        if not any(
+            j != 0.0 for ti, j, _ in (Step(1.0) if load is None else load).pieces() if ti == 0.0
+        ):
             raise ValueError(
                 f"relax_time needs a load with a jump at t = 0 (sigma_rr(b, 0, 0) = 0 for {load!r})"
             )
@@ -618,7 +370,7 @@ def _study_hash(study: _Study) -> str:
     feed(study.values if study.values is not None else "-", study.ranges, study.seed)
     feed(study.t, repr(study.base), study.load.pieces() if study.load else "default")
     feed(study.amplitude, study.threshold, study.chunk_size)
-    feed(inversion.DEFAULT_N, inversion._DEFAULT_WINDOW, inversion._DEFAULT_DELTA)
+    feed(inversion.DEFAULT_N, inversion.DEFAULT_WINDOW, inversion.DEFAULT_DELTA)
     src = (
         Path(gen.__file__).read_bytes()
         if getattr(gen, "__file__", None)
@@ -638,6 +390,7 @@ def _compute_chunk(study: _Study, i: int) -> np.ndarray:
 
 
 def _evaluate(study: _Study, P: Mapping[str, np.ndarray], n: int) -> np.ndarray:
+    """The chunk's parameter columns, evaluated by the core (:func:`pdlsym.quantities.evaluate`)."""
     base = study.base
 
     def col(name: str, default: float) -> np.ndarray:
@@ -655,11 +408,8 @@ def _evaluate(study: _Study, P: Mapping[str, np.ndarray], n: int) -> np.ndarray:
         amp = col("u0", 0.0) if "u0" in P else DEFAULT_U0_PER_H * h
     else:
         amp = col("u0", 0.0) / study.amplitude if "u0" in P else np.ones(n)
-    q = study.quantity
-    T = study.t
-
     kernel = base.kernel
-    if isinstance(kernel, Rabotnov):
+    if isinstance(kernel, Rabotnov) and any(k in P for k in _KERNEL_PARAMS):
         kp = np.column_stack(
             [
                 col("gamma", kernel.gamma),
@@ -668,61 +418,26 @@ def _evaluate(study: _Study, P: Mapping[str, np.ndarray], n: int) -> np.ndarray:
             ]
         )
         uniq, inv = np.unique(kp, axis=0, return_inverse=True)
-        inv = inv.ravel()
-        if q == "relax_time":
-            rt = relax_times(
-                uniq[:, 0], uniq[:, 1], uniq[:, 2], study.load_ref, T.max(), study.threshold
-            )
-            out = rt[inv]
-            out[amp == 0.0] = np.nan
-            return out
-        G = rabotnov_response(uniq[:, 0], uniq[:, 1], uniq[:, 2], study.load_ref, T)[inv]
+        kernels = tuple(Rabotnov(*row) for row in uniq)
+        index = inv.ravel()
     else:
-        if q == "relax_time":
-            rt = _relax_time_generic(kernel, study.load_ref, T.max(), study.threshold)
-            out = np.full(n, rt)
-            out[amp == 0.0] = np.nan
-            return out
-        G = np.broadcast_to(np.asarray(inversion.response(kernel, study.load_ref, T)), (n, T.size))
-
-    gh = (amp[:, None] * G) / h[:, None]  # = Model.stress_time_factor / h
-    mod = base.generated
-    if q in ("srr_inner_peak", "inner_outer_diff", "reaction_force"):
-        _, Sb = mod.fields(b / h, nu, b / h, b1 / h)
-    if q == "reaction_force":
-        if mod.HARMONIC != 1:
-            raise ValueError("reaction_force needs the first harmonic (n = 1)")
-        return (np.pi * b * E0 * (Sb[0, 0] - Sb[0, 2]))[:, None] * gh
-    if q in ("srr_outer", "inner_outer_diff"):
-        _, So = mod.fields(b1 / h, nu, b / h, b1 / h)
-        s_out = So[0, 0][:, None] * (E0[:, None] * gh)
-        if q == "srr_outer":
-            return s_out
-    s_in = Sb[0, 0][:, None] * (E0[:, None] * gh)
-    if q == "srr_inner_peak":
-        return s_in
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return (s_in - s_out) / s_in
-
-
-def _relax_time_generic(kernel, load: Load, horizon: float, threshold: float) -> float:
-    """relax_time for a non-Rabotnov kernel (one kernel: grid bracket + brentq)."""
-    from scipy.optimize import brentq
-
-    g0 = _initial_value(load) * kernel.initial
-    grid = horizon * np.logspace(-_RELAX_DECADES, 0.0, _RELAX_DECADES * _RELAX_PER_DECADE + 1)
-    grid[-1] = horizon
-
-    def f(x):
-        return np.abs(np.asarray(inversion.response(kernel, load, x)) / g0) - threshold
-
-    fg = f(grid)
-    below = np.nonzero(fg < 0)[0]
-    if not below.size:
-        return math.nan
-    k = int(below[0])
-    lo = grid[k - 1] if k else 0.0
-    return float(brentq(lambda x: float(f(x)), lo, grid[k], xtol=1e-300, rtol=1e-13))
+        kernels, index = (kernel,), np.zeros(n, dtype=np.intp)
+    cols = quantities.Columns(
+        E0=E0,
+        nu=nu,
+        h=h,
+        b=b,
+        b1=b1,
+        eps=quantities.eps(base.rho, h, nu, E0, base.t0),
+        kernels=kernels,
+        kernel_index=index,
+        amplitude=amp,
+        t0=base.t0,
+    )
+    opts = {"threshold": study.threshold} if study.quantity == "relax_time" else {}
+    return quantities.evaluate(
+        study.quantity, base.solution, cols, study.load_ref, study.t, orders=base.orders, **opts
+    )
 
 
 # =========================================================================== parts and stores

@@ -1,0 +1,284 @@
+"""A generated module bound by its manifest: the one place the runtime learns what a spec is.
+
+Every generated module (``pdlsym_generated.<name>`` or a file written by ``pdlsym generate
+--out``) publishes its manifest -- ``SPEC``, ``HARMONIC``, ``ORDERS``, ``PLANE``, ``BOUNDARY``,
+``STRESS_COMPONENTS``, ``ANGULAR`` -- and the evaluators ``order0_fields``, ``fields`` and
+``time_factors`` of the separated Laplace-domain solution (paper, (2.9), (2.12), (2.13))
+
+    u1*(r, p) = sum_k eps^(k-1) T_k(p) W_k(r),   sigma*(r, p)/E0 = sum_k eps^(k-1) G_k(p) S_k(r),
+
+with G_k = -f(p) T_k and f = -1 + K*(p).  :func:`bind` turns any of the accepted spec forms
+into a :class:`Solution`; nothing in the runtime keeps its own table of harmonics, orders,
+angular factors or stress components.
+
+Accepted specs
+--------------
+* a built-in spec name (``"paper"``, ``"as_printed"``, ``"plane_stress"``, ``"harmonic2"``);
+* a generated module file (``*.py``), e.g. written by ``pdlsym generate --spec my.toml --out gen``;
+* a spec TOML file (``*.toml``): generated on first use into the cache directory
+  (:func:`cache_dir`; needs the ``pdlsym_derivation`` layer, i.e. SymPy and Jinja2), with
+  progress on stderr, then loaded from the cache;
+* an already imported module object with the manifest.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import importlib.util
+import os
+import sys
+import time
+import types
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Solution", "bind", "builtin", "cache_dir", "select"]
+
+#: names every generated module must define (the manifest and the evaluators used here)
+REQUIRED = (
+    "SPEC",
+    "HARMONIC",
+    "ORDERS",
+    "PLANE",
+    "BOUNDARY",
+    "STRESS_COMPONENTS",
+    "ANGULAR",
+    "order0_fields",
+    "fields",
+    "time_factors",
+)
+
+_ANGULAR = {"cos": np.cos, "sin": np.sin}
+
+
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """The manifest and evaluators of one generated module.
+
+    Attributes
+    ----------
+    module : module
+        The generated module.
+    name : str
+        Spec name (``SPEC["name"]``).
+    source : str
+        How it was bound: the built-in name, or the resolved path of the file.
+    harmonic, orders : int
+        Angular harmonic n (u ~ cos n phi, v ~ sin n phi) and number of eps-terms.
+    plane, boundary : str
+        ``"strain"``/``"stress"`` and the boundary-condition mode of the spec.
+    components : tuple of str
+        Stress components in the order of the ``fields`` output (``rr, pp, rp, zz``).
+    angular : dict
+        Angular factor name (``"cos"``/``"sin"``) of ``u``, ``v`` and every stress component.
+    """
+
+    module: types.ModuleType
+    name: str
+    source: str
+    harmonic: int
+    orders: int
+    plane: str
+    boundary: str
+    components: tuple[str, ...]
+    angular: dict[str, str]
+
+    @classmethod
+    def from_module(cls, module: types.ModuleType, source: str = "") -> Solution:
+        missing = [k for k in REQUIRED if not hasattr(module, k)]
+        if missing:
+            where = getattr(module, "__file__", None) or module.__name__
+            raise ValueError(
+                f"spec={where!r} is not a pdlsym generated module: missing {', '.join(missing)}"
+            )
+        comps = tuple(module.STRESS_COMPONENTS)
+        ang = dict(module.ANGULAR)
+        bad = [k for k in ("u", "v", *comps) if ang.get(k) not in _ANGULAR]
+        if bad:
+            raise ValueError(
+                f"spec={source or module.__name__!r}: ANGULAR lacks a cos/sin factor for {bad}"
+            )
+        return cls(
+            module=module,
+            name=str(module.SPEC.get("name", module.__name__)),
+            source=source or module.__name__,
+            harmonic=int(module.HARMONIC),
+            orders=int(module.ORDERS),
+            plane=str(module.PLANE),
+            boundary=str(module.BOUNDARY),
+            components=comps,
+            angular=ang,
+        )
+
+    # ------------------------------------------------------------------ evaluators
+    def angular_factor(self, key: str, phi: np.ndarray) -> np.ndarray:
+        """cos(n phi) or sin(n phi), as the manifest says for ``key`` (u, v or a component)."""
+        return _ANGULAR[self.angular[key]](self.harmonic * phi)
+
+    def unit_fields(self, r, nu, b, b1, orders: int | None = None):
+        """Dimensionless unit fields (W, S) for orders ``1..orders``.
+
+        ``r, b, b1`` are divided by the root height.  Returns ``W`` of shape
+        (orders, 2, *shape) -- (u, v) per unit root displacement -- and ``S`` of shape
+        (orders, len(components), *shape) -- stresses / E0.  Order 1 uses the generated
+        ``order0_fields`` (a quarter of the statements of ``fields``).
+        """
+        k = self.orders if orders is None else orders
+        if k == 1:
+            W1, S1 = self.module.order0_fields(r, nu, b, b1)
+            return np.asarray(W1)[None], np.asarray(S1)[None]
+        W, S = self.module.fields(r, nu, b, b1)
+        return np.asarray(W)[:k], np.asarray(S)[:k]
+
+    def time_factors(self, p, f, U0hat, U0init) -> np.ndarray:
+        """The generated T_k(p), shape (orders, *shape) (see the module docstring)."""
+        return np.asarray(self.module.time_factors(p, f, U0hat, U0init))
+
+    def __repr__(self) -> str:
+        return (
+            f"Solution({self.source!r}: harmonic={self.harmonic}, orders={self.orders}, "
+            f"plane={self.plane!r}, boundary={self.boundary!r})"
+        )
+
+
+# ---------------------------------------------------------------------- binding
+
+
+def builtin() -> dict[str, str]:
+    """Built-in spec name -> module name (the committed ``pdlsym_generated`` package)."""
+    import pdlsym_generated
+
+    return dict(pdlsym_generated.MODULES)
+
+
+_BOUND: dict[Any, Solution] = {}
+
+
+def cache_dir() -> Path:
+    """Where spec TOML files are generated: ``$PDLSYM_CACHE_DIR``, else the user cache
+    (``$XDG_CACHE_HOME/pdlsym`` or ``~/.cache/pdlsym``) -- never inside the installation."""
+    env = os.environ.get("PDLSYM_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "pdlsym"
+
+
+def _load_file(path: Path) -> types.ModuleType:
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+    modname = f"pdlsym_generated._file_{path.stem}_{digest}"
+    if modname in sys.modules:
+        return sys.modules[modname]
+    spec = importlib.util.spec_from_file_location(modname, path)
+    if spec is None or spec.loader is None:
+        raise ValueError(f"spec={str(path)!r} cannot be imported as a Python module")
+    module = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(module)
+    except Exception as exc:  # a broken file: say which, with the cause
+        raise ValueError(f"spec={str(path)!r} failed to import: {exc}") from exc
+    sys.modules[modname] = module
+    return module
+
+
+def _generate(path: Path) -> Path:
+    """Generate the module of a spec TOML into the cache (once) and return its path."""
+    try:
+        from pdlsym_derivation import codegen
+        from pdlsym_derivation.spec import Spec
+    except ImportError as exc:  # pragma: no cover - depends on the installation
+        raise ValueError(
+            f"spec={str(path)!r}: generating a spec needs the derivation layer "
+            f"(SymPy, Jinja2): {exc}"
+        ) from None
+    spec = Spec.from_file(path)
+    key = hashlib.sha256(
+        (codegen.input_hash(spec) + path.read_text(encoding="utf-8")).encode()
+    ).hexdigest()[:16]
+    target = cache_dir() / "generated" / f"{spec.name}-{key}.py"
+    if target.exists():
+        return target
+    t0 = time.perf_counter()
+    print(
+        f"pdlsym: generating spec {path.name} (harmonic={spec.harmonic}, orders={spec.orders}, "
+        f"plane={spec.plane}, boundary={spec.boundary}) into {target.parent} ...",
+        file=sys.stderr,
+        flush=True,
+    )
+    text = codegen.render_spec(spec)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, target)  # atomic: a concurrent reader never sees half a module
+    print(f"pdlsym: generated {target.name} in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    return target
+
+
+def bind(spec: Any) -> Solution:
+    """The :class:`Solution` of a spec name, module file, spec TOML file or module object.
+
+    Raises
+    ------
+    ValueError
+        Unknown name, missing file, a file that is not a generated module, or a spec TOML
+        that cannot be generated (the message names ``spec`` and its value).
+    """
+    if isinstance(spec, Solution):
+        return spec
+    if isinstance(spec, types.ModuleType):
+        return Solution.from_module(spec)
+    if not isinstance(spec, str | os.PathLike):
+        raise ValueError(
+            f"spec={spec!r} is invalid: need a built-in spec name ({', '.join(builtin())}), "
+            "a generated module file (.py), a spec file (.toml) or a module"
+        )
+    text = os.fspath(spec)
+    names = builtin()
+    if text in names:
+        if text not in _BOUND:
+            _BOUND[text] = Solution.from_module(importlib.import_module(names[text]), text)
+        return _BOUND[text]
+    path = Path(text).expanduser()
+    if path.suffix not in (".py", ".toml"):
+        raise ValueError(
+            f"spec={text!r} is invalid: need a built-in spec name ({', '.join(names)}), "
+            "a generated module file (.py) or a spec file (.toml)"
+        )
+    if not path.is_file():
+        raise ValueError(f"spec={text!r} is invalid: no such file")
+    path = path.resolve()
+    stamp = (str(path), path.stat().st_mtime_ns)
+    if stamp not in _BOUND:
+        if path.suffix == ".toml":
+            try:
+                module_path = _generate(path)
+            except ValueError as exc:
+                msg = str(exc)
+                raise ValueError(
+                    msg if msg.startswith("spec=") else f"spec={text!r}: {msg}"
+                ) from None
+        else:
+            module_path = path
+        _BOUND[stamp] = Solution.from_module(_load_file(module_path), str(path))
+    return _BOUND[stamp]
+
+
+def select(plane: str, boundary: str, harmonic: int = 1) -> str:
+    """The built-in spec with this plane, boundary and harmonic (read from the manifests)."""
+    found = []
+    for name in sorted(builtin()):
+        s = bind(name)
+        found.append((s.plane, s.boundary, s.harmonic))
+        if (s.plane, s.boundary, s.harmonic) == (plane, boundary, harmonic):
+            return name
+    avail = ", ".join(
+        f"plane={p!r} boundary={b!r}" for p, b, h in sorted(set(found)) if h == harmonic
+    )
+    raise ValueError(
+        f"plane={plane!r} with boundary={boundary!r} has no built-in generated module "
+        f"(harmonic {harmonic}); available: {avail}; generate one with `pdlsym generate --spec`"
+    )

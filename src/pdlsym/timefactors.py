@@ -1,0 +1,239 @@
+"""Time-domain factors T_k(t), G_k(t) of the separated solution, from the generated ``time_factors``.
+
+The generated module gives the Laplace-domain factors (paper, (2.9)-(2.11); p conjugate to
+the dimensionless time tau = t/t0, f(p) = -1 + K*(p/t0))::
+
+    T_1 = u0hat,   T_2 = -(p^2 u0hat - p u0(0+))/f,   T_(k+1) = -p^2 T_k/f,   G_k = -f T_k,
+
+displacement u = h sum_k eps^(k-1) T_k(tau) W_k(r), stress sigma = E0 sum_k eps^(k-1) G_k(tau) S_k(r).
+
+What is evaluated
+-----------------
+A load is a sum of pieces (t_i, J_i, S_i): a jump J_i and a slope change S_i at t_i
+(:meth:`pdlsym.loads.Load.pieces`).  For a piece at t_i = 0 the transforms are
+u0hat = J/p + S/p^2, u0(0+) = J; a delayed piece is the same function of t - t_i (time-shift
+theorem: no delay factor e^{-p t_i} ever reaches a contour).  For every order k the runtime
+inverts the generated T_k and G_k of the unit jump (u0hat = 1/p, u0(0+) = 1) and of the unit
+slope (u0hat = 1/p^2, u0(0+) = 0) on a hyperbola contour at all shifted times t - t_i > 0 and
+sums the pieces.
+
+* **Order 1** is a function: G_1 = (1 - K*) u0hat is the hereditary response
+  int_0^t R(t - s) du0(s) and T_1 = u0hat is u0(t) itself -- when the generated T_1 equals
+  u0hat on the contour nodes exactly, u0(t) is used as is (no inversion).  At t = t_i the
+  jump contributes J_i R(0+) (initial-value theorem) to G_1 and J_i to T_1.
+* **Orders k >= 2** carry distributions at the kinks: T_k and G_k contain polynomials in p
+  (Dirac impulses and their derivatives at t_i) plus a part that decays like K*(p).  A
+  contour integral of a polynomial times e^{pt} is zero for t > 0, so inverting the whole
+  T_k on the contour gives exactly the **regular part for t > t_i**; the impulses at the
+  kinks are not represented, and at t = t_i itself the piece contributes 0 (the regular part
+  may be singular there, e.g. like (t - t_i)^(gamma-1) for a ramp and a Rabotnov kernel).
+  Consequences: for a step, T_k = G_k = 0 for k >= 2 (exactly, in the generated algebra);
+  for ramps and histories G_2 = L[t0^2 u0''] is a sum of impulses, so the order-eps stress
+  correction is zero between kinks (numerically ~1e-16 of the order-0 term), while the
+  order-eps displacement is not.
+
+Everything is vectorised over kernels: ``kernels`` may hold many kernels (a parameter study),
+evaluated together on one set of contour nodes (:func:`pdlsym.kernels.one_minus_K_star`).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _validate as _v
+from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, shifted_pieces
+from .kernels import Kernel, one_minus_K_star, one_minus_K_star_rows
+from .loads import Load
+from .solution import Solution
+
+__all__ = ["KINDS", "at_own_times", "time_factors"]
+
+#: "stress": G_k; "displacement": T_k
+KINDS = ("stress", "displacement")
+
+
+def _kernels(kernels: Kernel | Sequence[Kernel]) -> tuple[Kernel, ...]:
+    ks = (kernels,) if isinstance(kernels, Kernel) else tuple(kernels)
+    if not ks:
+        raise ValueError("kernels is empty: need at least one pdlsym Kernel")
+    for i, k in enumerate(ks):
+        if not isinstance(k, Kernel):
+            raise ValueError(
+                f"kernel={k!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
+            )
+        del i
+    return ks
+
+
+def _check_method(method: str) -> None:
+    if method != "hyperbola":
+        raise ValueError(
+            f"method={method!r} is out of range: the evaluation core inverts on the 'hyperbola' "
+            "contour (pdlsym.inversion.invert offers 'talbot' for single transforms)"
+        )
+
+
+def time_factors(
+    solution: Solution,
+    kernels: Kernel | Sequence[Kernel],
+    load: Load,
+    t: ArrayLike,
+    *,
+    t0: float,
+    h: float,
+    kind: str = "stress",
+    orders: int | None = None,
+    method: str = "hyperbola",
+    N: int | None = None,
+    window: float = DEFAULT_WINDOW,
+    delta: float = DEFAULT_DELTA,
+) -> NDArray[np.float64]:
+    """G_k(t) (``kind="stress"``) or T_k(t) (``kind="displacement"``), dimensionless.
+
+    Parameters
+    ----------
+    solution : Solution
+        The bound generated module (:func:`pdlsym.solution.bind`).
+    kernels : Kernel or sequence of Kernel
+        One or many kernels (K); all are evaluated on the same contour nodes.
+    load : Load
+        Root displacement u0(t) in m.
+    t : array_like
+        Times in s, ``>= 0``, any shape.
+    t0, h : float
+        Characteristic time (s) and root height (m): tau = t/t0, loads divided by h.
+    kind : {"stress", "displacement"}
+    orders : int, optional
+        Number of eps-terms (default: all of the module's).
+    method, N, window, delta
+        Contour options (see :func:`pdlsym.inversion.invert`); only the hyperbola.
+
+    Returns
+    -------
+    ndarray, shape (orders, K, *t.shape)
+        The factor of order k for kernel j at every time (multiply by eps^(k-1) and by the
+        unit field of order k).
+    """
+    if kind not in KINDS:
+        raise ValueError(f"kind={kind!r} is invalid: need 'stress' or 'displacement'")
+    _check_method(method)
+    if not isinstance(load, Load):
+        raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History)")
+    ks = _kernels(kernels)
+    nk = solution.orders if orders is None else int(orders)
+    if not 1 <= nk <= solution.orders:
+        raise ValueError(
+            f"orders={orders!r} is out of range: need 1 <= orders <= {solution.orders} "
+            f"(the eps-terms of spec {solution.name!r})"
+        )
+    T = _v.times(t)
+    flat = T.ravel()
+    K, n = len(ks), flat.size
+    out = np.zeros((nk, K, n))
+    jump0, idx, s, jumps, slopes = shifted_pieces(load, flat)
+    # dimensionless pieces: u0/h against tau = t/t0 (a slope in m/s becomes t0/h per unit tau)
+    jumps, slopes, jump0 = jumps / h, slopes * (t0 / h), jump0 / h
+    initial = np.array([k.initial for k in ks])
+    if kind == "stress":
+        out[0] += initial[:, None] * jump0  # G_1(0+) = J R(0+) (initial-value theorem)
+    else:
+        out[0] += jump0
+    if idx.size:
+        need_j, need_s = bool(np.any(jumps != 0.0)), bool(np.any(slopes != 0.0))
+        c = Contour(s / t0, N=N, window=window, delta=delta)
+        z = c.nodes
+        f = -one_minus_K_star(ks, z / t0)  # (K, W, N): f = -1 + K*
+        units = [
+            (u, need)
+            for u, need in (((1.0 / z, 1.0), need_j), ((1.0 / (z * z), 0.0), need_s))
+            if need
+        ]
+        vals = []
+        exact_T1 = kind == "displacement"
+        for (U0hat, U0init), _ in units:
+            TF = solution.time_factors(z, f, U0hat, U0init)[:nk]
+            TF = np.broadcast_to(TF, (nk, K, *z.shape))
+            zero = _structural_zeros(solution, U0init == 1.0)[:nk]
+            if np.any(zero):
+                TF = np.where(zero[:, None, None, None], 0.0, TF)
+            exact_T1 = exact_T1 and bool(np.array_equal(TF[0], np.broadcast_to(U0hat, TF[0].shape)))
+            vals.append(-f * TF if kind == "stress" else TF)
+        inv = c.apply(np.stack(vals))  # (units, orders, K, S)
+        w = np.stack([jumps if u[0][1] == 1.0 else slopes for u in units])  # (units, S)
+        contrib = np.einsum("us,uoks->oks", w, inv).reshape(nk * K, -1)
+        rows = (np.arange(nk * K)[:, None] * n + idx[None, :]).ravel()
+        out += np.bincount(rows, weights=contrib.ravel(), minlength=nk * K * n).reshape(nk, K, n)
+        if exact_T1:
+            out[0] = np.asarray(load.value(flat), dtype=float) / h  # T_1 = u0hat: u0(t) exactly
+    return out.reshape(nk, K, *T.shape)
+
+
+@functools.lru_cache(maxsize=64)
+def _structural_zeros(solution: Solution, jump: bool) -> NDArray[np.bool_]:
+    """Orders whose factor of the unit jump (or slope) vanishes identically.
+
+    Probed at p = 2, 4 with f = -1/2, -1/4: powers of two make every product and sum of the
+    generated rational expression exact, so an identically zero factor (e.g. T_2 of a step:
+    -(1/p) p^2 + p) gives exactly 0 there, while on the contour nodes rounding leaves ~1e-16|p|
+    that the inversion would turn into noise.
+    """
+    out = np.ones(solution.orders, dtype=bool)
+    for p, f in ((2.0, -0.5), (4.0, -0.25)):
+        U0hat = 1.0 / p if jump else 1.0 / (p * p)
+        with np.errstate(all="ignore"):
+            tf = solution.time_factors(
+                np.array(p), np.array(f), np.array(U0hat), np.array(1.0 if jump else 0.0)
+            )
+        out &= np.asarray(tf).reshape(solution.orders) == 0.0
+    return out
+
+
+def at_own_times(
+    solution: Solution,
+    kernels: Sequence[Kernel],
+    load: Load,
+    t: NDArray[np.float64],
+    *,
+    t0: float,
+    h: float,
+    N: int | None = None,
+    window: float = DEFAULT_WINDOW,
+    delta: float = DEFAULT_DELTA,
+) -> NDArray[np.float64]:
+    """Order-1 stress factor G_1 of kernel j at its own time t[j] only, shape (K,).
+
+    For root finding over many kernels at once (each kernel iterates on its own time): the
+    same contours as :func:`time_factors`, but kernel j is evaluated only at the nodes of
+    t[j]'s window -- K values, not K x K.
+    """
+    ks = _kernels(kernels)
+    tj = np.asarray(t, dtype=float).ravel()
+    out = np.zeros(tj.size)
+    owner_parts, s_parts, w_parts = [], [], []
+    for ti, ji, si in load.pieces():
+        d = tj - ti
+        if ji != 0.0:
+            at = d == 0.0
+            out[at] += ji / h * np.array([ks[k].initial for k in np.nonzero(at)[0]])
+        pos = np.nonzero(d > 0.0)[0]
+        for amp, unit in ((ji / h, 0), (si * t0 / h, 1)):
+            if amp != 0.0 and pos.size:
+                owner_parts.append(np.stack([pos, np.full(pos.size, unit)]))
+                s_parts.append(d[pos] / t0)
+                w_parts.append(np.full(pos.size, amp))
+    if not s_parts:
+        return out
+    owner, unit = np.concatenate(owner_parts, axis=1)
+    s, w = np.concatenate(s_parts), np.concatenate(w_parts)
+    c = Contour(s, N=N, window=window, delta=delta)
+    z = c.nodes_per_time()  # (S, N): the nodes of each time's window
+    f = -one_minus_K_star_rows(ks, owner, z / t0)
+    U0hat = np.where(unit[:, None] == 0, 1.0 / z, 1.0 / (z * z))
+    U0init = np.where(unit[:, None] == 0, 1.0, 0.0)
+    G1 = -f * np.broadcast_to(solution.time_factors(z, f, U0hat, U0init)[0], z.shape)
+    out += np.bincount(owner, weights=w * c.apply_per_time(G1), minlength=tj.size)
+    return out
