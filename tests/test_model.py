@@ -346,8 +346,8 @@ def test_orders_one_drops_only_the_tiny_correction() -> None:
     load = Ramp(U0, 5.0)
     r, t = 0.5 * (m1.b + m1.b1), np.array([1.0, 100.0, 3600.0])
     s1, s2 = m1.stress(r, 0.3, t, load), m2.stress(r, 0.3, t, load)
-    # the order-eps stress factor is impulses at the kinks: its regular part is ~0 after them
-    assert np.max(np.abs(s1.rr - s2.rr) / np.abs(s1.rr)) < 1e-15
+    # the order-eps stress factor is impulses at the kinks: no regular part after them
+    assert np.array_equal(s1.rr, s2.rr)
     d1, d2 = m1.displacement(r, 0.3, t, load), m2.displacement(r, 0.3, t, load)
     assert np.max(np.abs(d1.ur - d2.ur)) < 1e-9 * U0
 

@@ -247,10 +247,7 @@ class Model:
             orders=self.orders,
             **opts,
         )[:, 0]
-        k = X.shape[0]
-        while k > 1 and not np.any(X[k - 1]):
-            k -= 1  # e.g. a step: T_k = G_k = 0 for k >= 2
-        return X[:k]
+        return timefactors.trim(X)
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:

@@ -104,10 +104,11 @@ def _factors(solution: Solution, cols: Columns, load: Load, t, orders: int, **op
     G = timefactors.time_factors(
         solution, cols.kernels, load, t, t0=cols.t0, h=1.0, orders=orders, **opts
     )
-    return G[:, cols.kernel_index] * (cols.amplitude / cols.h)[None, :, None]
+    return timefactors.trim(G)[:, cols.kernel_index] * (cols.amplitude / cols.h)[None, :, None]
 
 
 def _stress_rr(solution, cols, r, G, orders):
+    orders = G.shape[0]
     _, S = solution.unit_fields(r / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, orders)
     rr = solution.components.index("rr")
     # sigma_rr(r, 0, t): cos(0) = 1 (sin(0) = 0 would make it vanish)
@@ -137,7 +138,9 @@ def _q_diff(solution, cols, load, t, orders, **opts):
 
 def _q_force(solution, cols, load, t, orders, **opts):
     G = _factors(solution, cols, load, t, orders, **opts)
-    _, S = solution.unit_fields(cols.b / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, orders)
+    _, S = solution.unit_fields(
+        cols.b / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, G.shape[0]
+    )
     F = reaction_force_factor(solution, cols.b[None, :], np.moveaxis(S, 1, 0))  # (orders, n)
     return field_sum(cols.E0[:, None], cols.eps[:, None], F[:, :, None], G)
 

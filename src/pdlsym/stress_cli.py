@@ -19,6 +19,10 @@ HELP_LOAD = (
 )
 
 
+#: StressField attribute -> column name
+_NAMES = {"rr": "rr", "pp": "phiphi", "rp": "rphi", "zz": "zz"}
+
+
 def add_parser(sub) -> None:
     p = sub.add_parser("stress", help="evaluate stresses at given times, radii and angles")
     p.add_argument(
@@ -32,7 +36,15 @@ def add_parser(sub) -> None:
     p.add_argument("--E0", default=None, help="instantaneous modulus (default 680kPa)")
     p.add_argument("--b", default=None, help="inner radius (default 3.9mm/sqrt(2))")
     p.add_argument("--thickness", default=None, help="ligament thickness b1 - b (default 0.229mm)")
-    p.add_argument("--boundary", default="rigid", choices=("rigid", "as-printed"))
+    p.add_argument(
+        "--spec",
+        default=None,
+        help="model: built-in spec name, generated module (.py) or spec file (.toml); "
+        "default: the paper's",
+    )
+    p.add_argument(
+        "--boundary", default=None, choices=("rigid", "as-printed"), help="default: rigid"
+    )
     p.add_argument("--load", default="step:18.15e-6", help=HELP_LOAD)
     p.add_argument("--format", default="csv", choices=("csv", "json"))
     p.set_defaults(func=run)
@@ -56,8 +68,8 @@ def parse_load(text: str, h: float):
 
 
 def build_model(args) -> Model:
-    m = Model()
-    changes = {"boundary": args.boundary}
+    m = Model(spec=args.spec, boundary=args.boundary)
+    changes = {}
     if args.nu is not None:
         try:
             changes["nu"] = float(args.nu)
@@ -95,10 +107,7 @@ def run(args) -> int:
             "t_s": float(T[idx]),
             "r_m": float(R[idx]),
             "phi_rad": float(P[idx]) + 0.0,
-            "sigma_rr_Pa": float(s.rr[idx]) + 0.0,
-            "sigma_phiphi_Pa": float(s.pp[idx]) + 0.0,
-            "sigma_rphi_Pa": float(s.rp[idx]) + 0.0,
-            "sigma_zz_Pa": float(s.zz[idx]) + 0.0,
+            **{f"sigma_{_NAMES[c]}_Pa": float(getattr(s, c)[idx]) + 0.0 for c in _NAMES},
         }
         for idx in np.ndindex(R.shape)
     ]

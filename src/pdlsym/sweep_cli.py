@@ -139,8 +139,15 @@ def add_parser(sub) -> None:
         "--chunk-size", type=int, default=DEFAULT_CHUNK_SIZE, metavar="K", help="points per chunk"
     )
     p.add_argument("--threshold", type=float, default=0.1, help="relax_time fraction (default 0.1)")
-    p.add_argument("--plane", choices=("strain", "stress"), default="strain")
-    p.add_argument("--boundary", choices=("rigid", "as-printed"), default="rigid")
+    p.add_argument(
+        "--spec",
+        default=None,
+        help="model: built-in spec name, generated module (.py) or spec file (.toml)",
+    )
+    p.add_argument("--plane", choices=("strain", "stress"), default=None, help="default: strain")
+    p.add_argument(
+        "--boundary", choices=("rigid", "as-printed"), default=None, help="default: rigid"
+    )
     p.add_argument("--keep-parts", action="store_true", help="keep FILE.nc.parts/ after assembly")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -160,7 +167,7 @@ def run(args) -> int:
             raise ValueError(f"--param {name} is given twice")
         params[name] = value
     t = parse_times(args.t)
-    base = Model(plane=args.plane, boundary=args.boundary)
+    base = Model(spec=args.spec, plane=args.plane, boundary=args.boundary)
     scheduler = "local-cluster" if args.scheduler == "local" else args.scheduler
     t0 = time.perf_counter()
     try:

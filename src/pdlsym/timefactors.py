@@ -27,10 +27,10 @@ sums the pieces.
   T_k on the contour gives exactly the **regular part for t > t_i**; the impulses at the
   kinks are not represented, and at t = t_i itself the piece contributes 0 (the regular part
   may be singular there, e.g. like (t - t_i)^(gamma-1) for a ramp and a Rabotnov kernel).
-  Consequences: for a step, T_k = G_k = 0 for k >= 2 (exactly, in the generated algebra);
-  for ramps and histories G_2 = L[t0^2 u0''] is a sum of impulses, so the order-eps stress
-  correction is zero between kinks (numerically ~1e-16 of the order-0 term), while the
-  order-eps displacement is not.
+  Factors without a regular part -- identically zero, or a constant (an impulse at the kink)
+  -- are recognised on exact probes and skipped: for a step T_k = G_k = 0 for k >= 2, and for
+  ramps and histories G_2 = L[t0^2 u0''] is a sum of impulses, so the order-eps stress
+  correction is exactly zero between kinks, while the order-eps displacement is not.
 
 Everything is vectorised over kernels: ``kernels`` may hold many kernels (a parameter study),
 evaluated together on one set of contour nodes (:func:`pdlsym.kernels.one_minus_K_star`).
@@ -50,7 +50,7 @@ from .kernels import Kernel, one_minus_K_star, one_minus_K_star_rows
 from .loads import Load
 from .solution import Solution
 
-__all__ = ["KINDS", "at_own_times", "time_factors"]
+__all__ = ["KINDS", "at_own_times", "time_factors", "trim"]
 
 #: "stress": G_k; "displacement": T_k
 KINDS = ("stress", "displacement")
@@ -157,7 +157,7 @@ def time_factors(
         for (U0hat, U0init), _ in units:
             TF = solution.time_factors(z, f, U0hat, U0init)[:nk]
             TF = np.broadcast_to(TF, (nk, K, *z.shape))
-            zero = _structural_zeros(solution, U0init == 1.0)[:nk]
+            zero = _no_regular_part(solution, U0init == 1.0, kind == "stress")[:nk]
             if np.any(zero):
                 TF = np.where(zero[:, None, None, None], 0.0, TF)
             exact_T1 = exact_T1 and bool(np.array_equal(TF[0], np.broadcast_to(U0hat, TF[0].shape)))
@@ -172,24 +172,39 @@ def time_factors(
     return out.reshape(nk, K, *T.shape)
 
 
-@functools.lru_cache(maxsize=64)
-def _structural_zeros(solution: Solution, jump: bool) -> NDArray[np.bool_]:
-    """Orders whose factor of the unit jump (or slope) vanishes identically.
+def trim(X: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Drop trailing orders whose factor is zero everywhere (e.g. T_k, G_k of a step, k >= 2),
+    so that only the fields of the orders that contribute are evaluated."""
+    k = X.shape[0]
+    while k > 1 and not np.any(X[k - 1]):
+        k -= 1
+    return X[:k]
 
-    Probed at p = 2, 4 with f = -1/2, -1/4: powers of two make every product and sum of the
-    generated rational expression exact, so an identically zero factor (e.g. T_2 of a step:
-    -(1/p) p^2 + p) gives exactly 0 there, while on the contour nodes rounding leaves ~1e-16|p|
-    that the inversion would turn into noise.
+
+@functools.lru_cache(maxsize=64)
+def _no_regular_part(solution: Solution, jump: bool, stress: bool) -> NDArray[np.bool_]:
+    """Orders whose factor of the unit jump (or slope) has no regular part for t > 0.
+
+    That is the case when the factor vanishes identically (T_2 of a step: -(1/p) p^2 + p) or is
+    a constant c (G_2 of a unit slope: p^2/p^2 = 1), whose inverse c delta(t) lives at the kink
+    only.  Probed at p = 2, 4, 8 with f = -1/2, -1/4: powers of two make every product and
+    sum of the generated rational expression exact, so such a factor gives exactly equal
+    values there, while on the contour nodes rounding would leave ~1e-16 |p| that the
+    inversion turns into noise.
     """
-    out = np.ones(solution.orders, dtype=bool)
-    for p, f in ((2.0, -0.5), (4.0, -0.25)):
-        U0hat = 1.0 / p if jump else 1.0 / (p * p)
-        with np.errstate(all="ignore"):
-            tf = solution.time_factors(
-                np.array(p), np.array(f), np.array(U0hat), np.array(1.0 if jump else 0.0)
-            )
-        out &= np.asarray(tf).reshape(solution.orders) == 0.0
-    return out
+    vals = []
+    for p in (2.0, 4.0, 8.0):
+        for f in (-0.5, -0.25):
+            U0hat = 1.0 / p if jump else 1.0 / (p * p)
+            with np.errstate(all="ignore"):
+                tf = np.asarray(
+                    solution.time_factors(
+                        np.array(p), np.array(f), np.array(U0hat), np.array(1.0 if jump else 0.0)
+                    )
+                ).reshape(solution.orders)
+            vals.append(-f * tf if stress else tf)
+    v = np.array(vals)
+    return np.all(v == v[0], axis=0) & np.all(np.isfinite(v), axis=0)
 
 
 def at_own_times(
