@@ -298,9 +298,10 @@ def test_quantities_of_a_model_are_the_models() -> None:
         k: quantities.evaluate(k, m.solution, cols, load, t)[0]
         for k in ("srr_inner_peak", "srr_outer", "reaction_force")
     }
-    # the same core; only the order of the scalings by 1/h differs (rounding)
-    np.testing.assert_allclose(q["srr_inner_peak"], m.stress(m.b, 0.0, t, load).rr, rtol=1e-15)
-    np.testing.assert_allclose(q["srr_outer"], m.stress(m.b1, 0.0, t, load).rr, rtol=1e-15)
+    # the same core; only the order of the scalings by 1/h differs (rounding, amplified by
+    # the ramp's S (int R(t) - int R(t - T)) cancellation)
+    np.testing.assert_allclose(q["srr_inner_peak"], m.stress(m.b, 0.0, t, load).rr, rtol=1e-13)
+    np.testing.assert_allclose(q["srr_outer"], m.stress(m.b1, 0.0, t, load).rr, rtol=1e-13)
     np.testing.assert_allclose(q["reaction_force"], m.reaction_force(t, load), rtol=1e-15)
     with pytest.raises(ValueError, match="quantity='stiff'"):
         quantities.evaluate("stiff", m.solution, cols, load, t)
