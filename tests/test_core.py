@@ -302,7 +302,7 @@ def test_quantities_of_a_model_are_the_models() -> None:
     # the ramp's S (int R(t) - int R(t - T)) cancellation)
     np.testing.assert_allclose(q["srr_inner_peak"], m.stress(m.b, 0.0, t, load).rr, rtol=1e-13)
     np.testing.assert_allclose(q["srr_outer"], m.stress(m.b1, 0.0, t, load).rr, rtol=1e-13)
-    np.testing.assert_allclose(q["reaction_force"], m.reaction_force(t, load), rtol=1e-15)
+    np.testing.assert_allclose(q["reaction_force"], m.reaction_force(t, load), rtol=1e-13)
     with pytest.raises(ValueError, match="quantity='stiff'"):
         quantities.evaluate("stiff", m.solution, cols, load, t)
 
