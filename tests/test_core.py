@@ -224,7 +224,9 @@ def test_a_module_file_is_a_spec(tmp_path) -> None:
 def direct(model: Model, r, phi, t, load):
     """sum_k eps^(k-1) (fields of order k) x (inverse of the generated factor), piece by piece."""
     g = model.generated
-    W, S = g.fields(r / model.h, model.nu, model.b / model.h, model.b1 / model.h)
+    args = (r / model.h, model.nu, model.b / model.h, model.b1 / model.h)
+    W, S = (np.array(x) for x in g.fields(*args))
+    W[0], S[0] = g.order0_fields(*args)  # order 1 from order0_fields, as documented
     k = model.kernel
     tau = np.asarray(t, dtype=float) / model.t0
     G = np.zeros((g.ORDERS, tau.size))

@@ -124,15 +124,19 @@ class Solution:
 
         ``r, b, b1`` are divided by the root height.  Returns ``W`` of shape
         (orders, 2, *shape) -- (u, v) per unit root displacement -- and ``S`` of shape
-        (orders, len(components), *shape) -- stresses / E0.  Order 1 uses the generated
-        ``order0_fields`` (a quarter of the statements of ``fields``).
+        (orders, len(components), *shape) -- stresses / E0.  Order 1 always comes from the
+        generated ``order0_fields`` (a quarter of the statements of ``fields``; its rounding
+        differs from ``fields(...)[0]`` by up to ~1e-12 in thin ligaments), so
+        adding orders never changes the order-1 term.
         """
         k = self.orders if orders is None else orders
+        W1, S1 = (np.asarray(x) for x in self.module.order0_fields(r, nu, b, b1))
         if k == 1:
-            W1, S1 = self.module.order0_fields(r, nu, b, b1)
-            return np.asarray(W1)[None], np.asarray(S1)[None]
-        W, S = self.module.fields(r, nu, b, b1)
-        return np.asarray(W)[:k], np.asarray(S)[:k]
+            return W1[None], S1[None]
+        W, S = (np.array(x[:k]) for x in self.module.fields(r, nu, b, b1))
+        # order 1 always from order0_fields: the same values whatever the number of orders
+        W[0], S[0] = W1, S1
+        return W, S
 
     def time_factors(self, p, f, U0hat, U0init) -> np.ndarray:
         """The generated T_k(p), shape (orders, *shape) (see the module docstring)."""
