@@ -119,7 +119,9 @@ def test_batched_kernels_equal_one_at_a_time() -> None:
     both = timefactors.time_factors(sol, ks, load, t, t0=T0, h=0.013, kind="displacement")
     for j, k in enumerate(ks):
         one = timefactors.time_factors(sol, k, load, t, t0=T0, h=0.013, kind="displacement")
-        np.testing.assert_allclose(both[:, j], one[:, 0], rtol=1e-13, atol=1e-30)
+        for o in range(both.shape[0]):  # summation order differs (BLAS vs einsum): rounding
+            scale = np.max(np.abs(one[o, 0]))
+            np.testing.assert_allclose(both[o, j], one[o, 0], rtol=1e-13, atol=1e-13 * scale)
 
 
 def test_time_factors_reject_bad_input() -> None:

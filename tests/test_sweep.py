@@ -10,7 +10,7 @@ import pytest
 from scipy.optimize import brentq
 
 from pdlsym import Model, Prony, Rabotnov, Ramp, Step, Superposition, cli, sweep_cli
-from pdlsym import sweep as sweep_mod
+from pdlsym.sweep import study as sweep_study
 from pdlsym.inversion import response
 from pdlsym.loads import History
 from pdlsym.quantities import relaxation_time
@@ -272,7 +272,7 @@ def test_dask_equals_local(client, tmp_path):
 # --------------------------------------------------------------------------- resume
 
 
-_COMPUTE_CHUNK = sweep_mod._compute_chunk
+_COMPUTE_CHUNK = sweep_study.compute_chunk
 
 
 class Interrupted(Exception):
@@ -280,7 +280,7 @@ class Interrupted(Exception):
 
 
 class Counter:
-    """Wraps sweep._compute_chunk: counts calls and optionally fails after ``fail_after``."""
+    """Wraps sweep.study.compute_chunk: counts calls and optionally fails after ``fail_after``."""
 
     def __init__(self, fail_after: int | None = None) -> None:
         self.calls: list[int] = []
@@ -300,7 +300,7 @@ def test_interrupted_sweep_resumes(tmp_path, monkeypatch):
     reference = sweep("srr_outer", RANGES, T4, samples=1000, seed=9, chunk_size=100)
 
     broken = Counter(fail_after=4)
-    monkeypatch.setattr(sweep_mod, "_compute_chunk", broken)
+    monkeypatch.setattr(sweep_study, "compute_chunk", broken)
     with pytest.raises(Interrupted):
         sweep("srr_outer", RANGES, T4, **kw)
     parts = sorted((tmp_path / "study.nc.parts").iterdir())
@@ -312,7 +312,7 @@ def test_interrupted_sweep_resumes(tmp_path, monkeypatch):
     ).write_bytes(b"CDF")
 
     counter = Counter()
-    monkeypatch.setattr(sweep_mod, "_compute_chunk", counter)
+    monkeypatch.setattr(sweep_study, "compute_chunk", counter)
     resumed = sweep("srr_outer", RANGES, T4, **kw)
     assert sorted(counter.calls) == [4, 5, 6, 7, 8, 9]
     xr.testing.assert_identical(resumed, reference)
@@ -320,7 +320,7 @@ def test_interrupted_sweep_resumes(tmp_path, monkeypatch):
 
     # a different study never reuses these parts
     counter = Counter()
-    monkeypatch.setattr(sweep_mod, "_compute_chunk", counter)
+    monkeypatch.setattr(sweep_study, "compute_chunk", counter)
     sweep(
         "srr_outer", RANGES, T4, samples=1000, seed=10, chunk_size=100, store=store, keep_parts=True
     )
@@ -339,7 +339,7 @@ def test_resume_on_dask_skips_finished_parts(client, tmp_path, monkeypatch):
     parts[6].unlink()
     parts[3].write_bytes(b"not a netcdf file")  # damaged: recomputed
     counter = Counter()
-    monkeypatch.setattr(sweep_mod, "_compute_chunk", counter)
+    monkeypatch.setattr(sweep_study, "compute_chunk", counter)
     again = sweep("inner_outer_diff", grid, T, **kw)
     assert sorted(counter.calls) == [1, 3, 6]
     xr.testing.assert_identical(full, again)

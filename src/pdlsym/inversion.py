@@ -200,15 +200,16 @@ class Contour:
         self._win = np.repeat(np.arange(len(self._bounds)), [j - i for i, j in self._bounds])
         self._small = ts.size * n <= _VECTOR_LIMIT
         self._exps: Any = None
+        self._small_exps: Any = None
 
     def _exp_small(self) -> NDArray[np.complex128]:
-        if self._exps is None:
-            self._exps = np.exp(self._ts[:, None] * self.nodes[self._win])
-        return self._exps
+        if self._small_exps is None:
+            self._small_exps = np.exp(self._ts[:, None] * self.nodes[self._win])
+        return self._small_exps
 
     def _exp_window(self, w: int) -> NDArray[np.complex128]:
         i, j = self._bounds[w]
-        if self._exps is None:
+        if not isinstance(self._exps, dict):
             self._exps = {}
         e = self._exps.get(w)
         if e is None:
@@ -261,32 +262,33 @@ class Contour:
         B, T = wt.shape[0], self._ts.size
         out = np.empty((B, T))
         absum = np.empty((B, T)) if want_abs else None
-        # Im(e . wt) via einsum for one transform, BLAS for batches: a threaded matrix product
-        # between big exps costs milliseconds of thread wake-up on a busy machine.
+        # Im(e . wt), by einsum for every row (see below)
         if self._small:
             # few times: one exp over (times, nodes), every time with the nodes of its window
-            # -- no per-window Python overhead
+            # -- no per-window Python overhead.  The same einsum for every row, in row blocks
+            # that bound the gathered weights: a row's value does not depend on the batch.
             e = self._exp_small()
-            ww = wt[:, self._win]  # (B, T, N)
-            out[:] = np.einsum("btn,tn->bt", ww.imag, e.real) + np.einsum(
-                "btn,tn->bt", ww.real, e.imag
-            )
-            if absum is not None:
-                absum[:] = np.einsum("btn,tn->bt", np.abs(ww), np.abs(e))
+            rows = max(1, _VECTOR_LIMIT * 64 // max(1, T * self.N))
+            for b0 in range(0, B, rows):
+                ww = wt[b0 : b0 + rows, self._win]  # (rows, T, N)
+                out[b0 : b0 + rows] = np.einsum("btn,tn->bt", ww.imag, e.real) + np.einsum(
+                    "btn,tn->bt", ww.real, e.imag
+                )
+                if absum is not None:
+                    absum[b0 : b0 + rows] = np.einsum("btn,tn->bt", np.abs(ww), np.abs(e))
         else:
-            # many times: per window, without copying the weights for every time
+            # many times: per window, without copying the weights for every time.  einsum,
+            # not BLAS: a threaded matrix product between big exps costs milliseconds of
+            # thread wake-up on a busy machine, and BLAS rounds a row differently depending on
+            # the batch around it
             for w, (i, j) in enumerate(self._bounds):
                 e = self._exp_window(w)
                 ww = wt[:, w]  # (B, N)
-                if B == 1:
-                    out[:, i:j] = (
-                        np.einsum("ij,j->i", e.real, ww[0].imag)
-                        + np.einsum("ij,j->i", e.imag, ww[0].real)
-                    )[None]
-                else:
-                    out[:, i:j] = ww.imag @ e.real.T + ww.real @ e.imag.T
+                out[:, i:j] = np.einsum("bn,tn->bt", ww.imag, e.real) + np.einsum(
+                    "bn,tn->bt", ww.real, e.imag
+                )
                 if absum is not None:
-                    absum[:, i:j] = np.abs(ww) @ np.abs(e).T
+                    absum[:, i:j] = np.einsum("bn,tn->bt", np.abs(ww), np.abs(e))
         res = np.empty_like(out)
         res[:, self._order] = out
         res = res.reshape(*lead, T)

@@ -239,8 +239,9 @@ def rabotnov_one_minus_K_star(
     ``(K, 1)`` against nodes of shape ``(n,)``), so many kernels share one ``log p``.  The power
     is the principal branch, ``exp(gamma (log tau + log p))`` (never ``(p*p)**(gamma/2)``: that
     moves the branch cut).  ``(r + x)/(1 + x)`` avoids the cancellation of
-    ``1 - (1 - r)/(1 + x)`` at small ``|x|``; for huge ``|x|`` (possibly inf) the subtraction
-    form avoids inf/inf.  No validation: :class:`Rabotnov` validates its parameters.
+    ``1 - (1 - r)/(1 + x)`` at small ``|x|`` and is accurate to a few ulps for large ``|x|``;
+    where ``|x|`` overflows the limit 1 is used.  No validation: :class:`Rabotnov` validates
+    its parameters.
     """
     z = np.asarray(p, dtype=np.complex128)
     g, ta, r = (np.asarray(a, dtype=np.float64) for a in (gamma, tau, relaxed_ratio))
@@ -248,11 +249,12 @@ def rabotnov_one_minus_K_star(
     with np.errstate(over="ignore", invalid="ignore"):
         a = g * (np.log(ta) + lz.real)
         th = g * lz.imag
-        mag = np.exp(a)
-        x = mag * np.cos(th) + 1j * (mag * np.sin(th))
-        small = (r + x) / (1.0 + x)
-        large = 1.0 - (1.0 - r) / (1.0 + x)
-    return np.where(mag <= 1.0, small, large)
+        x = np.exp(a + 1j * th)
+        out = (r + x) / (1.0 + x)
+    bad = ~np.isfinite(out)
+    if np.any(bad):  # |x| overflowed: inf/inf; the limit is 1 - (1 - r)/(1 + x) = 1
+        out[bad] = 1.0
+    return out
 
 
 def one_minus_K_star(kernels: Kernel | Sequence[Kernel], p: ArrayLike) -> NDArray[np.complex128]:

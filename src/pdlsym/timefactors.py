@@ -39,6 +39,7 @@ evaluated together on one set of contour nodes (:func:`pdlsym.kernels.one_minus_
 from __future__ import annotations
 
 import functools
+import itertools
 from collections.abc import Sequence
 
 import numpy as np
@@ -142,33 +143,40 @@ def time_factors(
         out[0] += initial[:, None] * jump0  # G_1(0+) = J R(0+) (initial-value theorem)
     else:
         out[0] += jump0
-    if idx.size:
-        need_j, need_s = bool(np.any(jumps != 0.0)), bool(np.any(slopes != 0.0))
+    if not idx.size:
+        return out.reshape(nk, K, *T.shape)
+    stress = kind == "stress"
+    units = [(jmp, wts) for jmp, wts in ((True, jumps), (False, slopes)) if np.any(wts != 0.0)]
+    # the (unit, order) pairs that have a regular part; T_1 = u0hat is u0(t) itself
+    exact_T1 = not stress and _is_u0hat(solution)
+    todo = [
+        (u, o)
+        for u, (jmp, _) in enumerate(units)
+        for o in range(nk)
+        if not _no_regular_part(solution, jmp, stress)[o] and not (o == 0 and exact_T1)
+    ]
+    if exact_T1:
+        out[0] = np.broadcast_to(np.asarray(load.value(flat), dtype=float) / h, (K, n))
+    if todo:
         c = Contour(s / t0, N=N, window=window, delta=delta)
         z = c.nodes
-        f = -one_minus_K_star(ks, z / t0)  # (K, W, N): f = -1 + K*
-        units = [
-            (u, need)
-            for u, need in (((1.0 / z, 1.0), need_j), ((1.0 / (z * z), 0.0), need_s))
-            if need
-        ]
-        vals = []
-        exact_T1 = kind == "displacement"
-        for (U0hat, U0init), _ in units:
-            TF = solution.time_factors(z, f, U0hat, U0init)[:nk]
-            TF = np.broadcast_to(TF, (nk, K, *z.shape))
-            zero = _no_regular_part(solution, U0init == 1.0, kind == "stress")[:nk]
-            if np.any(zero):
-                TF = np.where(zero[:, None, None, None], 0.0, TF)
-            exact_T1 = exact_T1 and bool(np.array_equal(TF[0], np.broadcast_to(U0hat, TF[0].shape)))
-            vals.append(-f * TF if kind == "stress" else TF)
-        inv = c.apply(np.stack(vals))  # (units, orders, K, S)
-        w = np.stack([jumps if u[0][1] == 1.0 else slopes for u in units])  # (units, S)
-        contrib = np.einsum("us,uoks->oks", w, inv).reshape(nk * K, -1)
-        rows = (np.arange(nk * K)[:, None] * n + idx[None, :]).ravel()
-        out += np.bincount(rows, weights=contrib.ravel(), minlength=nk * K * n).reshape(nk, K, n)
-        if exact_T1:
-            out[0] = np.asarray(load.value(flat), dtype=float) / h  # T_1 = u0hat: u0(t) exactly
+        unit_args = [(1.0 / z, 1.0) if jmp else (1.0 / (z * z), 0.0) for jmp, _ in units]
+        nb = -(-K // max(1, _BATCH_NODES // (len(todo) * z.size)))  # kernel batches
+        for k0, k1 in itertools.pairwise(np.linspace(0, K, nb + 1).astype(int)):
+            kk = ks[k0:k1]
+            B = len(kk)
+            f = -one_minus_K_star(kk, z / t0)  # (B, W, N): f = -1 + K*
+            TF = [solution.time_factors(z, f, *args) for args in unit_args]
+            vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
+            for i, (u, o) in enumerate(todo):
+                vals[i] = -f * TF[u][o] if stress else TF[u][o]
+            inv = c.apply(vals)  # (pairs, B, S)
+            rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
+            for i, (u, o) in enumerate(todo):
+                contrib = (units[u][1] * inv[i]).ravel()
+                out[o, k0 : k0 + B] += np.bincount(rows, weights=contrib, minlength=B * n).reshape(
+                    B, n
+                )
     return out.reshape(nk, K, *T.shape)
 
 
@@ -179,6 +187,42 @@ def trim(X: NDArray[np.float64]) -> NDArray[np.float64]:
     while k > 1 and not np.any(X[k - 1]):
         k -= 1
     return X[:k]
+
+
+#: complex values per kernel batch (kernels x pairs x nodes): bounds the memory of a large study
+_BATCH_NODES = 1 << 19
+
+
+def _probe(solution: Solution, jump: bool, stress: bool) -> NDArray[np.float64]:
+    """The factors of the unit jump/slope at p = 2, 4, 8 and f = -1/2, -1/4: shape (6, orders).
+
+    Powers of two make every product and sum of the generated rational expression exact.
+    """
+    vals = []
+    for p in (2.0, 4.0, 8.0):
+        for f in (-0.5, -0.25):
+            U0hat = 1.0 / p if jump else 1.0 / (p * p)
+            with np.errstate(all="ignore"):
+                tf = np.asarray(
+                    solution.time_factors(
+                        np.array(p), np.array(f), np.array(U0hat), np.array(1.0 if jump else 0.0)
+                    )
+                ).reshape(solution.orders)
+            vals.append(-f * tf if stress else tf)
+    return np.array(vals)
+
+
+@functools.lru_cache(maxsize=64)
+def _is_u0hat(solution: Solution) -> bool:
+    """Whether the generated T_1 is u0hat itself (then T_1(t) = u0(t), no inversion needed)."""
+    ok = True
+    for jump in (True, False):
+        v = _probe(solution, jump, stress=False)[:, 0]
+        want = np.array(
+            [1.0 / p if jump else 1.0 / (p * p) for p in (2.0, 4.0, 8.0) for _ in (0, 1)]
+        )
+        ok = ok and bool(np.array_equal(v, want))
+    return ok
 
 
 @functools.lru_cache(maxsize=64)
@@ -192,18 +236,7 @@ def _no_regular_part(solution: Solution, jump: bool, stress: bool) -> NDArray[np
     values there, while on the contour nodes rounding would leave ~1e-16 |p| that the
     inversion turns into noise.
     """
-    vals = []
-    for p in (2.0, 4.0, 8.0):
-        for f in (-0.5, -0.25):
-            U0hat = 1.0 / p if jump else 1.0 / (p * p)
-            with np.errstate(all="ignore"):
-                tf = np.asarray(
-                    solution.time_factors(
-                        np.array(p), np.array(f), np.array(U0hat), np.array(1.0 if jump else 0.0)
-                    )
-                ).reshape(solution.orders)
-            vals.append(-f * tf if stress else tf)
-    v = np.array(vals)
+    v = _probe(solution, jump, stress)
     return np.all(v == v[0], axis=0) & np.all(np.isfinite(v), axis=0)
 
 
