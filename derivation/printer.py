@@ -63,6 +63,20 @@ def print_expr(expr: sp.Expr) -> str:
     return PdlsymPrinter().doprint(expr)
 
 
+def cse_block(names, exprs, prefix: str) -> list[tuple[str, str]]:
+    """CSE of one logical block: temporaries ``{prefix}0, {prefix}1, ...`` of its own.
+
+    A per-block counter keeps an edit in one block from renumbering the temporaries of every
+    later block (the generated code then reads as a diff).  Deterministic: SymPy's ``cse``
+    with ``order="canonical"`` and a counter-based symbol generator.  Returns (target, code)
+    assignments in evaluation order.
+    """
+    reps, reduced = sp.cse(list(exprs), symbols=sp.numbered_symbols(prefix), order="canonical")
+    lines = [(str(s_), print_expr(e)) for s_, e in reps]
+    lines += [(name, print_expr(e)) for name, e in zip(names, reduced, strict=True)]
+    return lines
+
+
 def cse_blocks(blocks, prefix: str = "_x"):
     """CSE over ordered blocks [(names, exprs)], with temporaries numbered by one counter.
 

@@ -2,8 +2,10 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=as_printed harmonic=1 orders=2 plane=strain boundary=as-printed
 # sympy: 1.14.0
-# inputs-sha256: 8f14f07a15da9ab974627e9571ac1f08e8dba317e2b8e99f2758e2b196758017
-"""Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain, boundary conditions "as-printed".
+# format: ruff 0.17.7, line-length 100
+# inputs-sha256: 002b7ba3de41546bb137d91a117a434381d5a0f1377ac26a88d5140a6fa55069
+"""Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain,
+boundary conditions "as-printed".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
 
@@ -21,7 +23,13 @@ Only numpy is imported: neither SymPy nor Jinja2 is needed to run this module.
 
 import numpy as np
 
-SPEC = {'name': 'as_printed', 'harmonic': 1, 'orders': 2, 'plane': 'strain', 'boundary': 'as-printed'}
+SPEC = {
+    "name": "as_printed",
+    "harmonic": 1,
+    "orders": 2,
+    "plane": "strain",
+    "boundary": "as-printed",
+}
 HARMONIC = 1
 ORDERS = 2
 PLANE = "strain"
@@ -42,74 +50,725 @@ def _stack(*outs, shape):
     return np.stack([np.broadcast_to(o, shape) for o in outs])
 
 
+def _stable_inputs(nu, b, b1):
+    """eta = 1/2 - nu and L1 = log(b1 / b), the variables the expressions are written in.
+
+    The expressions are factored in eta (accurate near incompressibility), and L1 avoids the
+    cancellation of log(b1) - log(b) for a thin ligament.
+    """
+    return 0.5 - nu, np.log1p((b1 - b) / b)
+
+
+def _gamma(eta, L1, b, b1):
+    """Boundary constants gamma_k of W_1 per unit root displacement: conditions (2.14).
+
+    Args:
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        L1: log(b1 / b), computed as log1p((b1 - b) / b).
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h.
+
+    Returns:
+        gamma1, ..., gamma4, each of the broadcast shape of the arguments.
+    """
+    # boundary constants gamma_k: conditions (2.14) as printed, the last one read at r = b1
+    # (unit data u1(b) = 1, v1(b) = +1, u1(b1) = v1(b1) = 0)
+    _g0 = b * b
+    _g1 = 4 * eta + 1
+    _g2 = b * b * b * b
+    _g3 = b1 * b1 * b1 * b1
+    _g4 = b1 * b1
+    _g5 = _g1 * _g1
+    _g6 = L1 * _g5
+    _g7 = 1 / (L1 * _g3 * _g5 + 2 * _g0 * _g4 - _g2 * _g6 - _g2 - _g3)
+    _g8 = _g0 * _g3
+    _g9 = 2 * _g1 * _g2
+    _g10 = np.log(b)
+    gamma1 = -L1 * _g0 * _g1 * _g7
+    gamma2 = _g7 * (_g2 * _g4 + _g6 * _g8 - _g8)
+    gamma3 = 2 * _g0 * _g1 / (-_g0 * _g6 - _g0 - _g4 * _g6 + _g4)
+    gamma4 = _g7 * (-L1 * _g9 + 2 * _g0 * _g1 * _g10 * _g4 - _g10 * _g9)
+
+    return gamma1, gamma2, gamma3, gamma4
+
+
+def _field1(r, eta, gamma1, gamma2, gamma3, gamma4):
+    """The unit field W_1(r) and its elastic stresses S_1(r) / E0.
+
+    Args:
+        r: radius / h, b <= r <= b1.
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+
+    Returns:
+        (W1_u, W1_v), (S1_rr, S1_pp, S1_rp, S1_zz), each of the broadcast shape.
+    """
+    # order-0 unit field W_1 = sum_k gamma_k phi_k: general solution (2.12)
+    _w1_0 = r * r
+    _w1_1 = 4 * eta
+    _w1_2 = _w1_1 + 1
+    _w1_3 = 2 * _w1_2
+    _w1_4 = _w1_3 * gamma2
+    _w1_5 = _w1_3 * gamma1 * (r * r * r * r)
+    _w1_6 = _w1_0 * gamma3
+    _w1_7 = _w1_0 * _w1_3 * gamma4 + _w1_3 * _w1_6 * np.log(r)
+    _w1_8 = (0.5) / (_w1_0 * _w1_2)
+    W1_u = -_w1_8 * (_w1_0 * gamma3 - _w1_4 - _w1_5 * (_w1_1 - 1) - _w1_7)
+    W1_v = -_w1_8 * (-_w1_4 - _w1_5 * (_w1_1 + 3) + _w1_6 + _w1_7)
+
+    # stresses S_1 / E0 of W_1: Hooke's law (2.1) of the strains (2.2), plane strain
+    _s1_0 = 2 * eta
+    _s1_1 = _s1_0 - 3
+    _s1_2 = _s1_1 * _s1_1 * _s1_1
+    _s1_3 = eta * eta
+    _s1_4 = 4 * eta
+    _s1_5 = _s1_4 + 1
+    _s1_6 = _s1_1 * _s1_1
+    _s1_7 = 16 * _s1_3
+    _s1_8 = _s1_6 * _s1_7
+    _s1_9 = r * r
+    _s1_10 = r * r * r * r
+    _s1_11 = _s1_10 * gamma1
+    _s1_12 = 1 / (r * r * r)
+    _s1_13 = 1 / _s1_5
+    _s1_14 = _s1_12 * _s1_13
+    _s1_15 = (0.25) / _s1_3
+    _s1_16 = _s1_5 * _s1_5
+    _s1_17 = _s1_16 * _s1_2
+    _s1_18 = 1 / _s1_6
+    _s1_19 = _s1_1 * gamma3
+    _s1_20 = _s1_3 * (_s1_0 - 1)
+    S1_rr = (
+        _s1_14
+        * _s1_15
+        * (
+            -_s1_11 * _s1_5 * _s1_8
+            + 16 * _s1_3 * _s1_5 * _s1_6 * gamma2
+            - _s1_8 * _s1_9 * gamma3 * (eta + 1)
+        )
+        / _s1_2
+    )
+    S1_pp = (
+        _s1_12
+        * _s1_15
+        * (
+            -48 * _s1_11 * _s1_17 * _s1_3
+            - _s1_17 * _s1_7 * gamma2
+            + 16 * _s1_2 * _s1_5 * _s1_9 * (eta * eta * eta) * gamma3
+        )
+        / ((_s1_1 * _s1_1 * _s1_1 * _s1_1) * _s1_16)
+    )
+    S1_rp = (
+        -_s1_14
+        * _s1_18
+        * (
+            4 * _s1_1 * _s1_10 * _s1_5 * gamma1
+            - 4 * _s1_1 * _s1_5 * gamma2
+            - _s1_19 * _s1_4 * _s1_9
+        )
+    )
+    S1_zz = (
+        -_s1_13
+        * _s1_15
+        * _s1_18
+        * (-32 * _s1_1 * _s1_20 * _s1_5 * _s1_9 * gamma1 - 8 * _s1_19 * _s1_20)
+        / r
+    )
+
+    return (W1_u, W1_v), (S1_rr, S1_pp, S1_rp, S1_zz)
+
+
+def _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4):
+    """Constants q2_j of the homogeneous part of W_2.
+
+    Args:
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        L1: log(b1 / b), computed as log1p((b1 - b) / b).
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h.
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+
+    Returns:
+        q2_1, ..., q2_4, each of the broadcast shape of the arguments.
+    """
+    # constants of W_2: its homogeneous part cancels the particular solution
+    # at r = b and r = b1 (the higher orders have zero data, cf. (2.14))
+    _q2_0 = eta * eta * eta
+    _q2_1 = 2 * eta + 1
+    _q2_2 = _q2_1 * _q2_1 * _q2_1
+    _q2_3 = _q2_0 * _q2_2
+    _q2_4 = 768 * _q2_3
+    _q2_5 = 4 * eta
+    _q2_6 = _q2_5 + 1
+    _q2_7 = _q2_6 * _q2_6
+    _q2_8 = b * b * b * b
+    _q2_9 = eta * eta
+    _q2_10 = 16 * _q2_9
+    _q2_11 = _q2_10 + 8 * eta
+    _q2_12 = _q2_11 + 5
+    _q2_13 = _q2_12 * _q2_8
+    _q2_14 = _q2_13 * _q2_7
+    _q2_15 = _q2_14 * _q2_4
+    _q2_16 = b1 * b1 * b1 * b1
+    _q2_17 = _q2_12 * _q2_7
+    _q2_18 = _q2_16 * _q2_17
+    _q2_19 = _q2_18 * _q2_4
+    _q2_20 = _q2_6 * _q2_6 * _q2_6 * _q2_6
+    _q2_21 = L1 * _q2_20
+    _q2_22 = b * b
+    _q2_23 = b1 * b1
+    _q2_24 = 1 / (
+        768 * L1 * _q2_0 * _q2_12 * _q2_16 * _q2_2 * _q2_20
+        + 1536 * _q2_0 * _q2_12 * _q2_2 * _q2_22 * _q2_23 * _q2_7
+        - _q2_13 * _q2_21 * _q2_4
+        - _q2_15
+        - _q2_19
+    )
+    _q2_25 = _q2_6 * _q2_6 * _q2_6
+    _q2_26 = _q2_25 * _q2_8
+    _q2_27 = 384 * _q2_3
+    _q2_28 = _q2_27 * gamma4
+    _q2_29 = _q2_16 * _q2_25
+    _q2_30 = _q2_28 * _q2_29
+    _q2_31 = 1536 * _q2_3 * gamma4
+    _q2_32 = L1 * _q2_26
+    _q2_33 = L1 * _q2_29
+    _q2_34 = _q2_22 * _q2_23
+    _q2_35 = _q2_25 * _q2_4
+    _q2_36 = 32 * _q2_9 + 16 * eta
+    _q2_37 = _q2_36 + 1
+    _q2_38 = _q2_1 * _q2_1
+    _q2_39 = _q2_38 * _q2_9
+    _q2_40 = _q2_39 * gamma3
+    _q2_41 = _q2_37 * _q2_40
+    _q2_42 = 24 * _q2_41
+    _q2_43 = b**6
+    _q2_44 = _q2_12 * _q2_43
+    _q2_45 = 48 * _q2_25
+    _q2_46 = _q2_39 * gamma1
+    _q2_47 = _q2_45 * _q2_46
+    _q2_48 = _q2_29 * _q2_42
+    _q2_49 = b1**6
+    _q2_50 = _q2_12 * _q2_49
+    _q2_51 = _q2_4 * gamma2
+    _q2_52 = _q2_17 * _q2_22
+    _q2_53 = _q2_51 * _q2_52
+    _q2_54 = _q2_17 * _q2_23
+    _q2_55 = _q2_51 * _q2_54
+    _q2_56 = _q2_12 * _q2_29
+    _q2_57 = L1 * L1
+    _q2_58 = 96 * _q2_40
+    _q2_59 = _q2_57 * _q2_58
+    _q2_60 = 48 * _q2_46
+    _q2_61 = _q2_12 * _q2_22
+    _q2_62 = _q2_29 * _q2_61
+    _q2_63 = _q2_13 * _q2_23
+    _q2_64 = np.log(b)
+    _q2_65 = _q2_13 * _q2_25
+    _q2_66 = _q2_64 * _q2_65
+    _q2_67 = L1 * _q2_58
+    _q2_68 = _q2_66 * _q2_67
+    _q2_69 = _q2_12 * _q2_33
+    _q2_70 = _q2_58 * _q2_64
+    _q2_71 = _q2_40 * _q2_6
+    _q2_72 = 8 * _q2_9
+    _q2_73 = _q2_6 + _q2_72
+    _q2_74 = _q2_6 * _q2_73
+    _q2_75 = _q2_70 * _q2_74
+    _q2_76 = _q2_12 * _q2_16
+    _q2_77 = 64 * _q2_46 * _q2_73
+    _q2_78 = _q2_25 * _q2_44
+    _q2_79 = L1 * _q2_78
+    _q2_80 = _q2_25 * _q2_50
+    _q2_81 = L1 * _q2_77 * _q2_80
+    _q2_82 = _q2_12 * _q2_34
+    _q2_83 = _q2_17 * _q2_27
+    _q2_84 = _q2_22 * _q2_83
+    _q2_85 = _q2_49 * _q2_84 * gamma3
+    _q2_86 = b1**8
+    _q2_87 = _q2_11 - 1
+    _q2_88 = _q2_10 * _q2_38 * _q2_87 * gamma1
+    _q2_89 = b**8
+    _q2_90 = _q2_21 * _q2_27
+    _q2_91 = _q2_28 * _q2_65
+    _q2_92 = _q2_27 * gamma3
+    _q2_93 = _q2_6**5
+    _q2_94 = _q2_60 * _q2_93
+    _q2_95 = _q2_12 * _q2_25
+    _q2_96 = _q2_15 * gamma2
+    _q2_97 = _q2_64 * _q2_64
+    _q2_98 = _q2_30 * _q2_61
+    _q2_99 = _q2_23 * _q2_64
+    _q2_100 = _q2_92 * _q2_97
+    _q2_101 = _q2_88 * _q2_89 * _q2_95
+    _q2_102 = _q2_64 * _q2_80
+    q2_1 = _q2_24 * (
+        384
+        * L1
+        * _q2_16
+        * _q2_71
+        * (96 * _q2_0 + 22 * _q2_9 + 96 * (eta * eta * eta * eta) - eta - 1)
+        - L1 * _q2_53
+        + L1 * _q2_55
+        - _q2_13 * _q2_75
+        - _q2_26 * _q2_28
+        + _q2_26 * _q2_42
+        - _q2_30
+        + _q2_31 * _q2_32
+        - _q2_31 * _q2_33
+        - 96 * _q2_32 * _q2_41
+        + _q2_34 * _q2_35 * gamma4
+        - _q2_34 * _q2_41 * _q2_45
+        + _q2_44 * _q2_47
+        + _q2_47 * _q2_50
+        - _q2_47 * _q2_63
+        + _q2_48
+        + _q2_56 * _q2_59
+        - _q2_60 * _q2_62
+        + 192 * _q2_64 * _q2_71 * _q2_73 * _q2_82
+        + _q2_67 * _q2_74 * _q2_82
+        - _q2_68
+        + _q2_69 * _q2_70
+        - _q2_75 * _q2_76
+        + _q2_77 * _q2_79
+        - _q2_81
+    )
+    q2_2 = _q2_24 * (
+        768 * L1 * _q2_0 * _q2_12 * _q2_16 * _q2_2 * _q2_22 * _q2_25 * gamma2
+        + 384 * L1 * _q2_0 * _q2_12 * _q2_16 * _q2_2 * _q2_7 * _q2_8 * gamma3
+        + 64 * L1 * _q2_12 * _q2_20 * _q2_38 * _q2_49 * _q2_73 * _q2_8 * _q2_9 * gamma1
+        - L1 * _q2_35 * _q2_63 * gamma2
+        - L1 * _q2_85
+        + 768 * _q2_0 * _q2_12 * _q2_16 * _q2_2 * _q2_64 * _q2_7 * _q2_8 * gamma3
+        + 768 * _q2_0 * _q2_12 * _q2_16 * _q2_2 * _q2_7 * _q2_8 * gamma4
+        + 24 * _q2_12 * _q2_22 * _q2_37 * _q2_38 * _q2_49 * _q2_7 * _q2_9 * gamma3
+        + 16 * _q2_12 * _q2_22 * _q2_38 * _q2_7 * _q2_86 * _q2_87 * _q2_9 * gamma1
+        + 24 * _q2_12 * _q2_23 * _q2_37 * _q2_38 * _q2_43 * _q2_7 * _q2_9 * gamma3
+        + 16 * _q2_12 * _q2_23 * _q2_38 * _q2_7 * _q2_87 * _q2_89 * _q2_9 * gamma1
+        - _q2_13 * _q2_16 * _q2_20 * _q2_59
+        - 48 * _q2_14 * _q2_16 * _q2_41
+        - _q2_14 * _q2_49 * _q2_88
+        - _q2_18 * _q2_43 * _q2_88
+        - _q2_21 * _q2_43 * _q2_76 * _q2_77
+        - _q2_23 * _q2_43 * _q2_64 * _q2_83 * gamma3
+        - _q2_28 * _q2_43 * _q2_54
+        - _q2_28 * _q2_49 * _q2_52
+        - _q2_64 * _q2_85
+    )
+    q2_3 = (
+        _q2_12 * _q2_30
+        - _q2_12 * _q2_48
+        - _q2_22 * _q2_76 * _q2_94
+        + _q2_34 * _q2_67 * _q2_73 * _q2_95
+        + _q2_42 * _q2_65
+        + _q2_53
+        - _q2_55
+        + _q2_56 * _q2_64 * _q2_92
+        + _q2_63 * _q2_94
+        - _q2_66 * _q2_92
+        + _q2_69 * _q2_92
+        + _q2_78 * _q2_88
+        - _q2_80 * _q2_88
+        - _q2_91
+    ) / (
+        384 * _q2_0 * _q2_12 * _q2_2 * _q2_23 * _q2_7
+        - _q2_12 * _q2_23 * _q2_90
+        - _q2_61 * _q2_90
+        - _q2_84
+    )
+    q2_4 = (
+        768 * L1 * _q2_0 * _q2_12 * _q2_2 * _q2_22 * _q2_23 * _q2_7 * gamma2
+        + 384 * L1 * _q2_0 * _q2_12 * _q2_2 * _q2_25 * _q2_43 * _q2_64 * gamma3
+        + 384 * L1 * _q2_0 * _q2_12 * _q2_2 * _q2_25 * _q2_43 * gamma4
+        + 384 * L1 * _q2_0 * _q2_12 * _q2_2 * _q2_25 * _q2_49 * _q2_64 * gamma3
+        - L1 * _q2_101
+        + 24
+        * L1
+        * _q2_12
+        * _q2_16
+        * _q2_22
+        * _q2_38
+        * _q2_6
+        * _q2_87
+        * _q2_9
+        * gamma3
+        * (_q2_36 + 3)
+        + 48 * L1 * _q2_12 * _q2_16 * _q2_38 * _q2_8 * _q2_9 * _q2_93 * gamma1
+        + 96 * L1 * _q2_12 * _q2_23 * _q2_38 * _q2_6 * _q2_73 * _q2_8 * _q2_9 * gamma3
+        - L1 * _q2_96
+        - L1 * _q2_98
+        + 1536 * _q2_0 * _q2_12 * _q2_2 * _q2_22 * _q2_23 * _q2_64 * _q2_7 * gamma2
+        + 384 * _q2_0 * _q2_12 * _q2_2 * _q2_25 * _q2_43 * _q2_64 * gamma4
+        + 384 * _q2_0 * _q2_12 * _q2_2 * _q2_25 * _q2_43 * _q2_97 * gamma3
+        + 384 * _q2_0 * _q2_12 * _q2_2 * _q2_25 * _q2_49 * _q2_64 * gamma4
+        + 384 * _q2_0 * _q2_12 * _q2_2 * _q2_25 * _q2_49 * _q2_97 * gamma3
+        - _q2_100 * _q2_23 * _q2_65
+        - _q2_100 * _q2_62
+        - _q2_101 * _q2_64
+        - _q2_102 * _q2_22 * _q2_77
+        - _q2_102 * _q2_42
+        + 24 * _q2_12 * _q2_16 * _q2_22 * _q2_25 * _q2_37 * _q2_38 * _q2_64 * _q2_9 * gamma3
+        + 96 * _q2_12 * _q2_16 * _q2_22 * _q2_25 * _q2_38 * _q2_57 * _q2_9 * gamma3
+        + 96 * _q2_12 * _q2_16 * _q2_38 * _q2_64 * _q2_8 * _q2_9 * _q2_93 * gamma1
+        + 48 * _q2_12 * _q2_22 * _q2_25 * _q2_38 * _q2_49 * _q2_9 * gamma1
+        + 24 * _q2_12 * _q2_23 * _q2_25 * _q2_37 * _q2_38 * _q2_64 * _q2_8 * _q2_9 * gamma3
+        + 48 * _q2_12 * _q2_23 * _q2_25 * _q2_38 * _q2_43 * _q2_9 * gamma1
+        - 96 * _q2_13 * _q2_29 * _q2_46
+        - _q2_19 * _q2_64 * gamma2
+        - _q2_22 * _q2_81
+        - _q2_23 * _q2_68 * _q2_73
+        - _q2_33 * _q2_61 * _q2_70 * (_q2_5 + _q2_72 - 1)
+        - _q2_42 * _q2_64 * _q2_78
+        - _q2_42 * _q2_79
+        - _q2_64 * _q2_86 * _q2_88 * _q2_95
+        - _q2_64 * _q2_96
+        - _q2_64 * _q2_98
+        - _q2_77 * _q2_78 * _q2_99
+        - _q2_91 * _q2_99
+    ) / (
+        384 * L1 * _q2_0 * _q2_12 * _q2_16 * _q2_2 * _q2_20
+        + 768 * _q2_0 * _q2_12 * _q2_2 * _q2_22 * _q2_23 * _q2_7
+        - _q2_13 * _q2_90
+        - _q2_14 * _q2_27
+        - _q2_18 * _q2_27
+    )
+
+    return q2_1, q2_2, q2_3, q2_4
+
+
+def _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4):
+    """The unit field W_2(r) and its elastic stresses S_2(r) / E0.
+
+    Args:
+        r: radius / h, b <= r <= b1.
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+        q2_1 .. q2_4: constants of W_2 (``_constants2``).
+
+    Returns:
+        (W2_u, W2_v), (S2_rr, S2_pp, S2_rp, S2_zz), each of the broadcast shape.
+    """
+    # particular solution of C W_2 = W_1: (2.11), (2.13), by undetermined
+    # coefficients, plus the homogeneous part sum_j q2_j phi_j
+    _w2_0 = 4 * eta
+    _w2_1 = _w2_0 + 1
+    _w2_2 = _w2_1 * _w2_1
+    _w2_3 = eta * eta
+    _w2_4 = 16 * _w2_3
+    _w2_5 = _w2_4 + 5
+    _w2_6 = _w2_5 + 8 * eta
+    _w2_7 = _w2_2 * _w2_6
+    _w2_8 = eta * eta * eta
+    _w2_9 = 2 * eta + 1
+    _w2_10 = _w2_9 * _w2_9 * _w2_9
+    _w2_11 = _w2_10 * _w2_8
+    _w2_12 = 192 * _w2_11
+    _w2_13 = _w2_12 * _w2_7
+    _w2_14 = r * r
+    _w2_15 = _w2_1 * _w2_6
+    _w2_16 = _w2_14 * _w2_15
+    _w2_17 = _w2_12 * _w2_16 * gamma2
+    _w2_18 = 96 * _w2_11 * _w2_16 * q2_3
+    _w2_19 = _w2_0 + 3
+    _w2_20 = r * r * r * r
+    _w2_21 = _w2_2 * _w2_20
+    _w2_22 = _w2_19 * _w2_21
+    _w2_23 = _w2_12 * gamma4
+    _w2_24 = 32 * _w2_3 + 16 * eta + 1
+    _w2_25 = _w2_9 * _w2_9
+    _w2_26 = _w2_25 * _w2_3
+    _w2_27 = _w2_26 * gamma3
+    _w2_28 = r**6
+    _w2_29 = _w2_0 - 1
+    _w2_30 = np.log(r)
+    _w2_31 = 24 * _w2_15 * _w2_20 * _w2_27 * _w2_30
+    _w2_32 = _w2_13 * _w2_14
+    _w2_33 = _w2_30 * _w2_32 * q2_3 + _w2_32 * q2_4
+    _w2_34 = (0.005208333333333333) / (_w2_10 * _w2_14 * _w2_2 * _w2_6 * _w2_8)
+    W2_u = _w2_34 * (
+        _w2_13 * _w2_20 * _w2_29 * q2_1
+        + _w2_13 * q2_2
+        - _w2_17
+        - _w2_18
+        + _w2_22 * _w2_23
+        - 12 * _w2_22 * _w2_24 * _w2_27
+        + 8 * _w2_26 * _w2_28 * _w2_7 * gamma1 * (-_w2_1 + 16 * _w2_3)
+        + _w2_31 * (_w2_1 + _w2_4)
+        + _w2_33
+    )
+    W2_v = _w2_34 * (
+        192 * _w2_10 * _w2_19 * _w2_2 * _w2_20 * _w2_6 * _w2_8 * q2_1
+        + 192 * _w2_10 * _w2_2 * _w2_6 * _w2_8 * q2_2
+        - _w2_17
+        - _w2_18
+        + 12 * _w2_2 * _w2_20 * _w2_24 * _w2_25 * _w2_29 * _w2_3 * gamma3
+        + 8 * _w2_2 * _w2_25 * _w2_28 * _w2_3 * _w2_6 * gamma1 * (_w2_5 + 20 * eta)
+        - _w2_21 * _w2_23 * _w2_29
+        - _w2_31 * (_w2_4 + 12 * eta + 3)
+        - _w2_33
+    )
+
+    # stresses S_2 / E0 of W_2: Hooke's law (2.1) of the strains (2.2), plane strain
+    _s2_0 = 4 * eta
+    _s2_1 = _s2_0 + 1
+    _s2_2 = _s2_1 * _s2_1 * _s2_1
+    _s2_3 = 2 * eta
+    _s2_4 = _s2_3 - 3
+    _s2_5 = _s2_4**9
+    _s2_6 = eta**11
+    _s2_7 = _s2_4**8
+    _s2_8 = _s2_3 + 1
+    _s2_9 = _s2_8**6
+    _s2_10 = 8 * eta
+    _s2_11 = eta * eta
+    _s2_12 = _s2_10 + 16 * _s2_11 + 5
+    _s2_13 = _s2_12 * _s2_12
+    _s2_14 = _s2_13 * _s2_2
+    _s2_15 = _s2_14 * _s2_7
+    _s2_16 = r * r * r * r
+    _s2_17 = _s2_16 * q2_1
+    _s2_18 = _s2_6 * _s2_9
+    _s2_19 = 98304 * _s2_18
+    _s2_20 = r * r
+    _s2_21 = _s2_20 * q2_3
+    _s2_22 = _s2_1 * _s2_1
+    _s2_23 = _s2_13 * _s2_22 * _s2_7
+    _s2_24 = _s2_3 - 1
+    _s2_25 = eta**10
+    _s2_26 = 24576 * _s2_25
+    _s2_27 = _s2_20 * _s2_26 * gamma2
+    _s2_28 = 8 * _s2_11
+    _s2_29 = _s2_16 * _s2_2
+    _s2_30 = _s2_29 * gamma4
+    _s2_31 = _s2_12 * _s2_26 * _s2_9
+    _s2_32 = _s2_8**5
+    _s2_33 = _s2_25 * _s2_32
+    _s2_34 = r**6
+    _s2_35 = 8192 * _s2_33 * _s2_34 * gamma1
+    _s2_36 = _s2_28 + 1
+    _s2_37 = np.log(r)
+    _s2_38 = _s2_16 * _s2_37 * gamma3
+    _s2_39 = 12288 * _s2_33 * _s2_38
+    _s2_40 = eta * eta * eta
+    _s2_41 = eta * eta * eta * eta
+    _s2_42 = 1 / (r * r * r)
+    _s2_43 = (4.0690104166666664e-05) * _s2_42 / (_s2_13 * _s2_6 * _s2_9)
+    _s2_44 = _s2_1 * _s2_1 * _s2_1 * _s2_1
+    _s2_45 = _s2_44 * _s2_5
+    _s2_46 = _s2_13 * _s2_45
+    _s2_47 = _s2_14 * _s2_5
+    _s2_48 = -96 * _s2_40 - 128 * _s2_41
+    _s2_49 = _s2_8 * _s2_8 * _s2_8
+    _s2_50 = _s2_4 * _s2_4 * _s2_4 * _s2_4
+    _s2_51 = _s2_40 * _s2_49 * _s2_50
+    _s2_52 = _s2_12 * _s2_22
+    _s2_53 = _s2_1 * _s2_12 * _s2_50
+    _s2_54 = _s2_49 * _s2_53
+    _s2_55 = _s2_8 * _s2_8
+    _s2_56 = 1 / (_s2_12 * _s2_22 * _s2_4**5 * _s2_49)
+    _s2_57 = eta**8
+    _s2_58 = eta**7
+    _s2_59 = 512 * _s2_57
+    _s2_60 = _s2_20 * _s2_49
+    _s2_61 = _s2_24 * _s2_50 * _s2_52
+    _s2_62 = _s2_55 * _s2_59
+    S2_rr = (
+        _s2_43
+        * (
+            6144
+            * _s2_12
+            * _s2_16
+            * _s2_22
+            * _s2_25
+            * _s2_32
+            * _s2_7
+            * gamma3
+            * (232 * _s2_11 + 224 * _s2_40 + 128 * _s2_41 + 106 * eta + 17)
+            + 98304 * _s2_13 * _s2_2 * _s2_6 * _s2_7 * _s2_9 * q2_2
+            - _s2_15 * _s2_17 * _s2_19
+            - _s2_15 * _s2_35 * (4 * _s2_11 + _s2_24)
+            - _s2_19 * _s2_21 * _s2_23 * (eta + 1)
+            - _s2_23 * _s2_24 * _s2_27 * _s2_9
+            - _s2_23 * _s2_39 * (_s2_10 + _s2_36)
+            - _s2_30 * _s2_31 * _s2_7 * (_s2_28 + 6 * eta + 5)
+        )
+        / (_s2_2 * _s2_5)
+    )
+    S2_pp = (
+        _s2_43
+        * (
+            -6144
+            * _s2_12
+            * _s2_29
+            * _s2_33
+            * _s2_5
+            * gamma3
+            * (-184 * _s2_11 - _s2_48 - 110 * eta - 21)
+            + _s2_16 * _s2_31 * _s2_45 * gamma4 * (8 * _s2_11 - _s2_3 - 5)
+            - 294912 * _s2_17 * _s2_18 * _s2_46
+            - 98304 * _s2_18 * _s2_46 * q2_2
+            + 98304 * _s2_21 * _s2_47 * _s2_9 * eta**12
+            + _s2_27 * _s2_47 * _s2_8**7
+            + _s2_35 * _s2_46 * (4 * _s2_11 - 10 * eta - 1)
+            + _s2_36 * _s2_39 * _s2_47
+        )
+        / (_s2_4**10 * _s2_44)
+    )
+    S2_rp = (
+        -0.010416666666666666
+        * _s2_42
+        * _s2_56
+        * (
+            24
+            * _s2_1
+            * _s2_11
+            * _s2_16
+            * _s2_50
+            * _s2_55
+            * gamma3
+            * (-24 * _s2_11 - _s2_48 - 30 * eta - 7)
+            + 192 * _s2_1 * _s2_12 * _s2_20 * _s2_40 * _s2_49 * _s2_50 * gamma2
+            + 64
+            * _s2_11
+            * _s2_12
+            * _s2_22
+            * _s2_34
+            * _s2_50
+            * _s2_55
+            * gamma1
+            * (_s2_1 + 2 * _s2_11)
+            - 48 * _s2_11 * _s2_38 * _s2_53 * _s2_55 * (_s2_1 + _s2_28)
+            + 384 * _s2_12 * _s2_16 * _s2_22 * _s2_40 * _s2_49 * _s2_50 * q2_1
+            - 384 * _s2_21 * _s2_41 * _s2_54
+            - 192 * _s2_30 * _s2_51
+            - 384 * _s2_51 * _s2_52 * q2_2
+        )
+        / _s2_40
+    )
+    S2_zz = (
+        -0.00390625
+        * _s2_56
+        * (
+            256 * _s2_1 * _s2_12 * _s2_24 * _s2_49 * _s2_50 * _s2_58 * gamma2
+            + 64
+            * _s2_1
+            * _s2_20
+            * _s2_24
+            * _s2_50
+            * _s2_55
+            * _s2_58
+            * gamma3
+            * (208 * _s2_11 + 64 * _s2_40 + 108 * eta + 19)
+            - _s2_16 * _s2_61 * _s2_62 * gamma1
+            - _s2_20 * _s2_24 * _s2_37 * _s2_53 * _s2_62 * gamma3
+            - 256 * _s2_22 * _s2_24 * _s2_50 * _s2_58 * _s2_60 * gamma4 * (_s2_0 + 5)
+            - _s2_24 * _s2_54 * _s2_59 * q2_3
+            - 2048 * _s2_57 * _s2_60 * _s2_61 * q2_1
+        )
+        / (_s2_57 * r)
+    )
+
+    return (W2_u, W2_v), (S2_rr, S2_pp, S2_rp, S2_zz)
+
+
 def order0_constants(nu, b, b1):
     r"""Order-0 constants gamma_k per unit root displacement: c_{0k} = \hat u_0(p) \gamma_k.
 
-    Solves the boundary conditions (step 7; cf. (2.14)) for the basis of (2.12),
-    symbolically.  Returns an array of shape (4, *broadcast(nu, b, b1)).
+    Solves the boundary conditions (step 7; cf. (2.14)) for the basis of (2.12), symbolically.
+
+    Args:
+        nu: Poisson's ratio, 1/4 <= nu < 1/2.
+        b: inner radius (root surface) / root height h, dimensionless.
+        b1: outer radius (socket wall) / h, dimensionless, b1 > b.
+
+    Returns:
+        Array of shape (4, *broadcast(nu, b, b1)): gamma_1 .. gamma_4, dimensionless.
     """
     nu, b, b1 = _inputs(nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = (b*b)
-    _x1 = 4*eta + 1
-    _x2 = (b*b*b*b)
-    _x3 = (b1*b1*b1*b1)
-    _x4 = (b1*b1)
-    _x5 = (_x1*_x1)
-    _x6 = L1*_x5
-    _x7 = 1/(L1*_x3*_x5 + 2*_x0*_x4 - _x2*_x6 - _x2 - _x3)
-    _x8 = _x0*_x3
-    _x9 = 2*_x1*_x2
-    _x10 = np.log(b)
-    gamma1 = -L1*_x0*_x1*_x7
-    gamma2 = _x7*(_x2*_x4 + _x6*_x8 - _x8)
-    gamma3 = 2*_x0*_x1/(-_x0*_x6 - _x0 - _x4*_x6 + _x4)
-    gamma4 = _x7*(-L1*_x9 + 2*_x0*_x1*_x10*_x4 - _x10*_x9)
-
-    return _stack(gamma1, gamma2, gamma3, gamma4, shape=nu.shape)
+    eta, L1 = _stable_inputs(nu, b, b1)
+    return _stack(*_gamma(eta, L1, b, b1), shape=nu.shape)
 
 
 def basis(r, nu):
     r"""Basis functions of (2.12): shape (4, 2, *shape) -- [k, (u, v)].
 
-    .. math:: \phi_1 = \left(r^{2} \left(1 - 4 \nu\right),\; r^{2} \left(5 - 4 \nu\right)\right),\quad \phi_2 = \left(\frac{1}{r^{2}},\; \frac{1}{r^{2}}\right),\quad \phi_3 = \left(\log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)},\; - \log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)}\right),\quad \phi_4 = \left(1,\; -1\right)
+    .. math::
+
+        \phi_1 = \left(r^{2} \left(1 - 4 \nu\right),\;
+            r^{2} \left(5 - 4 \nu\right)\right),\quad
+        \phi_2 = \left(\frac{1}{r^{2}},\;
+            \frac{1}{r^{2}}\right),\quad
+        \phi_3 = \left(\log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)},\;
+            - \log{\left(r \right)} + \frac{1}{2 \left(4 \nu - 3\right)}\right),\quad
+        \phi_4 = \left(1,\;
+            -1\right)
+
+    Args:
+        r: radius / root height h, dimensionless.
+        nu: Poisson's ratio.
+
+    Returns:
+        Array of shape (4, 2, *broadcast(r, nu)): phi_k(r) = (u, v), k = 1 .. 4, dimensionless.
     """
     r, nu = _inputs(r, nu)
-    _x0 = (r*r)
-    _x1 = 4*nu
-    _x2 = 1/_x0
-    _x3 = np.log(r)
-    _x4 = 1/(_x1 - 3)
-    phi1_u = _x0*(1 - _x1)
-    phi1_v = _x0*(5 - _x1)
-    phi2_u = _x2
-    phi2_v = _x2
-    phi3_u = _x3 + (0.5)*_x4
-    phi3_v = -_x3 + (0.5)*_x4
+    # basis functions phi_k = (u, v) of the general solution (2.12)
+    _b0 = r * r
+    _b1 = 4 * nu
+    _b2 = 1 / _b0
+    _b3 = np.log(r)
+    _b4 = 1 / (_b1 - 3)
+    phi1_u = _b0 * (1 - _b1)
+    phi1_v = _b0 * (5 - _b1)
+    phi2_u = _b2
+    phi2_v = _b2
+    phi3_u = _b3 + (0.5) * _b4
+    phi3_v = -_b3 + (0.5) * _b4
     phi4_u = 1
     phi4_v = -1
 
-    return np.stack([_stack(phi1_u, phi1_v, shape=r.shape), _stack(phi2_u, phi2_v, shape=r.shape), _stack(phi3_u, phi3_v, shape=r.shape), _stack(phi4_u, phi4_v, shape=r.shape)])
+    return np.stack(
+        [
+            _stack(phi1_u, phi1_v, shape=r.shape),
+            _stack(phi2_u, phi2_v, shape=r.shape),
+            _stack(phi3_u, phi3_v, shape=r.shape),
+            _stack(phi4_u, phi4_v, shape=r.shape),
+        ]
+    )
 
 
 def basis_dr(r, nu):
-    r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape)."""
+    r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape).
+
+    Args:
+        r: radius / root height h, dimensionless.
+        nu: Poisson's ratio.
+
+    Returns:
+        Array of shape (4, 2, *broadcast(r, nu)): d phi_k / dr = (u, v), k = 1 .. 4.
+    """
     r, nu = _inputs(r, nu)
-    _x0 = 4*nu
-    _x1 = 2*r
-    _x2 = -2/(r*r*r)
-    _x3 = 1/r
-    dphi1_u = _x1*(1 - _x0)
-    dphi1_v = _x1*(5 - _x0)
-    dphi2_u = _x2
-    dphi2_v = _x2
-    dphi3_u = _x3
-    dphi3_v = -_x3
+    # d phi_k / dr of the basis of (2.12)
+    _d0 = 4 * nu
+    _d1 = 2 * r
+    _d2 = -2 / (r * r * r)
+    _d3 = 1 / r
+    dphi1_u = _d1 * (1 - _d0)
+    dphi1_v = _d1 * (5 - _d0)
+    dphi2_u = _d2
+    dphi2_v = _d2
+    dphi3_u = _d3
+    dphi3_v = -_d3
     dphi4_u = 0
     dphi4_v = 0
 
-    return np.stack([_stack(dphi1_u, dphi1_v, shape=r.shape), _stack(dphi2_u, dphi2_v, shape=r.shape), _stack(dphi3_u, dphi3_v, shape=r.shape), _stack(dphi4_u, dphi4_v, shape=r.shape)])
+    return np.stack(
+        [
+            _stack(dphi1_u, dphi1_v, shape=r.shape),
+            _stack(dphi2_u, dphi2_v, shape=r.shape),
+            _stack(dphi3_u, dphi3_v, shape=r.shape),
+            _stack(dphi4_u, dphi4_v, shape=r.shape),
+        ]
+    )
 
 
 def fields(r, nu, b, b1):
@@ -122,327 +781,47 @@ def fields(r, nu, b, b1):
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
               W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
 
-    Returns ``(disp, stress)`` with shapes (ORDERS, 2, *shape) -- (u, v) -- and
-    (ORDERS, 4, *shape) -- (rr, pp, rp, zz).
+    Args:
+        r: radius / root height h, dimensionless, b <= r <= b1.
+        nu: Poisson's ratio, 1/4 <= nu < 1/2.
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h, b1 > b.
+
+    Returns:
+        ``(disp, stress)``: disp of shape (ORDERS, 2, *shape) -- W_k = (u, v) per unit root
+        displacement, dimensionless -- and stress of shape (ORDERS, 4, *shape) -- S_k / E0 =
+        (rr, pp, rp, zz), dimensionless; shape = broadcast(r, nu, b, b1).
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = (b*b)
-    _x1 = 4*eta + 1
-    _x2 = (b*b*b*b)
-    _x3 = (b1*b1*b1*b1)
-    _x4 = (b1*b1)
-    _x5 = (_x1*_x1)
-    _x6 = L1*_x5
-    _x7 = 1/(L1*_x3*_x5 + 2*_x0*_x4 - _x2*_x6 - _x2 - _x3)
-    _x8 = _x0*_x3
-    _x9 = 2*_x1*_x2
-    _x10 = np.log(b)
-    gamma1 = -L1*_x0*_x1*_x7
-    gamma2 = _x7*(_x2*_x4 + _x6*_x8 - _x8)
-    gamma3 = 2*_x0*_x1/(-_x0*_x6 - _x0 - _x4*_x6 + _x4)
-    gamma4 = _x7*(-L1*_x9 + 2*_x0*_x1*_x10*_x4 - _x10*_x9)
-    _x11 = (eta*eta*eta)
-    _x12 = 2*eta + 1
-    _x13 = (_x12*_x12*_x12)
-    _x14 = _x11*_x13
-    _x15 = 768*_x14
-    _x16 = 4*eta
-    _x17 = _x16 + 1
-    _x18 = (_x17*_x17)
-    _x19 = (b*b*b*b)
-    _x20 = (eta*eta)
-    _x21 = 16*_x20
-    _x22 = _x21 + 8*eta
-    _x23 = _x22 + 5
-    _x24 = _x19*_x23
-    _x25 = _x18*_x24
-    _x26 = _x15*_x25
-    _x27 = (b1*b1*b1*b1)
-    _x28 = _x18*_x23
-    _x29 = _x27*_x28
-    _x30 = _x15*_x29
-    _x31 = (_x17*_x17*_x17*_x17)
-    _x32 = L1*_x31
-    _x33 = (b*b)
-    _x34 = (b1*b1)
-    _x35 = 1/(768*L1*_x11*_x13*_x23*_x27*_x31 + 1536*_x11*_x13*_x18*_x23*_x33*_x34 - _x15*_x24*_x32 - _x26 - _x30)
-    _x36 = (_x17*_x17*_x17)
-    _x37 = _x19*_x36
-    _x38 = 384*_x14
-    _x39 = _x38*gamma4
-    _x40 = _x27*_x36
-    _x41 = _x39*_x40
-    _x42 = 1536*_x14*gamma4
-    _x43 = L1*_x37
-    _x44 = L1*_x40
-    _x45 = _x33*_x34
-    _x46 = _x15*_x36
-    _x47 = 32*_x20 + 16*eta
-    _x48 = _x47 + 1
-    _x49 = (_x12*_x12)
-    _x50 = _x20*_x49
-    _x51 = _x50*gamma3
-    _x52 = _x48*_x51
-    _x53 = 24*_x52
-    _x54 = b**6
-    _x55 = _x23*_x54
-    _x56 = 48*_x36
-    _x57 = _x50*gamma1
-    _x58 = _x56*_x57
-    _x59 = _x40*_x53
-    _x60 = b1**6
-    _x61 = _x23*_x60
-    _x62 = _x15*gamma2
-    _x63 = _x28*_x33
-    _x64 = _x62*_x63
-    _x65 = _x28*_x34
-    _x66 = _x62*_x65
-    _x67 = _x23*_x40
-    _x68 = (L1*L1)
-    _x69 = 96*_x51
-    _x70 = _x68*_x69
-    _x71 = 48*_x57
-    _x72 = _x23*_x33
-    _x73 = _x40*_x72
-    _x74 = _x24*_x34
-    _x75 = np.log(b)
-    _x76 = _x24*_x36
-    _x77 = _x75*_x76
-    _x78 = L1*_x69
-    _x79 = _x77*_x78
-    _x80 = _x23*_x44
-    _x81 = _x69*_x75
-    _x82 = _x17*_x51
-    _x83 = 8*_x20
-    _x84 = _x17 + _x83
-    _x85 = _x17*_x84
-    _x86 = _x81*_x85
-    _x87 = _x23*_x27
-    _x88 = 64*_x57*_x84
-    _x89 = _x36*_x55
-    _x90 = L1*_x89
-    _x91 = _x36*_x61
-    _x92 = L1*_x88*_x91
-    _x93 = _x23*_x45
-    _x94 = _x28*_x38
-    _x95 = _x33*_x94
-    _x96 = _x60*_x95*gamma3
-    _x97 = b1**8
-    _x98 = _x22 - 1
-    _x99 = _x21*_x49*_x98*gamma1
-    _x100 = b**8
-    _x101 = _x32*_x38
-    _x102 = _x39*_x76
-    _x103 = _x38*gamma3
-    _x104 = _x17**5
-    _x105 = _x104*_x71
-    _x106 = _x23*_x36
-    _x107 = _x26*gamma2
-    _x108 = (_x75*_x75)
-    _x109 = _x41*_x72
-    _x110 = _x34*_x75
-    _x111 = _x103*_x108
-    _x112 = _x100*_x106*_x99
-    _x113 = _x75*_x91
-    q2_1 = _x35*(384*L1*_x27*_x82*(96*_x11 + 22*_x20 + 96*(eta*eta*eta*eta) - eta - 1) - L1*_x64 + L1*_x66 - _x24*_x86 - _x37*_x39 + _x37*_x53 - _x41 + _x42*_x43 - _x42*_x44 - 96*_x43*_x52 + _x45*_x46*gamma4 - _x45*_x52*_x56 + _x55*_x58 + _x58*_x61 - _x58*_x74 + _x59 + _x67*_x70 - _x71*_x73 + 192*_x75*_x82*_x84*_x93 + _x78*_x85*_x93 - _x79 + _x80*_x81 - _x86*_x87 + _x88*_x90 - _x92)
-    q2_2 = _x35*(384*L1*_x11*_x13*_x18*_x19*_x23*_x27*gamma3 + 768*L1*_x11*_x13*_x23*_x27*_x33*_x36*gamma2 + 64*L1*_x19*_x20*_x23*_x31*_x49*_x60*_x84*gamma1 - L1*_x46*_x74*gamma2 - L1*_x96 + 16*_x100*_x18*_x20*_x23*_x34*_x49*_x98*gamma1 + 768*_x11*_x13*_x18*_x19*_x23*_x27*_x75*gamma3 + 768*_x11*_x13*_x18*_x19*_x23*_x27*gamma4 + 24*_x18*_x20*_x23*_x33*_x48*_x49*_x60*gamma3 + 16*_x18*_x20*_x23*_x33*_x49*_x97*_x98*gamma1 + 24*_x18*_x20*_x23*_x34*_x48*_x49*_x54*gamma3 - _x24*_x27*_x31*_x70 - 48*_x25*_x27*_x52 - _x25*_x60*_x99 - _x29*_x54*_x99 - _x32*_x54*_x87*_x88 - _x34*_x54*_x75*_x94*gamma3 - _x39*_x54*_x65 - _x39*_x60*_x63 - _x75*_x96)
-    q2_3 = (-_x102 + _x103*_x67*_x75 - _x103*_x77 + _x103*_x80 - _x105*_x33*_x87 + _x105*_x74 + _x106*_x45*_x78*_x84 + _x23*_x41 - _x23*_x59 + _x53*_x76 + _x64 - _x66 + _x89*_x99 - _x91*_x99)/(-_x101*_x23*_x34 - _x101*_x72 + 384*_x11*_x13*_x18*_x23*_x34 - _x95)
-    q2_4 = (48*L1*_x104*_x19*_x20*_x23*_x27*_x49*gamma1 - L1*_x107 - L1*_x109 + 768*L1*_x11*_x13*_x18*_x23*_x33*_x34*gamma2 + 384*L1*_x11*_x13*_x23*_x36*_x54*_x75*gamma3 + 384*L1*_x11*_x13*_x23*_x36*_x54*gamma4 + 384*L1*_x11*_x13*_x23*_x36*_x60*_x75*gamma3 - L1*_x112 + 96*L1*_x17*_x19*_x20*_x23*_x34*_x49*_x84*gamma3 + 24*L1*_x17*_x20*_x23*_x27*_x33*_x49*_x98*gamma3*(_x47 + 3) - _x102*_x110 + 96*_x104*_x19*_x20*_x23*_x27*_x49*_x75*gamma1 - _x106*_x75*_x97*_x99 - _x107*_x75 + 384*_x108*_x11*_x13*_x23*_x36*_x54*gamma3 + 384*_x108*_x11*_x13*_x23*_x36*_x60*gamma3 - _x109*_x75 + 1536*_x11*_x13*_x18*_x23*_x33*_x34*_x75*gamma2 + 384*_x11*_x13*_x23*_x36*_x54*_x75*gamma4 + 384*_x11*_x13*_x23*_x36*_x60*_x75*gamma4 - _x110*_x88*_x89 - _x111*_x34*_x76 - _x111*_x73 - _x112*_x75 - _x113*_x33*_x88 - _x113*_x53 + 24*_x19*_x20*_x23*_x34*_x36*_x48*_x49*_x75*gamma3 + 24*_x20*_x23*_x27*_x33*_x36*_x48*_x49*_x75*gamma3 + 96*_x20*_x23*_x27*_x33*_x36*_x49*_x68*gamma3 + 48*_x20*_x23*_x33*_x36*_x49*_x60*gamma1 + 48*_x20*_x23*_x34*_x36*_x49*_x54*gamma1 - 96*_x24*_x40*_x57 - _x30*_x75*gamma2 - _x33*_x92 - _x34*_x79*_x84 - _x44*_x72*_x81*(_x16 + _x83 - 1) - _x53*_x75*_x89 - _x53*_x90)/(384*L1*_x11*_x13*_x23*_x27*_x31 - _x101*_x24 + 768*_x11*_x13*_x18*_x23*_x33*_x34 - _x25*_x38 - _x29*_x38)
-    _x114 = (r*r)
-    _x115 = 4*eta
-    _x116 = _x115 + 1
-    _x117 = 2*_x116
-    _x118 = _x117*gamma2
-    _x119 = _x115 - 1
-    _x120 = (r*r*r*r)
-    _x121 = _x120*gamma1
-    _x122 = _x117*_x121
-    _x123 = _x114*gamma4
-    _x124 = np.log(r)
-    _x125 = _x114*gamma3
-    _x126 = _x124*_x125
-    _x127 = _x117*_x123 + _x117*_x126
-    _x128 = 1/_x114
-    _x129 = 1/_x116
-    _x130 = (0.5)*_x128*_x129
-    _x131 = _x115 + 3
-    _x132 = 2*eta
-    _x133 = _x132 - 3
-    _x134 = (_x133*_x133*_x133)
-    _x135 = (eta*eta)
-    _x136 = (_x133*_x133)
-    _x137 = eta + 1
-    _x138 = 16*_x135
-    _x139 = _x136*_x138
-    _x140 = (1/(r*r*r))
-    _x141 = _x129*_x140
-    _x142 = (0.25)/_x135
-    _x143 = (_x133*_x133*_x133*_x133)
-    _x144 = (_x116*_x116)
-    _x145 = _x134*_x144
-    _x146 = (eta*eta*eta)
-    _x147 = 48*_x135
-    _x148 = 1/_x144
-    _x149 = _x140*_x148
-    _x150 = 1/_x136
-    _x151 = _x116*gamma2
-    _x152 = 1/r
-    _x153 = 8*_x135
-    _x154 = _x132 - 1
-    _x155 = _x133*_x154
-    _x156 = 32*_x135
-    _x157 = _x114*_x116
-    _x158 = 192*_x146
-    _x159 = _x132 + 1
-    _x160 = (_x159*_x159*_x159)
-    _x161 = 8*eta
-    _x162 = _x138 + 5
-    _x163 = _x161 + _x162
-    _x164 = _x160*_x163
-    _x165 = _x144*_x164
-    _x166 = _x158*_x165
-    _x167 = _x114*_x151*_x158*_x164
-    _x168 = _x164*q2_3
-    _x169 = _x157*_x168
-    _x170 = 96*_x146*_x169
-    _x171 = _x120*_x144
-    _x172 = _x131*_x171
-    _x173 = _x158*_x160*gamma4
-    _x174 = _x156 + 16*eta + 1
-    _x175 = (_x159*_x159)
-    _x176 = _x175*gamma3
-    _x177 = r**6
-    _x178 = _x177*gamma1
-    _x179 = _x163*_x175
-    _x180 = _x144*_x179
-    _x181 = _x120*q2_1
-    _x182 = 24*_x135
-    _x183 = _x120*_x163
-    _x184 = _x116*_x124*_x176*_x182*_x183
-    _x185 = _x114*_x166
-    _x186 = _x124*_x185*q2_3 + _x185*q2_4
-    _x187 = 1/_x160
-    _x188 = 1/_x163
-    _x189 = _x187*_x188/_x146
-    _x190 = (0.005208333333333333)*_x128*_x148*_x189
-    _x191 = (_x116*_x116*_x116)
-    _x192 = _x133**9
-    _x193 = eta**11
-    _x194 = _x133**8
-    _x195 = _x159**6
-    _x196 = (_x163*_x163)
-    _x197 = _x191*_x196
-    _x198 = _x194*_x197
-    _x199 = _x193*_x195
-    _x200 = _x181*_x199
-    _x201 = 98304*q2_3
-    _x202 = _x194*_x196
-    _x203 = _x114*_x144*_x202
-    _x204 = eta**10
-    _x205 = 24576*_x204
-    _x206 = _x205*gamma2
-    _x207 = _x183*_x191
-    _x208 = _x195*_x205*gamma4
-    _x209 = _x159**5
-    _x210 = _x204*_x209
-    _x211 = 8192*_x178*_x210
-    _x212 = _x153 + 1
-    _x213 = _x210*gamma3
-    _x214 = 12288*_x124*_x213
-    _x215 = (eta*eta*eta*eta)
-    _x216 = (4.0690104166666664e-05)*_x140/(_x193*_x195*_x196)
-    _x217 = (_x116*_x116*_x116*_x116)
-    _x218 = _x192*_x217
-    _x219 = _x196*_x218
-    _x220 = _x114*_x192*_x197
-    _x221 = -96*_x146 - 128*_x215
-    _x222 = _x133**(-5.0)
-    _x223 = _x120*_x143
-    _x224 = 384*_x143
-    _x225 = eta**8
-    _x226 = eta**7
-    _x227 = _x143*_x154
-    _x228 = _x225*_x227
-    _x229 = 512*_x228
-    _x230 = _x116*_x229
-    W1_u = -_x130*(_x114*gamma3 - _x118 - _x119*_x122 - _x127)
-    W1_v = -_x130*(-_x118 - _x122*_x131 + _x125 + _x127)
-    S1_rr = _x141*_x142*(-_x116*_x121*_x139 + 16*_x116*_x135*_x136*gamma2 - _x125*_x137*_x139)/_x134
-    S1_pp = _x142*_x149*(16*_x114*_x116*_x134*_x146*gamma3 - _x121*_x145*_x147 - _x138*_x145*gamma2)/_x143
-    S1_rp = -_x141*_x150*(-_x115*_x125*_x133 + 4*_x116*_x120*_x133*gamma1 - 4*_x133*_x151)
-    S1_zz = -_x129*_x142*_x150*_x152*(-_x153*_x155*gamma3 - _x155*_x156*_x157*gamma1)
-    W2_u = _x190*(_x119*_x166*_x181 - 12*_x135*_x172*_x174*_x176 + _x153*_x178*_x180*(-_x116 + 16*_x135) + _x166*q2_2 - _x167 - _x170 + _x172*_x173 + _x184*(_x116 + _x138) + _x186)
-    W2_v = _x190*(12*_x119*_x120*_x135*_x144*_x174*_x175*gamma3 - _x119*_x171*_x173 + 192*_x120*_x131*_x144*_x146*_x160*_x163*q2_1 + 8*_x135*_x144*_x163*_x175*_x177*gamma1*(_x162 + 20*eta) + 192*_x144*_x146*_x160*_x163*q2_2 - _x167 - _x170 - _x184*(_x138 + 12*eta + 3) - _x186)
-    S2_rr = _x216*(6144*_x120*_x144*_x163*_x194*_x204*_x209*gamma3*(232*_x135 + 224*_x146 + 128*_x215 + 106*eta + 17) - _x137*_x199*_x201*_x203 - _x154*_x195*_x203*_x206 - _x171*_x202*_x214*(_x161 + _x212) + 98304*_x191*_x193*_x194*_x195*_x196*q2_2 - _x194*_x207*_x208*(_x153 + 6*eta + 5) - 98304*_x198*_x200 - _x198*_x211*(4*_x135 + _x154))/(_x191*_x192)
-    S2_pp = _x216*(_x120*_x192*_x197*_x212*_x214 + _x159**7*_x206*_x220 + _x183*_x208*_x218*(-_x132 + 8*_x135 - 5) - 6144*_x192*_x207*_x213*(-184*_x135 - _x221 - 110*eta - 21) + _x195*_x201*_x220*eta**12 - 98304*_x199*_x219*q2_2 - 294912*_x200*_x219 + _x211*_x219*(4*_x135 - 10*eta - 1))/(_x133**10*_x217)
-    S2_rp = -0.010416666666666666*_x149*_x189*_x222*(192*_x114*_x116*_x143*_x146*_x160*_x163*gamma2 + 24*_x116*_x120*_x135*_x143*_x175*gamma3*(-_x182 - _x221 - 30*eta - 7) - _x116*_x124*_x147*_x163*_x176*_x223*(_x116 + _x153) + 384*_x120*_x143*_x144*_x146*_x160*_x163*q2_1 + 64*_x135*_x143*_x144*_x163*_x175*_x177*gamma1*(_x116 + 2*_x135) - _x146*_x165*_x224*q2_2 - _x169*_x215*_x224 - _x173*_x191*_x223)
-    S2_zz = -0.00390625*_x148*_x152*_x187*_x188*_x222*(64*_x114*_x116*_x143*_x154*_x175*_x226*gamma3*(208*_x135 + 64*_x146 + 108*eta + 19) - 2048*_x114*_x165*_x228*q2_1 + 256*_x116*_x143*_x154*_x160*_x163*_x226*gamma2 - _x121*_x180*_x229 - 256*_x123*_x144*_x160*_x226*_x227*(_x115 + 5) - _x126*_x179*_x230 - _x168*_x230)/_x225
-
-    disp = np.stack([_stack(W1_u, W1_v, shape=r.shape), _stack(W2_u, W2_v, shape=r.shape)])
-    stress = np.stack([_stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape), _stack(S2_rr, S2_pp, S2_rp, S2_zz, shape=r.shape)])
+    eta, L1 = _stable_inputs(nu, b, b1)
+    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, L1, b, b1)
+    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
+    q2_1, q2_2, q2_3, q2_4 = _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4)
+    W2, S2 = _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4)
+    disp = np.stack([_stack(*W1, shape=r.shape), _stack(*W2, shape=r.shape)])
+    stress = np.stack([_stack(*S1, shape=r.shape), _stack(*S2, shape=r.shape)])
     return disp, stress
 
 
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
-    evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+    evaluation needs).  Same values as ``fields(...)[k=0]``.
 
-    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad
+              S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
+
+    Args:
+        r, nu, b, b1: as for :func:`fields`.
+
+    Returns:
+        ``(disp, stress)`` of shapes (2, *shape) -- W_1 = (u, v) -- and (4, *shape) --
+        S_1 / E0 = (rr, pp, rp, zz); dimensionless, shape = broadcast(r, nu, b, b1).
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = (b*b)
-    _x1 = 4*eta + 1
-    _x2 = (b*b*b*b)
-    _x3 = (b1*b1*b1*b1)
-    _x4 = (b1*b1)
-    _x5 = (_x1*_x1)
-    _x6 = L1*_x5
-    _x7 = 1/(L1*_x3*_x5 + 2*_x0*_x4 - _x2*_x6 - _x2 - _x3)
-    _x8 = _x0*_x3
-    _x9 = 2*_x1*_x2
-    _x10 = np.log(b)
-    gamma1 = -L1*_x0*_x1*_x7
-    gamma2 = _x7*(_x2*_x4 + _x6*_x8 - _x8)
-    gamma3 = 2*_x0*_x1/(-_x0*_x6 - _x0 - _x4*_x6 + _x4)
-    gamma4 = _x7*(-L1*_x9 + 2*_x0*_x1*_x10*_x4 - _x10*_x9)
-    _x11 = (r*r)
-    _x12 = 4*eta
-    _x13 = _x12 + 1
-    _x14 = 2*_x13
-    _x15 = _x14*gamma2
-    _x16 = (r*r*r*r)
-    _x17 = _x16*gamma1
-    _x18 = _x14*_x17
-    _x19 = _x11*gamma3
-    _x20 = _x11*_x14*gamma4 + _x14*_x19*np.log(r)
-    _x21 = 1/_x13
-    _x22 = (0.5)*_x21/_x11
-    _x23 = 2*eta
-    _x24 = _x23 - 3
-    _x25 = (_x24*_x24*_x24)
-    _x26 = (eta*eta)
-    _x27 = (_x24*_x24)
-    _x28 = 16*_x26
-    _x29 = _x27*_x28
-    _x30 = (1/(r*r*r))
-    _x31 = _x21*_x30
-    _x32 = (0.25)/_x26
-    _x33 = (_x13*_x13)
-    _x34 = _x25*_x33
-    _x35 = 1/_x27
-    _x36 = _x24*_x26*(_x23 - 1)
-    W1_u = -_x22*(_x11*gamma3 - _x15 - _x18*(_x12 - 1) - _x20)
-    W1_v = -_x22*(-_x15 - _x18*(_x12 + 3) + _x19 + _x20)
-    S1_rr = _x31*_x32*(-_x13*_x17*_x29 + 16*_x13*_x26*_x27*gamma2 - _x19*_x29*(eta + 1))/_x25
-    S1_pp = _x30*_x32*(16*_x11*_x13*_x25*(eta*eta*eta)*gamma3 - 48*_x17*_x26*_x34 - _x28*_x34*gamma2)/((_x24*_x24*_x24*_x24)*_x33)
-    S1_rp = -_x31*_x35*(-_x12*_x19*_x24 + 4*_x13*_x16*_x24*gamma1 - 4*_x13*_x24*gamma2)
-    S1_zz = -_x21*_x32*_x35*(-32*_x11*_x13*_x36*gamma1 - 8*_x36*gamma3)/r
-
-    return _stack(W1_u, W1_v, shape=r.shape), _stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape)
+    eta, L1 = _stable_inputs(nu, b, b1)
+    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, L1, b, b1)
+    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
+    return _stack(*W1, shape=r.shape), _stack(*S1, shape=r.shape)
 
 
 def time_factors(p, f, U0hat, U0init):
@@ -450,10 +829,21 @@ def time_factors(p, f, U0hat, U0init):
 
     T_1 = \hat u_0(p), T_2 = -(p^2 \hat u_0 - p u_0(0^+))/f(p), T_{k+1} = -p^2 T_k / f(p);
     the stress factors are G_k = -f(p) T_k.  f(p) = -1 + K^*(p) as after (2.8).
+
+    Args:
+        p: Laplace variable conjugate to t / t0 (complex).
+        f: f(p) = -1 + K*(p), K* the transform of the relaxation kernel.
+        U0hat: Laplace transform of the root displacement u0(t) / h.
+        U0init: u0(0+) / h, the initial displacement (2.7).
+
+    Returns:
+        Array of shape (ORDERS, *broadcast(p, f, U0hat, U0init)): T_1 .. T_ORDERS.
     """
     p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
+    # time factors T_k of the eps-series (2.9): T_1 = U0hat, then C W_(k+1) = W_k of (2.11)
+    # moves -p^2 (with the initial data (2.7) at k = 1) and 1/f(p) to the time side
     T1 = U0hat
-    T2 = (-U0hat*(p*p) + U0init*p)/f
+    T2 = (-U0hat * (p * p) + U0init * p) / f
 
     return _stack(T1, T2, shape=p.shape)
 
@@ -462,6 +852,14 @@ def displacement_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
     r"""Laplace-domain displacement amplitudes (u1*, v1*)(r, p), shape (2, *shape).
 
     The eps-series (2.9) summed to ORDERS terms; multiply u by cos(n phi), v by sin(n phi).
+
+    Args:
+        r, nu, b, b1: as for :func:`fields` (dimensionless).
+        p, f, U0hat, U0init: as for :func:`time_factors`.
+        eps: the small parameter rho h^2 (1 + nu)(1 - 2 nu) / (E0 t0^2) of (2.9).
+
+    Returns:
+        Array of shape (2, *shape): (u1*, v1*) / h, shape the broadcast shape of the arguments.
     """
     r, p, nu, b, b1, f, U0hat, U0init, eps = _inputs(r, p, nu, b, b1, f, U0hat, U0init, eps)
     disp, _ = fields(r, nu, b, b1)
@@ -473,7 +871,14 @@ def displacement_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
 def stress_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
     r"""Laplace-domain stress amplitudes sigma*_ij / E0 (rr, pp, rp, zz), shape (4, *shape).
 
-    .. math:: \hat\sigma = -f(p)\, E_0\, s[\hat u], \quad s = \text{Hooke's law (2.1) of the strains (2.2)}
+    .. math:: \hat\sigma = -f(p)\, E_0\, s[\hat u], \quad
+              s = \text{Hooke's law (2.1) of the strains (2.2)}
+
+    Args:
+        r, p, nu, b, b1, f, U0hat, U0init, eps: as for :func:`displacement_hat`.
+
+    Returns:
+        Array of shape (4, *shape): sigma*_ij / E0 = (rr, pp, rp, zz), dimensionless.
     """
     r, p, nu, b, b1, f, U0hat, U0init, eps = _inputs(r, p, nu, b, b1, f, U0hat, U0init, eps)
     _, stress = fields(r, nu, b, b1)

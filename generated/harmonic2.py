@@ -2,8 +2,10 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: ff79c9817bfdfc64c02676274bcb9d2054687d42b5a633033a6d13e4f1f40a3e
-"""Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain, boundary conditions "rigid".
+# format: ruff 0.17.7, line-length 100
+# inputs-sha256: 4854cf19e095c5805e9bec7abd65da251e98cfee7780de377b74e44f8aa14a28
+"""Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
+boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
 
@@ -21,7 +23,13 @@ Only numpy is imported: neither SymPy nor Jinja2 is needed to run this module.
 
 import numpy as np
 
-SPEC = {'name': 'harmonic2', 'harmonic': 2, 'orders': 2, 'plane': 'strain', 'boundary': 'rigid'}
+SPEC = {
+    "name": "harmonic2",
+    "harmonic": 2,
+    "orders": 2,
+    "plane": "strain",
+    "boundary": "rigid",
+}
 HARMONIC = 2
 ORDERS = 2
 PLANE = "strain"
@@ -42,73 +50,550 @@ def _stack(*outs, shape):
     return np.stack([np.broadcast_to(o, shape) for o in outs])
 
 
+def _stable_inputs(nu, b, b1):
+    """eta = 1/2 - nu and L1 = log(b1 / b), the variables the expressions are written in.
+
+    The expressions are factored in eta (accurate near incompressibility), and L1 avoids the
+    cancellation of log(b1) - log(b) for a thin ligament.
+    """
+    return 0.5 - nu, np.log1p((b1 - b) / b)
+
+
+def _gamma(eta, b, b1):
+    """Boundary constants gamma_k of W_1 per unit root displacement: conditions (2.14).
+
+    Args:
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h.
+
+    Returns:
+        gamma1, ..., gamma4, each of the broadcast shape of the arguments.
+    """
+    # boundary constants gamma_k: conditions (2.14), corrected for a rigid translation
+    # (unit data u1(b) = 1, v1(b) = -1, u1(b1) = v1(b1) = 0)
+    _g0 = b1 * b1 * b1 * b1
+    _g1 = b1 * b1
+    _g2 = 4 * eta + 1
+    _g3 = _g2 * _g2
+    _g4 = b1**6
+    _g5 = 1 / (3 * _g0 * (b * b) - 3 * _g1 * (b * b * b * b) - _g3 * _g4 + _g3 * b**6)
+    _g6 = 2 * b
+    _g7 = b * b * b
+    _g8 = _g2 * _g4
+    _g9 = b**5
+    _g10 = _g0 * _g2
+    gamma1 = -_g1 * _g5 * _g6
+    gamma2 = _g5 * (_g10 * _g9 + _g7 * _g8)
+    gamma3 = _g5 * (4 * _g0 * b * (4 * (eta * eta) + 2 * eta + 1) + _g1 * _g3 * _g7 + _g3 * _g9)
+    gamma4 = _g5 * (-2 * _g1 * _g2 * _g9 - 2 * _g10 * _g7 - _g6 * _g8)
+
+    return gamma1, gamma2, gamma3, gamma4
+
+
+def _field1(r, eta, gamma1, gamma2, gamma3, gamma4):
+    """The unit field W_1(r) and its elastic stresses S_1(r) / E0.
+
+    Args:
+        r: radius / h, b <= r <= b1.
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+
+    Returns:
+        (W1_u, W1_v), (S1_rr, S1_pp, S1_rp, S1_zz), each of the broadcast shape.
+    """
+    # order-0 unit field W_1 = sum_k gamma_k phi_k: general solution (2.12)
+    _w1_0 = 1 / (r * r * r)
+    _w1_1 = gamma3 * (r * r * r * r)
+    _w1_2 = 2 * eta
+    _w1_3 = gamma1 * r**6
+    _w1_4 = gamma4 * (r * r)
+    W1_u = _w1_0 * (_w1_1 + _w1_3 * (1 - _w1_2) + _w1_4 * (_w1_2 + 1) + gamma2)
+    W1_v = _w1_0 * (-_w1_1 - _w1_2 * _w1_4 - 2 * _w1_3 * (eta + 1) + gamma2)
+
+    # stresses S_1 / E0 of W_1: Hooke's law (2.1) of the strains (2.2), plane strain
+    _s1_0 = 2 * eta
+    _s1_1 = _s1_0 - 3
+    _s1_2 = _s1_1 * eta
+    _s1_3 = 12 * _s1_2 * gamma2
+    _s1_4 = r * r * r * r
+    _s1_5 = _s1_4 * gamma3
+    _s1_6 = 4 * _s1_2 * _s1_5
+    _s1_7 = r * r
+    _s1_8 = _s1_7 * gamma4
+    _s1_9 = 1 / _s1_4
+    _s1_10 = (0.5) / eta
+    _s1_11 = _s1_10 * _s1_9 / (_s1_1 * _s1_1)
+    _s1_12 = gamma1 * r**6
+    _s1_13 = eta * (_s1_0 - 1)
+    S1_rr = _s1_11 * (8 * _s1_2 * _s1_8 + _s1_3 - _s1_6)
+    S1_pp = _s1_11 * (24 * _s1_12 * _s1_2 - _s1_3 + _s1_6)
+    S1_rp = -_s1_9 * (-6 * _s1_12 - 2 * _s1_5 - 2 * _s1_8 - 6 * gamma2) / _s1_1
+    S1_zz = -_s1_10 * (12 * _s1_13 * _s1_4 * gamma1 + 4 * _s1_13 * gamma4) / (_s1_1 * _s1_7)
+
+    return (W1_u, W1_v), (S1_rr, S1_pp, S1_rp, S1_zz)
+
+
+def _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4):
+    """Constants q2_j of the homogeneous part of W_2.
+
+    Args:
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        L1: log(b1 / b), computed as log1p((b1 - b) / b).
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h.
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+
+    Returns:
+        q2_1, ..., q2_4, each of the broadcast shape of the arguments.
+    """
+    # constants of W_2: its homogeneous part cancels the particular solution
+    # at r = b and r = b1 (the higher orders have zero data, cf. (2.14))
+    _q2_0 = 2 * eta + 1
+    _q2_1 = _q2_0 * eta
+    _q2_2 = 96 * _q2_1
+    _q2_3 = b * b
+    _q2_4 = b1 * b1 * b1 * b1
+    _q2_5 = eta * eta
+    _q2_6 = 8 * _q2_5
+    _q2_7 = 4 * eta
+    _q2_8 = _q2_7 + 1
+    _q2_9 = _q2_6 + _q2_8
+    _q2_10 = _q2_6 + _q2_7
+    _q2_11 = _q2_10 + 5
+    _q2_12 = _q2_11 * _q2_9
+    _q2_13 = _q2_12 * _q2_4
+    _q2_14 = _q2_13 * _q2_3
+    _q2_15 = b1 * b1
+    _q2_16 = b * b * b * b
+    _q2_17 = _q2_12 * _q2_16
+    _q2_18 = _q2_15 * _q2_17
+    _q2_19 = 32 * _q2_1
+    _q2_20 = _q2_8 * _q2_8
+    _q2_21 = b**6
+    _q2_22 = _q2_12 * _q2_21
+    _q2_23 = _q2_20 * _q2_22
+    _q2_24 = b1**6
+    _q2_25 = _q2_12 * _q2_24
+    _q2_26 = _q2_20 * _q2_25
+    _q2_27 = 1 / (_q2_14 * _q2_2 - _q2_18 * _q2_2 + _q2_19 * _q2_23 - _q2_19 * _q2_26)
+    _q2_28 = _q2_24 * _q2_8
+    _q2_29 = 48 * _q2_1
+    _q2_30 = _q2_9 * gamma3
+    _q2_31 = 16 * _q2_3
+    _q2_32 = _q2_1 * _q2_31
+    _q2_33 = _q2_9 * _q2_9
+    _q2_34 = _q2_11 * _q2_33
+    _q2_35 = L1 * _q2_34
+    _q2_36 = _q2_15 * gamma4
+    _q2_37 = _q2_35 * _q2_36
+    _q2_38 = _q2_12 * _q2_3
+    _q2_39 = _q2_20 * gamma4
+    _q2_40 = b**8
+    _q2_41 = _q2_8 * gamma1
+    _q2_42 = _q2_40 * _q2_41
+    _q2_43 = b1**8
+    _q2_44 = _q2_17 * _q2_43
+    _q2_45 = 16 * _q2_1
+    _q2_46 = _q2_45 * gamma3
+    _q2_47 = _q2_28 * gamma4
+    _q2_48 = 8 * _q2_35
+    _q2_49 = _q2_21 * _q2_8
+    _q2_50 = _q2_4 * gamma4
+    _q2_51 = b1**10
+    _q2_52 = _q2_10 - 1
+    _q2_53 = _q2_52 * gamma1
+    _q2_54 = _q2_51 * _q2_53
+    _q2_55 = b**10
+    _q2_56 = _q2_25 * _q2_32 * _q2_8
+    _q2_57 = _q2_15 * _q2_22
+    _q2_58 = _q2_45 * gamma2
+    _q2_59 = _q2_0 + 4 * _q2_5
+    _q2_60 = 8 * _q2_59
+    _q2_61 = _q2_17 * _q2_60
+    _q2_62 = _q2_13 * _q2_60
+    _q2_63 = gamma1 * (_q2_10 + 3)
+    _q2_64 = _q2_29 * gamma2
+    _q2_65 = 6 * _q2_39
+    _q2_66 = _q2_34 * np.log(b)
+    _q2_67 = 24 * _q2_66
+    _q2_68 = 8 * _q2_39
+    _q2_69 = _q2_35 * _q2_68
+    _q2_70 = _q2_66 * _q2_68
+    _q2_71 = _q2_46 * _q2_8
+    _q2_72 = _q2_12 * _q2_71
+    _q2_73 = _q2_12 * _q2_52
+    _q2_74 = _q2_41 * _q2_73
+    q2_1 = _q2_27 * (
+        32 * _q2_0 * _q2_11 * _q2_15 * _q2_9 * eta * gamma2
+        + 16 * _q2_0 * _q2_15 * _q2_16 * _q2_8 * _q2_9 * eta * gamma3
+        + 48 * _q2_0 * _q2_21 * _q2_8 * _q2_9 * eta * gamma3
+        + 4 * _q2_11 * _q2_15 * _q2_21 * _q2_8 * _q2_9 * gamma1
+        + 4 * _q2_11 * _q2_20 * _q2_4 * _q2_9 * gamma4
+        + 2 * _q2_11 * _q2_33 * _q2_43 * _q2_8 * gamma1
+        - 4 * _q2_17 * _q2_39
+        - _q2_19 * _q2_38 * gamma2
+        - 4 * _q2_25 * _q2_3 * _q2_41
+        - _q2_28 * _q2_29 * _q2_30
+        - _q2_30 * _q2_32 * _q2_4 * _q2_8
+        - _q2_31 * _q2_37
+        - 2 * _q2_34 * _q2_42
+    )
+    q2_2 = _q2_27 * (
+        -_q2_13 * _q2_40 * _q2_46
+        - _q2_13 * _q2_53 * _q2_55
+        + _q2_16 * _q2_47 * _q2_48
+        + _q2_17 * _q2_54
+        + _q2_23 * _q2_43 * _q2_63
+        - _q2_26 * _q2_40 * _q2_63
+        + _q2_44 * _q2_46
+        - _q2_47 * _q2_61
+        + _q2_48 * _q2_49 * _q2_50
+        + _q2_49 * _q2_62 * gamma4
+        - _q2_56 * gamma2
+        + _q2_57 * _q2_58 * _q2_8
+    )
+    q2_3 = _q2_27 * (
+        -_q2_13 * _q2_64
+        - _q2_14 * _q2_65
+        - _q2_15 * _q2_42 * _q2_73
+        + _q2_16 * _q2_36 * _q2_67
+        + 32 * _q2_16 * _q2_37 * _q2_59
+        + _q2_17 * _q2_64
+        + _q2_18 * _q2_65
+        - _q2_21 * _q2_41 * _q2_62
+        - _q2_21 * _q2_70
+        + _q2_22 * _q2_65
+        + _q2_24 * _q2_41 * _q2_61
+        + _q2_24 * _q2_69
+        + _q2_24 * _q2_70
+        - _q2_25 * _q2_65
+        + _q2_3 * _q2_4 * _q2_69
+        + _q2_3 * _q2_41 * _q2_43 * _q2_73
+        - _q2_3 * _q2_50 * _q2_67
+        - _q2_40 * _q2_72
+        + _q2_43 * _q2_72
+        + _q2_51 * _q2_74
+        - _q2_55 * _q2_74
+        + _q2_56 * gamma3
+        - _q2_57 * _q2_71
+    )
+    q2_4 = _q2_27 * (
+        32 * _q2_0 * _q2_11 * _q2_15 * _q2_40 * _q2_9 * eta * gamma3
+        + 16 * _q2_0 * _q2_11 * _q2_24 * _q2_8 * eta * gamma2
+        + 48 * _q2_0 * _q2_11 * _q2_3 * _q2_4 * _q2_8 * eta * gamma2
+        - _q2_11 * _q2_15 * _q2_16 * _q2_64 * _q2_8
+        + 2 * _q2_11 * _q2_15 * _q2_52 * _q2_55 * _q2_9 * gamma1
+        + 4 * _q2_11 * _q2_20 * _q2_4 * _q2_40 * _q2_9 * gamma1
+        + 12 * _q2_11 * _q2_24 * _q2_3 * _q2_8 * _q2_9 * gamma4
+        - _q2_11 * _q2_49 * _q2_58
+        - 16 * _q2_16 * _q2_35 * _q2_50 * _q2_8
+        - _q2_19 * _q2_38 * _q2_43 * gamma3
+        - 4 * _q2_20 * _q2_44 * gamma1
+        - 12 * _q2_22 * _q2_36 * _q2_8
+        - _q2_31 * _q2_35 * _q2_47
+        - 16 * _q2_37 * _q2_49
+        - 2 * _q2_38 * _q2_54
+    )
+
+    return q2_1, q2_2, q2_3, q2_4
+
+
+def _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4):
+    """The unit field W_2(r) and its elastic stresses S_2(r) / E0.
+
+    Args:
+        r: radius / h, b <= r <= b1.
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+        q2_1 .. q2_4: constants of W_2 (``_constants2``).
+
+    Returns:
+        (W2_u, W2_v), (S2_rr, S2_pp, S2_rp, S2_zz), each of the broadcast shape.
+    """
+    # particular solution of C W_2 = W_1: (2.11), (2.13), by undetermined
+    # coefficients, plus the homogeneous part sum_j q2_j phi_j
+    _w2_0 = eta * eta
+    _w2_1 = 4 * eta
+    _w2_2 = _w2_1 + 1
+    _w2_3 = 8 * _w2_0
+    _w2_4 = _w2_2 + _w2_3
+    _w2_5 = _w2_1 + _w2_3 + 5
+    _w2_6 = _w2_4 * _w2_5
+    _w2_7 = _w2_6 * gamma1 * r**8
+    _w2_8 = 2 * eta
+    _w2_9 = _w2_8 + 1
+    _w2_10 = 32 * _w2_9
+    _w2_11 = r * r
+    _w2_12 = _w2_11 * _w2_5 * gamma2
+    _w2_13 = r * r * r * r
+    _w2_14 = _w2_13 * gamma4
+    _w2_15 = 2 * _w2_14 * _w2_2 * _w2_6
+    _w2_16 = _w2_10 * eta
+    _w2_17 = _w2_16 * _w2_6
+    _w2_18 = r**6
+    _w2_19 = _w2_18 * (eta + 1)
+    _w2_20 = _w2_4 * gamma3
+    _w2_21 = (_w2_9 * _w2_9) * eta
+    _w2_22 = _w2_11 * _w2_6 * q2_4
+    _w2_23 = _w2_18 * (_w2_8 - 1)
+    _w2_24 = _w2_13 * _w2_17 * q2_3 + 8 * _w2_14 * (_w2_4 * _w2_4) * _w2_5 * np.log(r)
+    _w2_25 = (0.03125) / (_w2_4 * _w2_5 * _w2_9 * eta * (r * r * r))
+    _w2_26 = 64 * _w2_9
+    W2_u = _w2_25 * (
+        -_w2_0 * _w2_10 * _w2_12
+        - _w2_15
+        + _w2_16 * _w2_19 * _w2_20
+        - _w2_17 * _w2_23 * q2_1
+        + _w2_17 * q2_2
+        + 32 * _w2_21 * _w2_22
+        + _w2_24
+        - _w2_7 * (8 * _w2_0 - _w2_2)
+    )
+    W2_v = _w2_25 * (
+        -_w2_0 * _w2_22 * _w2_26
+        - 16 * _w2_12 * _w2_21
+        - _w2_15
+        - _w2_19 * _w2_26 * _w2_6 * eta * q2_1
+        - 16 * _w2_20 * _w2_23 * _w2_9 * eta
+        - _w2_24
+        + 32 * _w2_4 * _w2_5 * _w2_9 * eta * q2_2
+        - _w2_7 * (_w2_3 + 12 * eta + 3)
+    )
+
+    # stresses S_2 / E0 of W_2: Hooke's law (2.1) of the strains (2.2), plane strain
+    _s2_0 = eta * eta
+    _s2_1 = 8 * _s2_0
+    _s2_2 = 4 * eta
+    _s2_3 = _s2_2 + 1
+    _s2_4 = _s2_1 + _s2_3
+    _s2_5 = _s2_4**5
+    _s2_6 = eta**7
+    _s2_7 = 2 * eta
+    _s2_8 = _s2_7 + 1
+    _s2_9 = _s2_8 * _s2_8
+    _s2_10 = _s2_7 - 3
+    _s2_11 = _s2_10**8
+    _s2_12 = _s2_2 + 5
+    _s2_13 = _s2_1 + _s2_12
+    _s2_14 = _s2_13 * _s2_13
+    _s2_15 = _s2_11 * _s2_14
+    _s2_16 = _s2_15 * _s2_9
+    _s2_17 = _s2_16 * _s2_5
+    _s2_18 = _s2_17 * _s2_6
+    _s2_19 = eta**6
+    _s2_20 = 512 * _s2_19
+    _s2_21 = r**6
+    _s2_22 = _s2_21 * gamma3
+    _s2_23 = _s2_20 * _s2_22
+    _s2_24 = r * r * r * r
+    _s2_25 = _s2_24 * q2_3
+    _s2_26 = 2048 * _s2_25
+    _s2_27 = r * r
+    _s2_28 = _s2_27 * q2_4
+    _s2_29 = _s2_24 * gamma4
+    _s2_30 = _s2_29 * np.log(r)
+    _s2_31 = _s2_20 * _s2_30
+    _s2_32 = _s2_4 * _s2_4 * _s2_4 * _s2_4
+    _s2_33 = _s2_16 * _s2_32
+    _s2_34 = _s2_20 * _s2_27 * _s2_33 * gamma2
+    _s2_35 = -8 * _s2_0
+    _s2_36 = _s2_15 * _s2_5
+    _s2_37 = _s2_36 * _s2_8
+    _s2_38 = r**8
+    _s2_39 = _s2_38 * gamma1
+    _s2_40 = 64 * _s2_19
+    _s2_41 = 16 * _s2_0
+    _s2_42 = _s2_41 + 3
+    _s2_43 = 128 * _s2_19 * _s2_8
+    _s2_44 = _s2_29 * _s2_43
+    _s2_45 = 1 / _s2_24
+    _s2_46 = (0.0009765625) * _s2_45 / (_s2_10**9 * _s2_14 * _s2_6 * _s2_9)
+    _s2_47 = _s2_33 * _s2_6
+    _s2_48 = _s2_21 * q2_1
+    _s2_49 = _s2_10 * _s2_10 * _s2_10 * _s2_10
+    _s2_50 = _s2_4 * _s2_4 * _s2_4
+    _s2_51 = _s2_49 * _s2_50
+    _s2_52 = _s2_8 * eta
+    _s2_53 = _s2_13 * _s2_49
+    _s2_54 = _s2_50 * _s2_53
+    _s2_55 = _s2_52 * _s2_54
+    _s2_56 = 96 * _s2_55
+    _s2_57 = 32 * _s2_55
+    _s2_58 = _s2_4 * _s2_4
+    _s2_59 = 1 / (_s2_10**5 * _s2_13 * _s2_50 * _s2_8)
+    _s2_60 = _s2_7 - 1
+    _s2_61 = _s2_54 * _s2_60
+    _s2_62 = _s2_40 * _s2_61
+    _s2_63 = 32 * _s2_60 * eta**5
+    _s2_64 = _s2_24 * _s2_8
+    S2_rr = (
+        -_s2_46
+        * (
+            _s2_15 * _s2_31 * _s2_4**6 * _s2_8
+            + _s2_17 * _s2_23
+            + _s2_18 * _s2_26
+            - 4096 * _s2_18 * _s2_28
+            - 6144 * _s2_18 * q2_2
+            + _s2_34 * (_s2_1 - 1)
+            + _s2_36 * _s2_44 * (_s2_42 + 20 * eta)
+            - _s2_37 * _s2_39 * _s2_40 * (-_s2_12 - _s2_35)
+        )
+        / _s2_5
+    )
+    S2_pp = (
+        -_s2_46
+        * (
+            -_s2_11 * _s2_13 * _s2_23 * _s2_32 * _s2_9 * (_s2_1 - 5)
+            + 64
+            * _s2_11
+            * _s2_14
+            * _s2_19
+            * _s2_32
+            * _s2_38
+            * _s2_8
+            * gamma1
+            * (-_s2_35 - 36 * eta - 5)
+            + 6144 * _s2_11 * _s2_14 * _s2_32 * _s2_6 * _s2_9 * q2_2
+            - _s2_15 * _s2_32 * _s2_44 * (_s2_2 + _s2_42)
+            - _s2_26 * _s2_47
+            - _s2_31 * _s2_37
+            - _s2_34
+            - 12288 * _s2_47 * _s2_48
+        )
+        / _s2_32
+    )
+    S2_rp = (
+        -0.0625
+        * _s2_45
+        * _s2_59
+        * (
+            16 * _s2_13 * _s2_27 * _s2_3 * _s2_49 * _s2_58 * _s2_8 * eta * gamma2
+            - 16 * _s2_22 * _s2_3 * _s2_51 * _s2_52
+            - _s2_25 * _s2_57
+            - _s2_28 * _s2_57
+            - 2 * _s2_29 * _s2_54 * (_s2_3 + _s2_41)
+            - 8 * _s2_30 * _s2_32 * _s2_53
+            - _s2_39 * _s2_54 * (_s2_1 + 28 * eta + 7)
+            - _s2_48 * _s2_56
+            - _s2_56 * q2_2
+        )
+        / eta
+    )
+    S2_zz = (
+        -0.015625
+        * _s2_59
+        * (
+            384 * _s2_19 * _s2_61 * _s2_64 * q2_1
+            + _s2_21 * _s2_62 * gamma1
+            - _s2_27 * _s2_62 * gamma4
+            + _s2_43 * _s2_61 * q2_4
+            - _s2_51 * _s2_63 * _s2_64 * gamma3 * (_s2_7 + 5)
+            + _s2_53 * _s2_58 * _s2_63 * _s2_9 * gamma2
+        )
+        / (_s2_19 * _s2_27)
+    )
+
+    return (W2_u, W2_v), (S2_rr, S2_pp, S2_rp, S2_zz)
+
+
 def order0_constants(nu, b, b1):
     r"""Order-0 constants gamma_k per unit root displacement: c_{0k} = \hat u_0(p) \gamma_k.
 
-    Solves the boundary conditions (step 7; cf. (2.14)) for the basis of (2.12),
-    symbolically.  Returns an array of shape (4, *broadcast(nu, b, b1)).
+    Solves the boundary conditions (step 7; cf. (2.14)) for the basis of (2.12), symbolically.
+
+    Args:
+        nu: Poisson's ratio, 1/4 <= nu < 1/2.
+        b: inner radius (root surface) / root height h, dimensionless.
+        b1: outer radius (socket wall) / h, dimensionless, b1 > b.
+
+    Returns:
+        Array of shape (4, *broadcast(nu, b, b1)): gamma_1 .. gamma_4, dimensionless.
     """
     nu, b, b1 = _inputs(nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = (b1*b1*b1*b1)
-    _x1 = (b1*b1)
-    _x2 = 4*eta + 1
-    _x3 = (_x2*_x2)
-    _x4 = b1**6
-    _x5 = 1/(3*_x0*(b*b) - 3*_x1*(b*b*b*b) - _x3*_x4 + _x3*b**6)
-    _x6 = 2*b
-    _x7 = (b*b*b)
-    _x8 = _x2*_x4
-    _x9 = b**5
-    _x10 = _x0*_x2
-    gamma1 = -_x1*_x5*_x6
-    gamma2 = _x5*(_x10*_x9 + _x7*_x8)
-    gamma3 = _x5*(4*_x0*b*(4*(eta*eta) + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
-    gamma4 = _x5*(-2*_x1*_x2*_x9 - 2*_x10*_x7 - _x6*_x8)
-
-    return _stack(gamma1, gamma2, gamma3, gamma4, shape=nu.shape)
+    eta, L1 = _stable_inputs(nu, b, b1)
+    return _stack(*_gamma(eta, b, b1), shape=nu.shape)
 
 
 def basis(r, nu):
     r"""Basis functions of (2.12): shape (4, 2, *shape) -- [k, (u, v)].
 
-    .. math:: \phi_1 = \left(2 \nu r^{3},\; r^{3} \left(2 \nu - 3\right)\right),\quad \phi_2 = \left(\frac{1}{r^{3}},\; \frac{1}{r^{3}}\right),\quad \phi_3 = \left(r,\; - r\right),\quad \phi_4 = \left(\frac{2 - 2 \nu}{r},\; \frac{2 \nu - 1}{r}\right)
+    .. math::
+
+        \phi_1 = \left(2 \nu r^{3},\;
+            r^{3} \left(2 \nu - 3\right)\right),\quad
+        \phi_2 = \left(\frac{1}{r^{3}},\;
+            \frac{1}{r^{3}}\right),\quad
+        \phi_3 = \left(r,\;
+            - r\right),\quad
+        \phi_4 = \left(\frac{2 - 2 \nu}{r},\;
+            \frac{2 \nu - 1}{r}\right)
+
+    Args:
+        r: radius / root height h, dimensionless.
+        nu: Poisson's ratio.
+
+    Returns:
+        Array of shape (4, 2, *broadcast(r, nu)): phi_k(r) = (u, v), k = 1 .. 4, dimensionless.
     """
     r, nu = _inputs(r, nu)
-    _x0 = (r*r*r)
-    _x1 = 2*nu
-    _x2 = 1/_x0
-    _x3 = 1/r
-    phi1_u = _x0*_x1
-    phi1_v = _x0*(_x1 - 3)
-    phi2_u = _x2
-    phi2_v = _x2
+    # basis functions phi_k = (u, v) of the general solution (2.12)
+    _b0 = r * r * r
+    _b1 = 2 * nu
+    _b2 = 1 / _b0
+    _b3 = 1 / r
+    phi1_u = _b0 * _b1
+    phi1_v = _b0 * (_b1 - 3)
+    phi2_u = _b2
+    phi2_v = _b2
     phi3_u = r
     phi3_v = -r
-    phi4_u = _x3*(2 - _x1)
-    phi4_v = _x3*(_x1 - 1)
+    phi4_u = _b3 * (2 - _b1)
+    phi4_v = _b3 * (_b1 - 1)
 
-    return np.stack([_stack(phi1_u, phi1_v, shape=r.shape), _stack(phi2_u, phi2_v, shape=r.shape), _stack(phi3_u, phi3_v, shape=r.shape), _stack(phi4_u, phi4_v, shape=r.shape)])
+    return np.stack(
+        [
+            _stack(phi1_u, phi1_v, shape=r.shape),
+            _stack(phi2_u, phi2_v, shape=r.shape),
+            _stack(phi3_u, phi3_v, shape=r.shape),
+            _stack(phi4_u, phi4_v, shape=r.shape),
+        ]
+    )
 
 
 def basis_dr(r, nu):
-    r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape)."""
+    r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape).
+
+    Args:
+        r: radius / root height h, dimensionless.
+        nu: Poisson's ratio.
+
+    Returns:
+        Array of shape (4, 2, *broadcast(r, nu)): d phi_k / dr = (u, v), k = 1 .. 4.
+    """
     r, nu = _inputs(r, nu)
-    _x0 = (r*r)
-    _x1 = 2*nu
-    _x2 = -3/(r*r*r*r)
-    _x3 = 1/_x0
-    dphi1_u = 6*_x0*nu
-    dphi1_v = 3*_x0*(_x1 - 3)
-    dphi2_u = _x2
-    dphi2_v = _x2
+    # d phi_k / dr of the basis of (2.12)
+    _d0 = r * r
+    _d1 = 2 * nu
+    _d2 = -3 / (r * r * r * r)
+    _d3 = 1 / _d0
+    dphi1_u = 6 * _d0 * nu
+    dphi1_v = 3 * _d0 * (_d1 - 3)
+    dphi2_u = _d2
+    dphi2_v = _d2
     dphi3_u = 1
     dphi3_v = -1
-    dphi4_u = -_x3*(2 - _x1)
-    dphi4_v = -_x3*(_x1 - 1)
+    dphi4_u = -_d3 * (2 - _d1)
+    dphi4_v = -_d3 * (_d1 - 1)
 
-    return np.stack([_stack(dphi1_u, dphi1_v, shape=r.shape), _stack(dphi2_u, dphi2_v, shape=r.shape), _stack(dphi3_u, dphi3_v, shape=r.shape), _stack(dphi4_u, dphi4_v, shape=r.shape)])
+    return np.stack(
+        [
+            _stack(dphi1_u, dphi1_v, shape=r.shape),
+            _stack(dphi2_u, dphi2_v, shape=r.shape),
+            _stack(dphi3_u, dphi3_v, shape=r.shape),
+            _stack(dphi4_u, dphi4_v, shape=r.shape),
+        ]
+    )
 
 
 def fields(r, nu, b, b1):
@@ -121,270 +606,47 @@ def fields(r, nu, b, b1):
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
               W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
 
-    Returns ``(disp, stress)`` with shapes (ORDERS, 2, *shape) -- (u, v) -- and
-    (ORDERS, 4, *shape) -- (rr, pp, rp, zz).
+    Args:
+        r: radius / root height h, dimensionless, b <= r <= b1.
+        nu: Poisson's ratio, 1/4 <= nu < 1/2.
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h, b1 > b.
+
+    Returns:
+        ``(disp, stress)``: disp of shape (ORDERS, 2, *shape) -- W_k = (u, v) per unit root
+        displacement, dimensionless -- and stress of shape (ORDERS, 4, *shape) -- S_k / E0 =
+        (rr, pp, rp, zz), dimensionless; shape = broadcast(r, nu, b, b1).
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = (b1*b1*b1*b1)
-    _x1 = (b1*b1)
-    _x2 = 4*eta + 1
-    _x3 = (_x2*_x2)
-    _x4 = b1**6
-    _x5 = 1/(3*_x0*(b*b) - 3*_x1*(b*b*b*b) - _x3*_x4 + _x3*b**6)
-    _x6 = 2*b
-    _x7 = (b*b*b)
-    _x8 = _x2*_x4
-    _x9 = b**5
-    _x10 = _x0*_x2
-    gamma1 = -_x1*_x5*_x6
-    gamma2 = _x5*(_x10*_x9 + _x7*_x8)
-    gamma3 = _x5*(4*_x0*b*(4*(eta*eta) + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
-    gamma4 = _x5*(-2*_x1*_x2*_x9 - 2*_x10*_x7 - _x6*_x8)
-    _x11 = 2*eta + 1
-    _x12 = _x11*eta
-    _x13 = 96*_x12
-    _x14 = (b*b)
-    _x15 = (b1*b1*b1*b1)
-    _x16 = (eta*eta)
-    _x17 = 8*_x16
-    _x18 = 4*eta
-    _x19 = _x18 + 1
-    _x20 = _x17 + _x19
-    _x21 = _x17 + _x18
-    _x22 = _x21 + 5
-    _x23 = _x20*_x22
-    _x24 = _x15*_x23
-    _x25 = _x14*_x24
-    _x26 = (b1*b1)
-    _x27 = (b*b*b*b)
-    _x28 = _x23*_x27
-    _x29 = _x26*_x28
-    _x30 = 32*_x12
-    _x31 = (_x19*_x19)
-    _x32 = b**6
-    _x33 = _x23*_x32
-    _x34 = _x31*_x33
-    _x35 = b1**6
-    _x36 = _x23*_x35
-    _x37 = _x31*_x36
-    _x38 = 1/(_x13*_x25 - _x13*_x29 + _x30*_x34 - _x30*_x37)
-    _x39 = _x19*_x35
-    _x40 = 48*_x12
-    _x41 = _x20*gamma3
-    _x42 = 16*_x14
-    _x43 = _x12*_x42
-    _x44 = (_x20*_x20)
-    _x45 = _x22*_x44
-    _x46 = L1*_x45
-    _x47 = _x26*gamma4
-    _x48 = _x46*_x47
-    _x49 = _x14*_x23
-    _x50 = _x31*gamma4
-    _x51 = b**8
-    _x52 = _x19*gamma1
-    _x53 = _x51*_x52
-    _x54 = b1**8
-    _x55 = _x28*_x54
-    _x56 = 16*_x12
-    _x57 = _x56*gamma3
-    _x58 = _x39*gamma4
-    _x59 = 8*_x46
-    _x60 = _x19*_x32
-    _x61 = _x15*gamma4
-    _x62 = b1**10
-    _x63 = _x21 - 1
-    _x64 = _x63*gamma1
-    _x65 = _x62*_x64
-    _x66 = b**10
-    _x67 = _x19*_x36*_x43
-    _x68 = _x26*_x33
-    _x69 = _x56*gamma2
-    _x70 = _x11 + 4*_x16
-    _x71 = 8*_x70
-    _x72 = _x28*_x71
-    _x73 = _x24*_x71
-    _x74 = gamma1*(_x21 + 3)
-    _x75 = _x40*gamma2
-    _x76 = 6*_x50
-    _x77 = _x45*np.log(b)
-    _x78 = 24*_x77
-    _x79 = 8*_x50
-    _x80 = _x46*_x79
-    _x81 = _x77*_x79
-    _x82 = _x19*_x57
-    _x83 = _x23*_x82
-    _x84 = _x23*_x63
-    _x85 = _x52*_x84
-    q2_1 = _x38*(16*_x11*_x19*_x20*_x26*_x27*eta*gamma3 + 48*_x11*_x19*_x20*_x32*eta*gamma3 + 32*_x11*_x20*_x22*_x26*eta*gamma2 - 4*_x14*_x36*_x52 - _x15*_x19*_x41*_x43 + 4*_x15*_x20*_x22*_x31*gamma4 + 4*_x19*_x20*_x22*_x26*_x32*gamma1 + 2*_x19*_x22*_x44*_x54*gamma1 - 4*_x28*_x50 - _x30*_x49*gamma2 - _x39*_x40*_x41 - _x42*_x48 - 2*_x45*_x53)
-    q2_2 = _x38*(_x19*_x68*_x69 - _x24*_x51*_x57 - _x24*_x64*_x66 + _x27*_x58*_x59 + _x28*_x65 + _x34*_x54*_x74 - _x37*_x51*_x74 + _x55*_x57 - _x58*_x72 + _x59*_x60*_x61 + _x60*_x73*gamma4 - _x67*gamma2)
-    q2_3 = _x38*(_x14*_x15*_x80 + _x14*_x52*_x54*_x84 - _x14*_x61*_x78 - _x24*_x75 - _x25*_x76 - _x26*_x53*_x84 + _x27*_x47*_x78 + 32*_x27*_x48*_x70 + _x28*_x75 + _x29*_x76 - _x32*_x52*_x73 - _x32*_x81 + _x33*_x76 + _x35*_x52*_x72 + _x35*_x80 + _x35*_x81 - _x36*_x76 - _x51*_x83 + _x54*_x83 + _x62*_x85 - _x66*_x85 + _x67*gamma3 - _x68*_x82)
-    q2_4 = _x38*(48*_x11*_x14*_x15*_x19*_x22*eta*gamma2 + 16*_x11*_x19*_x22*_x35*eta*gamma2 + 32*_x11*_x20*_x22*_x26*_x51*eta*gamma3 + 12*_x14*_x19*_x20*_x22*_x35*gamma4 + 4*_x15*_x20*_x22*_x31*_x51*gamma1 - _x19*_x22*_x26*_x27*_x75 - 16*_x19*_x27*_x46*_x61 - 12*_x19*_x33*_x47 + 2*_x20*_x22*_x26*_x63*_x66*gamma1 - _x22*_x60*_x69 - _x30*_x49*_x54*gamma3 - 4*_x31*_x55*gamma1 - _x42*_x46*_x58 - 16*_x48*_x60 - 2*_x49*_x65)
-    _x86 = (1/(r*r*r))
-    _x87 = (r*r*r*r)
-    _x88 = _x87*gamma3
-    _x89 = 2*eta
-    _x90 = _x89 - 1
-    _x91 = r**6
-    _x92 = _x91*gamma1
-    _x93 = _x89 + 1
-    _x94 = (r*r)
-    _x95 = _x94*gamma4
-    _x96 = eta + 1
-    _x97 = _x89 - 3
-    _x98 = 12*eta
-    _x99 = _x97*_x98*gamma2
-    _x100 = 4*eta
-    _x101 = _x100*_x88*_x97
-    _x102 = _x97*eta
-    _x103 = 1/_x87
-    _x104 = 1/eta
-    _x105 = (0.5)*_x104
-    _x106 = _x103*_x105/(_x97*_x97)
-    _x107 = 1/_x94
-    _x108 = _x87*_x90
-    _x109 = (eta*eta)
-    _x110 = -8*_x109
-    _x111 = _x100 + 1
-    _x112 = 8*_x109
-    _x113 = _x111 + _x112
-    _x114 = _x100 + 5
-    _x115 = _x112 + _x114
-    _x116 = _x113*_x115
-    _x117 = r**8
-    _x118 = _x117*gamma1
-    _x119 = _x116*_x118
-    _x120 = 32*_x93
-    _x121 = _x94*gamma2
-    _x122 = _x115*_x121
-    _x123 = _x87*gamma4
-    _x124 = 2*_x123
-    _x125 = _x111*_x116*_x124
-    _x126 = _x120*eta
-    _x127 = _x116*_x126
-    _x128 = _x91*_x96
-    _x129 = _x113*gamma3
-    _x130 = (_x93*_x93)
-    _x131 = _x130*eta
-    _x132 = _x94*q2_4
-    _x133 = _x116*_x132
-    _x134 = _x90*_x91
-    _x135 = (_x113*_x113)
-    _x136 = _x115*_x135
-    _x137 = _x123*np.log(r)
-    _x138 = 8*_x137
-    _x139 = _x87*q2_3
-    _x140 = _x127*_x139 + _x136*_x138
-    _x141 = 1/(_x115*_x93)
-    _x142 = _x104*_x141
-    _x143 = (0.03125)*_x142*_x86/_x113
-    _x144 = _x93*eta
-    _x145 = 16*_x144
-    _x146 = 64*_x93
-    _x147 = _x113**5
-    _x148 = eta**7
-    _x149 = _x97**8
-    _x150 = (_x115*_x115)
-    _x151 = _x149*_x150
-    _x152 = _x130*_x151
-    _x153 = _x147*_x152
-    _x154 = _x148*_x153
-    _x155 = eta**6
-    _x156 = 512*_x155
-    _x157 = _x91*gamma3
-    _x158 = _x156*_x157
-    _x159 = 2048*_x139
-    _x160 = _x137*_x156*_x93
-    _x161 = (_x113*_x113*_x113*_x113)
-    _x162 = _x152*_x161
-    _x163 = _x121*_x156*_x162
-    _x164 = _x147*_x151
-    _x165 = _x155*_x164
-    _x166 = 16*_x109
-    _x167 = _x166 + 3
-    _x168 = 128*_x93
-    _x169 = _x123*_x168
-    _x170 = (0.0009765625)*_x103/(_x130*_x148*_x150*_x97**9)
-    _x171 = _x148*_x162
-    _x172 = _x91*q2_1
-    _x173 = (_x113*_x113*_x113)
-    _x174 = (_x97*_x97*_x97*_x97)
-    _x175 = _x115*_x174
-    _x176 = _x173*_x175
-    _x177 = 96*_x144*_x176
-    _x178 = _x126*_x176
-    _x179 = 1/(_x173*_x97**5)
-    _x180 = _x155*_x176
-    _x181 = _x180*_x90
-    _x182 = 64*_x181
-    _x183 = _x174*_x90*eta**5
-    W1_u = _x86*(_x88 - _x90*_x92 + _x93*_x95 + gamma2)
-    W1_v = _x86*(-_x88 - _x89*_x95 - 2*_x92*_x96 + gamma2)
-    S1_rr = _x106*(-_x101 + 8*_x102*_x95 + _x99)
-    S1_pp = _x106*(_x101 + 24*_x102*_x92 - _x99)
-    S1_rp = -_x103*(-2*_x88 - 6*_x92 - 2*_x95 - 6*gamma2)/_x97
-    S1_zz = -_x105*_x107*(_x100*_x90*gamma4 + _x108*_x98*gamma1)/_x97
-    W2_u = _x143*(-_x109*_x120*_x122 - _x119*(-_x110 - _x111) - _x125 + _x126*_x128*_x129 - _x127*_x134*q2_1 + _x127*q2_2 + 32*_x131*_x133 + _x140)
-    W2_v = _x143*(-_x109*_x133*_x146 + 32*_x113*_x115*_x93*eta*q2_2 - _x116*_x128*_x146*eta*q2_1 - _x119*(_x112 + _x98 + 3) - 16*_x122*_x131 - _x125 - _x129*_x134*_x145 - _x140)
-    S2_rr = -_x170*(_x113**6*_x151*_x160 - _x118*_x146*_x165*(-_x110 - _x114) - 4096*_x132*_x154 + _x153*_x158 + _x154*_x159 - 6144*_x154*q2_2 + _x163*(_x112 - 1) + _x165*_x169*(_x167 + 20*eta))/_x147
-    S2_pp = -_x170*(-_x115*_x130*_x149*_x158*_x161*(_x112 - 5) + 64*_x117*_x149*_x150*_x155*_x161*_x93*gamma1*(-_x110 - 36*eta - 5) + 6144*_x130*_x148*_x149*_x150*_x161*q2_2 - _x151*_x155*_x161*_x169*(_x100 + _x167) - _x159*_x171 - _x160*_x164 - _x163 - 12288*_x171*_x172)/_x161
-    S2_rp = -0.0625*_x103*_x142*_x179*(16*_x111*_x115*_x135*_x174*_x93*_x94*eta*gamma2 - _x111*_x145*_x157*_x173*_x174 - _x118*_x176*(_x112 + 28*eta + 7) - _x124*_x176*(_x111 + _x166) - _x132*_x178 - _x138*_x161*_x175 - _x139*_x178 - _x172*_x177 - _x177*q2_2)
-    S2_zz = -0.015625*_x107*_x141*_x179*(384*_x108*_x180*_x93*q2_1 - _x120*_x173*_x183*_x88*(_x89 + 5) + 32*_x130*_x136*_x183*gamma2 + _x168*_x181*q2_4 + _x182*_x92 - _x182*_x95)/_x155
-
-    disp = np.stack([_stack(W1_u, W1_v, shape=r.shape), _stack(W2_u, W2_v, shape=r.shape)])
-    stress = np.stack([_stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape), _stack(S2_rr, S2_pp, S2_rp, S2_zz, shape=r.shape)])
+    eta, L1 = _stable_inputs(nu, b, b1)
+    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, b, b1)
+    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
+    q2_1, q2_2, q2_3, q2_4 = _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4)
+    W2, S2 = _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4)
+    disp = np.stack([_stack(*W1, shape=r.shape), _stack(*W2, shape=r.shape)])
+    stress = np.stack([_stack(*S1, shape=r.shape), _stack(*S2, shape=r.shape)])
     return disp, stress
 
 
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
-    evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+    evaluation needs).  Same values as ``fields(...)[k=0]``.
 
-    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad
+              S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
+
+    Args:
+        r, nu, b, b1: as for :func:`fields`.
+
+    Returns:
+        ``(disp, stress)`` of shapes (2, *shape) -- W_1 = (u, v) -- and (4, *shape) --
+        S_1 / E0 = (rr, pp, rp, zz); dimensionless, shape = broadcast(r, nu, b, b1).
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = (b1*b1*b1*b1)
-    _x1 = (b1*b1)
-    _x2 = 4*eta + 1
-    _x3 = (_x2*_x2)
-    _x4 = b1**6
-    _x5 = 1/(3*_x0*(b*b) - 3*_x1*(b*b*b*b) - _x3*_x4 + _x3*b**6)
-    _x6 = 2*b
-    _x7 = (b*b*b)
-    _x8 = _x2*_x4
-    _x9 = b**5
-    _x10 = _x0*_x2
-    gamma1 = -_x1*_x5*_x6
-    gamma2 = _x5*(_x10*_x9 + _x7*_x8)
-    gamma3 = _x5*(4*_x0*b*(4*(eta*eta) + 2*eta + 1) + _x1*_x3*_x7 + _x3*_x9)
-    gamma4 = _x5*(-2*_x1*_x2*_x9 - 2*_x10*_x7 - _x6*_x8)
-    _x11 = (1/(r*r*r))
-    _x12 = (r*r*r*r)
-    _x13 = _x12*gamma3
-    _x14 = 2*eta
-    _x15 = _x14 - 1
-    _x16 = gamma1*r**6
-    _x17 = (r*r)
-    _x18 = _x17*gamma4
-    _x19 = _x14 - 3
-    _x20 = _x19*eta
-    _x21 = 12*_x20*gamma2
-    _x22 = 4*_x13*_x20
-    _x23 = 1/_x12
-    _x24 = (0.5)/eta
-    _x25 = _x23*_x24/(_x19*_x19)
-    _x26 = _x15*eta
-    W1_u = _x11*(_x13 - _x15*_x16 + _x18*(_x14 + 1) + gamma2)
-    W1_v = _x11*(-_x13 - _x14*_x18 - 2*_x16*(eta + 1) + gamma2)
-    S1_rr = _x25*(8*_x18*_x20 + _x21 - _x22)
-    S1_pp = _x25*(24*_x16*_x20 - _x21 + _x22)
-    S1_rp = -_x23*(-2*_x13 - 6*_x16 - 2*_x18 - 6*gamma2)/_x19
-    S1_zz = -_x24*(12*_x12*_x26*gamma1 + 4*_x26*gamma4)/(_x17*_x19)
-
-    return _stack(W1_u, W1_v, shape=r.shape), _stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape)
+    eta, L1 = _stable_inputs(nu, b, b1)
+    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, b, b1)
+    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
+    return _stack(*W1, shape=r.shape), _stack(*S1, shape=r.shape)
 
 
 def time_factors(p, f, U0hat, U0init):
@@ -392,10 +654,21 @@ def time_factors(p, f, U0hat, U0init):
 
     T_1 = \hat u_0(p), T_2 = -(p^2 \hat u_0 - p u_0(0^+))/f(p), T_{k+1} = -p^2 T_k / f(p);
     the stress factors are G_k = -f(p) T_k.  f(p) = -1 + K^*(p) as after (2.8).
+
+    Args:
+        p: Laplace variable conjugate to t / t0 (complex).
+        f: f(p) = -1 + K*(p), K* the transform of the relaxation kernel.
+        U0hat: Laplace transform of the root displacement u0(t) / h.
+        U0init: u0(0+) / h, the initial displacement (2.7).
+
+    Returns:
+        Array of shape (ORDERS, *broadcast(p, f, U0hat, U0init)): T_1 .. T_ORDERS.
     """
     p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
+    # time factors T_k of the eps-series (2.9): T_1 = U0hat, then C W_(k+1) = W_k of (2.11)
+    # moves -p^2 (with the initial data (2.7) at k = 1) and 1/f(p) to the time side
     T1 = U0hat
-    T2 = (-U0hat*(p*p) + U0init*p)/f
+    T2 = (-U0hat * (p * p) + U0init * p) / f
 
     return _stack(T1, T2, shape=p.shape)
 
@@ -404,6 +677,14 @@ def displacement_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
     r"""Laplace-domain displacement amplitudes (u1*, v1*)(r, p), shape (2, *shape).
 
     The eps-series (2.9) summed to ORDERS terms; multiply u by cos(n phi), v by sin(n phi).
+
+    Args:
+        r, nu, b, b1: as for :func:`fields` (dimensionless).
+        p, f, U0hat, U0init: as for :func:`time_factors`.
+        eps: the small parameter rho h^2 (1 + nu)(1 - 2 nu) / (E0 t0^2) of (2.9).
+
+    Returns:
+        Array of shape (2, *shape): (u1*, v1*) / h, shape the broadcast shape of the arguments.
     """
     r, p, nu, b, b1, f, U0hat, U0init, eps = _inputs(r, p, nu, b, b1, f, U0hat, U0init, eps)
     disp, _ = fields(r, nu, b, b1)
@@ -415,7 +696,14 @@ def displacement_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
 def stress_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
     r"""Laplace-domain stress amplitudes sigma*_ij / E0 (rr, pp, rp, zz), shape (4, *shape).
 
-    .. math:: \hat\sigma = -f(p)\, E_0\, s[\hat u], \quad s = \text{Hooke's law (2.1) of the strains (2.2)}
+    .. math:: \hat\sigma = -f(p)\, E_0\, s[\hat u], \quad
+              s = \text{Hooke's law (2.1) of the strains (2.2)}
+
+    Args:
+        r, p, nu, b, b1, f, U0hat, U0init, eps: as for :func:`displacement_hat`.
+
+    Returns:
+        Array of shape (4, *shape): sigma*_ij / E0 = (rr, pp, rp, zz), dimensionless.
     """
     r, p, nu, b, b1, f, U0hat, U0init, eps = _inputs(r, p, nu, b, b1, f, U0hat, U0init, eps)
     _, stress = fields(r, nu, b, b1)

@@ -2,8 +2,10 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
-# inputs-sha256: fa2dd5d8ad8c65603ce2866c318f41b8eb252914be941c19f0f82e8fbb68bf3d
-"""Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress, boundary conditions "rigid".
+# format: ruff 0.17.7, line-length 100
+# inputs-sha256: 84686d1eb24197cb22f48b75e685ccf52b3d954c1ba224128ca6c4eaa099485d
+"""Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
+boundary conditions "rigid".
 
 Separated form of the Laplace-domain solution (Bosiakov, Mikhasev, Rogosin, Sec. 2)::
 
@@ -21,7 +23,13 @@ Only numpy is imported: neither SymPy nor Jinja2 is needed to run this module.
 
 import numpy as np
 
-SPEC = {'name': 'plane_stress', 'harmonic': 1, 'orders': 2, 'plane': 'stress', 'boundary': 'rigid'}
+SPEC = {
+    "name": "plane_stress",
+    "harmonic": 1,
+    "orders": 2,
+    "plane": "stress",
+    "boundary": "rigid",
+}
 HARMONIC = 1
 ORDERS = 2
 PLANE = "stress"
@@ -42,77 +50,627 @@ def _stack(*outs, shape):
     return np.stack([np.broadcast_to(o, shape) for o in outs])
 
 
+def _stable_inputs(nu, b, b1):
+    """eta = 1/2 - nu and L1 = log(b1 / b), the variables the expressions are written in.
+
+    The expressions are factored in eta (accurate near incompressibility), and L1 avoids the
+    cancellation of log(b1) - log(b) for a thin ligament.
+    """
+    return 0.5 - nu, np.log1p((b1 - b) / b)
+
+
+def _gamma(eta, L1, b, b1):
+    """Boundary constants gamma_k of W_1 per unit root displacement: conditions (2.14).
+
+    Args:
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        L1: log(b1 / b), computed as log1p((b1 - b) / b).
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h.
+
+    Returns:
+        gamma1, ..., gamma4, each of the broadcast shape of the arguments.
+    """
+    # boundary constants gamma_k: conditions (2.14), corrected for a rigid translation
+    # (unit data u1(b) = 1, v1(b) = -1, u1(b1) = v1(b1) = 0)
+    _g0 = 2 * eta
+    _g1 = _g0 - 3
+    _g2 = b * b
+    _g3 = _g1 * _g1
+    _g4 = _g2 * _g3
+    _g5 = b1 * b1
+    _g6 = _g0 + 5
+    _g7 = _g6 * _g6
+    _g8 = _g2 * _g7
+    _g9 = L1 * _g8
+    _g10 = _g5 * _g7
+    _g11 = L1 * _g10
+    _g12 = _g11 - _g3 * _g5 + _g9
+    _g13 = 1 / (-_g12 - _g4)
+    _g14 = np.log(b)
+    gamma1 = -_g1 * _g13
+    gamma2 = -_g1 * _g2 * _g5 * _g6 / (-2 * _g11 + 2 * _g3 * _g5 - 2 * _g4 - 2 * _g9)
+    gamma3 = _g13 * (_g10 + _g8)
+    gamma4 = _g13 * (-_g10 * _g14 - _g12 - _g14 * _g8)
+
+    return gamma1, gamma2, gamma3, gamma4
+
+
+def _field1(r, eta, gamma1, gamma2, gamma3, gamma4):
+    """The unit field W_1(r) and its elastic stresses S_1(r) / E0.
+
+    Args:
+        r: radius / h, b <= r <= b1.
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+
+    Returns:
+        (W1_u, W1_v), (S1_rr, S1_pp, S1_rp, S1_zz), each of the broadcast shape.
+    """
+    # order-0 unit field W_1 = sum_k gamma_k phi_k: general solution (2.12)
+    _w1_0 = 2 * eta
+    _w1_1 = _w1_0 + 5
+    _w1_2 = 2 * _w1_1
+    _w1_3 = _w1_2 * gamma2
+    _w1_4 = r * r
+    _w1_5 = 3 - _w1_0
+    _w1_6 = _w1_1 * gamma1 * (r * r * r * r)
+    _w1_7 = _w1_4 * gamma3
+    _w1_8 = _w1_2 * _w1_4 * gamma4 + _w1_2 * _w1_7 * np.log(r)
+    _w1_9 = (0.5) / (_w1_1 * _w1_4)
+    W1_u = -_w1_9 * (-_w1_3 + _w1_4 * _w1_5 * gamma3 - _w1_6 * (6 * eta - 1) - _w1_8)
+    W1_v = -_w1_9 * (-_w1_3 + _w1_5 * _w1_7 + _w1_6 * (_w1_0 - 11) + _w1_8)
+
+    # stresses S_1 / E0 of W_1: Hooke's law (2.1) of the strains (2.2), plane stress
+    _s1_0 = 2 * eta
+    _s1_1 = _s1_0 + 1
+    _s1_2 = _s1_1 * _s1_1
+    _s1_3 = 1 / _s1_2
+    _s1_4 = _s1_0 - 3
+    _s1_5 = _s1_4 * _s1_4 * _s1_4
+    _s1_6 = _s1_0 + 5
+    _s1_7 = 4 * gamma2
+    _s1_8 = _s1_6 * _s1_7
+    _s1_9 = _s1_4 * _s1_4
+    _s1_10 = _s1_2 * _s1_9
+    _s1_11 = _s1_2 * _s1_5
+    _s1_12 = 2 * _s1_6
+    _s1_13 = gamma1 * (r * r * r * r)
+    _s1_14 = _s1_12 * _s1_13
+    _s1_15 = gamma3 * (r * r)
+    _s1_16 = 2 * _s1_15
+    _s1_17 = 1 / (r * r * r)
+    _s1_18 = _s1_17 / _s1_6
+    _s1_19 = _s1_4 * _s1_4 * _s1_4 * _s1_4
+    _s1_20 = _s1_6 * _s1_6
+    S1_rr = (
+        _s1_18 * _s1_3 * (_s1_10 * _s1_16 * (_s1_0 - 7) + _s1_10 * _s1_8 + _s1_11 * _s1_14) / _s1_5
+    )
+    S1_pp = (
+        _s1_17
+        * _s1_3
+        * (
+            (_s1_1 * _s1_1 * _s1_1) * _s1_12 * _s1_15 * _s1_5
+            - _s1_11 * _s1_20 * _s1_7
+            + 6 * _s1_13 * _s1_19 * _s1_2 * _s1_20
+        )
+        / (_s1_19 * _s1_20)
+    )
+    S1_rp = -_s1_18 * (-_s1_1 * _s1_16 * _s1_4 - _s1_14 * _s1_9 - _s1_4 * _s1_8) / _s1_9
+    S1_zz = 0
+
+    return (W1_u, W1_v), (S1_rr, S1_pp, S1_rp, S1_zz)
+
+
+def _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4):
+    """Constants q2_j of the homogeneous part of W_2.
+
+    Args:
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        L1: log(b1 / b), computed as log1p((b1 - b) / b).
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h.
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+
+    Returns:
+        q2_1, ..., q2_4, each of the broadcast shape of the arguments.
+    """
+    # constants of W_2: its homogeneous part cancels the particular solution
+    # at r = b and r = b1 (the higher orders have zero data, cf. (2.14))
+    _q2_0 = b * b * b * b
+    _q2_1 = eta * eta * eta
+    _q2_2 = 28 * eta
+    _q2_3 = -_q2_2
+    _q2_4 = eta * eta
+    _q2_5 = _q2_3 + 20 * _q2_4 + 61
+    _q2_6 = _q2_1 * _q2_5
+    _q2_7 = 1536 * _q2_6
+    _q2_8 = _q2_0 * _q2_7
+    _q2_9 = 2 * eta
+    _q2_10 = _q2_9 + 5
+    _q2_11 = _q2_10 * _q2_10 * _q2_10
+    _q2_12 = L1 * _q2_11
+    _q2_13 = b1 * b1 * b1 * b1
+    _q2_14 = L1 * _q2_13
+    _q2_15 = _q2_11 * _q2_14
+    _q2_16 = _q2_9 - 3
+    _q2_17 = _q2_16 * _q2_16
+    _q2_18 = _q2_10 * _q2_17
+    _q2_19 = _q2_13 * _q2_18
+    _q2_20 = 3072 * _q2_6
+    _q2_21 = b1 * b1
+    _q2_22 = b * b
+    _q2_23 = _q2_21 * _q2_22
+    _q2_24 = _q2_18 * _q2_23
+    _q2_25 = 1 / (
+        _q2_12 * _q2_8 - _q2_15 * _q2_7 + _q2_18 * _q2_8 + _q2_19 * _q2_7 - _q2_20 * _q2_24
+    )
+    _q2_26 = _q2_10 * _q2_10
+    _q2_27 = _q2_16 * _q2_4
+    _q2_28 = _q2_26 * _q2_27
+    _q2_29 = _q2_0 * _q2_28
+    _q2_30 = _q2_9 + 1
+    _q2_31 = 768 * _q2_30
+    _q2_32 = _q2_31 * gamma4
+    _q2_33 = _q2_4 * _q2_5
+    _q2_34 = L1 * _q2_33
+    _q2_35 = _q2_10 * _q2_21
+    _q2_36 = 1536 * _q2_30 * gamma2
+    _q2_37 = _q2_35 * _q2_36
+    _q2_38 = 4 * _q2_4
+    _q2_39 = _q2_38 + 52 * eta + 41
+    _q2_40 = _q2_39 * gamma3
+    _q2_41 = 96 * L1 * _q2_29
+    _q2_42 = b**6
+    _q2_43 = _q2_26 * _q2_33
+    _q2_44 = _q2_42 * _q2_43
+    _q2_45 = 24 * gamma1
+    _q2_46 = _q2_17 * _q2_45
+    _q2_47 = b1**6
+    _q2_48 = L1 * L1
+    _q2_49 = np.log(b)
+    _q2_50 = _q2_49 * _q2_5
+    _q2_51 = _q2_27 * gamma3
+    _q2_52 = _q2_38 + 4 * eta + 17
+    _q2_53 = _q2_0 * _q2_52
+    _q2_54 = 96 * _q2_5
+    _q2_55 = _q2_49 * _q2_51 * _q2_54
+    _q2_56 = L1 * _q2_44
+    _q2_57 = 32 * gamma1
+    _q2_58 = _q2_52 * _q2_57
+    _q2_59 = _q2_0 * _q2_20
+    _q2_60 = _q2_14 * _q2_43
+    _q2_61 = _q2_13 * _q2_51
+    _q2_62 = _q2_27 * _q2_5
+    _q2_63 = _q2_32 * _q2_62
+    _q2_64 = _q2_22 * _q2_47
+    _q2_65 = _q2_10 * _q2_64
+    _q2_66 = _q2_31 * _q2_65
+    _q2_67 = _q2_42 * _q2_5
+    _q2_68 = 48 * _q2_0
+    _q2_69 = b1**8
+    _q2_70 = 4 * _q2_4 - 44 * eta - 7
+    _q2_71 = 8 * _q2_70 * gamma1
+    _q2_72 = b**8
+    _q2_73 = _q2_22 * _q2_7
+    _q2_74 = _q2_21 * _q2_7
+    _q2_75 = _q2_13 * _q2_43
+    _q2_76 = _q2_31 * gamma3
+    _q2_77 = _q2_49 * _q2_76
+    _q2_78 = _q2_10 * _q2_10 * _q2_10 * _q2_10
+    _q2_79 = 24 * _q2_40
+    _q2_80 = _q2_0 * _q2_43 * _q2_79
+    _q2_81 = 96 * gamma3
+    _q2_82 = _q2_28 * _q2_67
+    _q2_83 = _q2_32 * _q2_49
+    _q2_84 = _q2_43 * _q2_47
+    _q2_85 = _q2_49 * _q2_49
+    _q2_86 = _q2_76 * _q2_85
+    _q2_87 = _q2_0 * _q2_10 * _q2_62
+    _q2_88 = _q2_16 * _q2_16 * _q2_16
+    _q2_89 = _q2_36 * _q2_49
+    _q2_90 = _q2_17 * _q2_81
+    _q2_91 = _q2_22 * _q2_49
+    _q2_92 = _q2_21 * _q2_49
+    _q2_93 = _q2_28 * _q2_5 * _q2_58 * _q2_64
+    q2_1 = _q2_25 * (
+        3072 * L1 * _q2_0 * _q2_16 * _q2_26 * _q2_30 * _q2_4 * gamma4
+        + 1536 * L1 * _q2_10 * _q2_22 * _q2_30 * _q2_4 * _q2_5 * gamma2
+        + 96 * L1 * _q2_13 * _q2_16 * _q2_26 * _q2_4 * _q2_49 * _q2_5 * gamma3
+        + 96 * L1 * _q2_16 * _q2_21 * _q2_22 * _q2_4 * _q2_5 * _q2_52 * gamma3
+        + 32 * L1 * _q2_26 * _q2_4 * _q2_47 * _q2_5 * _q2_52 * gamma1
+        + 24 * _q2_0 * _q2_16 * _q2_26 * _q2_39 * _q2_4 * gamma3
+        + 24 * _q2_0 * _q2_17 * _q2_21 * _q2_26 * _q2_4 * _q2_5 * gamma1
+        + 24 * _q2_13 * _q2_16 * _q2_26 * _q2_39 * _q2_4 * gamma3
+        + 96 * _q2_13 * _q2_16 * _q2_26 * _q2_4 * _q2_48 * _q2_5 * gamma3
+        + 24 * _q2_13 * _q2_17 * _q2_22 * _q2_26 * _q2_4 * _q2_5 * gamma1
+        - _q2_13 * _q2_28 * _q2_32
+        - _q2_13 * _q2_52 * _q2_55
+        - 3072 * _q2_14 * _q2_28 * _q2_30 * gamma4
+        - 384
+        * _q2_14
+        * _q2_51
+        * (-80 * _q2_1 - 208 * _q2_4 + 16 * (eta * eta * eta * eta) - 588 * eta + 3)
+        + 1536 * _q2_16 * _q2_21 * _q2_22 * _q2_26 * _q2_30 * _q2_4 * gamma4
+        + 192 * _q2_16 * _q2_21 * _q2_22 * _q2_4 * _q2_49 * _q2_5 * _q2_52 * gamma3
+        - 48 * _q2_23 * _q2_28 * _q2_40
+        - _q2_29 * _q2_32
+        - _q2_34 * _q2_37
+        - _q2_40 * _q2_41
+        - _q2_41 * _q2_50 * gamma3
+        - _q2_43 * _q2_46 * _q2_47
+        - _q2_44 * _q2_46
+        - _q2_53 * _q2_55
+        - _q2_56 * _q2_58
+    )
+    q2_2 = (
+        768 * L1 * _q2_0 * _q2_10 * _q2_13 * _q2_16 * _q2_30 * _q2_4 * _q2_5 * gamma3
+        + 1536 * L1 * _q2_0 * _q2_21 * _q2_26 * _q2_30 * _q2_4 * _q2_5 * gamma2
+        + 32 * L1 * _q2_11 * _q2_13 * _q2_4 * _q2_42 * _q2_5 * _q2_52 * gamma1
+        - L1 * _q2_5 * _q2_51 * _q2_66
+        + 1536 * _q2_0 * _q2_10 * _q2_13 * _q2_16 * _q2_30 * _q2_4 * _q2_49 * _q2_5 * gamma3
+        + 1536 * _q2_0 * _q2_10 * _q2_13 * _q2_16 * _q2_30 * _q2_4 * _q2_5 * gamma4
+        - _q2_0 * _q2_11 * _q2_48 * _q2_54 * _q2_61
+        - _q2_0 * _q2_18 * _q2_33 * _q2_47 * _q2_71
+        + 24 * _q2_10 * _q2_16 * _q2_21 * _q2_39 * _q2_4 * _q2_42 * _q2_5 * gamma3
+        + 24 * _q2_10 * _q2_16 * _q2_22 * _q2_39 * _q2_4 * _q2_47 * _q2_5 * gamma3
+        + 8 * _q2_10 * _q2_17 * _q2_21 * _q2_4 * _q2_5 * _q2_70 * _q2_72 * gamma1
+        + 8 * _q2_10 * _q2_17 * _q2_22 * _q2_4 * _q2_5 * _q2_69 * _q2_70 * gamma1
+        - _q2_10 * _q2_39 * _q2_5 * _q2_61 * _q2_68
+        - _q2_12 * _q2_33 * _q2_47 * _q2_53 * _q2_57
+        - _q2_19 * _q2_33 * _q2_42 * _q2_71
+        - _q2_22 * _q2_36 * _q2_60
+        - _q2_31 * _q2_35 * _q2_49 * _q2_51 * _q2_67
+        - _q2_35 * _q2_42 * _q2_63
+        - _q2_50 * _q2_51 * _q2_66
+        - _q2_63 * _q2_65
+    ) / (
+        _q2_12 * _q2_59
+        - _q2_15 * _q2_20
+        + _q2_18 * _q2_59
+        + _q2_19 * _q2_20
+        - 6144 * _q2_24 * _q2_6
+    )
+    q2_3 = (
+        -L1 * _q2_23 * _q2_43 * _q2_52 * _q2_81
+        + 24 * _q2_0 * _q2_16 * _q2_21 * _q2_4 * _q2_5 * _q2_78 * gamma1
+        + 768 * _q2_0 * _q2_26 * _q2_30 * _q2_4 * _q2_49 * _q2_5 * gamma3
+        + 768 * _q2_0 * _q2_26 * _q2_30 * _q2_4 * _q2_5 * gamma4
+        + 1536 * _q2_10 * _q2_16 * _q2_22 * _q2_30 * _q2_4 * _q2_5 * gamma2
+        - _q2_13 * _q2_22 * _q2_45 * _q2_62 * _q2_78
+        + 24 * _q2_13 * _q2_26 * _q2_39 * _q2_4 * _q2_5 * gamma3
+        + 8 * _q2_16 * _q2_26 * _q2_4 * _q2_47 * _q2_5 * _q2_70 * gamma1
+        - _q2_32 * _q2_75
+        - _q2_37 * _q2_62
+        - _q2_60 * _q2_76
+        - _q2_71 * _q2_82
+        - _q2_75 * _q2_77
+        - _q2_80
+    ) / (_q2_12 * _q2_73 + _q2_12 * _q2_74 + _q2_18 * _q2_73 - _q2_18 * _q2_74)
+    q2_4 = _q2_25 * (
+        24 * L1 * _q2_0 * _q2_13 * _q2_16 * _q2_4 * _q2_5 * _q2_78 * gamma1
+        + 96 * L1 * _q2_0 * _q2_21 * _q2_26 * _q2_4 * _q2_49 * _q2_5 * _q2_52 * gamma3
+        + 1536 * L1 * _q2_10 * _q2_16 * _q2_21 * _q2_22 * _q2_30 * _q2_4 * _q2_5 * gamma2
+        + 768 * L1 * _q2_13 * _q2_22 * _q2_26 * _q2_30 * _q2_4 * _q2_5 * gamma4
+        + 24 * L1 * _q2_13 * _q2_22 * _q2_4 * _q2_5 * _q2_70 * gamma3 * (_q2_2 + 12 * _q2_4 + 59)
+        + 8 * L1 * _q2_16 * _q2_26 * _q2_4 * _q2_5 * _q2_70 * _q2_72 * gamma1
+        + 24 * L1 * _q2_26 * _q2_39 * _q2_4 * _q2_42 * _q2_5 * gamma3
+        - L1 * _q2_36 * _q2_87
+        - L1 * _q2_77 * _q2_84
+        - L1 * _q2_93
+        + 48 * _q2_0 * _q2_13 * _q2_16 * _q2_4 * _q2_49 * _q2_5 * _q2_78 * gamma1
+        + 768 * _q2_0 * _q2_21 * _q2_26 * _q2_30 * _q2_4 * _q2_49 * _q2_5 * gamma4
+        + 768 * _q2_0 * _q2_21 * _q2_26 * _q2_30 * _q2_4 * _q2_5 * _q2_85 * gamma3
+        - _q2_10 * _q2_13 * _q2_62 * _q2_89
+        + 3072 * _q2_10 * _q2_16 * _q2_21 * _q2_22 * _q2_30 * _q2_4 * _q2_49 * _q2_5 * gamma2
+        + 768 * _q2_13 * _q2_22 * _q2_26 * _q2_30 * _q2_4 * _q2_49 * _q2_5 * gamma4
+        + 768 * _q2_13 * _q2_22 * _q2_26 * _q2_30 * _q2_4 * _q2_5 * _q2_85 * gamma3
+        + 8 * _q2_16 * _q2_26 * _q2_4 * _q2_49 * _q2_5 * _q2_69 * _q2_70 * gamma1
+        + 8 * _q2_16 * _q2_26 * _q2_4 * _q2_49 * _q2_5 * _q2_70 * _q2_72 * gamma1
+        + 24 * _q2_21 * _q2_26 * _q2_4 * _q2_42 * _q2_5 * _q2_88 * gamma1
+        - _q2_21 * _q2_34 * _q2_53 * _q2_90
+        + 24 * _q2_22 * _q2_26 * _q2_4 * _q2_47 * _q2_5 * _q2_88 * gamma1
+        - _q2_22 * _q2_48 * _q2_75 * _q2_90
+        + 24 * _q2_26 * _q2_39 * _q2_4 * _q2_42 * _q2_49 * _q2_5 * gamma3
+        + 24 * _q2_26 * _q2_39 * _q2_4 * _q2_47 * _q2_49 * _q2_5 * gamma3
+        - _q2_32 * _q2_56
+        - _q2_44 * _q2_83
+        - _q2_44 * _q2_86
+        - _q2_49 * _q2_93
+        - _q2_56 * _q2_77
+        - _q2_58 * _q2_82 * _q2_92
+        - _q2_60 * _q2_81 * _q2_91 * (_q2_3 + _q2_38 + 1)
+        - _q2_68 * _q2_75 * _q2_88 * gamma1
+        - _q2_75 * _q2_79 * _q2_91
+        - _q2_80 * _q2_92
+        - _q2_83 * _q2_84
+        - _q2_84 * _q2_86
+        - _q2_87 * _q2_89
+    )
+
+    return q2_1, q2_2, q2_3, q2_4
+
+
+def _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4):
+    """The unit field W_2(r) and its elastic stresses S_2(r) / E0.
+
+    Args:
+        r: radius / h, b <= r <= b1.
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+        gamma1 .. gamma4: boundary constants of W_1 (from ``_gamma``).
+        q2_1 .. q2_4: constants of W_2 (``_constants2``).
+
+    Returns:
+        (W2_u, W2_v), (S2_rr, S2_pp, S2_rp, S2_zz), each of the broadcast shape.
+    """
+    # particular solution of C W_2 = W_1: (2.11), (2.13), by undetermined
+    # coefficients, plus the homogeneous part sum_j q2_j phi_j
+    _w2_0 = eta * eta * eta
+    _w2_1 = 2 * eta
+    _w2_2 = _w2_1 + 5
+    _w2_3 = _w2_2 * _w2_2
+    _w2_4 = eta * eta
+    _w2_5 = 20 * _w2_4
+    _w2_6 = _w2_5 - 28 * eta + 61
+    _w2_7 = _w2_3 * _w2_6
+    _w2_8 = _w2_0 * _w2_7
+    _w2_9 = 768 * _w2_8
+    _w2_10 = 384 * _w2_4 * (_w2_1 + 1)
+    _w2_11 = r * r
+    _w2_12 = _w2_2 * _w2_6
+    _w2_13 = _w2_11 * _w2_12
+    _w2_14 = _w2_10 * _w2_13 * gamma2
+    _w2_15 = r * r * r * r
+    _w2_16 = _w2_15 * (_w2_1 - 11)
+    _w2_17 = _w2_16 * _w2_3
+    _w2_18 = _w2_10 * gamma4
+    _w2_19 = 4 * _w2_4
+    _w2_20 = _w2_19 * _w2_7 * gamma1 * r**6
+    _w2_21 = _w2_19 + 52 * eta + 41
+    _w2_22 = 12 * _w2_4
+    _w2_23 = 6 * eta - 1
+    _w2_24 = _w2_15 * _w2_23
+    _w2_25 = 384 * _w2_8 * q2_1
+    _w2_26 = _w2_1 - 3
+    _w2_27 = np.log(r)
+    _w2_28 = 24 * _w2_12 * _w2_15 * _w2_27 * _w2_4 * gamma3
+    _w2_29 = _w2_11 * _w2_9
+    _w2_30 = _w2_27 * _w2_29 * q2_3 + _w2_29 * q2_4
+    _w2_31 = (0.0013020833333333333) / (_w2_0 * _w2_11 * _w2_3 * _w2_6)
+    _w2_32 = _w2_19 + 4 * eta
+    W2_u = _w2_31 * (
+        384 * _w2_0 * _w2_13 * _w2_26 * q2_3
+        - _w2_14
+        - _w2_17 * _w2_18
+        + _w2_17 * _w2_21 * _w2_22 * gamma3
+        + _w2_20 * (_w2_5 + 20 * eta - 11)
+        + _w2_24 * _w2_25
+        + _w2_28 * (_w2_22 + 12 * eta + 19)
+        + _w2_30
+        + _w2_9 * q2_2
+    )
+    W2_v = _w2_31 * (
+        384 * _w2_0 * _w2_11 * _w2_2 * _w2_26 * _w2_6 * q2_3
+        + 768 * _w2_0 * _w2_3 * _w2_6 * q2_2
+        - _w2_14
+        + 12 * _w2_15 * _w2_21 * _w2_23 * _w2_3 * _w2_4 * gamma3
+        - _w2_16 * _w2_25
+        - _w2_18 * _w2_24 * _w2_3
+        - _w2_20 * (_w2_32 - 79)
+        - _w2_28 * (_w2_32 + 49)
+        - _w2_30
+    )
+
+    # stresses S_2 / E0 of W_2: Hooke's law (2.1) of the strains (2.2), plane stress
+    _s2_0 = 2 * eta
+    _s2_1 = _s2_0 - 3
+    _s2_2 = _s2_1**9
+    _s2_3 = _s2_0 + 5
+    _s2_4 = _s2_3 * _s2_3 * _s2_3
+    _s2_5 = _s2_0 + 1
+    _s2_6 = _s2_5**5
+    _s2_7 = _s2_1**8 * _s2_6
+    _s2_8 = eta**6
+    _s2_9 = eta * eta
+    _s2_10 = 20 * _s2_9 - 28 * eta + 61
+    _s2_11 = _s2_10 * _s2_10
+    _s2_12 = _s2_11 * _s2_4 * _s2_8
+    _s2_13 = 6144 * q2_2
+    _s2_14 = _s2_2 * _s2_6
+    _s2_15 = r * r * r * r
+    _s2_16 = _s2_15 * q2_1
+    _s2_17 = 3072 * _s2_12
+    _s2_18 = r * r
+    _s2_19 = _s2_18 * gamma2
+    _s2_20 = _s2_3 * _s2_3
+    _s2_21 = eta**5
+    _s2_22 = _s2_11 * _s2_21
+    _s2_23 = _s2_20 * _s2_22
+    _s2_24 = 3072 * _s2_7
+    _s2_25 = _s2_11 * _s2_8
+    _s2_26 = _s2_18 * q2_3
+    _s2_27 = _s2_4 * gamma4
+    _s2_28 = _s2_15 * _s2_7
+    _s2_29 = _s2_10 * _s2_21
+    _s2_30 = _s2_28 * _s2_29
+    _s2_31 = 4 * _s2_9
+    _s2_32 = _s2_22 * _s2_4
+    _s2_33 = gamma1 * r**6
+    _s2_34 = 64 * _s2_33
+    _s2_35 = np.log(r)
+    _s2_36 = 192 * gamma3
+    _s2_37 = eta * eta * eta
+    _s2_38 = 80 * _s2_37
+    _s2_39 = eta * eta * eta * eta
+    _s2_40 = 1 / (r * r * r)
+    _s2_41 = (0.0006510416666666666) * _s2_40 / (_s2_11 * _s2_6 * _s2_8)
+    _s2_42 = _s2_1**10
+    _s2_43 = _s2_3 * _s2_3 * _s2_3 * _s2_3
+    _s2_44 = _s2_14 * _s2_43
+    _s2_45 = _s2_14 * _s2_32
+    _s2_46 = _s2_15 * _s2_29
+    _s2_47 = 4 * eta
+    _s2_48 = _s2_15 * _s2_35
+    _s2_49 = _s2_1**5
+    _s2_50 = _s2_1 * _s2_1 * _s2_1 * _s2_1
+    _s2_51 = _s2_15 * _s2_50
+    _s2_52 = 384 * _s2_5 * _s2_9
+    _s2_53 = _s2_10 * _s2_50
+    _s2_54 = _s2_20 * _s2_37
+    _s2_55 = _s2_3 * _s2_53
+    _s2_56 = 48 * _s2_9
+    _s2_57 = _s2_3 * _s2_56 * gamma3
+    _s2_58 = _s2_31 + _s2_47
+    S2_rr = (
+        _s2_41
+        * (
+            _s2_12 * _s2_13 * _s2_7
+            + _s2_14 * _s2_16 * _s2_17
+            - _s2_19 * _s2_23 * _s2_24 * (_s2_0 - 1)
+            + _s2_20 * _s2_24 * _s2_25 * _s2_26 * (_s2_0 - 7)
+            + _s2_20 * _s2_30 * _s2_36 * (_s2_38 + 16 * _s2_39 + 128 * _s2_9 - 884 * eta + 1711)
+            + _s2_23 * _s2_28 * _s2_35 * _s2_36 * (4 * _s2_9 - 12 * eta - 23)
+            - 12288 * _s2_27 * _s2_30 * (2 * _s2_9 - 5 * eta + 7)
+            + _s2_32 * _s2_34 * _s2_7 * (_s2_31 - 20 * eta + 5)
+        )
+        / (_s2_2 * _s2_4)
+    )
+    S2_pp = (
+        _s2_41
+        * (
+            -_s2_13 * _s2_25 * _s2_44
+            + 384
+            * _s2_14
+            * _s2_4
+            * _s2_46
+            * gamma3
+            * (-56 * _s2_37 + 64 * _s2_39 - 68 * _s2_9 - 922 * eta + 889)
+            + 9216 * _s2_16 * _s2_25 * _s2_42 * _s2_43 * _s2_6
+            + _s2_17 * _s2_2 * _s2_26 * _s2_5**6
+            + 6144 * _s2_19 * _s2_45
+            + _s2_22 * _s2_34 * _s2_44 * (-_s2_47 + 20 * _s2_9 - 23)
+            + _s2_36 * _s2_45 * _s2_48 * (-_s2_47 + 12 * _s2_9 + 11)
+            - 3072 * _s2_44 * _s2_46 * gamma4 * (_s2_31 - 32 * eta + 23)
+        )
+        / (_s2_42 * _s2_43)
+    )
+    S2_rp = (
+        (0.0026041666666666665)
+        * _s2_40
+        * (
+            768 * _s2_10 * _s2_16 * _s2_49 * _s2_54
+            - _s2_19 * _s2_52 * _s2_55
+            + 16 * _s2_20 * _s2_33 * _s2_53 * _s2_9 * (_s2_58 - 31)
+            + 768 * _s2_26 * _s2_37 * _s2_5 * _s2_55
+            + _s2_27 * _s2_51 * _s2_52
+            + _s2_48 * _s2_53 * _s2_57 * (_s2_58 + 17)
+            + _s2_51 * _s2_57 * (-_s2_38 + 16 * _s2_39 - _s2_56 - 812 * eta + 491)
+            + 1536 * _s2_53 * _s2_54 * q2_2
+        )
+        / (_s2_10 * _s2_20 * _s2_37 * _s2_49)
+    )
+    S2_zz = 0
+
+    return (W2_u, W2_v), (S2_rr, S2_pp, S2_rp, S2_zz)
+
+
 def order0_constants(nu, b, b1):
     r"""Order-0 constants gamma_k per unit root displacement: c_{0k} = \hat u_0(p) \gamma_k.
 
-    Solves the boundary conditions (step 7; cf. (2.14)) for the basis of (2.12),
-    symbolically.  Returns an array of shape (4, *broadcast(nu, b, b1)).
+    Solves the boundary conditions (step 7; cf. (2.14)) for the basis of (2.12), symbolically.
+
+    Args:
+        nu: Poisson's ratio, 1/4 <= nu < 1/2.
+        b: inner radius (root surface) / root height h, dimensionless.
+        b1: outer radius (socket wall) / h, dimensionless, b1 > b.
+
+    Returns:
+        Array of shape (4, *broadcast(nu, b, b1)): gamma_1 .. gamma_4, dimensionless.
     """
     nu, b, b1 = _inputs(nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = 2*eta
-    _x1 = _x0 - 3
-    _x2 = (b*b)
-    _x3 = (_x1*_x1)
-    _x4 = _x2*_x3
-    _x5 = (b1*b1)
-    _x6 = _x0 + 5
-    _x7 = (_x6*_x6)
-    _x8 = _x2*_x7
-    _x9 = L1*_x8
-    _x10 = _x5*_x7
-    _x11 = L1*_x10
-    _x12 = _x11 - _x3*_x5 + _x9
-    _x13 = 1/(-_x12 - _x4)
-    _x14 = np.log(b)
-    gamma1 = -_x1*_x13
-    gamma2 = -_x1*_x2*_x5*_x6/(-2*_x11 + 2*_x3*_x5 - 2*_x4 - 2*_x9)
-    gamma3 = _x13*(_x10 + _x8)
-    gamma4 = _x13*(-_x10*_x14 - _x12 - _x14*_x8)
-
-    return _stack(gamma1, gamma2, gamma3, gamma4, shape=nu.shape)
+    eta, L1 = _stable_inputs(nu, b, b1)
+    return _stack(*_gamma(eta, L1, b, b1), shape=nu.shape)
 
 
 def basis(r, nu):
     r"""Basis functions of (2.12): shape (4, 2, *shape) -- [k, (u, v)].
 
-    .. math:: \phi_1 = \left(r^{2} \left(1 - 3 \nu\right),\; r^{2} \left(\nu + 5\right)\right),\quad \phi_2 = \left(\frac{1}{r^{2}},\; \frac{1}{r^{2}}\right),\quad \phi_3 = \left(\log{\left(r \right)} + \frac{\nu + 1}{2 \left(\nu - 3\right)},\; - \log{\left(r \right)} + \frac{\nu + 1}{2 \left(\nu - 3\right)}\right),\quad \phi_4 = \left(1,\; -1\right)
+    .. math::
+
+        \phi_1 = \left(r^{2} \left(1 - 3 \nu\right),\;
+            r^{2} \left(\nu + 5\right)\right),\quad
+        \phi_2 = \left(\frac{1}{r^{2}},\;
+            \frac{1}{r^{2}}\right),\quad
+        \phi_3 = \left(\log{\left(r \right)} + \frac{\nu + 1}{2 \left(\nu - 3\right)},\;
+            - \log{\left(r \right)} + \frac{\nu + 1}{2 \left(\nu - 3\right)}\right),\quad
+        \phi_4 = \left(1,\;
+            -1\right)
+
+    Args:
+        r: radius / root height h, dimensionless.
+        nu: Poisson's ratio.
+
+    Returns:
+        Array of shape (4, 2, *broadcast(r, nu)): phi_k(r) = (u, v), k = 1 .. 4, dimensionless.
     """
     r, nu = _inputs(r, nu)
-    _x0 = (r*r)
-    _x1 = 1/_x0
-    _x2 = np.log(r)
-    _x3 = nu + 1
-    _x4 = 1/(nu - 3)
-    phi1_u = _x0*(1 - 3*nu)
-    phi1_v = _x0*(nu + 5)
-    phi2_u = _x1
-    phi2_v = _x1
-    phi3_u = _x2 + (0.5)*_x3*_x4
-    phi3_v = -_x2 + (0.5)*_x3*_x4
+    # basis functions phi_k = (u, v) of the general solution (2.12)
+    _b0 = r * r
+    _b1 = 1 / _b0
+    _b2 = np.log(r)
+    _b3 = nu + 1
+    _b4 = 1 / (nu - 3)
+    phi1_u = _b0 * (1 - 3 * nu)
+    phi1_v = _b0 * (nu + 5)
+    phi2_u = _b1
+    phi2_v = _b1
+    phi3_u = _b2 + (0.5) * _b3 * _b4
+    phi3_v = -_b2 + (0.5) * _b3 * _b4
     phi4_u = 1
     phi4_v = -1
 
-    return np.stack([_stack(phi1_u, phi1_v, shape=r.shape), _stack(phi2_u, phi2_v, shape=r.shape), _stack(phi3_u, phi3_v, shape=r.shape), _stack(phi4_u, phi4_v, shape=r.shape)])
+    return np.stack(
+        [
+            _stack(phi1_u, phi1_v, shape=r.shape),
+            _stack(phi2_u, phi2_v, shape=r.shape),
+            _stack(phi3_u, phi3_v, shape=r.shape),
+            _stack(phi4_u, phi4_v, shape=r.shape),
+        ]
+    )
 
 
 def basis_dr(r, nu):
-    r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape)."""
+    r"""r-derivatives of the basis functions of (2.12): shape (4, 2, *shape).
+
+    Args:
+        r: radius / root height h, dimensionless.
+        nu: Poisson's ratio.
+
+    Returns:
+        Array of shape (4, 2, *broadcast(r, nu)): d phi_k / dr = (u, v), k = 1 .. 4.
+    """
     r, nu = _inputs(r, nu)
-    _x0 = 2*r
-    _x1 = -2/(r*r*r)
-    _x2 = 1/r
-    dphi1_u = _x0*(1 - 3*nu)
-    dphi1_v = _x0*(nu + 5)
-    dphi2_u = _x1
-    dphi2_v = _x1
-    dphi3_u = _x2
-    dphi3_v = -_x2
+    # d phi_k / dr of the basis of (2.12)
+    _d0 = 2 * r
+    _d1 = -2 / (r * r * r)
+    _d2 = 1 / r
+    dphi1_u = _d0 * (1 - 3 * nu)
+    dphi1_v = _d0 * (nu + 5)
+    dphi2_u = _d1
+    dphi2_v = _d1
+    dphi3_u = _d2
+    dphi3_v = -_d2
     dphi4_u = 0
     dphi4_v = 0
 
-    return np.stack([_stack(dphi1_u, dphi1_v, shape=r.shape), _stack(dphi2_u, dphi2_v, shape=r.shape), _stack(dphi3_u, dphi3_v, shape=r.shape), _stack(dphi4_u, dphi4_v, shape=r.shape)])
+    return np.stack(
+        [
+            _stack(dphi1_u, dphi1_v, shape=r.shape),
+            _stack(dphi2_u, dphi2_v, shape=r.shape),
+            _stack(dphi3_u, dphi3_v, shape=r.shape),
+            _stack(dphi4_u, dphi4_v, shape=r.shape),
+        ]
+    )
 
 
 def fields(r, nu, b, b1):
@@ -125,317 +683,47 @@ def fields(r, nu, b, b1):
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
               W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
 
-    Returns ``(disp, stress)`` with shapes (ORDERS, 2, *shape) -- (u, v) -- and
-    (ORDERS, 4, *shape) -- (rr, pp, rp, zz).
+    Args:
+        r: radius / root height h, dimensionless, b <= r <= b1.
+        nu: Poisson's ratio, 1/4 <= nu < 1/2.
+        b: inner radius (root surface) / h.
+        b1: outer radius (socket wall) / h, b1 > b.
+
+    Returns:
+        ``(disp, stress)``: disp of shape (ORDERS, 2, *shape) -- W_k = (u, v) per unit root
+        displacement, dimensionless -- and stress of shape (ORDERS, 4, *shape) -- S_k / E0 =
+        (rr, pp, rp, zz), dimensionless; shape = broadcast(r, nu, b, b1).
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = 2*eta
-    _x1 = _x0 - 3
-    _x2 = (b*b)
-    _x3 = (_x1*_x1)
-    _x4 = _x2*_x3
-    _x5 = (b1*b1)
-    _x6 = _x0 + 5
-    _x7 = (_x6*_x6)
-    _x8 = _x2*_x7
-    _x9 = L1*_x8
-    _x10 = _x5*_x7
-    _x11 = L1*_x10
-    _x12 = _x11 - _x3*_x5 + _x9
-    _x13 = 1/(-_x12 - _x4)
-    _x14 = np.log(b)
-    gamma1 = -_x1*_x13
-    gamma2 = -_x1*_x2*_x5*_x6/(-2*_x11 + 2*_x3*_x5 - 2*_x4 - 2*_x9)
-    gamma3 = _x13*(_x10 + _x8)
-    gamma4 = _x13*(-_x10*_x14 - _x12 - _x14*_x8)
-    _x15 = (b*b*b*b)
-    _x16 = (eta*eta*eta)
-    _x17 = 28*eta
-    _x18 = -_x17
-    _x19 = (eta*eta)
-    _x20 = _x18 + 20*_x19 + 61
-    _x21 = _x16*_x20
-    _x22 = 1536*_x21
-    _x23 = _x15*_x22
-    _x24 = 2*eta
-    _x25 = _x24 + 5
-    _x26 = (_x25*_x25*_x25)
-    _x27 = L1*_x26
-    _x28 = (b1*b1*b1*b1)
-    _x29 = L1*_x28
-    _x30 = _x26*_x29
-    _x31 = _x24 - 3
-    _x32 = (_x31*_x31)
-    _x33 = _x25*_x32
-    _x34 = _x28*_x33
-    _x35 = 3072*_x21
-    _x36 = (b1*b1)
-    _x37 = (b*b)
-    _x38 = _x36*_x37
-    _x39 = _x33*_x38
-    _x40 = 1/(-_x22*_x30 + _x22*_x34 + _x23*_x27 + _x23*_x33 - _x35*_x39)
-    _x41 = (_x25*_x25)
-    _x42 = _x19*_x31
-    _x43 = _x41*_x42
-    _x44 = _x15*_x43
-    _x45 = _x24 + 1
-    _x46 = 768*_x45
-    _x47 = _x46*gamma4
-    _x48 = _x19*_x20
-    _x49 = L1*_x48
-    _x50 = _x25*_x36
-    _x51 = 1536*_x45*gamma2
-    _x52 = _x50*_x51
-    _x53 = 4*_x19
-    _x54 = _x53 + 52*eta + 41
-    _x55 = _x54*gamma3
-    _x56 = 96*L1*_x44
-    _x57 = b**6
-    _x58 = _x41*_x48
-    _x59 = _x57*_x58
-    _x60 = 24*gamma1
-    _x61 = _x32*_x60
-    _x62 = b1**6
-    _x63 = (L1*L1)
-    _x64 = np.log(b)
-    _x65 = _x20*_x64
-    _x66 = _x42*gamma3
-    _x67 = _x53 + 4*eta + 17
-    _x68 = _x15*_x67
-    _x69 = 96*_x20
-    _x70 = _x64*_x66*_x69
-    _x71 = L1*_x59
-    _x72 = 32*gamma1
-    _x73 = _x67*_x72
-    _x74 = _x15*_x35
-    _x75 = _x29*_x58
-    _x76 = _x28*_x66
-    _x77 = _x20*_x42
-    _x78 = _x47*_x77
-    _x79 = _x37*_x62
-    _x80 = _x25*_x79
-    _x81 = _x46*_x80
-    _x82 = _x20*_x57
-    _x83 = 48*_x15
-    _x84 = b1**8
-    _x85 = 4*_x19 - 44*eta - 7
-    _x86 = 8*_x85*gamma1
-    _x87 = b**8
-    _x88 = _x22*_x37
-    _x89 = _x22*_x36
-    _x90 = _x28*_x58
-    _x91 = _x46*gamma3
-    _x92 = _x64*_x91
-    _x93 = (_x25*_x25*_x25*_x25)
-    _x94 = 24*_x55
-    _x95 = _x15*_x58*_x94
-    _x96 = 96*gamma3
-    _x97 = _x43*_x82
-    _x98 = _x47*_x64
-    _x99 = _x58*_x62
-    _x100 = (_x64*_x64)
-    _x101 = _x100*_x91
-    _x102 = _x15*_x25*_x77
-    _x103 = (_x31*_x31*_x31)
-    _x104 = _x51*_x64
-    _x105 = _x32*_x96
-    _x106 = _x37*_x64
-    _x107 = _x36*_x64
-    _x108 = _x20*_x43*_x73*_x79
-    q2_1 = _x40*(3072*L1*_x15*_x19*_x31*_x41*_x45*gamma4 + 1536*L1*_x19*_x20*_x25*_x37*_x45*gamma2 + 96*L1*_x19*_x20*_x28*_x31*_x41*_x64*gamma3 + 96*L1*_x19*_x20*_x31*_x36*_x37*_x67*gamma3 + 32*L1*_x19*_x20*_x41*_x62*_x67*gamma1 + 24*_x15*_x19*_x20*_x32*_x36*_x41*gamma1 + 24*_x15*_x19*_x31*_x41*_x54*gamma3 + 96*_x19*_x20*_x28*_x31*_x41*_x63*gamma3 + 24*_x19*_x20*_x28*_x32*_x37*_x41*gamma1 + 192*_x19*_x20*_x31*_x36*_x37*_x64*_x67*gamma3 + 24*_x19*_x28*_x31*_x41*_x54*gamma3 + 1536*_x19*_x31*_x36*_x37*_x41*_x45*gamma4 - _x28*_x43*_x47 - _x28*_x67*_x70 - 3072*_x29*_x43*_x45*gamma4 - 384*_x29*_x66*(-80*_x16 - 208*_x19 + 16*(eta*eta*eta*eta) - 588*eta + 3) - 48*_x38*_x43*_x55 - _x44*_x47 - _x49*_x52 - _x55*_x56 - _x56*_x65*gamma3 - _x58*_x61*_x62 - _x59*_x61 - _x68*_x70 - _x71*_x73)
-    q2_2 = (768*L1*_x15*_x19*_x20*_x25*_x28*_x31*_x45*gamma3 + 1536*L1*_x15*_x19*_x20*_x36*_x41*_x45*gamma2 + 32*L1*_x19*_x20*_x26*_x28*_x57*_x67*gamma1 - L1*_x20*_x66*_x81 + 1536*_x15*_x19*_x20*_x25*_x28*_x31*_x45*_x64*gamma3 + 1536*_x15*_x19*_x20*_x25*_x28*_x31*_x45*gamma4 - _x15*_x26*_x63*_x69*_x76 - _x15*_x33*_x48*_x62*_x86 + 24*_x19*_x20*_x25*_x31*_x36*_x54*_x57*gamma3 + 24*_x19*_x20*_x25*_x31*_x37*_x54*_x62*gamma3 + 8*_x19*_x20*_x25*_x32*_x36*_x85*_x87*gamma1 + 8*_x19*_x20*_x25*_x32*_x37*_x84*_x85*gamma1 - _x20*_x25*_x54*_x76*_x83 - _x27*_x48*_x62*_x68*_x72 - _x34*_x48*_x57*_x86 - _x37*_x51*_x75 - _x46*_x50*_x64*_x66*_x82 - _x50*_x57*_x78 - _x65*_x66*_x81 - _x78*_x80)/(-6144*_x21*_x39 + _x27*_x74 - _x30*_x35 + _x33*_x74 + _x34*_x35)
-    q2_3 = (-L1*_x38*_x58*_x67*_x96 + 24*_x15*_x19*_x20*_x31*_x36*_x93*gamma1 + 768*_x15*_x19*_x20*_x41*_x45*_x64*gamma3 + 768*_x15*_x19*_x20*_x41*_x45*gamma4 + 1536*_x19*_x20*_x25*_x31*_x37*_x45*gamma2 + 24*_x19*_x20*_x28*_x41*_x54*gamma3 + 8*_x19*_x20*_x31*_x41*_x62*_x85*gamma1 - _x28*_x37*_x60*_x77*_x93 - _x47*_x90 - _x52*_x77 - _x75*_x91 - _x86*_x97 - _x90*_x92 - _x95)/(_x27*_x88 + _x27*_x89 + _x33*_x88 - _x33*_x89)
-    q2_4 = _x40*(-L1*_x102*_x51 - L1*_x108 + 24*L1*_x15*_x19*_x20*_x28*_x31*_x93*gamma1 + 96*L1*_x15*_x19*_x20*_x36*_x41*_x64*_x67*gamma3 + 1536*L1*_x19*_x20*_x25*_x31*_x36*_x37*_x45*gamma2 + 768*L1*_x19*_x20*_x28*_x37*_x41*_x45*gamma4 + 24*L1*_x19*_x20*_x28*_x37*_x85*gamma3*(_x17 + 12*_x19 + 59) + 8*L1*_x19*_x20*_x31*_x41*_x85*_x87*gamma1 + 24*L1*_x19*_x20*_x41*_x54*_x57*gamma3 - L1*_x92*_x99 + 768*_x100*_x15*_x19*_x20*_x36*_x41*_x45*gamma3 + 768*_x100*_x19*_x20*_x28*_x37*_x41*_x45*gamma3 - _x101*_x59 - _x101*_x99 - _x102*_x104 + 24*_x103*_x19*_x20*_x36*_x41*_x57*gamma1 + 24*_x103*_x19*_x20*_x37*_x41*_x62*gamma1 - _x103*_x83*_x90*gamma1 - _x104*_x25*_x28*_x77 - _x105*_x36*_x49*_x68 - _x105*_x37*_x63*_x90 - _x106*_x75*_x96*(_x18 + _x53 + 1) - _x106*_x90*_x94 - _x107*_x73*_x97 - _x107*_x95 - _x108*_x64 + 48*_x15*_x19*_x20*_x28*_x31*_x64*_x93*gamma1 + 768*_x15*_x19*_x20*_x36*_x41*_x45*_x64*gamma4 + 3072*_x19*_x20*_x25*_x31*_x36*_x37*_x45*_x64*gamma2 + 768*_x19*_x20*_x28*_x37*_x41*_x45*_x64*gamma4 + 8*_x19*_x20*_x31*_x41*_x64*_x84*_x85*gamma1 + 8*_x19*_x20*_x31*_x41*_x64*_x85*_x87*gamma1 + 24*_x19*_x20*_x41*_x54*_x57*_x64*gamma3 + 24*_x19*_x20*_x41*_x54*_x62*_x64*gamma3 - _x47*_x71 - _x59*_x98 - _x71*_x92 - _x98*_x99)
-    _x109 = 2*eta
-    _x110 = _x109 + 5
-    _x111 = 2*_x110
-    _x112 = _x111*gamma2
-    _x113 = (r*r)
-    _x114 = _x109 - 3
-    _x115 = -_x114
-    _x116 = 6*eta - 1
-    _x117 = (r*r*r*r)
-    _x118 = _x117*gamma1
-    _x119 = _x110*_x118
-    _x120 = np.log(r)
-    _x121 = _x113*gamma3
-    _x122 = _x111*_x121
-    _x123 = _x111*_x113*gamma4 + _x120*_x122
-    _x124 = 1/_x113
-    _x125 = 1/_x110
-    _x126 = (0.5)*_x124*_x125
-    _x127 = _x109 - 11
-    _x128 = _x109 + 1
-    _x129 = (_x128*_x128)
-    _x130 = 1/_x129
-    _x131 = (_x114*_x114*_x114)
-    _x132 = (_x114*_x114)
-    _x133 = 4*gamma2
-    _x134 = _x129*_x133
-    _x135 = _x111*_x118
-    _x136 = _x109 - 7
-    _x137 = 2*_x121
-    _x138 = (1/(r*r*r))
-    _x139 = _x125*_x138
-    _x140 = (_x114*_x114*_x114*_x114)
-    _x141 = (_x110*_x110)
-    _x142 = 1/_x141
-    _x143 = _x138*_x142
-    _x144 = _x110*_x114
-    _x145 = (eta*eta*eta)
-    _x146 = (eta*eta)
-    _x147 = 20*_x146
-    _x148 = _x147 - 28*eta + 61
-    _x149 = _x141*_x148
-    _x150 = _x145*_x149
-    _x151 = 768*_x150
-    _x152 = _x113*gamma2
-    _x153 = 384*_x148
-    _x154 = _x128*_x146
-    _x155 = _x110*_x152*_x153*_x154
-    _x156 = _x127*_x141
-    _x157 = 384*_x117
-    _x158 = _x154*_x157*gamma4
-    _x159 = 20*eta
-    _x160 = 4*_x146
-    _x161 = gamma1*r**6
-    _x162 = _x149*_x161
-    _x163 = _x160*_x162
-    _x164 = _x160 + 52*eta + 41
-    _x165 = 12*_x146
-    _x166 = _x117*gamma3
-    _x167 = _x150*_x157*q2_1
-    _x168 = _x113*q2_3
-    _x169 = _x145*_x168
-    _x170 = 12*eta
-    _x171 = _x110*_x166
-    _x172 = _x120*_x148
-    _x173 = 24*_x146*_x171*_x172
-    _x174 = _x113*_x151
-    _x175 = _x120*_x174*q2_3 + _x174*q2_4
-    _x176 = 1/(_x145*_x148)
-    _x177 = (0.0013020833333333333)*_x124*_x142*_x176
-    _x178 = 4*eta
-    _x179 = _x160 + _x178
-    _x180 = _x114**9
-    _x181 = (_x110*_x110*_x110)
-    _x182 = _x128**5
-    _x183 = _x114**8*_x182
-    _x184 = eta**6
-    _x185 = (_x148*_x148)
-    _x186 = _x181*_x184*_x185
-    _x187 = 6144*q2_2
-    _x188 = _x180*_x182
-    _x189 = _x117*q2_1
-    _x190 = 3072*_x186
-    _x191 = _x152*_x185
-    _x192 = eta**5
-    _x193 = _x183*_x192
-    _x194 = 3072*_x141
-    _x195 = _x184*_x185
-    _x196 = _x181*_x192
-    _x197 = _x183*_x196
-    _x198 = _x117*_x148*gamma4
-    _x199 = 64*_x161*_x185
-    _x200 = 192*_x166
-    _x201 = _x193*_x200
-    _x202 = _x120*_x185
-    _x203 = 80*_x145
-    _x204 = (eta*eta*eta*eta)
-    _x205 = (0.0006510416666666666)*_x138/(_x182*_x184*_x185)
-    _x206 = _x114**10
-    _x207 = (_x110*_x110*_x110*_x110)
-    _x208 = _x188*_x207
-    _x209 = _x188*_x196
-    _x210 = _x192*_x208
-    _x211 = _x114**5
-    _x212 = 48*_x146
-    _x213 = _x140*_x171*_x212
-    W1_u = -_x126*(-_x112 + _x113*_x115*gamma3 - _x116*_x119 - _x123)
-    W1_v = -_x126*(-_x112 + _x115*_x121 + _x119*_x127 + _x123)
-    S1_rr = _x130*_x139*(_x110*_x132*_x134 + _x129*_x131*_x135 + _x129*_x132*_x136*_x137)/_x131
-    S1_pp = _x130*_x143*(6*_x118*_x129*_x140*_x141 + _x122*(_x128*_x128*_x128)*_x131 - _x131*_x134*_x141)/_x140
-    S1_rp = -_x139*(-_x114*_x128*_x137 - _x132*_x135 - _x133*_x144)/_x132
-    S1_zz = 0
-    W2_u = _x177*(_x116*_x167 + _x144*_x153*_x169 + _x151*q2_2 - _x155 - _x156*_x158 + _x156*_x164*_x165*_x166 + _x163*(_x147 + _x159 - 11) + _x173*(_x165 + _x170 + 19) + _x175)
-    W2_v = _x177*(384*_x110*_x113*_x114*_x145*_x148*q2_3 + 12*_x116*_x117*_x141*_x146*_x164*gamma3 - _x116*_x141*_x158 - _x127*_x167 + 768*_x141*_x145*_x148*q2_2 - _x155 - _x163*(_x179 - 79) - _x173*(_x179 + 49) - _x175)
-    S2_rr = _x205*(_x136*_x168*_x183*_x194*_x195 + _x141*_x201*_x202*(4*_x146 - _x170 - 23) + _x149*_x201*(128*_x146 + _x203 + 16*_x204 - 884*eta + 1711) + _x183*_x186*_x187 + _x188*_x189*_x190 - _x191*_x193*_x194*(_x109 - 1) - 12288*_x197*_x198*(2*_x146 - 5*eta + 7) + _x197*_x199*(-_x159 + _x160 + 5))/(_x180*_x181)
-    S2_pp = _x205*(_x128**6*_x168*_x180*_x190 + _x153*_x166*_x209*(-56*_x145 - 68*_x146 + 64*_x204 - 922*eta + 889) + 9216*_x182*_x189*_x195*_x206*_x207 - _x187*_x195*_x208 + 6144*_x191*_x209 - 3072*_x198*_x210*(_x160 - 32*eta + 23) + _x199*_x210*(20*_x146 - _x178 - 23) + _x200*_x202*_x209*(_x165 - _x178 + 11))/(_x206*_x207)
-    S2_rp = (0.0026041666666666665)*_x143*_x176*(768*_x110*_x128*_x140*_x148*_x169 + 16*_x140*_x146*_x162*(_x179 - 31) + 1536*_x140*_x150*q2_2 - _x140*_x155 + _x140*_x158*_x181 + _x151*_x189*_x211 + _x172*_x213*(_x179 + 17) + _x213*(-_x203 + 16*_x204 - _x212 - 812*eta + 491))/_x211
-    S2_zz = 0
-
-    disp = np.stack([_stack(W1_u, W1_v, shape=r.shape), _stack(W2_u, W2_v, shape=r.shape)])
-    stress = np.stack([_stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape), _stack(S2_rr, S2_pp, S2_rp, S2_zz, shape=r.shape)])
+    eta, L1 = _stable_inputs(nu, b, b1)
+    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, L1, b, b1)
+    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
+    q2_1, q2_2, q2_3, q2_4 = _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4)
+    W2, S2 = _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4)
+    disp = np.stack([_stack(*W1, shape=r.shape), _stack(*W2, shape=r.shape)])
+    stress = np.stack([_stack(*S1, shape=r.shape), _stack(*S2, shape=r.shape)])
     return disp, stress
 
 
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
-    evaluation needs): shapes (2, *shape) and (4, *shape).  Same values as ``fields(...)[k=0]``.
+    evaluation needs).  Same values as ``fields(...)[k=0]``.
 
-    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
+    .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad
+              S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
+
+    Args:
+        r, nu, b, b1: as for :func:`fields`.
+
+    Returns:
+        ``(disp, stress)`` of shapes (2, *shape) -- W_1 = (u, v) -- and (4, *shape) --
+        S_1 / E0 = (rr, pp, rp, zz); dimensionless, shape = broadcast(r, nu, b, b1).
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta = 0.5 - nu  # the expressions are factored in eta: accurate near incompressibility
-    L1 = np.log1p((b1 - b) / b)  # log(b1) - log(b) without cancellation
-    _x0 = 2*eta
-    _x1 = _x0 - 3
-    _x2 = (b*b)
-    _x3 = (_x1*_x1)
-    _x4 = _x2*_x3
-    _x5 = (b1*b1)
-    _x6 = _x0 + 5
-    _x7 = (_x6*_x6)
-    _x8 = _x2*_x7
-    _x9 = L1*_x8
-    _x10 = _x5*_x7
-    _x11 = L1*_x10
-    _x12 = _x11 - _x3*_x5 + _x9
-    _x13 = 1/(-_x12 - _x4)
-    _x14 = np.log(b)
-    gamma1 = -_x1*_x13
-    gamma2 = -_x1*_x2*_x5*_x6/(-2*_x11 + 2*_x3*_x5 - 2*_x4 - 2*_x9)
-    gamma3 = _x13*(_x10 + _x8)
-    gamma4 = _x13*(-_x10*_x14 - _x12 - _x14*_x8)
-    _x15 = 2*eta
-    _x16 = _x15 + 5
-    _x17 = 2*_x16
-    _x18 = _x17*gamma2
-    _x19 = (r*r)
-    _x20 = _x15 - 3
-    _x21 = -_x20
-    _x22 = gamma1*(r*r*r*r)
-    _x23 = _x16*_x22
-    _x24 = _x19*gamma3
-    _x25 = _x17*_x24
-    _x26 = _x17*_x19*gamma4 + _x25*np.log(r)
-    _x27 = 1/_x16
-    _x28 = (0.5)*_x27/_x19
-    _x29 = _x15 + 1
-    _x30 = (_x29*_x29)
-    _x31 = 1/_x30
-    _x32 = (_x20*_x20*_x20)
-    _x33 = 4*gamma2
-    _x34 = _x16*_x33
-    _x35 = (_x20*_x20)
-    _x36 = _x30*_x35
-    _x37 = _x30*_x32
-    _x38 = _x17*_x22
-    _x39 = 2*_x24
-    _x40 = (1/(r*r*r))
-    _x41 = _x27*_x40
-    _x42 = (_x20*_x20*_x20*_x20)
-    _x43 = (_x16*_x16)
-    W1_u = -_x28*(-_x18 + _x19*_x21*gamma3 - _x23*(6*eta - 1) - _x26)
-    W1_v = -_x28*(-_x18 + _x21*_x24 + _x23*(_x15 - 11) + _x26)
-    S1_rr = _x31*_x41*(_x34*_x36 + _x36*_x39*(_x15 - 7) + _x37*_x38)/_x32
-    S1_pp = _x31*_x40*(6*_x22*_x30*_x42*_x43 + _x25*(_x29*_x29*_x29)*_x32 - _x33*_x37*_x43)/(_x42*_x43)
-    S1_rp = -_x41*(-_x20*_x29*_x39 - _x20*_x34 - _x35*_x38)/_x35
-    S1_zz = 0
-
-    return _stack(W1_u, W1_v, shape=r.shape), _stack(S1_rr, S1_pp, S1_rp, S1_zz, shape=r.shape)
+    eta, L1 = _stable_inputs(nu, b, b1)
+    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, L1, b, b1)
+    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
+    return _stack(*W1, shape=r.shape), _stack(*S1, shape=r.shape)
 
 
 def time_factors(p, f, U0hat, U0init):
@@ -443,10 +731,21 @@ def time_factors(p, f, U0hat, U0init):
 
     T_1 = \hat u_0(p), T_2 = -(p^2 \hat u_0 - p u_0(0^+))/f(p), T_{k+1} = -p^2 T_k / f(p);
     the stress factors are G_k = -f(p) T_k.  f(p) = -1 + K^*(p) as after (2.8).
+
+    Args:
+        p: Laplace variable conjugate to t / t0 (complex).
+        f: f(p) = -1 + K*(p), K* the transform of the relaxation kernel.
+        U0hat: Laplace transform of the root displacement u0(t) / h.
+        U0init: u0(0+) / h, the initial displacement (2.7).
+
+    Returns:
+        Array of shape (ORDERS, *broadcast(p, f, U0hat, U0init)): T_1 .. T_ORDERS.
     """
     p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
+    # time factors T_k of the eps-series (2.9): T_1 = U0hat, then C W_(k+1) = W_k of (2.11)
+    # moves -p^2 (with the initial data (2.7) at k = 1) and 1/f(p) to the time side
     T1 = U0hat
-    T2 = (-U0hat*(p*p) + U0init*p)/f
+    T2 = (-U0hat * (p * p) + U0init * p) / f
 
     return _stack(T1, T2, shape=p.shape)
 
@@ -455,6 +754,14 @@ def displacement_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
     r"""Laplace-domain displacement amplitudes (u1*, v1*)(r, p), shape (2, *shape).
 
     The eps-series (2.9) summed to ORDERS terms; multiply u by cos(n phi), v by sin(n phi).
+
+    Args:
+        r, nu, b, b1: as for :func:`fields` (dimensionless).
+        p, f, U0hat, U0init: as for :func:`time_factors`.
+        eps: the small parameter rho h^2 (1 + nu)(1 - 2 nu) / (E0 t0^2) of (2.9).
+
+    Returns:
+        Array of shape (2, *shape): (u1*, v1*) / h, shape the broadcast shape of the arguments.
     """
     r, p, nu, b, b1, f, U0hat, U0init, eps = _inputs(r, p, nu, b, b1, f, U0hat, U0init, eps)
     disp, _ = fields(r, nu, b, b1)
@@ -466,7 +773,14 @@ def displacement_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
 def stress_hat(r, p, nu, b, b1, f, U0hat, U0init, eps):
     r"""Laplace-domain stress amplitudes sigma*_ij / E0 (rr, pp, rp, zz), shape (4, *shape).
 
-    .. math:: \hat\sigma = -f(p)\, E_0\, s[\hat u], \quad s = \text{Hooke's law (2.1) of the strains (2.2)}
+    .. math:: \hat\sigma = -f(p)\, E_0\, s[\hat u], \quad
+              s = \text{Hooke's law (2.1) of the strains (2.2)}
+
+    Args:
+        r, p, nu, b, b1, f, U0hat, U0init, eps: as for :func:`displacement_hat`.
+
+    Returns:
+        Array of shape (4, *shape): sigma*_ij / E0 = (rr, pp, rp, zz), dimensionless.
     """
     r, p, nu, b, b1, f, U0hat, U0init, eps = _inputs(r, p, nu, b, b1, f, U0hat, U0init, eps)
     _, stress = fields(r, nu, b, b1)

@@ -545,3 +545,109 @@ def test_builtin_specs_are_the_spec_files():
     """The byte comparison above covers every spec file (and nothing else)."""
     assert sorted(SPECS) == sorted(p.stem for p in SPEC_DIR.glob("*.toml"))
     assert SPECS["paper"] == Spec()
+
+
+# ---------------------------------------------------------------------------------------
+# pdlsym generate --spec: adds its module, never removes or overwrites what it did not produce
+# ---------------------------------------------------------------------------------------
+#: a small spec that is not built in (one order: cheap to derive and render)
+EXTRA_TOML = 'harmonic = 1\norders = 1\nplane = "strain"\nboundary = "rigid"\n'
+FIELDS_PROBE = (
+    "import importlib, sys\n"
+    "sys.path.insert(0, sys.argv[1])\n"
+    "pkg = importlib.import_module(sys.argv[2])\n"
+    "m = pkg.load('extra')\n"
+    "assert m.__file__.startswith(sys.argv[1]), m.__file__\n"
+    "disp, stress = m.fields(0.22, 0.45, 0.21, 0.23)\n"
+    "assert disp.shape == (1, 2) and stress.shape == (1, 4)\n"
+    "print(' '.join(sorted(pkg.MODULES)))\n"
+)
+
+
+@pytest.fixture(scope="module")
+def extra_spec(tmp_path_factory):
+    path = tmp_path_factory.mktemp("specs") / "extra.toml"
+    path.write_text(EXTRA_TOML)
+    return path
+
+
+def _snapshot(directory):
+    return {p.name: p.read_bytes() for p in sorted(directory.iterdir())}
+
+
+def test_generate_spec_into_generated_adds_only_its_module(extra_spec, tmp_path, monkeypatch):
+    """Without --out, --spec X writes X's module into generated/ and lists it in MODULES next
+    to the modules already there (the old behaviour deleted every other module)."""
+    from pdlsym import cli
+
+    gen = tmp_path / "pdlsym_generated"
+    gen.mkdir()
+    for path in GENERATED.glob("*.py"):
+        (gen / path.name).write_bytes(path.read_bytes())
+    before = _snapshot(gen)
+    monkeypatch.setattr(codegen, "DEFAULT_OUT", gen)
+    assert cli.main(["generate", "--spec", str(extra_spec)]) == 0
+    after = _snapshot(gen)
+    assert set(after) == set(before) | {"extra.py"}
+    assert all(after[n] == before[n] for n in before if n != "__init__.py")
+    res = subprocess.run(
+        [sys.executable, "-c", FIELDS_PROBE, str(tmp_path), "pdlsym_generated"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == sorted([*NAMES, "extra"])
+    # --check of that spec alone is happy; the full check reports the foreign module
+    assert cli.main(["generate", "--check", "--spec", str(extra_spec)]) == 0
+    assert cli.main(["generate", "--check"]) == 1
+
+
+def test_generate_spec_refuses_to_replace_a_builtin_module(tmp_path, monkeypatch, capsys):
+    from pdlsym import cli
+
+    gen = tmp_path / "generated"
+    gen.mkdir()
+    (gen / "paper.py").write_bytes((GENERATED / "paper.py").read_bytes())
+    monkeypatch.setattr(codegen, "DEFAULT_OUT", gen)
+    spec = tmp_path / "paper.toml"
+    spec.write_text("harmonic = 2\n")  # named like the built-in spec, but another model
+    assert cli.main(["generate", "--spec", str(spec)]) == 2
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert len(err) == 1 and "paper" in err[0] and "--out" in err[0], err
+    assert _snapshot(gen) == {"paper.py": (GENERATED / "paper.py").read_bytes()}
+
+
+def test_generate_out_dir_is_a_package_of_its_own(extra_spec, tmp_path):
+    """--out DIR: the modules load from DIR (not from pdlsym_generated), a second --spec run
+    keeps the first one's module, and a file pdlsym did not write is never overwritten."""
+    out = tmp_path / "mygen"
+    res = pdlsym("generate", "--spec", str(extra_spec), "--out", str(out), cwd=tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["__init__.py", "extra.py"]
+    probe = subprocess.run(
+        [sys.executable, "-c", FIELDS_PROBE, str(tmp_path), "mygen"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert probe.returncode == 0, probe.stderr
+    assert probe.stdout.split() == ["extra"]
+
+    # another spec into the same directory: added, the first module kept and still listed
+    other = tmp_path / "paper.toml"
+    other.write_text((SPEC_DIR / "paper.toml").read_text())
+    res = pdlsym("generate", "--spec", str(other), "--out", str(out), cwd=tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["__init__.py", "extra.py", "paper.py"]
+    assert 'f"{__name__}.extra"' in (out / "__init__.py").read_text()
+    assert (out / "paper.py").read_text() == (GENERATED / "paper.py").read_text()
+
+    # a hand-written __init__.py is not replaced
+    (out / "__init__.py").write_text("# my package\n")
+    res = pdlsym("generate", "--spec", str(extra_spec), "--out", str(out), cwd=tmp_path)
+    assert res.returncode == 2, res.stdout + res.stderr
+    assert "not generated by pdlsym" in res.stderr and "Traceback" not in res.stderr
+    assert (out / "__init__.py").read_text() == "# my package\n"

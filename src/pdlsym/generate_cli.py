@@ -1,4 +1,11 @@
-"""``pdlsym generate``: regenerate generated/ from the derivation (needs SymPy and Jinja2)."""
+"""``pdlsym generate``: regenerate generated/ from the derivation (needs SymPy and Jinja2).
+
+Without ``--spec`` the run owns the output directory: it writes every built-in spec and removes
+generated modules that no spec produces.  With ``--spec`` it writes only those specs' modules
+(and an ``__init__.py`` listing every generated module in the directory) and removes nothing;
+into generated/ it refuses a spec that would replace a built-in module by a different model.
+Files that pdlsym did not generate are never overwritten.
+"""
 
 from __future__ import annotations
 
@@ -27,16 +34,27 @@ def run(args) -> int:
     from pdlsym_derivation import codegen
     from pdlsym_derivation.spec import Spec, builtin_specs
 
-    specs = [Spec.from_file(f) for f in args.spec] if args.spec else builtin_specs()
+    partial = bool(args.spec)  # regenerate some modules among others: add, never remove
+    specs = [Spec.from_file(f) for f in args.spec] if partial else builtin_specs()
     out = Path(args.out) if args.out else codegen.DEFAULT_OUT
+    if partial and args.out is None:
+        builtin = {s.name: s for s in builtin_specs()}
+        for s in specs:
+            if s.name in builtin and s != builtin[s.name]:
+                raise codegen.GenerateError(
+                    f"spec {s.name!r} differs from the built-in spec of that name and would "
+                    f"replace generated/{s.name}.py; rename it or pass --out DIR"
+                )
     t0 = time.perf_counter()
-    files = codegen.render_all(specs, use_cache=not args.no_cache)
+    keep = [n for n in codegen.generated_modules(out) if n not in {s.name for s in specs}]
+    files = codegen.render_all(specs, use_cache=not args.no_cache, keep=keep if partial else ())
     if args.check:
-        diffs = codegen.stale(files, out)
+        diffs = codegen.stale(files, out, prune=not partial)
         if diffs:
             sys.stdout.write("".join(diffs))
             print(
-                f"generated/ is stale ({len(diffs)} file(s)); run `make generate`", file=sys.stderr
+                f"{out.name}/ is stale ({len(diffs)} file(s)); run `make generate`",
+                file=sys.stderr,
             )
             return 1
         print(
@@ -44,7 +62,7 @@ def run(args) -> int:
             file=sys.stderr,
         )
         return 0
-    changed = codegen.write(files, out)
+    changed = codegen.write(files, out, prune=not partial)
     print(
         f"{out}: {len(changed)} of {len(files)} files changed ({time.perf_counter() - t0:.1f} s)",
         file=sys.stderr,
