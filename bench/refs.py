@@ -2,9 +2,10 @@
 
 * :func:`ml_series` -- the two-parameter Mittag-Leffler function E_{a,b}(-x) by its power series,
   with the guard digits its cancellation needs (terms reach ~1e28 for t of hours; NUMERICS.md).
-* :func:`mp_fields` -- the *generated* elastic fields S_1(r) evaluated in mpmath: the body of
-  ``fields()`` of a generated module is executed with mpmath numbers (``np.log`` ->
-  ``mpmath.log`` ...), so the reference is the same symbolic expression without double rounding.
+* :func:`mp_fields` -- the *generated* elastic fields S_1(r) evaluated in mpmath: ``fields()``
+  of a generated module and the helpers it calls are executed with mpmath numbers (``np.log``
+  -> ``mpmath.log`` ...), so the reference is the same symbolic expression without double
+  rounding.
 * :func:`step_transform`, :func:`ramp_piece_transform` -- the Laplace-domain stress of the
   benchmarks, built with mpmath for ``mpmath.invertlaplace``.
 """
@@ -14,7 +15,6 @@ from __future__ import annotations
 import ast
 import inspect
 import math
-import textwrap
 from collections.abc import Callable, Sequence
 from types import SimpleNamespace
 from typing import Any
@@ -87,13 +87,17 @@ class _MpNumpy(SimpleNamespace):
 
 
 def mp_fields(module: Any, r: float, nu: float, b: float, b1: float, dps: int = 40) -> dict:
-    """Every scalar assigned in ``module.fields`` (W1_u, S1_rr, ...), evaluated in mpmath.
+    """Every scalar ``module.fields`` computes (gamma1, q2_1, W1_u, S1_rr, ...), in mpmath.
 
-    The docstring, the ``_inputs`` broadcast and the final ``np.stack`` of ``fields`` are
-    dropped; every other statement is executed with r, nu, b, b1 as mpf at ``dps`` digits.
+    The module's source runs with ``np`` standing for mpmath (its import dropped), so the
+    private helpers ``fields`` calls (``_gamma``, ``_field1``, ...) evaluate in mpmath too.
+    From the body of ``fields`` the docstring, the ``_inputs`` broadcast and the final
+    ``np.stack`` are dropped; every other statement is executed with r, nu, b, b1 as mpf at
+    ``dps`` digits, and the tuples W_k, S_k are unpacked into W1_u, ..., S1_rr, ...
     """
-    fn = ast.parse(textwrap.dedent(inspect.getsource(module.fields))).body[0]
-    assert isinstance(fn, ast.FunctionDef)
+    tree = ast.parse(inspect.getsource(module))
+    defs = [s for s in tree.body if not isinstance(s, ast.Import | ast.ImportFrom)]
+    fn = next(s for s in tree.body if isinstance(s, ast.FunctionDef) and s.name == "fields")
     body = []
     for stmt in fn.body:
         if isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant):
@@ -101,17 +105,23 @@ def mp_fields(module: Any, r: float, nu: float, b: float, b1: float, dps: int = 
         if isinstance(stmt, ast.Return):
             continue
         if isinstance(stmt, ast.Assign):
-            tgt = stmt.targets[0]
-            if isinstance(tgt, ast.Tuple):
+            tgt, val = stmt.targets[0], stmt.value
+            if isinstance(val, ast.Call) and getattr(val.func, "id", "") == "_inputs":
                 continue  # r, nu, b, b1 = _inputs(...)
             if isinstance(tgt, ast.Name) and tgt.id in ("disp", "stress"):
                 continue
         body.append(stmt)
-    code = compile(ast.Module(body=body, type_ignores=[]), f"<mp {module.__name__}.fields>", "exec")
+    name = module.__name__
     with mp.workdps(dps):
-        ns: dict[str, Any] = {"np": _MpNumpy(), "r": MPF(r), "nu": MPF(nu), "b": MPF(b)}
-        ns["b1"] = MPF(b1)
-        exec(code, ns)  # noqa: S102 - our own generated source
+        ns: dict[str, Any] = {"np": _MpNumpy(), "__name__": f"<mp {name}>"}
+        exec(compile(ast.Module(body=defs, type_ignores=[]), f"<mp {name}>", "exec"), ns)  # noqa: S102
+        ns.update(r=MPF(r), nu=MPF(nu), b=MPF(b), b1=MPF(b1))
+        exec(compile(ast.Module(body=body, type_ignores=[]), f"<mp {name}.fields>", "exec"), ns)  # noqa: S102 - our own generated source
+        for k in range(1, module.ORDERS + 1):
+            ns.update(zip((f"W{k}_u", f"W{k}_v"), ns[f"W{k}"], strict=True))
+            ns.update(
+                zip([f"S{k}_{c}" for c in module.STRESS_COMPONENTS], ns[f"S{k}"], strict=True)
+            )
     return {k: v for k, v in ns.items() if isinstance(v, mp.mpf)}
 
 
