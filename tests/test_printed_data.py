@@ -1,4 +1,4 @@
-"""The transcription of the paper's printed formulas (derivation/paper/printed.toml)."""
+"""The transcription of the paper's printed formulas (src/pdlsym/data/printed.toml)."""
 
 from __future__ import annotations
 

@@ -1,9 +1,10 @@
 """The paper's printed formulas and quoted numbers, transcribed literally (typos included).
 
-``printed.toml`` (next to this file) holds one ``[[item]]`` per printed formula or quoted number
-of Bosiakov, Mikhasev & Rogosin.  It is the *reference* side of the audit: every entry is
-written exactly as printed, never corrected, so that a later comparison with the SymPy
-rederivation can flag the paper's misprints instead of hiding them.
+``printed.toml`` (packaged with the runtime as ``pdlsym/data/printed.toml``, so that
+:mod:`pdlsym.published` reads its numbers without SymPy) holds one ``[[item]]`` per printed
+formula or quoted number of Bosiakov, Mikhasev & Rogosin.  It is the *reference* side of the
+audit: every entry is written exactly as printed, never corrected, so that a later comparison
+with the SymPy rederivation can flag the paper's misprints instead of hiding them.
 
 Expressions are parsed with :func:`sympy.parsing.sympy_parser.parse_expr` against the fixed
 vocabulary :data:`VOCAB` only (standard transformations, no implicit multiplication).  A name
@@ -26,6 +27,8 @@ import sympy as sp
 from sympy.core.function import AppliedUndef, UndefinedFunction
 from sympy.parsing.sympy_parser import parse_expr, standard_transformations
 
+from pdlsym.published import PRINTED_PATH
+
 __all__ = [
     "DEFAULT_PATH",
     "EQUATION_KINDS",
@@ -41,7 +44,7 @@ __all__ = [
     "parse_printed_expr",
 ]
 
-DEFAULT_PATH = Path(__file__).with_name("printed.toml")
+DEFAULT_PATH = PRINTED_PATH
 
 # --------------------------------------------------------------------------------------------
 # Vocabulary
@@ -322,7 +325,7 @@ def parse_printed(data: Mapping[str, Any]) -> list[PrintedItem]:
 
 
 def load_printed(path: str | Path | None = None) -> list[PrintedItem]:
-    """Load and parse printed.toml (default: the copy packaged next to this module)."""
+    """Load and parse printed.toml (default: the copy packaged with the runtime)."""
     path = DEFAULT_PATH if path is None else Path(path)
     try:
         with open(path, "rb") as fh:
