@@ -25,11 +25,11 @@ check-generated: $(STAMP)  ## fail with a diff when generated/ is stale
 	$(BIN)/pdlsym generate --check
 
 lint: $(STAMP)
-	$(BIN)/ruff check src derivation tests bench
-	$(BIN)/ruff format --check src derivation tests bench
+	$(BIN)/ruff check src derivation audit tests bench
+	$(BIN)/ruff format --check src derivation audit tests bench
 
 format: $(STAMP)
-	$(BIN)/ruff format src derivation tests bench
+	$(BIN)/ruff format src derivation audit tests bench
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py

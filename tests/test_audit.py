@@ -1,4 +1,4 @@
-"""The audit of the printed formulas (derivation/audit.py) and its CLI (pdlsym.audit_cli).
+"""The audit of the printed formulas (package pdlsym_audit, audit/) and its CLI (pdlsym.audit_cli).
 
 No verdict is typed in here: the expectations are built from the derivation itself.
 (1) A corrected transcription -- every printed formula replaced by the derived form, every
@@ -16,9 +16,9 @@ import sys
 import textwrap
 from pathlib import Path
 
+import pdlsym_audit as audit
 import pytest
 import sympy as sp
-from pdlsym_derivation import audit
 from pdlsym_derivation.paper import VOCAB, PrintedItem, load_printed, parse_printed_expr
 from pdlsym_derivation.pipeline import derive
 from pdlsym_derivation.spec import Spec

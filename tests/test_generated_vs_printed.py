@@ -10,7 +10,7 @@ import numpy as np
 import pdlsym_generated.paper as gen
 import pytest
 import sympy as sp
-from pdlsym_derivation.audit import run_audit
+from pdlsym_audit import run_audit
 from pdlsym_derivation.paper import load_printed
 
 # a wide annulus: reading coefficients off sampled fields is well conditioned there

@@ -72,7 +72,7 @@ def _fail(message: str) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pdlsym_derivation.audit import AuditInputError, run_audit, validate_items
+    from pdlsym_audit import AuditInputError, run_audit, validate_items
     from pdlsym_derivation.paper import PrintedParseError, load_printed
 
     source = args.printed if args.printed is not None else "printed.toml"

@@ -99,7 +99,7 @@ def report(
 
 def _audit(out: Path) -> str:
     try:
-        from pdlsym_derivation.audit import run_audit
+        from pdlsym_audit import run_audit
 
         from .audit_cli import render_markdown
     except ImportError as exc:  # the SymPy layer is part of the install; say so if it is not

@@ -1,0 +1,77 @@
+"""Checker of Rabotnov's fractional-exponential function: its Laplace transform term by term."""
+
+from __future__ import annotations
+
+import mpmath as mp
+import sympy as sp
+from pdlsym_derivation.paper import PrintedItem
+
+from .numeric import _NUM_DPS
+from .references import _Context
+from .results import AuditResult, _result
+from .vocab import _short, gamma_, n_, p, t, tau_eps, to_vocab_source
+
+
+def _kernel_transform() -> sp.Expr:
+    """K*(p) of the fractional-exponential kernel used by the runtime (pdlsym.kernels)."""
+    return 1 / (1 + (tau_eps * p) ** gamma_)
+
+
+def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
+    Tp = sp.Symbol("T", positive=True)
+    Pp = sp.Symbol("P", positive=True)
+    nn = sp.Symbol("nn", integer=True, nonnegative=True)
+    e = item.expr
+    sums = list(e.atoms(sp.Sum))
+    # derived time-domain series: inverse transform of K* = sum_n (-1)^n (tau p)^(-gamma(n+1))
+    a = gamma_ * (n_ + 1)
+    term_d = (-1) ** n_ * sp.inverse_laplace_transform(Pp ** (-a), Pp, Tp).subs(sp.Heaviside(Tp), 1)
+    derived = sp.Sum(sp.powsimp(term_d.subs(Tp, t) * tau_eps ** (-a)), (n_, 0, sp.oo))
+    kst = _kernel_transform()
+    if len(sums) != 1:
+        return _result(item, "mismatch", "not a single power series in t", derived)
+    (ser,) = sums
+    prefactor = sp.simplify(e / ser)
+    if prefactor.has(sp.Sum) or ser.limits[0][1:] != (0, sp.oo):
+        return _result(item, "mismatch", "not of the form prefactor * sum_{n>=0}", derived)
+    var = ser.limits[0][0]
+    term = (prefactor * ser.function).subs(var, nn).subs(t, Tp)
+    term = sp.powsimp(sp.expand_power_base(term, force=True), force=True)
+    lt = sp.laplace_transform(term, Tp, Pp, noconds=True)
+    expected = (-1) ** nn * (tau_eps * Pp) ** (-gamma_ * (nn + 1))
+    ratio = sp.simplify(sp.powsimp(sp.expand_power_base(lt / expected, force=True), force=True))
+    symbolic_ok = ratio == 1
+    # numeric second opinion: the first terms' transforms by quadrature, and the resummation
+    g, tau, pv = mp.mpf("0.3"), mp.mpf(550), mp.mpf("0.05")
+    worst = 0.0
+    vals = {gamma_: sp.Rational(3, 10), tau_eps: sp.Integer(550)}
+    with mp.workdps(_NUM_DPS):
+        for k in range(4):
+            fn = sp.lambdify(Tp, term.subs(nn, k).xreplace(vals), "mpmath")
+            num = mp.quad(lambda x, fn=fn: fn(x) * mp.exp(-pv * x), [0, 1, 10, 100, 1000, mp.inf])
+            ref = (-1) ** k * (tau * pv) ** (-g * (k + 1))
+            worst = max(worst, float(abs(num - ref) / abs(ref)))
+        partial = mp.nsum(lambda k: (-1) ** int(k) * (tau * pv) ** (-g * (k + 1)), [0, mp.inf])
+        closed = 1 / (1 + (tau * pv) ** g)
+        worst = max(worst, float(abs(partial - closed) / closed))
+    numeric_ok = worst < 1e-10
+    if symbolic_ok != numeric_ok:
+        return _result(
+            item, "not-checked", f"symbolic and numeric checks disagree ({worst:.1e})", derived
+        )
+    if symbolic_ok:
+        return _result(
+            item,
+            "match",
+            "term n of the series transforms to (-1)^n (tau_eps p)^(-gamma(n+1)), the expansion of "
+            "the kernel K*(p) = 1/(1 + (tau_eps p)^gamma) for |tau_eps p| > 1 (the paper does not "
+            "state that K(t) is this function)",
+            derived,
+        )
+    return _result(
+        item,
+        "mismatch",
+        f"term-by-term Laplace transform is {_short(lt, 60)}, kernel term {_short(expected, 60)}; "
+        f"K*(p) = {to_vocab_source(kst)}",
+        derived,
+    )

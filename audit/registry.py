@@ -1,0 +1,137 @@
+"""Registry: printed label -> checker, and the kind each label must have."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from pdlsym_derivation.paper import PrintedItem
+
+from .checks import _check_coefficient, _check_equation, _check_operator, _numeric_f, _numeric_kstar
+from .conditions import _check_boundary
+from .numbers import (
+    _INPUT_REASONS,
+    PAPER_CONSTANTS,
+    _check_difference,
+    _check_eps,
+    _check_input,
+    _check_u0,
+    _check_u0_ratio,
+    _not_printed,
+)
+from .rabotnov import _check_rabotnov
+from .references import _Context, _References
+from .results import AuditResult
+from .solutions import _COEFF_INDEX, _check_coefficient_213, _check_solution
+
+Checker = Callable[[_Context, PrintedItem], AuditResult]
+
+
+def _eq(ref: Callable[[_References], tuple], **kw: Any) -> Checker:
+    def check(ctx: _Context, item: PrintedItem) -> AuditResult:
+        numeric = kw.get("numeric")
+        return _check_equation(
+            ctx, item, ref(ctx.refs), numeric=(lambda: numeric(item)) if numeric else None
+        )
+
+    return check
+
+
+def _build_registry() -> dict[str, Checker]:
+    reg: dict[str, Checker] = {}
+    for comp, lab in (("rr", "srr"), ("rp", "srp"), ("pp", "spp")):
+        reg[f"2.1:{lab}"] = _eq(lambda R, c=comp: R.constitutive(c))
+    reg["2.1:lam"] = _eq(lambda R: R.lame_params("lam"))
+    reg["2.1:mu"] = _eq(lambda R: R.lame_params("mu"))
+    for comp in ("rr", "pp", "rp"):
+        reg[f"2.2:e{comp}"] = _eq(lambda R, c=comp: R.strain(c))
+    reg["2.3:r"] = _eq(lambda R: R.motion_dimensional(0))
+    reg["2.3:phi"] = _eq(lambda R: R.motion_dimensional(1))
+    reg["pre2.4:eq1"] = _eq(lambda R: R.motion_hereditary(0))
+    reg["pre2.4:eq2"] = _eq(lambda R: R.motion_hereditary(1))
+    reg["2.4:eq1"] = _eq(lambda R: R.motion_dimensionless(0))
+    reg["2.4:eq2"] = _eq(lambda R: R.motion_dimensionless(1))
+    for family, label in (("a", "2.4:a"), ("A", "2.6:A"), ("C", "2.11:C")):
+        for i in range(2):
+            for j in range(2):
+                reg[f"{label}{i + 1}{j + 1}"] = lambda ctx, item, fam=family, ii=i, jj=j: (
+                    _check_operator(ctx, item, fam, ii, jj)
+                )
+    reg["2.4:u"] = _eq(lambda R: R.scaling("u"))
+    reg["2.4:v"] = _eq(lambda R: R.scaling("v"))
+    reg["2.4:r"] = _eq(lambda R: R.scaling("r"))
+    reg["2.4:eps"] = _eq(lambda R: R.eps_definition())
+    reg["2.5"] = _eq(lambda R: R.separation("u"))
+    reg["2.5:v"] = _eq(lambda R: R.separation("v"))
+    reg["2.6:eq1"] = _eq(lambda R: R.separated(0))
+    reg["2.6:eq2"] = _eq(lambda R: R.separated(1))
+    reg["2.7:u1"] = _eq(lambda R: R.initial_condition(0, False))
+    reg["2.7:v1"] = _eq(lambda R: R.initial_condition(1, False))
+    reg["2.7:du1"] = _eq(lambda R: R.initial_condition(0, True))
+    reg["2.7:dv1"] = _eq(lambda R: R.initial_condition(1, True))
+    reg["2.8:eq1"] = _eq(lambda R: R.laplace_equation(0))
+    reg["2.8:eq2"] = _eq(lambda R: R.laplace_equation(1))
+    for row in range(2):
+        for k in range(6):
+            reg[f"2.8:B{row + 1}{k}"] = lambda ctx, item, rr=row, kk=k: _check_coefficient(
+                ctx, item, ctx.refs.laplace_coefficient(rr, kk)
+            )
+    reg["2.8:f"] = _eq(lambda R: R.f_definition(), numeric=_numeric_f)
+    reg["2.8:Kstar"] = _eq(lambda R: R.kstar_definition(), numeric=_numeric_kstar)
+    reg["2.9:u"] = _eq(lambda R: R.series("u"))
+    reg["2.9:v"] = _eq(lambda R: R.series("v"))
+    for order, lab in ((0, "2.10"), (1, "2.11")):
+        for row in range(2):
+            reg[f"{lab}:eq{row + 1}"] = _eq(lambda R, o=order, rw=row: R.hierarchy(o, rw))
+    reg["2.12:u01"] = lambda ctx, item: _check_solution(ctx, item, 0, 0)
+    reg["2.12:v01"] = lambda ctx, item: _check_solution(ctx, item, 0, 1)
+    reg["2.13:u02"] = lambda ctx, item: _check_solution(ctx, item, 1, 0)
+    reg["2.13:v02"] = lambda ctx, item: _check_solution(ctx, item, 1, 1)
+    for comp, letter in ((0, "b"), (1, "f")):
+        for name, k in _COEFF_INDEX.items():
+            reg[f"2.13:{letter}{name}"] = lambda ctx, item, c=comp, kk=k: _check_coefficient_213(
+                ctx, item, c, kk
+            )
+    for k in range(1, 5):
+        reg[f"2.14:{k}"] = _check_boundary
+    reg["rabotnov"] = _check_rabotnov
+    reg["rabotnov:laplace"] = _not_printed
+    reg["eps"] = _check_eps
+    reg["u0:1N"] = lambda ctx, item: _check_u0(ctx, item, PAPER_CONSTANTS["load_1N"])
+    reg["u0:5N"] = lambda ctx, item: _check_u0(ctx, item, PAPER_CONSTANTS["load_5N"])
+    reg["u0:ratio_nu"] = _check_u0_ratio
+    reg["fig4:diff_nu0.49"] = lambda ctx, item: _check_difference(ctx, item, 0.49)
+    reg["fig4:diff_nu0.45"] = lambda ctx, item: _check_difference(ctx, item, 0.45)
+    reg["fig4:diff_nu0.30"] = lambda ctx, item: _check_difference(ctx, item, 0.30)
+    for label in _INPUT_REASONS:
+        reg[label] = _check_input
+    return reg
+
+
+_REGISTRY = _build_registry()
+
+#: every label the audit knows how to judge
+KNOWN_LABELS: frozenset[str] = frozenset(_REGISTRY)
+
+#: kinds each label must have (a mismatch is an input error, not a verdict)
+_EXPECTED_KIND = {
+    **{
+        lab: "operator"
+        for lab in _REGISTRY
+        if lab[:5] in ("2.4:a", "2.6:A") or lab.startswith("2.11:C")
+    },
+    **{
+        lab: "coefficient"
+        for lab in _REGISTRY
+        if lab.startswith("2.8:B") or lab[:6] in ("2.13:b", "2.13:f")
+    },
+    **{lab: "solution" for lab in ("2.12:u01", "2.12:v01", "2.13:u02", "2.13:v02")},
+    **{lab: "condition" for lab in _REGISTRY if lab.startswith(("2.14:", "2.7:"))},
+    **{lab: "expression" for lab in ("rabotnov", "rabotnov:laplace")},
+    **{lab: "number" for lab in _INPUT_REASONS},
+    **{
+        lab: "number"
+        for lab in ("eps", "u0:1N", "u0:5N", "u0:ratio_nu")
+        + tuple(f"fig4:diff_nu{x}" for x in ("0.49", "0.45", "0.30"))
+    },
+}

@@ -1,0 +1,100 @@
+"""Entry point: validate the items, judge each one (memoised), in the order given."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+from pdlsym_derivation.paper import PrintedItem, load_printed
+
+from .numbers import _not_printed
+from .references import _Context
+from .registry import _EXPECTED_KIND, _REGISTRY
+from .results import STATUSES, AuditInputError, AuditResult, _result
+
+_MEMO: dict[Any, AuditResult] = {}
+
+#: items whose verdict also depends on other items (pairs judged together)
+_DEPENDS = {
+    "2.12:u01": ("2.12:v01",),
+    "2.12:v01": ("2.12:u01",),
+    "2.13:u02": ("2.13:v02",),
+    "2.13:v02": ("2.13:u02",),
+}
+
+
+def _memo_key(d: Any, item: PrintedItem, items: dict[str, PrintedItem]) -> Any:
+    deps: Iterable[str]
+    if item.label.startswith("2.14:"):
+        deps = sorted(lab for lab in items if lab.startswith("2.14:"))
+    elif item.label.startswith("2.13:") and item.kind == "coefficient":
+        deps = sorted(lab for lab in items if lab.startswith("2.13:") and lab != item.label)
+    else:
+        deps = _DEPENDS.get(item.label, ())
+    return (id(d), item, tuple(items.get(lab) for lab in deps))
+
+
+def validate_items(items: Sequence[PrintedItem]) -> None:
+    """Raise :class:`AuditInputError` for items the audit cannot judge (unknown label, kind)."""
+    seen: set[str] = set()
+    for item in items:
+        if item.label in seen:
+            raise AuditInputError(item.label, "duplicate label")
+        seen.add(item.label)
+        if item.label not in _REGISTRY:
+            raise AuditInputError(item.label, "unknown label: the audit has no check for it")
+        want = _EXPECTED_KIND.get(item.label)
+        if want is not None and item.kind != want:
+            raise AuditInputError(item.label, f"kind {item.kind!r} but the audit expects {want!r}")
+        if want is None and item.kind not in ("equation",):
+            raise AuditInputError(
+                item.label, f"kind {item.kind!r} but the audit expects 'equation'"
+            )
+
+
+def _judge(ctx: _Context, item: PrintedItem) -> AuditResult:
+    if item.status_hint == "not-printed" or (
+        item.kind != "number" and _residual_or_none(item) is None
+    ):
+        if item.label == "rabotnov:laplace":
+            return _not_printed(ctx, item)
+        return _result(item, "not-checked", "not printed in the paper: nothing to compare")
+    try:
+        return _REGISTRY[item.label](ctx, item)
+    except Exception as exc:  # noqa: BLE001 - an entry the comparison cannot handle
+        return _result(
+            item, "not-checked", f"could not be compared: {type(exc).__name__}: {exc}"[:300]
+        )
+
+
+def _residual_or_none(item: PrintedItem) -> Any:
+    return item.lhs if item.lhs is not None else item.expr
+
+
+def run_audit(
+    printed_items: Sequence[PrintedItem] | None = None, derivation: Any = None
+) -> list[AuditResult]:
+    """One :class:`AuditResult` per printed item, in the order of ``printed_items``.
+
+    ``printed_items`` defaults to :func:`load_printed` (the packaged printed.toml),
+    ``derivation`` to ``derive(Spec())``.  Raises :class:`AuditInputError` for a label the audit
+    does not know.
+    """
+    items = list(load_printed() if printed_items is None else printed_items)
+    validate_items(items)
+    if derivation is None:
+        from pdlsym_derivation.pipeline import derive
+        from pdlsym_derivation.spec import Spec
+
+        derivation = derive(Spec())
+    ctx = _Context(derivation, items)
+    out = []
+    for item in items:
+        key = _memo_key(derivation, item, ctx.items)
+        if key not in _MEMO:
+            _MEMO[key] = _judge(ctx, item)
+        res = _MEMO[key]
+        if res.status not in STATUSES:  # pragma: no cover - internal consistency
+            raise AssertionError(f"{item.label}: status {res.status!r}")
+        out.append(res)
+    return out
