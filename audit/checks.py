@@ -13,6 +13,8 @@ import sympy as sp
 from pdlsym_derivation.paper import PrintedItem
 from sympy.core.function import AppliedUndef
 
+from pdlsym.verdicts import MATCH, MISMATCH, NOT_CHECKED
+
 from .comparison import _REPAIRS, _Cmp, _compare, _describe_diffs, _is_zero, _nice, _short_expr
 from .numeric import _NUM_DPS, _NUM_TOL, _eval_numeric, _numeric_agree
 from .references import _Context, _scale_display
@@ -49,12 +51,12 @@ def _check_expression_like(
         form = display_scale(cmp.factor)
     disagreement = _numeric_note(agree, worst, cmp.ok)
     if disagreement:
-        return _result(item, "not-checked", disagreement, form)
+        return _result(item, NOT_CHECKED, disagreement, form)
     if cmp.ok:
         note = f"{what} agree"
         if free_factor and cmp.factor != 1:
             note += f" up to the nonzero factor {_short(cmp.factor)}"
-        return _result(item, "match", note, form)
+        return _result(item, MATCH, note, form)
     # mismatch: say what differs, after the notational repairs that help most
     best: tuple[int, tuple[str, ...], _Cmp] = (len(cmp.diffs), (), cmp)
     for k in range(1, len(_REPAIRS) + 1):
@@ -77,7 +79,7 @@ def _check_expression_like(
         note = f"printed/derived = {_short_expr(ratio, 120)}"
     else:
         note = ("after " + " and ".join(names) + ": " if names else "") + _describe_diffs(c2.diffs)
-    return _result(item, "mismatch", note, form)
+    return _result(item, MISMATCH, note, form)
 
 
 def _check_operator(ctx: _Context, item: PrintedItem, family: str, i: int, j: int) -> AuditResult:

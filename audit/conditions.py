@@ -9,6 +9,8 @@ import sympy as sp
 from pdlsym_derivation.boundary import V_SIGN, boundary_data
 from pdlsym_derivation.paper import PrintedItem
 
+from pdlsym.verdicts import MATCH, MISMATCH, NOT_CHECKED
+
 from .checks import _numeric_note
 from .comparison import _compare, _describe_diffs
 from .numeric import _numeric_agree
@@ -57,7 +59,7 @@ def _check_boundary(ctx: _Context, item: PrintedItem) -> AuditResult:
     table = ctx.refs.cached(key, build)
     i = table["labels"].index(item.label)
     if i >= len(table["perm"]):
-        return _result(item, "mismatch", "more printed boundary conditions than derived ones")
+        return _result(item, MISMATCH, "more printed boundary conditions than derived ones")
     j = table["perm"][i]
     lhs, rhs = derived[j]
     cmp = table["cmps"][(i, j)]
@@ -70,17 +72,17 @@ def _check_boundary(ctx: _Context, item: PrintedItem) -> AuditResult:
     )
     disagreement = _numeric_note(agree, worst, cmp.ok)
     if disagreement:
-        return _result(item, "not-checked", disagreement, form)
+        return _result(item, NOT_CHECKED, disagreement, form)
     if cmp.ok:
         return _result(
             item,
-            "match",
+            MATCH,
             f"the derived {to_vocab_source(lhs)} = {to_vocab_source(rhs)} ({base})",
             form,
         )
     return _result(
         item,
-        "mismatch",
+        MISMATCH,
         f"corresponds to the derived {to_vocab_source(lhs)} = {to_vocab_source(rhs)}: "
         + _describe_diffs(cmp.diffs)
         + f" ({base})",

@@ -13,22 +13,29 @@ import sympy as sp
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.paper import PrintedItem
 
+from pdlsym import published
+from pdlsym.relaxation_time import FRACTION, relaxation_time
+from pdlsym.verdicts import NOT_CHECKED, printed_tolerance, rounds_to_printed, verdict
+
 from .rabotnov import _kernel_transform
 from .references import _Context
 from .results import AuditResult, _result
-from .vocab import _latex, to_vocab_source
+from .vocab import Kstar, _latex, gamma_, p, tau_eps, to_vocab_source
 
-#: the paper's quoted inputs (SI) used to recompute the quoted numbers
+#: the paper's quoted inputs (SI) used to recompute the quoted numbers, read from the
+#: transcription by pdlsym.published (the same numbers the runtime uses)
 PAPER_CONSTANTS: dict[str, float] = {
-    "E0": 680e3,  # Pa
-    "nu": 0.49,
-    "h": 13.0e-3,  # m, root height = length scale
-    "rho": 1060.0,  # kg/m^3
-    "t0": 3600.0,  # s, characteristic time (1 h)
-    "thickness": 0.229e-3,  # m, b1 - b (dimensional)
-    "crest_radius": 3.9e-3,  # m, root radius at the alveolar crest
-    "load_1N": 1.0,  # N
-    "load_5N": 5.0,  # N
+    "E0": published.E0,
+    "nu": published.NU,
+    "h": published.ROOT_HEIGHT,  # length scale of (2.4)
+    "rho": published.DENSITY,
+    "t0": published.T0,  # characteristic time of (2.4)
+    "thickness": published.THICKNESS,  # b1 - b (dimensional)
+    "crest_radius": published.CREST_RADIUS,  # root radius at the alveolar crest
+    "load_1N": published.LOAD_1N,
+    "load_5N": published.LOAD_5N,
+    "gamma": published.GAMMA,  # kernel after the Rabotnov function
+    "tau_eps": published.TAU,
 }
 
 
@@ -36,25 +43,6 @@ def default_inner_radius() -> float:
     """Dimensionless inner radius b: circular paraboloid r(z) = R sqrt(z/H) at z = H/2."""
     c = PAPER_CONSTANTS
     return c["crest_radius"] * math.sqrt(0.5) / c["h"]
-
-
-def _tolerance(value: float) -> float:
-    """Half a unit in the last printed digit (trailing zeros are not significant)."""
-    text = repr(float(value))
-    mant, _, ex = text.lower().partition("e")
-    exp10 = int(ex) if ex else 0
-    digits = mant.replace("-", "")
-    if "." in digits:
-        whole, frac = digits.split(".")
-    else:
-        whole, frac = digits, ""
-    frac = frac.rstrip("0")
-    if frac:
-        last = -len(frac)
-    else:
-        stripped = whole.rstrip("0")
-        last = len(whole) - len(stripped)
-    return 0.5 * 10.0 ** (last + exp10)
 
 
 class _Elastic:
@@ -122,9 +110,8 @@ def _b_text(roots: list[float]) -> str:
 
 
 def _number_result(item: PrintedItem, value: float, note: str) -> AuditResult:
-    tol = _tolerance(item.value)
-    ok = abs(value - item.value) <= tol * (1 + 1e-12)
-    status = "match" if ok else "mismatch"
+    tol = printed_tolerance(item.value)
+    status = verdict(rounds_to_printed(value, item.value))
     unit = "" if item.unit in ("1", "", None) else f" {item.unit}"
     note = f"recomputed {value:.6g}{unit} (printed {item.value!r}{unit} ± {tol:.2g}); " + note
     return _result(item, status, note, float(value), derived_latex=_latex(sp.Float(value, 6)))
@@ -138,8 +125,9 @@ def _check_eps(ctx: _Context, item: PrintedItem) -> AuditResult:
     return _number_result(
         item,
         value,
-        "derived eps = rho h^2 (1+nu)(1-2nu)/(E0 t0^2) with rho = 1060 kg/m^3, h = 13.0 mm, "
-        "E0 = 680 kPa, nu = 0.49, t0 = 1 h",
+        "derived eps = rho h^2 (1+nu)(1-2nu)/(E0 t0^2) with "
+        f"rho = {c['rho']:g} kg/m^3, h = {c['h'] * 1e3:g} mm, E0 = {c['E0'] / 1e3:g} kPa, "
+        f"nu = {c['nu']:g}, t0 = {c['t0'] / 3600:g} h",
     )
 
 
@@ -150,8 +138,9 @@ def _check_u0(ctx: _Context, item: PrintedItem, load: float) -> AuditResult:
     value = float(el.u0_for_load(load, bdef, c["nu"]))
     roots = _solve_b(lambda x: el.u0_for_load(load, x, c["nu"]), item.value)
     note = (
-        f"elastic order-0 annulus, plane strain, nu = {c['nu']}, b = {bdef:.4g} (3.9 mm sqrt(1/2): "
-        f"paraboloid, middle of the root), b1 = b + 0.229 mm/h; reaction force per unit height "
+        f"elastic order-0 annulus, plane strain, nu = {c['nu']}, b = {bdef:.4g} "
+        f"({c['crest_radius'] * 1e3:g} mm sqrt(1/2): paraboloid, middle of the root), "
+        f"b1 = b + {c['thickness'] * 1e3:g} mm/h; reaction force per unit height "
         f"F' = -int (sigma_rr cos - sigma_rphi sin) b0 dphi at the root, total force assumed F' h "
         f"(load {load:g} N); printed value {_b_text(roots)}"
     )
@@ -161,11 +150,12 @@ def _check_u0(ctx: _Context, item: PrintedItem, load: float) -> AuditResult:
 def _check_u0_ratio(ctx: _Context, item: PrintedItem) -> AuditResult:
     el = _elastic(ctx)
     bdef = default_inner_radius()
-    value = float(el.u0_for_load(1.0, bdef, 0.30) / el.u0_for_load(1.0, bdef, 0.49))
+    lo, hi = published.number("nu:alt0.30"), PAPER_CONSTANTS["nu"]  # "from 0.30 to 0.49"
+    value = float(el.u0_for_load(1.0, bdef, lo) / el.u0_for_load(1.0, bdef, hi))
     return _number_result(
         item,
         value,
-        f"u0(nu = 0.30)/u0(nu = 0.49) at equal load, same 2-D model and b = {bdef:.4g} "
+        f"u0(nu = {lo:g})/u0(nu = {hi:g}) at equal load, same 2-D model and b = {bdef:.4g} "
         "(independent of E0 and of the F' h assumption); the print quotes [14]",
     )
 
@@ -177,14 +167,51 @@ def _check_difference(ctx: _Context, item: PrintedItem, nuv: float) -> AuditResu
     roots = _solve_b(lambda x: el.rel_difference(x, nuv), item.value)
     note = (
         f"(sigma_rr(b) - sigma_rr(b1))/sigma_rr(b) at phi = 0, nu = {nuv}, b = {bdef:.4g}, "
-        "b1 = b + 0.229 mm/h; at order eps^0 sigma = E0 S1(r) g(t), so the ratio does not depend "
+        f"b1 = b + {PAPER_CONSTANTS['thickness'] * 1e3:g} mm/h; at order eps^0 sigma = E0 S1(r) g(t), so the ratio does not depend "
         f"on t (correspondence principle; O(eps) ~ 1e-16 corrections); printed value {_b_text(roots)}"
     )
     return _number_result(item, value, note)
 
 
+def _relaxation_ratio(ctx: _Context) -> Callable[[float], Any]:
+    """|sigma(t)| / |sigma(0+)| for a step load, by inverting the derived Laplace factor.
+
+    At order eps^0 the stress is E0 S1(r) g(t) with g* = -f(p) u0*(p) (Sec. 2, (2.8): the
+    hereditary bracket transforms to -f W), u0* = 1/p for a step, and K*(p) that of the
+    runtime's kernel with the paper's gamma and tau; sigma(0+) is lim p g*(p) as p -> oo.
+    """
+    f_sym, f_def = ctx.refs.f_definition()
+    c = PAPER_CONSTANTS
+    vals = {gamma_: sp.nsimplify(c["gamma"]), tau_eps: sp.nsimplify(c["tau_eps"])}
+    g_hat = (-f_def / p).subs(Kstar, _kernel_transform()).subs(vals)
+    g0 = sp.limit(p * g_hat, p, sp.oo)
+    fn = sp.lambdify(p, g_hat / g0, "mpmath")
+
+    def ratio(t: float) -> Any:
+        with mp.workdps(30):
+            return abs(mp.invertlaplace(fn, t, method="talbot"))
+
+    return ratio
+
+
+def _check_relaxation_time(ctx: _Context, item: PrintedItem) -> AuditResult:
+    ratio = _relaxation_ratio(ctx)
+    value = relaxation_time(ratio)
+    if value is None:
+        return _result(item, NOT_CHECKED, f"|sigma(t)| stays above {FRACTION:g} |sigma(0+)|")
+    c = PAPER_CONSTANTS
+    return _number_result(
+        item,
+        value,
+        f"relaxation time = first t with |sigma(t)| <= {FRACTION:g} |sigma(0+)| for a step "
+        f"({value / 3600:.1f} h; {100 * float(ratio(item.value)):.1f} % left at "
+        f"{item.value / 3600:g} h): order eps^0 stress ~ L^-1[-f(p)/p], K*(p) = "
+        f"{to_vocab_source(_kernel_transform())}, gamma = {c['gamma']:g}, "
+        f"tau_eps = {c['tau_eps']:g} s, by mpmath (Talbot, 30 digits)",
+    )
+
+
 _INPUT_REASONS = {
-    "relax_hours": "assumption quoted from [7] (used to fix the kernel), not derivable",
     "gamma": "kernel parameter quoted from [19], not derivable",
     "tau_eps": "kernel parameter quoted from [19], not derivable",
     "E0": "material input (literature value), not derivable",
@@ -241,13 +268,13 @@ def _check_input(ctx: _Context, item: PrintedItem) -> AuditResult:
             )
         else:
             note += "; the audit's recomputations use this value"
-    return _result(item, "not-checked", note, None)
+    return _result(item, NOT_CHECKED, note, None)
 
 
 def _not_printed(ctx: _Context, item: PrintedItem) -> AuditResult:
     return _result(
         item,
-        "not-checked",
+        NOT_CHECKED,
         "not printed in the paper: nothing to compare (the kernel transform used by the "
         f"runtime is K*(p) = {to_vocab_source(_kernel_transform())})",
         None,

@@ -6,6 +6,8 @@ import mpmath as mp
 import sympy as sp
 from pdlsym_derivation.paper import PrintedItem
 
+from pdlsym.verdicts import MATCH, MISMATCH, NOT_CHECKED
+
 from .numeric import _NUM_DPS
 from .references import _Context
 from .results import AuditResult, _result
@@ -29,11 +31,11 @@ def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
     derived = sp.Sum(sp.powsimp(term_d.subs(Tp, t) * tau_eps ** (-a)), (n_, 0, sp.oo))
     kst = _kernel_transform()
     if len(sums) != 1:
-        return _result(item, "mismatch", "not a single power series in t", derived)
+        return _result(item, MISMATCH, "not a single power series in t", derived)
     (ser,) = sums
     prefactor = sp.simplify(e / ser)
     if prefactor.has(sp.Sum) or ser.limits[0][1:] != (0, sp.oo):
-        return _result(item, "mismatch", "not of the form prefactor * sum_{n>=0}", derived)
+        return _result(item, MISMATCH, "not of the form prefactor * sum_{n>=0}", derived)
     var = ser.limits[0][0]
     term = (prefactor * ser.function).subs(var, nn).subs(t, Tp)
     term = sp.powsimp(sp.expand_power_base(term, force=True), force=True)
@@ -57,12 +59,12 @@ def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
     numeric_ok = worst < 1e-10
     if symbolic_ok != numeric_ok:
         return _result(
-            item, "not-checked", f"symbolic and numeric checks disagree ({worst:.1e})", derived
+            item, NOT_CHECKED, f"symbolic and numeric checks disagree ({worst:.1e})", derived
         )
     if symbolic_ok:
         return _result(
             item,
-            "match",
+            MATCH,
             "term n of the series transforms to (-1)^n (tau_eps p)^(-gamma(n+1)), the expansion of "
             "the kernel K*(p) = 1/(1 + (tau_eps p)^gamma) for |tau_eps p| > 1 (the paper does not "
             "state that K(t) is this function)",
@@ -70,7 +72,7 @@ def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
         )
     return _result(
         item,
-        "mismatch",
+        MISMATCH,
         f"term-by-term Laplace transform is {_short(lt, 60)}, kernel term {_short(expected, 60)}; "
         f"K*(p) = {to_vocab_source(kst)}",
         derived,

@@ -7,6 +7,8 @@ from typing import Any
 
 from pdlsym_derivation.paper import PrintedItem
 
+from pdlsym import published
+
 from .checks import _check_coefficient, _check_equation, _check_operator, _numeric_f, _numeric_kstar
 from .conditions import _check_boundary
 from .numbers import (
@@ -15,6 +17,7 @@ from .numbers import (
     _check_difference,
     _check_eps,
     _check_input,
+    _check_relaxation_time,
     _check_u0,
     _check_u0_ratio,
     _not_printed,
@@ -100,9 +103,9 @@ def _build_registry() -> dict[str, Checker]:
     reg["u0:1N"] = lambda ctx, item: _check_u0(ctx, item, PAPER_CONSTANTS["load_1N"])
     reg["u0:5N"] = lambda ctx, item: _check_u0(ctx, item, PAPER_CONSTANTS["load_5N"])
     reg["u0:ratio_nu"] = _check_u0_ratio
-    reg["fig4:diff_nu0.49"] = lambda ctx, item: _check_difference(ctx, item, 0.49)
-    reg["fig4:diff_nu0.45"] = lambda ctx, item: _check_difference(ctx, item, 0.45)
-    reg["fig4:diff_nu0.30"] = lambda ctx, item: _check_difference(ctx, item, 0.30)
+    reg["relax_hours"] = _check_relaxation_time
+    for nuv, label in published.FIG4_DIFF_LABELS.items():
+        reg[label] = lambda ctx, item, x=nuv: _check_difference(ctx, item, x)
     for label in _INPUT_REASONS:
         reg[label] = _check_input
     return reg
@@ -131,7 +134,7 @@ _EXPECTED_KIND = {
     **{lab: "number" for lab in _INPUT_REASONS},
     **{
         lab: "number"
-        for lab in ("eps", "u0:1N", "u0:5N", "u0:ratio_nu")
-        + tuple(f"fig4:diff_nu{x}" for x in ("0.49", "0.45", "0.30"))
+        for lab in ("eps", "u0:1N", "u0:5N", "u0:ratio_nu", "relax_hours")
+        + tuple(published.FIG4_DIFF_LABELS.values())
     },
 }

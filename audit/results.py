@@ -8,9 +8,12 @@ from typing import Any
 import sympy as sp
 from pdlsym_derivation.paper import PrintedItem, parse_printed_expr
 
+from pdlsym.verdicts import VERDICTS
+
 from .vocab import _latex, to_vocab_source
 
-STATUSES = ("match", "mismatch", "not-checked")
+#: the verdict vocabulary, shared with the claims of the runtime (pdlsym.verdicts)
+STATUSES = VERDICTS
 
 
 class AuditInputError(ValueError):

@@ -7,6 +7,8 @@ from typing import Any
 
 from pdlsym_derivation.paper import PrintedItem, load_printed
 
+from pdlsym.verdicts import NOT_CHECKED
+
 from .numbers import _not_printed
 from .references import _Context
 from .registry import _EXPECTED_KIND, _REGISTRY
@@ -58,12 +60,12 @@ def _judge(ctx: _Context, item: PrintedItem) -> AuditResult:
     ):
         if item.label == "rabotnov:laplace":
             return _not_printed(ctx, item)
-        return _result(item, "not-checked", "not printed in the paper: nothing to compare")
+        return _result(item, NOT_CHECKED, "not printed in the paper: nothing to compare")
     try:
         return _REGISTRY[item.label](ctx, item)
     except Exception as exc:  # noqa: BLE001 - an entry the comparison cannot handle
         return _result(
-            item, "not-checked", f"could not be compared: {type(exc).__name__}: {exc}"[:300]
+            item, NOT_CHECKED, f"could not be compared: {type(exc).__name__}: {exc}"[:300]
         )
 
 

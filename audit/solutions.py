@@ -11,6 +11,8 @@ from typing import Any
 import sympy as sp
 from pdlsym_derivation.paper import PrintedItem, parse_printed_expr
 
+from pdlsym.verdicts import MATCH, MISMATCH, NOT_CHECKED
+
 from .checks import _check_coefficient
 from .comparison import _is_zero, _nice
 from .numeric import _NUM_DPS, _rng, _sample_value
@@ -271,11 +273,11 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
         what = "(2.11) with u01, v01 = (2.12) and u2, v2 = (2.12) with c0k -> p0k"
 
     if joint:
-        status = "match"
+        status = MATCH
     elif other is None:
-        status = "match" if alone else "mismatch"
+        status = MATCH if alone else MISMATCH
     else:  # the pair fails: the entry is right if it works alone and its partner does not
-        status = "match" if alone and not other_alone else "mismatch"
+        status = MATCH if alone and not other_alone else MISMATCH
 
     # numeric second opinion on the substitutions that decided
     checks = []
@@ -288,12 +290,12 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
         if residual_zero(X) != (worst < 1e-18):
             return _result(
                 item,
-                "not-checked",
+                NOT_CHECKED,
                 f"symbolic and numeric substitution disagree ({worst:.1e})",
                 form,
             )
 
-    if status == "match":
+    if status == MATCH:
         if joint:
             note = f"the printed pair substituted into the derived {what} solves it"
         else:
@@ -303,7 +305,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
             )
         if order == 0:
             note += "; the four basis functions are independent"
-        return _result(item, "match", note, form)
+        return _result(item, MATCH, note, form)
 
     if order == 0:
         X = pair(mine, refs.general()[1 - comp], comp)
@@ -337,7 +339,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
                 note = "u02 and v02 each fit a particular solution, but not the same one"
             else:
                 note = f"not a solution of the derived {what}"
-    return _result(item, "mismatch", note, form)
+    return _result(item, MISMATCH, note, form)
 
 
 def _formula_in(item: PrintedItem, other: PrintedItem) -> Callable[[Any], Any] | None:
@@ -379,7 +381,7 @@ def _check_coefficient_213(ctx: _Context, item: PrintedItem, comp: int, k: int) 
         res = _check_coefficient(ctx, item, D)
         note = "fixed on the solution space of the derived (2.11); " + res.note
         # diagnose a dependence on another printed coefficient (f23 is printed in terms of b23)
-        if res.status == "mismatch":
+        if res.status == MISMATCH:
             for other_label, oitem in ctx.items.items():
                 oj = _coord(other_label)
                 if oj is None or oj == j:
@@ -422,10 +424,10 @@ def _check_coefficient_213(ctx: _Context, item: PrintedItem, comp: int, k: int) 
         )
         if not _is_zero(space.derived_point[j] - P):
             note += " (the derivation's orthogonality convention gives another value)"
-        return _result(item, "match", note, form)
+        return _result(item, MATCH, note, form)
     alone = space.solve_params({j: P}) is not None
     note = (
         f"{name} with the printed {partners} is not a particular solution of the derived (2.11)"
         + ("; each alone is admissible (free along the homogeneous solution)" if alone else "")
     )
-    return _result(item, "mismatch", note, form)
+    return _result(item, MISMATCH, note, form)

@@ -178,7 +178,7 @@ EQUATION_SAMPLES = {
     "2.10:eq1": ("lhs", lambda e: _flip(e, sp.Derivative)),
     "2.1:lam": ("rhs", _three_to_five),
 }
-NUMBER_SAMPLES = {"eps": 1.1, "fig4:diff_nu0.45": 0.8}
+NUMBER_SAMPLES = {"eps": 1.1, "fig4:diff_nu0.45": 0.8, "relax_hours": 1.1}
 
 
 def _with_error(corrected, label):

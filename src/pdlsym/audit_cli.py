@@ -27,6 +27,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from .verdicts import MISMATCH, VERDICTS
+
 __all__ = ["add_arguments", "add_parser", "main", "render_markdown", "render_table", "run"]
 
 PROG = "pdlsym audit"
@@ -97,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(render_table(results))
     if args.markdown:
         _write_atomic(Path(args.markdown), render_markdown(results, source=str(source)))
-    if args.strict and any(r.status == "mismatch" for r in results):
+    if args.strict and any(r.status == MISMATCH for r in results):
         return 1
     return 0
 
@@ -107,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------------------------
 def _summary(results: Sequence[Any]) -> str:
     counts = Counter(r.status for r in results)
-    parts = ", ".join(f"{counts.get(k, 0)} {k}" for k in ("match", "mismatch", "not-checked"))
+    parts = ", ".join(f"{counts.get(k, 0)} {k}" for k in VERDICTS)
     return f"{len(results)} items: {parts}"
 
 
@@ -115,7 +117,7 @@ def render_table(results: Sequence[Any], width: int | None = None) -> str:
     """A plain-text table: label, status, note (truncated to the terminal width)."""
     width = width or shutil.get_terminal_size((120, 24)).columns
     lw = max([len("label")] + [len(r.label) for r in results])
-    sw = max(len("not-checked"), len("status"))
+    sw = max(*map(len, VERDICTS), len("status"))
     room = max(20, width - lw - sw - 4)
     lines = [f"{'label':<{lw}}  {'status':<{sw}}  note", f"{'-' * lw}  {'-' * sw}  {'-' * 4}"]
     for r in results:
@@ -176,7 +178,7 @@ def render_markdown(results: Sequence[Any], source: str = "printed.toml") -> str
             out.append(_math(r.printed_latex))
             out.append("")
             if r.derived_latex:
-                out.append("Derived:" if r.status != "mismatch" else "Derived (corrected):")
+                out.append("Derived:" if r.status != MISMATCH else "Derived (corrected):")
                 out.append("")
                 out.append(_math(r.derived_latex))
                 out.append("")
