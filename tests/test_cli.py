@@ -150,4 +150,6 @@ def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     from pdlsym.claims import evaluate_claims
 
     for c in evaluate_claims():
-        assert f"**{c.label}**" in report and c.verdict in report
+        row = next(line for line in report.splitlines() if f"**{c.label}**" in line)
+        for variant, verdict in c.verdicts.items():
+            assert f"{c.shown[variant]} — **{verdict}**" in row

@@ -13,7 +13,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .claims import FIG4_NU, FIG_TIMES_H, HOUR, U0_1N, U0_5N, step  # noqa: E402
+from . import published  # noqa: E402
+from .claims import HOUR, step  # noqa: E402
 from .model import Model  # noqa: E402
 
 STYLE = {"rigid": "-", "as-printed": "--"}
@@ -60,7 +61,7 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
     m = models["rigid"]
     phi = np.linspace(-np.pi / 2, np.pi / 2, 91)
     r = np.linspace(m.b, m.b1, 31)
-    t = np.array(FIG_TIMES_H) * HOUR
+    t = np.array(published.FIG_TIMES)
     s = m.stress(r[:, None, None], phi[None, :, None], t[None, None, :], step(m)).rr / 1e3
     fig = plt.figure(figsize=(13, 7.5), layout="constrained")
     gs = fig.add_gridspec(2, 4, height_ratios=[1.1, 1])
@@ -78,7 +79,7 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
             shading="auto",
             rasterized=True,
         )
-        ax.set_title(f"t = {FIG_TIMES_H[k]:g} h")
+        ax.set_title(f"t = {t[k] / HOUR:g} h")
         ax.set_xlabel("polar angle φ (deg)")
         ax.set_xticks([-90, -45, 0, 45, 90])
         if k == 0:
@@ -94,7 +95,7 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
         rr = np.linspace(mm.b, mm.b1, 31)
         sr = mm.stress(rr[:, None], 0.0, t[None, :], step(mm)).rr / 1e3
         for k in range(len(t)):
-            lab = f"{FIG_TIMES_H[k]:g} h, {name}"
+            lab = f"{t[k] / HOUR:g} h, {name}"
             ax1.plot(np.degrees(phi), sb[:, k], STYLE[name], color=colors[k], label=lab)
             ax2.plot((rr - mm.b) * 1e6, sr[:, k], STYLE[name], color=colors[k], label=lab)
     ax1.set(
@@ -121,7 +122,7 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
         title_fontsize=8,
     )
     fig.suptitle(
-        f"Fig. 2 — radial stress σ_rr for a 1 N load (u0/h = {U0_1N:g}), ν = {m.nu}, b = {m.b * 1e3:.3f} mm"
+        f"Fig. 2 — radial stress σ_rr for a {published.LOAD_1N:g} N load (u0/h = {published.U0_PER_H_1N:g}), ν = {m.nu}, b = {m.b * 1e3:.3f} mm"
     )
     paths = save(fig, out, "fig2")
     rows = [
@@ -142,7 +143,10 @@ def figure3(models: dict[str, Model], out: Path) -> list[Path]:
     for name, mm in models.items():
         if name not in STYLE:
             continue
-        for u0, lab, c in ((U0_1N, "1 N", "C0"), (U0_5N, "5 N", "C3")):
+        for u0, lab, c in (
+            (published.U0_PER_H_1N, f"{published.LOAD_1N:g} N", "C0"),
+            (published.U0_PER_H_5N, f"{published.LOAD_5N:g} N", "C3"),
+        ):
             s = mm.stress(mm.b, 0.0, t, step(mm, u0)).rr
             ax1.plot(
                 t / HOUR, s / 1e3, STYLE[name], color=c, label=f"u0/h = {u0:g} ({lab}), {name}"
@@ -167,7 +171,10 @@ def figure3(models: dict[str, Model], out: Path) -> list[Path]:
     ax1.text(5.1, ax1.get_ylim()[0] * 0.95, "5 h", color="grey")
     ax1.legend(fontsize=8)
     ax2.legend(fontsize=8)
-    fig.suptitle("Fig. 3 — stress relaxation for 1 N and 5 N (Rabotnov kernel γ = 0.3, τ = 550 s)")
+    fig.suptitle(
+        f"Fig. 3 — stress relaxation for {published.LOAD_1N:g} N and {published.LOAD_5N:g} N "
+        f"(Rabotnov kernel γ = {published.GAMMA:g}, τ = {published.TAU:g} s)"
+    )
     paths = save(fig, out, "fig3")
     paths.append(
         write_csv(out, "fig3", header, zip(*[list(map(float, c)) for c in cols], strict=True))
@@ -177,14 +184,14 @@ def figure3(models: dict[str, Model], out: Path) -> list[Path]:
 
 def figure4(models: dict[str, Model], out: Path) -> list[Path]:
     """sigma_rr at t = 2 h for nu = 0.49, 0.45, 0.30."""
-    t = 2 * HOUR
+    t = published.FIG4_TIME
     phi = np.linspace(-np.pi / 2, np.pi / 2, 91)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
     rows = []
     for name, base in models.items():
         if name not in STYLE:
             continue
-        for nu, c in zip(FIG4_NU, ("C0", "C1", "C2"), strict=True):
+        for nu, c in zip(published.FIG4_NU, ("C0", "C1", "C2"), strict=True):
             mm = base.replace(nu=nu)
             r = np.linspace(mm.b, mm.b1, 31)
             sr = mm.stress(r, 0.0, t, step(mm)).rr

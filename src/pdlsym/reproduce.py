@@ -6,10 +6,13 @@ import os
 import sys
 import tempfile
 import time
+from collections import Counter
 from pathlib import Path
 
-from .claims import Claim, evaluate_claims, variants
+from . import published
+from .claims import FITTED, Claim, disagreements, evaluate_claims, variants
 from .model import Model
+from .verdicts import AGREEMENT_RTOL, MISMATCH, VERDICTS
 
 
 def add_parser(sub) -> None:
@@ -36,37 +39,62 @@ def _write_text(path: Path, text: str) -> None:
 
 
 def claims_table(claims: list[Claim], keys: list[str]) -> str:
-    head = "| claim | paper | " + " | ".join(keys) + " | verdict | note |\n"
-    head += "|---|---|" + "---|" * len(keys) + "---|---|\n"
+    """One row per claim, one cell (value and verdict) per model variant."""
+    head = "| claim | paper | " + " | ".join(keys) + " | note |\n"
+    head += "|---|---|" + "---|" * len(keys) + "---|\n"
     rows = []
     for c in claims:
-        vals = " | ".join(c.values.get(k, "") for k in keys)
-        rows.append(
-            f"| **{c.label}**: {c.statement} | {c.paper} | {vals} | {c.verdict} | {c.note} |"
-        )
+        cells = " | ".join(f"{c.shown[k]} — **{c.verdicts[k]}**" for k in keys if k in c.shown)
+        rows.append(f"| **{c.label}**: {c.statement} | {c.paper} | {cells} | {c.note} |")
     return head + "\n".join(rows) + "\n"
 
 
+def _counts(claims: list[Claim], keys: list[str]) -> str:
+    parts = []
+    for k in keys:
+        n = Counter(c.verdicts[k] for c in claims if k in c.verdicts)
+        parts.append(f"{k}: " + ", ".join(f"{n[v]} {v}" for v in VERDICTS if n[v]))
+    return "; ".join(parts)
+
+
+def _agreement(claims: list[Claim], results: list | None) -> str:
+    if results is None:
+        return "Claims and audit not compared (audit not run)."
+    bad = disagreements(claims, results)
+    shared = [c.label for c in claims if c.printed is not None]
+    if not bad:
+        return (
+            f"The {len(shared)} quoted numbers above are recomputed independently by the symbolic "
+            f"audit (mpmath); its values agree with the rigid column to {AGREEMENT_RTOL:g} "
+            "relative and its verdicts are the same."
+        )
+    return "Claims and audit DISAGREE: " + "; ".join(bad) + "."
+
+
 def report(
-    models: dict[str, Model], claims: list[Claim], audit_summary: str, elapsed: float
+    models: dict[str, Model],
+    claims: list[Claim],
+    audit_summary: str,
+    elapsed: float,
+    audit_results: list | None = None,
 ) -> str:
     m = models["rigid"]
     keys = list(models)
-    counts = {
-        v: sum(c.verdict == v for c in claims) for v in dict.fromkeys(c.verdict for c in claims)
-    }
-    fit = models.get("as-printed, b fitted")
+    fit = models.get(FITTED)
     lines = [
         "# pdlsym — reproduction of Bosiakov, Mikhasev & Rogosin",
         "",
-        "Every number below is computed by this run from the generated solvers (no value is typed in).",
+        "Every number below is computed by this run from the generated solvers (no value is typed in;",
+        "the paper's numbers are read from its transcription, `pdlsym/data/printed.toml`).",
         "Three variants of the model are evaluated:",
         "",
         "* **rigid** — the corrected boundary conditions of a rigid translation, u_r(b) = u0 cos φ,",
-        "  u_φ(b) = −u0 sin φ, u = 0 at b1; inner radius b = 3.9 mm/√2 = "
-        f"{m.b * 1e3:.3f} mm (centre of the middle third of a paraboloid root), b1 − b = 0.229 mm;",
+        f"  u_φ(b) = −u0 sin φ, u = 0 at b1; inner radius b = {published.CREST_RADIUS * 1e3:g} mm/√2 = "
+        f"{m.b * 1e3:.3f} mm (centre of the middle third of a paraboloid root), "
+        f"b1 − b = {published.THICKNESS * 1e3:g} mm;",
         "* **as-printed** — the paper's (2.14) taken literally, v1(b) = +u0 (last condition read as v1(b1) = 0), same b;",
-        "* **as-printed, b fitted** — as-printed with b chosen so that u0/h = 18.15e-6 gives 1 N"
+        f"* **{FITTED}** — as-printed with b chosen so that u0/h = {published.U0_PER_H_1N:g} gives "
+        f"{published.LOAD_1N:g} N"
         + (f" (b = {fit.b * 1e3:.3f} mm)." if fit else " (no such b found)."),
         "",
         f"Material: E0 = {m.E0 / 1e3:g} kPa, ν = {m.nu}, ρ = {m.rho:g} kg/m³, h = {m.h * 1e3:g} mm, "
@@ -74,9 +102,15 @@ def report(
         "",
         "## Claims of the paper",
         "",
-        "Verdicts: " + ", ".join(f"{n} {v}" for v, n in counts.items()) + ".",
+        "One verdict per claim and variant: " + ", ".join(f"`{v}`" for v in VERDICTS) + " "
+        "(quoted numbers match when they round to the printed digits; `not-checked` where the "
+        "variant is fitted to the number itself).",
+        "",
+        "Verdicts — " + _counts(claims, keys) + ".",
         "",
         claims_table(claims, keys),
+        _agreement(claims, audit_results),
+        "",
         "## Figures",
         "",
         "Solid lines: rigid translation; dashed: as-printed (2.14). Data behind each figure: the CSV of the same name.",
@@ -97,30 +131,28 @@ def report(
     return "\n".join(lines)
 
 
-def _audit(out: Path) -> str:
+def _audit(out: Path) -> tuple[str, list | None]:
     try:
         from pdlsym_audit import run_audit
 
         from .audit_cli import render_markdown
     except ImportError as exc:  # the SymPy layer is part of the install; say so if it is not
-        return f"Audit not run: {exc}."
+        return f"Audit not run: {exc}.", None
     results = run_audit()
     md = render_markdown(results)
     _write_text(out / "audit.md", md)
-    counts: dict[str, int] = {}
-    for r in results:
-        counts[r.status] = counts.get(r.status, 0) + 1
-    bad = [r for r in results if r.status == "mismatch"]
+    counts = Counter(r.status for r in results)
+    bad = [r for r in results if r.status == MISMATCH]
     lines = [
         f"{len(results)} printed items compared with the rederivation: "
-        + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+        + ", ".join(f"{counts[v]} {v}" for v in VERDICTS)
         + ". Full report: [audit.md](audit.md).",
         "",
         "| item | what differs |",
         "|---|---|",
     ]
     lines += [f"| `{r.label}` | {r.note} |" for r in bad]
-    return "\n".join(lines)
+    return "\n".join(lines), results
 
 
 def run(args) -> int:
@@ -140,8 +172,10 @@ def run(args) -> int:
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
     _progress(5, n, "audit of the printed equations" + (" (skipped)" if args.no_audit else ""), t0)
-    summary = "Audit skipped (--no-audit)." if args.no_audit else _audit(out)
+    summary, results = ("Audit skipped (--no-audit).", None) if args.no_audit else _audit(out)
     _progress(6, n, "report", t0)
-    _write_text(out / "report.md", report(models, claims, summary, time.perf_counter() - t0))
+    _write_text(
+        out / "report.md", report(models, claims, summary, time.perf_counter() - t0, results)
+    )
     print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0
