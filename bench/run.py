@@ -52,10 +52,10 @@ sys.path.insert(0, str(HERE))
 
 import refs  # noqa: E402
 
-from pdlsym import Model, Ramp, Step  # noqa: E402
+from pdlsym import Model, Ramp, Step, published  # noqa: E402
 
-#: the paper's step: 18.15 um per metre of root height, times h
-U0_PER_H = 18.15e-6
+#: the paper's 1 N step: u0/h (dimensionless), times h
+U0_PER_H = published.U0_PER_H_1N
 T_END = 36000.0  # 10 h
 RAMP_T = 600.0
 COMPONENTS = ("rr", "pp", "rp", "zz")
@@ -384,11 +384,12 @@ def bench_ramp(cfg: Config, ctx: dict) -> dict:
 _CHANGED = re.compile(r"(\d+) of (\d+) files changed \(([\d.]+) s\)")
 _RUNTIME_CHECK = """
 import importlib.util, json, sys
-from pdlsym import Model, Ramp, Step
+from pdlsym import Model, Ramp, Step, published
 m = Model()
-m.stress(m.b, 0.0, [0.0, 1.0, 3600.0], Step(18.15e-6 * m.h))
-m.stress([m.b, m.b1], [0.0, 1.0], 700.0, Ramp(18.15e-6 * m.h, 600.0))
-m.displacement(m.b, 0.0, [1.0, 700.0], Ramp(18.15e-6 * m.h, 600.0))
+u0 = published.U0_PER_H_1N * m.h
+m.stress(m.b, 0.0, [0.0, 1.0, 3600.0], Step(u0))
+m.stress([m.b, m.b1], [0.0, 1.0], 700.0, Ramp(u0, 600.0))
+m.displacement(m.b, 0.0, [1.0, 700.0], Ramp(u0, 600.0))
 m.reaction_force([1.0, 10.0], Step(1e-6))
 roots = {k.split(".")[0] for k in sys.modules}
 print(json.dumps({

@@ -9,31 +9,49 @@ import sys
 
 import numpy as np
 
+from . import published
 from .loads import Ramp, Step
 from .model import Model
 from .units import parse_angle, parse_list, parse_quantity
 
+#: the paper's plot times (Fig. 2) and load (1 N), as command-line text
+PAPER_TIMES = ",".join(f"{t / 3600:g}h" for t in published.FIG_TIMES)
+PAPER_LOAD = f"step:{published.U0_PER_H_1N:g}"
+
 HELP_LOAD = (
     "step:U0 or ramp:U0:T; a bare U0 is the paper's dimensionless displacement u0/h "
-    "(18.15e-6 for 1 N), with a length unit it is metres (e.g. step:0.236um); T with a time unit"
+    f"({published.U0_PER_H_1N:g} for {published.LOAD_1N:g} N), with a length unit it is metres "
+    f"(e.g. step:{published.U0_PER_H_1N * published.ROOT_HEIGHT * 1e6:.3g}um); T with a time unit"
 )
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("stress", help="evaluate stresses at given times, radii and angles")
     p.add_argument(
-        "--t", default="0.25h,1h,2h,5h", help="times, e.g. 0,15min,2h (default: the paper's)"
+        "--t",
+        default=PAPER_TIMES,
+        help=f"times, e.g. 0,15min,2h (default: the paper's {PAPER_TIMES})",
     )
     p.add_argument(
         "--r", default="inner,outer", help="radii: inner, outer, or lengths (e.g. 2.8mm)"
     )
     p.add_argument("--phi", default="0", help="angles in rad: 0,pi/4,-pi/2 or 45deg")
-    p.add_argument("--nu", default=None, help="Poisson's ratio (default 0.49)")
-    p.add_argument("--E0", default=None, help="instantaneous modulus (default 680kPa)")
-    p.add_argument("--b", default=None, help="inner radius (default 3.9mm/sqrt(2))")
-    p.add_argument("--thickness", default=None, help="ligament thickness b1 - b (default 0.229mm)")
+    p.add_argument("--nu", default=None, help=f"Poisson's ratio (default {published.NU:g})")
+    p.add_argument(
+        "--E0", default=None, help=f"instantaneous modulus (default {published.E0 / 1e3:g}kPa)"
+    )
+    p.add_argument(
+        "--b",
+        default=None,
+        help=f"inner radius (default {published.CREST_RADIUS * 1e3:g}mm/sqrt(2))",
+    )
+    p.add_argument(
+        "--thickness",
+        default=None,
+        help=f"ligament thickness b1 - b (default {published.THICKNESS * 1e3:g}mm)",
+    )
     p.add_argument("--boundary", default="rigid", choices=("rigid", "as-printed"))
-    p.add_argument("--load", default="step:18.15e-6", help=HELP_LOAD)
+    p.add_argument("--load", default=PAPER_LOAD, help=HELP_LOAD)
     p.add_argument("--format", default="csv", choices=("csv", "json"))
     p.set_defaults(func=run)
 

@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 
+from . import published
 from .sweep import DEFAULT_CHUNK_SIZE, PARAMETERS, QUANTITIES
 
 #: unit kind -> {unit: factor to SI}
@@ -123,7 +124,11 @@ def add_parser(sub) -> None:
     )
     p.add_argument("--quantity", required=True, choices=list(QUANTITIES))
     p.add_argument(
-        "--t", required=True, metavar="TIMES", help="e.g. 0.25h,1h,2h,5h or 1s:10h:log40"
+        "--t",
+        required=True,
+        metavar="TIMES",
+        help=f"e.g. {','.join(f'{t / 3600:g}h' for t in published.FIG_TIMES)} (the paper's) "
+        "or 1s:10h:log40",
     )
     p.add_argument(
         "--out", required=True, metavar="FILE.nc", help="NetCDF output (written atomically)"
