@@ -148,8 +148,9 @@ def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     np.testing.assert_allclose(got, want, rtol=1e-9)
     report = (tmp_path / "report.md").read_text()
     from pdlsym.claims import evaluate_claims
+    from pdlsym.reproduce import _cell
 
     for c in evaluate_claims():
         row = next(line for line in report.splitlines() if f"**{c.label}**" in line)
         for variant, verdict in c.verdicts.items():
-            assert f"{c.shown[variant]} — **{verdict}**" in row
+            assert f"{_cell(c.shown[variant])} — **{verdict}**" in row

@@ -141,10 +141,11 @@ def _number_claim(label: str, statement: str, models, compute, fmt, note="", cir
     """A quoted number of the transcription: matches when it rounds to the printed digits."""
     printed = published.number(label)
     unit = published.item(label)["unit"]
+    paper = f"{printed / HOUR:g} h" if unit == "s" else f"{printed:g}"
     return _claim(
         label,
         statement,
-        f"{printed:g}" + ("" if unit == "1" else f" {unit}"),
+        paper + ("" if unit in ("1", "s") else f" {unit}"),
         models,
         compute,
         fmt,

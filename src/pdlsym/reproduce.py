@@ -38,14 +38,23 @@ def _write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+def _cell(text: str) -> str:
+    """Table-cell text: a '|' (absolute values) would end the cell."""
+    return text.replace("|", "\\|")
+
+
 def claims_table(claims: list[Claim], keys: list[str]) -> str:
     """One row per claim, one cell (value and verdict) per model variant."""
     head = "| claim | paper | " + " | ".join(keys) + " | note |\n"
     head += "|---|---|" + "---|" * len(keys) + "---|\n"
     rows = []
     for c in claims:
-        cells = " | ".join(f"{c.shown[k]} — **{c.verdicts[k]}**" for k in keys if k in c.shown)
-        rows.append(f"| **{c.label}**: {c.statement} | {c.paper} | {cells} | {c.note} |")
+        cells = " | ".join(
+            f"{_cell(c.shown[k])} — **{c.verdicts[k]}**" for k in keys if k in c.shown
+        )
+        rows.append(
+            f"| **{c.label}**: {_cell(c.statement)} | {_cell(c.paper)} | {cells} | {_cell(c.note)} |"
+        )
     return head + "\n".join(rows) + "\n"
 
 
