@@ -109,3 +109,6 @@ def test_runtime_defaults_are_the_published_numbers():
     assert model_module.ROOT_HEIGHT == published.ROOT_HEIGHT
     k = Rabotnov()
     assert (k.gamma, k.tau) == (published.GAMMA, published.TAU)
+    from pdlsym.sweep import DEFAULT_U0_PER_H
+
+    assert DEFAULT_U0_PER_H == published.U0_PER_H_1N
