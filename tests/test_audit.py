@@ -1,4 +1,4 @@
-"""The audit of the printed formulas (derivation/audit.py) and its CLI (pdlsym.audit_cli).
+"""The audit of the printed formulas (package pdlsym_audit, audit/) and its CLI (pdlsym.audit_cli).
 
 No verdict is typed in here: the expectations are built from the derivation itself.
 (1) A corrected transcription -- every printed formula replaced by the derived form, every
@@ -16,9 +16,9 @@ import sys
 import textwrap
 from pathlib import Path
 
+import pdlsym_audit as audit
 import pytest
 import sympy as sp
-from pdlsym_derivation import audit
 from pdlsym_derivation.paper import VOCAB, PrintedItem, load_printed, parse_printed_expr
 from pdlsym_derivation.pipeline import derive
 from pdlsym_derivation.spec import Spec
@@ -178,7 +178,7 @@ EQUATION_SAMPLES = {
     "2.10:eq1": ("lhs", lambda e: _flip(e, sp.Derivative)),
     "2.1:lam": ("rhs", _three_to_five),
 }
-NUMBER_SAMPLES = {"eps": 1.1, "fig4:diff_nu0.45": 0.8}
+NUMBER_SAMPLES = {"eps": 1.1, "fig4:diff_nu0.45": 0.8, "relax_hours": 1.1}
 
 
 def _with_error(corrected, label):
