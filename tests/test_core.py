@@ -327,3 +327,16 @@ def test_reaction_force_is_the_integral_of_the_traction() -> None:
     np.testing.assert_allclose(m.reaction_force(t, Step(2e-7)), trap, rtol=1e-12)
     with pytest.raises(ValueError, match="first harmonic"):
         Model(spec="harmonic2").reaction_force(t, Step(2e-7))
+
+
+def test_the_batched_relaxation_time_is_the_claims_definition() -> None:
+    """quantities.relaxation_time (many kernels) = pdlsym.relaxation_time (one ratio)."""
+    from pdlsym.relaxation_time import relaxation_time as scalar
+
+    ks = [Rabotnov(0.6, 50.0), Rabotnov(1.0, 300.0, 0.05), Prony((0.5, 0.45), (20.0, 500.0))]
+    batched = quantities.relaxation_time(bind("paper"), ks, Step(1.0), 1e6, 0.1)
+    for k, got in zip(ks, batched, strict=True):
+        want = scalar(lambda t, k=k: abs(float(k.relaxation(t))), 0.1, t_max=1e6)
+        assert got == pytest.approx(want, rel=1e-10)
+    none = quantities.relaxation_time(bind("paper"), [Rabotnov(0.3, 550.0, 0.2)], Step(1.0), 1e6)
+    assert np.isnan(none[0])  # relaxes only to 20 %: never below 10 %

@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 from pymittagleffler import mittag_leffler
 
 from . import _validate as _v
+from . import published
 
 __all__ = [
     "Kernel",
@@ -170,8 +171,8 @@ class Rabotnov(Kernel):
         :math:`E_\\infty/E_0`, ``0 <= relaxed_ratio < 1``.
     """
 
-    gamma: float = 0.3
-    tau: float = 550.0
+    gamma: float = published.GAMMA  # the paper's kernel (from [19])
+    tau: float = published.TAU
     relaxed_ratio: float = 0.0
 
     def __post_init__(self) -> None:

@@ -25,17 +25,17 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _validate as _v
-from . import quantities, timefactors
+from . import published, quantities, timefactors
 from .kernels import Kernel, Rabotnov
 from .loads import Load
 from .solution import Solution, bind, select
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
-CREST_RADIUS = 3.9e-3
+CREST_RADIUS = published.CREST_RADIUS
 #: ligament thickness along the normal to the root surface, m
-THICKNESS = 0.229e-3
+THICKNESS = published.THICKNESS
 #: root height, m
-ROOT_HEIGHT = 13.0e-3
+ROOT_HEIGHT = published.ROOT_HEIGHT
 #: Default inner radius.  The root is a circular paraboloid r(z) = R sqrt(z/h) with R = 3.9 mm
 #: at the crest (z = h) and the apex at z = 0; the paper's cross-section lies in the middle
 #: third of the root, whose centre z = h/2 gives b = R / sqrt(2) = 2.7577 mm.  The paper does
@@ -107,13 +107,13 @@ class Model:
     module.
     """
 
-    E0: float = 680e3
-    nu: float = 0.49
+    E0: float = published.E0
+    nu: float = published.NU
     h: float = ROOT_HEIGHT
     b: float = DEFAULT_B
     b1: float = DEFAULT_B + THICKNESS
-    rho: float = 1060.0
-    t0: float = 3600.0
+    rho: float = published.DENSITY
+    t0: float = published.T0
     kernel: Kernel = field(default_factory=Rabotnov)
     boundary: str | None = None
     orders: int | None = None

@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import timefactors
 from .kernels import Kernel
 from .loads import Load
+from .relaxation_time import FRACTION
 from .solution import Solution
 
 __all__ = [
@@ -145,7 +146,7 @@ def _q_force(solution, cols, load, t, orders, **opts):
     return field_sum(cols.E0[:, None], cols.eps[:, None], F[:, :, None], G)
 
 
-def _q_relax(solution, cols, load, t, orders, *, threshold: float = 0.1, **opts):
+def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **opts):
     horizon = float(np.max(t))
     rt = relaxation_time(solution, cols.kernels, load, horizon, threshold, t0=cols.t0, **opts)
     out = rt[cols.kernel_index]
@@ -175,7 +176,7 @@ QUANTITIES: dict[str, Quantity] = {
     ),
     "relax_time": Quantity(
         "s",
-        "first time |sigma_rr(b, 0, t)| < threshold * |sigma_rr(b, 0, 0+)| (NaN: not within max(t))",
+        "first time |sigma_rr(b, 0, t)| <= threshold * |sigma_rr(b, 0, 0+)| (NaN: not within max(t))",
         False,
         _q_relax,
     ),
@@ -240,13 +241,16 @@ def relaxation_time(
     kernels: Kernel | Sequence[Kernel],
     load: Load,
     horizon: float,
-    threshold: float = 0.1,
+    threshold: float = FRACTION,
     *,
     t0: float = 3600.0,
     **options: Any,
 ) -> NDArray[np.float64]:
     """Relaxation time of each kernel: the first t in (0, horizon] with
-    |G_1(t)| < threshold |G_1(0+)| (s); NaN where none is found.
+    |G_1(t)| <= threshold |G_1(0+)| (s); NaN where none is found.
+
+    The definition is :mod:`pdlsym.relaxation_time`'s (used by the claims and the audit, one
+    ratio at a time); this is its vectorised form over many kernels, for parameter studies.
 
     G_1 is the order-0 stress factor, so this is the first time |sigma(r, phi, t)| falls below
     ``threshold`` times its instantaneous value at every point (the order-eps correction
@@ -278,7 +282,7 @@ def relaxation_time(
         kk = ks[sl]
         G = timefactors.time_factors(solution, kk, load, grid, t0=t0, h=1.0, orders=1, **options)
         fgrid = np.abs(G[0] / g0[sl, None]) - thr
-        below = fgrid < 0.0
+        below = fgrid <= 0.0
         has = np.nonzero(below.any(axis=1))[0]
         if not has.size:
             continue

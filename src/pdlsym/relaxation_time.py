@@ -3,9 +3,9 @@
 One definition for the claims (runtime, double precision) and the audit (mpmath): both pass
 their own ratio |sigma(t)| / |sigma(0+)| for a step load to :func:`relaxation_time`.  The
 paper ("the time of the stress relaxation in the PDL is about five hours", Sec. 2) names no
-fraction; :data:`FRACTION` = 0.1 (90 % relaxed) is this package's reading.  The parameter
-sweep computes its ``relax_time`` quantity with its own vectorised search
-(:func:`pdlsym.sweep.relax_times`, threshold ``--threshold``).
+fraction; :data:`FRACTION` = 0.1 (90 % relaxed) is this package's reading.  Parameter studies
+use the vectorised form of the same definition over many kernels,
+:func:`pdlsym.quantities.relaxation_time` (``pdlsym sweep --quantity relax_time --threshold``).
 
 Standard library only.
 """

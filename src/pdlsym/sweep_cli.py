@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 from . import published
+from .relaxation_time import FRACTION
 from .sweep import DEFAULT_CHUNK_SIZE, PARAMETERS, QUANTITIES
 
 #: unit kind -> {unit: factor to SI}
@@ -143,7 +144,12 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--chunk-size", type=int, default=DEFAULT_CHUNK_SIZE, metavar="K", help="points per chunk"
     )
-    p.add_argument("--threshold", type=float, default=0.1, help="relax_time fraction (default 0.1)")
+    p.add_argument(
+        "--threshold",
+        type=float,
+        default=FRACTION,
+        help=f"relax_time fraction (default {FRACTION:g})",
+    )
     p.add_argument(
         "--spec",
         default=None,

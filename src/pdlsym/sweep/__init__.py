@@ -41,6 +41,7 @@ from numpy.typing import ArrayLike
 
 from ..loads import Load
 from ..model import Model
+from ..relaxation_time import FRACTION
 from .runners import ProgressBar, run_dask, run_local
 from .store import dataset, part_path, read_part, write_atomic
 from .study import (
@@ -73,7 +74,7 @@ def sweep(
     scheduler: Any = None,
     store: str | os.PathLike | None = None,
     progress: bool = False,
-    threshold: float = 0.1,
+    threshold: float = FRACTION,
     keep_parts: bool = False,
 ):
     """Evaluate ``quantity`` over a parameter grid or random samples; return an xarray Dataset.

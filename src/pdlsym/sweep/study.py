@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import inversion, quantities
+from .. import inversion, published, quantities
 from ..kernels import Rabotnov
 from ..loads import Load, Step
 from ..model import Model
@@ -41,7 +41,7 @@ QUANTITIES: dict[str, tuple[str, str, bool]] = {
 #: parameter points per chunk
 DEFAULT_CHUNK_SIZE = 10_000
 #: default load: Step(DEFAULT_U0_PER_H * h) (the paper's 18.15 um for h = 1 m, i.e. u0/h)
-DEFAULT_U0_PER_H = 18.15e-6
+DEFAULT_U0_PER_H = published.U0_PER_H_1N
 
 _KERNEL_PARAMS = ("gamma", "tau", "relaxed_ratio")
 _FORMAT = "pdlsym-sweep/1"
