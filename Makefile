@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: run test generate check-generated lint format bench clean
+.PHONY: run test test-fast generate check-generated lint format bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -17,6 +17,9 @@ run: $(STAMP)  ## reproduce the paper's results into out/
 
 test: $(STAMP) check-generated  ## set up and pass the tests
 	$(BIN)/python -m pytest -q
+
+test-fast: $(STAMP)  ## runtime and generated-code tests, no symbolic derivation (< 60 s)
+	$(BIN)/python -m pytest -q -m "not slow"
 
 generate: $(STAMP)  ## regenerate generated/ from the derivation
 	$(BIN)/pdlsym generate

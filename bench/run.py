@@ -452,7 +452,7 @@ def _python(*args: str, pycache: Path | None = None) -> Proc:
 
 
 def _generate_start(spec: Path, out: Path, *extra: str) -> _Child:
-    return _Child("-m", "pdlsym.cli", "generate", *extra, "--spec", str(spec), "--out", str(out))
+    return _Child("-m", "pdlsym", "generate", *extra, "--spec", str(spec), "--out", str(out))
 
 
 def _generate_wait(child: _Child) -> tuple[float, float, int, float]:
@@ -570,7 +570,7 @@ def _cprofile_cli(*cli: str, top: int = 20) -> str:
     """cProfile a ``python -m pdlsym.cli ...`` subprocess; top entries by cumulative and own time."""
     with tempfile.TemporaryDirectory(prefix="pdlsym-prof-") as tmp:
         prof = Path(tmp) / "cli.prof"
-        _python("-m", "cProfile", "-o", str(prof), "-m", "pdlsym.cli", *cli)
+        _python("-m", "cProfile", "-o", str(prof), "-m", "pdlsym", *cli)
         buf = io.StringIO()
         st = pstats.Stats(str(prof), stream=buf)
         st.sort_stats("cumulative").print_stats(top)
@@ -591,7 +591,7 @@ def regen_profiles(keys: set[str], spec: Path) -> dict[str, str]:
             _generate(spec, Path(d))
             out["regen_noop"] = _cprofile_cli("generate", "--spec", str(spec), "--out", d)
             proc = _python(
-                "-X", "importtime", "-m", "pdlsym.cli", "generate", "--spec", str(spec), "--out", d
+                "-X", "importtime", "-m", "pdlsym", "generate", "--spec", str(spec), "--out", d
             )
             out["regen_noop_importtime"] = _top_imports(proc.stderr)
     if keys & {"import_generated_ms", "import_generated_with_numpy_ms"}:

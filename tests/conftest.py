@@ -144,3 +144,21 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         terminalreporter.section("pdlsym derivation timings (wall, not asserted)")
         for label, dt in TIMINGS.items():
             terminalreporter.write_line(f"{label:45s} {dt:8.2f} s")
+
+
+#: test files that run the symbolic derivation, the code generator or the benchmarks; with
+#: tests marked ``slow`` they are left out of ``make test-fast`` (``pytest -m "not slow"``)
+SLOW_FILES = {
+    "test_audit.py",
+    "test_bench_smoke.py",
+    "test_codegen.py",
+    "test_derivation.py",
+    "test_generated_vs_printed.py",
+    "test_printed_data.py",
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.path.name in SLOW_FILES:
+            item.add_marker(pytest.mark.slow)

@@ -1,4 +1,4 @@
-"""The audit of the printed formulas (package pdlsym_audit, audit/) and its CLI (pdlsym.audit_cli).
+"""The audit of the printed formulas (package pdlsym_audit, audit/) and its CLI (pdlsym.cli.audit).
 
 No verdict is typed in here: the expectations are built from the derivation itself.
 (1) A corrected transcription -- every printed formula replaced by the derived form, every
@@ -23,7 +23,7 @@ from pdlsym_derivation.paper import VOCAB, PrintedItem, load_printed, parse_prin
 from pdlsym_derivation.pipeline import derive
 from pdlsym_derivation.spec import Spec
 
-from pdlsym import audit_cli
+from pdlsym.cli import audit as audit_cli
 
 w, r, phi = VOCAB["w"], VOCAB["r"], VOCAB["phi"]
 
@@ -283,7 +283,7 @@ def _bad_toml(tmp_path: Path) -> Path:
 
 def test_cli_unparsable_entry_exits_2(tmp_path):
     proc = subprocess.run(
-        [sys.executable, "-m", "pdlsym.audit_cli", "--printed", str(_bad_toml(tmp_path))],
+        [sys.executable, "-m", "pdlsym.cli.audit", "--printed", str(_bad_toml(tmp_path))],
         capture_output=True,
         text=True,
         timeout=120,

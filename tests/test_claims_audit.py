@@ -13,8 +13,9 @@ import math
 import pdlsym_audit
 import pytest
 
-from pdlsym import Elastic, Model, claims, published, verdicts
+from pdlsym import Elastic, Model, published, verdicts
 from pdlsym.relaxation_time import FRACTION, relaxation_time
+from pdlsym.report import claims
 
 
 @pytest.fixture(scope="module")

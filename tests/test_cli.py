@@ -10,7 +10,7 @@ import pytest
 
 from pdlsym import Model, Ramp, Step
 from pdlsym.cli import main
-from pdlsym.units import parse_angle, parse_quantity
+from pdlsym.cli.units import parse_angle, parse_quantity
 
 
 def run(argv, capsys):
@@ -147,10 +147,39 @@ def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     got = np.array([float(r["sigma_rr_Pa_1N_rigid"]) for r in rows])
     np.testing.assert_allclose(got, want, rtol=1e-9)
     report = (tmp_path / "report.md").read_text()
-    from pdlsym.claims import evaluate_claims
-    from pdlsym.reproduce import _cell
+    from pdlsym.report.claims import evaluate_claims
+    from pdlsym.report.reproduce import _cell
 
     for c in evaluate_claims():
         row = next(line for line in report.splitlines() if f"**{c.label}**" in line)
         for variant, verdict in c.verdicts.items():
             assert f"{_cell(c.shown[variant])} — **{verdict}**" in row
+
+
+def test_every_subcommand_loads_and_a_broken_one_is_an_error(monkeypatch, capsys) -> None:
+    from pdlsym import cli
+
+    full = cli.build_parser("*")
+    sub = next(a for a in full._actions if a.dest == "command")
+    assert set(sub.choices) == set(cli.COMMANDS)
+    for name, parser in sub.choices.items():
+        assert parser.get_default("func") is not None, name  # the real parser, not a stub
+    monkeypatch.setitem(cli.COMMANDS, "stress", ("pdlsym.no_such_module", "broken"))
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["stress", "--t", "1h"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "stress" in err[0] and "cannot be loaded" in err[0]
+
+
+def test_python_dash_m_pdlsym_is_the_command() -> None:
+    import subprocess
+    import sys
+
+    r = subprocess.run(
+        [sys.executable, "-m", "pdlsym", "stress", "--t", "1h", "--r", "inner"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 0 and r.stdout.startswith("t_s,r_m,phi_rad,sigma_rr_Pa")

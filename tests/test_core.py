@@ -21,8 +21,20 @@ import numpy as np
 import pytest
 from scipy.special import binom, rgamma
 
-from pdlsym import Elastic, History, Model, Prony, Rabotnov, Ramp, Step, Superposition
-from pdlsym import inversion, quantities, solution, timefactors
+from pdlsym import (
+    Elastic,
+    History,
+    Model,
+    Prony,
+    Rabotnov,
+    Ramp,
+    Step,
+    Superposition,
+    inversion,
+    quantities,
+    solution,
+    timefactors,
+)
 from pdlsym.solution import Solution, bind
 
 T0 = 3600.0

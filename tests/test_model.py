@@ -218,17 +218,33 @@ _loads = st.one_of(_steps, _ramps, _histories())
 _T_LIN = np.array([0.0, 0.7, 5.0, 100.0, 640.0, 3600.0, 20000.0])
 
 
+def _piece_sum(kernel, load, t):
+    """sum_i |J_i| R(t - t_i) + |S_i| int_0^(t - t_i) R (m): the size of the terms that the
+    hereditary response adds up.  A history that rises and falls within seconds is a sum of
+    large ramp responses that cancel; its rounding is relative to this sum, not to the result."""
+    out = np.zeros_like(t)
+    for ti, ji, si in load.pieces():
+        s = np.clip(t - ti, 0.0, None)
+        on = t >= ti
+        out += on * (abs(ji) * kernel.relaxation(s) + abs(si) * kernel.relaxation_integral(s))
+    return out
+
+
 @settings(max_examples=40, deadline=None)
 @given(l1=_loads, l2=_loads, a=st.floats(-3.0, 3.0, allow_nan=False))
 def test_stress_displacement_force_are_linear_in_the_load(l1, l2, a) -> None:
     m = Model(kernel=KERNELS["rabotnov-relaxed"])
     r = np.array([m.b, 0.5 * (m.b + m.b1), m.b1])[:, None]
     t = _T_LIN[None, :]
+    # rounding of the summed piece responses (1e-14 of their size), in Pa per m of load
+    _, S1 = m.generated.order0_fields(r / m.h, m.nu, m.b / m.h, m.b1 / m.h)
+    pieces = sum(abs(c) * _piece_sum(m.kernel, L, _T_LIN) for c, L in ((a, l1), (1.0, l2)))
     s, s1, s2 = (m.stress(r, 0.6, t, L) for L in (a * l1 + l2, l1, l2))
-    for key in ("rr", "pp", "rp", "zz"):
+    for i, key in enumerate(("rr", "pp", "rp", "zz")):
         x1, x2 = a * getattr(s1, key), getattr(s2, key)
         scale = max(np.max(np.abs(x1)), np.max(np.abs(x2)), 1e-300)
-        assert np.max(np.abs(getattr(s, key) - (x1 + x2))) <= 1e-10 * scale, key
+        rounding = 1e-14 * m.E0 * np.abs(S1[i]) * pieces / m.h
+        assert np.all(np.abs(getattr(s, key) - (x1 + x2)) <= 1e-10 * scale + rounding), key
     d, d1, d2 = (m.displacement(r, 0.6, t, L) for L in (a * l1 + l2, l1, l2))
     for key in ("ur", "uphi"):
         x1, x2 = a * getattr(d1, key), getattr(d2, key)
@@ -236,7 +252,16 @@ def test_stress_displacement_force_are_linear_in_the_load(l1, l2, a) -> None:
         assert np.max(np.abs(getattr(d, key) - (x1 + x2))) <= 1e-10 * scale, key
     f, f1, f2 = (m.reaction_force(_T_LIN, L) for L in (a * l1 + l2, l1, l2))
     scale = max(np.max(np.abs(a * f1)), np.max(np.abs(f2)), 1e-300)
-    assert np.max(np.abs(f - (a * f1 + f2))) <= 1e-10 * scale
+    rounding = 1e-14 * m.elastic_stiffness() * pieces
+    assert np.all(np.abs(f - (a * f1 + f2)) <= 1e-10 * scale + rounding)
+
+
+def test_linearity_bound_is_not_vacuous() -> None:
+    """The rounding allowance of the linearity test stays far below the signal for a spike."""
+    m = Model(kernel=KERNELS["rabotnov-relaxed"])
+    spike = History((100.0, 101.0, 102.0), (0.0, 7.7e-7, 0.0))
+    g = np.abs(m.stress_time_factor(_T_LIN[4:], spike))
+    assert np.all(1e-14 * _piece_sum(m.kernel, spike, _T_LIN[4:]) < 2e-4 * g)
 
 
 @pytest.mark.parametrize("plane,boundary,va", CONFIGS)

@@ -9,13 +9,14 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from pdlsym import Model, Prony, Rabotnov, Ramp, Step, Superposition, cli, sweep_cli
-from pdlsym.sweep import study as sweep_study
+from pdlsym import Model, Prony, Rabotnov, Ramp, Step, Superposition, cli
+from pdlsym.cli import sweep as sweep_cli
 from pdlsym.inversion import response
 from pdlsym.loads import History
 from pdlsym.quantities import relaxation_time
 from pdlsym.solution import bind
 from pdlsym.sweep import QUANTITIES, sweep
+from pdlsym.sweep import study as sweep_study
 from pdlsym.timefactors import time_factors
 
 
@@ -28,6 +29,7 @@ def rabotnov_response(g, tau, rr, load, t):
 def relax_times(g, tau, rr, load, horizon):
     ks = [Rabotnov(*k) for k in zip(g, tau, rr, strict=True)]
     return relaxation_time(bind("paper"), ks, load, horizon)
+
 
 xr = pytest.importorskip("xarray")
 distributed = pytest.importorskip("distributed")

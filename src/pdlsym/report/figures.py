@@ -13,9 +13,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import published  # noqa: E402
+from .. import published  # noqa: E402
+from ..model import Model  # noqa: E402
 from .claims import HOUR, step  # noqa: E402
-from .model import Model  # noqa: E402
 
 STYLE = {"rigid": "-", "as-printed": "--"}
 

@@ -18,9 +18,9 @@ import time
 
 import numpy as np
 
-from . import published
-from .relaxation_time import FRACTION
-from .sweep import DEFAULT_CHUNK_SIZE, PARAMETERS, QUANTITIES
+from .. import published
+from ..relaxation_time import FRACTION
+from ..sweep import DEFAULT_CHUNK_SIZE, PARAMETERS, QUANTITIES
 
 #: unit kind -> {unit: factor to SI}
 UNITS: dict[str, dict[str, float]] = {
@@ -165,8 +165,8 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from .model import Model
-    from .sweep import sweep
+    from ..model import Model
+    from ..sweep import sweep
 
     sampling = args.samples is not None
     if args.seed is not None and not sampling:

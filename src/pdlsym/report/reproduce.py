@@ -1,4 +1,4 @@
-"""``pdlsym reproduce``: the main job -- figures 2-4, the paper's numbers, the audit, a report."""
+"""The main job: figures 2-4, the paper's numbers, the audit and a report, written into a directory."""
 
 from __future__ import annotations
 
@@ -9,21 +9,10 @@ import time
 from collections import Counter
 from pathlib import Path
 
-from . import published
+from .. import published
+from ..model import Model
+from ..verdicts import AGREEMENT_RTOL, MISMATCH, VERDICTS
 from .claims import FITTED, Claim, disagreements, evaluate_claims, variants
-from .model import Model
-from .verdicts import AGREEMENT_RTOL, MISMATCH, VERDICTS
-
-
-def add_parser(sub) -> None:
-    p = sub.add_parser(
-        "reproduce", help="reproduce the paper's figures and numbers into a directory"
-    )
-    p.add_argument("--out", default="out", help="output directory (default: out/)")
-    p.add_argument(
-        "--no-audit", action="store_true", help="skip the symbolic audit (needs SymPy; ~20 s)"
-    )
-    p.set_defaults(func=run)
 
 
 def _progress(i: int, n: int, what: str, t0: float) -> None:
@@ -144,7 +133,7 @@ def _audit(out: Path) -> tuple[str, list | None]:
     try:
         from pdlsym_audit import run_audit
 
-        from .audit_cli import render_markdown
+        from ..cli.audit import render_markdown
     except ImportError as exc:  # the SymPy layer is part of the install; say so if it is not
         return f"Audit not run: {exc}.", None
     results = run_audit()
@@ -164,11 +153,15 @@ def _audit(out: Path) -> tuple[str, list | None]:
     return "\n".join(lines), results
 
 
-def run(args) -> int:
+def reproduce(out: Path, audit: bool = True) -> Path:
+    """Figures 2-4 (PNG, SVG, CSV), audit.md and report.md in ``out``; progress on stderr.
+
+    Returns the path of report.md.
+    """
     from . import figures  # matplotlib: imported only when figures are drawn
 
     t0 = time.perf_counter()
-    out = Path(args.out)
+    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     n = 6
     _progress(1, n, "model variants and the paper's claims", t0)
@@ -180,11 +173,11 @@ def run(args) -> int:
     figures.figure3(models, out)
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
-    _progress(5, n, "audit of the printed equations" + (" (skipped)" if args.no_audit else ""), t0)
-    summary, results = ("Audit skipped (--no-audit).", None) if args.no_audit else _audit(out)
+    _progress(5, n, "audit of the printed equations" + (" (skipped)" if not audit else ""), t0)
+    summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
     _progress(6, n, "report", t0)
     _write_text(
         out / "report.md", report(models, claims, summary, time.perf_counter() - t0, results)
     )
     print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
-    return 0
+    return out / "report.md"

@@ -9,9 +9,9 @@ import sys
 
 import numpy as np
 
-from . import published
-from .loads import Ramp, Step
-from .model import Model
+from .. import published
+from ..loads import Ramp, Step
+from ..model import Model
 from .units import parse_angle, parse_list, parse_quantity
 
 #: the paper's plot times (Fig. 2) and load (1 N), as command-line text

@@ -18,11 +18,11 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
-from . import published
-from .loads import Step
-from .model import Model
-from .relaxation_time import FRACTION, relaxation_time
-from .verdicts import AGREEMENT_RTOL, NOT_CHECKED, rounds_to_printed, verdict
+from .. import published
+from ..loads import Step
+from ..model import Model
+from ..relaxation_time import FRACTION, relaxation_time
+from ..verdicts import AGREEMENT_RTOL, NOT_CHECKED, rounds_to_printed, verdict
 
 HOUR = 3600.0
 FITTED = "as-printed, b fitted"

@@ -3,7 +3,7 @@
 Usage::
 
     pdlsym audit [--printed FILE] [--json] [--markdown FILE] [--strict]
-    python -m pdlsym.audit_cli [same options]
+    python -m pdlsym.cli.audit [same options]
 
 Default output is a readable table (label, status, note).  ``--json`` prints a list of
 ``{"label", "status", "printed", "derived", "note"}`` objects instead; ``--markdown FILE`` also
@@ -27,7 +27,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from .verdicts import MISMATCH, VERDICTS
+from ..verdicts import MISMATCH, VERDICTS
 
 __all__ = ["add_arguments", "add_parser", "main", "render_markdown", "render_table", "run"]
 
