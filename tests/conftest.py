@@ -151,6 +151,7 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
 SLOW_FILES = {
     "test_audit.py",
     "test_bench_smoke.py",
+    "test_claims_audit.py",
     "test_codegen.py",
     "test_derivation.py",
     "test_generated_vs_printed.py",
