@@ -2,7 +2,7 @@
 
 Two expressions are compared after evaluating derivatives and splitting hereditary integrals;
 terms are keyed by the unknown-function atoms they carry.  A mismatching print is retried with the
-notational repairs (:data:`_REPAIRS`) to say what the difference is.
+notational repairs (:data:`REPAIRS`) to say what the difference is.
 """
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ from typing import Any
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from .vocab import VF, K, _short, h, r, r0, s, t, t0, to_vocab_source
+from .vocab import VF, K, h, r, r0, s, short_text, t, t0, to_vocab_source
 
 
-def _short_expr(expr: Any, width: int = 60) -> str:
-    text = to_vocab_source(_nice(expr))
+def short_expr(expr: Any, width: int = 60) -> str:
+    text = to_vocab_source(nice_expr(expr))
     return text if len(text) <= width else text[: width - 1] + "…"
 
 
@@ -36,7 +36,7 @@ def _field_element(e: sp.Expr) -> Any:
         return None
 
 
-def _is_zero(e: Any) -> bool:
+def is_zero_expr(e: Any) -> bool:
     e = sp.sympify(e)
     if e == 0:
         return True
@@ -56,7 +56,7 @@ def _is_zero(e: Any) -> bool:
     return bool(sp.simplify(e) == 0)
 
 
-def _nice(e: Any) -> Any:
+def nice_expr(e: Any) -> Any:
     """A readable normal form (factored numerator / denominator)."""
     e = sp.sympify(e)
     fe = _field_element(e)
@@ -91,7 +91,7 @@ def _split_integral(integral: sp.Integral) -> sp.Expr:
     return out
 
 
-def _canon(expr: Any) -> sp.Expr:
+def canon(expr: Any) -> sp.Expr:
     """Derivatives evaluated (mixed partials in one order), integrals split; expanded."""
     e = sp.sympify(expr).doit(integrals=False, sums=False)
     e = e.replace(lambda x: isinstance(x, sp.Derivative), _sort_derivative)
@@ -103,7 +103,7 @@ def _canon(expr: Any) -> sp.Expr:
 _UNKNOWN_TYPES = (sp.Integral, sp.Derivative, sp.Subs, AppliedUndef)
 
 
-def _unknown_atoms(expr: Any) -> list[sp.Expr]:
+def unknown_atoms(expr: Any) -> list[sp.Expr]:
     """Maximal sub-expressions that carry an unknown function (or the kernel K)."""
     out: list[sp.Expr] = []
 
@@ -119,7 +119,7 @@ def _unknown_atoms(expr: Any) -> list[sp.Expr]:
     return out
 
 
-def _terms(expr: sp.Expr, amap: dict) -> dict[sp.Expr, sp.Expr]:
+def term_map(expr: sp.Expr, amap: dict) -> dict[sp.Expr, sp.Expr]:
     """expr (atoms replaced by dummies) -> {monomial in dummies: coefficient}."""
     dummies = tuple(amap.values())
     e = sp.expand(sp.sympify(expr).xreplace(amap))
@@ -130,67 +130,69 @@ def _terms(expr: sp.Expr, amap: dict) -> dict[sp.Expr, sp.Expr]:
         coeff, mono = term.as_independent(*dummies, as_Add=False) if dummies else (term, 1)
         mono = sp.sympify(mono)
         out[mono] = out.get(mono, 0) + coeff
-    return {m: c for m, c in out.items() if not _is_zero(c)}
+    return {m: c for m, c in out.items() if not is_zero_expr(c)}
 
 
 @dataclass
-class _Cmp:
+class Cmp:
     ok: bool
     factor: sp.Expr
     diffs: list[tuple[sp.Expr, sp.Expr, sp.Expr]]  # (term, printed coeff, derived coeff)
 
 
-def _compare(P: Any, D: Any, *, free_factor: bool, designated: Sequence[sp.Symbol] = ()) -> _Cmp:
+def compare_exprs(
+    P: Any, D: Any, *, free_factor: bool, designated: Sequence[sp.Symbol] = ()
+) -> Cmp:
     """Compare P with factor * D term by term over the unknown-function terms."""
-    Pc, Dc = _canon(P), _canon(D)
-    atoms = _unknown_atoms(Pc)
-    atoms += [a for a in _unknown_atoms(Dc) if a not in atoms]
+    Pc, Dc = canon(P), canon(D)
+    atoms = unknown_atoms(Pc)
+    atoms += [a for a in unknown_atoms(Dc) if a not in atoms]
     atoms += [x for x in designated if x not in atoms]
     amap = {a: sp.Dummy(f"A{i}") for i, a in enumerate(atoms)}
     inv = {v: k for k, v in amap.items()}
-    Pt, Dt = _terms(Pc, amap), _terms(Dc, amap)
+    Pt, Dt = term_map(Pc, amap), term_map(Dc, amap)
     keys = sorted(set(Pt) | set(Dt), key=lambda m: sp.default_sort_key(m.xreplace(inv)))
     factor: sp.Expr = sp.Integer(1)
     if free_factor:
         classes: list[list[Any]] = []  # [ratio, count]
         for m in keys:
             if m in Pt and m in Dt:
-                q = _nice(Pt[m] / Dt[m])
+                q = nice_expr(Pt[m] / Dt[m])
                 for cl in classes:
-                    if _is_zero(cl[0] - q):
+                    if is_zero_expr(cl[0] - q):
                         cl[1] += 1
                         break
                 else:
                     classes.append([q, 1])
         if classes:
             best = max(c[1] for c in classes)
-            factor = _nice(next(c[0] for c in classes if c[1] == best))
+            factor = nice_expr(next(c[0] for c in classes if c[1] == best))
     diffs = []
     for m in keys:
         pc, dc = Pt.get(m, sp.Integer(0)), factor * Dt.get(m, sp.Integer(0))
-        if not _is_zero(pc - dc):
+        if not is_zero_expr(pc - dc):
             diffs.append((m.xreplace(inv), pc, dc))
-    ok = not diffs and not _is_zero(factor) and not factor.has(AppliedUndef)
-    return _Cmp(ok, factor, diffs)
+    ok = not diffs and not is_zero_expr(factor) and not factor.has(AppliedUndef)
+    return Cmp(ok, factor, diffs)
 
 
-def _describe_diffs(diffs: list[tuple[sp.Expr, sp.Expr, sp.Expr]], limit: int = 3) -> str:
-    only_p = [d for d in diffs if _is_zero(d[2])]
-    only_d = [d for d in diffs if _is_zero(d[1])]
+def describe_diffs(diffs: list[tuple[sp.Expr, sp.Expr, sp.Expr]], limit: int = 3) -> str:
+    only_p = [d for d in diffs if is_zero_expr(d[2])]
+    only_d = [d for d in diffs if is_zero_expr(d[1])]
     both = [d for d in diffs if d not in only_p and d not in only_d]
     parts = []
     for d in both[:limit]:
         parts.append(
-            f"coefficient of {_short(d[0], 40)}: printed {_short_expr(d[1])}, derived {_short_expr(d[2])}"
+            f"coefficient of {short_text(d[0], 40)}: printed {short_expr(d[1])}, derived {short_expr(d[2])}"
         )
     if only_p:
-        names = ", ".join(_short(d[0], 45) for d in only_p[:limit])
+        names = ", ".join(short_text(d[0], 45) for d in only_p[:limit])
         parts.append(
             f"only in print: {names}"
             + (f" (+{len(only_p) - limit})" if len(only_p) > limit else "")
         )
     if only_d:
-        names = ", ".join(_short(d[0], 45) for d in only_d[:limit])
+        names = ", ".join(short_text(d[0], 45) for d in only_d[:limit])
         parts.append(
             f"only in derivation: {names}"
             + (f" (+{len(only_d) - limit})" if len(only_d) > limit else "")
@@ -231,7 +233,7 @@ def _fix_dimensional_point(e: Any) -> Any:
     )
 
 
-_REPAIRS: tuple[tuple[str, Callable[[Any], Any]], ...] = (
+REPAIRS: tuple[tuple[str, Callable[[Any], Any]], ...] = (
     ("integrand evaluated at the dummy s (printed: at t)", _fix_integrand),
     ("r written for the dimensional r0", _fix_r_for_r0),
     ("dimensional u_r, u_phi evaluated at (h r, phi, t0 t)", _fix_dimensional_point),

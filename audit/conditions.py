@@ -11,11 +11,11 @@ from pdlsym_derivation.paper import PrintedItem
 
 from pdlsym.verdicts import MATCH, MISMATCH, NOT_CHECKED
 
-from .checks import _numeric_note
-from .comparison import _compare, _describe_diffs
-from .numeric import _numeric_agree
-from .references import _Context
-from .results import AuditResult, _result
+from .checks import numeric_note
+from .comparison import compare_exprs, describe_diffs
+from .numeric import numeric_agree
+from .references import Context
+from .results import AuditResult, make_result
 from .vocab import VF, b, b1, to_vocab_source, u0
 
 
@@ -31,7 +31,7 @@ def _rigid_conditions(d: Any) -> list[tuple[sp.Expr, sp.Expr]]:
     ]
 
 
-def _check_boundary(ctx: _Context, item: PrintedItem) -> AuditResult:
+def check_boundary(ctx: Context, item: PrintedItem) -> AuditResult:
     labels = sorted(
         (lab for lab, it in ctx.items.items() if lab.startswith("2.14:") and it.kind == "condition")
     )
@@ -43,7 +43,7 @@ def _check_boundary(ctx: _Context, item: PrintedItem) -> AuditResult:
         cmps = {}
         for i, it in enumerate(printed):
             for j, (lhs, rhs) in enumerate(derived):
-                c = _compare(it.lhs - it.rhs, lhs - rhs, free_factor=True)
+                c = compare_exprs(it.lhs - it.rhs, lhs - rhs, free_factor=True)
                 cmps[(i, j)] = c
                 cost[i][j] = 0 if c.ok else len(c.diffs)
         best = None
@@ -59,32 +59,32 @@ def _check_boundary(ctx: _Context, item: PrintedItem) -> AuditResult:
     table = ctx.refs.cached(key, build)
     i = table["labels"].index(item.label)
     if i >= len(table["perm"]):
-        return _result(item, MISMATCH, "more printed boundary conditions than derived ones")
+        return make_result(item, MISMATCH, "more printed boundary conditions than derived ones")
     j = table["perm"][i]
     lhs, rhs = derived[j]
     cmp = table["cmps"][(i, j)]
-    agree, worst = _numeric_agree(item.lhs - item.rhs, lhs - rhs, cmp.factor)
+    agree, worst = numeric_agree(item.lhs - item.rhs, lhs - rhs, cmp.factor)
     form = (lhs, rhs)
     sign = "-" if V_SIGN[ctx.d.spec.boundary] < 0 else "+"
     base = (
         f"boundary '{ctx.d.spec.boundary}': u_r(b) = u0 cos(phi), u_phi(b) = {sign}u0 sin(phi), "
         "u_r(b1) = u_phi(b1) = 0 for all t >= 0, compared at t = 0 as printed"
     )
-    disagreement = _numeric_note(agree, worst, cmp.ok)
+    disagreement = numeric_note(agree, worst, cmp.ok)
     if disagreement:
-        return _result(item, NOT_CHECKED, disagreement, form)
+        return make_result(item, NOT_CHECKED, disagreement, form)
     if cmp.ok:
-        return _result(
+        return make_result(
             item,
             MATCH,
             f"the derived {to_vocab_source(lhs)} = {to_vocab_source(rhs)} ({base})",
             form,
         )
-    return _result(
+    return make_result(
         item,
         MISMATCH,
         f"corresponds to the derived {to_vocab_source(lhs)} = {to_vocab_source(rhs)}: "
-        + _describe_diffs(cmp.diffs)
+        + describe_diffs(cmp.diffs)
         + f" ({base})",
         form,
     )

@@ -17,10 +17,10 @@ from pdlsym import published
 from pdlsym.relaxation_time import FRACTION, relaxation_time
 from pdlsym.verdicts import NOT_CHECKED, printed_tolerance, rounds_to_printed, verdict
 
-from .rabotnov import _kernel_transform
-from .references import _Context
-from .results import AuditResult, _result
-from .vocab import Kstar, _latex, gamma_, p, tau_eps, to_vocab_source
+from .rabotnov import kernel_transform
+from .references import Context
+from .results import AuditResult, make_result
+from .vocab import Kstar, gamma_, latex_of, p, tau_eps, to_vocab_source
 
 #: the paper's quoted inputs (SI) used to recompute the quoted numbers, read from the
 #: transcription by pdlsym.published (the same numbers the runtime uses)
@@ -81,7 +81,7 @@ class _Elastic:
             return (inner - outer) / inner * 100
 
 
-def _elastic(ctx: _Context) -> _Elastic:
+def _elastic(ctx: Context) -> _Elastic:
     return ctx.refs.cached("elastic", lambda: _Elastic(ctx.d))
 
 
@@ -114,10 +114,10 @@ def _number_result(item: PrintedItem, value: float, note: str) -> AuditResult:
     status = verdict(rounds_to_printed(value, item.value))
     unit = "" if item.unit in ("1", "", None) else f" {item.unit}"
     note = f"recomputed {value:.6g}{unit} (printed {item.value!r}{unit} ± {tol:.2g}); " + note
-    return _result(item, status, note, float(value), derived_latex=_latex(sp.Float(value, 6)))
+    return make_result(item, status, note, float(value), derived_latex=latex_of(sp.Float(value, 6)))
 
 
-def _check_eps(ctx: _Context, item: PrintedItem) -> AuditResult:
+def check_eps(ctx: Context, item: PrintedItem) -> AuditResult:
     c = PAPER_CONSTANTS
     vals = {S.rho: c["rho"], S.h: c["h"], S.E0: c["E0"], S.t0: c["t0"], S.nu: c["nu"]}
     with mp.workdps(30):
@@ -131,7 +131,7 @@ def _check_eps(ctx: _Context, item: PrintedItem) -> AuditResult:
     )
 
 
-def _check_u0(ctx: _Context, item: PrintedItem, load: float) -> AuditResult:
+def check_u0(ctx: Context, item: PrintedItem, load: float) -> AuditResult:
     el = _elastic(ctx)
     c = PAPER_CONSTANTS
     bdef = default_inner_radius()
@@ -147,7 +147,7 @@ def _check_u0(ctx: _Context, item: PrintedItem, load: float) -> AuditResult:
     return _number_result(item, value, note)
 
 
-def _check_u0_ratio(ctx: _Context, item: PrintedItem) -> AuditResult:
+def check_u0_ratio(ctx: Context, item: PrintedItem) -> AuditResult:
     el = _elastic(ctx)
     bdef = default_inner_radius()
     lo, hi = published.number("nu:alt0.30"), PAPER_CONSTANTS["nu"]  # "from 0.30 to 0.49"
@@ -160,7 +160,7 @@ def _check_u0_ratio(ctx: _Context, item: PrintedItem) -> AuditResult:
     )
 
 
-def _check_difference(ctx: _Context, item: PrintedItem, nuv: float) -> AuditResult:
+def check_difference(ctx: Context, item: PrintedItem, nuv: float) -> AuditResult:
     el = _elastic(ctx)
     bdef = default_inner_radius()
     value = float(el.rel_difference(bdef, nuv))
@@ -173,7 +173,7 @@ def _check_difference(ctx: _Context, item: PrintedItem, nuv: float) -> AuditResu
     return _number_result(item, value, note)
 
 
-def _relaxation_ratio(ctx: _Context) -> Callable[[float], Any]:
+def _relaxation_ratio(ctx: Context) -> Callable[[float], Any]:
     """|sigma(t)| / |sigma(0+)| for a step load, by inverting the derived Laplace factor.
 
     At order eps^0 the stress is E0 S1(r) g(t) with g* = -f(p) u0*(p) (Sec. 2, (2.8): the
@@ -183,7 +183,7 @@ def _relaxation_ratio(ctx: _Context) -> Callable[[float], Any]:
     f_sym, f_def = ctx.refs.f_definition()
     c = PAPER_CONSTANTS
     vals = {gamma_: sp.nsimplify(c["gamma"]), tau_eps: sp.nsimplify(c["tau_eps"])}
-    g_hat = (-f_def / p).subs(Kstar, _kernel_transform()).subs(vals)
+    g_hat = (-f_def / p).subs(Kstar, kernel_transform()).subs(vals)
     g0 = sp.limit(p * g_hat, p, sp.oo)
     fn = sp.lambdify(p, g_hat / g0, "mpmath")
 
@@ -194,11 +194,11 @@ def _relaxation_ratio(ctx: _Context) -> Callable[[float], Any]:
     return ratio
 
 
-def _check_relaxation_time(ctx: _Context, item: PrintedItem) -> AuditResult:
+def check_relaxation_time(ctx: Context, item: PrintedItem) -> AuditResult:
     ratio = _relaxation_ratio(ctx)
     value = relaxation_time(ratio)
     if value is None:
-        return _result(item, NOT_CHECKED, f"|sigma(t)| stays above {FRACTION:g} |sigma(0+)|")
+        return make_result(item, NOT_CHECKED, f"|sigma(t)| stays above {FRACTION:g} |sigma(0+)|")
     c = PAPER_CONSTANTS
     return _number_result(
         item,
@@ -206,12 +206,12 @@ def _check_relaxation_time(ctx: _Context, item: PrintedItem) -> AuditResult:
         f"relaxation time = first t with |sigma(t)| <= {FRACTION:g} |sigma(0+)| for a step "
         f"({value / 3600:.1f} h; {100 * float(ratio(item.value)):.1f} % left at "
         f"{item.value / 3600:g} h): order eps^0 stress ~ L^-1[-f(p)/p], K*(p) = "
-        f"{to_vocab_source(_kernel_transform())}, gamma = {c['gamma']:g}, "
+        f"{to_vocab_source(kernel_transform())}, gamma = {c['gamma']:g}, "
         f"tau_eps = {c['tau_eps']:g} s, by mpmath (Talbot, 30 digits)",
     )
 
 
-_INPUT_REASONS = {
+INPUT_REASONS = {
     "gamma": "kernel parameter quoted from [19], not derivable",
     "tau_eps": "kernel parameter quoted from [19], not derivable",
     "E0": "material input (literature value), not derivable",
@@ -257,8 +257,8 @@ _INPUT_CONSTANT = {
 }
 
 
-def _check_input(ctx: _Context, item: PrintedItem) -> AuditResult:
-    note = _INPUT_REASONS[item.label]
+def check_input(ctx: Context, item: PrintedItem) -> AuditResult:
+    note = INPUT_REASONS[item.label]
     key = _INPUT_CONSTANT.get(item.label)
     if key is not None:
         used = PAPER_CONSTANTS[key]
@@ -268,14 +268,14 @@ def _check_input(ctx: _Context, item: PrintedItem) -> AuditResult:
             )
         else:
             note += "; the audit's recomputations use this value"
-    return _result(item, NOT_CHECKED, note, None)
+    return make_result(item, NOT_CHECKED, note, None)
 
 
-def _not_printed(ctx: _Context, item: PrintedItem) -> AuditResult:
-    return _result(
+def not_printed(ctx: Context, item: PrintedItem) -> AuditResult:
+    return make_result(
         item,
         NOT_CHECKED,
         "not printed in the paper: nothing to compare (the kernel transform used by the "
-        f"runtime is K*(p) = {to_vocab_source(_kernel_transform())})",
+        f"runtime is K*(p) = {to_vocab_source(kernel_transform())})",
         None,
     )

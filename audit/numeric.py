@@ -17,13 +17,13 @@ import mpmath as mp
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from .comparison import _canon, _unknown_atoms
+from .comparison import canon, unknown_atoms
 
-_NUM_DPS = 30
-_NUM_TOL = 1e-15  # relative residual below which the numeric opinion says 'equal'
+NUM_DPS = 30
+NUM_TOL = 1e-15  # relative residual below which the numeric opinion says 'equal'
 
 
-def _rng(tag: str) -> random.Random:
+def seeded_rng(tag: str) -> random.Random:
     return random.Random(zlib.crc32(tag.encode()))
 
 
@@ -33,7 +33,7 @@ def _rat(rng: random.Random, lo: float, hi: float) -> sp.Rational:
 
 def _test_function(name: str, args: Sequence[Any], seed: int) -> sp.Expr:
     """A random smooth non-separable function exp(a.x) (c + b.x + x.C.x + cubic)."""
-    rng = _rng(f"{name}/{len(args)}/{seed}")
+    rng = seeded_rng(f"{name}/{len(args)}/{seed}")
     lin = sum(_rat(rng, -0.6, 0.6) * x for x in args)
     poly = _rat(rng, 0.5, 1.5) + sum(_rat(rng, -1, 1) * x for x in args)
     for i, j in itertools.combinations_with_replacement(range(len(args)), 2):
@@ -43,7 +43,7 @@ def _test_function(name: str, args: Sequence[Any], seed: int) -> sp.Expr:
     return sp.exp(lin) * poly
 
 
-def _sample_value(x: sp.Symbol, rng: random.Random) -> sp.Rational:
+def sample_value(x: sp.Symbol, rng: random.Random) -> sp.Rational:
     if x.name == "nu":
         return _rat(rng, 0.05, 0.45)
     if x.is_integer:
@@ -128,9 +128,9 @@ def _compile(expr: Any, seed: int) -> Evaluator:
     if isinstance(expr, sp.Symbol):
         return lambda env: env[expr]
     if expr.is_number:
-        const = mp.mpmathify(sp.N(expr, _NUM_DPS + 5))
+        const = mp.mpmathify(sp.N(expr, NUM_DPS + 5))
         return lambda env: const
-    atoms = _unknown_atoms(expr)
+    atoms = unknown_atoms(expr)
     dums = [sp.Dummy(f"a{i}") for i in range(len(atoms))]
     body = expr.xreplace(dict(zip(atoms, dums, strict=True)))
     names = sorted(body.free_symbols - set(dums), key=lambda x: x.name)
@@ -179,32 +179,32 @@ def _atom_evaluator(atom: sp.Expr, seed: int) -> Evaluator:
     return _compile(_with_test_functions(atom, seed).doit(), seed)
 
 
-def _eval_numeric(expr: Any, values: dict, seed: int) -> Any:
+def eval_numeric(expr: Any, values: dict, seed: int) -> Any:
     """mpmath value of a (canonical) expression with test functions and symbol values."""
     env = {
         x: mp.mpf(v.p) / v.q if isinstance(v, sp.Rational) else mp.mpmathify(v)
         for x, v in values.items()
     }
-    with mp.workdps(_NUM_DPS):
+    with mp.workdps(NUM_DPS):
         return _compile(expr, seed)(env)
 
 
-def _numeric_agree(P: Any, D: Any, factor: Any, samples: int | None = None) -> tuple[bool, float]:
+def numeric_agree(P: Any, D: Any, factor: Any, samples: int | None = None) -> tuple[bool, float]:
     """Is P == factor * D at random points for random test functions?  (agree, worst rel.)
 
     Two samples; one when hereditary integrals (quadratures) are involved.
     """
-    exprs = [_canon(P), _canon(D), sp.sympify(factor)]
+    exprs = [canon(P), canon(D), sp.sympify(factor)]
     if samples is None:
         samples = 1 if any(e.has(sp.Integral) for e in exprs) else 2
     syms = sorted(set().union(*(e.free_symbols for e in exprs)), key=lambda x: x.name)
     worst = 0.0
     for k in range(samples):
-        rng = _rng(f"sample/{k}")
-        values = {x: _sample_value(x, rng) for x in syms}
-        with mp.workdps(_NUM_DPS):
-            pv, dv, fv = (_eval_numeric(e, values, k) for e in exprs)
+        rng = seeded_rng(f"sample/{k}")
+        values = {x: sample_value(x, rng) for x in syms}
+        with mp.workdps(NUM_DPS):
+            pv, dv, fv = (eval_numeric(e, values, k) for e in exprs)
             diff = abs(pv - fv * dv)
             scale = max(abs(pv), abs(fv * dv), mp.mpf(10) ** -30)
             worst = max(worst, float(diff / scale))
-    return worst < _NUM_TOL, worst
+    return worst < NUM_TOL, worst

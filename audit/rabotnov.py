@@ -8,18 +8,18 @@ from pdlsym_derivation.paper import PrintedItem
 
 from pdlsym.verdicts import MATCH, MISMATCH, NOT_CHECKED
 
-from .numeric import _NUM_DPS
-from .references import _Context
-from .results import AuditResult, _result
-from .vocab import _short, gamma_, n_, p, t, tau_eps, to_vocab_source
+from .numeric import NUM_DPS
+from .references import Context
+from .results import AuditResult, make_result
+from .vocab import gamma_, n_, p, short_text, t, tau_eps, to_vocab_source
 
 
-def _kernel_transform() -> sp.Expr:
+def kernel_transform() -> sp.Expr:
     """K*(p) of the fractional-exponential kernel used by the runtime (pdlsym.kernels)."""
     return 1 / (1 + (tau_eps * p) ** gamma_)
 
 
-def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
+def check_rabotnov(ctx: Context, item: PrintedItem) -> AuditResult:
     Tp = sp.Symbol("T", positive=True)
     Pp = sp.Symbol("P", positive=True)
     nn = sp.Symbol("nn", integer=True, nonnegative=True)
@@ -29,13 +29,13 @@ def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
     a = gamma_ * (n_ + 1)
     term_d = (-1) ** n_ * sp.inverse_laplace_transform(Pp ** (-a), Pp, Tp).subs(sp.Heaviside(Tp), 1)
     derived = sp.Sum(sp.powsimp(term_d.subs(Tp, t) * tau_eps ** (-a)), (n_, 0, sp.oo))
-    kst = _kernel_transform()
+    kst = kernel_transform()
     if len(sums) != 1:
-        return _result(item, MISMATCH, "not a single power series in t", derived)
+        return make_result(item, MISMATCH, "not a single power series in t", derived)
     (ser,) = sums
     prefactor = sp.simplify(e / ser)
     if prefactor.has(sp.Sum) or ser.limits[0][1:] != (0, sp.oo):
-        return _result(item, MISMATCH, "not of the form prefactor * sum_{n>=0}", derived)
+        return make_result(item, MISMATCH, "not of the form prefactor * sum_{n>=0}", derived)
     var = ser.limits[0][0]
     term = (prefactor * ser.function).subs(var, nn).subs(t, Tp)
     term = sp.powsimp(sp.expand_power_base(term, force=True), force=True)
@@ -47,7 +47,7 @@ def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
     g, tau, pv = mp.mpf("0.3"), mp.mpf(550), mp.mpf("0.05")
     worst = 0.0
     vals = {gamma_: sp.Rational(3, 10), tau_eps: sp.Integer(550)}
-    with mp.workdps(_NUM_DPS):
+    with mp.workdps(NUM_DPS):
         for k in range(4):
             fn = sp.lambdify(Tp, term.subs(nn, k).xreplace(vals), "mpmath")
             num = mp.quad(lambda x, fn=fn: fn(x) * mp.exp(-pv * x), [0, 1, 10, 100, 1000, mp.inf])
@@ -58,11 +58,11 @@ def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
         worst = max(worst, float(abs(partial - closed) / closed))
     numeric_ok = worst < 1e-10
     if symbolic_ok != numeric_ok:
-        return _result(
+        return make_result(
             item, NOT_CHECKED, f"symbolic and numeric checks disagree ({worst:.1e})", derived
         )
     if symbolic_ok:
-        return _result(
+        return make_result(
             item,
             MATCH,
             "term n of the series transforms to (-1)^n (tau_eps p)^(-gamma(n+1)), the expansion of "
@@ -70,10 +70,10 @@ def _check_rabotnov(ctx: _Context, item: PrintedItem) -> AuditResult:
             "state that K(t) is this function)",
             derived,
         )
-    return _result(
+    return make_result(
         item,
         MISMATCH,
-        f"term-by-term Laplace transform is {_short(lt, 60)}, kernel term {_short(expected, 60)}; "
+        f"term-by-term Laplace transform is {short_text(lt, 60)}, kernel term {short_text(expected, 60)}; "
         f"K*(p) = {to_vocab_source(kst)}",
         derived,
     )

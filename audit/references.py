@@ -12,16 +12,16 @@ from pdlsym_derivation import symbols as S
 from pdlsym_derivation.motion import equilibrium, hooke, lame, strains
 from pdlsym_derivation.paper import PrintedItem
 
-from .comparison import _is_zero, _nice, _terms, _unknown_atoms
+from .comparison import is_zero_expr, nice_expr, term_map, unknown_atoms
 from .vocab import (
     E0,
     VF,
     K,
     Kstar,
-    _vocab,
     eps,
     f_,
     h,
+    in_vocab,
     lam,
     mu,
     nu,
@@ -52,11 +52,11 @@ def _collect_over(expr: Any, atoms_of: Callable[[Any], list], simplify: Callable
     atoms = atoms_of(expr)
     amap = {a: sp.Dummy(f"B{i}") for i, a in enumerate(atoms)}
     inv = {v: k for k, v in amap.items()}
-    return sp.Add(*[simplify(c) * m.xreplace(inv) for m, c in _terms(expr, amap).items()])
+    return sp.Add(*[simplify(c) * m.xreplace(inv) for m, c in term_map(expr, amap).items()])
 
 
 def _in_lame(expr: Any) -> sp.Expr:
-    return _collect_over(expr, _unknown_atoms, lambda c: sp.factor(sp.simplify(_to_lame(c))))
+    return _collect_over(expr, unknown_atoms, lambda c: sp.factor(sp.simplify(_to_lame(c))))
 
 
 def _replace_brackets(expr: Any, mapping: dict) -> Any:
@@ -66,13 +66,13 @@ def _replace_brackets(expr: Any, mapping: dict) -> Any:
     return expr
 
 
-def _scale_display(expr: Any, factor: Any) -> Any:
+def scale_display(expr: Any, factor: Any) -> Any:
     if factor == 1:
         return expr
-    return _collect_over(expr, _unknown_atoms, lambda c: _nice(c * factor))
+    return _collect_over(expr, unknown_atoms, lambda c: nice_expr(c * factor))
 
 
-class _References:
+class ReferenceSet:
     """The derivation's forms of every printed item, in the printed vocabulary."""
 
     def __init__(self, d: Any):
@@ -109,16 +109,16 @@ class _References:
         return self.cached("constitutive", build)[comp]
 
     def lame_params(self, which: str) -> tuple[sp.Expr, sp.Expr]:
-        la, m = (_vocab(x) for x in lame(self.plane))
+        la, m = (in_vocab(x) for x in lame(self.plane))
         return (lam, la) if which == "lam" else (mu, m)
 
     def strain(self, comp: str) -> tuple[sp.Expr, sp.Expr]:
         e = strains(VF["u_r"](r0, phi, t), VF["u_phi"](r0, phi, t), r0)
-        return VF[f"e_{comp}"](r0, phi, t), _vocab(e[comp])
+        return VF[f"e_{comp}"](r0, phi, t), in_vocab(e[comp])
 
     def motion_dimensional(self, i: int) -> tuple[sp.Expr, sp.Expr]:
         sig = {k: VF[f"sigma_{k}"](r0, phi, t) for k in ("rr", "pp", "rp")}
-        lhs = _vocab(equilibrium(sig, r0)[i])
+        lhs = in_vocab(equilibrium(sig, r0)[i])
         target = VF["u_r"] if i == 0 else VF["u_phi"]
         return lhs, rho * sp.Derivative(target(r0, phi, t), (t, 2))
 
@@ -126,7 +126,7 @@ class _References:
         def build() -> list:
             Hr, Hp = sp.Function("Hu_r"), sp.Function("Hu_phi")
             sig = hooke(strains(Hr(r0, phi, t), Hp(r0, phi, t), r0), self.plane)
-            eqs = [sp.expand(_vocab(x)) for x in equilibrium(sig, r0)]
+            eqs = [sp.expand(in_vocab(x)) for x in equilibrium(sig, r0)]
             out = []
             for k, eq in enumerate(eqs):
                 lhs = _in_lame(eq)
@@ -142,30 +142,30 @@ class _References:
     # ---- (2.4)-(2.6) ---------------------------------------------------------------------
     def operator(self, family: str, i: int, j: int) -> sp.Expr:
         if family == "a":
-            return _vocab(self.d.motion.a[i][j](w(r, phi)))
+            return in_vocab(self.d.motion.a[i][j](w(r, phi)))
         if family == "A":
-            return _vocab(self.d.separated.A[i][j](w(r)))
-        return _vocab(self.d.hierarchy.C[i][j](w(r)))
+            return in_vocab(self.d.separated.A[i][j](w(r)))
+        return in_vocab(self.d.hierarchy.C[i][j](w(r)))
 
     def motion_dimensionless(self, i: int) -> tuple[sp.Expr, sp.Expr]:
         Hu, Hv = sp.Function("Hu"), sp.Function("Hv")
         a = self.d.motion.a
         lhs = a[i][0](Hu(r, phi, t)) + a[i][1](Hv(r, phi, t))
         lhs = _replace_brackets(
-            _vocab(lhs), {Hu: (VF["u"], lambda x: x), Hv: (VF["v"], lambda x: x)}
+            in_vocab(lhs), {Hu: (VF["u"], lambda x: x), Hv: (VF["v"], lambda x: x)}
         )
         target = VF["u"] if i == 0 else VF["v"]
-        return lhs, _vocab(self.d.motion.inertia) * sp.Derivative(target(r, phi, t), (t, 2))
+        return lhs, in_vocab(self.d.motion.inertia) * sp.Derivative(target(r, phi, t), (t, 2))
 
     def separated(self, i: int) -> tuple[sp.Expr, sp.Expr]:
         Hu, Hv = sp.Function("Hu1"), sp.Function("Hv1")
         A = self.d.separated.A
         lhs = A[i][0](Hu(r, t)) + A[i][1](Hv(r, t))
         lhs = _replace_brackets(
-            _vocab(lhs), {Hu: (VF["u1"], lambda x: x), Hv: (VF["v1"], lambda x: x)}
+            in_vocab(lhs), {Hu: (VF["u1"], lambda x: x), Hv: (VF["v1"], lambda x: x)}
         )
         target = VF["u1"] if i == 0 else VF["v1"]
-        return lhs, _vocab(self.d.separated.inertia) * sp.Derivative(target(r, t), (t, 2))
+        return lhs, in_vocab(self.d.separated.inertia) * sp.Derivative(target(r, t), (t, 2))
 
     def scaling(self, which: str) -> tuple[sp.Expr, sp.Expr]:
         # motion.py: r0 = h r, t_dim = t0 t, u_r = h u, u_phi = h v
@@ -175,7 +175,7 @@ class _References:
         return fn(r, phi, t), dim(h * r, phi, t0 * t) / h
 
     def eps_definition(self) -> tuple[sp.Expr, sp.Expr]:
-        return eps, _vocab(self.d.motion.eps_definition)
+        return eps, in_vocab(self.d.motion.eps_definition)
 
     def separation(self, which: str) -> tuple[sp.Expr, sp.Expr]:
         n = self.d.separated.harmonic
@@ -191,13 +191,15 @@ class _References:
         free = sp.expand(B[0])
         fn = VF["u1"] if row == 0 else VF["v1"]
         if derivative:
-            return sp.Subs(sp.Derivative(fn(r, t), t), t, 0), _vocab(_nice(-free.coeff(S.p, 0) / c))
-        return fn(r, 0), _vocab(_nice(-free.coeff(S.p, 1) / c))
+            return sp.Subs(sp.Derivative(fn(r, t), t), t, 0), in_vocab(
+                nice_expr(-free.coeff(S.p, 0) / c)
+            )
+        return fn(r, 0), in_vocab(nice_expr(-free.coeff(S.p, 1) / c))
 
     def laplace_equation(self, row: int) -> tuple[sp.Expr, sp.Expr]:
         """(2.8) as B_i0 + (B_i1 + B_i2 d + B_i3 d^2) X + (B_i4 + B_i5 d) Y (the derived
         equation itself if that normalised form does not reproduce it)."""
-        B = {k: sp.factor(_vocab(v)) for k, v in self.d.laplace.B[row].items()}
+        B = {k: sp.factor(in_vocab(v)) for k, v in self.d.laplace.B[row].items()}
         own, other = (VF["U"](r), VF["V"](r)) if row == 0 else (VF["V"](r), VF["U"](r))
         lhs = (
             B[0]
@@ -207,13 +209,13 @@ class _References:
             + B[4] * other
             + B[5] * sp.Derivative(other, r)
         )
-        eq = _vocab(self.d.laplace.equations[row])
-        if not _is_zero(sp.expand(lhs.doit() - eq)):  # pragma: no cover - pipeline invariant
+        eq = in_vocab(self.d.laplace.equations[row])
+        if not is_zero_expr(sp.expand(lhs.doit() - eq)):  # pragma: no cover - pipeline invariant
             lhs = eq
         return lhs, sp.Integer(0)
 
     def laplace_coefficient(self, row: int, k: int) -> sp.Expr:
-        return _vocab(self.d.laplace.B[row][k])
+        return in_vocab(self.d.laplace.B[row][k])
 
     def series(self, which: str) -> tuple[sp.Expr, sp.Expr]:
         idx = 0 if which == "u" else 1
@@ -222,7 +224,7 @@ class _References:
         return (VF["U"] if idx == 0 else VF["V"])(r), total
 
     def hierarchy(self, order: int, row: int) -> tuple[sp.Expr, sp.Expr]:
-        return _vocab(self.d.hierarchy.equations[order][row]), sp.Integer(0)
+        return in_vocab(self.d.hierarchy.equations[order][row]), sp.Integer(0)
 
     def f_definition(self) -> tuple[sp.Expr, sp.Expr]:
         # laplace.py: H[w] = w - K*w transforms to (1 - K*) W = -f W
@@ -233,11 +235,11 @@ class _References:
 
     # ---- (2.12)-(2.13) -------------------------------------------------------------------
     def general(self) -> tuple[sp.Expr, sp.Expr]:
-        return tuple(_vocab(x) for x in self.d.general)  # type: ignore[return-value]
+        return tuple(in_vocab(x) for x in self.d.general)  # type: ignore[return-value]
 
     def initial_displacement(self) -> tuple[sp.Expr, sp.Expr]:
         sub = {S.c(0, k): S.pconst(k) for k in range(1, 5)}
-        return tuple(_vocab(x.subs(sub)) for x in self.d.general)  # type: ignore[return-value]
+        return tuple(in_vocab(x.subs(sub)) for x in self.d.general)  # type: ignore[return-value]
 
     def hierarchy_substituted(
         self, order: int, X: tuple[Any, Any], values: dict | None = None
@@ -253,7 +255,7 @@ class _References:
             g, i = self.general(), self.initial_displacement()
             sub = {U1(r): g[0], V1(r): g[1], VF["u2"](r): i[0], VF["v2"](r): i[1]}
             sub.update({U2(r): X[0], V2(r): X[1]})
-        eqs = [_vocab(e) for e in self.d.hierarchy.equations[order]]
+        eqs = [in_vocab(e) for e in self.d.hierarchy.equations[order]]
         if values:
             sub = {k: sp.sympify(v).xreplace(values) for k, v in sub.items()}
             eqs = [e.xreplace(values) for e in eqs]
@@ -263,18 +265,18 @@ class _References:
 # ============================================================================================
 # Checkers
 # ============================================================================================
-class _Context:
+class Context:
     def __init__(self, d: Any, items: Sequence[PrintedItem]):
         self.d = d
         self.refs = _references(d)
         self.items = {it.label: it for it in items}
 
 
-_REFS: dict[int, tuple[Any, _References]] = {}
+_REFS: dict[int, tuple[Any, ReferenceSet]] = {}
 
 
-def _references(d: Any) -> _References:
+def _references(d: Any) -> ReferenceSet:
     key = id(d)
     if key not in _REFS or _REFS[key][0] is not d:
-        _REFS[key] = (d, _References(d))
+        _REFS[key] = (d, ReferenceSet(d))
     return _REFS[key][1]

@@ -9,31 +9,31 @@ from pdlsym_derivation.paper import PrintedItem
 
 from pdlsym import published
 
-from .checks import _check_coefficient, _check_equation, _check_operator, _numeric_f, _numeric_kstar
-from .conditions import _check_boundary
+from .checks import check_coefficient, check_equation, check_operator, numeric_f, numeric_kstar
+from .conditions import check_boundary
 from .numbers import (
-    _INPUT_REASONS,
+    INPUT_REASONS,
     PAPER_CONSTANTS,
-    _check_difference,
-    _check_eps,
-    _check_input,
-    _check_relaxation_time,
-    _check_u0,
-    _check_u0_ratio,
-    _not_printed,
+    check_difference,
+    check_eps,
+    check_input,
+    check_relaxation_time,
+    check_u0,
+    check_u0_ratio,
+    not_printed,
 )
-from .rabotnov import _check_rabotnov
-from .references import _Context, _References
+from .rabotnov import check_rabotnov
+from .references import Context, ReferenceSet
 from .results import AuditResult
-from .solutions import _COEFF_INDEX, _check_coefficient_213, _check_solution
+from .solutions import COEFF_INDEX, check_coefficient_213, check_solution
 
-Checker = Callable[[_Context, PrintedItem], AuditResult]
+Checker = Callable[[Context, PrintedItem], AuditResult]
 
 
-def _eq(ref: Callable[[_References], tuple], **kw: Any) -> Checker:
-    def check(ctx: _Context, item: PrintedItem) -> AuditResult:
+def _eq(ref: Callable[[ReferenceSet], tuple], **kw: Any) -> Checker:
+    def check(ctx: Context, item: PrintedItem) -> AuditResult:
         numeric = kw.get("numeric")
-        return _check_equation(
+        return check_equation(
             ctx, item, ref(ctx.refs), numeric=(lambda: numeric(item)) if numeric else None
         )
 
@@ -58,7 +58,7 @@ def _build_registry() -> dict[str, Checker]:
         for i in range(2):
             for j in range(2):
                 reg[f"{label}{i + 1}{j + 1}"] = lambda ctx, item, fam=family, ii=i, jj=j: (
-                    _check_operator(ctx, item, fam, ii, jj)
+                    check_operator(ctx, item, fam, ii, jj)
                 )
     reg["2.4:u"] = _eq(lambda R: R.scaling("u"))
     reg["2.4:v"] = _eq(lambda R: R.scaling("v"))
@@ -76,62 +76,62 @@ def _build_registry() -> dict[str, Checker]:
     reg["2.8:eq2"] = _eq(lambda R: R.laplace_equation(1))
     for row in range(2):
         for k in range(6):
-            reg[f"2.8:B{row + 1}{k}"] = lambda ctx, item, rr=row, kk=k: _check_coefficient(
+            reg[f"2.8:B{row + 1}{k}"] = lambda ctx, item, rr=row, kk=k: check_coefficient(
                 ctx, item, ctx.refs.laplace_coefficient(rr, kk)
             )
-    reg["2.8:f"] = _eq(lambda R: R.f_definition(), numeric=_numeric_f)
-    reg["2.8:Kstar"] = _eq(lambda R: R.kstar_definition(), numeric=_numeric_kstar)
+    reg["2.8:f"] = _eq(lambda R: R.f_definition(), numeric=numeric_f)
+    reg["2.8:Kstar"] = _eq(lambda R: R.kstar_definition(), numeric=numeric_kstar)
     reg["2.9:u"] = _eq(lambda R: R.series("u"))
     reg["2.9:v"] = _eq(lambda R: R.series("v"))
     for order, lab in ((0, "2.10"), (1, "2.11")):
         for row in range(2):
             reg[f"{lab}:eq{row + 1}"] = _eq(lambda R, o=order, rw=row: R.hierarchy(o, rw))
-    reg["2.12:u01"] = lambda ctx, item: _check_solution(ctx, item, 0, 0)
-    reg["2.12:v01"] = lambda ctx, item: _check_solution(ctx, item, 0, 1)
-    reg["2.13:u02"] = lambda ctx, item: _check_solution(ctx, item, 1, 0)
-    reg["2.13:v02"] = lambda ctx, item: _check_solution(ctx, item, 1, 1)
+    reg["2.12:u01"] = lambda ctx, item: check_solution(ctx, item, 0, 0)
+    reg["2.12:v01"] = lambda ctx, item: check_solution(ctx, item, 0, 1)
+    reg["2.13:u02"] = lambda ctx, item: check_solution(ctx, item, 1, 0)
+    reg["2.13:v02"] = lambda ctx, item: check_solution(ctx, item, 1, 1)
     for comp, letter in ((0, "b"), (1, "f")):
-        for name, k in _COEFF_INDEX.items():
-            reg[f"2.13:{letter}{name}"] = lambda ctx, item, c=comp, kk=k: _check_coefficient_213(
+        for name, k in COEFF_INDEX.items():
+            reg[f"2.13:{letter}{name}"] = lambda ctx, item, c=comp, kk=k: check_coefficient_213(
                 ctx, item, c, kk
             )
     for k in range(1, 5):
-        reg[f"2.14:{k}"] = _check_boundary
-    reg["rabotnov"] = _check_rabotnov
-    reg["rabotnov:laplace"] = _not_printed
-    reg["eps"] = _check_eps
-    reg["u0:1N"] = lambda ctx, item: _check_u0(ctx, item, PAPER_CONSTANTS["load_1N"])
-    reg["u0:5N"] = lambda ctx, item: _check_u0(ctx, item, PAPER_CONSTANTS["load_5N"])
-    reg["u0:ratio_nu"] = _check_u0_ratio
-    reg["relax_hours"] = _check_relaxation_time
+        reg[f"2.14:{k}"] = check_boundary
+    reg["rabotnov"] = check_rabotnov
+    reg["rabotnov:laplace"] = not_printed
+    reg["eps"] = check_eps
+    reg["u0:1N"] = lambda ctx, item: check_u0(ctx, item, PAPER_CONSTANTS["load_1N"])
+    reg["u0:5N"] = lambda ctx, item: check_u0(ctx, item, PAPER_CONSTANTS["load_5N"])
+    reg["u0:ratio_nu"] = check_u0_ratio
+    reg["relax_hours"] = check_relaxation_time
     for nuv, label in published.FIG4_DIFF_LABELS.items():
-        reg[label] = lambda ctx, item, x=nuv: _check_difference(ctx, item, x)
-    for label in _INPUT_REASONS:
-        reg[label] = _check_input
+        reg[label] = lambda ctx, item, x=nuv: check_difference(ctx, item, x)
+    for label in INPUT_REASONS:
+        reg[label] = check_input
     return reg
 
 
-_REGISTRY = _build_registry()
+REGISTRY = _build_registry()
 
 #: every label the audit knows how to judge
-KNOWN_LABELS: frozenset[str] = frozenset(_REGISTRY)
+KNOWN_LABELS: frozenset[str] = frozenset(REGISTRY)
 
 #: kinds each label must have (a mismatch is an input error, not a verdict)
-_EXPECTED_KIND = {
+EXPECTED_KIND = {
     **{
         lab: "operator"
-        for lab in _REGISTRY
+        for lab in REGISTRY
         if lab[:5] in ("2.4:a", "2.6:A") or lab.startswith("2.11:C")
     },
     **{
         lab: "coefficient"
-        for lab in _REGISTRY
+        for lab in REGISTRY
         if lab.startswith("2.8:B") or lab[:6] in ("2.13:b", "2.13:f")
     },
     **{lab: "solution" for lab in ("2.12:u01", "2.12:v01", "2.13:u02", "2.13:v02")},
-    **{lab: "condition" for lab in _REGISTRY if lab.startswith(("2.14:", "2.7:"))},
+    **{lab: "condition" for lab in REGISTRY if lab.startswith(("2.14:", "2.7:"))},
     **{lab: "expression" for lab in ("rabotnov", "rabotnov:laplace")},
-    **{lab: "number" for lab in _INPUT_REASONS},
+    **{lab: "number" for lab in INPUT_REASONS},
     **{
         lab: "number"
         for lab in ("eps", "u0:1N", "u0:5N", "u0:ratio_nu", "relax_hours")

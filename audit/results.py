@@ -10,7 +10,7 @@ from pdlsym_derivation.paper import PrintedItem, parse_printed_expr
 
 from pdlsym.verdicts import VERDICTS
 
-from .vocab import _latex, to_vocab_source
+from .vocab import latex_of, to_vocab_source
 
 #: the verdict vocabulary, shared with the claims of the runtime (pdlsym.verdicts)
 STATUSES = VERDICTS
@@ -80,11 +80,11 @@ def _form_strings(form: Any) -> tuple[str, str]:
         lhs, rhs = form
         return (
             f"{to_vocab_source(lhs)} = {to_vocab_source(rhs)}",
-            f"{_latex(lhs)} = {_latex(rhs)}",
+            f"{latex_of(lhs)} = {latex_of(rhs)}",
         )
     if isinstance(form, float):
-        return f"{form:.6g}", _latex(sp.Float(form, 6))
-    return to_vocab_source(form), _latex(form)
+        return f"{form:.6g}", latex_of(sp.Float(form, 6))
+    return to_vocab_source(form), latex_of(form)
 
 
 def _lhs_latex(item: PrintedItem) -> str | None:
@@ -97,7 +97,7 @@ def _lhs_latex(item: PrintedItem) -> str | None:
     return None
 
 
-def _result(
+def make_result(
     item: PrintedItem,
     status: str,
     note: str,
@@ -122,5 +122,5 @@ def _result(
     )
 
 
-def _residual(item: PrintedItem) -> sp.Expr:
+def printed_residual(item: PrintedItem) -> sp.Expr:
     return item.lhs - item.rhs if item.lhs is not None else item.expr

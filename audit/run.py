@@ -9,10 +9,10 @@ from pdlsym_derivation.paper import PrintedItem, load_printed
 
 from pdlsym.verdicts import NOT_CHECKED
 
-from .numbers import _not_printed
-from .references import _Context
-from .registry import _EXPECTED_KIND, _REGISTRY
-from .results import STATUSES, AuditInputError, AuditResult, _result
+from .numbers import not_printed
+from .references import Context
+from .registry import EXPECTED_KIND, REGISTRY
+from .results import STATUSES, AuditInputError, AuditResult, make_result
 
 _MEMO: dict[Any, AuditResult] = {}
 
@@ -43,9 +43,9 @@ def validate_items(items: Sequence[PrintedItem]) -> None:
         if item.label in seen:
             raise AuditInputError(item.label, "duplicate label")
         seen.add(item.label)
-        if item.label not in _REGISTRY:
+        if item.label not in REGISTRY:
             raise AuditInputError(item.label, "unknown label: the audit has no check for it")
-        want = _EXPECTED_KIND.get(item.label)
+        want = EXPECTED_KIND.get(item.label)
         if want is not None and item.kind != want:
             raise AuditInputError(item.label, f"kind {item.kind!r} but the audit expects {want!r}")
         if want is None and item.kind not in ("equation",):
@@ -54,17 +54,17 @@ def validate_items(items: Sequence[PrintedItem]) -> None:
             )
 
 
-def _judge(ctx: _Context, item: PrintedItem) -> AuditResult:
+def _judge(ctx: Context, item: PrintedItem) -> AuditResult:
     if item.status_hint == "not-printed" or (
         item.kind != "number" and _residual_or_none(item) is None
     ):
         if item.label == "rabotnov:laplace":
-            return _not_printed(ctx, item)
-        return _result(item, NOT_CHECKED, "not printed in the paper: nothing to compare")
+            return not_printed(ctx, item)
+        return make_result(item, NOT_CHECKED, "not printed in the paper: nothing to compare")
     try:
-        return _REGISTRY[item.label](ctx, item)
+        return REGISTRY[item.label](ctx, item)
     except Exception as exc:  # noqa: BLE001 - an entry the comparison cannot handle
-        return _result(
+        return make_result(
             item, NOT_CHECKED, f"could not be compared: {type(exc).__name__}: {exc}"[:300]
         )
 
@@ -89,7 +89,7 @@ def run_audit(
         from pdlsym_derivation.spec import Spec
 
         derivation = derive(Spec())
-    ctx = _Context(derivation, items)
+    ctx = Context(derivation, items)
     out = []
     for item in items:
         key = _memo_key(derivation, item, ctx.items)

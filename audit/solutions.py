@@ -13,12 +13,12 @@ from pdlsym_derivation.paper import PrintedItem, parse_printed_expr
 
 from pdlsym.verdicts import MATCH, MISMATCH, NOT_CHECKED
 
-from .checks import _check_coefficient
-from .comparison import _is_zero, _nice
-from .numeric import _NUM_DPS, _rng, _sample_value
-from .references import _Context, _References
-from .results import AuditResult, _result
-from .vocab import VS, _short, _vocab, f_, nu, p, r
+from .checks import check_coefficient
+from .comparison import is_zero_expr, nice_expr
+from .numeric import NUM_DPS, sample_value, seeded_rng
+from .references import Context, ReferenceSet
+from .results import AuditResult, make_result
+from .vocab import VS, f_, in_vocab, nu, p, r, short_text
 
 _L = sp.Dummy("L")  # ln r while splitting
 
@@ -47,26 +47,26 @@ def _residual_zero(res: Sequence[sp.Expr]) -> bool:
         try:
             parts = _split_r(e)
         except ValueError:
-            if not _is_zero(e):
+            if not is_zero_expr(e):
                 return False
             continue
-        if not all(_is_zero(c) for c in parts.values()):
+        if not all(is_zero_expr(c) for c in parts.values()):
             return False
     return True
 
 
-def _numeric_solution_residual(refs: _References, order: int, X: tuple[Any, Any]) -> float:
+def _numeric_solution_residual(refs: ReferenceSet, order: int, X: tuple[Any, Any]) -> float:
     """Worst |residual| / (largest term) of the substitution at random points (30 digits)."""
     syms = set().union(*(sp.sympify(x).free_symbols for x in X))
     syms |= {nu, p, f_, *_C0, *(VS[f"p0{k}"] for k in range(1, 5))}
     syms = sorted(syms - {r}, key=lambda x: x.name)
     worst = 0.0
     for k in range(2):
-        rng = _rng(f"solution/{k}")
-        values = {x: _sample_value(x, rng) for x in syms}
+        rng = seeded_rng(f"solution/{k}")
+        values = {x: sample_value(x, rng) for x in syms}
         for e in refs.hierarchy_substituted(order, X, values):
             for rv in (sp.Rational(5, 7), sp.Rational(13, 8)):
-                terms = [sp.N(a.xreplace({r: rv}), _NUM_DPS) for a in sp.Add.make_args(e)]
+                terms = [sp.N(a.xreplace({r: rv}), NUM_DPS) for a in sp.Add.make_args(e)]
                 tot = abs(complex(sp.Add(*terms)))
                 scale = max([abs(complex(x)) for x in terms] + [1e-30])
                 worst = max(worst, tot / scale)
@@ -84,14 +84,14 @@ def _independent(X: tuple[sp.Expr, sp.Expr], consts: Sequence[sp.Symbol]) -> boo
 
 _C0 = tuple(VS[f"c0{k}"] for k in range(1, 5))
 _ANSATZ_TERMS = (r**4, r**2 * sp.log(r), sp.Integer(1), r**2)  # b/f 13, 23, 33, 43 of (2.13)
-_COEFF_INDEX = {"13": 0, "23": 1, "33": 2, "43": 3}
+COEFF_INDEX = {"13": 0, "23": 1, "33": 2, "43": 3}
 
 
 class _Space213:
     """Coefficient 8-tuples (b13, b23, b33, b43, f13, f23, f33, f43) of the printed ansatz
     (2.13) that solve the derived (2.11): particular solution + homogeneous part."""
 
-    def __init__(self, refs: _References):
+    def __init__(self, refs: ReferenceSet):
         self.refs = refs
         self.X = sp.symbols("x_b13 x_b23 x_b33 x_b43 x_f13 x_f23 x_f33 x_f43")
         self.pair = self.ansatz(self.X[:4], self.X[4:])
@@ -107,7 +107,7 @@ class _Space213:
         coeffs = refs.d.coefficients2()
         keys = [(4, 0), (2, 1), (0, 0), (2, 0)]
         self.derived_point = tuple(
-            _vocab(coeffs[comp].get(k, sp.Integer(0))) for comp in ("u", "v") for k in keys
+            in_vocab(coeffs[comp].get(k, sp.Integer(0))) for comp in ("u", "v") for k in keys
         )
 
     @staticmethod
@@ -145,8 +145,8 @@ class _Space213:
             for k, v in given.items():
                 deps = self.values[k].free_symbols & set(self.params)
                 a = sp.diff(self.values[k], pp)
-                if deps == {pp} and not _is_zero(a):
-                    pars[pp] = _nice((v - self.values[k].subs(pp, 0)) / a)
+                if deps == {pp} and not is_zero_expr(a):
+                    pars[pp] = nice_expr((v - self.values[k].subs(pp, 0)) / a)
                     break
         if set(pars) != set(params):  # coupled parameters: a general linear solve
             eqs = [sp.numer(sp.together(self.values[k] - v)) for k, v in given.items()]
@@ -158,7 +158,7 @@ class _Space213:
                 return None
             (vals,) = sol
             pars = {pp: v for pp, v in zip(params, vals, strict=True) if v != pp}
-        if not all(_is_zero(self.values[k].subs(pars) - v) for k, v in given.items()):
+        if not all(is_zero_expr(self.values[k].subs(pars) - v) for k, v in given.items()):
             return None
         return pars
 
@@ -177,10 +177,10 @@ class _Space213:
             if pars is None or set(pars) != set(params):
                 pars = self.solve_params({k: self.derived_point[k] for k in g})
             sub.update(pars or {})
-        return tuple(_nice(v.subs(sub)) for v in self.values)
+        return tuple(nice_expr(v.subs(sub)) for v in self.values)
 
 
-def _space(ctx: _Context) -> _Space213:
+def _space(ctx: Context) -> _Space213:
     return ctx.refs.cached("space213", lambda: _Space213(ctx.refs))
 
 
@@ -198,11 +198,11 @@ def _basis_coefficients(expr: sp.Expr) -> dict[int, sp.Expr] | None:
         for j, c in d.items():
             if (m, j) not in where:
                 return None
-            out[where[(m, j)]] = _nice(c)
+            out[where[(m, j)]] = nice_expr(c)
     return out
 
 
-def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> AuditResult:
+def check_solution(ctx: Context, item: PrintedItem, order: int, comp: int) -> AuditResult:
     """(2.12) / (2.13) by substitution into the derived (2.10) / (2.11).
 
     u and v are printed as separate entries but only the pair solves the system.  The printed
@@ -255,7 +255,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
             given = {4 * c + k: v for k, v in coeffs.items()}
             pars = space.solve_params(given)
             return pars is not None and all(
-                _is_zero(space.values[g].subs(pars) - v) for g, v in given.items()
+                is_zero_expr(space.values[g].subs(pars) - v) for g, v in given.items()
             )
 
         alone = alone_ok(mine_c, comp)
@@ -267,7 +267,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
         pt = space.point(given)
         # where the corrected coordinate equals the printed one, show the printed form
         pt = tuple(
-            given[k] if k in given and _is_zero(pt[k] - given[k]) else pt[k] for k in range(8)
+            given[k] if k in given and is_zero_expr(pt[k] - given[k]) else pt[k] for k in range(8)
         )
         form = _Space213.ansatz(pt[:4], pt[4:])[comp]
         what = "(2.11) with u01, v01 = (2.12) and u2, v2 = (2.12) with c0k -> p0k"
@@ -288,7 +288,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
     for X in checks:
         worst = _numeric_solution_residual(refs, order, X)
         if residual_zero(X) != (worst < 1e-18):
-            return _result(
+            return make_result(
                 item,
                 NOT_CHECKED,
                 f"symbolic and numeric substitution disagree ({worst:.1e})",
@@ -305,7 +305,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
             )
         if order == 0:
             note += "; the four basis functions are independent"
-        return _result(item, MATCH, note, form)
+        return make_result(item, MATCH, note, form)
 
     if order == 0:
         X = pair(mine, refs.general()[1 - comp], comp)
@@ -313,7 +313,8 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
         bad = [c for c in _C0 if not _residual_zero([sp.expand(e).coeff(c) for e in res])]
         if bad:
             note = f"not a solution of the derived {what} (with the derived partner): " + "; ".join(
-                f"the {c} term {_short(sp.factor(sp.expand(mine).coeff(c)), 40)} fails" for c in bad
+                f"the {c} term {short_text(sp.factor(sp.expand(mine).coeff(c)), 40)} fails"
+                for c in bad
             )
         elif not _independent(X, _C0):
             note = "the four basis functions are not independent (not the general solution)"
@@ -328,7 +329,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
             wrong = []
             for k, v in mine_c.items():
                 val = space.values[4 * comp + k]
-                if not (val.free_symbols & set(space.params)) and not _is_zero(val - v):
+                if not (val.free_symbols & set(space.params)) and not is_zero_expr(val - v):
                     wrong.append(f"{letter}{('13', '23', '33', '43')[k]}")
             if wrong:
                 note = (
@@ -339,7 +340,7 @@ def _check_solution(ctx: _Context, item: PrintedItem, order: int, comp: int) -> 
                 note = "u02 and v02 each fit a particular solution, but not the same one"
             else:
                 note = f"not a solution of the derived {what}"
-    return _result(item, MISMATCH, note, form)
+    return make_result(item, MISMATCH, note, form)
 
 
 def _formula_in(item: PrintedItem, other: PrintedItem) -> Callable[[Any], Any] | None:
@@ -365,11 +366,11 @@ def _coord(label: str) -> int | None:
     """Index of a (2.13) coefficient label in the 8-tuple (b13 .. b43, f13 .. f43)."""
     if not label.startswith("2.13:") or len(label) != 8 or label[5] not in "bf":
         return None
-    k = _COEFF_INDEX.get(label[6:])
+    k = COEFF_INDEX.get(label[6:])
     return None if k is None else 4 * (label[5] == "f") + k
 
 
-def _check_coefficient_213(ctx: _Context, item: PrintedItem, comp: int, k: int) -> AuditResult:
+def check_coefficient_213(ctx: Context, item: PrintedItem, comp: int, k: int) -> AuditResult:
     space = _space(ctx)
     j = 4 * comp + k
     letter = "b" if comp == 0 else "f"
@@ -378,7 +379,7 @@ def _check_coefficient_213(ctx: _Context, item: PrintedItem, comp: int, k: int) 
     group = space.group(j)
     if len(group) == 1:
         D = space.values[j]
-        res = _check_coefficient(ctx, item, D)
+        res = check_coefficient(ctx, item, D)
         note = "fixed on the solution space of the derived (2.11); " + res.note
         # diagnose a dependence on another printed coefficient (f23 is printed in terms of b23)
         if res.status == MISMATCH:
@@ -387,7 +388,7 @@ def _check_coefficient_213(ctx: _Context, item: PrintedItem, comp: int, k: int) 
                 if oj is None or oj == j:
                     continue
                 formula = _formula_in(item, oitem)
-                if formula is not None and _is_zero(formula(space.values[oj]) - D):
+                if formula is not None and is_zero_expr(formula(space.values[oj]) - D):
                     note = (
                         f"fixed on the solution space of the derived (2.11); printed in terms of "
                         f"{other_label[5:]}: with the derived {other_label[5:]} in its printed "
@@ -405,10 +406,10 @@ def _check_coefficient_213(ctx: _Context, item: PrintedItem, comp: int, k: int) 
     given = {j: P, **partner_items}
     pars = space.solve_params(given)
     consistent = pars is not None and all(
-        _is_zero(space.values[g].subs(pars) - v) for g, v in given.items()
+        is_zero_expr(space.values[g].subs(pars) - v) for g, v in given.items()
     )
     pt = space.point(given)
-    form = P if _is_zero(pt[j] - P) else pt[j]
+    form = P if is_zero_expr(pt[j] - P) else pt[j]
     partners = ", ".join(
         f"{'b' if g < 4 else 'f'}{('13', '23', '33', '43')[g % 4]}" for g in partner_items
     )
@@ -422,12 +423,12 @@ def _check_coefficient_213(ctx: _Context, item: PrintedItem, comp: int, k: int) 
                 else "any value fits"
             )
         )
-        if not _is_zero(space.derived_point[j] - P):
+        if not is_zero_expr(space.derived_point[j] - P):
             note += " (the derivation's orthogonality convention gives another value)"
-        return _result(item, MATCH, note, form)
+        return make_result(item, MATCH, note, form)
     alone = space.solve_params({j: P}) is not None
     note = (
         f"{name} with the printed {partners} is not a particular solution of the derived (2.11)"
         + ("; each alone is admissible (free along the homogeneous solution)" if alone else "")
     )
-    return _result(item, MISMATCH, note, form)
+    return make_result(item, MISMATCH, note, form)

@@ -26,7 +26,7 @@ _NAME_TO_VOCAB["t_dim"] = t  # the derivation's dimensional time is the printed 
 _NAME_TO_KEY = {sym.name: key for key, sym in VS.items()}
 
 
-def _vocab(expr: Any) -> Any:
+def in_vocab(expr: Any) -> Any:
     """Rename derivation symbols to the printed vocabulary (by name; t is real there)."""
     expr = sp.sympify(expr)
     rep = {x: _NAME_TO_VOCAB[x.name] for x in expr.free_symbols if x.name in _NAME_TO_VOCAB}
@@ -50,11 +50,11 @@ def to_vocab_source(expr: Any) -> str:
     return _VocabPrinter({"order": "none"}).doprint(expr)
 
 
-def _latex(expr: Any) -> str:
+def latex_of(expr: Any) -> str:
     return sp.latex(expr)
 
 
-def _short(expr: Any, width: int = 60) -> str:
+def short_text(expr: Any, width: int = 60) -> str:
     text = _compact(expr)
     return text if len(text) <= width else text[: width - 1] + "…"
 

@@ -355,9 +355,6 @@ class Prony(Kernel):
 
     _vector = staticmethod(_v.vector)
 
-    def _arrays(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        return np.asarray(self.moduli), np.asarray(self.times)
-
     def K_star(self, p: ArrayLike) -> Any:
         """:math:`K^*(p) = \\sum_i g_i/(1 + \\tau_i p)`, vectorised."""
         z = _as_complex(p)

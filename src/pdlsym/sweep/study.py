@@ -120,15 +120,6 @@ def model_for(base: Model, values: Mapping[str, float]) -> Model:
     return base.replace(**kw) if kw else base
 
 
-def point_load(study: Study, values: Mapping[str, float], h: float) -> Load:
-    """The load Model evaluation gets at one point (for tests and docs)."""
-    if study.load is None:
-        return Step(values["u0"]) if "u0" in values else Step(DEFAULT_U0_PER_H * h)
-    if "u0" in values:
-        return study.load.scaled(values["u0"] / study.amplitude)
-    return study.load
-
-
 def _fmt(values: Mapping[str, float]) -> str:
     return ", ".join(f"{k}={v!r}" for k, v in values.items())
 
