@@ -148,7 +148,8 @@ def time_factors(
     stress = kind == "stress"
     units = [(jmp, wts) for jmp, wts in ((True, jumps), (False, slopes)) if np.any(wts != 0.0)]
     # the (unit, order) pairs that have a regular part; T_1 = u0hat is u0(t) itself
-    exact_T1 = not stress and _is_u0hat(solution)
+    t1_is_u0hat = _is_u0hat(solution)
+    exact_T1 = not stress and t1_is_u0hat
     todo = [
         (u, o)
         for u, (jmp, _) in enumerate(units)
@@ -166,10 +167,13 @@ def time_factors(
             kk = ks[k0:k1]
             B = len(kk)
             f = -one_minus_K_star(kk, z / t0)  # (B, W, N): f = -1 + K*
-            TF = [solution.time_factors(z, f, *args) for args in unit_args]
+            # T_1 = u0hat was established on exact probes: order 1 needs no generated call
+            higher = {u for u, o in todo if o > 0 or not t1_is_u0hat}
+            TF = {u: solution.time_factors(z, f, *unit_args[u]) for u in higher}
             vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
             for i, (u, o) in enumerate(todo):
-                vals[i] = -f * TF[u][o] if stress else TF[u][o]
+                X = unit_args[u][0] if (o == 0 and t1_is_u0hat) else TF[u][o]
+                vals[i] = -f * X if stress else X
             inv = c.apply(vals)  # (pairs, B, S)
             rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
             for i, (u, o) in enumerate(todo):
