@@ -352,3 +352,9 @@ def test_the_batched_relaxation_time_is_the_claims_definition() -> None:
         assert got == pytest.approx(want, rel=1e-10)
     none = quantities.relaxation_time(bind("paper"), [Rabotnov(0.3, 550.0, 0.2)], Step(1.0), 1e6)
     assert np.isnan(none[0])  # relaxes only to 20 %: never below 10 %
+
+
+def test_no_positive_times_invert_to_nothing() -> None:
+    assert inversion.invert(lambda p: 1 / p, np.array([])).shape == (0,)
+    c = inversion.Contour(np.array([]))
+    assert c.apply(np.zeros((3, *c.nodes.shape))).shape == (3, 0)

@@ -258,6 +258,9 @@ class Contour:
                 " (values at Contour.nodes)"
             )
         lead = F.shape[:-2]
+        if self._ts.size == 0:  # no times: nothing to invert
+            empty = np.zeros((*lead, 0))
+            return (empty, empty.copy()) if want_abs else empty
         wt = (F * self._weights).reshape(-1, *self.nodes.shape)  # (B, W, N)
         B, T = wt.shape[0], self._ts.size
         out = np.empty((B, T))
