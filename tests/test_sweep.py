@@ -89,6 +89,8 @@ def direct(q: str, m: Model, ld, t, threshold: float = 0.1) -> np.ndarray:
             return (a - b) / a
     if q == "reaction_force":
         return m.reaction_force(t, ld)
+    if q == "root_displacement":
+        return m.root_displacement(t, ld)
     horizon = float(np.max(t))
     g0 = float(m.stress_time_factor(0.0, ld))
 

@@ -6,6 +6,7 @@ rederived with SymPy, generated as NumPy code, and evaluated in the time domain.
 >>> s = m.stress(m.b, 0.0, [0.0, 3600.0], Step(18.15e-6 * m.h))
 """
 
+from .forces import Force
 from .kernels import Elastic, Kernel, Prony, Rabotnov
 from .loads import History, Load, Ramp, Step, Superposition
 from .model import DEFAULT_B, DisplacementField, Model, StressField
@@ -14,6 +15,7 @@ __all__ = [
     "DEFAULT_B",
     "DisplacementField",
     "Elastic",
+    "Force",
     "History",
     "Kernel",
     "Load",

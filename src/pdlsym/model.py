@@ -11,6 +11,10 @@ from the module's ``time_factors`` inverted on contours (:mod:`pdlsym.timefactor
 states which part -- order 1 in full, the regular part between kinks for orders >= 2 -- is
 evaluated), combined by :mod:`pdlsym.quantities`.  Harmonic, orders, plane, boundary, stress
 components and angular factors come from the module's manifest.
+
+A load is a root displacement (:class:`pdlsym.loads.Load`, m) or an applied force per unit
+root height (:class:`pdlsym.forces.Force`, N/m; creep): then u0*(p) = F*(p)/(k_el (1 - K*(p)))
+and the same core evaluates everything (:mod:`pdlsym.forces`, :mod:`pdlsym.timefactors`).
 """
 
 from __future__ import annotations
@@ -26,8 +30,9 @@ from numpy.typing import ArrayLike
 
 from . import _validate as _v
 from . import published, quantities, timefactors
+from .forces import Force
 from .kernels import Kernel, Rabotnov
-from .loads import Load
+from .loads import Load, Step
 from .solution import Solution, bind, select
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
@@ -224,16 +229,22 @@ class Model:
     def _times(self, t: ArrayLike) -> np.ndarray:
         return _v.array("t", t, lower=0.0, unit=" s")
 
-    def _check_load(self, load: Load) -> None:
-        if not isinstance(load, Load):
-            raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History)")
+    def _check_load(self, load: Load | Force) -> None:
+        if not isinstance(load, Load | Force):
+            raise ValueError(
+                f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
+            )
+
+    def _core_options(self, load: Load | Force) -> dict[str, Any]:
+        """Options of the evaluation core for ``load``: k_el for a Force."""
+        return {"stiffness": self.stiffness} if isinstance(load, Force) else {}
 
     def _unit_fields(self, r: np.ndarray, orders: int):
         return self._solution.unit_fields(
             r / self.h, self.nu, self.b / self.h, self.b1 / self.h, orders
         )
 
-    def _factors(self, T: np.ndarray, load: Load, kind: str, **opts: Any) -> np.ndarray:
+    def _factors(self, T: np.ndarray, load: Load | Force, kind: str, **opts: Any) -> np.ndarray:
         """Time factors (orders, *T.shape), trailing orders that vanish identically dropped."""
         self._check_load(load)
         X = timefactors.time_factors(
@@ -245,6 +256,7 @@ class Model:
             h=self.h,
             kind=kind,
             orders=self.orders,
+            **self._core_options(load),
             **opts,
         )[:, 0]
         return timefactors.trim(X)
@@ -259,7 +271,7 @@ class Model:
 
     # ------------------------------------------------------------------ results
     def time_factors(
-        self, t: ArrayLike, load: Load, kind: str = "stress", **inversion_options: Any
+        self, t: ArrayLike, load: Load | Force, kind: str = "stress", **inversion_options: Any
     ) -> np.ndarray:
         """Dimensionless time factors G_k(t) (``kind="stress"``) or T_k(t) of every order.
 
@@ -276,15 +288,23 @@ class Model:
             h=self.h,
             kind=kind,
             orders=self.orders,
+            **self._core_options(load),
             **inversion_options,
         )[:, 0]
 
-    def stress_time_factor(self, t: ArrayLike, load: Load, **inversion_options: Any) -> np.ndarray:
+    def stress_time_factor(
+        self, t: ArrayLike, load: Load | Force, **inversion_options: Any
+    ) -> np.ndarray:
         """g(t) = h G_1(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0)."""
         return self.h * self.time_factors(t, load, "stress", **inversion_options)[0]
 
     def stress(
-        self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any
+        self,
+        r: ArrayLike,
+        phi: ArrayLike,
+        t: ArrayLike,
+        load: Load | Force,
+        **inversion_options: Any,
     ) -> StressField:
         """Stresses sigma_rr, sigma_phiphi, sigma_rphi, sigma_zz in Pa at (r [m], phi [rad], t [s]).
 
@@ -308,7 +328,12 @@ class Model:
         return StressField(**out)
 
     def displacement(
-        self, r: ArrayLike, phi: ArrayLike, t: ArrayLike, load: Load, **inversion_options: Any
+        self,
+        r: ArrayLike,
+        phi: ArrayLike,
+        t: ArrayLike,
+        load: Load | Force,
+        **inversion_options: Any,
     ) -> DisplacementField:
         """Displacements u_r, u_phi in m at (r [m], phi [rad], t [s]); arrays broadcast.
 
@@ -329,13 +354,16 @@ class Model:
             ur=np.broadcast_to(U, shape).copy(), uphi=np.broadcast_to(V, shape).copy()
         )
 
-    def reaction_force(self, t: ArrayLike, load: Load, **inversion_options: Any) -> np.ndarray:
+    def reaction_force(
+        self, t: ArrayLike, load: Load | Force, **inversion_options: Any
+    ) -> np.ndarray:
         """x-force per unit root height (N/m) that the ligament exerts on the root.
 
         F_x = int_0^{2 pi} (sigma_rr cos(phi) - sigma_rphi sin(phi)) b dphi = pi b (A_rr - A_rphi)
         for sigma_rr = A_rr cos(phi), sigma_rphi = A_rphi sin(phi) at r = b (first harmonic;
         :func:`pdlsym.quantities.reaction_force_factor`).  Negative for a root pushed in +x:
-        the ligament pulls it back.
+        the ligament pulls it back.  Under a :class:`~pdlsym.forces.Force` F(t) its order-0
+        part is -F(t) (equilibrium); orders >= 2 add the ligament's order-eps inertia.
         """
         T = self._times(t)
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
@@ -349,3 +377,44 @@ class Model:
         _, S = self._unit_fields(np.asarray(self.b), 1)
         F = quantities.reaction_force_factor(self._solution, self.b, S[0])
         return float(abs(self.E0 * F / self.h))
+
+    @property
+    def stiffness(self) -> float:
+        """k_el = -E0 F_1(b)/h in N/m^2: the instantaneous stiffness of force control,
+        k*(p) = k_el (1 - K*(p)) (:func:`pdlsym.quantities.elastic_stiffness`)."""
+        return float(
+            quantities.elastic_stiffness(self._solution, self.E0, self.nu, self.h, self.b, self.b1)
+        )
+
+    def root_displacement(
+        self, t: ArrayLike, load: Load | Force, **inversion_options: Any
+    ) -> np.ndarray:
+        """Root displacement u0(t) in m (+x) at t [s].
+
+        For a displacement load its value; for a :class:`~pdlsym.forces.Force` the creep
+        response u0 = L^-1[F*/(k_el (1 - K*))] (order-0 equilibrium of the massless root,
+        :mod:`pdlsym.forces`), inverted by the evaluation core.
+        """
+        self._check_load(load)
+        T = self._times(t)
+        if not isinstance(load, Force):
+            return np.asarray(load.value(T), dtype=float)
+        X = timefactors.time_factors(
+            self._solution,
+            self.kernel,
+            load,
+            T,
+            t0=self.t0,
+            h=self.h,
+            kind="displacement",
+            orders=1,
+            stiffness=self.stiffness,
+            **inversion_options,
+        )
+        return self.h * X[0, 0]
+
+    def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:
+        """Tooth mobility u0(t)/F in m/N under a total force F applied at t = 0 and held,
+        spread uniformly over the root height h (force per unit height F/h): the creep
+        compliance J(t)/(h k_el); t = 0 gives the instantaneous mobility 1/(h k_el R(0+))."""
+        return self.root_displacement(t, Force(Step(1.0 / self.h)), **inversion_options)

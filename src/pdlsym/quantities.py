@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import timefactors
+from .forces import Force, check_displacement
 from .kernels import Kernel
 from .loads import Load
 from .relaxation_time import FRACTION
@@ -29,6 +30,7 @@ __all__ = [
     "QUANTITIES",
     "Columns",
     "Quantity",
+    "elastic_stiffness",
     "eps",
     "evaluate",
     "field_sum",
@@ -75,6 +77,26 @@ def reaction_force_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArra
     return math.pi * b * (rr - rp)
 
 
+def elastic_stiffness(solution: Solution, E0, nu, h, b, b1):
+    """k_el = -E0 F_1(b) / h in N/m^2: the instantaneous force per unit root height per metre
+    of root displacement, from the order-0 field (:func:`reaction_force_factor`).
+
+    Positive: the ligament pulls a root pushed in +x back (its reaction force is -k_el u0 at
+    t = 0+).  The stiffness of force control, k*(p) = k_el (1 - K*(p)) (:mod:`pdlsym.forces`).
+    Broadcasts over parameter columns.  A model whose k_el is not positive cannot be
+    force-controlled: ValueError.
+    """
+    h = np.asarray(h, dtype=float)
+    _, S = solution.unit_fields(np.asarray(b) / h, nu, np.asarray(b) / h, np.asarray(b1) / h, 1)
+    k = -np.asarray(E0) * reaction_force_factor(solution, np.asarray(b), S[0]) / h
+    if not np.all(k > 0):
+        raise ValueError(
+            f"stiffness={k!r} N/m^2 is out of range: force control needs k_el > 0 "
+            f"(spec {solution.name!r})"
+        )
+    return k
+
+
 @dataclass(frozen=True)
 class Columns:
     """Parameter columns of n points (SI units), all 1-D of length n.
@@ -100,12 +122,20 @@ class Columns:
         return int(self.E0.size)
 
 
-def _factors(solution: Solution, cols: Columns, load: Load, t, orders: int, **opts: Any):
-    """G_k(t) per point, (orders, n, T), for the reference load scaled by the amplitudes."""
+def _factors(solution: Solution, cols: Columns, load: Load | Force, t, orders: int, **opts: Any):
+    """G_k(t) per point, (orders, n, T), for the reference load scaled by the amplitudes.
+
+    A Force is inverted once per kernel for unit k_el and divided by each point's h k_el
+    (u0*/h = F*/(h k_el (1 - K*)) is linear in 1/(h k_el))."""
+    if isinstance(load, Force):
+        opts["stiffness"] = 1.0
+        scale = cols.h * elastic_stiffness(solution, cols.E0, cols.nu, cols.h, cols.b, cols.b1)
+    else:
+        scale = cols.h
     G = timefactors.time_factors(
         solution, cols.kernels, load, t, t0=cols.t0, h=1.0, orders=orders, **opts
     )
-    return timefactors.trim(G)[:, cols.kernel_index] * (cols.amplitude / cols.h)[None, :, None]
+    return timefactors.trim(G)[:, cols.kernel_index] * (cols.amplitude / scale)[None, :, None]
 
 
 def _stress_rr(solution, cols, r, G, orders):
@@ -146,6 +176,12 @@ def _q_force(solution, cols, load, t, orders, **opts):
     return field_sum(cols.E0[:, None], cols.eps[:, None], F[:, :, None], G)
 
 
+def _q_root(solution, cols, load, t, orders, **opts):
+    # u0(t) = h T_1(t): the load itself, or the creep under a Force (order-0 equilibrium)
+    T1 = _factors(solution, cols, load, t, 1, kind="displacement", **opts)[0]
+    return cols.h[:, None] * T1
+
+
 def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **opts):
     horizon = float(np.max(t))
     rt = relaxation_time(solution, cols.kernels, load, horizon, threshold, t0=cols.t0, **opts)
@@ -174,6 +210,9 @@ QUANTITIES: dict[str, Quantity] = {
     "reaction_force": Quantity(
         "N/m", "x-force per unit root height exerted on the root", True, _q_force
     ),
+    "root_displacement": Quantity(
+        "m", "root displacement u0(t) (+x; the creep response under a Force)", True, _q_root
+    ),
     "relax_time": Quantity(
         "s",
         "first time |sigma_rr(b, 0, t)| <= threshold * |sigma_rr(b, 0, 0+)| (NaN: not within max(t))",
@@ -187,7 +226,7 @@ def evaluate(
     quantity: str,
     solution: Solution,
     cols: Columns,
-    load: Load,
+    load: Load | Force,
     t: ArrayLike,
     *,
     orders: int | None = None,
@@ -259,6 +298,7 @@ def relaxation_time(
     iteration on the inverted factor to ~1e-13 relative.  A dip between grid points that
     recovers before the next one is missed.
     """
+    check_displacement("load", load)  # under force control the order-0 stress does not relax
     ks = (kernels,) if isinstance(kernels, Kernel) else tuple(kernels)
     thr = float(threshold)
     if not 0.0 < thr < 1.0:

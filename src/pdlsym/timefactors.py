@@ -32,6 +32,21 @@ sums the pieces.
   ramps and histories G_2 = L[t0^2 u0''] is a sum of impulses, so the order-eps stress
   correction is exactly zero between kinks, while the order-eps displacement is not.
 
+Force control
+-------------
+For a :class:`pdlsym.forces.Force` (force per unit root height F(t), N/m) the root motion is
+u0*(p) = F*(p)/k*(p), k*(p) = k_el (1 - K*(p)) (:mod:`pdlsym.forces`): the same pieces, with
+the unit jump and slope of the *force* giving u0hat = 1/(p (1 - K*)) and 1/(p^2 (1 - K*)),
+u0(0+) = 1/R(0+) and 0, and weights J_i/(h k_el), S_i t0/(h k_el).  The generated T_k, G_k
+are evaluated with that u0hat -- one inversion, the one above.  Order 1 is then inverted for
+the displacement too (T_1 = u0(t) is the creep response, not known in advance), and
+G_1 = (1 - K*) u0hat = F*/(h k_el) is the applied force itself (the creep compliance
+convolved with the relaxation function is the identity).  Orders k >= 2 are the ligament's
+eps-corrections for that root motion, regular part for t > t_i as above; they are not zero
+for a step force (G_2 = L[t0^2 u0''] and the creep has curvature), and the root's own
+equilibrium is kept at order 0 (k* has no eps-term), so the reaction force is -F plus the
+order-eps inertia of the ligament.
+
 Everything is vectorised over kernels: ``kernels`` may hold many kernels (a parameter study),
 evaluated together on one set of contour nodes (:func:`pdlsym.kernels.one_minus_K_star`).
 """
@@ -46,6 +61,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
+from .forces import Force, check_displacement
 from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, shifted_pieces
 from .kernels import Kernel, one_minus_K_star, one_minus_K_star_rows
 from .loads import Load
@@ -81,13 +97,14 @@ def _check_method(method: str) -> None:
 def time_factors(
     solution: Solution,
     kernels: Kernel | Sequence[Kernel],
-    load: Load,
+    load: Load | Force,
     t: ArrayLike,
     *,
     t0: float,
     h: float,
     kind: str = "stress",
     orders: int | None = None,
+    stiffness: float | None = None,
     method: str = "hyperbola",
     N: int | None = None,
     window: float = DEFAULT_WINDOW,
@@ -101,8 +118,8 @@ def time_factors(
         The bound generated module (:func:`pdlsym.solution.bind`).
     kernels : Kernel or sequence of Kernel
         One or many kernels (K); all are evaluated on the same contour nodes.
-    load : Load
-        Root displacement u0(t) in m.
+    load : Load or Force
+        Root displacement u0(t) in m, or a :class:`~pdlsym.forces.Force` F(t) in N/m.
     t : array_like
         Times in s, ``>= 0``, any shape.
     t0, h : float
@@ -110,6 +127,9 @@ def time_factors(
     kind : {"stress", "displacement"}
     orders : int, optional
         Number of eps-terms (default: all of the module's).
+    stiffness : float, optional
+        k_el in N/m^2 (:func:`pdlsym.quantities.elastic_stiffness`), needed for a Force
+        (u0*/h = F*/(h k_el (1 - K*))); ignored for a displacement load.
     method, N, window, delta
         Contour options (see :func:`pdlsym.inversion.invert`); only the hyperbola.
 
@@ -122,8 +142,12 @@ def time_factors(
     if kind not in KINDS:
         raise ValueError(f"kind={kind!r} is invalid: need 'stress' or 'displacement'")
     _check_method(method)
-    if not isinstance(load, Load):
-        raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History)")
+    force = isinstance(load, Force)
+    if not force and not isinstance(load, Load):
+        raise ValueError(
+            f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
+        )
+    scale = h * _stiffness(stiffness) if force else h
     ks = _kernels(kernels)
     nk = solution.orders if orders is None else int(orders)
     if not 1 <= nk <= solution.orders:
@@ -136,37 +160,37 @@ def time_factors(
     K, n = len(ks), flat.size
     out = np.zeros((nk, K, n))
     jump0, idx, s, jumps, slopes = shifted_pieces(load, flat)
-    # dimensionless pieces: u0/h against tau = t/t0 (a slope in m/s becomes t0/h per unit tau)
-    jumps, slopes, jump0 = jumps / h, slopes * (t0 / h), jump0 / h
+    # dimensionless pieces: u0/h (or F/(h k_el)) against tau = t/t0 (a slope in m/s becomes
+    # t0/h per unit tau)
+    jumps, slopes, jump0 = jumps / scale, slopes * (t0 / scale), jump0 / scale
     initial = np.array([k.initial for k in ks])
-    if kind == "stress":
-        out[0] += initial[:, None] * jump0  # G_1(0+) = J R(0+) (initial-value theorem)
-    else:
-        out[0] += jump0
+    stress = kind == "stress"
+    # initial-value theorem: G_1(0+) = J R(0+), T_1(0+) = J; under force control
+    # u0(0+) = J / R(0+) and G_1(0+) = J
+    at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
+    out[0] += at0[:, None] * jump0
     if not idx.size:
         return out.reshape(nk, K, *T.shape)
-    stress = kind == "stress"
     units = [(jmp, wts) for jmp, wts in ((True, jumps), (False, slopes)) if np.any(wts != 0.0)]
     # the (unit, order) pairs that have a regular part; T_1 = u0hat is u0(t) itself
-    exact_T1 = not stress and _is_u0hat(solution)
+    exact_T1 = not stress and not force and _is_u0hat(solution)
     todo = [
         (u, o)
         for u, (jmp, _) in enumerate(units)
         for o in range(nk)
-        if not _no_regular_part(solution, jmp, stress)[o] and not (o == 0 and exact_T1)
+        if not _no_regular_part(solution, jmp, stress, force)[o] and not (o == 0 and exact_T1)
     ]
     if exact_T1:
         out[0] = np.broadcast_to(np.asarray(load.value(flat), dtype=float) / h, (K, n))
     if todo:
         c = Contour(s / t0, N=N, window=window, delta=delta)
         z = c.nodes
-        unit_args = [(1.0 / z, 1.0) if jmp else (1.0 / (z * z), 0.0) for jmp, _ in units]
         nb = -(-K // max(1, _BATCH_NODES // (len(todo) * z.size)))  # kernel batches
         for k0, k1 in itertools.pairwise(np.linspace(0, K, nb + 1).astype(int)):
             kk = ks[k0:k1]
             B = len(kk)
             f = -one_minus_K_star(kk, z / t0)  # (B, W, N): f = -1 + K*
-            TF = [solution.time_factors(z, f, *args) for args in unit_args]
+            TF = [solution.time_factors(z, f, *_unit(z, f, jmp, force, kk)) for jmp, _ in units]
             vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
             for i, (u, o) in enumerate(todo):
                 vals[i] = -f * TF[u][o] if stress else TF[u][o]
@@ -178,6 +202,28 @@ def time_factors(
                     B, n
                 )
     return out.reshape(nk, K, *T.shape)
+
+
+def _stiffness(stiffness: float | None) -> float:
+    if stiffness is None:
+        raise ValueError(
+            "stiffness=None is invalid for a Force load: need k_el > 0 in N/m^2 "
+            "(pdlsym.quantities.elastic_stiffness)"
+        )
+    k = _v.real("stiffness", stiffness)
+    if not k > 0.0:
+        raise ValueError(f"stiffness={k!r} is out of range: need 0 < stiffness < inf (N/m^2)")
+    return k
+
+
+def _unit(z, f, jump: bool, force: bool, kernels: Sequence[Kernel]):
+    """(u0hat, u0(0+)) of the unit jump (or slope) of the displacement, or of the force:
+    u0hat = F*/(1 - K*) = -F*/f, u0(0+) = F(0+)/R(0+) (:mod:`pdlsym.forces`)."""
+    Fhat = 1.0 / z if jump else 1.0 / (z * z)
+    if not force:
+        return Fhat, 1.0 if jump else 0.0
+    init = np.array([k.initial for k in kernels]).reshape(-1, *([1] * z.ndim))
+    return -Fhat / f, (1.0 / init if jump else 0.0)
 
 
 def trim(X: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -193,15 +239,20 @@ def trim(X: NDArray[np.float64]) -> NDArray[np.float64]:
 _BATCH_NODES = 1 << 19
 
 
-def _probe(solution: Solution, jump: bool, stress: bool) -> NDArray[np.float64]:
+def _probe(
+    solution: Solution, jump: bool, stress: bool, force: bool = False
+) -> NDArray[np.float64]:
     """The factors of the unit jump/slope at p = 2, 4, 8 and f = -1/2, -1/4: shape (6, orders).
 
     Powers of two make every product and sum of the generated rational expression exact.
+    For a force, u0hat = -F*/f and u0(0+) = 1 (R(0+) = 1 here: f is a free variable).
     """
     vals = []
     for p in (2.0, 4.0, 8.0):
         for f in (-0.5, -0.25):
             U0hat = 1.0 / p if jump else 1.0 / (p * p)
+            if force:
+                U0hat = -U0hat / f
             with np.errstate(all="ignore"):
                 tf = np.asarray(
                     solution.time_factors(
@@ -226,7 +277,9 @@ def _is_u0hat(solution: Solution) -> bool:
 
 
 @functools.lru_cache(maxsize=64)
-def _no_regular_part(solution: Solution, jump: bool, stress: bool) -> NDArray[np.bool_]:
+def _no_regular_part(
+    solution: Solution, jump: bool, stress: bool, force: bool = False
+) -> NDArray[np.bool_]:
     """Orders whose factor of the unit jump (or slope) has no regular part for t > 0.
 
     That is the case when the factor vanishes identically (T_2 of a step: -(1/p) p^2 + p) or is
@@ -236,7 +289,7 @@ def _no_regular_part(solution: Solution, jump: bool, stress: bool) -> NDArray[np
     values there, while on the contour nodes rounding would leave ~1e-16 |p| that the
     inversion turns into noise.
     """
-    v = _probe(solution, jump, stress)
+    v = _probe(solution, jump, stress, force)
     return np.all(v == v[0], axis=0) & np.all(np.isfinite(v), axis=0)
 
 
@@ -256,8 +309,9 @@ def at_own_times(
 
     For root finding over many kernels at once (each kernel iterates on its own time): the
     same contours as :func:`time_factors`, but kernel j is evaluated only at the nodes of
-    t[j]'s window -- K values, not K x K.
+    t[j]'s window -- K values, not K x K.  Displacement loads only (the relaxation time).
     """
+    check_displacement("load", load)
     ks = _kernels(kernels)
     tj = np.asarray(t, dtype=float).ravel()
     out = np.zeros(tj.size)

@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..forces import Force
 from ..loads import Load
 from ..model import Model
 from ..relaxation_time import FRACTION
@@ -66,7 +67,7 @@ def sweep(
     params: Mapping[str, Any],
     t: ArrayLike,
     *,
-    load: Load | None = None,
+    load: Load | Force | None = None,
     base: Model | None = None,
     samples: int | None = None,
     seed: int | None = None,
@@ -93,8 +94,10 @@ def sweep(
         number is a fixed value in both modes (a scalar coordinate).
     t : array_like
         Times in s (>= 0), 1-D.
-    load : Load, optional
-        Default ``Step(18.15e-6 * h)`` per point (see the module docstring for ``u0``).
+    load : Load or Force, optional
+        Default ``Step(18.15e-6 * h)`` per point (see the module docstring for ``u0``).  A
+        :class:`~pdlsym.forces.Force` (N/m) is applied at every point, each with its own
+        stiffness (creep); not with ``u0`` or ``relax_time``.
     base : Model, optional
         Values of the parameters not swept, and plane/boundary; default ``Model()``.
     samples, seed : int, optional

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from .. import inversion, published, quantities
+from ..forces import Force
 from ..kernels import Rabotnov
 from ..loads import Load, Step
 from ..model import Model
@@ -58,7 +59,7 @@ class Study:
     fixed: tuple[tuple[str, float], ...]
     t: np.ndarray
     base: Model
-    load: Load | None  # None: Step(DEFAULT_U0_PER_H * h) per point
+    load: Load | Force | None  # None: Step(DEFAULT_U0_PER_H * h) per point
     amplitude: float  # held value of ``load`` (u0 scaling), 1.0 for the default load
     threshold: float
     chunk_size: int
@@ -173,8 +174,21 @@ def build_study(quantity, params, t, load, base, samples, seed, chunk_size, thre
     base = Model() if base is None else base
     if not isinstance(base, Model):
         raise ValueError(f"base={base!r} is invalid: need a pdlsym.Model")
-    if load is not None and not isinstance(load, Load):
-        raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History)")
+    if load is not None and not isinstance(load, Load | Force):
+        raise ValueError(
+            f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
+        )
+    if isinstance(load, Force):
+        if "u0" in params:
+            raise ValueError(
+                f"parameter u0 (a root displacement, m) cannot scale load={load!r}, a Force "
+                "(N/m): sweep the force by passing scaled Force loads"
+            )
+        if quantity == "relax_time":
+            raise ValueError(
+                f"relax_time needs a displacement load, not load={load!r}: under a Force the "
+                "order-0 stress follows the force and does not relax"
+            )
     if not isinstance(params, Mapping):
         raise ValueError(f"params={params!r} is invalid: need a mapping name -> values")
     chunk_size = _positive_int("chunk_size", chunk_size)
@@ -325,7 +339,10 @@ def study_hash(study: Study) -> str:
     feed(_FORMAT, pdlsym.__version__, study.quantity, study.mode, study.names, study.fixed)
     feed(*study.axes)
     feed(study.values if study.values is not None else "-", study.ranges, study.seed)
-    feed(study.t, repr(study.base), study.load.pieces() if study.load else "default")
+    if isinstance(study.load, Force):
+        feed(study.t, repr(study.base), "force", study.load.pieces())
+    else:
+        feed(study.t, repr(study.base), study.load.pieces() if study.load else "default")
     feed(study.amplitude, study.threshold, study.chunk_size)
     feed(inversion.DEFAULT_N, inversion.DEFAULT_WINDOW, inversion.DEFAULT_DELTA)
     src = (
