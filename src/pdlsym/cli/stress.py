@@ -10,9 +10,10 @@ import sys
 import numpy as np
 
 from .. import published
+from ..forces import Force
 from ..loads import Ramp, Step
 from ..model import Model
-from .units import parse_angle, parse_list, parse_quantity
+from .units import parse_angle, parse_list, parse_quantity, unit_kind
 
 #: the paper's plot times (Fig. 2) and load (1 N), as command-line text
 PAPER_TIMES = ",".join(f"{t / 3600:g}h" for t in published.FIG_TIMES)
@@ -21,7 +22,9 @@ PAPER_LOAD = f"step:{published.U0_PER_H_1N:g}"
 HELP_LOAD = (
     "step:U0 or ramp:U0:T; a bare U0 is the paper's dimensionless displacement u0/h "
     f"({published.U0_PER_H_1N:g} for {published.LOAD_1N:g} N), with a length unit it is metres "
-    f"(e.g. step:{published.U0_PER_H_1N * published.ROOT_HEIGHT * 1e6:.3g}um); T with a time unit"
+    f"(e.g. step:{published.U0_PER_H_1N * published.ROOT_HEIGHT * 1e6:.3g}um); T with a time unit; "
+    "force:F or force:F:T applies a force (held, or ramped over T): F per unit root height "
+    "(N/m, N/mm) or in total (N, cN), spread uniformly over the root height h"
 )
 
 
@@ -74,14 +77,35 @@ def parse_load(text: str, h: float):
 
     def amplitude(s: str) -> float:
         s = s.strip()
+        if unit_kind(s) in ("force", "force per length"):
+            raise ValueError(
+                f"load amplitude={s!r} is a force where a root displacement is meant: "
+                f"write force:{s} (or a length, e.g. step:0.2um)"
+            )
         if s and s[-1].isalpha():  # has a unit: metres
             return parse_quantity(s, "length", name="load amplitude")
         return parse_quantity(s, "length", name="load amplitude") * h  # dimensionless u0/h
+
+    def force(s: str) -> float:
+        s = s.strip()
+        kind_ = unit_kind(s)
+        if kind_ == "force":  # a total force, spread uniformly over the root height
+            return parse_quantity(s, "force", name="force") / h
+        if kind_ == "force per length":
+            return parse_quantity(s, "force per length", name="force")
+        raise ValueError(
+            f"force={s!r} is invalid: need a force with a unit, per unit root height "
+            "(N/m, N/mm, kN/m, cN/mm, mN/mm) or in total (N, cN, mN), e.g. force:1N/mm"
+        )
 
     if kind == "step" and len(parts) == 2:
         return Step(amplitude(parts[1]))
     if kind == "ramp" and len(parts) == 3:
         return Ramp(amplitude(parts[1]), parse_quantity(parts[2], "time", name="ramp time"))
+    if kind == "force" and len(parts) == 2:
+        return Force(Step(force(parts[1])))
+    if kind == "force" and len(parts) == 3:
+        return Force(Ramp(force(parts[1]), parse_quantity(parts[2], "time", name="ramp time")))
     raise ValueError(f"load={text!r} is invalid: need {HELP_LOAD}")
 
 

@@ -1,4 +1,5 @@
-"""Parsing of quantities with units for the command line: ``2h``, ``680kPa``, ``0.229mm``."""
+"""Parsing of quantities with units for the command line: ``2h``, ``680kPa``, ``0.229mm``,
+``1N``, ``1N/mm``."""
 
 from __future__ import annotations
 
@@ -9,9 +10,18 @@ UNITS = {
     "time": {"s": 1.0, "min": 60.0, "h": 3600.0},
     "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
     "length": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
+    "force": {"N": 1.0, "cN": 1e-2, "mN": 1e-3},
+    # force per unit root height (a plane-strain slice)
+    "force per length": {"N/m": 1.0, "N/mm": 1e3, "kN/m": 1e3, "cN/mm": 10.0, "mN/mm": 1.0},
 }
-DEFAULT_UNIT = {"time": "s", "pressure": "Pa", "length": "m"}
-_NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z]*)\s*$")
+DEFAULT_UNIT = {
+    "time": "s",
+    "pressure": "Pa",
+    "length": "m",
+    "force": "N",
+    "force per length": "N/m",
+}
+_NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/]*)\s*$")
 
 
 def parse_quantity(text: str, kind: str, *, name: str) -> float:
@@ -30,6 +40,16 @@ def parse_quantity(text: str, kind: str, *, name: str) -> float:
     if not math.isfinite(x):
         raise ValueError(f"{name}={text!r} is invalid: need a finite number")
     return x
+
+
+def unit_kind(text: str) -> str | None:
+    """The kind of the unit written after the number in ``text`` (None: no or unknown unit)."""
+    m = _NUM.match(text)
+    unit = m.group(2) if m else ""
+    for kind, units in UNITS.items():
+        if unit in units:
+            return kind
+    return None
 
 
 def parse_list(text: str, kind: str, *, name: str) -> list[float]:
