@@ -1,10 +1,10 @@
 """Force-controlled loading: an applied force per unit root height F(t), N/m (creep tests).
 
 Orthodontic and in-vivo experiments apply a force (a spring, a weight) and watch the tooth
-creep (e.g. 50/100/300 cN held 5 h on beagle premolars, Jonsdottir et al., Eur J Orthod 28
-(2006) 547-554).  :class:`Force` wraps a :class:`pdlsym.loads.Load` -- a Step, Ramp, History or
-a sum of them -- whose values are read as a force per unit root height in N/m, pushing the root
-in +x.  The root is massless and in quasi-static equilibrium with the ligament: the order-0
+creep (e.g. 50/100/300 cN held 5 h on beagle premolars: S. H. Jonsdottir, E. B. W. Giesen,
+J. C. Maltha, Eur J Orthod 28 (2006)).  :class:`Force` wraps a :class:`pdlsym.loads.Load` --
+a Step, Ramp, History or a sum of them -- whose values are read as a force per unit root
+height in N/m, pushing the root in +x.  The root is massless and in quasi-static equilibrium with the ligament: the order-0
 reaction force of the ligament is -k_el (1 - K*(p)) u0*(p) (paper (2.9)-(2.13) with
 :func:`pdlsym.quantities.reaction_force_factor`), so in the Laplace domain
 
