@@ -238,6 +238,7 @@ def test_force_algebra():
         (lambda: sweep("relax_time", {"nu": [0.3]}, [1.0], load=Force(Step(1.0))), "load="),
         (lambda: sweep("srr_outer", {"u0": [1e-6]}, [1.0], load=Force(Step(1.0))), "u0"),
         (lambda: Model().root_displacement([1.0], 1e-6), "load="),
+        (lambda: Model(spec="harmonic2").root_displacement([1.0], Force(Step(1.0))), "spec="),
     ],
 )
 def test_bad_input_names_the_parameter(make, name):

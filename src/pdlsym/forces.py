@@ -21,6 +21,7 @@ fluid-like); with E_inf/E0 = r > 0 it tends to 1/r.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from numbers import Real
 from typing import Any
 
 from numpy.typing import ArrayLike
@@ -98,7 +99,7 @@ class Force:
                 f"load={other!r} is a displacement (m) and cannot be added to a Force (N/m): "
                 "a load is either force- or displacement-controlled"
             )
-        if isinstance(other, int | float) and not isinstance(other, bool) and other == 0:
+        if isinstance(other, Real) and not isinstance(other, bool) and other == 0:
             return self  # lets sum([...]) start from 0
         return NotImplemented
 

@@ -86,6 +86,11 @@ def elastic_stiffness(solution: Solution, E0, nu, h, b, b1):
     Broadcasts over parameter columns.  A model whose k_el is not positive cannot be
     force-controlled: ValueError.
     """
+    if solution.harmonic != 1:
+        raise ValueError(
+            f"spec={solution.name!r} has harmonic n = {solution.harmonic}, whose net force is "
+            "zero: force control (a Force load) needs the first harmonic, n = 1"
+        )
     h = np.asarray(h, dtype=float)
     _, S = solution.unit_fields(np.asarray(b) / h, nu, np.asarray(b) / h, np.asarray(b1) / h, 1)
     k = -np.asarray(E0) * reaction_force_factor(solution, np.asarray(b), S[0]) / h
