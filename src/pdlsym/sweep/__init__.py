@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..forces import Force
 from ..loads import Load
 from ..model import Model
 from ..relaxation_time import FRACTION
@@ -66,7 +67,7 @@ def sweep(
     params: Mapping[str, Any],
     t: ArrayLike,
     *,
-    load: Load | None = None,
+    load: Load | Force | None = None,
     base: Model | None = None,
     samples: int | None = None,
     seed: int | None = None,
@@ -84,7 +85,8 @@ def sweep(
     quantity : str
         ``"srr_inner_peak"`` (sigma_rr(b, 0, t), Pa), ``"srr_outer"`` (sigma_rr(b1, 0, t), Pa),
         ``"inner_outer_diff"`` ((sigma_rr(b) - sigma_rr(b1))/sigma_rr(b) at phi = 0, "1"),
-        ``"reaction_force"`` (N/m) or ``"relax_time"`` (s: first t <= max(t) with
+        ``"reaction_force"`` (N/m), ``"root_displacement"`` (u0(t), m: the creep under a
+        Force) or ``"relax_time"`` (s: first t <= max(t) with
         |sigma_rr(b, 0, t)| < threshold |sigma_rr(b, 0, 0)|, NaN if none; no t dimension).
     params : mapping
         Parameter name (see :data:`PARAMETERS`) -> values, SI units.  Grid (``samples=None``):
@@ -93,8 +95,10 @@ def sweep(
         number is a fixed value in both modes (a scalar coordinate).
     t : array_like
         Times in s (>= 0), 1-D.
-    load : Load, optional
-        Default ``Step(18.15e-6 * h)`` per point (see the module docstring for ``u0``).
+    load : Load or Force, optional
+        Default ``Step(18.15e-6 * h)`` per point (see the module docstring for ``u0``).  A
+        :class:`~pdlsym.forces.Force` (N/m) is applied at every point, each with its own
+        stiffness (creep); not with ``u0`` or ``relax_time``.
     base : Model, optional
         Values of the parameters not swept, and plane/boundary; default ``Model()``.
     samples, seed : int, optional
