@@ -1,0 +1,361 @@
+"""The whole tooth: a rigid root in a ligament of slices -- forces, moments, tipping, centre of
+resistance and mobility from the 2-D model.
+
+Each horizontal slice at depth z below the alveolar crest is the paper's plane-strain annulus
+b(z) <= r <= b1(z) (:class:`pdlsym.root.Root` says which width) around a rigid section that
+translates by the slice displacement.  The root moves rigidly in the x-z plane: a translation
+u(t) of the reference height z_ref plus a tipping theta(t) about a horizontal axis there, so
+
+    w(z, t) = u(t) + theta(t) (z - z_ref)                 (z: depth, positive toward the apex)
+
+(theta > 0 moves the apex toward +x relative to the crest; the vertical displacement theta x of
+a tipped section is not resisted by the horizontal slices -- the slice approximation).  The
+ligament force per unit height on slice z is the 2-D reaction f(z, t) of
+:func:`pdlsym.quantities.evaluate` ("reaction_force", all eps-orders of the bound spec) for the
+slice's own b, b1 and displacement history; all slices are evaluated at once as parameter
+columns.  The force and moment *applied* to the tooth to hold the motion are
+
+    F(t) = -int f dz,    M(t) = -int (z - z_ref) f dz       (N, N m; M about z_ref),
+
+work-conjugate to (u, theta), so the stiffness matrix K = [[K11, K12], [K12, K22]] with
+K11 = int k, K12 = int k (z - z_ref), K22 = int k (z - z_ref)^2 (k(z) the slice stiffness,
+N/m^2) is symmetric.  For one kernel every slice relaxes with the same R(t), so K(t) = K(0+)
+R(t)/R(0+) for a step, and the centre of resistance -- the height where a force translates the
+tooth without tipping, z_CR = int k z / int k -- does not depend on time (Burstone &
+Pryputniewicz 1980; the classical "third to two fifths of the root from the crest").
+
+The integrals over z are Gauss-Legendre sums on panels between the shape's breakpoints
+(``nodes`` per panel); :meth:`Tooth.quadrature_error` compares the rule with one of twice
+the nodes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _validate as _v
+from . import quantities
+from .creep import creep_response
+from .loads import Load, Step
+from .model import Model
+from .root import Root
+
+__all__ = ["Force", "Motion", "Tooth", "apex_sensitivity"]
+
+#: Gauss-Legendre nodes per panel (the paraboloid's stiffness converges to ~1e-13 with 48)
+DEFAULT_NODES = 48
+
+
+def _history(name: str, value: Any) -> Load | None:
+    if value is None or isinstance(value, Load):
+        return value
+    try:
+        return Step(float(value))
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name}={value!r} is invalid: need a number (held from t = 0) or a pdlsym load"
+        ) from None
+
+
+@dataclass(frozen=True)
+class Force:
+    """A horizontal force history on the tooth, for creep (:meth:`Tooth.motion`).
+
+    Parameters
+    ----------
+    history : Load or float
+        F(t) in N (a load's values read as newtons: ``Step(1.0)`` is 1 N held from t = 0; a
+        number is such a step).
+    at : float
+        Depth (m) of the line of action below the alveolar crest; negative: on the crown.
+    couple : Load or float, optional
+        An added couple C(t) in N m (same sign convention as :meth:`Tooth.moment`).
+    """
+
+    history: Any
+    at: float = 0.0
+    couple: Any = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "history", _history("history", self.history))
+        object.__setattr__(self, "couple", _history("couple", self.couple))
+        object.__setattr__(self, "at", _v.real("at", self.at))
+
+
+@dataclass(frozen=True)
+class Motion:
+    """Rigid motion at times ``t`` (s): translation ``u`` (m) of the reference depth ``z_ref``
+    (m below the crest) and tipping ``theta`` (rad)."""
+
+    t: NDArray[np.float64]
+    u: NDArray[np.float64]
+    theta: NDArray[np.float64]
+    z_ref: float
+
+    def displacement(self, z: ArrayLike) -> NDArray[np.float64]:
+        """Horizontal displacement (m) of the root section at depth z: shape (*z, *t)."""
+        zz = np.asarray(z, dtype=float)[..., None]
+        return self.u + self.theta * (zz - self.z_ref)
+
+    def centre_of_rotation(self) -> NDArray[np.float64]:
+        """Depth (m) where the displacement is zero, z_ref - u/theta (inf for translation)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return self.z_ref - self.u / self.theta
+
+
+class Tooth:
+    """A rigid root in a ligament of plane-strain slices (module docstring).
+
+    Parameters
+    ----------
+    model : Model
+        The 2-D model (material, kernel, spec, eps-orders); its b, b1 are replaced slice by
+        slice, its h stays the length scale of the dimensionless model.
+    root : Root
+        The shape, ligament width per slice and apex cut-off.
+    nodes : int
+        Gauss-Legendre nodes per panel, ``nodes >= 2``.
+    z_ref : float
+        Reference depth (m below the crest) of the translation u and of the moment;
+        0 <= z_ref <= root length.
+    """
+
+    def __init__(
+        self, model: Model, root: Root, *, nodes: int = DEFAULT_NODES, z_ref: float = 0.0
+    ) -> None:
+        if not isinstance(model, Model):
+            raise ValueError(f"model={model!r} is invalid: need a pdlsym.Model")
+        if not isinstance(root, Root):
+            raise ValueError(f"root={root!r} is invalid: need a pdlsym.Root")
+        if isinstance(nodes, bool) or not isinstance(nodes, int | np.integer) or nodes < 2:
+            raise ValueError(f"nodes={nodes!r} is out of range: need an integer >= 2")
+        zr = _v.real("z_ref", z_ref)
+        if not 0.0 <= zr <= root.length:
+            raise ValueError(
+                f"z_ref={zr!r} m is out of range: need 0 <= z_ref <= {root.length!r} m"
+            )
+        if model.harmonic != 1:
+            raise ValueError(
+                f"model has harmonic n = {model.harmonic}: a rigid root needs the first harmonic"
+            )
+        self.model, self.root, self.nodes, self.z_ref = model, root, int(nodes), zr
+        self.z, self.weights = self._rule(self.nodes)
+
+    # ------------------------------------------------------------------ quadrature
+    def _rule(self, n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        x, w = np.polynomial.legendre.leggauss(n)
+        pts = self.root.breakpoints()
+        zs, ws = [], []
+        for a, c in zip(pts[:-1], pts[1:], strict=True):
+            zs.append(0.5 * (c - a) * x + 0.5 * (c + a))
+            ws.append(0.5 * (c - a) * w)
+        return np.concatenate(zs), np.concatenate(ws)
+
+    def _columns(self, z: NDArray[np.float64], amplitude) -> quantities.Columns:
+        m = self.model
+        n = z.size
+        b = self.root.radius(z)
+        return quantities.Columns(
+            E0=np.full(n, m.E0),
+            nu=np.full(n, m.nu),
+            h=np.full(n, m.h),
+            b=b,
+            b1=b + self.root.width(z),
+            eps=np.full(n, m.eps),
+            kernels=(m.kernel,),
+            kernel_index=np.zeros(n, dtype=np.intp),
+            amplitude=np.broadcast_to(np.asarray(amplitude, dtype=float), (n,)).copy(),
+            t0=m.t0,
+        )
+
+    def _evaluate(self, quantity: str, z, t, load: Load, amplitude, **opts) -> NDArray[Any]:
+        cols = self._columns(z, amplitude)
+        return quantities.evaluate(
+            quantity, self.model.solution, cols, load, t, orders=self.model.orders, **opts
+        )
+
+    def slice_stiffness(self, z: ArrayLike | None = None) -> NDArray[np.float64]:
+        """k(z) = |f| per unit slice displacement at t = 0+ (N/m^2), at depths z (default: the
+        quadrature nodes).  Through the core: the reaction force of a unit step."""
+        zz = self.z if z is None else np.atleast_1d(np.asarray(z, dtype=float))
+        f = self._evaluate("reaction_force", zz, [0.0], Step(1.0), 1.0)[:, 0]
+        return -f
+
+    def _reaction(self, t, translation: Load | None, tipping: Load | None, z, **opts):
+        """f(z, t) (N/m) on the slices at depths z for the rigid motion: shape (n, T)."""
+        T = _v.times(t).ravel()
+        out = np.zeros((z.size, T.size))
+        for load, amp in ((translation, 1.0), (tipping, z - self.z_ref)):
+            if load is None:
+                continue
+            if not isinstance(load, Load):
+                raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, ...)")
+            out += self._evaluate("reaction_force", z, T, load, amp, **opts)
+        return out
+
+    # ------------------------------------------------------------------ prescribed motion
+    def force(
+        self, t: ArrayLike, load: Load | None, tipping: Load | None = None, **opts: Any
+    ) -> NDArray[np.float64]:
+        """Force (N) applied to the tooth for the translation ``load`` (m, of z_ref) and the
+        tipping ``tipping`` (a load whose values are radians), shape of t."""
+        shape = np.shape(t)
+        f = self._reaction(t, load, tipping, self.z, **opts)
+        return (-(self.weights @ f)).reshape(shape)
+
+    def moment(
+        self, t: ArrayLike, load: Load | None, tipping: Load | None = None, **opts: Any
+    ) -> NDArray[np.float64]:
+        """Moment (N m) about z_ref applied to the tooth for the motion (see :meth:`force`)."""
+        shape = np.shape(t)
+        f = self._reaction(t, load, tipping, self.z, **opts)
+        return (-((self.weights * (self.z - self.z_ref)) @ f)).reshape(shape)
+
+    def stiffness(self, t: ArrayLike = 0.0, **opts: Any) -> NDArray[np.float64]:
+        """2x2 stiffness [[K11, K12], [K12, K22]] (N/m, N, N m) for a step motion, at times t:
+        shape (*t.shape, 2, 2).  [F, M] = K [u, theta]."""
+        shape = np.shape(t)
+        k = -self._reaction(t, Step(1.0), None, self.z, **opts)  # (n, T)
+        lev = self.z - self.z_ref
+        K11 = self.weights @ k
+        K12 = (self.weights * lev) @ k
+        K22 = (self.weights * lev * lev) @ k
+        K = np.stack([np.stack([K11, K12], -1), np.stack([K12, K22], -1)], -2)
+        return K.reshape(*shape, 2, 2)
+
+    def centre_of_resistance(self) -> float:
+        """Depth of the centre of resistance below the alveolar crest (m), int k z / int k."""
+        K = self.stiffness(0.0)
+        return float(self.z_ref + K[0, 1] / K[0, 0])
+
+    def moment_to_force_ratio(self, at: float = 0.0) -> float:
+        """M/F (m) for bodily movement with the force at depth ``at`` (negative: on the crown):
+        the couple per unit force that cancels the tipping, z_CR - at."""
+        return self.centre_of_resistance() - _v.real("at", at)
+
+    def mobility(self, at: float = 0.0, t: ArrayLike | None = None) -> Any:
+        """Displacement (m/N) of the point at depth ``at`` per newton applied there (no couple).
+
+        At t = 0+ (``t=None``) the elastic value [1, a - z_ref] K^-1 [1, a - z_ref]^T; with
+        ``t`` it creeps for a force held from t = 0.  At the centre of resistance it is 1/K11
+        (pure translation).  Multiply by 1e6 for um/N.
+        """
+        a = _v.real("at", at)
+        v = np.array([1.0, a - self.z_ref])
+        m0 = float(v @ np.linalg.solve(self.stiffness(0.0), v))
+        if t is None:
+            return m0
+        k = self.model.kernel
+        return m0 * k.initial * creep_response(k, Step(1.0), t)
+
+    # ------------------------------------------------------------------ prescribed force
+    def elastic_stiffness(self) -> NDArray[np.float64]:
+        """K of the instantaneous modulus E0 (no relaxation): K(0+) / R(0+)."""
+        return self.stiffness(0.0) / self.model.kernel.initial
+
+    def generalized_force(self, t: ArrayLike, force: Force) -> NDArray[np.float64]:
+        """[F(t), M(t)] (N, N m about z_ref) of ``force``: shape (2, *t.shape)."""
+        if not isinstance(force, Force):
+            raise ValueError(f"force={force!r} is invalid: need a pdlsym.Force")
+        T = _v.times(t)
+        F = np.asarray(force.history.value(T), dtype=float)
+        M = F * (force.at - self.z_ref)
+        if force.couple is not None:
+            M = M + np.asarray(force.couple.value(T), dtype=float)
+        return np.stack([F, M])
+
+    def motion(self, t: ArrayLike, force: Force, **opts: Any) -> Motion:
+        """The creeping rigid motion under ``force`` (quasi-static, order 1 of (2.9)):
+        [u, theta] = K_E0^-1 L^-1[[F*, M*] / (1 - K*)] (:mod:`pdlsym.creep`)."""
+        if not isinstance(force, Force):
+            raise ValueError(f"force={force!r} is invalid: need a pdlsym.Force")
+        T = _v.times(t)
+        k = self.model.kernel
+        cF = creep_response(k, force.history, T, **opts)
+        cM = cF * (force.at - self.z_ref)
+        if force.couple is not None:
+            cM = cM + creep_response(k, force.couple, T, **opts)
+        q = np.linalg.solve(self.elastic_stiffness(), np.stack([cF.ravel(), cM.ravel()]))
+        return Motion(T, q[0].reshape(T.shape), q[1].reshape(T.shape), self.z_ref)
+
+    # ------------------------------------------------------------------ fields
+    def surface_stress(
+        self,
+        z: ArrayLike,
+        phi: ArrayLike,
+        t: ArrayLike,
+        load: Load | None = None,
+        tipping: Load | None = None,
+        *,
+        force: Force | None = None,
+        side: str = "root",
+        **opts: Any,
+    ) -> NDArray[np.float64]:
+        """sigma_rr (Pa) on the root surface (``side="root"``, r = b(z)) or on the alveolar
+        wall (``"bone"``, r = b1(z)): shape (len(z), len(phi), len(t)).
+
+        For a prescribed motion (``load``, ``tipping``) through the core with the kernel's
+        relaxation.  For a prescribed ``force``, the order-1 stress is the elastic stress of
+        the displacement K_E0^-1 [F(t), M(t)]: int R d(J * F) = F, so under a held force the
+        stresses do not relax while the root creeps.
+        """
+        if side not in ("root", "bone"):
+            raise ValueError(f"side={side!r} is invalid: need 'root' or 'bone'")
+        q = "srr_inner_peak" if side == "root" else "srr_outer"
+        zz = np.atleast_1d(np.asarray(z, dtype=float))
+        self.root.radius(zz)  # validates z
+        P = np.atleast_1d(_v.array("phi", phi))
+        T = np.atleast_1d(_v.times(t))
+        ang = self.model.solution.angular_factor("rr", P)
+        if force is not None:
+            if load is not None or tipping is not None:
+                raise ValueError("force= and load/tipping are exclusive: prescribe one of them")
+            s1 = self._evaluate(q, zz, [0.0], Step(1.0), 1.0, **opts)[:, 0]
+            s1 = s1 / self.model.kernel.initial  # per metre, instantaneous modulus
+            qv = np.linalg.solve(self.elastic_stiffness(), self.generalized_force(T, force))
+            s = s1[:, None] * (qv[0][None, :] + qv[1][None, :] * (zz - self.z_ref)[:, None])
+        else:
+            s = np.zeros((zz.size, T.size))
+            for ld, amp in ((load, 1.0), (tipping, zz - self.z_ref)):
+                if ld is not None:
+                    s += self._evaluate(q, zz, T, ld, amp, **opts)
+        return s[:, None, :] * ang[None, :, None]
+
+    # ------------------------------------------------------------------ accuracy
+    def quadrature_error(self) -> float:
+        """max_ij |K_ij(n) - K_ij(2n)| / max |K_ij(2n)| of the elastic stiffness: the error of
+        the rule in use, estimated against a rule with twice the nodes per panel."""
+        fine = Tooth(self.model, self.root, nodes=2 * self.nodes, z_ref=self.z_ref)
+        K, Kf = self.stiffness(0.0), fine.stiffness(0.0)
+        return float(np.max(np.abs(K - Kf)) / np.max(np.abs(Kf)))
+
+    def __repr__(self) -> str:
+        return (
+            f"Tooth({self.root!r}, boundary={self.model.boundary!r}, nodes={self.nodes}, "
+            f"z_ref={self.z_ref!r})"
+        )
+
+
+def apex_sensitivity(
+    model: Model, root: Root, cutoffs: ArrayLike, u0: float, **tooth_options: Any
+) -> list[dict[str, float]]:
+    """Force at t = 0+ for a translation u0 (m), CR depth and crest mobility for each apex
+    cut-off (m): one dict per cut-off (keys ``cutoff_m``, ``force_N``, ``cr_m``,
+    ``mobility_um_per_N``)."""
+    rows = []
+    for c in np.atleast_1d(np.asarray(cutoffs, dtype=float)):
+        tooth = Tooth(model, root.replace(apex_cutoff=float(c)), **tooth_options)
+        rows.append(
+            {
+                "cutoff_m": float(c),
+                "force_N": float(tooth.force(0.0, Step(u0))),
+                "cr_m": tooth.centre_of_resistance(),
+                "mobility_um_per_N": 1e6 * tooth.mobility(0.0),
+            }
+        )
+    return rows
+
