@@ -9,11 +9,14 @@ rederived with SymPy, generated as NumPy code, and evaluated in the time domain.
 from .kernels import Elastic, Kernel, Prony, Rabotnov
 from .loads import History, Load, Ramp, Step, Superposition
 from .model import DEFAULT_B, DisplacementField, Model, StressField
+from .root import Root
+from .tooth import Force, Tooth
 
 __all__ = [
     "DEFAULT_B",
     "DisplacementField",
     "Elastic",
+    "Force",
     "History",
     "Kernel",
     "Load",
@@ -21,8 +24,10 @@ __all__ = [
     "Prony",
     "Rabotnov",
     "Ramp",
+    "Root",
     "Step",
     "StressField",
     "Superposition",
+    "Tooth",
 ]
 __version__ = "0.1.0"

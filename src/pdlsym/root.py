@@ -132,7 +132,9 @@ class Root:
         apex_cutoff: float | None = None,
     ) -> Root:
         """Truncated cone b(z) = R + (a - R) z/L (a = ``apex_radius``, 0: a pointed cone)."""
-        return cls("cone", height, thickness, crest_radius, apex_radius, thickness_along, apex_cutoff)
+        return cls(
+            "cone", height, thickness, crest_radius, apex_radius, thickness_along, apex_cutoff
+        )
 
     @classmethod
     def cylinder(

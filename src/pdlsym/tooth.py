@@ -358,4 +358,3 @@ def apex_sensitivity(
             }
         )
     return rows
-
