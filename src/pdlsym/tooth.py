@@ -95,6 +95,8 @@ class Motion:
     u: NDArray[np.float64]
     theta: NDArray[np.float64]
     z_ref: float
+    #: root length (m): tipping below 1e-12 u / length is rounding, not tipping
+    length: float = 1.0
 
     def displacement(self, z: ArrayLike) -> NDArray[np.float64]:
         """Horizontal displacement (m) of the root section at depth z: shape (*z, *t)."""
@@ -102,9 +104,11 @@ class Motion:
         return self.u + self.theta * (zz - self.z_ref)
 
     def centre_of_rotation(self) -> NDArray[np.float64]:
-        """Depth (m) where the displacement is zero, z_ref - u/theta (inf for translation)."""
+        """Depth (m) where the displacement is zero, z_ref - u/theta; +inf for a translation
+        (|theta| length <= 1e-12 |u|: a tipping of the size of the rounding)."""
+        translating = np.abs(self.theta) * self.length <= 1e-12 * np.abs(self.u)
         with np.errstate(divide="ignore", invalid="ignore"):
-            return self.z_ref - self.u / self.theta
+            return np.where(translating, np.inf, self.z_ref - self.u / self.theta)
 
 
 class Tooth:
@@ -280,7 +284,7 @@ class Tooth:
         if force.couple is not None:
             cM = cM + creep_response(k, force.couple, T, **opts)
         q = np.linalg.solve(self.elastic_stiffness(), np.stack([cF.ravel(), cM.ravel()]))
-        return Motion(T, q[0].reshape(T.shape), q[1].reshape(T.shape), self.z_ref)
+        return Motion(T, q[0].reshape(T.shape), q[1].reshape(T.shape), self.z_ref, self.root.length)
 
     # ------------------------------------------------------------------ fields
     def surface_stress(

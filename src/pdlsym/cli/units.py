@@ -9,8 +9,10 @@ UNITS = {
     "time": {"s": 1.0, "min": 60.0, "h": 3600.0},
     "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
     "length": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
+    "force": {"N": 1.0, "mN": 1e-3, "cN": 1e-2},
+    "moment": {"Nm": 1.0, "Nmm": 1e-3},
 }
-DEFAULT_UNIT = {"time": "s", "pressure": "Pa", "length": "m"}
+DEFAULT_UNIT = {"time": "s", "pressure": "Pa", "length": "m", "force": "N", "moment": "Nm"}
 _NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z]*)\s*$")
 
 

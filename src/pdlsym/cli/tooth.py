@@ -1,0 +1,203 @@
+"""``pdlsym tooth``: the whole tooth under a crown force -- displacement, tipping, centre of
+resistance and mobility from the stack of plane-strain slices (:mod:`pdlsym.tooth`).
+
+Example::
+
+    pdlsym tooth --root paraboloid --force 1N --t 0.25h,1h,2h,5h
+    pdlsym tooth --root my_root.csv --force 0.5N --at=-6mm --format json
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .. import published
+from ..root import SHAPES, THICKNESS_ALONG, Root
+from ..tooth import DEFAULT_NODES, Force, Tooth
+from .stress import PAPER_TIMES, build_model
+from .units import parse_list, parse_quantity
+
+_SHAPES = tuple(s for s in SHAPES if s != "table")
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "tooth", help="whole tooth under a crown force: displacement, tipping, centre of resistance"
+    )
+    p.add_argument(
+        "--root",
+        default="paraboloid",
+        help=f"{', '.join(_SHAPES)}, or a CSV file with columns z_m,b_m (depth below the crest, "
+        "radius) (default: the paper's paraboloid)",
+    )
+    p.add_argument(
+        "--crest-radius",
+        default=f"{published.CREST_RADIUS * 1e3:g}mm",
+        help="root radius at the alveolar crest (cylinder: the radius)",
+    )
+    p.add_argument("--height", default=f"{published.ROOT_HEIGHT * 1e3:g}mm", help="root length")
+    p.add_argument("--apex-radius", default="0mm", help="cone: radius at the apex")
+    p.add_argument(
+        "--thickness", default=f"{published.THICKNESS * 1e3:g}mm", help="ligament thickness"
+    )
+    p.add_argument(
+        "--thickness-along",
+        default="normal",
+        choices=THICKNESS_ALONG,
+        help="the thickness is measured along the normal to the root surface (default; "
+        "converted to the horizontal width of each slice) or horizontally",
+    )
+    p.add_argument(
+        "--apex-cutoff",
+        default=None,
+        help="excluded length at the apex (default: where the surface is steeper than 45 "
+        "degrees or the radius smaller than the thickness)",
+    )
+    p.add_argument("--force", default="1N", help="force held from t = 0 (default 1N)")
+    p.add_argument(
+        "--at",
+        default="crest",
+        help="line of action: 'crest', 'cr' (centre of resistance: bodily movement) or a depth "
+        "below the crest, negative on the crown (write --at=-6mm)",
+    )
+    p.add_argument("--couple", default="0Nm", help="added couple, e.g. 5Nmm (default 0)")
+    p.add_argument("--t", default=PAPER_TIMES, help=f"times (default: {PAPER_TIMES})")
+    p.add_argument("--nu", default=None, help=f"Poisson's ratio (default {published.NU:g})")
+    p.add_argument(
+        "--E0", default=None, help=f"instantaneous modulus (default {published.E0 / 1e3:g}kPa)"
+    )
+    p.add_argument("--spec", default=None, help="model: built-in spec, module (.py) or .toml")
+    p.add_argument(
+        "--boundary", default=None, choices=("rigid", "as-printed"), help="default: rigid"
+    )
+    p.add_argument(
+        "--nodes", type=int, default=DEFAULT_NODES, help="Gauss-Legendre nodes per panel"
+    )
+    p.add_argument("--format", default="table", choices=("table", "csv", "json"))
+    p.set_defaults(func=run, b=None)
+
+
+def build_root(args) -> Root:
+    length = lambda s, n: parse_quantity(s, "length", name=n)  # noqa: E731
+    opts = {
+        "thickness_along": args.thickness_along,
+        "apex_cutoff": None
+        if args.apex_cutoff is None
+        else length(args.apex_cutoff, "apex-cutoff"),
+    }
+    thick = length(args.thickness, "thickness")
+    R, L = length(args.crest_radius, "crest-radius"), length(args.height, "height")
+    if args.root == "paraboloid":
+        return Root.paraboloid(R, L, thick, **opts)
+    if args.root == "cone":
+        return Root.cone(R, L, thick, apex_radius=length(args.apex_radius, "apex-radius"), **opts)
+    if args.root == "cylinder":
+        return Root.cylinder(R, L, thick, **opts)
+    path = Path(args.root)
+    if path.suffix.lower() == ".csv":
+        if not path.is_file():
+            raise ValueError(f"root={args.root!r} is not a file: need a CSV with z_m,b_m")
+        return Root.from_csv(path, thick, **opts)
+    raise ValueError(f"root={args.root!r} is invalid: need one of {', '.join(_SHAPES)} or a .csv")
+
+
+def summary(tooth: Tooth, at: float) -> dict[str, float]:
+    """Time-independent numbers of the tooth (SI units)."""
+    zc = tooth.centre_of_resistance()
+    return {
+        "root_length_m": tooth.root.length,
+        "apex_cutoff_m": float(tooth.root.apex_cutoff),
+        "cr_depth_m": zc,
+        "cr_fraction_of_root": zc / tooth.root.length,
+        "force_depth_m": at,
+        "mobility_at_force_um_per_N": 1e6 * tooth.mobility(at),
+        "translation_mobility_um_per_N": 1e6 / float(tooth.stiffness(0.0)[0, 0]),
+        "bodily_moment_to_force_m": tooth.moment_to_force_ratio(at),
+        "quadrature_error": tooth.quadrature_error(),
+    }
+
+
+def run(args) -> int:
+    model = build_model(args)
+    root = build_root(args)
+    tooth = Tooth(model, root, nodes=args.nodes)
+    times = parse_list(args.t, "time", name="t")
+    F = parse_quantity(args.force, "force", name="force")
+    C = parse_quantity(args.couple, "moment", name="couple")
+    where = args.at.strip().lower()
+    at = (
+        0.0
+        if where == "crest"
+        else tooth.centre_of_resistance()
+        if where == "cr"
+        else parse_quantity(args.at, "length", name="at")
+    )
+    mo = tooth.motion(times, Force(F, at=at, couple=C or None))
+    info = summary(tooth, at)
+    rows = [
+        {
+            "t_s": float(mo.t[i]),
+            "force_N": F,
+            "u_crest_m": float(mo.u[i]),
+            "u_at_force_m": float(mo.displacement(at)[i]),
+            "u_apex_m": float(mo.displacement(root.length)[i]),
+            "theta_rad": float(mo.theta[i]),
+            # a translation has no centre of rotation: null in JSON, empty in CSV
+            "rotation_centre_depth_m": _finite(mo.centre_of_rotation()[i]),
+            "cr_depth_m": info["cr_depth_m"],
+        }
+        for i in range(mo.t.size)
+    ]
+    if args.format == "json":
+        json.dump({"summary": info, "rows": rows}, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    elif args.format == "csv":
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: "" if v is None else repr(v) for k, v in row.items()})
+        sys.stdout.write(buf.getvalue())
+    else:
+        sys.stdout.write(_table(tooth, info, rows))
+    return 0
+
+
+def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, float]]) -> str:
+    r = tooth.root
+    out = [
+        f"root: {r.shape}, length {r.length * 1e3:g} mm, ligament {r.thickness * 1e3:g} mm "
+        f"({r.thickness_along}), apex cut-off {info['apex_cutoff_m'] * 1e3:.3g} mm; "
+        f"boundary {tooth.model.boundary}; quadrature error {info['quadrature_error']:.1e}",
+        f"centre of resistance: {info['cr_depth_m'] * 1e3:.3f} mm below the crest "
+        f"({info['cr_fraction_of_root']:.3f} of the root length)",
+        f"force {rows[0]['force_N']:g} N at depth {info['force_depth_m'] * 1e3:g} mm: mobility "
+        f"{info['mobility_at_force_um_per_N']:.4g} um/N at t = 0+ (translation: "
+        f"{info['translation_mobility_um_per_N']:.4g} um/N); bodily movement needs "
+        f"M/F = {info['bodily_moment_to_force_m'] * 1e3:.3f} mm",
+        "",
+        f"{'t (h)':>8} {'u crest (um)':>13} {'u force (um)':>13} {'u apex (um)':>12} "
+        f"{'tip (mrad)':>11} {'rot. centre (mm)':>17}",
+    ]
+    for row in rows:
+        out.append(
+            f"{row['t_s'] / 3600:8.4g} {row['u_crest_m'] * 1e6:13.5g} "
+            f"{row['u_at_force_m'] * 1e6:13.5g} {row['u_apex_m'] * 1e6:12.5g} "
+            f"{row['theta_rad'] * 1e3:11.5g} {_mm(row['rotation_centre_depth_m']):>17}"
+        )
+    return "\n".join(out) + "\n"
+
+
+def _finite(x) -> float | None:
+    x = float(x)
+    return x if np.isfinite(x) else None
+
+
+def _mm(x: float | None) -> str:
+    return "none" if x is None else f"{x * 1e3:.5g}"
