@@ -134,8 +134,8 @@ def test_bad_choice_is_one_line_exit_2(capsys):
 def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     rc = main(["reproduce", "--out", str(tmp_path), "--no-audit"])
     err = capsys.readouterr().err
-    assert rc == 0 and "[6/6]" in err
-    for stem in ("fig2", "fig3", "fig4"):
+    assert rc == 0 and "[7/7]" in err
+    for stem in ("fig2", "fig3", "fig4", "tooth"):
         for ext in ("png", "svg", "csv"):
             assert (tmp_path / f"{stem}.{ext}").stat().st_size > 1000
     assert not list(tmp_path.glob(".*"))  # no temp files left

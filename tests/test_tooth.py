@@ -245,3 +245,16 @@ def test_surface_stress_of_a_cylinder_is_the_slice_stress() -> None:
 def test_bad_input_names_the_parameter(make, fragment) -> None:
     with pytest.raises(ValueError, match=fragment.replace("[", r"\[").replace("]", r"\]")):
         make()
+
+
+def test_report_section_states_the_whole_root_numbers() -> None:
+    from pdlsym.report.tooth import section
+    from pdlsym.verdicts import rounds_to_printed, verdict
+
+    models = {"rigid": Model(), "as-printed": Model(boundary="as-printed")}
+    md = section(models)
+    for mode, m in models.items():
+        F = float(Tooth(m, Root.paraboloid()).force(0.0, Step(U0)))
+        u1 = published.U0_PER_H_1N / F
+        v = verdict(rounds_to_printed(u1, published.U0_PER_H_1N))
+        assert f"| {mode} | {F:.4f} | {u1:.4g} — **{v}** |" in md

@@ -75,6 +75,7 @@ def report(
     audit_summary: str,
     elapsed: float,
     audit_results: list | None = None,
+    tooth: str = "",
 ) -> str:
     m = models["rigid"]
     keys = list(models)
@@ -119,6 +120,7 @@ def report(
         "",
         "![Fig. 4](fig4.png)",
         "",
+        *([tooth] if tooth else []),
         "## Audit of the printed derivation",
         "",
         audit_summary,
@@ -154,16 +156,17 @@ def _audit(out: Path) -> tuple[str, list | None]:
 
 
 def reproduce(out: Path, audit: bool = True) -> Path:
-    """Figures 2-4 (PNG, SVG, CSV), audit.md and report.md in ``out``; progress on stderr.
+    """Figures 2-4 and the whole tooth (PNG, SVG, CSV), audit.md and report.md in ``out``; progress on stderr.
 
     Returns the path of report.md.
     """
     from . import figures  # matplotlib: imported only when figures are drawn
+    from . import tooth as whole_tooth
 
     t0 = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    n = 6
+    n = 7
     _progress(1, n, "model variants and the paper's claims", t0)
     models = variants()
     claims = evaluate_claims(models["rigid"])
@@ -173,11 +176,15 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     figures.figure3(models, out)
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
-    _progress(5, n, "audit of the printed equations" + (" (skipped)" if not audit else ""), t0)
+    _progress(5, n, "whole tooth (stack of slices)", t0)
+    tooth_md = whole_tooth.section(models)
+    whole_tooth.figure(models["rigid"], out)
+    _progress(6, n, "audit of the printed equations" + (" (skipped)" if not audit else ""), t0)
     summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
-    _progress(6, n, "report", t0)
+    _progress(7, n, "report", t0)
     _write_text(
-        out / "report.md", report(models, claims, summary, time.perf_counter() - t0, results)
+        out / "report.md",
+        report(models, claims, summary, time.perf_counter() - t0, results, tooth_md),
     )
     print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return out / "report.md"
