@@ -96,10 +96,12 @@ def test_cylinder_tipping_moments_by_integration() -> None:
 # ------------------------------------------------------------------ paraboloid, quadrature
 
 
-@pytest.mark.parametrize("along", ["normal", "horizontal"])
-def test_paraboloid_stack_against_scipy_quadrature_of_the_closed_form(along) -> None:
+@pytest.mark.parametrize("along,cutoff", [("normal", None), ("horizontal", None), ("normal", 1e-6)])
+def test_paraboloid_stack_against_scipy_quadrature_of_the_closed_form(along, cutoff) -> None:
+    """scipy's adaptive Gauss-Kronrod (QUADPACK) on the closed-form K(z); at a cut-off of
+    1 um the integrand is nearly singular (b ~ sqrt(L - z)), which the graded panels absorb."""
     m = Model()
-    root = Root.paraboloid(thickness_along=along)
+    root = Root.paraboloid(thickness_along=along, apex_cutoff=cutoff)
     tooth = Tooth(m, root)
 
     def k(z):

@@ -220,8 +220,18 @@ class Root:
         return self.length - float(self.apex_cutoff or 0.0)
 
     def breakpoints(self) -> NDArray[np.float64]:
-        """Depths where b(z) is not smooth inside [0, end] (the table's points), with 0 and end."""
-        inner = [z for z in self.z_table[1:-1] if z < self.end] if self.shape == "table" else []
+        """Panel ends for the quadrature over [0, end]: the table's points (where b(z) has
+        kinks) or, on a paraboloid, points graded toward the apex (distance from the apex
+        L/4, L/16, ... down to twice the cut-off), where b ~ sqrt(L - z) is singular."""
+        if self.shape == "table":
+            inner = [z for z in self.z_table[1:-1] if z < self.end]
+        elif self.shape == "paraboloid":
+            s, inner = self.length / 4.0, []
+            while s > 2.0 * float(self.apex_cutoff or 0.0):
+                inner.append(self.length - s)
+                s /= 4.0
+        else:
+            inner = []
         return np.array([0.0, *inner, self.end])
 
     def radius(self, z: ArrayLike) -> NDArray[np.float64]:

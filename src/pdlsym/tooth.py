@@ -25,7 +25,8 @@ tooth without tipping, z_CR = int k z / int k -- does not depend on time (Bursto
 Pryputniewicz 1980; the classical "third to two fifths of the root from the crest").
 
 The integrals over z are Gauss-Legendre sums on panels between the shape's breakpoints
-(``nodes`` per panel); :meth:`Tooth.quadrature_error` compares the rule with one of twice
+(``nodes`` per panel; :meth:`pdlsym.root.Root.breakpoints`: a table's points, or panels graded
+toward a paraboloid's apex); :meth:`Tooth.quadrature_error` compares the rule with one of twice
 the nodes.
 """
 
@@ -46,8 +47,9 @@ from .root import Root
 
 __all__ = ["Force", "Motion", "Tooth", "apex_sensitivity"]
 
-#: Gauss-Legendre nodes per panel (the paraboloid's stiffness converges to ~1e-13 with 48)
-DEFAULT_NODES = 48
+#: Gauss-Legendre nodes per panel (measured: the paper's paraboloid, graded panels, has
+#: quadrature_error ~4e-15 with 16 nodes per panel and ~3e-16 with 32)
+DEFAULT_NODES = 32
 
 
 def _history(name: str, value: Any) -> Load | None:
@@ -349,7 +351,7 @@ def apex_sensitivity(
 ) -> list[dict[str, float]]:
     """Force at t = 0+ for a translation u0 (m), CR depth and crest mobility for each apex
     cut-off (m): one dict per cut-off (keys ``cutoff_m``, ``force_N``, ``cr_m``,
-    ``mobility_um_per_N``)."""
+    ``mobility_um_per_N``, ``quadrature_error``)."""
     rows = []
     for c in np.atleast_1d(np.asarray(cutoffs, dtype=float)):
         tooth = Tooth(model, root.replace(apex_cutoff=float(c)), **tooth_options)
@@ -359,6 +361,7 @@ def apex_sensitivity(
                 "force_N": float(tooth.force(0.0, Step(u0))),
                 "cr_m": tooth.centre_of_resistance(),
                 "mobility_um_per_N": 1e6 * tooth.mobility(0.0),
+                "quadrature_error": tooth.quadrature_error(),
             }
         )
     return rows

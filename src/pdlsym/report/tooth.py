@@ -43,6 +43,7 @@ class ToothNumbers:
     mf_crest: float  # m
     sensitivity: list[dict[str, float]]
     horizontal_force: float  # N, thickness taken horizontally
+    nodes: int  # quadrature nodes over the root
 
 
 def numbers(model: Model, mode: str, root: Root | None = None) -> ToothNumbers:
@@ -69,6 +70,7 @@ def numbers(model: Model, mode: str, root: Root | None = None) -> ToothNumbers:
         mf_crest=tooth.moment_to_force_ratio(0.0),
         sensitivity=apex_sensitivity(model, root, cuts, u0),
         horizontal_force=float(horiz.force(0.0, Step(u0))),
+        nodes=int(tooth.z.size),
     )
 
 
@@ -86,8 +88,9 @@ def section(models: dict[str, Model]) -> str:
         "δ √(1 + b′²) in each horizontal slice. Each slice is the 2-D plane-strain model with its "
         "own b, b1; the root moves rigidly (translation plus tipping about a horizontal axis); "
         f"the last {root.apex_cutoff * 1e3:.3f} mm at the apex, where the surface is steeper than "
-        "45°, are excluded. Quadrature: Gauss–Legendre, 48 nodes; the error column compares with "
-        "96 nodes. Force = the force applied to hold a bodily translation u0 = (u0/h)·h at t = 0+.",
+        "45°, are excluded. Quadrature: Gauss–Legendre on panels graded toward the apex, "
+        f"{rows[0].nodes} nodes in all; the error column compares with twice as many. Force = "
+        "the force applied to hold a bodily translation u0 = (u0/h)·h at t = 0+.",
         "",
         "| boundary | force for u0/h = "
         f"{published.U0_PER_H_1N:g} (N) | u0/h for {published.LOAD_1N:g} N | u0/h for "
@@ -121,15 +124,16 @@ def section(models: dict[str, Model]) -> str:
         "",
         "Apex cut-off (excluded length at the apex) and the thickness convention, rigid:",
         "",
-        "| apex cut-off (mm) | force (N) | change | CR / L | mobility at crest (µm/N) |",
-        "|---|---|---|---|---|",
+        "| apex cut-off (mm) | force (N) | change | CR / L | mobility at crest (µm/N) | "
+        "quadrature error |",
+        "|---|---|---|---|---|---|",
     ]
     base = rig.force_1N_u0
     for s in rig.sensitivity:
         lines.append(
             f"| {s['cutoff_m'] * 1e3:.3g} | {s['force_N']:.5f} | "
             f"{(s['force_N'] / base - 1) * 100:+.2f} % | {s['cr_m'] / root.length:.4f} | "
-            f"{s['mobility_um_per_N']:.4f} |"
+            f"{s['mobility_um_per_N']:.4f} | {s['quadrature_error']:.1e} |"
         )
     lines += [
         "",
