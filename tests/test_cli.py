@@ -135,7 +135,7 @@ def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     rc = main(["reproduce", "--out", str(tmp_path), "--no-audit"])
     err = capsys.readouterr().err
     assert rc == 0 and "[7/7]" in err
-    for stem in ("fig2", "fig3", "fig4", "fig_creep"):
+    for stem in ("fig2", "fig3", "fig4", "fig_creep", "tooth"):
         for ext in ("png", "svg", "csv"):
             assert (tmp_path / f"{stem}.{ext}").stat().st_size > 1000
     assert not list(tmp_path.glob(".*"))  # no temp files left

@@ -10,9 +10,12 @@ from .forces import Force
 from .kernels import Elastic, Kernel, Prony, Rabotnov
 from .loads import History, Load, Ramp, Step, Superposition
 from .model import DEFAULT_B, DisplacementField, Model, StressField
+from .root import Root
+from .tooth import CrownForce, Tooth
 
 __all__ = [
     "DEFAULT_B",
+    "CrownForce",
     "DisplacementField",
     "Elastic",
     "Force",
@@ -23,8 +26,10 @@ __all__ = [
     "Prony",
     "Rabotnov",
     "Ramp",
+    "Root",
     "Step",
     "StressField",
     "Superposition",
+    "Tooth",
 ]
 __version__ = "0.1.0"

@@ -13,6 +13,7 @@ UNITS = {
     "force": {"N": 1.0, "cN": 1e-2, "mN": 1e-3},
     # force per unit root height (a plane-strain slice)
     "force per length": {"N/m": 1.0, "N/mm": 1e3, "kN/m": 1e3, "cN/mm": 10.0, "mN/mm": 1.0},
+    "moment": {"Nm": 1.0, "Nmm": 1e-3},
 }
 DEFAULT_UNIT = {
     "time": "s",
@@ -20,6 +21,7 @@ DEFAULT_UNIT = {
     "length": "m",
     "force": "N",
     "force per length": "N/m",
+    "moment": "Nm",
 }
 _NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/]*)\s*$")
 

@@ -77,6 +77,7 @@ def report(
     elapsed: float,
     audit_results: list | None = None,
     creep_section: str = "",
+    tooth: str = "",
 ) -> str:
     m = models["rigid"]
     keys = list(models)
@@ -122,6 +123,7 @@ def report(
         "![Fig. 4](fig4.png)",
         "",
         creep_section,
+        *([tooth] if tooth else []),
         "## Audit of the printed derivation",
         "",
         audit_summary,
@@ -157,12 +159,13 @@ def _audit(out: Path) -> tuple[str, list | None]:
 
 
 def reproduce(out: Path, audit: bool = True) -> Path:
-    """Figures 2-4 and the creep figure (PNG, SVG, CSV), audit.md and report.md in ``out``;
-    progress on stderr.
+    """Figures 2-4, the creep figure and the whole tooth (PNG, SVG, CSV), audit.md and report.md
+    in ``out``; progress on stderr.
 
     Returns the path of report.md.
     """
     from . import creep, figures  # matplotlib: imported only when figures are drawn
+    from . import tooth as whole_tooth
 
     t0 = time.perf_counter()
     out = Path(out)
@@ -177,15 +180,17 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     figures.figure3(models, out)
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
-    _progress(5, n, "creep under a held force", t0)
+    _progress(5, n, "creep under a held force; whole tooth (stack of slices)", t0)
     _, numbers = creep.figure_creep(models["rigid"], out)
     creep_md = creep.section(models["rigid"], numbers)
+    tooth_md = whole_tooth.section(models)
+    whole_tooth.figure(models["rigid"], out)
     _progress(6, n, "audit of the printed equations" + (" (skipped)" if not audit else ""), t0)
     summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
     _progress(7, n, "report", t0)
     _write_text(
         out / "report.md",
-        report(models, claims, summary, time.perf_counter() - t0, results, creep_md),
+        report(models, claims, summary, time.perf_counter() - t0, results, creep_md, tooth_md),
     )
     print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return out / "report.md"
