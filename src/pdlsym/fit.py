@@ -1,0 +1,895 @@
+"""Identify a relaxation kernel from a measured curve, with standard errors and intervals.
+
+``fit_kernel(t, y, kind=..., kernel=...)`` fits the parameters of a Rabotnov kernel (paper,
+(2.1): K*(p) = kappa/(1 + (tau p)^gamma), kappa = 1 - relaxed_ratio) or of a Prony series to
+
+* ``"relaxation"`` -- the material's relaxation function, y = E0 R(t) (``kernel.relaxation``;
+  E0 is fitted when y is in Pa, y = R(t) with R(0+) = 1 when y is dimensionless);
+* ``"creep"`` -- the material's creep compliance, y = J(t) = c(t)/E0 with
+  c = L^-1[1/(p (1 - K*(p)))] inverted on the hyperbola contour of :mod:`pdlsym.inversion`
+  (y = c(t) when dimensionless, E0 J);
+* ``"force-relaxation"`` -- the force a root displaced by a prescribed u0(t) needs, through the
+  ligament model: y = -F_x(t) of :meth:`pdlsym.Model.reaction_force` (N/m per unit root height,
+  or N = per unit height x h, the convention of the report's 1 N load), evaluated by the core
+  (:func:`pdlsym.timefactors.time_factors`, all kernels of a Jacobian or a start grid in one
+  call), so the geometry (b, b1, nu, h) is part of the fit and E0 is a fitted parameter.
+
+The fit is :func:`scipy.optimize.least_squares` (trust-region reflective, box bounds) from the
+best few points of a log grid of starting values, with an optional robust loss.  Standard
+errors and correlations come from the Jacobian at the optimum (cov = s^2 (J^T J)^-1,
+s^2 = SSR/(n - p)); intervals are Wald (in log tau and log E0, so they stay positive),
+profile likelihood (SSR_prof/SSR_min = 1 + F(1, n-p)/(n-p), exact for a linear model) or a
+residual bootstrap.  Identifiability problems (strong correlations, a relaxed plateau the
+data do not reach, a parameter on its bound, a singular Jacobian) are warned about
+(:class:`IdentifiabilityWarning`) and listed in ``result.warnings``.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import optimize, stats
+
+from . import _validate as _v
+from . import quantities, timefactors
+from ._atomic import save_figure
+from .inversion import Contour
+from .kernels import Kernel, Prony, Rabotnov, one_minus_K_star
+from .loads import Load
+
+__all__ = [
+    "AVAILABLE_KINDS",
+    "INTERVALS",
+    "KERNELS",
+    "KINDS",
+    "FitResult",
+    "IdentifiabilityWarning",
+    "fit_kernel",
+    "forward",
+]
+
+KINDS = ("relaxation", "creep", "force-relaxation", "tooth-creep")
+#: kinds this version can fit; "tooth-creep" needs a whole-tooth model under force control
+AVAILABLE_KINDS = ("relaxation", "creep", "force-relaxation")
+KERNELS = ("rabotnov", "prony")
+INTERVALS = ("wald", "profile", "bootstrap")
+LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
+
+#: units of y per kind -> factor to SI; "1" is dimensionless (no E0 in the fit)
+UNITS = {
+    "relaxation": {"1": 1.0, "Pa": 1.0, "kPa": 1e3, "MPa": 1e6},
+    "creep": {"1": 1.0, "1/Pa": 1.0, "1/kPa": 1e-3, "1/MPa": 1e-6},
+    "force-relaxation": {"N": 1.0, "N/m": 1.0},
+}
+
+#: |correlation| above which a pair of parameters is reported as not separately identified
+CORRELATION_LIMIT = 0.95
+#: fraction of the relaxing part still present at the last time above which the relaxed
+#: plateau counts as not reached (relaxed_ratio is then an extrapolation)
+PLATEAU_LIMIT = 0.05
+
+
+class IdentifiabilityWarning(UserWarning):
+    """The data do not determine some parameters well (see ``FitResult.warnings``)."""
+
+
+# --------------------------------------------------------------------------- parameters
+
+
+@dataclass(frozen=True)
+class _Space:
+    """Free parameters of a kernel family: internal coordinates theta (what the optimiser
+    moves, with box bounds) and the map to the natural, named parameters."""
+
+    names: tuple[str, ...]  # natural names, in order
+    free: tuple[str, ...]  # the fitted ones
+    fixed: dict[str, float]
+    log: frozenset[str]  # natural parameters fitted in log (tau*, E0)
+    lower: dict[str, float]
+    upper: dict[str, float]
+    family: str
+    terms: int
+
+    def theta_bounds(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        lo = [self._to_theta1(n, self.lower[n]) for n in self.free]
+        hi = [self._to_theta1(n, self.upper[n]) for n in self.free]
+        return np.array(lo), np.array(hi)
+
+    def _to_theta1(self, name: str, value: float) -> float:
+        return math.log(value) if name in self.log else value
+
+    def to_theta(self, natural: dict[str, float]) -> NDArray[np.float64]:
+        return np.array([self._to_theta1(n, natural[n]) for n in self.free])
+
+    def natural(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Natural parameters (all names, fixed included) for theta of shape (B, P)."""
+        th = np.atleast_2d(theta)
+        out = np.empty((th.shape[0], len(self.names)))
+        for j, n in enumerate(self.names):
+            if n in self.fixed:
+                out[:, j] = self.fixed[n]
+            else:
+                x = th[:, self.free.index(n)]
+                out[:, j] = np.exp(x) if n in self.log else x
+        return out
+
+    def kernel(self, row: NDArray[np.float64]) -> Kernel:
+        p = dict(zip(self.names, row, strict=True))
+        if self.family == "rabotnov":
+            return Rabotnov(
+                gamma=min(p["gamma"], 1.0), tau=p["tau"], relaxed_ratio=p["relaxed_ratio"]
+            )
+        g = np.array([p[f"g{i + 1}"] for i in range(self.terms)])
+        s = g.sum()
+        if s > 1.0:  # the optimiser may step outside the simplex: project back onto it
+            g = g / s
+        return Prony(tuple(g), tuple(p[f"tau{i + 1}"] for i in range(self.terms)))
+
+    def scale(self, row: NDArray[np.float64]) -> float:
+        return float(row[self.names.index("E0")]) if "E0" in self.names else 1.0
+
+
+def _space(
+    family: str, terms: int, has_scale: bool, fixed: dict[str, Any], t: NDArray[np.float64]
+) -> _Space:
+    tpos = t[t > 0]
+    t_lo, t_hi = float(tpos.min()), float(t.max())
+    if family == "rabotnov":
+        names = ["gamma", "tau", "relaxed_ratio"]
+        lower = {"gamma": 0.02, "tau": t_lo * 1e-3, "relaxed_ratio": 0.0}
+        upper = {"gamma": 1.0, "tau": t_hi * 1e3, "relaxed_ratio": 0.999}
+        log = {"tau"}
+    else:
+        names = [f"g{i + 1}" for i in range(terms)] + [f"tau{i + 1}" for i in range(terms)]
+        lower = {n: 0.0 for n in names[:terms]} | {n: t_lo * 1e-2 for n in names[terms:]}
+        upper = {n: 1.0 for n in names[:terms]} | {n: t_hi * 1e2 for n in names[terms:]}
+        log = set(names[terms:])
+    if has_scale:
+        names.append("E0")
+        lower["E0"], upper["E0"] = 1e-3, 1e12  # Pa
+        log.add("E0")
+    fx: dict[str, float] = {}
+    for k, v in fixed.items():
+        if k not in names:
+            raise ValueError(
+                f"{k}={v!r} is not a parameter of the {family} fit: need one of {', '.join(names)}"
+            )
+        fx[k] = _v.real(k, v)
+    free = tuple(n for n in names if n not in fx)
+    if not free:
+        raise ValueError(f"fixed={sorted(fx)!r} leaves nothing to fit: free at least one parameter")
+    sp = _Space(tuple(names), free, fx, frozenset(log), lower, upper, family, terms)
+    # validate the fixed values through the kernel itself (ValueError names the parameter)
+    probe = {n: _mid(lower[n], upper[n], n in log) for n in names} | fx
+    row = np.array([probe[n] for n in names])
+    if family == "rabotnov":
+        Rabotnov(gamma=row[0], tau=row[1], relaxed_ratio=row[2])
+    if "E0" in fx and not fx["E0"] > 0:
+        raise ValueError(f"E0={fx['E0']!r} is out of range: need E0 > 0 (Pa)")
+    return sp
+
+
+def _mid(lo: float, hi: float, log: bool) -> float:
+    return math.sqrt(lo * hi) if log else 0.5 * (lo + hi)
+
+
+# --------------------------------------------------------------------------- forward models
+
+
+def forward(
+    kind: str,
+    kernels: Sequence[Kernel],
+    scales: ArrayLike,
+    t: ArrayLike,
+    *,
+    model: Any = None,
+    load: Load | None = None,
+    per_height: bool = False,
+) -> NDArray[np.float64]:
+    """Model curves y(t) of ``kind`` for several kernels at once, shape (len(kernels), n).
+
+    ``scales`` are E0 (Pa) per kernel (1 for dimensionless relaxation/creep curves).  For
+    ``"force-relaxation"``: -F_x(t) of ``model`` (a :class:`pdlsym.Model`) under ``load``, in
+    N/m if ``per_height`` else in N (x h).
+    """
+    T = np.asarray(t, dtype=float)
+    E = np.asarray(scales, dtype=float).reshape(-1, 1)
+    if kind == "relaxation":
+        return E * np.array([np.asarray(k.relaxation(T), dtype=float) for k in kernels])
+    if kind == "creep":
+        out = np.ones((len(kernels), T.size))  # c(0+) = 1/R(0+) = 1
+        pos = T > 0
+        if np.any(pos):
+            c = Contour(T[pos])
+            # 1/(p (1 - K*(p))): the transform of E0 J(t), every kernel on the same nodes
+            out[:, pos] = c.apply(1.0 / (c.nodes * one_minus_K_star(kernels, c.nodes)))
+        return out / E
+    if kind == "force-relaxation":
+        sol = model.solution
+        G = timefactors.time_factors(
+            sol, list(kernels), load, T, t0=model.t0, h=model.h, orders=model.orders
+        )
+        G = timefactors.trim(G)  # (orders, K, n)
+        _, S = model.solution.unit_fields(
+            np.asarray(model.b / model.h),
+            model.nu,
+            model.b / model.h,
+            model.b1 / model.h,
+            G.shape[0],
+        )
+        F = quantities.reaction_force_factor(sol, model.b, np.moveaxis(S, 1, 0))  # (orders,)
+        eps = quantities.eps(model.rho, model.h, model.nu, E, model.t0)
+        fx = quantities.field_sum(E, eps, np.asarray(F).reshape(-1, 1, 1), G)
+        return -fx * (1.0 if per_height else model.h)
+    raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(AVAILABLE_KINDS)}")
+
+
+# --------------------------------------------------------------------------- result
+
+
+@dataclass
+class FitResult:
+    """Estimates, uncertainties and diagnostics of :func:`fit_kernel` (SI units).
+
+    Attributes
+    ----------
+    params, stderr : dict
+        Estimate and standard error of every fitted parameter (``gamma``, ``tau`` [s],
+        ``relaxed_ratio``, ``E0`` [Pa]; Prony ``g1..gN``, ``tau1..tauN`` [s], sorted by time).
+    fixed : dict
+        Parameters held at given values.
+    intervals : dict
+        ``name -> (low, high)`` at ``level`` by ``interval`` ("wald", "profile", "bootstrap").
+    correlation : ndarray (P, P)
+        Correlation matrix of the fitted parameters, in the order of ``names``.
+    residuals : ndarray
+        y - fit at every time (units of y).
+    warnings : list of str
+        Identifiability warnings (also issued as :class:`IdentifiabilityWarning`).
+    """
+
+    kind: str
+    family: str
+    unit: str
+    names: tuple[str, ...]
+    params: dict[str, float]
+    stderr: dict[str, float]
+    fixed: dict[str, float]
+    intervals: dict[str, tuple[float, float]]
+    level: float
+    interval: str
+    covariance: NDArray[np.float64]
+    correlation: NDArray[np.float64]
+    t: NDArray[np.float64]
+    y: NDArray[np.float64]
+    fitted: NDArray[np.float64]
+    residuals: NDArray[np.float64]
+    rms: float
+    dof: int
+    nfev: int
+    starts: int
+    loss: str
+    warnings: list[str] = field(default_factory=list)
+    kernel: Kernel | None = None
+
+    @property
+    def E0(self) -> float | None:
+        """Fitted or fixed E0 in Pa (None for a dimensionless curve)."""
+        return self.params.get("E0", self.fixed.get("E0"))
+
+    def summary(self) -> str:
+        """Human-readable table: estimate, standard error, interval, with units."""
+        unit = {"tau": "s", "E0": "Pa"}
+        lines = [
+            f"pdlsym fit: {self.family} kernel to a {self.kind} curve ({self.y.size} points, "
+            f"y in {self.unit}); rms residual {self.rms:.4g} {self.unit}, loss {self.loss}",
+            f"{'parameter':<14}{'estimate':>14}{'std. error':>14}   "
+            f"{int(round(self.level * 100))} % interval ({self.interval})",
+        ]
+        for n in self.names:
+            u = unit.get(n.rstrip("0123456789"), "")
+            lo, hi = self.intervals[n]
+            lines.append(
+                f"{n + (f' [{u}]' if u else ''):<14}{self.params[n]:>14.6g}{self.stderr[n]:>14.3g}"
+                f"   [{lo:.6g}, {hi:.6g}]"
+            )
+        for n, v in self.fixed.items():
+            lines.append(f"{n:<14}{v:>14.6g}{'(fixed)':>14}")
+        lines += [f"warning: {w}" for w in self.warnings]
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (floats and lists only)."""
+        return {
+            "kind": self.kind,
+            "kernel": self.family,
+            "unit": self.unit,
+            "params": self.params,
+            "stderr": self.stderr,
+            "fixed": self.fixed,
+            "intervals": {k: list(v) for k, v in self.intervals.items()},
+            "level": self.level,
+            "interval": self.interval,
+            "correlation": {"names": list(self.names), "matrix": self.correlation.tolist()},
+            "rms_residual": self.rms,
+            "dof": self.dof,
+            "nfev": self.nfev,
+            "loss": self.loss,
+            "warnings": self.warnings,
+        }
+
+    def plot(self, path: str | None = None, ax=None):
+        """Data, fit and residuals against log time; saved to ``path`` (atomically) if given.
+
+        Returns the matplotlib figure.
+        """
+        import matplotlib
+
+        if ax is None and path is not None:
+            matplotlib.use("Agg", force=False)
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            fig, (a1, a2) = plt.subplots(
+                2, 1, sharex=True, figsize=(6.4, 5.2), gridspec_kw={"height_ratios": [3, 1]}
+            )
+        else:
+            a1, a2 = ax
+            fig = a1.figure
+        pos = self.t > 0
+        a1.semilogx(self.t[pos], self.y[pos], "o", ms=3, label="data")
+        a1.semilogx(self.t[pos], self.fitted[pos], "-", label=f"{self.family} fit")
+        a1.set_ylabel(f"{self.kind} ({self.unit})")
+        txt = ", ".join(f"{n} = {self.params[n]:.3g}" for n in self.names[:4])
+        a1.set_title(txt, fontsize=9)
+        a1.legend()
+        a2.semilogx(self.t[pos], self.residuals[pos], ".", ms=3)
+        a2.axhline(0.0, color="k", lw=0.5)
+        a2.set_xlabel("t (s)")
+        a2.set_ylabel(f"residual ({self.unit})")
+        fig.tight_layout()
+        if path is not None:
+            save_figure(fig, path)
+        return fig
+
+
+# --------------------------------------------------------------------------- data checks
+
+
+def _check_curve(t: ArrayLike, y: ArrayLike, n_free: int) -> tuple[np.ndarray, np.ndarray]:
+    out = []
+    for name, v in (("t", t), ("y", y)):
+        try:
+            a = np.asarray(v, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}={v!r} is not a sequence of real numbers") from None
+        if a.ndim != 1:
+            raise ValueError(f"{name} has shape {a.shape}: need a 1-D sequence")
+        bad = np.nonzero(~np.isfinite(a))[0]
+        if bad.size:
+            raise ValueError(
+                f"{name}[{bad[0]}]={a[bad[0]]!r} is out of range: need finite values (NaN or inf "
+                f"at {bad.size} point(s))"
+            )
+        out.append(a)
+    T, Y = out
+    if T.size != Y.size:
+        raise ValueError(f"t has {T.size} points but y has {Y.size}: need equal lengths")
+    need = n_free + 2
+    if T.size < need:
+        raise ValueError(
+            f"len(t)={T.size} is too few points: need at least {need} for {n_free} free "
+            "parameters (n - p >= 2 degrees of freedom)"
+        )
+    if T[0] < 0:
+        raise ValueError(f"t[0]={T[0]!r} s is out of range: need t >= 0")
+    d = np.nonzero(np.diff(T) <= 0)[0]
+    if d.size:
+        i = int(d[0]) + 1
+        raise ValueError(
+            f"t[{i}]={T[i]!r} s is not after t[{i - 1}]={T[i - 1]!r} s: need strictly "
+            "increasing times"
+        )
+    if not np.any(T > 0):
+        raise ValueError("t has no time > 0: need a curve over time")
+    return T, Y
+
+
+# --------------------------------------------------------------------------- the fit
+
+
+def fit_kernel(
+    t: ArrayLike,
+    y: ArrayLike,
+    kind: str = "relaxation",
+    kernel: str = "rabotnov",
+    *,
+    unit: str | None = None,
+    terms: int = 3,
+    model: Any = None,
+    load: Load | None = None,
+    sigma: ArrayLike | None = None,
+    loss: str = "linear",
+    f_scale: float | None = None,
+    starts: int = 3,
+    interval: str = "wald",
+    level: float = 0.95,
+    n_boot: int = 200,
+    seed: int = 0,
+    warn: bool = True,
+    **fixed: float,
+) -> FitResult:
+    """Least-squares fit of kernel parameters to a measured curve, with uncertainties.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Times in s (strictly increasing, >= 0) and the measured values in ``unit``.
+    kind : {"relaxation", "creep", "force-relaxation"}
+        What y is (see the module docstring).  ``"tooth-creep"`` (a whole tooth under force
+        control) is not available in this version: ValueError.
+    kernel : {"rabotnov", "prony"}
+        Rabotnov: ``gamma``, ``tau`` (s), ``relaxed_ratio``; Prony: ``g1..gN``, ``tau1..tauN``
+        (``terms`` = N).  ``E0`` (Pa) is fitted too when y has units (Pa, 1/Pa, N, N/m).
+    unit : str, optional
+        relaxation: "1" (R(t), default), "Pa", "kPa", "MPa"; creep: "1" (E0 J(t), default),
+        "1/Pa", "1/kPa", "1/MPa"; force-relaxation: "N" (default, per unit height x h) or
+        "N/m".  Results are in SI units.
+    model, load
+        force-relaxation only: the ligament (:class:`pdlsym.Model`, default
+        ``Model.paper()``; its kernel and E0 are replaced by the fitted ones) and the
+        prescribed root displacement u0(t) (a :class:`pdlsym.Load`, required).
+    sigma : array_like or float, optional
+        Standard deviation of each point (weights 1/sigma); the covariance is scaled by the
+        residual variance anyway (like ``curve_fit(absolute_sigma=False)``).
+    loss, f_scale
+        :func:`scipy.optimize.least_squares` loss ("linear", "soft_l1", "huber", "cauchy",
+        "arctan"); for a robust loss ``f_scale`` defaults to 1.4826 x the median absolute
+        residual of a first linear fit.  The covariance is then the Gauss-Newton one at the
+        robust optimum (approximate).
+    starts : int
+        Number of best points of the log start grid from which the optimiser runs.
+    interval : {"wald", "profile", "bootstrap"}
+        Interval method; ``level`` its coverage, ``n_boot``/``seed`` for the bootstrap.
+    warn : bool
+        Issue :class:`IdentifiabilityWarning` (they are listed in ``.warnings`` anyway).
+    **fixed
+        Parameters held at given values, e.g. ``relaxed_ratio=0.0`` or ``E0=680e3``.
+
+    Returns
+    -------
+    FitResult
+    """
+    if kind not in KINDS:
+        raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(KINDS)}")
+    if kind not in AVAILABLE_KINDS:
+        raise ValueError(
+            f"kind={kind!r} is not available yet: it needs a whole-tooth model under force "
+            f"control, which this version does not have; available: {', '.join(AVAILABLE_KINDS)}"
+        )
+    if kernel not in KERNELS:
+        raise ValueError(f"kernel={kernel!r} is invalid: need one of {', '.join(KERNELS)}")
+    if loss not in LOSSES:
+        raise ValueError(f"loss={loss!r} is invalid: need one of {', '.join(LOSSES)}")
+    if interval not in INTERVALS:
+        raise ValueError(f"interval={interval!r} is invalid: need one of {', '.join(INTERVALS)}")
+    level = _v.real("level", level)
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"level={level!r} is out of range: need 0 < level < 1")
+    if isinstance(terms, bool) or not isinstance(terms, int | np.integer) or not 1 <= terms <= 12:
+        raise ValueError(f"terms={terms!r} is out of range: need an integer 1 <= terms <= 12")
+    if isinstance(starts, bool) or not isinstance(starts, int | np.integer) or starts < 1:
+        raise ValueError(f"starts={starts!r} is out of range: need an integer >= 1")
+    units = UNITS[kind]
+    unit = next(iter(units)) if unit is None else unit
+    if unit not in units:
+        raise ValueError(
+            f"unit={unit!r} is invalid for kind={kind!r}: need one of {', '.join(units)}"
+        )
+    has_scale = unit != "1"
+    si_unit = {"kPa": "Pa", "MPa": "Pa", "1/kPa": "1/Pa", "1/MPa": "1/Pa"}.get(unit, unit)
+    opts: dict[str, Any] = {}
+    if kind == "force-relaxation":
+        from .model import Model
+
+        model = Model.paper() if model is None else model
+        if not isinstance(model, Model):
+            raise ValueError(f"model={model!r} is invalid: need a pdlsym.Model")
+        if not isinstance(load, Load):
+            raise ValueError(
+                f"load={load!r} is invalid: force-relaxation needs the prescribed root "
+                "displacement u0(t) in m, e.g. load=pdlsym.Step(2.4e-7)"
+            )
+        opts = {"model": model, "load": load, "per_height": unit == "N/m"}
+    elif model is not None or load is not None:
+        raise ValueError(f"model/load are given for kind={kind!r}: they are for force-relaxation")
+
+    T0, _ = _check_curve(t, y, 1)
+    space = _space(kernel, int(terms), has_scale, fixed, T0)
+    T, Y = _check_curve(t, y, len(space.free))
+    Y = Y * units[unit]
+    if sigma is None:
+        W = np.ones_like(Y)
+    else:
+        s = np.broadcast_to(np.asarray(sigma, dtype=float), Y.shape)
+        if not np.all(np.isfinite(s)) or np.any(s <= 0):
+            raise ValueError("sigma is out of range: need finite standard deviations > 0")
+        W = 1.0 / (s * units[unit])
+
+    lo, hi = space.theta_bounds()
+
+    def predict(theta: NDArray[np.float64]) -> NDArray[np.float64]:
+        nat = space.natural(theta)
+        ks = [space.kernel(row) for row in nat]
+        return forward(kind, ks, [space.scale(row) for row in nat], T, **opts)
+
+    fitter = _Fitter(predict, Y, W, lo, hi)
+    theta0s = _starts(space, T, Y, W, predict, int(starts))
+    if loss != "linear" and f_scale is None:
+        first = fitter.solve(theta0s[0], "linear", 1.0)
+        r = first.fun
+        f_scale = max(
+            1.4826 * float(np.median(np.abs(r - np.median(r)))), 1e-12 * np.max(np.abs(Y * W))
+        )
+    fs = 1.0 if f_scale is None else _v.real("f_scale", f_scale)
+    best = None
+    nfev = 0
+    for th0 in theta0s:
+        res = fitter.solve(th0, loss, fs)
+        nfev += res.nfev
+        if best is None or res.cost < best.cost:
+            best = res
+    theta = best.x
+    return _result(
+        space,
+        fitter,
+        theta,
+        kind,
+        unit,
+        si_unit,
+        T,
+        Y,
+        W,
+        loss,
+        fs,
+        interval,
+        level,
+        n_boot,
+        seed,
+        warn,
+        nfev,
+        len(theta0s),
+    )
+
+
+class _Fitter:
+    """Residuals (model - y)/sigma and their Jacobian by central differences, every
+    perturbed parameter set evaluated in one batch (one call of the core for all kernels)."""
+
+    def __init__(self, predict, Y, W, lo, hi) -> None:
+        self.predict, self.Y, self.W, self.lo, self.hi = predict, Y, W, lo, hi
+
+    def fun(self, theta, mask=None, base=None):
+        th = self._full(theta, mask, base)
+        return (self.predict(th[None, :])[0] - self.Y) * self.W
+
+    def _full(self, theta, mask, base):
+        if mask is None:
+            return np.asarray(theta, dtype=float)
+        th = base.copy()
+        th[mask] = theta
+        return th
+
+    def jac(self, theta, mask=None, base=None):
+        th = self._full(theta, mask, base)
+        idx = np.arange(th.size) if mask is None else np.nonzero(mask)[0]
+        h = 1e-5 * np.maximum(1.0, np.abs(th[idx]))
+        pts = np.repeat(th[None, :], 2 * idx.size, axis=0)
+        up = np.minimum(th[idx] + h, self.hi[idx])
+        dn = np.maximum(th[idx] - h, self.lo[idx])
+        k = np.arange(idx.size)
+        pts[2 * k, idx] = up
+        pts[2 * k + 1, idx] = dn
+        vals = self.predict(pts) * self.W
+        return ((vals[0::2] - vals[1::2]) / (up - dn)[:, None]).T
+
+    def solve(self, theta0, loss, f_scale, mask=None, base=None):
+        lo = self.lo if mask is None else self.lo[mask]
+        hi = self.hi if mask is None else self.hi[mask]
+        x0 = np.clip(theta0 if mask is None else theta0[mask], lo, hi)
+        return optimize.least_squares(
+            self.fun,
+            x0,
+            jac=self.jac,
+            bounds=(lo, hi),
+            loss=loss,
+            f_scale=f_scale,
+            x_scale="jac",
+            kwargs={"mask": mask, "base": base},
+            max_nfev=200,
+        )
+
+
+def _starts(space: _Space, T, Y, W, predict, n: int) -> list[NDArray[np.float64]]:
+    """The n best points of a log grid of starting values (scale set by linear least squares)."""
+    tpos = T[T > 0]
+    t_lo, t_hi = float(tpos.min()), float(T.max())
+    grids: dict[str, list[float]] = {}
+    if space.family == "rabotnov":
+        grids = {
+            "gamma": [0.2, 0.4, 0.7, 1.0],
+            "tau": list(np.geomspace(t_lo, t_hi, 7)),
+            "relaxed_ratio": [0.02, 0.3, 0.6],
+        }
+        free = [nm for nm in space.free if nm != "E0"]
+        rows = [[]]
+        for nm in free:
+            rows = [r + [v] for r in rows for v in grids[nm]]
+        cands = [dict(zip(free, r, strict=True)) for r in rows]
+    else:
+        N = space.terms
+        cands = []
+        for shift in np.linspace(-0.5, 0.5, 5):
+            taus = np.geomspace(t_lo, t_hi, N) * 10.0 ** (
+                shift * math.log10(t_hi / t_lo) / max(N, 2)
+            )
+            for gsum in (0.5, 0.9):
+                c = {f"tau{i + 1}": float(taus[i]) for i in range(N)}
+                c |= {f"g{i + 1}": gsum / N for i in range(N)}
+                cands.append({k: v for k, v in c.items() if k in space.free})
+    scale_free = "E0" in space.free
+    thetas = []
+    for c in cands:
+        nat = dict(c)
+        if scale_free:
+            nat["E0"] = 1.0
+        thetas.append(space.to_theta({**{k: space.fixed.get(k, 1.0) for k in space.names}, **nat}))
+    TH = np.array(thetas)
+    lo, hi = space.theta_bounds()
+    TH = np.clip(TH, lo, hi)
+    M = predict(TH) * W  # (C, n)
+    yw = Y * W
+    if scale_free:
+        j = space.free.index("E0")
+        a = (M @ yw) / np.maximum(np.einsum("ij,ij->i", M, M), 1e-300)
+        a = np.where(a > 0, a, 1.0)
+        TH[:, j] = np.clip(np.log(a), lo[j], hi[j])
+        M = M * np.exp(TH[:, j])[:, None]
+    ssr = np.einsum("ij,ij->i", M - yw, M - yw)
+    order = np.argsort(np.where(np.isfinite(ssr), ssr, np.inf))
+    return [TH[i] for i in order[:n]]
+
+
+def _result(
+    space,
+    fitter,
+    theta,
+    kind,
+    unit,
+    si_unit,
+    T,
+    Y,
+    W,
+    loss,
+    fs,
+    interval,
+    level,
+    n_boot,
+    seed,
+    warn,
+    nfev,
+    nstarts,
+) -> FitResult:
+    r = fitter.fun(theta)
+    n, P = Y.size, theta.size
+    dof = n - P
+    ssr = float(r @ r)
+    s2 = ssr / dof
+    J = fitter.jac(theta)
+    _, S, Vt = np.linalg.svd(J, full_matrices=False)
+    notes: list[str] = []
+    tol = S[0] * max(J.shape) * np.finfo(float).eps * 1e3 if S.size else 0.0
+    if S.size and S[-1] <= tol:
+        notes.append(
+            "the Jacobian is singular: some parameter combination does not change the curve "
+            f"(singular values {S[0]:.3g} ... {S[-1]:.3g}); fix a parameter"
+        )
+        Sinv = np.where(S > tol, 1.0 / np.where(S > tol, S, 1.0) ** 2, np.inf)
+    else:
+        Sinv = 1.0 / S**2
+    with np.errstate(invalid="ignore"):
+        cov_th = (Vt.T * Sinv) @ Vt * s2
+    nat = space.natural(theta)[0]
+    natd = dict(zip(space.names, nat, strict=True))
+    d = np.array([natd[nm] if nm in space.log else 1.0 for nm in space.free])
+    cov = cov_th * np.outer(d, d)
+    se_th = np.sqrt(np.abs(np.diag(cov_th)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.sqrt(np.outer(np.diag(cov), np.diag(cov)))
+    free = list(space.free)
+    params = {nm: float(natd[nm]) for nm in free}
+    stderr = {nm: float(math.sqrt(abs(cov[i, i]))) for i, nm in enumerate(free)}
+
+    if interval == "wald":
+        q = float(stats.t.ppf(0.5 + level / 2, dof))
+        ivs = {}
+        for i, nm in enumerate(free):
+            a, b = theta[i] - q * se_th[i], theta[i] + q * se_th[i]
+            a, b = max(a, fitter.lo[i]), min(b, fitter.hi[i])
+            ivs[nm] = (math.exp(a), math.exp(b)) if nm in space.log else (a, b)
+    elif interval == "profile":
+        ivs = _profile(space, fitter, theta, ssr, dof, level, se_th, loss, fs)
+    else:
+        ivs = _bootstrap(space, fitter, theta, r, W, n_boot, seed, level, loss, fs)
+
+    ks = space.kernel(nat)
+    fitted = fitter.predict(theta[None, :])[0]
+    notes += _identifiability(space, theta, natd, free, corr, stderr, fitter, T, kind)
+    # Prony: report the terms sorted by relaxation time (the labels are arbitrary)
+    if space.family == "prony":
+        params, stderr, ivs, corr, cov, free = _sort_prony(space, params, stderr, ivs, corr, cov)
+    if warn:
+        for msg in notes:
+            warnings.warn(msg, IdentifiabilityWarning, stacklevel=3)
+    return FitResult(
+        kind=kind,
+        family=space.family,
+        unit=si_unit,
+        names=tuple(free),
+        params=params,
+        stderr=stderr,
+        fixed=dict(space.fixed),
+        intervals={k: (float(a), float(b)) for k, (a, b) in ivs.items()},
+        level=level,
+        interval=interval,
+        covariance=cov,
+        correlation=corr,
+        t=T,
+        y=Y,
+        fitted=fitted,
+        residuals=Y - fitted,
+        rms=float(np.sqrt(np.mean((Y - fitted) ** 2))),
+        dof=dof,
+        nfev=nfev,
+        starts=nstarts,
+        loss=loss,
+        warnings=notes,
+        kernel=ks,
+    )
+
+
+def _profile(space, fitter, theta, ssr, dof, level, se_th, loss, fs):
+    """Profile-likelihood interval of every parameter: the theta_i where the SSR with the
+    others refitted reaches SSR_min (1 + F_{level}(1, n-p)/(n-p))."""
+    target = ssr * (1.0 + float(stats.f.ppf(level, 1, dof)) / dof)
+    out = {}
+    P = theta.size
+    for i, nm in enumerate(space.free):
+        mask = np.ones(P, dtype=bool)
+        mask[i] = False
+        warm = {"th": theta.copy()}
+
+        def excess(v, i=i, mask=mask, warm=warm):
+            base = warm["th"].copy()
+            base[i] = v
+            if P == 1:
+                rr = fitter.fun(base)
+            else:
+                res = fitter.solve(base, "linear", fs, mask=mask, base=base)
+                base[mask] = res.x
+                rr = res.fun
+                warm["th"] = base
+            return float(rr @ rr) - target
+
+        ends = []
+        for sgn in (-1.0, 1.0):
+            bound = fitter.lo[i] if sgn < 0 else fitter.hi[i]
+            step = se_th[i] if np.isfinite(se_th[i]) and se_th[i] > 0 else 0.1
+            a, end = theta[i], None
+            warm["th"] = theta.copy()
+            for _ in range(12):
+                b = theta[i] + sgn * step
+                if (b - bound) * sgn >= 0:
+                    b = bound
+                if excess(b) > 0:
+                    end = optimize.brentq(excess, a, b, xtol=1e-6 * max(1.0, abs(b)))
+                    break
+                if b == bound:
+                    end = bound
+                    break
+                a, step = b, step * 2.0
+            ends.append(bound if end is None else end)
+        lo_, hi_ = ends
+        out[nm] = (math.exp(lo_), math.exp(hi_)) if nm in space.log else (lo_, hi_)
+    return out
+
+
+def _bootstrap(space, fitter, theta, r, W, n_boot, seed, level, loss, fs):
+    """Residual bootstrap (percentile intervals): refit fitted + resampled residuals."""
+    if isinstance(n_boot, bool) or not isinstance(n_boot, int | np.integer) or n_boot < 20:
+        raise ValueError(f"n_boot={n_boot!r} is out of range: need an integer >= 20")
+    rng = np.random.default_rng(seed)
+    fit0 = fitter.predict(theta[None, :])[0]
+    res_w = r - r.mean()
+    Y0 = fitter.Y
+    draws = []
+    try:
+        for _ in range(int(n_boot)):
+            fitter.Y = fit0 + rng.choice(res_w, size=res_w.size, replace=True) / W
+            draws.append(fitter.solve(theta, loss, fs).x)
+    finally:
+        fitter.Y = Y0
+    nat = space.natural(np.array(draws))
+    a = (1 - level) / 2
+    out = {}
+    for nm in space.free:
+        col = nat[:, space.names.index(nm)]
+        out[nm] = (float(np.quantile(col, a)), float(np.quantile(col, 1 - a)))
+    return out
+
+
+def _identifiability(space, theta, natd, free, corr, stderr, fitter, T, kind) -> list[str]:
+    notes = []
+    P = len(free)
+    for i in range(P):
+        for j in range(i + 1, P):
+            c = corr[i, j]
+            if np.isfinite(c) and abs(c) > CORRELATION_LIMIT:
+                notes.append(
+                    f"{free[i]} and {free[j]} are strongly correlated (r = {c:+.3f}): the data "
+                    "determine a combination of them, not each one; consider fixing one"
+                )
+    for i, nm in enumerate(free):
+        span = fitter.hi[i] - fitter.lo[i]
+        if min(theta[i] - fitter.lo[i], fitter.hi[i] - theta[i]) <= 1e-6 * span:
+            lo_ = math.exp(fitter.lo[i]) if nm in space.log else fitter.lo[i]
+            hi_ = math.exp(fitter.hi[i]) if nm in space.log else fitter.hi[i]
+            notes.append(
+                f"{nm}={natd[nm]:.6g} is on its bound ({lo_:.3g} <= {nm} <= {hi_:.3g}): its "
+                "standard error and Wald interval are not meaningful"
+            )
+        elif natd[nm] != 0 and stderr[nm] > 0.5 * abs(natd[nm]):
+            notes.append(
+                f"{nm}={natd[nm]:.4g} has a relative standard error of "
+                f"{stderr[nm] / abs(natd[nm]):.0%}: poorly determined by these data"
+            )
+    if space.family == "rabotnov" and "relaxed_ratio" in free:
+        g, tau, rr = natd["gamma"], natd["tau"], natd["relaxed_ratio"]
+        if kind == "creep" and rr > 0:
+            tau = tau * rr ** (-1.0 / g)  # the creep (retardation) time of the Rabotnov solid
+        left = float(Rabotnov(gamma=min(g, 1.0), tau=tau).relaxation(float(T.max())))
+        if left > PLATEAU_LIMIT:
+            notes.append(
+                f"the data do not reach the relaxed plateau: {left:.0%} of the relaxing part "
+                f"remains at t = {T.max():.4g} s, so relaxed_ratio is an extrapolation "
+                "(longer data, or fix relaxed_ratio)"
+            )
+    return notes
+
+
+def _sort_prony(space, params, stderr, ivs, corr, cov):
+    N = space.terms
+    tau = [params.get(f"tau{i + 1}", space.fixed.get(f"tau{i + 1}")) for i in range(N)]
+    order = np.argsort(tau, kind="stable")
+    ren = {}
+    for new, old in enumerate(order):
+        ren[f"g{old + 1}"] = f"g{new + 1}"
+        ren[f"tau{old + 1}"] = f"tau{new + 1}"
+    free = [nm for nm in space.free]
+    names_new = [ren.get(nm, nm) for nm in free]
+    perm = sorted(range(len(free)), key=lambda k: space.names.index(names_new[k]))
+    f2 = [names_new[k] for k in perm]
+    return (
+        {names_new[k]: params[free[k]] for k in perm},
+        {names_new[k]: stderr[free[k]] for k in perm},
+        {names_new[k]: ivs[free[k]] for k in perm},
+        corr[np.ix_(perm, perm)],
+        cov[np.ix_(perm, perm)],
+        f2,
+    )
