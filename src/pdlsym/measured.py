@@ -1,0 +1,139 @@
+"""Measured curves from CSV: a header row, a time column and a value column, units in the
+header (``t [s]``, ``time (min)``, ``F_N``, ``stress [kPa]``) or given explicitly.
+
+Errors name the column and the row: non-monotone time, NaN or empty cells, too few points,
+a unit that does not fit the kind of curve.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .fit import UNITS
+
+__all__ = ["Curve", "read_curve"]
+
+TIME_UNITS = {"s": 1.0, "min": 60.0, "h": 3600.0, "ms": 1e-3}
+_BRACKET = re.compile(r"^(.*?)\s*[\[(]\s*([^\])]*)\s*[\])]\s*$")
+_SUFFIX = re.compile(r"^(.*?)_([A-Za-z0-9/]+)$")
+#: spellings accepted in headers -> canonical unit
+_ALIASES = {"": "1", "-": "1", "1": "1", "%": "%", "N/mm": "N/mm"}
+
+
+@dataclass(frozen=True)
+class Curve:
+    """A measured curve: times in s, values in ``unit`` (as read), the column names."""
+
+    t: np.ndarray
+    y: np.ndarray
+    unit: str
+    time_column: str
+    value_column: str
+
+
+def _split_unit(name: str) -> tuple[str, str | None]:
+    m = _BRACKET.match(name)
+    if m:
+        return m.group(1).strip(), m.group(2).strip()
+    m = _SUFFIX.match(name)
+    if m:
+        return m.group(1), m.group(2)
+    return name.strip(), None
+
+
+def read_curve(
+    path: str | Path,
+    kind: str = "relaxation",
+    *,
+    time_column: str | None = None,
+    value_column: str | None = None,
+    time_unit: str | None = None,
+    value_unit: str | None = None,
+    min_points: int = 5,
+) -> Curve:
+    """Read a curve for :func:`pdlsym.fit.fit_kernel` from a CSV file with a header.
+
+    Default columns: the first (time) and the second (value).  Units come from the header
+    (``name [unit]``, ``name (unit)`` or ``name_unit``) unless given; the time unit must be
+    one of s, ms, min, h and the value unit one that ``kind`` accepts (see
+    :data:`pdlsym.fit.UNITS`; "%" is read as a dimensionless fraction / 100).
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"{p}: no such file")
+    with open(p, newline="", encoding="utf-8-sig") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    if not rows:
+        raise ValueError(f"{p}: the file is empty: need a header row and data rows")
+    header = [h.strip() for h in rows[0]]
+    data = rows[1:]
+
+    def col(name: str | None, default: int, what: str) -> int:
+        if name is None:
+            if len(header) <= default:
+                raise ValueError(
+                    f"{p}: the header has {len(header)} column(s): need a {what} column"
+                )
+            return default
+        names = [_split_unit(h)[0] for h in header]
+        for i, h in enumerate(header):
+            if name in (h, names[i]):
+                return i
+        raise ValueError(f"{what}_column={name!r} is not in the header {header!r}")
+
+    it, iv = col(time_column, 0, "time"), col(value_column, 1, "value")
+    tname, tu = _split_unit(header[it])
+    vname, vu = _split_unit(header[iv])
+    tu = time_unit or tu or "s"
+    vu = value_unit or vu
+    vu = _ALIASES.get(vu, vu) if vu is not None else "1"
+    if tu not in TIME_UNITS:
+        raise ValueError(
+            f"column {header[it]!r} has time unit {tu!r}: need one of {', '.join(TIME_UNITS)}"
+        )
+    allowed = dict(UNITS.get(kind, {}))
+    if kind in ("relaxation", "creep"):
+        allowed["%"] = 0.01
+    if kind == "force-relaxation":
+        allowed["N/mm"] = 1e3
+    if vu not in allowed:
+        raise ValueError(
+            f"column {header[iv]!r} has unit {vu!r}, which does not fit kind={kind!r}: need one "
+            f"of {', '.join(allowed)}"
+        )
+    t = np.empty(len(data))
+    y = np.empty(len(data))
+    for r, row in enumerate(data, start=2):
+        for arr, i, name in ((t, it, header[it]), (y, iv, header[iv])):
+            cell = row[i].strip() if i < len(row) else ""
+            try:
+                x = float(cell)
+            except ValueError:
+                raise ValueError(f"column {name!r}, row {r}: {cell!r} is not a number") from None
+            if not math.isfinite(x):
+                raise ValueError(
+                    f"column {name!r}, row {r}: {cell!r} is out of range: need a finite number"
+                )
+            arr[r - 2] = x
+    if t.size < min_points:
+        raise ValueError(f"{p}: {t.size} data row(s) is too few points: need at least {min_points}")
+    bad = np.nonzero(np.diff(t) <= 0)[0]
+    if bad.size:
+        r = int(bad[0]) + 3
+        raise ValueError(
+            f"column {header[it]!r}, row {r}: time {t[r - 2]!r} is not after {t[r - 3]!r}: need "
+            "strictly increasing times"
+        )
+    t = t * TIME_UNITS[tu]
+    unit = vu
+    if vu == "%":
+        y, unit = y * 0.01, "1"
+    elif vu == "N/mm":
+        y, unit = y * 1e3, "N/m"
+    return Curve(t=t, y=y, unit=unit, time_column=header[it], value_column=header[iv])
