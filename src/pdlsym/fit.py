@@ -374,7 +374,7 @@ def _check_curve(t: ArrayLike, y: ArrayLike, n_free: int) -> tuple[np.ndarray, n
         bad = np.nonzero(~np.isfinite(a))[0]
         if bad.size:
             raise ValueError(
-                f"{name}[{bad[0]}]={a[bad[0]]!r} is out of range: need finite values (NaN or inf "
+                f"{name}[{bad[0]}]={float(a[bad[0]])!r} is out of range: need finite values (NaN or inf "
                 f"at {bad.size} point(s))"
             )
         out.append(a)
@@ -388,12 +388,12 @@ def _check_curve(t: ArrayLike, y: ArrayLike, n_free: int) -> tuple[np.ndarray, n
             "parameters (n - p >= 2 degrees of freedom)"
         )
     if T[0] < 0:
-        raise ValueError(f"t[0]={T[0]!r} s is out of range: need t >= 0")
+        raise ValueError(f"t[0]={float(T[0])!r} s is out of range: need t >= 0")
     d = np.nonzero(np.diff(T) <= 0)[0]
     if d.size:
         i = int(d[0]) + 1
         raise ValueError(
-            f"t[{i}]={T[i]!r} s is not after t[{i - 1}]={T[i - 1]!r} s: need strictly "
+            f"t[{i}]={float(T[i])!r} s is not after t[{i - 1}]={float(T[i - 1])!r} s: need strictly "
             "increasing times"
         )
     if not np.any(T > 0):

@@ -127,7 +127,7 @@ def read_curve(
     if bad.size:
         r = int(bad[0]) + 3
         raise ValueError(
-            f"column {header[it]!r}, row {r}: time {t[r - 2]!r} is not after {t[r - 3]!r}: need "
+            f"column {header[it]!r}, row {r}: time {float(t[r - 2])!r} is not after {float(t[r - 3])!r}: need "
             "strictly increasing times"
         )
     t = t * TIME_UNITS[tu]

@@ -1,0 +1,188 @@
+"""Kernel identification (pdlsym.fit): forward models against closed forms and the Model,
+exact recovery, the linear special case against ordinary least squares, interval coverage on
+seeded synthetic data, identifiability warnings and bad input."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from pymittagleffler import mittag_leffler
+
+from pdlsym import Model, Prony, Rabotnov, Ramp, Step, published
+from pdlsym.fit import IdentifiabilityWarning, fit_kernel, forward
+
+T = np.geomspace(1.0, 5 * 3600.0, 40)
+
+
+def test_creep_forward_is_the_rabotnov_compliance():
+    # E0 J(t) = 1 + (1 - r)/r (1 - E_g(-(t/tc)^g)), tc = tau r^(-1/g): from
+    # 1/(1 - K*) = 1 + (1 - r)/(r + (tau p)^g) term by term (closed form, no contour)
+    for g, tau, r in [(0.3, 550.0, 0.2), (0.7, 50.0, 0.5), (1.0, 300.0, 0.1)]:
+        tc = tau * r ** (-1.0 / g)
+        ref = 1 + (1 - r) / r * (1 - np.asarray(mittag_leffler(-((T / tc) ** g), g, 1.0)).real)
+        got = forward("creep", [Rabotnov(g, tau, r)], [1.0], T)[0]
+        assert np.max(np.abs(got / ref - 1)) < 1e-12
+    # relaxed_ratio = 0: fractional Maxwell creep, E0 J = 1 + (t/tau)^g / Gamma(1 + g)
+    got = forward("creep", [Rabotnov(0.4, 100.0, 0.0)], [2.0], np.r_[0.0, T])[0]
+    ref = (1 + (np.r_[0.0, T] / 100.0) ** 0.4 / math.gamma(1.4)) / 2.0
+    assert np.max(np.abs(got / ref - 1)) < 1e-12
+
+
+def test_force_forward_is_the_models_reaction_force_batched():
+    m = Model.paper().replace(nu=0.45)
+    load = Ramp(3e-7, 30.0)
+    ks = [Rabotnov(0.3, 550.0), Rabotnov(0.6, 80.0, 0.4), Prony((0.5,), (40.0,))]
+    got = forward("force-relaxation", ks, [5e5, 7e5, 9e5], T, model=m, load=load)
+    for row, k, E0 in zip(got, ks, [5e5, 7e5, 9e5], strict=True):
+        ref = -m.replace(kernel=k, E0=E0).reaction_force(T, load) * m.h
+        assert np.max(np.abs(row - ref)) <= 1e-12 * np.max(np.abs(ref))
+
+
+@pytest.mark.parametrize(
+    "kind,kernel,true,unit",
+    [
+        ("relaxation", "rabotnov", {"gamma": 0.45, "tau": 200.0, "relaxed_ratio": 0.25}, "1"),
+        (
+            "relaxation",
+            "rabotnov",
+            {"gamma": 0.8, "tau": 30.0, "relaxed_ratio": 0.4, "E0": 5e5},
+            "Pa",
+        ),
+        ("creep", "rabotnov", {"gamma": 0.6, "tau": 40.0, "relaxed_ratio": 0.5}, "1"),
+        ("relaxation", "prony", {"g1": 0.3, "g2": 0.4, "tau1": 10.0, "tau2": 1500.0}, "1"),
+    ],
+)
+def test_noise_free_data_are_recovered(kind, kernel, true, unit):
+    if kernel == "prony":
+        k = Prony((true["g1"], true["g2"]), (true["tau1"], true["tau2"]))
+    else:
+        k = Rabotnov(true["gamma"], true["tau"], true["relaxed_ratio"])
+    y = forward(kind, [k], [true.get("E0", 1.0)], T)[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IdentifiabilityWarning)
+        res = fit_kernel(T, y, kind, kernel, unit=unit, terms=2)
+    for name, v in true.items():
+        assert res.params[name] == pytest.approx(v, rel=1e-5), name
+    assert res.rms < 1e-8 * np.max(np.abs(y))
+
+
+def test_force_relaxation_recovers_kernel_and_E0_through_the_geometry():
+    m = Model.paper()
+    load = Step(published.U0_PER_H_1N * m.h)
+    k = Rabotnov(0.5, 100.0, 0.3)
+    t = np.geomspace(1.0, 600.0, 30)
+    y = forward("force-relaxation", [k], [6e5], t, model=m, load=load)[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IdentifiabilityWarning)
+        res = fit_kernel(t, y, "force-relaxation", model=m, load=load)
+    want = {"gamma": 0.5, "tau": 100.0, "relaxed_ratio": 0.3, "E0": 6e5}
+    for name, v in want.items():
+        assert res.params[name] == pytest.approx(v, rel=1e-5), name
+    # the same force read per unit height (N/m) gives the same kernel
+    res2 = fit_kernel(t, y / m.h, "force-relaxation", model=m, load=load, unit="N/m", warn=False)
+    assert res2.params["E0"] == pytest.approx(6e5, rel=1e-5)
+
+
+def _linear_case(seed=3):
+    # Prony with fixed times: y = 1 - sum g_i (1 - exp(-t/tau_i)) is linear in g
+    taus = (20.0, 2000.0)
+    X = -np.stack([-np.expm1(-T / tau) for tau in taus], axis=1)
+    y = 1 + X @ np.array([0.3, 0.4]) + 0.02 * np.random.default_rng(seed).standard_normal(T.size)
+    return taus, X, y
+
+
+def test_linear_case_matches_ordinary_least_squares():
+    taus, X, y = _linear_case()
+    res = fit_kernel(T, y, kernel="prony", terms=2, tau1=taus[0], tau2=taus[1], warn=False)
+    beta, *_ = np.linalg.lstsq(X, y - 1, rcond=None)
+    r = y - 1 - X @ beta
+    s2 = r @ r / (T.size - 2)
+    se = np.sqrt(np.diag(np.linalg.inv(X.T @ X)) * s2)
+    for i, name in enumerate(("g1", "g2")):
+        assert res.params[name] == pytest.approx(beta[i], rel=1e-8)
+        assert res.stderr[name] == pytest.approx(se[i], rel=1e-5)
+    cov = np.linalg.inv(X.T @ X)
+    rho = cov[0, 1] / math.sqrt(cov[0, 0] * cov[1, 1])
+    assert res.correlation[0, 1] == pytest.approx(rho, rel=1e-5)
+
+
+def test_profile_interval_equals_wald_for_a_linear_model():
+    # for a linear model SSR is quadratic: the F-based profile interval is the t-based one
+    taus, _, y = _linear_case()
+    kw = dict(kernel="prony", terms=2, tau1=taus[0], tau2=taus[1], warn=False)
+    wald = fit_kernel(T, y, **kw).intervals
+    prof = fit_kernel(T, y, interval="profile", **kw).intervals
+    for name in ("g1", "g2"):
+        np.testing.assert_allclose(prof[name], wald[name], rtol=1e-5)
+
+
+def test_wald_intervals_cover_the_true_values():
+    # seeded synthetic curves (5 % noise, 30 log-spaced times): a 95 % interval must cover
+    # the true value in about 95 % of repeats; 40 repeats here (200 in bench/fit.py)
+    true = {"gamma": 0.5, "tau": 100.0, "relaxed_ratio": 0.3}
+    t = np.geomspace(1.0, 5 * 3600.0, 30)
+    R = np.asarray(Rabotnov(**true).relaxation(t))
+    hits = dict.fromkeys(true, 0)
+    reps = 40
+    for seed in range(reps):
+        y = R + 0.05 * np.random.default_rng(seed).standard_normal(t.size)
+        res = fit_kernel(t, y, warn=False, starts=2)
+        for k, v in true.items():
+            lo, hi = res.intervals[k]
+            hits[k] += lo <= v <= hi
+    for k, h in hits.items():
+        assert h / reps >= 0.85, (k, h)
+
+
+def test_bootstrap_is_seeded_and_brackets_the_estimate():
+    y = Rabotnov(0.5, 100.0, 0.3).relaxation(T) + 0.01 * np.random.default_rng(0).standard_normal(
+        T.size
+    )
+    a = fit_kernel(T, y, interval="bootstrap", n_boot=30, seed=5, warn=False)
+    b = fit_kernel(T, y, interval="bootstrap", n_boot=30, seed=5, warn=False)
+    assert a.intervals == b.intervals
+    for k, (lo, hi) in a.intervals.items():
+        assert lo < a.params[k] < hi
+
+
+def test_robust_loss_resists_outliers():
+    true = {"gamma": 0.5, "tau": 100.0, "relaxed_ratio": 0.3}
+    y = Rabotnov(**true).relaxation(T) + 0.005 * np.random.default_rng(1).standard_normal(T.size)
+    y[[5, 17, 30]] += 0.3  # three bad points
+    plain = fit_kernel(T, y, warn=False)
+    robust = fit_kernel(T, y, loss="soft_l1", warn=False)
+    err = lambda r: abs(math.log(r.params["tau"] / 100.0))  # noqa: E731
+    assert err(robust) < 0.2 * err(plain)
+
+
+def test_identifiability_warnings():
+    # the paper's kernel on 1 s .. 5 h: 22 % of the relaxation left, relaxed_ratio free
+    y = Rabotnov().relaxation(T) + 0.01 * np.random.default_rng(0).standard_normal(T.size)
+    with pytest.warns(IdentifiabilityWarning, match="relaxed plateau"):
+        res = fit_kernel(T, y)
+    assert any("correlated" in w for w in res.warnings)
+    # holding relaxed_ratio (as the paper does) removes the plateau/correlation problems
+    res = fit_kernel(T, y, relaxed_ratio=0.0, warn=False)
+    assert not any("plateau" in w or "correlated" in w for w in res.warnings)
+    assert set(res.params) == {"gamma", "tau"} and res.fixed == {"relaxed_ratio": 0.0}
+
+
+@pytest.mark.parametrize(
+    "args,kw,match",
+    [
+        ((T[::-1], T), {}, r"t\[1\]=.* is not after"),
+        ((T, np.r_[np.nan, T[1:]]), {}, r"y\[0\]=nan"),
+        ((T[:4], T[:4]), {}, r"len\(t\)=4 is too few"),
+        ((T, T), {"kind": "tooth-creep"}, r"kind='tooth-creep' is not available"),
+        ((T, T), {"kind": "stiffness"}, r"kind='stiffness' is invalid"),
+        ((T, T), {"unit": "N"}, r"unit='N' is invalid for kind='relaxation'"),
+        ((T, T), {"beta": 0.3}, r"beta=0.3 is not a parameter"),
+        ((T, T), {"gamma": 1.5}, r"gamma=1.5 is out of range"),
+        ((T, T), {"kind": "force-relaxation"}, r"load=None is invalid"),
+        ((T, T), {"interval": "bayes"}, r"interval='bayes' is invalid"),
+    ],
+)
+def test_bad_input_names_the_parameter(args, kw, match):
+    with pytest.raises(ValueError, match=match):
+        fit_kernel(*args, **kw)
