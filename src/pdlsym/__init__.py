@@ -24,5 +24,20 @@ __all__ = [
     "Step",
     "StressField",
     "Superposition",
+    "fit_kernel",
+    "prony",
 ]
+
+
+def __getattr__(name):
+    # lazy: fitting and Prony export import scipy.optimize, which plain evaluation does not need
+    if name == "fit_kernel":
+        from .fit import fit_kernel
+
+        return fit_kernel
+    if name == "prony":
+        from .prony_export import prony
+
+        return prony
+    raise AttributeError(f"module 'pdlsym' has no attribute {name!r}")
 __version__ = "0.1.0"

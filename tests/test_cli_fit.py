@@ -1,0 +1,114 @@
+"""`pdlsym fit` and `pdlsym prony` on files: units from CSV headers, JSON output, one-line
+errors with exit status 2, atomic output files."""
+
+import json
+
+import numpy as np
+import pytest
+
+from pdlsym import Model, Rabotnov, Step, published
+from pdlsym.cli import main
+from pdlsym.fit import forward
+from pdlsym.measured import read_curve
+from pdlsym.prony_export import read_abaqus, read_febio
+
+
+def run(argv, capsys):
+    rc = main(argv)
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def write(path, header, t, y):
+    path.write_text(
+        header + "\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(t, y, strict=True))
+    )
+    return str(path)
+
+
+def test_fit_relaxation_csv_in_minutes_and_kPa(tmp_path, capsys):
+    t = np.geomspace(1.0, 18000.0, 40)
+    y = 680.0 * Rabotnov(0.5, 100.0, 0.3).relaxation(t)  # kPa
+    f = write(tmp_path / "r.csv", "time (min),E [kPa]", t / 60.0, y)
+    rc, out, err = run(["fit", f, "--json", "--plot", str(tmp_path / "fit.png")], capsys)
+    assert rc == 0, err
+    d = json.loads(out)
+    assert d["unit"] == "Pa"
+    for k, v in {"gamma": 0.5, "tau": 100.0, "relaxed_ratio": 0.3, "E0": 680e3}.items():
+        assert d["params"][k] == pytest.approx(v, rel=1e-5)
+    assert (tmp_path / "fit.png").stat().st_size > 0
+
+
+def test_fit_force_relaxation_with_fixed_kernel_part(tmp_path, capsys):
+    m = Model.paper()
+    load = Step(published.U0_PER_H_1N * m.h)
+    t = np.geomspace(1.0, 600.0, 30)
+    y = forward("force-relaxation", [Rabotnov(0.3, 550.0)], [7e5], t, model=m, load=load)[0]
+    f = write(tmp_path / "F.csv", "t_s,F_N", t, y)
+    rc, out, err = run(
+        [
+            "fit",
+            f,
+            "--kind",
+            "force-relaxation",
+            "--load",
+            f"step:{published.U0_PER_H_1N}",
+            "--fix",
+            "relaxed_ratio=0",
+            "--json",
+        ],
+        capsys,
+    )
+    assert rc == 0, err
+    d = json.loads(out)
+    assert d["params"]["E0"] == pytest.approx(7e5, rel=1e-5)
+    assert d["params"]["tau"] == pytest.approx(550.0, rel=1e-5)
+
+
+@pytest.mark.parametrize(
+    "body,match",
+    [
+        (
+            "t [s],R\n1,1\n3,0.9\n2,0.8\n4,0.7\n5,0.6\n",
+            r"column 't \[s\]', row 4: time 2.0 is not after 3.0",
+        ),
+        ("t [s],R\n1,1\n2,nan\n3,0.8\n4,0.7\n5,0.6\n", r"column 'R', row 3: 'nan' is out of range"),
+        ("t [s],R\n1,1\n2,0.9\n", r"2 data row\(s\) is too few points"),
+        (
+            "t [s],F [N]\n1,1\n2,0.9\n3,0.8\n4,0.7\n5,0.6\n",
+            r"column 'F \[N\]' has unit 'N', which does not fit kind='relaxation'",
+        ),
+        ("t [fortnight],R\n1,1\n2,0.9\n3,0.8\n4,0.7\n5,0.6\n", r"time unit 'fortnight'"),
+    ],
+)
+def test_bad_csv_is_one_line_exit_2(tmp_path, capsys, body, match):
+    f = tmp_path / "bad.csv"
+    f.write_text(body)
+    with pytest.raises(ValueError, match=match):
+        read_curve(f)
+    rc, out, err = run(["fit", str(f)], capsys)
+    assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert err.startswith("pdlsym fit: error:")
+
+
+def test_tooth_creep_is_not_available_yet(tmp_path, capsys):
+    f = write(tmp_path / "c.csv", "t [s],J", np.arange(1.0, 9.0), np.arange(1.0, 9.0))
+    rc, _, err = run(["fit", f, "--kind", "tooth-creep"], capsys)
+    assert rc == 2 and "not available yet" in err and len(err.strip().splitlines()) == 1
+
+
+def test_prony_cli_formats_parse(tmp_path, capsys):
+    rc, out, err = run(["prony", "--terms", "6", "--range", "1s:5h", "--format", "abaqus"], capsys)
+    assert rc == 0 and "max |R - R_Prony|" in err
+    g, k, tau = read_abaqus(out)
+    assert len(g) == 6 and g == k
+    target = tmp_path / "pdl.feb"
+    rc, out, _ = run(
+        ["prony", "--format", "febio", "--E0", "680kPa", "--nu", "0.49", "--out", str(target)],
+        capsys,
+    )
+    assert rc == 0 and out == ""
+    g0, g2, tau2 = read_febio(target.read_text())
+    assert g2 == g and tau2 == tau and g0 + sum(g2) == pytest.approx(1.0, abs=1e-15)
+    rc, _, err = run(["prony", "--terms", "8", "--format", "febio"], capsys)
+    assert rc == 2 and "terms <= 6" in err
