@@ -40,4 +40,6 @@ def __getattr__(name):
 
         return prony
     raise AttributeError(f"module 'pdlsym' has no attribute {name!r}")
+
+
 __version__ = "0.1.0"
