@@ -1,4 +1,4 @@
-"""Command-line interface: ``pdlsym {reproduce,stress,sweep,audit,generate,tooth}``.
+"""Command-line interface: ``pdlsym {reproduce,stress,sweep,audit,generate,tooth,fit,prony}``.
 
 Subcommands are registered lazily: ``pdlsym stress ...`` imports only :mod:`pdlsym.cli.stress`.
 A subcommand whose module fails to import is reported as an error (exit 2), never dropped.
@@ -30,6 +30,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "pdlsym.cli.tooth",
         "whole tooth under a crown force: displacement, tipping, centre of resistance",
     ),
+    "fit": ("pdlsym.cli.fit", "fit a relaxation kernel to a measured curve (CSV)"),
+    "prony": ("pdlsym.cli.prony", "Prony series of the kernel for FE codes (FEBio, Abaqus)"),
 }
 
 
