@@ -80,6 +80,10 @@ class Spec:
             data = tomllib.loads(path.read_text())
         except FileNotFoundError:
             raise SpecError(f"spec file {str(path)!r} does not exist") from None
+        except IsADirectoryError:
+            raise SpecError(f"spec file {str(path)!r} is a directory: need a TOML file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise SpecError(f"spec file {str(path)!r} cannot be read: {exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise SpecError(f"{path}: not valid TOML: {exc}") from None
         data.setdefault("name", path.stem)

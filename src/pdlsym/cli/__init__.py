@@ -72,10 +72,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 1
-    except (ValueError, KeyError, FileNotFoundError) as exc:
-        msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        print(f"pdlsym {args.command}: error: {msg}", file=sys.stderr)
+    except (ValueError, TypeError, KeyError, OSError) as exc:
+        # every expected failure (bad values and types, spec/audit/generate errors -- all
+        # ValueErrors --, unusable files) is one line and exit 2; anything else is a bug
+        print(f"pdlsym {args.command}: error: {_message(exc)}", file=sys.stderr)
         return 2
+
+
+def _message(exc: BaseException) -> str:
+    """One line for ``exc``: an OSError names its file, other errors their first line."""
+    if isinstance(exc, OSError) and exc.strerror:
+        name = exc.filename if exc.filename is not None else ""
+        return f"{exc.strerror}: {name}" if name else exc.strerror
+    text = str(exc).strip()
+    return " ".join(text.split()) if text else type(exc).__name__
 
 
 if __name__ == "__main__":

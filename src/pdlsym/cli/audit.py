@@ -78,6 +78,13 @@ def run(args: argparse.Namespace) -> int:
     from pdlsym_derivation.paper import PrintedParseError, load_printed
 
     source = args.printed if args.printed is not None else "printed.toml"
+    if args.markdown:  # before the audit runs: a bad path must not waste the run
+        from .paths import output_file
+
+        try:
+            output_file(args.markdown, "--markdown")
+        except ValueError as exc:
+            return _fail(str(exc))
     try:
         items = load_printed(args.printed)
         validate_items(items)

@@ -34,6 +34,10 @@ def run(args) -> int:
     from pdlsym_derivation import codegen
     from pdlsym_derivation.spec import Spec, builtin_specs
 
+    from .paths import output_dir
+
+    if args.out is not None and not args.check:
+        output_dir(args.out, "--out")
     partial = bool(args.spec)  # regenerate some modules among others: add, never remove
     specs = [Spec.from_file(f) for f in args.spec] if partial else builtin_specs()
     out = Path(args.out) if args.out else codegen.DEFAULT_OUT

@@ -16,6 +16,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from ..report.reproduce import reproduce
+    from .paths import output_dir
 
-    reproduce(args.out, audit=not args.no_audit)
+    reproduce(output_dir(args.out, "--out"), audit=not args.no_audit)
     return 0

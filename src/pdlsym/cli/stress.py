@@ -12,7 +12,7 @@ import numpy as np
 from .. import published
 from ..loads import Ramp, Step
 from ..model import Model
-from .units import parse_angle, parse_list, parse_quantity
+from .units import parse_angles, parse_list, parse_quantity
 
 #: the paper's plot times (Fig. 2) and load (1 N), as command-line text
 PAPER_TIMES = ",".join(f"{t / 3600:g}h" for t in published.FIG_TIMES)
@@ -116,7 +116,7 @@ def run(args) -> int:
             if s == "outer"
             else parse_quantity(s, "length", name="r")
         )
-    phis = [parse_angle(s) for s in args.phi.split(",") if s.strip()]
+    phis = parse_angles(args.phi)
     load = parse_load(args.load, model.h)
     R, P, T = np.meshgrid(np.array(radii), np.array(phis), np.array(times), indexing="ij")
     s = model.stress(R, P, T, load)

@@ -167,7 +167,10 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from ..model import Model
     from ..sweep import sweep
+    from .paths import output_dir, output_file
 
+    output_file(args.out, "--out")  # before the study runs
+    output_dir(f"{args.out}.parts", "--out (its parts directory)")
     sampling = args.samples is not None
     if args.seed is not None and not sampling:
         raise ValueError("--seed needs --samples N (a grid is not random)")

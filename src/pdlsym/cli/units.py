@@ -39,6 +39,14 @@ def parse_list(text: str, kind: str, *, name: str) -> list[float]:
     return [parse_quantity(s, kind, name=name) for s in items]
 
 
+def parse_angles(text: str, *, name: str = "phi") -> list[float]:
+    """A non-empty comma-separated list of angles (see :func:`parse_angle`)."""
+    items = [s for s in text.split(",") if s.strip()]
+    if not items:
+        raise ValueError(f"{name}={text!r} is empty: need a comma-separated list of angles")
+    return [parse_angle(s, name=name) for s in items]
+
+
 def parse_angle(text: str, *, name: str = "phi") -> float:
     """Radians from ``0``, ``pi/4``, ``-pi/2``, ``3*pi/4``, ``0.5``, or ``45deg``."""
     s = text.strip().replace(" ", "")
@@ -48,7 +56,10 @@ def parse_angle(text: str, *, name: str = "phi") -> float:
     if m:
         coef = m.group(1)
         c = -1.0 if coef == "-" else 1.0 if coef in ("", "+") else float(coef)
-        return c * math.pi / (float(m.group(2)) if m.group(2) else 1.0)
+        d = float(m.group(2)) if m.group(2) else 1.0
+        if d == 0.0 or not math.isfinite(c * math.pi / d):
+            raise ValueError(f"{name}={text!r} is invalid: need a finite angle (nonzero divisor)")
+        return c * math.pi / d
     try:
         x = float(s)
     except ValueError:
