@@ -51,6 +51,7 @@ __all__ = [
     "invert",
     "invert_mpmath",
     "response",
+    "clustered_pieces",
     "shifted_pieces",
 ]
 
@@ -499,6 +500,111 @@ def shifted_pieces(load: Load, flat: NDArray[np.float64]):
         np.concatenate(s_parts),
         np.concatenate(j_parts),
         np.concatenate(sl_parts),
+    )
+
+
+#: Pieces whose kinks lie within CLUSTER_SPAN * (t - t_head) of each other, seen from time t
+#: (t_head: the cluster's latest kink), are summed as one Taylor series in the moments of the
+#: cluster, not as a difference of large responses (see :func:`clustered_pieces`).
+CLUSTER_SPAN = 1e-2
+#: Derivatives in that series: the truncation is ~CLUSTER_SPAN**CLUSTER_ORDER relative to the
+#: result, while a direct sum loses ~1e-16 t / T (measured against a Prony closed form: at
+#: most 7e-16 relative for T / t <= 1e-2, where the direct sum lost up to 176 %).
+CLUSTER_ORDER = 8
+
+
+def clustered_pieces(
+    load: Load,
+    flat: NDArray[np.float64],
+    *,
+    unit: float = 1.0,
+    at_kink: float = 0.0,
+    span: float = CLUSTER_SPAN,
+    order: int = CLUSTER_ORDER,
+):
+    """Like :func:`shifted_pieces`, with kinks that are close (seen from t) merged into moments.
+
+    A ramp of rise time T contributes S [F(t) - F(t - T)] with S = u0/T: for T << t this is a
+    difference of two nearly equal numbers, and a 1e-16 relative error of F becomes
+    1e-16 t/T of the result (+24 % for T = 1e-14 s at t = 10 s).  Instead, every group of
+    consecutive kinks t_i within ``span * (t - t_c)`` of its latest kink t_c is expanded about
+    s = t - t_c (Taylor's theorem, d_i = t_c - t_i >= 0):
+
+        sum_i w_i F(s + d_i) = sum_k F^(k)(s) M_k,   M_k = sum_i w_i d_i^k / k!,
+
+    and the derivatives F^(k)(s) = L^-1[p^k F^(p)](s) (s > 0) come from the same contour.  A
+    ramp has M_0 = S - S = 0 exactly and M_1 = S T = u0, so no digits are lost; the truncation
+    is ~span^order relative.  A lone kink has M_0 = w and M_k = 0 for k >= 1.
+
+    Parameters
+    ----------
+    load, flat
+        The load and the flat evaluation times (s).
+    unit : float
+        Time unit of the moments: d_i is measured in ``unit`` (t0 for the dimensionless tau),
+        so M_k pairs with the k-th derivative with respect to t/unit.
+    at_kink : float
+        Shifted times 0 < t - t_i <= at_kink (s) count as t = t_i: a jump contributes its
+        initial value (``jump0``), a slope nothing -- the limit s -> 0+, whose error is of
+        the order of at_kink (the contour cannot resolve such s: its nodes scale like 1/s).
+
+    Returns
+    -------
+    jump0, idx, s, jumps, slopes
+        ``jump0`` as in :func:`shifted_pieces`; for every (time, group) the index ``idx``
+        into ``flat``, ``s = t - t_c > 0`` and the moments ``jumps[k]``, ``slopes[k]``
+        (shape ``(order + 1, len(idx))``) of the group's jumps and slopes.
+    """
+    n = flat.size
+    jump0 = np.zeros(n)
+    pieces = load.pieces()
+    empty = np.zeros((order + 1, 0))
+    if not pieces:
+        return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
+    fact = np.array([float(math.factorial(k)) for k in range(order + 1)])
+    head = np.full(n, np.nan)  # latest kink of the open group, per time
+    mj = np.zeros((order + 1, n))
+    ms = np.zeros((order + 1, n))
+    out_idx, out_s, out_j, out_s_w = [], [], [], []
+
+    def close(mask: NDArray[np.bool_]) -> None:
+        sel = np.nonzero(mask & ~np.isnan(head))[0]
+        if sel.size:
+            out_idx.append(sel)
+            out_s.append(flat[sel] - head[sel])
+            out_j.append(mj[:, sel].copy())
+            out_s_w.append(ms[:, sel].copy())
+        mj[:, mask] = 0.0
+        ms[:, mask] = 0.0
+        head[mask] = np.nan
+
+    for ti, ji, si in reversed(pieces):
+        s = flat - ti
+        if ji != 0.0:
+            jump0[(s >= 0.0) & (s <= at_kink)] += ji
+        live = s > at_kink
+        if not np.any(live):
+            continue
+        # join the open group if this kink is within span * (t - t_head) of its head
+        d = head - ti
+        join = live & (d <= span * (flat - head))  # False where head is NaN
+        close(live & ~join)
+        start = live & ~join
+        head[start] = ti
+        dk = (
+            np.where(start, 0.0, d / unit)[None, :] ** np.arange(order + 1)[:, None] / fact[:, None]
+        )
+        mj[:, live] += ji * dk[:, live]
+        ms[:, live] += si * dk[:, live]
+    close(np.ones(n, dtype=bool))
+    if not out_idx:
+        return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
+    return (
+        jump0,
+        np.concatenate(out_idx),
+        np.concatenate(out_s),
+        np.concatenate(out_j, axis=1),
+        np.concatenate(out_s_w, axis=1),
     )
 
 

@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
-from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, shifted_pieces
+from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, clustered_pieces
 from .kernels import Kernel, one_minus_K_star, one_minus_K_star_rows
 from .loads import Load
 from .solution import Solution
@@ -135,7 +135,8 @@ def time_factors(
     flat = T.ravel()
     K, n = len(ks), flat.size
     out = np.zeros((nk, K, n))
-    jump0, idx, s, jumps, slopes = shifted_pieces(load, flat)
+    # close kinks as moments (no cancellation after short ramps); s <= TAU_MIN t0 is the kink
+    jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
     # dimensionless pieces: u0/h against tau = t/t0 (a slope in m/s becomes t0/h per unit tau)
     jumps, slopes, jump0 = jumps / h, slopes * (t0 / h), jump0 / h
     initial = np.array([k.initial for k in ks])
@@ -147,13 +148,16 @@ def time_factors(
         return out.reshape(nk, K, *T.shape)
     stress = kind == "stress"
     units = [(jmp, wts) for jmp, wts in ((True, jumps), (False, slopes)) if np.any(wts != 0.0)]
-    # the (unit, order) pairs that have a regular part; T_1 = u0hat is u0(t) itself
+    # the (unit, order, derivative) triples that have a regular part and a nonzero moment;
+    # T_1 = u0hat is u0(t) itself
     exact_T1 = not stress and _is_u0hat(solution)
     todo = [
-        (u, o)
-        for u, (jmp, _) in enumerate(units)
+        (u, o, d)
+        for u, (jmp, wts) in enumerate(units)
         for o in range(nk)
         if not _no_regular_part(solution, jmp, stress)[o] and not (o == 0 and exact_T1)
+        for d in range(wts.shape[0])
+        if np.any(wts[d] != 0.0)
     ]
     if exact_T1:
         out[0] = np.broadcast_to(np.asarray(load.value(flat), dtype=float) / h, (K, n))
@@ -168,12 +172,14 @@ def time_factors(
             f = -one_minus_K_star(kk, z / t0)  # (B, W, N): f = -1 + K*
             TF = [solution.time_factors(z, f, *args) for args in unit_args]
             vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
-            for i, (u, o) in enumerate(todo):
+            for i, (u, o, d) in enumerate(todo):
                 vals[i] = -f * TF[u][o] if stress else TF[u][o]
-            inv = c.apply(vals)  # (pairs, B, S)
+                if d:  # the d-th derivative in tau for tau > 0: p^d times the transform
+                    vals[i] *= z**d
+            inv = c.apply(vals)  # (triples, B, S)
             rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
-            for i, (u, o) in enumerate(todo):
-                contrib = (units[u][1] * inv[i]).ravel()
+            for i, (u, o, d) in enumerate(todo):
+                contrib = (units[u][1][d] * inv[i]).ravel()
                 out[o, k0 : k0 + B] += np.bincount(rows, weights=contrib, minlength=B * n).reshape(
                     B, n
                 )
@@ -188,6 +194,12 @@ def trim(X: NDArray[np.float64]) -> NDArray[np.float64]:
         k -= 1
     return X[:k]
 
+
+#: Shifted times below TAU_MIN t0 count as the kink itself (their limit s -> 0+, an error of
+#: order TAU_MIN); the contour's nodes scale like 1/s and overflow for smaller s.
+TAU_MIN = 1e-150
+#: Largest t / t0 accepted: beyond it the nodes' squares underflow.
+TAU_MAX = 1e150
 
 #: complex values per kernel batch (kernels x pairs x nodes): bounds the memory of a large study
 _BATCH_NODES = 1 << 19
