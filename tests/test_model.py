@@ -26,6 +26,7 @@ from scipy.integrate import quad
 
 import pdlsym
 from pdlsym import Elastic, History, Model, Prony, Rabotnov, Ramp, Step
+from pdlsym.validity import history_max
 
 sys.path.insert(0, str(Path(__file__).parent))
 from independent.annulus import reaction_force, solve_chebyshev  # noqa: E402
@@ -246,10 +247,13 @@ def test_stress_displacement_force_are_linear_in_the_load(l1, l2, a) -> None:
         rounding = 1e-14 * m.E0 * np.abs(S1[i]) * pieces / m.h
         assert np.all(np.abs(getattr(s, key) - (x1 + x2)) <= 1e-10 * scale + rounding), key
     d, d1, d2 = (m.displacement(r, 0.6, t, L) for L in (a * l1 + l2, l1, l2))
+    # u0(t) of the sum rounds at 1e-16 of the summands' past values (a step of 1e-12 m on a
+    # 1.5e-5 m history that returns to zero)
+    past = abs(a) * history_max(l1, _T_LIN) + history_max(l2, _T_LIN)
     for key in ("ur", "uphi"):
         x1, x2 = a * getattr(d1, key), getattr(d2, key)
         scale = max(np.max(np.abs(x1)), np.max(np.abs(x2)), 1e-300)
-        assert np.max(np.abs(getattr(d, key) - (x1 + x2))) <= 1e-10 * scale, key
+        assert np.all(np.abs(getattr(d, key) - (x1 + x2)) <= 1e-10 * scale + 1e-14 * past), key
     f, f1, f2 = (m.reaction_force(_T_LIN, L) for L in (a * l1 + l2, l1, l2))
     scale = max(np.max(np.abs(a * f1)), np.max(np.abs(f2)), 1e-300)
     rounding = 1e-14 * m.elastic_stiffness() * pieces

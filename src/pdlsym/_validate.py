@@ -1,5 +1,10 @@
 """Input validation shared by the runtime: every error names the parameter, its value and the
-valid range, as a ValueError."""
+valid range, as a ValueError.
+
+Wrong types (a bool, a complex number or a string where a real number is expected) and
+unknown parameter names raise :class:`ParameterError`, which is both a ValueError (the
+runtime's one convention) and a TypeError (Python's), so either ``except`` catches it.
+"""
 
 from __future__ import annotations
 
@@ -10,8 +15,37 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 
+class ParameterError(ValueError, TypeError):
+    """A parameter of the wrong type, or an unknown parameter name."""
+
+
+def _wrong_type(value: Any) -> str | None:
+    """Why ``value`` is not a real number by type (None if its type is acceptable)."""
+    if isinstance(value, bool | np.bool_):
+        return "is a bool, not a real number"
+    dtype = getattr(value, "dtype", None)
+    if isinstance(value, complex) or (dtype is not None and dtype.kind == "c"):
+        return "is complex: need a real number (the imaginary part would be dropped)"
+    if dtype is not None and dtype.kind == "b":
+        return "is a bool array, not real numbers"
+    return None
+
+
+def _check_type(name: str, value: Any, what: str) -> None:
+    if isinstance(value, str | bytes):  # float("1e3") would accept it
+        raise ParameterError(f"{name}={value!r} is not {what}")
+    why = _wrong_type(value)
+    if why is None and isinstance(value, list | tuple) and value:
+        # sequences: reject complex/bool elements too (np.asarray would silently cast them)
+        arr = np.asarray(value, dtype=object).ravel()
+        why = next((w for w in map(_wrong_type, arr) if w is not None), None)
+    if why is not None:
+        raise ParameterError(f"{name}={value!r} {why}")
+
+
 def real(name: str, value: Any) -> float:
-    """A finite float, or a ValueError naming ``name``."""
+    """A finite float, or a ValueError naming ``name`` (ParameterError for a wrong type)."""
+    _check_type(name, value, "a real number")
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -23,6 +57,7 @@ def real(name: str, value: Any) -> float:
 
 def vector(name: str, value: Any) -> tuple[float, ...]:
     """A non-empty 1-D sequence of finite floats, as a tuple (hashable, for frozen dataclasses)."""
+    _check_type(name, value, "a sequence of real numbers")
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
@@ -44,6 +79,7 @@ def array(
     hint: str = "",
 ) -> NDArray[np.float64]:
     """A float array of finite values, optionally >= lower (> lower if ``strict``)."""
+    _check_type(name, value, "an array of real numbers")
     try:
         x = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):

@@ -107,8 +107,14 @@ class Load(ABC):
         slope[np.abs(slope) <= noise] = 0.0  # a held load has exactly zero slope
         start = np.empty_like(tk)
         start[0] = jk[0]
+        size = np.empty_like(tk)  # sum of the magnitudes that start[k] accumulates
+        size[0] = abs(jk[0])
         for k in range(1, tk.size):
-            start[k] = start[k - 1] + slope[k - 1] * (tk[k] - tk[k - 1]) + jk[k]
+            rise = slope[k - 1] * (tk[k] - tk[k - 1])
+            start[k] = start[k - 1] + rise + jk[k]
+            size[k] = size[k - 1] + abs(rise) + abs(jk[k])
+        # a load that returns to zero is exactly zero there (not 1e-16 of its past values)
+        start[np.abs(start) <= 8 * np.finfo(np.float64).eps * size] = 0.0
         k = np.searchsorted(tk, x, side="right") - 1
         kc = np.maximum(k, 0)
         out = np.where(k >= 0, start[kc] + slope[kc] * (x - tk[kc]), 0.0)
@@ -223,6 +229,11 @@ class Ramp(Load):
         T = _real("T", self.T)
         if not T > 0.0:
             raise ValueError(f"T={T!r} is out of range: need 0 < T < inf")
+        if not math.isfinite(u0 / T):
+            raise ValueError(
+                f"T={T!r} is out of range for u0={u0!r}: the slope u0/T overflows; need "
+                f"T >= |u0| / 1.8e308 (or Step(u0) for an instantaneous load)"
+            )
         object.__setattr__(self, "u0", u0)
         object.__setattr__(self, "T", T)
 
@@ -270,6 +281,13 @@ class History(Load):
                 raise ValueError(
                     f"times[{k}]={t[k]!r} is out of range: need times[{k}] > "
                     f"times[{k - 1}]={t[k - 1]!r} (strictly increasing)"
+                )
+        for k in range(1, len(t)):
+            if not math.isfinite((v[k] - v[k - 1]) / (t[k] - t[k - 1])):
+                raise ValueError(
+                    f"times[{k}]={t[k]!r} is out of range: the slope from times[{k - 1}]="
+                    f"{t[k - 1]!r} overflows; need |values[k] - values[k-1]| / "
+                    "(times[k] - times[k-1]) <= 1.8e308"
                 )
         object.__setattr__(self, "times", t)
         object.__setattr__(self, "values", v)

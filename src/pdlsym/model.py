@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _validate as _v
-from . import published, quantities, timefactors
+from . import published, quantities, timefactors, validity
 from .kernels import Kernel, Rabotnov
 from .loads import Load
 from .solution import Solution, bind, select
@@ -71,7 +71,7 @@ class Model:
     Parameters
     ----------
     E0 : float
-        Instantaneous Young's modulus, Pa (paper: 680 kPa).  ``E0 > 0``.
+        Instantaneous Young's modulus, Pa (paper: 680 kPa).  ``E0 > 0``, eps <= 1e-2 (below).
     nu : float
         Poisson's ratio (constant in time, as in the paper), ``-1 < nu < 0.5``.
     h : float
@@ -101,6 +101,11 @@ class Model:
         Like ``boundary``: plane strain (the paper, default) or plane stress.
     orders : int, optional
         Number of eps-terms evaluated, ``1 <= orders <= `` the module's (default: all).
+
+    Validation (:mod:`pdlsym.validity`, docs/evaluation.md): eps = rho h^2 (1+nu)(1-2nu) /
+    (E0 t0^2) <= 1e-2; 1e-6 <= b/h, b1/h <= 1e6; (b1 - b)/b >= 1e-3; 1e-9 <= t0 <= 1e12 s;
+    times 0 <= t <= 1e150 t0.  Displacements with order-eps terms warn
+    (:class:`pdlsym.validity.ExpansionWarning`) within t0 sqrt(eps) after a load kink.
 
     ``replace(spec=...)`` takes plane, boundary and orders from the new module unless they
     are given; ``replace(boundary=...)`` or ``replace(plane=...)`` re-selects the built-in
@@ -134,8 +139,9 @@ class Model:
         for name in ("E0", "h", "rho", "t0"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"{name}={getattr(self, name)!r} is out of range: need {name} > 0")
-        if not 0 < self.b < self.b1:
-            raise ValueError(f"b={self.b!r}, b1={self.b1!r} are out of range: need 0 < b < b1")
+        validity.check_geometry(self.b, self.b1, self.h)  # docs/evaluation.md: validation rules
+        validity.check_t0(self.t0)
+        validity.check_eps(self.rho, self.h, self.nu, self.E0, self.t0)
         if not isinstance(self.kernel, Kernel):
             raise ValueError(
                 f"kernel={self.kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
@@ -181,7 +187,15 @@ class Model:
         return cls()
 
     def replace(self, **changes: Any) -> Model:
-        """A copy with ``changes`` (validated); see the class docstring for spec/plane/boundary."""
+        """A copy with ``changes`` (validated); see the class docstring for spec/plane/boundary.
+
+        An unknown name raises :class:`pdlsym.ParameterError` (a ValueError and a TypeError)."""
+        names = [f.name for f in dataclasses.fields(self) if f.init]
+        for k in changes:
+            if k not in names:
+                raise _v.ParameterError(
+                    f"{k}={changes[k]!r} is not a Model parameter: need one of {', '.join(names)}"
+                )
         if "spec" in changes:
             for k in ("plane", "boundary", "orders"):
                 changes.setdefault(k, None)
@@ -222,7 +236,17 @@ class Model:
         return np.clip(a, self.b, self.b1)
 
     def _times(self, t: ArrayLike) -> np.ndarray:
-        return _v.array("t", t, lower=0.0, unit=" s")
+        T = _v.array("t", t, lower=0.0, unit=" s")
+        top = timefactors.TAU_MAX * self.t0
+        if T.size and T.max() > top:
+            raise ValueError(
+                f"t={float(T.max())!r} s is out of range: need t <= {top:g} s "
+                f"({timefactors.TAU_MAX:g} t0; see pdlsym.validity)"
+            )
+        return T
+
+    def _finite(self, what: str, value: np.ndarray, load: Load) -> np.ndarray:
+        return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load) -> None:
         if not isinstance(load, Load):
@@ -304,6 +328,7 @@ class Model:
         out = {}
         for i, key in enumerate(sol.components):
             val = quantities.field_sum(self.E0, self.eps, S[:, i], G) * sol.angular_factor(key, P)
+            val = self._finite("stress", val, load)
             out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
         return StressField(**out)
 
@@ -325,6 +350,13 @@ class Model:
         sol = self._solution
         U = quantities.field_sum(self.h, self.eps, W[:, 0], X) * sol.angular_factor("u", P)
         V = quantities.field_sum(self.h, self.eps, W[:, 1], X) * sol.angular_factor("v", P)
+        U, V = self._finite("displacement", U, load), self._finite("displacement", V, load)
+        if X.shape[0] > 1:  # order-eps terms present: are they small?  (pdlsym.validity)
+            U1 = quantities.field_sum(self.h, 0.0, W[:1, 0], X[:1]) * sol.angular_factor("u", P)
+            V1 = quantities.field_sum(self.h, 0.0, W[:1, 1], X[:1]) * sol.angular_factor("v", P)
+            validity.warn_invalid_expansion(
+                load, T, validity.kink_window(self.eps, self.t0), np.hypot(U - U1, V - V1)
+            )
         return DisplacementField(
             ur=np.broadcast_to(U, shape).copy(), uphi=np.broadcast_to(V, shape).copy()
         )
@@ -342,7 +374,7 @@ class Model:
         G = self._factors(T, load, "stress", **inversion_options)
         _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
         F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
-        return quantities.field_sum(self.E0, self.eps, F, G)
+        return self._finite("reaction force", quantities.field_sum(self.E0, self.eps, F, G), load)
 
     def elastic_stiffness(self) -> float:
         """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2."""

@@ -38,8 +38,13 @@ __all__ = [
 
 
 def eps(rho, h, nu, E0, t0):
-    """eps = rho h^2 (1 + nu)(1 - 2 nu) / (E0 t0^2): the small parameter after (2.4)."""
-    return rho * h**2 * (1 + nu) * (1 - 2 * nu) / (E0 * t0**2)
+    """eps = rho h^2 (1 + nu)(1 - 2 nu) / (E0 t0^2): the small parameter after (2.4).
+
+    Computed as rho (1+nu)(1-2nu) (h/t0)^2 / E0 in float64: h^2 or t0^2 alone overflows for
+    h, t0 ~ 1e200 (inf, not an OverflowError: :func:`pdlsym.validity.check_eps` names it)."""
+    with np.errstate(over="ignore", under="ignore"):
+        ratio = np.asarray(h, dtype=np.float64) / np.asarray(t0, dtype=np.float64)
+        return rho * (1 + nu) * (1 - 2 * nu) * (ratio * ratio / E0)
 
 
 def field_sum(scale, eps_, fields: NDArray[Any], factors: NDArray[Any]) -> NDArray[Any]:
