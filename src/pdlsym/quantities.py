@@ -55,9 +55,10 @@ def field_sum(scale, eps_, fields: NDArray[Any], factors: NDArray[Any]) -> NDArr
     (e.g. r[:, None] against t[None, :]).  Order 1 is multiplied first (it is the result for
     the paper's eps ~ 6e-16); higher orders are added as corrections.
     """
-    out = fields[0] * (scale * factors[0])
-    for k in range(1, min(fields.shape[0], factors.shape[0])):
-        out = out + fields[k] * (scale * eps_**k * factors[k])
+    with np.errstate(over="ignore", invalid="ignore"):  # callers refuse non-finite results
+        out = fields[0] * (scale * factors[0])
+        for k in range(1, min(fields.shape[0], factors.shape[0])):
+            out = out + fields[k] * (scale * eps_**k * factors[k])
     return out
 
 

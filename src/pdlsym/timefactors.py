@@ -175,11 +175,15 @@ def time_factors(
             for i, (u, o, d) in enumerate(todo):
                 vals[i] = -f * TF[u][o] if stress else TF[u][o]
                 if d:  # the d-th derivative in tau for tau > 0: p^d times the transform
-                    vals[i] *= z**d
-            inv = c.apply(vals)  # (triples, B, S)
+                    with np.errstate(over="ignore", invalid="ignore"):  # only where M_d != 0
+                        vals[i] *= z**d
+            with np.errstate(over="ignore", invalid="ignore"):
+                inv = c.apply(vals)  # (triples, B, S)
             rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
             for i, (u, o, d) in enumerate(todo):
-                contrib = (units[u][1][d] * inv[i]).ravel()
+                w = units[u][1][d]
+                # p^d overflows on the nodes of tiny s, whose moment M_d (d >= 1) is zero
+                contrib = np.where(w != 0.0, w * inv[i], 0.0).ravel()
                 out[o, k0 : k0 + B] += np.bincount(rows, weights=contrib, minlength=B * n).reshape(
                     B, n
                 )

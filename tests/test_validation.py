@@ -1,0 +1,195 @@
+"""Every accepted input gives finite, linear results; every other input is refused by name.
+
+The table lists inputs that used to be accepted and then failed (NaN/inf, ZeroDivisionError,
+OverflowError, silently dropped imaginary parts, a TypeError where a ValueError is
+documented); each case asserts the error class and that the message names the parameter.
+The hypothesis tests draw Model parameters, loads and times over wide ranges and assert:
+either a ValueError or finite output that is linear in the load to 1e-12.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from pdlsym import (
+    Elastic,
+    ExpansionWarning,
+    History,
+    Model,
+    ParameterError,
+    Rabotnov,
+    Ramp,
+    Step,
+    Superposition,
+)
+from pdlsym.validity import kink_window
+
+U0 = 2.4e-7
+M = Model()
+
+BAD = [
+    # (label, callable, error class, text the message must contain)
+    ("ramp T=1e-320", lambda: Ramp(U0, 1e-320), ValueError, "T=1e-320"),
+    ("history slope overflow", lambda: History([0, 1e-320], [0, 1.0]), ValueError, "times[1]"),
+    ("step 1e300 m", lambda: M.stress(M.b, 0, 10.0, Step(1e300)), ValueError, "load=Step"),
+    ("b tiny", lambda: Model(b=1e-200, b1=2e-200), ValueError, "b=1e-200"),
+    ("thin annulus", lambda: Model(b1=M.b * (1 + 1e-9)), ValueError, "b1="),
+    ("t0 tiny", lambda: Model(t0=1e-200), ValueError, "t0=1e-200"),
+    ("t0 huge", lambda: Model(t0=1e200), ValueError, "t0=1e+200"),
+    ("h huge", lambda: Model(h=1e200), ValueError, "h=1e+200"),
+    ("E0 tiny: eps", lambda: Model(E0=1e-300), ValueError, "eps="),
+    ("E0 bool", lambda: Model(E0=True), ParameterError, "E0=True"),
+    ("nu complex", lambda: Model(nu=np.complex128(0.3 + 1j)), ParameterError, "nu="),
+    ("E0 string", lambda: Model(E0="680e3"), ParameterError, "E0='680e3'"),
+    ("t complex", lambda: M.stress(M.b, 0, np.array([1 + 1j]), Step(U0)), ParameterError, "t="),
+    ("r complex", lambda: M.stress(np.complex128(M.b), 0, 1.0, Step(U0)), ParameterError, "r="),
+    ("t too large", lambda: M.stress(M.b, 0, 1e300, Step(U0)), ValueError, "t=1e+300"),
+    ("replace unknown", lambda: M.replace(foo=1), ParameterError, "foo=1"),
+    ("ramp u0 bool", lambda: Ramp(True, 1.0), ParameterError, "u0=True"),
+]
+
+
+@pytest.mark.parametrize("label,call,error,named", BAD, ids=[b[0] for b in BAD])
+def test_bad_input_is_refused_by_name(label, call, error, named):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning (overflow) on the way
+        with pytest.raises(error) as info:
+            call()
+    assert named in str(info.value), str(info.value)
+
+
+def test_parameter_error_is_both_value_and_type_error():
+    for cls in (ValueError, TypeError):
+        with pytest.raises(cls):
+            M.replace(foo=1)
+
+
+def test_subnormal_time_is_the_initial_value():
+    """t = 5e-324 s (used to fail naming the internal p) is the limit t -> 0+."""
+    a = M.stress(M.b, 0, 5e-324, Step(U0)).rr
+    b = M.stress(M.b, 0, 0.0, Step(U0)).rr
+    assert a == b
+
+
+def test_order_eps_displacement_right_after_a_kink_warns():
+    """At t = 1e-30 s after the start of a ramp the order-eps term is -1e-5 m against a
+    2.4e-37 m displacement: the expansion is invalid and says so; orders=1 does not warn."""
+    load = Ramp(U0, 1.0)
+    with pytest.warns(ExpansionWarning, match="eps-expansion is not valid"):
+        M.displacement(M.b, 0.0, 1e-30, load)
+    with pytest.warns(ExpansionWarning, match="within"):
+        M.displacement(M.b, 0.0, 1.0 + 0.5 * kink_window(M.eps, M.t0), load)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        M.replace(orders=1).displacement(M.b, 0.0, 1e-30, load)
+        M.displacement(M.b, 0.0, [0.5, 2.0, 3600.0], load)  # outside the window: silent
+        M.stress(M.b, 0.0, 1e-30, load)  # no regular order-eps stress between kinks
+
+
+def test_kink_window_is_where_inertia_matters():
+    """t0 sqrt(eps) = h sqrt(rho (1+nu)(1-2nu) / E0): independent of t0."""
+    a, b = Model(), Model(t0=1.0)
+    assert kink_window(a.eps, a.t0) == pytest.approx(kink_window(b.eps, b.t0), rel=1e-12)
+    want = a.h * np.sqrt(a.rho * (1 + a.nu) * (1 - 2 * a.nu) / a.E0)
+    assert kink_window(a.eps, a.t0) == pytest.approx(want, rel=1e-12)
+
+
+# ------------------------------------------------------------------ property tests
+
+
+def _log(lo: float, hi: float):
+    """Log-uniform floats 10^lo .. 10^hi; the ranges reach a little beyond the valid ones."""
+    return st.floats(lo, hi).map(lambda e: 10.0**e)
+
+
+_models = st.fixed_dictionaries(
+    {
+        "E0": _log(0, 12),
+        "nu": st.floats(-0.99, 0.4999),
+        "h": _log(-6, 2),
+        "b_over_h": _log(-6.3, 6.3),
+        "thickness": _log(-3.2, 3),
+        "rho": _log(-3, 5),
+        "t0": _log(-1, 12.3),
+        "kernel": st.sampled_from([Rabotnov(), Rabotnov(gamma=0.7, tau=5.0), Elastic()]),
+    }
+)
+_amp = st.floats(-1e3, 1e3).filter(lambda x: x == 0 or abs(x) > 1e-30)
+
+
+@st.composite
+def _histories(draw):
+    """Three points; the second gap may be far below the first (a near-duplicate time)."""
+    t1 = draw(st.floats(1e-15, 1e4))
+    t2 = t1 + draw(st.floats(1e-15, 1e4).filter(lambda g: t1 + g > t1))
+    return History([0.0, t1, t2], draw(st.lists(_amp, min_size=3, max_size=3)))
+
+
+_loads = st.one_of(
+    st.builds(Step, _amp), st.builds(Ramp, _amp, st.floats(1e-15, 1e5)), _histories()
+)
+_times = st.lists(st.floats(0.0, 1e7), min_size=1, max_size=4)
+
+
+def _model(p):
+    b = p["b_over_h"] * p["h"]
+    return Model(
+        E0=p["E0"],
+        nu=p["nu"],
+        h=p["h"],
+        b=b,
+        b1=b * (1 + p["thickness"]),
+        rho=p["rho"],
+        t0=p["t0"],
+        kernel=p["kernel"],
+    )
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(p=_models, l1=_loads, l2=_loads, a=st.floats(-4.0, 4.0), t=_times)
+def test_named_error_or_finite_and_linear(p, l1, l2, a, t):
+    try:
+        m = _model(p)
+    except ValueError as exc:  # refused: the message names a parameter
+        assert any(f"{k}=" in str(exc) for k in ("b", "b1", "t0", "eps")), str(exc)
+        return
+    t = np.array(t)
+    r = np.array([m.b, 0.5 * (m.b + m.b1), m.b1])[:, None]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ExpansionWarning)
+        warnings.simplefilter("error", RuntimeWarning)  # no overflow or NaN on the way
+        loads = (a * l1 + l2, l1, l2, _magnitude(l1), _magnitude(l2))
+        try:
+            s, s1, s2, m1, m2 = (m.stress(r, 0.3, t, L).rr for L in loads)
+            f, f1, f2, n1, n2 = (m.reaction_force(t, L) for L in loads)
+        except ValueError as exc:
+            assert "load=" in str(exc) or "t=" in str(exc), str(exc)
+            return
+    event("finite and checked")
+    for x, x1, x2, y1, y2 in ((s, s1, s2, m1, m2), (f, f1, f2, n1, n2)):
+        assert np.all(np.isfinite(x))
+        # 1e-12 of the size of the piece responses that the sum adds up (its rounding: the
+        # sum's merged slopes keep 1e-16 of the largest one, as in tests/test_model.py)
+        size = np.abs(a * y1) + np.abs(y2) + np.abs(a * x1) + np.abs(x2)
+        assert np.all(np.abs(x - (a * x1 + x2)) <= 1e-12 * size + 1e-300)
+
+
+def _magnitude(load):
+    """The load with |J_i|, |S_i|: its response bounds the size of the summed pieces."""
+    return Superposition(tuple((ti, abs(j), abs(s)) for ti, j, s in load.pieces()))
+
+
+@settings(max_examples=30, deadline=None)
+@given(t0=st.floats(1e-2, 1e9), load=_loads, t=_times)
+def test_t0_only_scales_time(t0, load, t):
+    """eps t0^2 does not depend on t0: stresses at a given t (s) are the same for any t0
+    (down to t0 = 1e-2 s, where eps = 8e-5 is still below its bound)."""
+    a, b = Model(), Model(t0=t0)
+    t = np.array(t)
+    x, y = (m.stress(m.b, 0.0, t, load).rr for m in (a, b))
+    np.testing.assert_allclose(y, x, rtol=1e-9, atol=1e-12 * np.max(np.abs(x)) + 1e-300)
