@@ -192,4 +192,5 @@ def test_t0_only_scales_time(t0, load, t):
     a, b = Model(), Model(t0=t0)
     t = np.array(t)
     x, y = (m.stress(m.b, 0.0, t, load).rr for m in (a, b))
-    np.testing.assert_allclose(y, x, rtol=1e-9, atol=1e-12 * np.max(np.abs(x)) + 1e-300)
+    size = np.abs(a.stress(a.b, 0.0, t, _magnitude(load)).rr)  # a spike cancels by 1e7
+    assert np.all(np.abs(y - x) <= 1e-12 * size + 1e-300)
