@@ -29,6 +29,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -404,6 +405,23 @@ def render_init(names) -> str:
     return _finish(environment().get_template(INIT_TEMPLATES[0]).render(**ctx))
 
 
+def _die_with_parent(parent: int) -> None:
+    """Worker initializer: exit when the parent process is gone (killed `pdlsym generate`).
+
+    A SIGKILLed parent cannot shut its pool down, and a worker in the middle of a SymPy
+    render would run on for minutes; a daemon thread polls the parent pid and ends the worker.
+    """
+    import threading
+
+    def watch() -> None:
+        while True:
+            time.sleep(0.2)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="die-with-parent").start()
+
+
 def _render_one(args):
     spec, use_cache = args
     return spec.name + ".py", render_spec(spec, use_cache)
@@ -428,7 +446,9 @@ def render_all(
     if "__init__" in names:
         raise GenerateError("spec name '__init__' is reserved for the package file")
     if jobs > 1 and len(specs) > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
+        with ProcessPoolExecutor(
+            max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)
+        ) as pool:
             files = dict(pool.map(_render_one, [(s, use_cache) for s in specs]))
     else:
         files = dict(map(_render_one, [(s, use_cache) for s in specs]))

@@ -446,3 +446,24 @@ def test_cli_bad_param_exits_2(param, tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert err.startswith("pdlsym sweep: error:") and "\n" not in err
     assert not out.exists()
+
+
+def test_part_with_overwritten_bytes_is_recomputed(tmp_path, monkeypatch):
+    """Same size, still a valid NetCDF file, other values: the checksum refuses the part."""
+    store = tmp_path / "study.nc"
+    kw = dict(samples=300, seed=3, chunk_size=100, store=store, keep_parts=True)  # 3 chunks
+    reference = sweep("srr_outer", RANGES, T4, **kw)
+    part = sorted((tmp_path / "study.nc.parts").iterdir())[1]
+    raw = bytearray(part.read_bytes())
+    values = reference["srr_outer"].values[100:200].astype(">f8").tobytes()  # NetCDF3: big-endian
+    at = bytes(raw).find(values[:64])
+    assert at > 0  # the values are stored as they are, so they can be overwritten in place
+    raw[at : at + 8] = np.array(1.2345, dtype=">f8").tobytes()
+    part.write_bytes(bytes(raw))
+    with xr.open_dataset(part, engine="scipy") as ds:  # still readable, values changed
+        assert ds["values"].values.flat[0] == 1.2345
+    counter = Counter()
+    monkeypatch.setattr(sweep_study, "compute_chunk", counter)
+    resumed = sweep("srr_outer", RANGES, T4, **kw)
+    assert counter.calls == [1]
+    xr.testing.assert_identical(resumed, reference)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import uuid
 from pathlib import Path
@@ -27,18 +28,32 @@ def write_atomic(ds, path: Path, engine: str) -> None:
             tmp.unlink()
 
 
+def checksum(values: np.ndarray) -> str:
+    """SHA-256 of the values as little-endian float64 with their shape: a part whose bytes were
+    overwritten (same size, still valid NetCDF) no longer matches and is recomputed."""
+    v = np.ascontiguousarray(values, dtype="<f8")
+    return hashlib.sha256(repr(v.shape).encode() + v.tobytes()).hexdigest()
+
+
 def write_part(path: Path, study: Study, i: int, values: np.ndarray) -> None:
     import xarray as xr
 
     start, stop = study.bounds(i)
     dims = ("point", "t") if values.ndim == 2 else ("point",)
-    attrs = {"study_hash": study.key, "chunk": i, "start": start, "stop": stop}
+    attrs = {
+        "study_hash": study.key,
+        "chunk": i,
+        "start": start,
+        "stop": stop,
+        "sha256": checksum(values),
+    }
     # NetCDF3 via scipy: pure Python, so parts can be written from threads without HDF5 locks
     write_atomic(xr.Dataset({"values": (dims, values)}, attrs=attrs), path, "scipy")
 
 
 def read_part(path: Path, study: Study, i: int, values: bool = True) -> Any:
-    """The part's values (or True if ``values`` is false), None if missing/foreign/unreadable."""
+    """The part's values (or True if ``values`` is false), None if missing, foreign,
+    unreadable or not matching its checksum."""
     import xarray as xr
 
     if not path.is_file():
@@ -48,7 +63,10 @@ def read_part(path: Path, study: Study, i: int, values: bool = True) -> Any:
             start, stop = study.bounds(i)
             if ds.attrs.get("study_hash") != study.key or ds.sizes.get("point") != stop - start:
                 return None
-            return ds["values"].values.copy() if values else True
+            data = ds["values"].values.copy()
+            if ds.attrs.get("sha256") != checksum(data):
+                return None  # damaged (or written without a checksum): recompute
+            return data if values else True
     except Exception:  # a damaged file is simply recomputed
         return None
 
