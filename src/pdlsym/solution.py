@@ -201,7 +201,7 @@ def _generate(path: Path) -> Path:
         ) from None
     spec = Spec.from_file(path)
     key = hashlib.sha256(
-        (codegen.input_hash(spec) + path.read_text(encoding="utf-8")).encode()
+        (codegen.cache_key(spec) + path.read_text(encoding="utf-8")).encode()
     ).hexdigest()[:16]
     target = cache_dir() / "generated" / f"{spec.name}-{key}.py"
     if target.exists():
