@@ -40,8 +40,13 @@ __all__ = [
 
 
 def eps(rho, h, nu, E0, t0):
-    """eps = rho h^2 (1 + nu)(1 - 2 nu) / (E0 t0^2): the small parameter after (2.4)."""
-    return rho * h**2 * (1 + nu) * (1 - 2 * nu) / (E0 * t0**2)
+    """eps = rho h^2 (1 + nu)(1 - 2 nu) / (E0 t0^2): the small parameter after (2.4).
+
+    Computed as rho (1+nu)(1-2nu) (h/t0)^2 / E0 in float64: h^2 or t0^2 alone overflows for
+    h, t0 ~ 1e200 (inf, not an OverflowError: :func:`pdlsym.validity.check_eps` names it)."""
+    with np.errstate(over="ignore", under="ignore"):
+        ratio = np.asarray(h, dtype=np.float64) / np.asarray(t0, dtype=np.float64)
+        return rho * (1 + nu) * (1 - 2 * nu) * (ratio * ratio / E0)
 
 
 def field_sum(scale, eps_, fields: NDArray[Any], factors: NDArray[Any]) -> NDArray[Any]:
@@ -52,9 +57,10 @@ def field_sum(scale, eps_, fields: NDArray[Any], factors: NDArray[Any]) -> NDArr
     (e.g. r[:, None] against t[None, :]).  Order 1 is multiplied first (it is the result for
     the paper's eps ~ 6e-16); higher orders are added as corrections.
     """
-    out = fields[0] * (scale * factors[0])
-    for k in range(1, min(fields.shape[0], factors.shape[0])):
-        out = out + fields[k] * (scale * eps_**k * factors[k])
+    with np.errstate(over="ignore", invalid="ignore"):  # callers refuse non-finite results
+        out = fields[0] * (scale * factors[0])
+        for k in range(1, min(fields.shape[0], factors.shape[0])):
+            out = out + fields[k] * (scale * eps_**k * factors[k])
     return out
 
 

@@ -62,7 +62,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
 from .forces import Force, check_displacement
-from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, shifted_pieces
+from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, clustered_pieces
 from .kernels import Kernel, one_minus_K_star, one_minus_K_star_rows
 from .loads import Load
 from .solution import Solution
@@ -159,7 +159,8 @@ def time_factors(
     flat = T.ravel()
     K, n = len(ks), flat.size
     out = np.zeros((nk, K, n))
-    jump0, idx, s, jumps, slopes = shifted_pieces(load, flat)
+    # close kinks as moments (no cancellation after short ramps); s <= TAU_MIN t0 is the kink
+    jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
     # dimensionless pieces: u0/h (or F/(h k_el)) against tau = t/t0 (a slope in m/s becomes
     # t0/h per unit tau)
     jumps, slopes, jump0 = jumps / scale, slopes * (t0 / scale), jump0 / scale
@@ -172,14 +173,17 @@ def time_factors(
     if not idx.size:
         return out.reshape(nk, K, *T.shape)
     units = [(jmp, wts) for jmp, wts in ((True, jumps), (False, slopes)) if np.any(wts != 0.0)]
-    # the (unit, order) pairs that have a regular part; T_1 = u0hat is u0(t) itself
+    # the (unit, order, derivative) triples that have a regular part and a nonzero moment;
+    # T_1 = u0hat is u0(t) itself
     t1_is_u0hat = _is_u0hat(solution)
     exact_T1 = not stress and not force and t1_is_u0hat
     todo = [
-        (u, o)
-        for u, (jmp, _) in enumerate(units)
+        (u, o, d)
+        for u, (jmp, wts) in enumerate(units)
         for o in range(nk)
         if not _no_regular_part(solution, jmp, stress, force)[o] and not (o == 0 and exact_T1)
+        for d in range(wts.shape[0])
+        if np.any(wts[d] != 0.0)
     ]
     if exact_T1:
         out[0] = np.broadcast_to(np.asarray(load.value(flat), dtype=float) / h, (K, n))
@@ -193,16 +197,22 @@ def time_factors(
             f = -one_minus_K_star(kk, z / t0)  # (B, W, N): f = -1 + K*
             unit_args = [_unit(z, f, jmp, force, kk) for jmp, _ in units]
             # T_1 = u0hat was established on exact probes: order 1 needs no generated call
-            higher = {u for u, o in todo if o > 0 or not t1_is_u0hat}
+            higher = {u for u, o, _ in todo if o > 0 or not t1_is_u0hat}
             TF = {u: solution.time_factors(z, f, *unit_args[u]) for u in higher}
             vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
-            for i, (u, o) in enumerate(todo):
+            for i, (u, o, d) in enumerate(todo):
                 X = unit_args[u][0] if (o == 0 and t1_is_u0hat) else TF[u][o]
                 vals[i] = -f * X if stress else X
-            inv = c.apply(vals)  # (pairs, B, S)
+                if d:  # the d-th derivative in tau for tau > 0: p^d times the transform
+                    with np.errstate(over="ignore", invalid="ignore"):  # only where M_d != 0
+                        vals[i] *= z**d
+            with np.errstate(over="ignore", invalid="ignore"):
+                inv = c.apply(vals)  # (triples, B, S)
             rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
-            for i, (u, o) in enumerate(todo):
-                contrib = (units[u][1] * inv[i]).ravel()
+            for i, (u, o, d) in enumerate(todo):
+                w = units[u][1][d]
+                # p^d overflows on the nodes of tiny s, whose moment M_d (d >= 1) is zero
+                contrib = np.where(w != 0.0, w * inv[i], 0.0).ravel()
                 out[o, k0 : k0 + B] += np.bincount(rows, weights=contrib, minlength=B * n).reshape(
                     B, n
                 )
@@ -239,6 +249,12 @@ def trim(X: NDArray[np.float64]) -> NDArray[np.float64]:
         k -= 1
     return X[:k]
 
+
+#: Shifted times below TAU_MIN t0 count as the kink itself (their limit s -> 0+, an error of
+#: order TAU_MIN); the contour's nodes scale like 1/s and overflow for smaller s.
+TAU_MIN = 1e-150
+#: Largest t / t0 accepted: beyond it the nodes' squares underflow.
+TAU_MAX = 1e150
 
 #: complex values per kernel batch (kernels x pairs x nodes): bounds the memory of a large study
 _BATCH_NODES = 1 << 19
