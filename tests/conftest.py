@@ -155,6 +155,7 @@ SLOW_FILES = {
     "test_codegen.py",
     "test_derivation.py",
     "test_generated_vs_printed.py",
+    "test_independent_solver.py",
     "test_printed_data.py",
 }
 

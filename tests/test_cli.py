@@ -131,6 +131,7 @@ def test_bad_choice_is_one_line_exit_2(capsys):
     assert exc.value.code == 2 and err.count("\n") == 1 and "format" in err
 
 
+@pytest.mark.slow
 def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     rc = main(["reproduce", "--out", str(tmp_path), "--no-audit"])
     err = capsys.readouterr().err
