@@ -83,7 +83,17 @@ def particular_solution(
 
 
 def collect_basis(expr: sp.Expr) -> dict[tuple[sp.Expr, int], sp.Expr]:
-    """{(power of r, power of ln r): coefficient} of a solution, for reading off b_ij, f_ij."""
-    return {
-        (m, j): sp.factor(c) for m, d in split_terms(expr).items() for j, c in sorted(d.items())
-    }
+    """{(power of r, power of ln r): coefficient} of a solution, for reading off b_ij, f_ij.
+
+    Terms whose denominator mixes r into a sum (such as 1/(f r (8 nu^2 - 12 nu + 5)) of the
+    second harmonic) are factored first, so that their power of r can be read off.
+    """
+    out: dict[tuple[sp.Expr, int], sp.Expr] = defaultdict(lambda: sp.Integer(0))
+    for term in sp.Add.make_args(sp.expand(expr)):
+        coeff, rest = term.as_independent(S.r)
+        if any(a.has(S.r) for a in sp.denom(rest).atoms(sp.Add)):
+            coeff, rest = sp.factor(term).as_independent(S.r)
+        for m, d in split_terms(rest).items():
+            for j, c in d.items():
+                out[(m, j)] += coeff * c
+    return {key: sp.factor(c) for key, c in out.items() if sp.factor(c) != 0}

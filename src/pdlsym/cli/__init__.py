@@ -1,4 +1,4 @@
-"""Command-line interface: ``pdlsym {reproduce,stress,sweep,audit,generate}``.
+"""Command-line interface: ``pdlsym {reproduce,stress,sweep,audit,generate,derivation}``.
 
 Subcommands are registered lazily: ``pdlsym stress ...`` imports only :mod:`pdlsym.cli.stress`.
 A subcommand whose module fails to import is reported as an error (exit 2), never dropped.
@@ -26,6 +26,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "audit": ("pdlsym.cli.audit", "compare the paper's printed formulas with the rederivation"),
     "generate": ("pdlsym.cli.generate", "regenerate the NumPy evaluators from the derivation"),
+    "derivation": (
+        "pdlsym.cli.derivation",
+        "write the derivation as a document (Markdown and HTML with MathML)",
+    ),
 }
 
 
