@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: run test test-fast generate check-generated lint format bench clean
+.PHONY: run test test-fast generate check-generated fingerprints browser docs-check lint format bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 run: $(STAMP)  ## reproduce the paper's results into out/
 	$(BIN)/pdlsym reproduce --out out
 
-test: $(STAMP) check-generated  ## set up and pass the tests
+test: $(STAMP) check-generated browser  ## set up and pass the tests
 	$(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)  ## runtime and generated-code tests, no symbolic derivation (< 60 s)
@@ -26,6 +26,20 @@ generate: $(STAMP)  ## regenerate generated/ from the derivation
 
 check-generated: $(STAMP)  ## fail with a diff when generated/ is stale
 	$(BIN)/pdlsym generate --check
+
+fingerprints: $(STAMP)  ## rewrite tests/fingerprints/<spec>.json from the derivation (on request only)
+	$(BIN)/python -m pdlsym_derivation.fingerprints --update tests/fingerprints
+
+# Debian's Chromium for the derivation.html render check; never fails (the check skips without it)
+browser:
+	@if command -v chromium >/dev/null 2>&1; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1 && \
+	  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; } >/dev/null 2>&1; \
+	  then echo "browser: installed $$(chromium --version 2>/dev/null)"; \
+	else echo "browser: no Chromium could be installed; the derivation.html render check will be skipped"; fi
+
+docs-check: $(STAMP) browser  ## build derivation.md/.html and check the HTML in headless Chromium
+	$(BIN)/python -m pytest -q tests/test_derivation_document.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src derivation audit tests bench

@@ -92,8 +92,11 @@ def collect_basis(expr: sp.Expr) -> dict[tuple[sp.Expr, int], sp.Expr]:
     for term in sp.Add.make_args(sp.expand(expr)):
         coeff, rest = term.as_independent(S.r)
         if any(a.has(S.r) for a in sp.denom(rest).atoms(sp.Add)):
-            coeff, rest = sp.factor(term).as_independent(S.r)
+            coeff, rest = sp.factor_terms(term).as_independent(S.r)
+            if any(a.has(S.r) for a in sp.denom(rest).atoms(sp.Add)):
+                coeff, rest = sp.factor(term).as_independent(S.r)
         for m, d in split_terms(rest).items():
             for j, c in d.items():
                 out[(m, j)] += coeff * c
-    return {key: sp.factor(c) for key, c in out.items() if sp.factor(c) != 0}
+    factored = {key: sp.factor(c) for key, c in out.items()}
+    return {key: c for key, c in factored.items() if c != 0}

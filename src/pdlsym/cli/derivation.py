@@ -50,8 +50,9 @@ def resolve_spec(text: str):
     )
 
 
-def write_document(spec, out: str | Path, audit: bool = True) -> tuple[Path, Path]:
-    """Derive ``spec`` and write derivation.md and derivation.html into ``out``."""
+def write_document(spec, out: str | Path, audit: bool = True):
+    """Derive ``spec``, write derivation.md and derivation.html into ``out``; returns
+    (markdown path, html path, the :class:`~pdlsym_derivation.document.Document`)."""
     from pdlsym_derivation import document, fingerprints
     from pdlsym_derivation.pipeline import derive
 
@@ -72,7 +73,7 @@ def write_document(spec, out: str | Path, audit: bool = True) -> tuple[Path, Pat
         f"({time.perf_counter() - t0:.1f} s)",
         file=sys.stderr,
     )
-    return md, html
+    return md, html, doc
 
 
 def run(args) -> int:

@@ -144,7 +144,8 @@ def _audit(out: Path) -> tuple[str, list | None]:
     lines = [
         f"{len(results)} printed items compared with the rederivation: "
         + ", ".join(f"{counts[v]} {v}" for v in VERDICTS)
-        + ". Full report: [audit.md](audit.md).",
+        + ". Full report: [audit.md](audit.md); the derivation step by step, each printed item "
+        "beside it: [derivation.md](derivation.md) ([self-contained HTML](derivation.html)).",
         "",
         "| item | what differs |",
         "|---|---|",
@@ -154,7 +155,8 @@ def _audit(out: Path) -> tuple[str, list | None]:
 
 
 def reproduce(out: Path, audit: bool = True) -> Path:
-    """Figures 2-4 (PNG, SVG, CSV), audit.md and report.md in ``out``; progress on stderr.
+    """Figures 2-4 (PNG, SVG, CSV), audit.md, derivation.md/.html and report.md in ``out``;
+    progress on stderr.
 
     Returns the path of report.md.
     """
@@ -163,7 +165,7 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     t0 = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    n = 6
+    n = 7
     _progress(1, n, "model variants and the paper's claims", t0)
     models = variants()
     claims = evaluate_claims(models["rigid"])
@@ -175,7 +177,12 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     figures.figure4(models, out)
     _progress(5, n, "audit of the printed equations" + (" (skipped)" if not audit else ""), t0)
     summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
-    _progress(6, n, "report", t0)
+    _progress(6, n, "derivation document" + (" (skipped)" if not audit else ""), t0)
+    if audit:  # symbolic, like the audit: derivation.md and derivation.html
+        from ..cli.derivation import resolve_spec, write_document
+
+        write_document(resolve_spec("paper"), out)
+    _progress(7, n, "report", t0)
     _write_text(
         out / "report.md", report(models, claims, summary, time.perf_counter() - t0, results)
     )
