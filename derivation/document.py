@@ -284,6 +284,16 @@ def _step1(d: Derivation, res: Residuals) -> Step:
         )
     )
     st.math += _ops_tex(d.motion.a, "a")
+    # rigid motions carry no stress: translation along x (u, v) = (cos, -sin), rotation (0, r)
+    a = d.motion.a
+    pairs = [
+        (a[i][0](u_) + a[i][1](v_), 0)
+        for u_, v_ in ((sp.cos(S.phi), -sp.sin(S.phi)), (sp.Integer(0), S.r))
+        for i in range(2)
+    ]
+    st.checks.append(
+        _check("rigid translation and rotation: a_i1 u + a_i2 v = 0", res.worst(pairs))
+    )
     return st
 
 
