@@ -165,7 +165,7 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     t0 = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    n = 7
+    n = 6
     _progress(1, n, "model variants and the paper's claims", t0)
     models = variants()
     claims = evaluate_claims(models["rigid"])
@@ -175,14 +175,13 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     figures.figure3(models, out)
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
-    _progress(5, n, "audit of the printed equations" + (" (skipped)" if not audit else ""), t0)
+    _progress(5, n, "audit and derivation document" + (" (skipped)" if not audit else ""), t0)
     summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
-    _progress(6, n, "derivation document" + (" (skipped)" if not audit else ""), t0)
     if audit:  # symbolic, like the audit: derivation.md and derivation.html
         from ..cli.derivation import resolve_spec, write_document
 
         write_document(resolve_spec("paper"), out)
-    _progress(7, n, "report", t0)
+    _progress(6, n, "report", t0)
     _write_text(
         out / "report.md", report(models, claims, summary, time.perf_counter() - t0, results)
     )
