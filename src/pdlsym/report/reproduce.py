@@ -149,7 +149,8 @@ def _audit(out: Path) -> tuple[str, list | None]:
     lines = [
         f"{len(results)} printed items compared with the rederivation: "
         + ", ".join(f"{counts[v]} {v}" for v in VERDICTS)
-        + ". Full report: [audit.md](audit.md).",
+        + ". Full report: [audit.md](audit.md); the derivation step by step, each printed item "
+        "beside it: [derivation.md](derivation.md) ([self-contained HTML](derivation.html)).",
         "",
         "| item | what differs |",
         "|---|---|",
@@ -159,8 +160,8 @@ def _audit(out: Path) -> tuple[str, list | None]:
 
 
 def reproduce(out: Path, audit: bool = True) -> Path:
-    """Figures 2-4, the creep figure and the whole tooth (PNG, SVG, CSV), audit.md and report.md
-    in ``out``; progress on stderr.
+    """Figures 2-4, the creep figure and the whole tooth (PNG, SVG, CSV), audit.md,
+    derivation.md/.html and report.md in ``out``; progress on stderr.
 
     Returns the path of report.md.
     """
@@ -185,8 +186,12 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     creep_md = creep.section(models["rigid"], numbers)
     tooth_md = whole_tooth.section(models)
     whole_tooth.figure(models["rigid"], out)
-    _progress(6, n, "audit of the printed equations" + (" (skipped)" if not audit else ""), t0)
+    _progress(6, n, "audit and derivation document" + (" (skipped)" if not audit else ""), t0)
     summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
+    if audit:  # symbolic, like the audit: derivation.md and derivation.html
+        from ..cli.derivation import resolve_spec, write_document
+
+        write_document(resolve_spec("paper"), out)
     _progress(7, n, "report", t0)
     _write_text(
         out / "report.md",
