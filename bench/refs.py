@@ -2,10 +2,10 @@
 
 * :func:`ml_series` -- the two-parameter Mittag-Leffler function E_{a,b}(-x) by its power series,
   with the guard digits its cancellation needs (terms reach ~1e28 for t of hours; NUMERICS.md).
-* :func:`mp_fields` -- the *generated* elastic fields S_1(r) evaluated in mpmath: ``fields()``
-  of a generated module and the helpers it calls are executed with mpmath numbers (``np.log``
-  -> ``mpmath.log`` ...), so the reference is the same symbolic expression without double
-  rounding.
+* :func:`mp_fields` -- the closed form of the unit fields W_k, S_k (the derivation's symbolic
+  result as printed into a generated module, ``_closed_form`` and the helpers it calls)
+  executed with mpmath numbers (``np.log`` -> ``mpmath.log`` ...): exact algebra without double
+  rounding, and not the code path of the generated ``fields`` (collocation).
 * :func:`step_transform`, :func:`ramp_piece_transform` -- the Laplace-domain stress of the
   benchmarks, built with mpmath for ``mpmath.invertlaplace``.
 """
@@ -87,17 +87,17 @@ class _MpNumpy(SimpleNamespace):
 
 
 def mp_fields(module: Any, r: float, nu: float, b: float, b1: float, dps: int = 40) -> dict:
-    """Every scalar ``module.fields`` computes (gamma1, q2_1, W1_u, S1_rr, ...), in mpmath.
+    """Every scalar ``module._closed_form`` computes (gamma1, q2_1, W1_u, S1_rr, ...), in mpmath.
 
     The module's source runs with ``np`` standing for mpmath (its import dropped), so the
-    private helpers ``fields`` calls (``_gamma``, ``_field1``, ...) evaluate in mpmath too.
-    From the body of ``fields`` the docstring, the ``_inputs`` broadcast and the final
+    private helpers it calls (``_gamma``, ``_field1``, ...) evaluate in mpmath too.
+    From its body the docstring, the ``_inputs`` broadcast and the final
     ``np.stack`` are dropped; every other statement is executed with r, nu, b, b1 as mpf at
     ``dps`` digits, and the tuples W_k, S_k are unpacked into W1_u, ..., S1_rr, ...
     """
     tree = ast.parse(inspect.getsource(module))
     defs = [s for s in tree.body if not isinstance(s, ast.Import | ast.ImportFrom)]
-    fn = next(s for s in tree.body if isinstance(s, ast.FunctionDef) and s.name == "fields")
+    fn = next(s for s in tree.body if isinstance(s, ast.FunctionDef) and s.name == "_closed_form")
     body = []
     for stmt in fn.body:
         if isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant):
@@ -116,7 +116,9 @@ def mp_fields(module: Any, r: float, nu: float, b: float, b1: float, dps: int = 
         ns: dict[str, Any] = {"np": _MpNumpy(), "__name__": f"<mp {name}>"}
         exec(compile(ast.Module(body=defs, type_ignores=[]), f"<mp {name}>", "exec"), ns)  # noqa: S102
         ns.update(r=MPF(r), nu=MPF(nu), b=MPF(b), b1=MPF(b1))
-        exec(compile(ast.Module(body=body, type_ignores=[]), f"<mp {name}.fields>", "exec"), ns)  # noqa: S102 - our own generated source
+        exec(
+            compile(ast.Module(body=body, type_ignores=[]), f"<mp {name}._closed_form>", "exec"), ns
+        )  # noqa: S102 - our own generated source
         for k in range(1, module.ORDERS + 1):
             ns.update(zip((f"W{k}_u", f"W{k}_v"), ns[f"W{k}"], strict=True))
             ns.update(

@@ -13,6 +13,10 @@ Sections (each measured within one run, competitors interleaved repeat by repeat
    errors against invertlaplace at dps = 30.
 4. ``regen`` -- ``pdlsym generate`` cold (--no-cache) and no-op, import time of the generated
    module, and a run-time check that SymPy is never imported.
+5. ``fields`` -- accuracy map of the generated unit fields W_k, S_k of every built-in module
+   (log10 normwise relative error over nu x b1/b against the closed form in mpmath at 60 digits,
+   bench/accuracy.py), and the cost of ``order0_fields`` / ``fields`` (collocation) next to the
+   closed form ``_closed_form`` they replaced, per 1,000 points and per 1,000 parameter sets.
 
 Results go to bench/results.json (atomically).  Exit status 1 if any section failed or
 produced a non-finite figure (missed targets do not change the exit status).
@@ -50,6 +54,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
+import accuracy  # noqa: E402
 import refs  # noqa: E402
 
 from pdlsym import Model, Ramp, Step, published  # noqa: E402
@@ -620,6 +625,47 @@ class Target:
     unit: str
 
 
+# ----------------------------------------------------------------------------- section 5
+
+
+def bench_fields(cfg: Config, ctx: dict) -> dict:
+    import pdlsym_generated
+
+    res: dict[str, Any] = {}
+    nus, ratios = (
+        (accuracy.NUS, accuracy.RATIOS) if not cfg.quick else ((0.3, 0.4999), (1.001, 1.2))
+    )
+    for name in sorted(pdlsym_generated.MODULES):
+        g = pdlsym_generated.load(name)
+        amap = accuracy.accuracy_map(g, nus, ratios, n_r=7 if not cfg.quick else 3)
+        for key in [k for k in amap if k[0] in "WS"]:
+            res[f"{name}_{key}_worst"] = accuracy.worst(amap, key)
+        res[f"{name}_map_log10"] = {k: v for k, v in amap.items() if k[0] in "WS"}
+    res["map_nu"], res["map_b1_over_b"] = list(nus), list(ratios)
+    res["reference_error_worst_cell"] = accuracy.reference_error(
+        pdlsym_generated.load("paper"), nus[-1], ratios[0], n_r=3
+    )
+
+    g = pdlsym_generated.load("paper")
+    b, b1, nu = 0.2122, 0.2298, 0.49
+    r = np.linspace(b, b1, 1000)
+    nus_ = np.linspace(0.3, 0.49, 1000)
+    bs = np.full(1000, b)
+    b1s = bs * np.linspace(1.01, 1.5, 1000)
+    fast = {
+        "order0_1000_points": lambda: g.order0_fields(r, nu, b, b1),
+        "closed_order0_1000_points": lambda: g._closed_form(r, nu, b, b1),
+        "order0_1000_sets": lambda: g.order0_fields(bs, nus_, bs, b1s),
+        "closed_order0_1000_sets": lambda: g._closed_form(bs, nus_, bs, b1s),
+        "fields_1000_points": lambda: g.fields(r, nu, b, b1),
+        "fields_1000_sets": lambda: g.fields(bs, nus_, bs, b1s),
+    }
+    med, _ = interleave(fast, {}, cfg)
+    for k, v in med.items():
+        res[f"{k}_ms"] = v * 1e3
+    return res
+
+
 TARGETS = (
     Target("step: speedup vs mpmath per point", "step", "speedup_vs_mpmath", ">=", 1000.0, "x"),
     Target("step: pdlsym error vs 30-digit ref", "step", "err_pdlsym", "<=", 1e-12, ""),
@@ -634,9 +680,20 @@ TARGETS = (
         "import generated incl. numpy", "regen", "import_generated_with_numpy_ms", "<", 100.0, "ms"
     ),
     Target("runtime imports no sympy", "regen", "sympy_modules", "<=", 0, "modules"),
+    *(
+        Target(f"fields: {name} {key} worst error", "fields", f"{name}_{key}_worst", "<=", lim, "")
+        for name in ("as_printed", "harmonic2", "paper", "plane_stress")
+        for key, lim in (("W1", 1e-12), ("S1", 1e-12), ("W2", 1e-10), ("S2", 1e-10))
+    ),
 )
 
-SECTIONS = {"step": bench_step, "grid": bench_grid, "ramp": bench_ramp, "regen": bench_regen}
+SECTIONS = {
+    "step": bench_step,
+    "grid": bench_grid,
+    "ramp": bench_ramp,
+    "regen": bench_regen,
+    "fields": bench_fields,
+}
 PROFILE_OF = {"step": "step_profile", "grid": "grid_profile", "ramp": "ramp_profile"}
 
 

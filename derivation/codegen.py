@@ -36,6 +36,8 @@ import jinja2
 import sympy as sp
 
 from . import symbols as S
+from .boundary import boundary_data
+from .firstorder import first_order_system
 from .pipeline import derive, field_constants
 from .printer import cse_block
 from .spec import Spec, builtin_specs
@@ -225,6 +227,49 @@ def _helper(name: str, summary: str, blocks: list[dict], returns: str, returns_d
     }
 
 
+def _system_helper(d, order) -> dict:
+    """``_system(r, eta)``: the first-order system of :mod:`.firstorder` in t = log r.
+
+    Returns r A (4 x 4), r F (4 x 2) and O (2 x 4): dy/dt = r A y + r F w, S_pp, S_zz = O y.
+    """
+    fo = first_order_system(d.hierarchy.C, d.spec.harmonic, d.spec.plane)
+    exprs, names = [], []
+    for label, M, scale in (("A", fo.A, S.r), ("F", fo.F, S.r), ("O", fo.O, 1)):
+        for i in range(M.rows):
+            for j in range(M.cols):
+                names.append(f"{label}{i + 1}_{j + 1}")
+                exprs.append(_stable(sp.factor(sp.cancel(scale * M[i, j]))))
+    block = _block(
+        [
+            "first-order system in t = log r for y = (U, V, T_r, T_phi), T = tractions S_rr, S_rphi:",
+            "dy/dt = rA y + rF w (w = (U, V) of the previous order, C W_k = W_(k-1) of (2.11));",
+            "S_pp, S_zz = O y (Hooke's law (2.1) of the strains (2.2) with U', V' eliminated)",
+        ],
+        "_a",
+        names,
+        exprs,
+    )
+    h = _helper(
+        "_system",
+        "Coefficients of the unit-field problems as a first-order system (see ``fields``).",
+        [block],
+        ", ".join(names),
+        "rA (A1_1 .. A4_4), rF (F1_1 .. F4_2) and O (O1_1 .. O2_4), row by row",
+        order,
+    )
+    rows = []
+    for nr, nc, off in ((4, 4, 0), (4, 2, 16), (2, 4, 24)):
+        rows.append(
+            "("
+            + ", ".join(
+                "(" + ", ".join(names[off + i * nc + j] for j in range(nc)) + ")" for i in range(nr)
+            )
+            + ")"
+        )
+    h["returns"] = ", ".join(rows)
+    return h
+
+
 def _gamma_comment(boundary: str) -> list[str]:
     if boundary == "rigid":
         return [
@@ -332,6 +377,8 @@ def context(spec: Spec) -> dict:
         if k == 1:
             order0_calls.append(call)
 
+    system = _system_helper(d, order)
+
     tnames = [f"T{k + 1}" for k in range(n_orders)]
     time_block = _block(
         [
@@ -360,6 +407,11 @@ def context(spec: Spec) -> dict:
         "format_line": format_line(),
         "template": MODEL_TEMPLATES[0],
         "helpers": helpers,
+        "system": system,
+        "boundary_data": ", ".join(repr(float(x)) for x in boundary_data(spec.boundary)),
+        # Chebyshev nodes grow with the number of e-folds of r: the fields are sums of
+        # r^(+-(n+1)), r^(+-(n-1)) times powers of log r (up to r^(2 orders) beyond)
+        "node_growth": 4 + 2 * spec.harmonic + 2 * spec.orders,
         "gamma_names": gnames,
         "gamma_args": helpers[0]["args"],
         "field_calls": calls,

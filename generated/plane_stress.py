@@ -3,7 +3,7 @@
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 84686d1eb24197cb22f48b75e685ccf52b3d954c1ba224128ca6c4eaa099485d
+# inputs-sha256: 71ad4782a2e5975f4c6a5eeba7c2816b7d8b5c454368c7f2c36f21a1ee6021a5
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
 boundary conditions "rigid".
 
@@ -673,12 +673,224 @@ def basis_dr(r, nu):
     )
 
 
+def _closed_form(r, nu, b, b1):
+    """W_k and S_k from the closed form of the derivation (the helpers above), as ``fields``.
+
+    Exact algebra, but the global basis of (2.12) is nearly dependent across a thin ligament:
+    its terms cancel by up to ~1e17 (W_2, b1/b = 1.001), so in double precision this is a
+    reference for thick ligaments and, evaluated in high precision, everywhere; ``fields``
+    solves the same problems by collocation instead.
+    """
+    r, nu, b, b1 = _inputs(r, nu, b, b1)
+    eta, L1 = _stable_inputs(nu, b, b1)
+    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, L1, b, b1)
+    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
+    q2_1, q2_2, q2_3, q2_4 = _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4)
+    W2, S2 = _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4)
+    disp = np.stack([_stack(*W1, shape=r.shape), _stack(*W2, shape=r.shape)])
+    stress = np.stack([_stack(*S1, shape=r.shape), _stack(*S2, shape=r.shape)])
+    return disp, stress
+
+
+def _system(r, eta):
+    """Coefficients of the unit-field problems as a first-order system (see ``fields``).
+
+    Args:
+        r: radius / h, b <= r <= b1.
+        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
+
+    Returns:
+        rA (A1_1 .. A4_4), rF (F1_1 .. F4_2) and O (O1_1 .. O2_4), row by row.
+    """
+    # first-order system in t = log r for y = (U, V, T_r, T_phi), T = tractions S_rr, S_rphi:
+    # dy/dt = rA y + rF w (w = (U, V) of the previous order, C W_k = W_(k-1) of (2.11));
+    # S_pp, S_zz = O y (Hooke's law (2.1) of the strains (2.2) with U', V' eliminated)
+    _a0 = eta - 0.5
+    _a1 = 2 * eta
+    _a2 = _a1 - 3
+    _a3 = 1 / r
+    _a4 = -_a0
+    _a5 = -r / (_a2 * eta)
+    A1_1 = _a0
+    A1_2 = _a0
+    A1_3 = -0.25 * _a2 * r * (_a1 + 1)
+    A1_4 = 0
+    A2_1 = 1
+    A2_2 = 1
+    A2_3 = 0
+    A2_4 = -_a2 * r
+    A3_1 = _a3
+    A3_2 = _a3
+    A3_3 = -eta - 0.5
+    A3_4 = -1
+    A4_1 = _a3
+    A4_2 = _a3
+    A4_3 = _a4
+    A4_4 = -2
+    F1_1 = 0
+    F1_2 = 0
+    F2_1 = 0
+    F2_2 = 0
+    F3_1 = _a5
+    F3_2 = 0
+    F4_1 = 0
+    F4_2 = _a5
+    O1_1 = _a3
+    O1_2 = _a3
+    O1_3 = _a4
+    O1_4 = 0
+    O2_1 = 0
+    O2_2 = 0
+    O2_3 = 0
+    O2_4 = 0
+
+    return (
+        (
+            (A1_1, A1_2, A1_3, A1_4),
+            (A2_1, A2_2, A2_3, A2_4),
+            (A3_1, A3_2, A3_3, A3_4),
+            (A4_1, A4_2, A4_3, A4_4),
+        ),
+        ((F1_1, F1_2), (F2_1, F2_2), (F3_1, F3_2), (F4_1, F4_2)),
+        ((O1_1, O1_2, O1_3, O1_4), (O2_1, O2_2, O2_3, O2_4)),
+    )
+
+
+#: unit data (U(b), V(b), U(b1), V(b1)) of W_1: the boundary conditions, cf. (2.14)
+_DATA = (1.0, -1.0, 0.0, 0.0)
+#: Chebyshev nodes per parameter set: N_MIN + NODE_GROWTH * log(b1/b), a multiple of 4
+_N_MIN, _N_MAX, _NODE_GROWTH = 12, 64, 10
+_CHEBYSHEV = {}
+
+
+def _chebyshev(N):
+    """Chebyshev-Lobatto points x on [-1, 1] (ascending), d/ds on s = (1 + x)/2, the
+    resampling to the N - 1 first-kind points of rectangular collocation (T. A. Driscoll and
+    N. Hale, IMA J. Numer. Anal. 36 (2016) 108-132) and the map from values to coefficients.
+    """
+    if N not in _CHEBYSHEV:
+        j = np.arange(N)
+        x = np.sin(np.pi * (2 * j - (N - 1)) / (2 * (N - 1)))  # -cos(pi j/(N-1)), symmetric
+        c = np.where((j == 0) | (j == N - 1), 2.0, 1.0) * (-1.0) ** j
+        D = np.outer(c, 1 / c) / (x[:, None] - x[None, :] + np.eye(N))
+        D -= np.diag(D.sum(axis=1))  # rows of a differentiation matrix sum to zero
+        m = N - 1
+        t = np.sin(np.pi * (2 * np.arange(m) - (m - 1)) / (2 * m))
+        P = (1 / c) / (t[:, None] - x[None, :])  # barycentric weights of the Lobatto points
+        P /= P.sum(axis=1, keepdims=True)
+        k = np.arange(N)[:, None]
+        C = (2.0 / m) * (-1.0) ** k * np.cos(np.pi * k * j / m) / np.abs(c)
+        C[[0, -1]] /= 2
+        _CHEBYSHEV[N] = (P @ (2 * D), P, C)
+    return _CHEBYSHEV[N]
+
+
+def _full(x, shape):
+    return np.broadcast_to(np.asarray(x, dtype=float), shape)
+
+
+def _collocate(eta, b, b1, orders, N):
+    """Chebyshev coefficients of (U, V, S_rr, S_pp, S_rp, S_zz) of W_1 .. W_orders in
+    x = 2 log(r/b) / log(b1/b) - 1 for P parameter sets of N nodes: shape (P, orders, 6, N).
+
+    Unknowns y = (U, V, T_r, T_phi) at the nodes; the ODEs dy/dt = rA y + rF w, resampled to
+    N - 1 points, and the four boundary values make a square system per set.  Its rows are
+    equilibrated, its inverse is shared by the orders, and one step of iterative refinement
+    makes the solve accurate to rounding although the unknowns differ in size by ~1/thickness^3
+    (tractions of a thin, nearly incompressible layer).
+    """
+    PD, Pm, C = _chebyshev(N)
+    P, m, n = eta.shape[0], N - 1, 4 * N
+    L = np.log1p((b1 - b) / b)[:, None]  # log(b1/b): the interval of t
+    x = np.sin(np.pi * (2 * np.arange(N) - (N - 1)) / (2 * (N - 1)))
+    r = b[:, None] * np.exp(L * (1 + x) / 2)
+    r[:, 0], r[:, -1] = b, b1
+    eta = eta[:, None]  # one row of nodes per set
+    A, F, O = _system(r, eta)
+    M = np.zeros((P, n, n))
+    for i in range(4):
+        for j in range(4):
+            blk = -Pm * _full(L * A[i][j], (P, N))[:, None, :]
+            M[:, i * m : (i + 1) * m, j * N : (j + 1) * N] = blk + PD if i == j else blk
+    for q, col in enumerate((0, N, N - 1, 2 * N - 1)):  # U(b), V(b), U(b1), V(b1)
+        M[:, 4 * m + q, col] = 1.0
+    scale = 1 / np.abs(M).max(axis=2)
+    M *= scale[:, :, None]
+    inv = np.linalg.inv(M)
+    rhs = np.zeros((P, n))
+    rhs[:, 4 * m :] = _DATA
+    out = np.empty((P, orders, 6, N))
+    for k in range(orders):
+        rhs *= scale
+        y = np.einsum("pij,pj->pi", inv, rhs)
+        y += np.einsum("pij,pj->pi", inv, rhs - np.einsum("pij,pj->pi", M, y))
+        y = y.reshape(P, 4, N)
+        S = [sum(_full(O[i][j], (P, N)) * y[:, j] for j in range(4)) for i in range(2)]
+        out[:, k] = np.stack([y[:, 0], y[:, 1], y[:, 2], S[0], y[:, 3], S[1]], axis=1)
+        rhs = np.zeros((P, n))
+        for i in range(4):
+            w = _full(F[i][0], (P, N)) * y[:, 0] + _full(F[i][1], (P, N)) * y[:, 1]
+            rhs[:, i * m : (i + 1) * m] = np.einsum("pj,ij->pi", L * w, Pm)
+    return np.einsum("pkcj,ij->pkci", out, C)
+
+
+def _collocation(r, nu, b, b1, orders):
+    """U, V, S_rr, S_pp, S_rp, S_zz of W_1 .. W_orders at r: shape (orders, 6, *shape).
+
+    Each distinct parameter set (nu, b, b1) is solved once, in groups of equal node counts and
+    in chunks that bound the memory; the values at r follow from the Chebyshev series.  Sets
+    without a solution (b1 <= b, NaN) give NaN.  No BLAS product: a value does not depend on
+    how many points or sets share the call (einsum and elementwise sums in a fixed order).
+    """
+    pset = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (nu, b, b1)))
+    r = np.asarray(r, dtype=float)
+    shape = np.broadcast_shapes(r.shape, pset[0].shape)
+    flat = np.stack([0.5 - pset[0].reshape(-1), pset[1].reshape(-1), pset[2].reshape(-1)], 1)
+    sets, inverse = np.unique(flat, axis=0, return_inverse=True)
+    with np.errstate(all="ignore"):
+        L = np.log1p((sets[:, 2] - sets[:, 1]) / sets[:, 1])
+        ok = np.isfinite(sets).all(axis=1) & (L > 0) & np.isfinite(L)
+        N = np.clip(4 * np.ceil((_N_MIN + _NODE_GROWTH * L) / 4), _N_MIN, _N_MAX)
+    N = np.where(ok, N, _N_MIN).astype(int)
+    solved = np.where(ok[:, None], sets, [[0.25, 1.0, 2.0]])  # a harmless stand-in
+    coef = np.zeros((len(sets), orders, 6, N.max(initial=_N_MIN)))
+    for nodes in np.unique(N):
+        idx = np.flatnonzero(N == nodes)
+        step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+        for lo in range(0, idx.size, step):
+            sel = idx[lo : lo + step]
+            coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, orders, nodes)
+    coef[~ok] = np.nan
+    coef = coef.reshape(len(sets), orders * 6, -1)
+    pidx = np.broadcast_to(inverse.reshape(pset[0].shape), shape).reshape(-1)
+    rb = np.broadcast_to(r, shape).reshape(-1)
+    out = np.empty((rb.size, orders * 6))
+    for lo in range(0, rb.size, 8192):
+        p = pidx[lo : lo + 8192]
+        with np.errstate(all="ignore"):
+            x = 2 * np.log1p((rb[lo : lo + 8192] - sets[p, 1]) / sets[p, 1]) / L[p] - 1
+        T = np.empty((x.size, coef.shape[2]))  # T_j(x) by the three-term recurrence
+        T[:, 0] = 1.0
+        if T.shape[1] > 1:
+            T[:, 1] = x
+        for j in range(2, T.shape[1]):
+            T[:, j] = 2 * x * T[:, j - 1] - T[:, j - 2]
+        c = coef[:1] if len(sets) == 1 else coef[p]
+        acc = T[:, :1] * c[:, :, 0]
+        for j in range(1, T.shape[1]):
+            acc += T[:, j : j + 1] * c[:, :, j]
+        out[lo : lo + 8192] = acc
+    return np.moveaxis(out.reshape(*shape, orders, 6), (-2, -1), (0, 1))
+
+
 def fields(r, nu, b, b1):
     r"""Unit fields W_k(r) and their elastic stresses S_k(r) / E0, k = 1..ORDERS.
 
-    W_1 = sum_k gamma_k phi_k (order 0, (2.12) with the boundary data); W_(k+1) solves
-    C W_(k+1) = W_k ((2.11), (2.13): particular solution by undetermined coefficients) plus the
-    homogeneous correction that restores zero boundary data.
+    W_1 solves C W_1 = 0 with the boundary data (2.14) (its closed form is (2.12) with the
+    constants gamma_k); W_(k+1) solves C W_(k+1) = W_k ((2.11), (2.13)) with zero data.
+    Evaluated by Chebyshev collocation in t = log r of the first-order system of ``_system``
+    (displacements and tractions), whose accuracy (~1e-14, normwise over r) holds for thin
+    ligaments and nu -> 1/2, where the closed form (``_closed_form``) cancels.
 
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
               W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
@@ -694,20 +906,13 @@ def fields(r, nu, b, b1):
         displacement, dimensionless -- and stress of shape (ORDERS, 4, *shape) -- S_k / E0 =
         (rr, pp, rp, zz), dimensionless; shape = broadcast(r, nu, b, b1).
     """
-    r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta, L1 = _stable_inputs(nu, b, b1)
-    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, L1, b, b1)
-    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
-    q2_1, q2_2, q2_3, q2_4 = _constants2(eta, L1, b, b1, gamma1, gamma2, gamma3, gamma4)
-    W2, S2 = _field2(r, eta, gamma1, gamma2, gamma3, gamma4, q2_1, q2_2, q2_3, q2_4)
-    disp = np.stack([_stack(*W1, shape=r.shape), _stack(*W2, shape=r.shape)])
-    stress = np.stack([_stack(*S1, shape=r.shape), _stack(*S2, shape=r.shape)])
-    return disp, stress
+    out = _collocation(r, nu, b, b1, ORDERS)
+    return out[:, :2], out[:, 2:]
 
 
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
-    evaluation needs).  Same values as ``fields(...)[k=0]``.
+    evaluation needs).  The same values as ``fields(...)[k=0]``, to rounding.
 
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad
               S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}
@@ -719,11 +924,8 @@ def order0_fields(r, nu, b, b1):
         ``(disp, stress)`` of shapes (2, *shape) -- W_1 = (u, v) -- and (4, *shape) --
         S_1 / E0 = (rr, pp, rp, zz); dimensionless, shape = broadcast(r, nu, b, b1).
     """
-    r, nu, b, b1 = _inputs(r, nu, b, b1)
-    eta, L1 = _stable_inputs(nu, b, b1)
-    gamma1, gamma2, gamma3, gamma4 = _gamma(eta, L1, b, b1)
-    W1, S1 = _field1(r, eta, gamma1, gamma2, gamma3, gamma4)
-    return _stack(*W1, shape=r.shape), _stack(*S1, shape=r.shape)
+    out = _collocation(r, nu, b, b1, 1)[0]
+    return out[:2], out[2:]
 
 
 def time_factors(p, f, U0hat, U0init):

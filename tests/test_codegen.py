@@ -110,13 +110,6 @@ CORNERS = [(nu, b, q) for nu in (0.25, 0.49) for b in (0.1, 0.3) for q in (1.02,
 #: the unit fields are well conditioned (a 1-ulp change of nu, b or b1 changes them by
 #: ~1e-13 relative), so double precision can reach ~1e-13; 1e-10 is generous
 FIELD_TOL = 1e-10
-FIELD_BUG = (
-    "known limitation (open): the generated closed form cancels for thin ligaments -- W_2 "
-    "loses up to ~10 digits (5e-3 relative at nu = 0.49, b1/b = 1.02; its contribution is "
-    "scaled by eps ~ 6e-16 in the paper's model), as_printed W_1 ~4 digits (1e-9), although "
-    "the fields are well conditioned; strict, so a fix turns these into passes"
-)
-KNOWN_INACCURATE = {("as_printed", 1)} | {(n, 2) for n in NAMES}
 
 
 def _samples(name):
@@ -157,12 +150,7 @@ def _normwise_error(got, ref, what):
 
 @pytest.mark.parametrize(
     "name",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(strict=False, reason=FIELD_BUG))
-        if n == "as_printed"
-        else n
-        for n in NAMES
-    ],
+    NAMES,
 )
 def test_generated_matches_symbolic(derived, name):
     """g.displacement_hat / g.stress_hat vs d.displacement_hat() / stress_hat (30 digits):
@@ -201,17 +189,7 @@ def test_generated_matches_symbolic(derived, name):
     assert worst <= 1e-12
 
 
-FIELD_CASES = [
-    pytest.param(
-        name,
-        order,
-        marks=[pytest.mark.xfail(strict=True, reason=FIELD_BUG)]
-        if (name, order) in KNOWN_INACCURATE
-        else [],
-    )
-    for name in NAMES
-    for order in range(1, SPECS[name].orders + 1)
-]
+FIELD_CASES = [(name, order) for name in NAMES for order in range(1, SPECS[name].orders + 1)]
 _FIELD_FNS: dict = {}
 
 

@@ -1,0 +1,86 @@
+"""The unit-field problems as a first-order system in displacements and tractions.
+
+For the evaluators of the unit fields W_k (not for the paper-style results): with
+y = (U, V, T_r, T_phi), T_r = S_rr and T_phi = S_rphi the traction amplitudes of W on the
+circle r (stresses / E0, from :func:`~.stresses.stress_amplitudes`), the Euler-type system
+C W_k = W_(k-1) of (2.11) is
+
+    y' = A(r) y + F(r) W_(k-1),        S_pp, S_zz = O(r) y,
+
+obtained by solving the traction relations for U', V' and the equilibrium equations (2.3)
+(the separated divergence of the stress) for T_r', T_phi'.  C itself is the divergence times
+a scalar factor Q_i per row (the normalisation of (2.4)/(2.8)), checked here symbolically.
+
+Unlike the second-order form, this system stays regular as nu -> 1/2: the tractions carry the
+finite pressure lambda div u, and A, F, O are rational in eta = 1/2 - nu without a pole at
+eta = 0 (F has a factor 1/eta, which only scales W_k).  Its collocation (codegen) keeps
+1e-13 accuracy in thin ligaments where the closed form of W_k cancels (issue 12).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from . import symbols as S
+from .homogeneous import apply_C
+from .motion import equilibrium
+from .stresses import stress_amplitudes
+
+
+@dataclass(frozen=True)
+class FirstOrderSystem:
+    """y' = A y + F w (w = the previous order's (U, V)); S_pp, S_zz = O y (rows pp, zz)."""
+
+    A: sp.Matrix  # 4 x 4, entries in r, nu
+    F: sp.Matrix  # 4 x 2
+    O: sp.Matrix  # 2 x 4: S_pp, S_zz in terms of y
+    unknowns: tuple[str, ...] = ("U", "V", "T_r", "T_phi")
+
+
+def first_order_system(C, n: int, plane: str) -> FirstOrderSystem:
+    """Derive A, F, O for the harmonic n from the stresses (2.1)-(2.2) and (2.3), and check
+    that C (the operator of (2.11)) is the divergence up to a factor per row."""
+    Uf, Vf = sp.Function("Uf")(S.r), sp.Function("Vf")(S.r)
+    U, V, dU, dV, Tr, Tp = sp.symbols("U V dU dV T_r T_phi")
+    amp = stress_amplitudes(Uf, Vf, n, plane)
+
+    def plain(e):
+        e = e.subs({sp.Derivative(Uf, S.r): dU, sp.Derivative(Vf, S.r): dV})
+        return sp.expand(e.subs({Uf: U, Vf: V}))
+
+    sol = sp.solve([plain(amp["rr"]) - Tr, plain(amp["rp"]) - Tp], [dU, dV], dict=True)
+    if len(sol) != 1:
+        raise AssertionError(f"traction relations not solvable for U', V': {sol}")
+    dUe, dVe = (sp.factor(sol[0][x]) for x in (dU, dV))
+    rest = {k: sp.factor(plain(amp[k]).subs(sol[0])) for k in ("pp", "zz")}
+
+    # equilibrium (2.3) of the separated stresses, with the angular factors divided out
+    ang = {"rr": sp.cos(n * S.phi), "pp": sp.cos(n * S.phi), "zz": sp.cos(n * S.phi)}
+    ang["rp"] = sp.sin(n * S.phi)
+    er, ep = equilibrium({k: amp[k] * ang[k] for k in amp}, S.r)
+    div = (sp.expand(er.subs(S.phi, 0)), sp.expand(ep.subs(S.phi, sp.pi / (2 * n))))
+    CW = apply_C(C, (Uf, Vf))
+    F_rows = []
+    for i, comp in enumerate((Uf, Vf)):
+        d2 = sp.Derivative(comp, (S.r, 2))
+        Q = sp.factor(sp.expand(CW[i]).coeff(d2) / div[i].coeff(d2))
+        if Q.has(S.phi) or sp.simplify(sp.expand(CW[i] - Q * div[i])) != 0:
+            raise AssertionError(f"row {i + 1} of C is not a multiple of the divergence")
+        F_rows.append(Q)
+    # divergence = T' + (terms in y); C W_k = W_(k-1)  <=>  div = W_(k-1) / Q
+    dT = []
+    for i, key in ((0, "rr"), (1, "rp")):
+        e = div[i] - sp.diff(amp[key], S.r)  # the divergence without T'
+        dT.append(sp.factor(-plain(e).subs(sol[0])))
+    y = (U, V, Tr, Tp)
+    rhs = (dUe, dVe, *dT)
+    A = sp.Matrix(4, 4, lambda i, j: sp.factor(sp.expand(rhs[i]).coeff(y[j])))
+    for i in range(4):
+        if sp.cancel(rhs[i] - sum(A[i, j] * y[j] for j in range(4))) != 0:
+            raise AssertionError("first-order system is not linear in y")
+    F = sp.zeros(4, 2)
+    F[2, 0], F[3, 1] = 1 / F_rows[0], 1 / F_rows[1]
+    O = sp.Matrix(2, 4, lambda i, j: sp.factor(sp.expand(rest[("pp", "zz")[i]]).coeff(y[j])))
+    return FirstOrderSystem(A=A, F=sp.simplify(F), O=O)
