@@ -3,7 +3,7 @@
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 108792e11b42d1f2346016cf83fdf0c0fbebb9aadcae489abcf2669bae8afd86
+# inputs-sha256: 24c6dd5b46ca9a5e375c46b61a41308c933062df15fa39a17c8de2cbe3f08b33
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -691,6 +691,9 @@ _DATA = (1.0, -1.0, 0.0, 0.0)
 #: Chebyshev nodes per parameter set: N_MIN + NODE_GROWTH * log(b1/b), a multiple of 4
 _N_MIN, _N_MAX, _NODE_GROWTH = 12, 64, 12
 _CHEBYSHEV = {}
+#: the last parameter sets solved and their coefficients (all orders: the solves share one
+#: inverse, so the higher orders cost little), <= 64 MB; reused by a call with the same sets
+_LAST = [None]
 
 
 def _chebyshev(N):
@@ -719,9 +722,9 @@ def _full(x, shape):
     return np.broadcast_to(np.asarray(x, dtype=float), shape)
 
 
-def _collocate(eta, b, b1, orders, N):
-    """Chebyshev coefficients of (U, V, S_rr, S_pp, S_rp, S_zz) of W_1 .. W_orders in
-    x = 2 log(r/b) / log(b1/b) - 1 for P parameter sets of N nodes: shape (P, orders, 6, N).
+def _collocate(eta, b, b1, N):
+    """Chebyshev coefficients of (U, V, S_rr, S_pp, S_rp, S_zz) of W_1 .. W_ORDERS in
+    x = 2 log(r/b) / log(b1/b) - 1 for P parameter sets of N nodes: shape (P, ORDERS, 6, N).
 
     Unknowns y = (U, V, T_r, T_phi) at the nodes; the ODEs dy/dt = rA y + rF w, resampled to
     N - 1 points, and the four boundary values make a square system per set.  Its rows are
@@ -749,8 +752,8 @@ def _collocate(eta, b, b1, orders, N):
     inv = np.linalg.inv(M)
     rhs = np.zeros((P, n))
     rhs[:, 4 * m :] = _DATA
-    out = np.empty((P, orders, 6, N))
-    for k in range(orders):
+    out = np.empty((P, ORDERS, 6, N))
+    for k in range(ORDERS):
         rhs *= scale
         y = np.einsum("pij,pj->pi", inv, rhs)
         y += np.einsum("pij,pj->pi", inv, rhs - np.einsum("pij,pj->pi", M, y))
@@ -782,16 +785,22 @@ def _collocation(r, nu, b, b1, orders):
         ok = np.isfinite(sets).all(axis=1) & (L > 0) & np.isfinite(L)
         N = np.clip(4 * np.ceil((_N_MIN + _NODE_GROWTH * L) / 4), _N_MIN, _N_MAX)
     N = np.where(ok, N, _N_MIN).astype(int)
-    solved = np.where(ok[:, None], sets, [[0.25, 1.0, 2.0]])  # a harmless stand-in
-    coef = np.zeros((len(sets), orders, 6, N.max(initial=_N_MIN)))
-    for nodes in np.unique(N):
-        idx = np.flatnonzero(N == nodes)
-        step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
-        for lo in range(0, idx.size, step):
-            sel = idx[lo : lo + step]
-            coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, orders, nodes)
-    coef[~ok] = np.nan
-    coef = coef.reshape(len(sets), orders * 6, -1)
+    key = sets.tobytes()
+    last = _LAST[0]  # (key, coefficients) of the previous call: order0_fields, then fields
+    if last is not None and last[0] == key:
+        coef = last[1]
+    else:
+        solved = np.where(ok[:, None], sets, [[0.25, 1.0, 2.0]])  # a harmless stand-in
+        coef = np.zeros((len(sets), ORDERS, 6, N.max(initial=_N_MIN)))
+        for nodes in np.unique(N):
+            idx = np.flatnonzero(N == nodes)
+            step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+            for lo in range(0, idx.size, step):
+                sel = idx[lo : lo + step]
+                coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes)
+        coef[~ok] = np.nan
+        _LAST[0] = (key, coef) if coef.nbytes <= 2**26 else None
+    coef = coef[:, :orders].reshape(len(sets), orders * 6, -1)
     pidx = np.broadcast_to(inverse.reshape(pset[0].shape), shape).reshape(-1)
     rb = np.broadcast_to(r, shape).reshape(-1)
     out = np.empty((rb.size, orders * 6))
