@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -232,12 +231,15 @@ def test_seeded_study_is_reproducible():
 
 
 def test_random_study_of_1e5_samples_and_4_times():
-    t0 = time.perf_counter()
+    """A large random study completes with finite values (its time is measured in bench/)."""
     ds = sweep("srr_inner_peak", RANGES, T4, samples=100_000, seed=1)
-    elapsed = time.perf_counter() - t0
     v = ds["srr_inner_peak"]
     assert v.shape == (100_000, 4) and np.all(np.isfinite(v.values))
-    assert elapsed < 20.0  # ~1 s on 2 cores
+    k = int(np.argmin(v.values[:, 0]))  # one point against direct Model evaluation
+    m, ld = model_and_load(point(ds, list(RANGES), k))
+    np.testing.assert_allclose(
+        v.values[k], direct("srr_inner_peak", m, ld, np.array(T4)), rtol=RTOL
+    )
 
 
 # --------------------------------------------------------------------------- Dask

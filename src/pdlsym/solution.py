@@ -125,9 +125,7 @@ class Solution:
         ``r, b, b1`` are divided by the root height.  Returns ``W`` of shape
         (orders, 2, *shape) -- (u, v) per unit root displacement -- and ``S`` of shape
         (orders, len(components), *shape) -- stresses / E0.  Order 1 always comes from the
-        generated ``order0_fields`` (a quarter of the statements of ``fields``; its rounding
-        differs from ``fields(...)[0]`` by up to ~1e-12 in thin ligaments), so
-        adding orders never changes the order-1 term.
+        generated ``order0_fields``, so adding orders never changes the order-1 term.
         """
         k = self.orders if orders is None else orders
         W1, S1 = (np.asarray(x) for x in self.module.order0_fields(r, nu, b, b1))
