@@ -4,12 +4,12 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: run test test-fast generate check-generated lint format bench clean
+.PHONY: run test test-fast generate check-generated lint typecheck format bench check-wheel check-floors clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test,sweep]'
+	$(BIN)/python -m pip install -q -e '.[all,test]'
 	touch $(STAMP)
 
 run: $(STAMP)  ## reproduce the paper's results into out/
@@ -27,9 +27,12 @@ generate: $(STAMP)  ## regenerate generated/ from the derivation
 check-generated: $(STAMP)  ## fail with a diff when generated/ is stale
 	$(BIN)/pdlsym generate --check
 
-lint: $(STAMP)
+lint: $(STAMP) typecheck
 	$(BIN)/ruff check src derivation audit tests bench
 	$(BIN)/ruff format --check src derivation audit tests bench
+
+typecheck: $(STAMP)  ## mypy (configuration and per-module overrides in pyproject.toml)
+	$(BIN)/mypy
 
 format: $(STAMP)
 	$(BIN)/ruff format src derivation audit tests bench
@@ -37,5 +40,11 @@ format: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/run.py
 
+check-wheel: $(STAMP)  ## build the wheel, install it into a fresh venv outside the checkout, run it
+	PYTHON=$(PYTHON) .ci/check-wheel
+
+check-floors:  ## the lowest declared versions (.ci/floors.txt) install together and pass test-fast
+	PYTHON=$(PYTHON) .ci/check-floors
+
 clean:
-	rm -rf $(VENV) out .cache .pytest_cache
+	rm -rf $(VENV) out .cache .pytest_cache dist build

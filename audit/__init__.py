@@ -40,6 +40,10 @@ Items that nothing in the derivation determines (literature inputs, plot times, 
 :class:`AuditInputError`, :data:`KNOWN_LABELS`, :data:`STATUSES`, :func:`to_vocab_source`.
 """
 
+from pdlsym._extras import require as _require
+
+_require("derive", "pdlsym_audit (the symbolic audit)")
+
 from .numbers import PAPER_CONSTANTS, default_inner_radius
 from .registry import KNOWN_LABELS
 from .results import STATUSES, AuditInputError, AuditResult

@@ -6,3 +6,7 @@ stresses, and hands the results to the code generator.  Pipeline:
 
     spec  ->  derivation steps (this package)  ->  printer/templates  ->  generated/  ->  runtime
 """
+
+from pdlsym._extras import require as _require
+
+_require("derive", "pdlsym_derivation (the SymPy layer)")

@@ -6,6 +6,9 @@ rederived with SymPy, generated as NumPy code, and evaluated in the time domain.
 >>> s = m.stress(m.b, 0.0, [0.0, 3600.0], Step(18.15e-6 * m.h))
 """
 
+#: the package version, single source (pyproject.toml reads it: [tool.setuptools.dynamic])
+__version__ = "0.1.0"
+
 from ._validate import ParameterError
 from .forces import Force
 from .kernels import Elastic, Kernel, Prony, Rabotnov
@@ -16,6 +19,7 @@ from .tooth import CrownForce, Tooth
 from .validity import ExpansionWarning
 
 __all__ = [
+    "__version__",
     "DEFAULT_B",
     "CrownForce",
     "DisplacementField",
@@ -51,6 +55,3 @@ def __getattr__(name):
 
         return prony
     raise AttributeError(f"module 'pdlsym' has no attribute {name!r}")
-
-
-__version__ = "0.1.0"

@@ -39,4 +39,6 @@ def write_text(path: str | os.PathLike, text: str) -> Path:
 def save_figure(fig, path: str | os.PathLike, dpi: int = 150) -> Path:
     """``fig.savefig`` atomically (format from the suffix)."""
     fmt = Path(path).suffix.lstrip(".") or "png"
-    return write_with(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
+    from ._plotting import savefig
+
+    return write_with(path, lambda tmp: savefig(fig, tmp, fmt, dpi=dpi))

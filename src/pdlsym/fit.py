@@ -39,6 +39,7 @@ from scipy import optimize, stats
 from . import _validate as _v
 from . import quantities, timefactors
 from ._atomic import save_figure
+from ._plotting import new_figure
 from .forces import Force
 from .kernels import Kernel, Prony, Rabotnov
 from .loads import Load, Step
@@ -338,16 +339,9 @@ class FitResult:
 
         Returns the matplotlib figure.
         """
-        import matplotlib
-
-        if ax is None and path is not None:
-            matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-
         if ax is None:
-            fig, (a1, a2) = plt.subplots(
-                2, 1, sharex=True, figsize=(6.4, 5.2), gridspec_kw={"height_ratios": [3, 1]}
-            )
+            fig = new_figure(figsize=(6.4, 5.2), pyplot=path is None)
+            a1, a2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 1]})
         else:
             a1, a2 = ax
             fig = a1.figure

@@ -37,6 +37,7 @@ from scipy import optimize
 
 from . import _validate as _v
 from ._atomic import save_figure, write_text
+from ._plotting import new_figure
 from .inversion import invert
 from .kernels import Kernel, Prony
 
@@ -171,14 +172,8 @@ class PronySeries:
 
     def plot(self, path=None, ax=None):
         """The error curve R - R_P against log time (saved atomically if ``path``)."""
-        import matplotlib
-
-        if ax is None and path is not None:
-            matplotlib.use("Agg", force=False)
-        import matplotlib.pyplot as plt
-
         if ax is None:
-            fig, ax = plt.subplots(figsize=(6.4, 3.6))
+            ax = new_figure(figsize=(6.4, 3.6), pyplot=path is None).subplots()
         fig = ax.figure
         ax.semilogx(self.t_check, self.error, "-")
         ax.axhline(0.0, color="k", lw=0.5)

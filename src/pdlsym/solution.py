@@ -195,10 +195,7 @@ def _generate(path: Path) -> Path:
         from pdlsym_derivation import codegen
         from pdlsym_derivation.spec import Spec
     except ImportError as exc:  # pragma: no cover - depends on the installation
-        raise ValueError(
-            f"spec={str(path)!r}: generating a spec needs the derivation layer "
-            f"(SymPy, Jinja2): {exc}"
-        ) from None
+        raise ValueError(f"spec={str(path)!r}: generating a spec needs {exc}") from None
     spec = Spec.from_file(path)
     key = hashlib.sha256(
         (codegen.cache_key(spec) + path.read_text(encoding="utf-8")).encode()

@@ -13,6 +13,9 @@ import os
 import sys
 from collections.abc import Sequence
 
+from .. import __version__
+from .._extras import MissingExtraError
+
 #: subcommand -> (module, one-line help); each module defines add_parser(sub) and run(args)
 COMMANDS: dict[str, tuple[str, str]] = {
     "reproduce": (
@@ -59,6 +62,7 @@ def load(name: str):
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The parser; only ``command``'s module is imported (all of them if ``command="*"``)."""
     parser = _Parser(prog="pdlsym", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"pdlsym {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, (_, help_text) in COMMANDS.items():
         if command in (name, "*"):
@@ -78,6 +82,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 1
+    except MissingExtraError as exc:  # an optional dependency: "install pdlsym[<extra>]"
+        print(f"pdlsym {args.command}: error: {exc}", file=sys.stderr)
+        return 2
     except (ValueError, TypeError, KeyError, OSError) as exc:
         # every expected failure (bad values and types, spec/audit/generate errors -- all
         # ValueErrors --, unusable files) is one line and exit 2; anything else is a bug

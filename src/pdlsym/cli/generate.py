@@ -22,15 +22,44 @@ def add_parser(sub) -> None:
         metavar="FILE",
         help="spec TOML (repeatable); default: the built-in specs",
     )
-    p.add_argument("--out", metavar="DIR", help="output directory (default: generated/)")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="output directory (default: the source tree's generated/; required when pdlsym "
+        "is installed from a wheel)",
+    )
     p.add_argument(
         "--check", action="store_true", help="never write; exit 1 with a diff when stale"
     )
-    p.add_argument("--no-cache", action="store_true", help="ignore the render cache in .cache/")
+    p.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="ignore the render cache (in the user cache directory)",
+    )
     p.set_defaults(func=run)
 
 
+def default_out(check: bool) -> Path:
+    """generated/ of the source tree; for ``--check`` on an installed wheel the imported
+    ``pdlsym_generated`` package.  Writing into an installation is refused (one line)."""
+    from pdlsym_derivation import codegen
+
+    if codegen.DEFAULT_OUT is not None:
+        return codegen.DEFAULT_OUT
+    if check:
+        import pdlsym_generated
+
+        return Path(pdlsym_generated.__file__).parent
+    raise ValueError(
+        "--out is required: pdlsym is not run from its source tree, and generate never "
+        "writes into the installation"
+    )
+
+
 def run(args) -> int:
+    from .._extras import require
+
+    require("derive", "pdlsym generate")
     from pdlsym_derivation import codegen
     from pdlsym_derivation.spec import Spec, builtin_specs
 
@@ -40,7 +69,7 @@ def run(args) -> int:
         output_dir(args.out, "--out")
     partial = bool(args.spec)  # regenerate some modules among others: add, never remove
     specs = [Spec.from_file(f) for f in args.spec] if partial else builtin_specs()
-    out = Path(args.out) if args.out else codegen.DEFAULT_OUT
+    out = Path(args.out) if args.out else default_out(args.check)
     if partial and args.out is None:
         builtin = {s.name: s for s in builtin_specs()}
         for s in specs:

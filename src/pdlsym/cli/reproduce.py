@@ -15,6 +15,9 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    from .._extras import require
+
+    require("plot", "pdlsym reproduce")
     from ..report.reproduce import reproduce
     from .paths import output_dir
 

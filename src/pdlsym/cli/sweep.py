@@ -21,33 +21,15 @@ import numpy as np
 from .. import published
 from ..relaxation_time import FRACTION
 from ..sweep import DEFAULT_CHUNK_SIZE, PARAMETERS, QUANTITIES
+from .units import parse_quantity
 
-#: unit kind -> {unit: factor to SI}
-UNITS: dict[str, dict[str, float]] = {
-    "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
-    "length": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
-    "time": {"s": 1.0, "min": 60.0, "h": 3600.0},
-    "1": {},
-}
+#: the unit kind of each sweep parameter's SI unit (sweep.PARAMETERS), in the table of .units
 _KIND = {"Pa": "pressure", "m": "length", "s": "time", "1": "1"}
-_NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*([A-Za-z]*)\s*")
 
 
 def parse_value(text: str, kind: str, what: str) -> float:
     """``"0.25h"`` -> 900.0: a number with an optional unit of ``kind`` (SI if none)."""
-    m = _NUMBER.fullmatch(text)
-    if not m:
-        raise ValueError(f"{what}: {text!r} is not a number with an optional unit")
-    value, unit = float(m.group(1)), m.group(2)
-    if not unit:
-        return value
-    table = UNITS[kind]
-    if unit not in table:
-        allowed = ", ".join(table) if table else "none (dimensionless)"
-        raise ValueError(
-            f"{what}: unit {unit!r} in {text!r} is invalid: allowed units are {allowed}"
-        )
-    return value * table[unit]
+    return parse_quantity(text.strip(), kind, name=what)
 
 
 def _range(lo: float, hi: float, count: str, what: str) -> np.ndarray:
@@ -76,7 +58,7 @@ def parse_param(text: str, sampling: bool):
     kind = _KIND[PARAMETERS[name][0]]
     parts = spec.split(":")
     if len(parts) == 1:
-        values = [parse_value(v, kind, what) for v in spec.split(",")]
+        values = [parse_value(v, kind, f"--param {name}") for v in spec.split(",")]
         if len(values) == 1:
             return name, values[0]
         if sampling:
@@ -84,7 +66,7 @@ def parse_param(text: str, sampling: bool):
         return name, np.array(values)
     if len(parts) not in (2, 3):
         raise ValueError(f"{what}: need LO:HI:N, LO:HI:logN, V1,V2,... or one value")
-    lo, hi = (parse_value(p, kind, what) for p in parts[:2])
+    lo, hi = (parse_value(p, kind, f"--param {name}") for p in parts[:2])
     if sampling:
         scale = parts[2].strip() if len(parts) == 3 else "lin"
         if scale not in ("lin", "log"):
@@ -100,11 +82,11 @@ def parse_times(text: str) -> np.ndarray:
     what = f"--t {text}"
     parts = text.split(":")
     if len(parts) == 3:
-        lo, hi = (parse_value(p, "time", what) for p in parts[:2])
+        lo, hi = (parse_value(p, "time", "--t") for p in parts[:2])
         return _range(lo, hi, parts[2], what)
     if len(parts) != 1:
         raise ValueError(f"{what}: need T1,T2,... or LO:HI:N or LO:HI:logN")
-    return np.array([parse_value(v, "time", what) for v in text.split(",")])
+    return np.array([parse_value(v, "time", "--t") for v in text.split(",")])
 
 
 def add_parser(sub) -> None:

@@ -1,20 +1,28 @@
 """Parsing of quantities with units for the command line: ``2h``, ``680kPa``, ``0.229mm``,
-``1N``, ``1N/mm``."""
+``1N``, ``1N/mm``, ``45deg``.
+
+One table (:data:`UNITS`) for every subcommand; a bare number is in SI units.
+"""
 
 from __future__ import annotations
 
 import math
 import re
 
-UNITS = {
-    "time": {"s": 1.0, "min": 60.0, "h": 3600.0},
+#: kind -> {unit: factor to SI}: the one unit table of the command line (every subcommand)
+UNITS: dict[str, dict[str, float]] = {
+    "time": {"s": 1.0, "ms": 1e-3, "min": 60.0, "h": 3600.0, "d": 86400.0},
     "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
-    "length": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
+    # micrometre: "um", or with the micro sign U+00B5 or the Greek mu U+03BC
+    "length": {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "\u00b5m": 1e-6, "\u03bcm": 1e-6},
     "force": {"N": 1.0, "cN": 1e-2, "mN": 1e-3},
     # force per unit root height (a plane-strain slice)
     "force per length": {"N/m": 1.0, "N/mm": 1e3, "kN/m": 1e3, "cN/mm": 10.0, "mN/mm": 1.0},
     "moment": {"Nm": 1.0, "Nmm": 1e-3},
+    "angle": {"rad": 1.0, "deg": math.pi / 180.0},
+    "1": {},  # dimensionless: a bare number only
 }
+#: the SI unit a bare number is read in
 DEFAULT_UNIT = {
     "time": "s",
     "pressure": "Pa",
@@ -22,23 +30,31 @@ DEFAULT_UNIT = {
     "force": "N",
     "force per length": "N/m",
     "moment": "Nm",
+    "angle": "rad",
+    "1": "",
 }
-_NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/]*)\s*$")
+_NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z\u00b5\u03bc/]*)\s*$")
 
 
 def parse_quantity(text: str, kind: str, *, name: str) -> float:
-    """SI value of ``text`` (a number with an optional unit of the given kind)."""
+    """SI value of ``text``: a number with an optional unit of ``kind`` (see :data:`UNITS`).
+
+    Raises
+    ------
+    ValueError
+        Not a number, a unit of another kind or an unknown one (``45mmdeg``), or not finite;
+        the message names ``name`` (the option) and the units allowed.
+    """
+    allowed = ", ".join(UNITS[kind]) or "none (dimensionless)"
     m = _NUM.match(text)
     if not m:
         raise ValueError(
-            f"{name}={text!r} is invalid: need a number with an optional unit ({', '.join(UNITS[kind])})"
+            f"{name}={text!r} is invalid: need a number with an optional unit ({allowed})"
         )
     value, unit = float(m.group(1)), m.group(2) or DEFAULT_UNIT[kind]
-    if unit not in UNITS[kind]:
-        raise ValueError(
-            f"{name}={text!r} has unknown unit {unit!r}: need one of {', '.join(UNITS[kind])}"
-        )
-    x = value * UNITS[kind][unit]
+    if unit and unit not in UNITS[kind]:
+        raise ValueError(f"{name}={text!r} has unknown unit {unit!r}: need one of {allowed}")
+    x = value * UNITS[kind][unit] if unit else value
     if not math.isfinite(x):
         raise ValueError(f"{name}={text!r} is invalid: need a finite number")
     return x
@@ -72,8 +88,8 @@ def parse_angles(text: str, *, name: str = "phi") -> list[float]:
 def parse_angle(text: str, *, name: str = "phi") -> float:
     """Radians from ``0``, ``pi/4``, ``-pi/2``, ``3*pi/4``, ``0.5``, or ``45deg``."""
     s = text.strip().replace(" ", "")
-    if s.endswith("deg"):
-        return math.radians(parse_quantity(s[:-3], "length", name=name))
+    if s[-1:].isalpha() and not s.endswith("pi"):  # a unit: deg or rad (45mmdeg is rejected)
+        return parse_quantity(s, "angle", name=name)
     m = re.fullmatch(r"([-+]?(?:\d+\.?\d*|\.\d+)?)\*?pi(?:/(\d+\.?\d*))?", s)
     if m:
         coef = m.group(1)

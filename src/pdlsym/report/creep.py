@@ -15,12 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from .. import published
+from .._plotting import new_figure
 from ..forces import Force
 from ..kernels import Rabotnov
 from ..loads import Superposition
 from ..model import Model
 from .claims import HOUR
-from .figures import plt, save, write_csv
+from .figures import save, write_csv
 
 #: forces held (N) and the hold time (s), as in Jonsdottir et al. (2006)
 FORCES = (0.5, 1.0, 3.0)
@@ -54,7 +55,8 @@ def figure_creep(model: Model, out: Path) -> tuple[list[Path], dict]:
     """
     t = np.concatenate([[0.0], np.linspace(1.0, 10 * HOUR, 600)])
     t = np.unique(np.concatenate([t, [HOLD]]))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+    fig = new_figure(figsize=(12, 4.5), layout="constrained")
+    ax1, ax2 = fig.subplots(1, 2)
     header, cols = ["t_h"], [t / HOUR]
     numbers: dict = {"u0_5h_um": {}, "u0_10h_um": {}}
     for F, c in zip(FORCES, ("C0", "C1", "C3"), strict=True):

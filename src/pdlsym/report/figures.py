@@ -7,15 +7,13 @@ import os
 import tempfile
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib import colormaps
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .. import published  # noqa: E402
-from ..model import Model  # noqa: E402
-from .claims import HOUR, step  # noqa: E402
+from .. import published
+from .._plotting import new_figure, savefig
+from ..model import Model
+from .claims import HOUR, step
 
 STYLE = {"rigid": "-", "as-printed": "--"}
 
@@ -36,9 +34,8 @@ def save(fig, out: Path, stem: str) -> list[Path]:
     paths = []
     for ext in ("png", "svg"):
         p = out / f"{stem}.{ext}"
-        _atomic(p, lambda tmp, ext=ext: fig.savefig(tmp, format=ext, dpi=150, bbox_inches="tight"))
+        _atomic(p, lambda tmp, ext=ext: savefig(fig, tmp, ext, dpi=150, bbox_inches="tight"))
         paths.append(p)
-    plt.close(fig)
     return paths
 
 
@@ -63,7 +60,7 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
     r = np.linspace(m.b, m.b1, 31)
     t = np.array(published.FIG_TIMES)
     s = m.stress(r[:, None, None], phi[None, :, None], t[None, None, :], step(m)).rr / 1e3
-    fig = plt.figure(figsize=(13, 7.5), layout="constrained")
+    fig = new_figure(figsize=(13, 7.5), layout="constrained")
     gs = fig.add_gridspec(2, 4, height_ratios=[1.1, 1])
     lim = float(np.max(np.abs(s)))
     axes = [fig.add_subplot(gs[0, k]) for k in range(4)]
@@ -87,7 +84,7 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
     fig.colorbar(pc, ax=axes, label="σ_rr (kPa)", shrink=0.9)
     ax1 = fig.add_subplot(gs[1, :2])
     ax2 = fig.add_subplot(gs[1, 2:])
-    colors = plt.cm.viridis(np.linspace(0, 0.85, len(t)))
+    colors = colormaps["viridis"](np.linspace(0, 0.85, len(t)))
     for name, mm in models.items():
         if name not in STYLE:
             continue
@@ -138,7 +135,8 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
 def figure3(models: dict[str, Model], out: Path) -> list[Path]:
     """sigma_rr(b, 0, t) against time for u0/h = 18.15e-6 (1 N) and 90.75e-6 (5 N)."""
     t = np.concatenate([[0.0], np.geomspace(1.0, 10 * HOUR, 300)])
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+    fig = new_figure(figsize=(12, 4.5), layout="constrained")
+    ax1, ax2 = fig.subplots(1, 2)
     header, cols = ["t_h"], [t / HOUR]
     for name, mm in models.items():
         if name not in STYLE:
@@ -186,7 +184,8 @@ def figure4(models: dict[str, Model], out: Path) -> list[Path]:
     """sigma_rr at t = 2 h for nu = 0.49, 0.45, 0.30."""
     t = published.FIG4_TIME
     phi = np.linspace(-np.pi / 2, np.pi / 2, 91)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+    fig = new_figure(figsize=(12, 4.5), layout="constrained")
+    ax1, ax2 = fig.subplots(1, 2)
     rows = []
     for name, base in models.items():
         if name not in STYLE:

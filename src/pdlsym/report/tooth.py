@@ -150,8 +150,9 @@ def figure(model: Model, out: Path) -> list[Path]:
     """sigma_rr on the root surface, unrolled (z x phi) at the paper's times and as a 3-D
     surface, for a 1 N crown force at the crest: the motion 1 N gives at t = 0+ held (the
     paper's protocol: stress relaxes) and, right, the creep of the motion under 1 N held."""
-    import matplotlib.pyplot as plt
+    from matplotlib import colormaps
 
+    from .._plotting import new_figure
     from .figures import save, write_csv
 
     tooth = Tooth(model, Root.paraboloid())
@@ -163,7 +164,7 @@ def figure(model: Model, out: Path) -> list[Path]:
     t = np.array(published.FIG_TIMES)
     s = tooth.surface_stress(z, phi, t, u, th) / 1e3  # kPa, (z, phi, t)
     lim = float(np.max(np.abs(s)))
-    fig = plt.figure(figsize=(14, 8.5), layout="constrained")
+    fig = new_figure(figsize=(14, 8.5), layout="constrained")
     gs = fig.add_gridspec(2, 4)
     for k in range(t.size):
         ax = fig.add_subplot(gs[0, k])
@@ -182,7 +183,7 @@ def figure(model: Model, out: Path) -> list[Path]:
     ax3 = fig.add_subplot(gs[1, :2], projection="3d")
     Z, P = np.meshgrid(z, phi, indexing="ij")
     B = root.radius(Z)
-    colours = plt.cm.RdBu_r((s[:, :, 0] / lim + 1) / 2)
+    colours = colormaps["RdBu_r"]((s[:, :, 0] / lim + 1) / 2)
     ax3.plot_surface(
         B * np.cos(P) * 1e3, B * np.sin(P) * 1e3, -Z * 1e3, facecolors=colours,
         rstride=2, cstride=2, linewidth=0, antialiased=False, shade=False,

@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._extras import require
 from ..forces import Force
 from ..loads import Load
 from ..model import Model
@@ -129,12 +130,7 @@ def sweep(
         Bad quantity/parameter/range (Model's message for the offending parameter).
     """
     study = build_study(quantity, params, t, load, base, samples, seed, chunk_size, threshold)
-    try:
-        import xarray  # noqa: F401
-    except ImportError:
-        raise ImportError(
-            "pdlsym.sweep needs the 'sweep' extra: pip install 'pdlsym[sweep]'"
-        ) from None
+    require("sweep", "pdlsym.sweep", ("xarray", "netCDF4"))
     parts_dir = None
     results: dict[int, np.ndarray] = {}
     if store is not None:
