@@ -517,7 +517,7 @@ def _noop_and_imports(cfg: Config, tmpd: Path, paper_spec: Path, cold_out: Path)
     """No-op regeneration, import times and the no-SymPy run-time check."""
     res: dict[str, Any] = {}
     noop_out = tmpd / "noop" if cfg.quick else cold_out
-    # First cached run: renders and fills .cache/generate when the cache lacks the current
+    # First cached run: renders and fills the render cache when the cache lacks the current
     # input hash (derivation sources edited since the last `make generate`); otherwise it
     # is a no-op already.  Only the runs after it are timed as no-ops.
     wall, _, _, inner = _generate(paper_spec, noop_out)

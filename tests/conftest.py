@@ -10,7 +10,7 @@ most once per session and cached here:
   (slow) resolved expressions;
   ``derived.timings`` records the wall time of each first derivation.
 * ``rendered`` -- ``codegen.render_all(use_cache=False)``: all built-in specs regenerated
-  from the derivation, bypassing the render cache in ``.cache/`` (~1 min on 2 cores).
+  from the derivation, bypassing the render cache (user cache directory) (~1 min on 2 cores).
 
 Measured wall times are printed in the terminal summary (timing belongs to benchmarks; the
 tests never assert on it).

@@ -10,7 +10,7 @@
 Slow parts (rendering ~1 min on 2 cores, two fresh-interpreter renders ~20 s each) run once: the
 ``rendered`` session fixture (conftest.py) and the ``hashseed_renders`` subprocesses, which are
 started when this module begins and collected at the end.  The CLI tests use the render cache
-in .cache/ (``make test`` warms it through ``make check-generated``).
+in the user cache directory (``make test`` warms it through ``make check-generated``).
 """
 
 from __future__ import annotations
