@@ -26,7 +26,7 @@ from typing import Any
 
 from numpy.typing import ArrayLike
 
-from .loads import Load, Piece, _scale_factor
+from .loads import Load, Piece, scale_factor
 
 __all__ = ["Force", "check_displacement"]
 
@@ -106,7 +106,7 @@ class Force:
     __radd__ = __add__
 
     def __mul__(self, c: Any) -> Force:
-        f = _scale_factor(c)
+        f = scale_factor(c)
         if f is None:
             return NotImplemented
         return self.scaled(f)

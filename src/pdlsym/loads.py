@@ -58,7 +58,7 @@ def _canonical(pieces: Iterable[Piece]) -> tuple[Piece, ...]:
     return tuple((ti, j, s) for ti, (j, s) in sorted(merged.items()) if j != 0.0 or s != 0.0)
 
 
-def _scale_factor(c: Any) -> float | None:
+def scale_factor(c: Any) -> float | None:
     """Scalar factor for ``__mul__``; None means 'not a scalar' (-> NotImplemented)."""
     if isinstance(c, bool) or not isinstance(c, Real | np.integer | np.floating):
         return None
@@ -167,7 +167,7 @@ class Load(ABC):
     __radd__ = __add__
 
     def __mul__(self, c: Any) -> Load:
-        f = _scale_factor(c)
+        f = scale_factor(c)
         if f is None:
             return NotImplemented
         return self.scaled(f)
