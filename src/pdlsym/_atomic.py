@@ -1,4 +1,4 @@
-"""Atomic file output for the fitting and export modules: write a temporary file in the
+"""Atomic file output (figures, reports, fits, exports): write a temporary file in the
 target's directory, then rename it over the target (a reader never sees half a file)."""
 
 from __future__ import annotations

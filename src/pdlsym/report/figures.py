@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import csv
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 from matplotlib import colormaps
 
 from .. import published
+from .._atomic import write_with
 from .._plotting import new_figure, savefig
 from ..model import Model
 from .claims import HOUR, step
@@ -19,15 +18,7 @@ STYLE = {"rigid": "-", "as-printed": "--"}
 
 
 def _atomic(path: Path, writer) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        writer(tmp)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_with(path, writer)
 
 
 def save(fig, out: Path, stem: str) -> list[Path]:

@@ -3,14 +3,13 @@ report, written into a directory."""
 
 from __future__ import annotations
 
-import os
 import sys
-import tempfile
 import time
 from collections import Counter
 from pathlib import Path
 
 from .. import published
+from .._atomic import write_text
 from ..model import Model
 from ..verdicts import AGREEMENT_RTOL, MISMATCH, VERDICTS
 from .claims import FITTED, Claim, disagreements, evaluate_claims, variants
@@ -21,11 +20,7 @@ def _progress(i: int, n: int, what: str, t0: float) -> None:
 
 
 def _write_text(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
+    write_text(path, text)
 
 
 def _cell(text: str) -> str:
