@@ -91,10 +91,10 @@ def test_bad_csv_is_one_line_exit_2(tmp_path, capsys, body, match):
     assert err.startswith("pdlsym fit: error:")
 
 
-def test_tooth_creep_is_not_available_yet(tmp_path, capsys):
+def test_tooth_creep_from_the_cli_points_to_python(tmp_path, capsys):
     f = write(tmp_path / "c.csv", "t [s],J", np.arange(1.0, 9.0), np.arange(1.0, 9.0))
     rc, _, err = run(["fit", f, "--kind", "tooth-creep"], capsys)
-    assert rc == 2 and "not available yet" in err and len(err.strip().splitlines()) == 1
+    assert rc == 2 and "fit_kernel(" in err and len(err.strip().splitlines()) == 1
 
 
 def test_prony_cli_formats_parse(tmp_path, capsys):

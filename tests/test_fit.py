@@ -174,7 +174,11 @@ def test_identifiability_warnings():
         ((T[::-1], T), {}, r"t\[1\]=.* is not after"),
         ((T, np.r_[np.nan, T[1:]]), {}, r"y\[0\]=nan"),
         ((T[:4], T[:4]), {}, r"len\(t\)=4 is too few"),
-        ((T, T), {"kind": "tooth-creep"}, r"kind='tooth-creep' is not available"),
+        (
+            (T, T),
+            {"kind": "tooth-creep"},
+            r"tooth=None is invalid: tooth-creep needs a pdlsym.Tooth",
+        ),
         ((T, T), {"kind": "stiffness"}, r"kind='stiffness' is invalid"),
         ((T, T), {"unit": "N"}, r"unit='N' is invalid for kind='relaxation'"),
         ((T, T), {"beta": 0.3}, r"beta=0.3 is not a parameter"),
@@ -186,3 +190,30 @@ def test_identifiability_warnings():
 def test_bad_input_names_the_parameter(args, kw, match):
     with pytest.raises(ValueError, match=match):
         fit_kernel(*args, **kw)
+
+
+def test_compliance_in_units_is_recovered() -> None:
+    """A creep compliance in 1/Pa (~1e-6): E0 enters as 1/E0, and the residuals are ~1e-7."""
+    t = np.geomspace(1.0, 18000.0, 40)
+    true = Rabotnov(0.5, 200.0, 0.3)
+    y = forward("creep", [true], [5e5], t)[0]
+    r = fit_kernel(t, y, kind="creep", unit="1/Pa", warn=False)
+    for k, v in {"gamma": 0.5, "tau": 200.0, "relaxed_ratio": 0.3, "E0": 5e5}.items():
+        assert r.params[k] == pytest.approx(v, rel=1e-6), k
+
+
+def test_tooth_creep_recovers_kernel_and_modulus() -> None:
+    """Crest displacement of a paraboloid root under 1 N held, made by Tooth.motion (the
+    whole-tooth model with the true kernel), fitted from a tooth with the paper's material."""
+    from pdlsym import CrownForce, Root, Step, Tooth
+
+    true = Rabotnov(0.5, 200.0, 0.3)
+    force = CrownForce(Step(1.0), at=-2e-3)
+    t = np.geomspace(1.0, 5 * 3600.0, 40)
+    y = Tooth(Model(kernel=true, E0=5e5), Root.paraboloid()).motion(t, force).displacement(0.0)
+    base = Tooth(Model(), Root.paraboloid())
+    r = fit_kernel(t, y * 1e6, kind="tooth-creep", unit="um", tooth=base, force=force, warn=False)
+    for k, v in {"gamma": 0.5, "tau": 200.0, "relaxed_ratio": 0.3, "E0": 5e5}.items():
+        assert r.params[k] == pytest.approx(v, rel=1e-6), k
+    with pytest.raises(ValueError, match="force=1.0 is invalid"):
+        fit_kernel(t, y, kind="tooth-creep", unit="m", tooth=base, force=1.0)

@@ -12,7 +12,11 @@
   ligament model: y = -F_x(t) of :meth:`pdlsym.Model.reaction_force` (N/m per unit root height,
   or N = per unit height x h, the convention of the report's 1 N load), evaluated by the core
   (:func:`pdlsym.timefactors.time_factors`, all kernels of a Jacobian or a start grid in one
-  call), so the geometry (b, b1, nu, h) is part of the fit and E0 is a fitted parameter.
+  call), so the geometry (b, b1, nu, h) is part of the fit and E0 is a fitted parameter;
+* ``"tooth-creep"`` -- the horizontal displacement at a depth of a whole tooth
+  (:class:`pdlsym.Tooth`) under a crown force (:class:`pdlsym.CrownForce`): the tooth's
+  instantaneous compliance times the creep of the force history (the core's force control),
+  scaled by E0(tooth)/E0.
 
 The fit is :func:`scipy.optimize.least_squares` (trust-region reflective, box bounds) from the
 best few points of a log grid of starting values, with an optional robust loss.  Standard
@@ -57,8 +61,10 @@ __all__ = [
 ]
 
 KINDS = ("relaxation", "creep", "force-relaxation", "tooth-creep")
-#: kinds this version can fit; "tooth-creep" needs a whole-tooth model under force control
-AVAILABLE_KINDS = ("relaxation", "creep", "force-relaxation")
+#: kinds whose curve is proportional to 1/E0 (compliances and displacements under a force)
+INVERSE_SCALE = ("creep", "tooth-creep")
+#: kinds this version can fit
+AVAILABLE_KINDS = KINDS
 KERNELS = ("rabotnov", "prony")
 INTERVALS = ("wald", "profile", "bootstrap")
 LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
@@ -68,6 +74,7 @@ UNITS = {
     "relaxation": {"1": 1.0, "Pa": 1.0, "kPa": 1e3, "MPa": 1e6},
     "creep": {"1": 1.0, "1/Pa": 1.0, "1/kPa": 1e-3, "1/MPa": 1e-6},
     "force-relaxation": {"N": 1.0, "N/m": 1.0},
+    "tooth-creep": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
 }
 
 #: |correlation| above which a pair of parameters is reported as not separately identified
@@ -193,6 +200,9 @@ def forward(
     model: Any = None,
     load: Load | None = None,
     per_height: bool = False,
+    tooth: Any = None,
+    force: Any = None,
+    compliance: tuple[float, float] = (0.0, 0.0),
 ) -> NDArray[np.float64]:
     """Model curves y(t) of ``kind`` for several kernels at once, shape (len(kernels), n).
 
@@ -237,7 +247,41 @@ def forward(
         eps = quantities.eps(model.rho, model.h, model.nu, E, model.t0)
         fx = quantities.field_sum(E, eps, np.asarray(F).reshape(-1, 1, 1), G)
         return -fx * (1.0 if per_height else model.h)
+    if kind == "tooth-creep":
+        # displacement at the measured depth = compliance of the tooth at E0 of ``tooth`` x the
+        # creep of the crown force (and couple) history, scaled by E0(tooth)/E0 (order 1, so
+        # every slice force is proportional to E0); the creep is the core's force control
+        sol = tooth.model.solution
+        out = np.zeros((len(kernels), T.size))
+        for hist, a in ((force.history, compliance[0]), (force.couple, compliance[1])):
+            if hist is None or a == 0.0:
+                continue
+            c = timefactors.time_factors(
+                sol,
+                list(kernels),
+                Force(hist),
+                T,
+                t0=1.0,
+                h=1.0,
+                kind="displacement",
+                orders=1,
+                stiffness=1.0,
+            )[0]
+            out += a * c
+        return (tooth.model.E0 / E) * out
     raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(AVAILABLE_KINDS)}")
+
+
+def tooth_compliance(tooth: Any, force: Any, depth: float) -> tuple[float, float]:
+    """(a_F, a_C): displacement (m) at ``depth`` below the crest per newton of ``force``'s
+    history and per N m of its couple, for the instantaneous stiffness of ``tooth``."""
+    K = tooth.elastic_stiffness()
+    zr = tooth.z_ref
+    out = []
+    for v in (np.array([1.0, force.at - zr]), np.array([0.0, 1.0])):
+        q = np.linalg.solve(K, v)
+        out.append(float(q[0] + q[1] * (depth - zr)))
+    return out[0], out[1]
 
 
 # --------------------------------------------------------------------------- result
@@ -417,6 +461,9 @@ def fit_kernel(
     terms: int = 3,
     model: Any = None,
     load: Load | None = None,
+    tooth: Any = None,
+    force: Any = None,
+    depth: float = 0.0,
     sigma: ArrayLike | None = None,
     loss: str = "linear",
     f_scale: float | None = None,
@@ -434,9 +481,11 @@ def fit_kernel(
     ----------
     t, y : array_like
         Times in s (strictly increasing, >= 0) and the measured values in ``unit``.
-    kind : {"relaxation", "creep", "force-relaxation"}
-        What y is (see the module docstring).  ``"tooth-creep"`` (a whole tooth under force
-        control) is not available in this version: ValueError.
+    kind : {"relaxation", "creep", "force-relaxation", "tooth-creep"}
+        What y is (see the module docstring).  ``"tooth-creep"``: the horizontal displacement
+        (m, mm or um) at ``depth`` (m below the crest) of a whole tooth (``tooth``, a
+        :class:`pdlsym.Tooth`) under ``force`` (a :class:`pdlsym.CrownForce`); E0 is fitted
+        with the kernel, the geometry is the tooth's.
     kernel : {"rabotnov", "prony"}
         Rabotnov: ``gamma``, ``tau`` (s), ``relaxed_ratio``; Prony: ``g1..gN``, ``tau1..tauN``
         (``terms`` = N).  ``E0`` (Pa) is fitted too when y has units (Pa, 1/Pa, N, N/m).
@@ -471,11 +520,6 @@ def fit_kernel(
     """
     if kind not in KINDS:
         raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(KINDS)}")
-    if kind not in AVAILABLE_KINDS:
-        raise ValueError(
-            f"kind={kind!r} is not available yet: it needs a whole-tooth model under force "
-            f"control, which this version does not have; available: {', '.join(AVAILABLE_KINDS)}"
-        )
     if kernel not in KERNELS:
         raise ValueError(f"kernel={kernel!r} is invalid: need one of {', '.join(KERNELS)}")
     if loss not in LOSSES:
@@ -510,15 +554,31 @@ def fit_kernel(
                 "displacement u0(t) in m, e.g. load=pdlsym.Step(2.4e-7)"
             )
         opts = {"model": model, "load": load, "per_height": unit == "N/m"}
-    elif model is not None or load is not None:
+    elif kind == "tooth-creep":
+        from .tooth import CrownForce, Tooth
+
+        if not isinstance(tooth, Tooth):
+            raise ValueError(f"tooth={tooth!r} is invalid: tooth-creep needs a pdlsym.Tooth")
+        if not isinstance(force, CrownForce):
+            raise ValueError(
+                f"force={force!r} is invalid: tooth-creep needs a pdlsym.CrownForce (N)"
+            )
+        depth = _v.real("depth", depth)
+        opts = {"tooth": tooth, "force": force, "compliance": tooth_compliance(tooth, force, depth)}
+    if kind != "force-relaxation" and (model is not None or load is not None):
         raise ValueError(f"model/load are given for kind={kind!r}: they are for force-relaxation")
+    if kind != "tooth-creep" and (tooth is not None or force is not None):
+        raise ValueError(f"tooth/force are given for kind={kind!r}: they are for tooth-creep")
 
     T0, _ = _check_curve(t, y, 1)
     space = _space(kernel, int(terms), has_scale, fixed, T0)
     T, Y = _check_curve(t, y, len(space.free))
     Y = Y * units[unit]
     if sigma is None:
-        W = np.ones_like(Y)
+        # equal weights, scaled by the data: a compliance in 1/Pa or a displacement in m is
+        # ~1e-6, and unscaled residuals would meet the optimiser's tolerances at the start
+        # (a constant weight changes neither the estimates nor the covariance)
+        W = np.full_like(Y, 1.0 / max(float(np.max(np.abs(Y))), 1e-300))
     else:
         s = np.broadcast_to(np.asarray(sigma, dtype=float), Y.shape)
         if not np.all(np.isfinite(s)) or np.any(s <= 0):
@@ -533,7 +593,7 @@ def fit_kernel(
         return forward(kind, ks, [space.scale(row) for row in nat], T, **opts)
 
     fitter = _Fitter(predict, Y, W, lo, hi)
-    theta0s = _starts(space, T, Y, W, predict, int(starts))
+    theta0s = _starts(space, T, Y, W, predict, int(starts), inverse=kind in INVERSE_SCALE)
     if loss != "linear" and f_scale is None:
         first = fitter.solve(theta0s[0], "linear", 1.0)
         r = first.fun
@@ -619,7 +679,9 @@ class _Fitter:
         )
 
 
-def _starts(space: _Space, T, Y, W, predict, n: int) -> list[NDArray[np.float64]]:
+def _starts(
+    space: _Space, T, Y, W, predict, n: int, inverse: bool = False
+) -> list[NDArray[np.float64]]:
     """The n best points of a log grid of starting values (scale set by linear least squares)."""
     tpos = T[T > 0]
     t_lo, t_hi = float(tpos.min()), float(T.max())
@@ -662,8 +724,10 @@ def _starts(space: _Space, T, Y, W, predict, n: int) -> list[NDArray[np.float64]
         j = space.free.index("E0")
         a = (M @ yw) / np.maximum(np.einsum("ij,ij->i", M, M), 1e-300)
         a = np.where(a > 0, a, 1.0)
-        TH[:, j] = np.clip(np.log(a), lo[j], hi[j])
-        M = M * np.exp(TH[:, j])[:, None]
+        # y is proportional to E0 (relaxation, force) or to 1/E0 (creep): the best factor a
+        # of the curve at E0 = 1 gives E0 = a resp. 1/a
+        TH[:, j] = np.clip(-np.log(a) if inverse else np.log(a), lo[j], hi[j])
+        M = M * a[:, None]
     ssr = np.einsum("ij,ij->i", M - yw, M - yw)
     order = np.argsort(np.where(np.isfinite(ssr), ssr, np.inf))
     return [TH[i] for i in order[:n]]

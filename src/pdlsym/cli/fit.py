@@ -7,7 +7,7 @@ import sys
 import warnings
 
 from .. import published
-from ..fit import AVAILABLE_KINDS, INTERVALS, KERNELS, KINDS, LOSSES, fit_kernel
+from ..fit import INTERVALS, KERNELS, KINDS, LOSSES, fit_kernel
 from ..measured import read_curve
 from .stress import HELP_LOAD, parse_load
 from .units import parse_quantity
@@ -83,8 +83,12 @@ def _model(args):
 
 
 def run(args) -> int:
-    if args.kind not in AVAILABLE_KINDS:
-        fit_kernel([0, 1], [1, 1], kind=args.kind)  # the library's one-line ValueError
+    if args.kind == "tooth-creep":
+        raise ValueError(
+            "--kind tooth-creep needs a tooth geometry and a crown force: use "
+            "pdlsym.fit_kernel(t, y, kind='tooth-creep', tooth=pdlsym.Tooth(...), "
+            "force=pdlsym.CrownForce(...)) from Python"
+        )
     curve = read_curve(
         args.data,
         args.kind,
