@@ -1,7 +1,7 @@
 """High-precision references for the benchmarks (mpmath; slow, never used at run time).
 
 * :func:`ml_series` -- the two-parameter Mittag-Leffler function E_{a,b}(-x) by its power series,
-  with the guard digits its cancellation needs (terms reach ~1e28 for t of hours; NUMERICS.md).
+  with the guard digits its cancellation needs (terms reach ~1e28 for t of hours; docs/numerics.md).
 * :func:`mp_fields` -- the closed form of the unit fields W_k, S_k (the derivation's symbolic
   result as printed into a generated module, ``_closed_form`` and the helpers it calls)
   executed with mpmath numbers (``np.log`` -> ``mpmath.log`` ...): exact algebra without double

@@ -64,7 +64,7 @@ U0_PER_H = published.U0_PER_H_1N
 T_END = 36000.0  # 10 h
 RAMP_T = 600.0
 COMPONENTS = ("rr", "pp", "rp", "zz")
-N_SMALL = 28  # hyperbola nodes of a cheaper variant (NUMERICS.md quotes 3e-13 for R(t) at N = 28)
+N_SMALL = 28  # hyperbola nodes of a cheaper variant (docs/numerics.md quotes 3e-13 for R(t) at N = 28)
 
 
 @dataclass(frozen=True)

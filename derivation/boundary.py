@@ -37,7 +37,7 @@ def inverse_matrix(hom: HomogeneousSolution) -> list[list[sp.Expr]]:
     """Inverse of the basis matrix by Cramer's rule: cofactors over the factored determinant.
 
     Symbolic, not numeric, because near incompressibility the system is ill-conditioned
-    (condition number ~1e5 at nu = 0.49, NUMERICS.md).  Cofactors and determinant are each
+    (condition number ~1e5 at nu = 0.49, docs/numerics.md).  Cofactors and determinant are each
     small; a generic LU solve followed by simplification costs ~30x more."""
     M = basis_matrix(hom)
     D = sp.factor(sp.expand(M.det(method="berkowitz")))
