@@ -17,6 +17,7 @@ The order-eps corrections (inertia, eps ~ 6e-16 for the paper's constants) are n
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -32,7 +33,11 @@ __all__ = ["creep_response"]
 
 
 def creep_response(
-    solution: Solution, kernel: Kernel, load: Load, t: ArrayLike, **opts: Any
+    solution: Solution,
+    kernel: Kernel | Sequence[Kernel],
+    load: Load,
+    t: ArrayLike,
+    **opts: Any,
 ) -> NDArray[np.float64]:
     """c(t) = L^-1[y*(p) / (1 - K*(p))](t) = int_0^t J(t - s) dy(s) for a load history y(t).
 
@@ -40,14 +45,19 @@ def creep_response(
     divided by an elastic stiffness goes in, the creeping displacement comes out, in the
     units of ``y``.  ``t`` in s, any shape, >= 0; at t = t_i a jump J_i gives J_i / R(0+)
     (initial-value theorem).  ``solution`` is the model's bound module (its T_1 is used).
+    One kernel gives the shape of ``t``; a sequence of K kernels (all on the same contour
+    nodes) gives (K, *t.shape).
     """
-    if not isinstance(kernel, Kernel):
-        raise ValueError(f"kernel={kernel!r} is invalid: need a pdlsym Kernel")
+    many = not isinstance(kernel, Kernel)
+    ks = tuple(kernel) if many else (kernel,)
+    for k in ks:
+        if not isinstance(k, Kernel):
+            raise ValueError(f"kernel={k!r} is invalid: need a pdlsym Kernel")
     if not isinstance(load, Load):
         raise ValueError(f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History)")
     X = timefactors.time_factors(
         solution,
-        kernel,
+        ks,
         Force(load),
         t,
         t0=1.0,
@@ -57,4 +67,4 @@ def creep_response(
         stiffness=1.0,
         **opts,
     )
-    return X[0, 0]
+    return X[0] if many else X[0, 0]

@@ -44,7 +44,7 @@ from . import _validate as _v
 from . import quantities, timefactors
 from ._atomic import save_figure
 from ._plotting import new_figure
-from .forces import Force
+from .creep import creep_response
 from .kernels import Kernel, Prony, Rabotnov
 from .loads import Load, Step
 from .solution import bind
@@ -215,21 +215,9 @@ def forward(
     if kind == "relaxation":
         return E * np.array([np.asarray(k.relaxation(T), dtype=float) for k in kernels])
     if kind == "creep":
-        # the creep compliance E0 J(t) of every kernel: force control of unit stiffness in the
-        # evaluation core (T_1 = F*/(1 - K*) of a unit force step, one contour for all kernels)
+        # the creep compliance E0 J(t) of every kernel: the response to a unit force step
         sol = model.solution if model is not None else bind("paper")
-        J = timefactors.time_factors(
-            sol,
-            list(kernels),
-            Force(Step(1.0)),
-            T,
-            t0=1.0,
-            h=1.0,
-            kind="displacement",
-            orders=1,
-            stiffness=1.0,
-        )[0]
-        return J / E
+        return creep_response(sol, list(kernels), Step(1.0), T) / E
     if kind == "force-relaxation":
         sol = model.solution
         G = timefactors.time_factors(
@@ -254,20 +242,8 @@ def forward(
         sol = tooth.model.solution
         out = np.zeros((len(kernels), T.size))
         for hist, a in ((force.history, compliance[0]), (force.couple, compliance[1])):
-            if hist is None or a == 0.0:
-                continue
-            c = timefactors.time_factors(
-                sol,
-                list(kernels),
-                Force(hist),
-                T,
-                t0=1.0,
-                h=1.0,
-                kind="displacement",
-                orders=1,
-                stiffness=1.0,
-            )[0]
-            out += a * c
+            if hist is not None and a != 0.0:
+                out += a * creep_response(sol, list(kernels), hist, T)
         return (tooth.model.E0 / E) * out
     raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(AVAILABLE_KINDS)}")
 

@@ -405,10 +405,12 @@ class Model:
         return self._finite("reaction force", quantities.field_sum(self.E0, self.eps, F, G), load)
 
     def elastic_stiffness(self) -> float:
-        """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2."""
-        _, S = self._unit_fields(np.asarray(self.b), 1)
-        F = quantities.reaction_force_factor(self._solution, self.b, S[0])
-        return float(abs(self.E0 * F / self.h))
+        """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2 (|k_el|; see
+        :attr:`stiffness` for the signed value that force control needs)."""
+        k = quantities.elastic_stiffness(
+            self._solution, self.E0, self.nu, self.h, self.b, self.b1, restoring=False
+        )
+        return float(abs(k))
 
     @property
     def stiffness(self) -> float:

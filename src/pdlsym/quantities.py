@@ -83,14 +83,14 @@ def reaction_force_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArra
     return math.pi * b * (rr - rp)
 
 
-def elastic_stiffness(solution: Solution, E0, nu, h, b, b1):
+def elastic_stiffness(solution: Solution, E0, nu, h, b, b1, *, restoring: bool = True):
     """k_el = -E0 F_1(b) / h in N/m^2: the instantaneous force per unit root height per metre
     of root displacement, from the order-0 field (:func:`reaction_force_factor`).
 
     Positive: the ligament pulls a root pushed in +x back (its reaction force is -k_el u0 at
     t = 0+).  The stiffness of force control, k*(p) = k_el (1 - K*(p)) (:mod:`pdlsym.forces`).
     Broadcasts over parameter columns.  A model whose k_el is not positive cannot be
-    force-controlled: ValueError.
+    force-controlled: ValueError (``restoring=False`` returns it whatever its sign).
     """
     if solution.harmonic != 1:
         raise ValueError(
@@ -100,7 +100,7 @@ def elastic_stiffness(solution: Solution, E0, nu, h, b, b1):
     h = np.asarray(h, dtype=float)
     _, S = solution.unit_fields(np.asarray(b) / h, nu, np.asarray(b) / h, np.asarray(b1) / h, 1)
     k = -np.asarray(E0) * reaction_force_factor(solution, np.asarray(b), S[0]) / h
-    if not np.all(k > 0):
+    if restoring and not np.all(k > 0):
         raise ValueError(
             f"stiffness={k!r} N/m^2 is out of range: force control needs k_el > 0 "
             f"(spec {solution.name!r})"
