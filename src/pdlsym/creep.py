@@ -49,7 +49,7 @@ def creep_response(
     nodes) gives (K, *t.shape).
     """
     many = not isinstance(kernel, Kernel)
-    ks = tuple(kernel) if many else (kernel,)
+    ks: tuple[Kernel, ...] = (kernel,) if isinstance(kernel, Kernel) else tuple(kernel)
     for k in ks:
         if not isinstance(k, Kernel):
             raise ValueError(f"kernel={k!r} is invalid: need a pdlsym Kernel")
