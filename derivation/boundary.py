@@ -5,6 +5,8 @@ for the harmonic n: u1(b) = u0, v1(b) = -u0, u1(b1) = v1(b1) = 0.  In the Laplac
 order-0 data are the transform of u0 (``U0hat``); every higher order has homogeneous data.
 The alternative set "as-printed" takes the paper's (2.14) literally: v1(b) = +u0 (and its last
 condition, printed v1(b, 0) = 0, which contradicts the second, read as v1(b1) = 0).
+A root rotated by theta(t) about its axis (spec ``motion = "rotation"``, harmonic 0) has
+u1(b) = 0, v1(b) = b theta, u1(b1) = v1(b1) = 0.
 """
 
 from __future__ import annotations
@@ -28,8 +30,15 @@ def basis_matrix(hom: HomogeneousSolution) -> sp.Matrix:
     return sp.Matrix(rows)
 
 
-def boundary_data(boundary: str) -> sp.Matrix:
-    """Unit data (per unit u0) for the order-0 problem."""
+def boundary_data(boundary: str, motion: str = "translation") -> sp.Matrix:
+    """Unit data (u1(b), v1(b), u1(b1), v1(b1)) for the order-0 problem.
+
+    Translation: per unit u0.  Rotation by theta about the root's axis (harmonic 0):
+    u_r(b) = 0, u_phi(b) = b theta, per unit root-surface displacement b theta (the runtime
+    scales theta by b), so that the unit field is, as for the translation, per unit
+    displacement of the root surface."""
+    if motion == "rotation":
+        return sp.Matrix([0, 1, 0, 0])
     return sp.Matrix([1, V_SIGN[boundary], 0, 0])
 
 

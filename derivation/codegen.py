@@ -293,7 +293,12 @@ def _system_helper(d, order) -> dict:
     return h
 
 
-def _gamma_comment(boundary: str) -> list[str]:
+def _gamma_comment(boundary: str, motion: str = "translation") -> list[str]:
+    if motion == "rotation":
+        return [
+            "boundary constants gamma_k: the root turned by theta about its axis (harmonic 0)",
+            "(unit data u1(b) = 0, v1(b) = 1 per unit b theta, u1(b1) = v1(b1) = 0)",
+        ]
     if boundary == "rigid":
         return [
             "boundary constants gamma_k: conditions (2.14), corrected for a rigid translation",
@@ -333,7 +338,14 @@ def context(spec: Spec) -> dict:
         _helper(
             "_gamma",
             "Boundary constants gamma_k of W_1 per unit root displacement: conditions (2.14).",
-            [_block(_gamma_comment(spec.boundary), "_g", gnames, [_stable(g) for g in d.gamma])],
+            [
+                _block(
+                    _gamma_comment(spec.boundary, spec.motion),
+                    "_g",
+                    gnames,
+                    [_stable(g) for g in d.gamma],
+                )
+            ],
             ", ".join(gnames),
             "gamma1, ..., gamma4, each of the broadcast shape of the arguments",
             order,
@@ -431,7 +443,14 @@ def context(spec: Spec) -> dict:
         "template": MODEL_TEMPLATES[0],
         "helpers": helpers,
         "system": system,
-        "boundary_data": ", ".join(repr(float(x)) for x in boundary_data(spec.boundary)),
+        # the angular factor of (u, v) and the stresses, of n phi (n = 0: cos(0) = 1 for all)
+        "angular": repr(
+            {"u": "cos", "v": "cos" if spec.harmonic == 0 else "sin"}
+            | {c: "cos" if c != "rp" or spec.harmonic == 0 else "sin" for c in comp_names}
+        ),
+        "boundary_data": ", ".join(
+            repr(float(x)) for x in boundary_data(spec.boundary, spec.motion)
+        ),
         # Chebyshev nodes grow with the number of e-folds of r: the fields are sums of
         # r^(+-(n+1)), r^(+-(n-1)) times powers of log r (up to r^(2 orders) beyond)
         "node_growth": 4 + 2 * spec.harmonic + 2 * spec.orders,

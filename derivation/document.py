@@ -27,10 +27,10 @@ import mpmath as mp
 import sympy as sp
 
 from . import symbols as S
-from .boundary import V_SIGN, basis_matrix
+from .boundary import V_SIGN, basis_matrix, boundary_data
 from .fingerprints import STEP_TITLES, WORK_DPS, nested_point, points, step_digest
 from .homogeneous import apply_C
-from .motion import equilibrium, lame, strains
+from .motion import angular_factors, equilibrium, lame, strains
 from .particular import collect_basis
 from .pipeline import Derivation, field_constants
 from .stresses import COMPONENTS
@@ -303,14 +303,12 @@ _SIG = {"rr": "rr", "pp": r"\varphi\varphi", "rp": r"r\varphi"}
 def _step2(d: Derivation, res: Residuals) -> Step:
     n = d.spec.harmonic
     st = Step(2, STEP_TITLES[2], "(2.5)–(2.6)", f"Ansatz of the harmonic n = {n}.")
-    st.math.append(
-        Math(
-            rf"u = u_1(r,t)\cos({n}\varphi),\qquad v = v_1(r,t)\sin({n}\varphi)".replace(
-                "(1\\varphi)", "\\varphi"
-            ),
-            "(2.5)",
-        )
+    ansatz = rf"u = u_1(r,t)\cos({n}\varphi),\qquad v = v_1(r,t)\sin({n}\varphi)".replace(
+        "(1\\varphi)", "\\varphi"
     )
+    if n == 0:  # axisymmetric: radial and torsional parts decouple
+        ansatz = r"u = u_1(r,t),\qquad v = v_1(r,t)"
+    st.math.append(Math(ansatz, "(2.5)"))
     st.math.append(
         Math(
             r"A_{i1} H[u_1] + A_{i2} H[v_1] = "
@@ -321,7 +319,7 @@ def _step2(d: Derivation, res: Residuals) -> Step:
     )
     st.math += _ops_tex(d.separated.A, "A")
     w = sp.exp(S.r / 3) + S.r**3
-    ang = (sp.cos(n * S.phi), sp.sin(n * S.phi))
+    ang = angular_factors(n)
     pairs = [
         (d.motion.a[i][j](w * ang[j]) / ang[i], d.separated.A[i][j](w))
         for i in range(2)
@@ -506,15 +504,24 @@ def _step6(d: Derivation, res: Residuals) -> Step:
 def _step7(d: Derivation, res: Residuals) -> Step:
     hom = d.homogeneous
     sign = V_SIGN[d.spec.boundary]
+    if d.spec.motion == "rotation":
+        which = (
+            "Root turned by θ about its axis: u₁(b) = 0, v₁(b) = b θ, u₁(b₁) = v₁(b₁) = 0; per "
+            "unit b θ the order-0 data are (0, 1, 0, 0)"
+        )
+    else:
+        which = (
+            f"Boundary set '{d.spec.boundary}': u₁(b) = u₀, v₁(b) = {'−' if sign < 0 else '+'}u₀, "
+            f"u₁(b₁) = v₁(b₁) = 0; per unit u₀ the order-0 data are (1, {sign}, 0, 0)"
+        )
     st = Step(
         7,
         STEP_TITLES[7],
         "(2.14)",
-        f"Boundary set '{d.spec.boundary}': u₁(b) = u₀, v₁(b) = {'−' if sign < 0 else '+'}u₀, "
-        "u₁(b₁) = v₁(b₁) = 0; per unit u₀ the order-0 data are (1, "
-        f"{sign}, 0, 0) and every higher order has zero data.  The constants solve "
+        which + " and every higher order has zero data.  The constants solve "
         "M_bc c = data, with M_bc the basis functions at b and b₁ (rows u(b), v(b), u(b₁), v(b₁)).",
     )
+    unit_data = tuple(boundary_data(d.spec.boundary, d.spec.motion))
     M = basis_matrix(hom)
     st.math.append(Math(rf"M_{{bc}} = {tex(M)}"))
     st.math.append(Math(r"\ell = \ln(b_1/b)", caption="named sub-expression"))
@@ -545,7 +552,7 @@ def _step7(d: Derivation, res: Residuals) -> Step:
         )
     pairs = []
     for fld in d.fields:
-        data = (1, sign) if fld.order == 1 else (0, 0)
+        data = unit_data[:2] if fld.order == 1 else (0, 0)
         pairs += [(fld.u.subs(S.r, S.b), data[0]), (fld.v.subs(S.r, S.b), data[1])]
         pairs += [(fld.u.subs(S.r, S.b1), 0), (fld.v.subs(S.r, S.b1), 0)]
     st.checks.append(
@@ -575,8 +582,13 @@ def _step8(d: Derivation, res: Residuals) -> Step:
         STEP_TITLES[8],
         "",
         "σ̂ = −f E₀ s[X̂]: Hooke's law (2.1) of the displacement amplitudes, H → −f.  Per unit "
-        "field: σ̂/E₀ = Σ_k ε^(k−1) G_k(p) S_k(r) with G_k = −f T_k; σ_rr, σ_φφ, σ_zz carry "
-        f"cos({_n(n)}φ), σ_rφ carries sin({_n(n)}φ).  S_k below in the basis r^m ln^j r, with the "
+        "field: σ̂/E₀ = Σ_k ε^(k−1) G_k(p) S_k(r) with G_k = −f T_k; "
+        + (
+            "no angular factors (harmonic 0)"
+            if n == 0
+            else f"σ_rr, σ_φφ, σ_zz carry cos({_n(n)}φ), σ_rφ carries sin({_n(n)}φ)"
+        )
+        + ".  S_k below in the basis r^m ln^j r, with the "
         "constants of step 7 as symbols.",
     )
     names = {"rr": "rr", "pp": r"\varphi\varphi", "rp": r"r\varphi", "zz": "zz"}
@@ -588,7 +600,8 @@ def _step8(d: Derivation, res: Residuals) -> Step:
             st.math.append(Math(line))
             st.where += where
     # equilibrium: div s[W_k] = C W_k / ((1+nu)(1-2nu)) = W_(k-1) / ((1+nu)(1-2nu))
-    ang = {"rr": sp.cos(n * S.phi), "pp": sp.cos(n * S.phi), "rp": sp.sin(n * S.phi)}
+    au, av = angular_factors(n)
+    ang = {"rr": au, "pp": au, "rp": av}
     scale = 1 / ((1 + S.nu) * (1 - 2 * S.nu))
     pairs = []
     prev = (sp.Integer(0), sp.Integer(0))

@@ -25,7 +25,7 @@ import sympy as sp
 
 from . import symbols as S
 from .homogeneous import apply_C
-from .motion import equilibrium
+from .motion import angular_factors, equilibrium
 from .stresses import stress_amplitudes
 
 
@@ -57,10 +57,11 @@ def first_order_system(C, n: int, plane: str) -> FirstOrderSystem:
     rest = {k: sp.factor(plain(amp[k]).subs(sol[0])) for k in ("pp", "zz")}
 
     # equilibrium (2.3) of the separated stresses, with the angular factors divided out
-    ang = {"rr": sp.cos(n * S.phi), "pp": sp.cos(n * S.phi), "zz": sp.cos(n * S.phi)}
-    ang["rp"] = sp.sin(n * S.phi)
+    au, av = angular_factors(n)
+    ang = {"rr": au, "pp": au, "zz": au, "rp": av}
     er, ep = equilibrium({k: amp[k] * ang[k] for k in amp}, S.r)
-    div = (sp.expand(er.subs(S.phi, 0)), sp.expand(ep.subs(S.phi, sp.pi / (2 * n))))
+    at_v = sp.pi / (2 * n) if n else sp.Integer(0)  # where the factor of v is 1
+    div = (sp.expand(er.subs(S.phi, 0)), sp.expand(ep.subs(S.phi, at_v)))
     CW = apply_C(C, (Uf, Vf))
     F_rows = []
     for i, comp in enumerate((Uf, Vf)):

@@ -6,7 +6,9 @@ r^k (w_j ln^j r + ... + w_0), a Jordan chain.  Normalisation (chosen to reproduc
 paper's basis when it is right): vectors are polynomial in nu with no common factor, the first
 nonzero component positive at nu = 0; in a chain the top vector is the pure null vector and the
 lower vectors are orthogonal to it; basis ordered by |k| descending, k > 0 first, and within a
-chain by the log power descending.
+chain by the log power descending.  When a root's null space has the dimension of its
+multiplicity (harmonic 0, where the radial and torsional equations decouple) it contributes
+that many pure powers r^k w instead of a chain.
 """
 
 from __future__ import annotations
@@ -106,6 +108,11 @@ def homogeneous_solution(C) -> HomogeneousSolution:
         m = roots[root]
         Mk = M.subs(k_, root)
         null = Mk.nullspace()
+        if len(null) == m and m > 1:
+            # decoupled rows (harmonic 0: radial and torsional parts): m independent pure
+            # power solutions r^k w, no Jordan chain; the null vectors in SymPy's order
+            basis.extend(BasisFunction(root, (normalise(w),)) for w in null)
+            continue
         if len(null) != 1:
             raise NotImplementedError(f"root {root}: {len(null)}-dimensional null space")
         w0 = normalise(null[0])

@@ -131,10 +131,23 @@ class SeparatedMotion:
     harmonic: int
 
 
+def angular_factors(n: int) -> tuple[sp.Expr, sp.Expr]:
+    """Angular factors of (u, v) in the ansatz (2.5): (cos n phi, sin n phi) for n >= 1.
+
+    For n = 0 both are 1 (u = u1(r, t), v = v1(r, t)): the axisymmetric problem, whose radial
+    part u1 and torsional part v1 decouple; a root turning about its axis drives only v1.
+    sigma_rr, sigma_phiphi, sigma_zz carry the factor of u and sigma_rphi that of v.
+    """
+    if n == 0:
+        return sp.Integer(1), sp.Integer(1)
+    return sp.cos(n * S.phi), sp.sin(n * S.phi)
+
+
 def separate(motion: DimensionlessMotion, n: int) -> SeparatedMotion:
-    """Step 2, (2.5)-(2.6): u = u1(r,t) cos(n phi), v = v1(r,t) sin(n phi) gives A_ij."""
+    """Step 2, (2.5)-(2.6): u = u1(r,t) cos(n phi), v = v1(r,t) sin(n phi) gives A_ij
+    (n = 0: u = u1(r, t), v = v1(r, t), :func:`angular_factors`)."""
     w = sp.Function("w")(S.r)
-    ang = (sp.cos(n * S.phi), sp.sin(n * S.phi))  # angular factor of (u, v), and of row i
+    ang = angular_factors(n)  # angular factor of (u, v), and of row i
     A = []
     for i in range(2):
         row = []

@@ -119,7 +119,9 @@ def unit_fields(spec: Spec, hier: Hierarchy, hom: HomogeneousSolution):
     R = sp.symbols("R1:5")
     inv = inverse_matrix(hom)
     inverse = solve_constants(hom, sp.Matrix(R), inv)  # M^-1 R, linear in R
-    gamma = tuple(sp.factor(x) for x in solve_constants(hom, boundary_data(spec.boundary), inv))
+    gamma = tuple(
+        sp.factor(x) for x in solve_constants(hom, boundary_data(spec.boundary, spec.motion), inv)
+    )
     comps = [bf.components() for bf in hom.basis]
     W = tuple(sum(GAMMA[j] * comps[j][i] for j in range(4)) for i in range(2))
     zero = (sp.Integer(0), sp.Integer(0))

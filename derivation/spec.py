@@ -6,7 +6,12 @@ A spec is a frozen dataclass, loadable from a small TOML file::
     orders = 2              # number of terms of the eps-expansion (2.9)
     plane = "strain"        # "strain" (the paper) or "stress"
     boundary = "rigid"      # "rigid" translation of the root, or "as-printed" (2.14)
+    motion = "translation"  # the root's rigid motion: "translation" (x) or "rotation" (axis)
 
+``motion = "rotation"`` is the root turning about its long axis by theta(t): harmonic 0
+(torsion), u_r = 0, u_phi(b) = b theta, u = 0 at b1.  It implies ``harmonic = 0`` (the key may
+be omitted; any other harmonic is an error), and harmonic 0 needs the rotation (a translation is
+the first harmonic).  The "as-printed" boundary conditions are the translation's (2.14).
 Unknown keys and bad values raise :class:`SpecError` naming the key.
 """
 
@@ -18,6 +23,7 @@ from pathlib import Path
 
 PLANES = ("strain", "stress")
 BOUNDARIES = ("rigid", "as-printed")
+MOTIONS = ("translation", "rotation")
 SPEC_DIR = Path(__file__).parent / "specs"
 
 
@@ -30,15 +36,37 @@ class Spec:
     """What the derivation derives.  The defaults are the paper's model."""
 
     name: str = "paper"
-    harmonic: int = 1
+    #: None: 1 for a translation, 0 for a rotation (resolved in __post_init__)
+    harmonic: int | None = None
     orders: int = 2
     plane: str = "strain"
     boundary: str = "rigid"
+    motion: str = "translation"
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.isidentifier():
             raise SpecError(f"name={self.name!r} is invalid: need a Python identifier")
-        for key, lo, hi in (("harmonic", 1, 8), ("orders", 1, 4)):
+        if self.motion not in MOTIONS:
+            raise SpecError(f"motion={self.motion!r} is invalid: need one of {', '.join(MOTIONS)}")
+        rotation = self.motion == "rotation"
+        if self.harmonic is None:
+            object.__setattr__(self, "harmonic", 0 if rotation else 1)
+        if rotation and self.harmonic != 0:
+            raise SpecError(
+                f"harmonic={self.harmonic!r} conflicts with motion='rotation': a rotation about "
+                "the root's axis is the harmonic 0 (torsion); omit harmonic or set it to 0"
+            )
+        if rotation and self.boundary != "rigid":
+            raise SpecError(
+                f"boundary={self.boundary!r} conflicts with motion='rotation': the as-printed "
+                'conditions (2.14) are the translation\'s; need boundary = "rigid"'
+            )
+        if not rotation and self.harmonic == 0:
+            raise SpecError(
+                "harmonic=0 needs motion='rotation': the rigid translation is the first "
+                "harmonic, and harmonic 0 is the torsion of a root turning about its axis"
+            )
+        for key, lo, hi in (("harmonic", 0 if rotation else 1, 8), ("orders", 1, 4)):
             val = getattr(self, key)
             if isinstance(val, bool) or not isinstance(val, int) or not lo <= val <= hi:
                 raise SpecError(
@@ -52,7 +80,13 @@ class Spec:
             )
 
     def as_dict(self) -> dict:
-        return asdict(self)
+        """The keys and values; ``motion`` only when it is not the default "translation", so
+        the specs (and their fingerprints and cache keys) written before it existed stay
+        valid."""
+        data = asdict(self)
+        if data["motion"] == "translation":
+            del data["motion"]
+        return data
 
     def to_toml(self) -> str:
         lines = []

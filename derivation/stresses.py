@@ -3,7 +3,7 @@
 By (2.1) the stress is Hooke's law applied to the strains of H[u]; in the Laplace domain
 H -> (1 - K*) = -f, so sigma_hat = -f E0 s[X_hat] with s the dimensionless elastic stress of the
 displacement amplitudes (strains are scale-free: e_rr = du_r/dr0 = du/dr).  For the harmonic n,
-sigma_rr, sigma_phiphi, sigma_zz carry cos(n phi) and sigma_rphi carries sin(n phi).
+sigma_rr, sigma_phiphi, sigma_zz carry cos(n phi) and sigma_rphi carries sin(n phi); for n = 0 (torsion) all factors are 1.
 """
 
 from __future__ import annotations
@@ -11,25 +11,21 @@ from __future__ import annotations
 import sympy as sp
 
 from . import symbols as S
-from .motion import hooke, strains
+from .motion import angular_factors, hooke, strains
 
 COMPONENTS = ("rr", "pp", "rp", "zz")
 
 
 def stress_amplitudes(Uf: sp.Expr, Vf: sp.Expr, n: int, plane: str) -> dict[str, sp.Expr]:
     """Amplitudes s_ij(r) / E0 of the elastic stress of u = U cos(n phi), v = V sin(n phi)."""
-    ur = Uf * sp.cos(n * S.phi)
-    up = Vf * sp.sin(n * S.phi)
+    au, av = angular_factors(n)
+    ur = Uf * au
+    up = Vf * av
     sig = hooke(strains(ur, up, S.r), plane)
-    ang = {
-        "rr": sp.cos(n * S.phi),
-        "pp": sp.cos(n * S.phi),
-        "zz": sp.cos(n * S.phi),
-        "rp": sp.sin(n * S.phi),
-    }
+    ang = {"rr": au, "pp": au, "zz": au, "rp": av}
     # Read the amplitude off where the angular factor is 1, then check the separation at a
     # second angle (cheaper than simplifying the quotient, which is large for higher orders).
-    at = {"cos": sp.Integer(0), "sin": sp.pi / (2 * n)}
+    at = {"cos": sp.Integer(0), "sin": sp.pi / (2 * n) if n else sp.Integer(0)}
     probe = sp.Rational(3, 7)
     out = {}
     for key in COMPONENTS:

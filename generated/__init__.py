@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 418107e7634c8ec470ded00abc6bf2526e8425164f5ecda1c1e306e029ecda5e
+# inputs-sha256: 572680235a169de904cea2728be7cde4a93f0177c5ab5188e077899c0912013e
 """pdlsym_generated -- NumPy evaluators emitted from the SymPy derivation of pdlsym.
 
 One module per spec; import only numpy.  ``MODULES`` maps spec name -> module name.  The module
@@ -18,6 +18,7 @@ MODULES = {
     "harmonic2": f"{__name__}.harmonic2",
     "paper": f"{__name__}.paper",
     "plane_stress": f"{__name__}.plane_stress",
+    "rotation": f"{__name__}.rotation",
 }
 
 

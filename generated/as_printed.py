@@ -3,7 +3,7 @@
 # spec: name=as_printed harmonic=1 orders=2 plane=strain boundary=as-printed
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 6ffa1851bc99f6350070cb75eafb95642fd0582cb8121814836d20665dacbfa2
+# inputs-sha256: c12426717be61df61a0fca8798effe90adc44b3073cda7e7e0bd84c872731e9c
 """Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "as-printed".
 
@@ -34,8 +34,10 @@ HARMONIC = 1
 ORDERS = 2
 PLANE = "strain"
 BOUNDARY = "as-printed"
+#: the root's rigid motion: "translation" (u0 along x) or "rotation" (theta about its axis)
+MOTION = "translation"
 STRESS_COMPONENTS = ("rr", "pp", "rp", "zz")
-#: angular factor of each stress component and displacement amplitude
+#: angular factor of each stress component and displacement amplitude (of n phi)
 ANGULAR = {"u": "cos", "v": "sin", "rr": "cos", "pp": "cos", "rp": "sin", "zz": "cos"}
 #: characteristic exponents and log powers of the basis of (2.12), in basis order
 BASIS = ((2, 0), (-2, 0), (0, 1), (0, 0))

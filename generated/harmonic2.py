@@ -3,7 +3,7 @@
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 24c6dd5b46ca9a5e375c46b61a41308c933062df15fa39a17c8de2cbe3f08b33
+# inputs-sha256: 96b73d4c700e58f5d5655fc6a2f10a813b7aef00821ec9e4397efeaae54113d2
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -34,8 +34,10 @@ HARMONIC = 2
 ORDERS = 2
 PLANE = "strain"
 BOUNDARY = "rigid"
+#: the root's rigid motion: "translation" (u0 along x) or "rotation" (theta about its axis)
+MOTION = "translation"
 STRESS_COMPONENTS = ("rr", "pp", "rp", "zz")
-#: angular factor of each stress component and displacement amplitude
+#: angular factor of each stress component and displacement amplitude (of n phi)
 ANGULAR = {"u": "cos", "v": "sin", "rr": "cos", "pp": "cos", "rp": "sin", "zz": "cos"}
 #: characteristic exponents and log powers of the basis of (2.12), in basis order
 BASIS = ((3, 0), (-3, 0), (1, 0), (-1, 0))

@@ -3,7 +3,7 @@
 # spec: name=paper harmonic=1 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 9ea524d4ecd25552ea5f027e9c3887511889566ed47844bee7b3f8d4398f3419
+# inputs-sha256: b6c0bf05ecc59ca95ceacb3544c85f9a9ff554ccc2d41a63ae1f1a79525280bf
 """Evaluators for the spec ``paper``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -34,8 +34,10 @@ HARMONIC = 1
 ORDERS = 2
 PLANE = "strain"
 BOUNDARY = "rigid"
+#: the root's rigid motion: "translation" (u0 along x) or "rotation" (theta about its axis)
+MOTION = "translation"
 STRESS_COMPONENTS = ("rr", "pp", "rp", "zz")
-#: angular factor of each stress component and displacement amplitude
+#: angular factor of each stress component and displacement amplitude (of n phi)
 ANGULAR = {"u": "cos", "v": "sin", "rr": "cos", "pp": "cos", "rp": "sin", "zz": "cos"}
 #: characteristic exponents and log powers of the basis of (2.12), in basis order
 BASIS = ((2, 0), (-2, 0), (0, 1), (0, 0))

@@ -3,7 +3,7 @@
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 49e8a3dca6527913aede76debe9c6eee61cefad253e638c29882151886172698
+# inputs-sha256: aaeea138aaea721fb67dba25f5a8c61dd38210b1dbb41514f4ad7dc80825296d
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
 boundary conditions "rigid".
 
@@ -34,8 +34,10 @@ HARMONIC = 1
 ORDERS = 2
 PLANE = "stress"
 BOUNDARY = "rigid"
+#: the root's rigid motion: "translation" (u0 along x) or "rotation" (theta about its axis)
+MOTION = "translation"
 STRESS_COMPONENTS = ("rr", "pp", "rp", "zz")
-#: angular factor of each stress component and displacement amplitude
+#: angular factor of each stress component and displacement amplitude (of n phi)
 ANGULAR = {"u": "cos", "v": "sin", "rr": "cos", "pp": "cos", "rp": "sin", "zz": "cos"}
 #: characteristic exponents and log powers of the basis of (2.12), in basis order
 BASIS = ((2, 0), (-2, 0), (0, 1), (0, 0))

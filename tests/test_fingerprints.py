@@ -48,8 +48,8 @@ def test_one_sign_change_in_the_boundary_data_changes_exactly_steps_7_and_8(deri
     change (steps 7-8), nothing upstream does -- and the result is the as-printed model's."""
     paper = committed("paper")
 
-    def flipped(boundary: str):
-        data = F_boundary_data(boundary)
+    def flipped(*args: str):
+        data = F_boundary_data(*args)
         data[1] = -data[1]
         return data
 
