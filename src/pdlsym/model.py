@@ -33,7 +33,7 @@ from . import published, quantities, timefactors, validity
 from .forces import Force
 from .kernels import Kernel, Rabotnov
 from .loads import Load, Step
-from .solution import Solution, bind, select
+from .solution import MOTIONS, Solution, bind, select
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
 CREST_RADIUS = published.CREST_RADIUS
@@ -106,15 +106,24 @@ class Model:
         Like ``boundary``: plane strain (the paper, default) or plane stress.
     orders : int, optional
         Number of eps-terms evaluated, ``1 <= orders <= `` the module's (default: all).
+    motion : {"translation", "rotation"}, optional
+        Like ``boundary``: the root's rigid motion.  ``"translation"`` (default): u0(t) along
+        x, harmonic 1.  ``"rotation"``: the root turns by theta(t) about its long axis
+        (harmonic 0, torsion: u_r = 0, u_phi(b) = b theta, u = 0 at b1; built-in spec
+        ``"rotation"``).  Then a displacement load's values are theta in rad, a
+        :class:`~pdlsym.forces.Force` wraps a moment per unit root height in N m/m,
+        :meth:`reaction_moment` gives the reaction (N m/m), :meth:`root_displacement` theta(t)
+        (rad), :attr:`stiffness` N m/m/rad and :meth:`mobility` rad/(N m); only sigma_rphi is
+        nonzero, and :meth:`reaction_force` is an error.
 
     Validation (:mod:`pdlsym.validity`, docs/evaluation.md): eps = rho h^2 (1+nu)(1-2nu) /
     (E0 t0^2) <= 1e-2; 1e-6 <= b/h, b1/h <= 1e6; (b1 - b)/b >= 1e-3; 1e-9 <= t0 <= 1e12 s;
     times 0 <= t <= 1e150 t0.  Displacements with order-eps terms warn
     (:class:`pdlsym.validity.ExpansionWarning`) within t0 sqrt(eps) after a load kink.
 
-    ``replace(spec=...)`` takes plane, boundary and orders from the new module unless they
-    are given; ``replace(boundary=...)`` or ``replace(plane=...)`` re-selects the built-in
-    module.
+    ``replace(spec=...)`` takes plane, boundary, orders and motion from the new module unless
+    they are given; ``replace(boundary=...)``, ``replace(plane=...)`` or ``replace(motion=...)``
+    re-selects the built-in module.
     """
 
     E0: float = published.E0
@@ -129,6 +138,7 @@ class Model:
     orders: int | None = None
     plane: str | None = None
     spec: Any = None
+    motion: str | None = None
     _solution: Solution = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -154,6 +164,7 @@ class Model:
         for name, allowed in (
             ("boundary", ("rigid", "as-printed")),
             ("plane", ("strain", "stress")),
+            ("motion", MOTIONS),
         ):
             v = getattr(self, name)
             if v is not None and v not in allowed:
@@ -161,11 +172,13 @@ class Model:
                     f"{name}={v!r} is invalid: need one of {', '.join(map(repr, allowed))}"
                 )
         if self.spec is None:
-            spec = select(self.plane or "strain", self.boundary or "rigid")
+            motion = self.motion or "translation"
+            harmonic = 0 if motion == "rotation" else 1
+            spec = select(self.plane or "strain", self.boundary or "rigid", harmonic, motion)
         else:
             spec = self.spec
         sol = bind(spec)
-        for name in ("plane", "boundary"):
+        for name in ("plane", "boundary", "motion"):
             v, have = getattr(self, name), getattr(sol, name)
             if v is not None and v != have:
                 raise ValueError(
@@ -181,6 +194,7 @@ class Model:
         object.__setattr__(self, "orders", int(o))
         object.__setattr__(self, "plane", sol.plane)
         object.__setattr__(self, "boundary", sol.boundary)
+        object.__setattr__(self, "motion", sol.motion)
         keep = spec if isinstance(spec, types.ModuleType) else sol.source
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
@@ -202,9 +216,9 @@ class Model:
                     f"{k}={changes[k]!r} is not a Model parameter: need one of {', '.join(names)}"
                 )
         if "spec" in changes:
-            for k in ("plane", "boundary", "orders"):
+            for k in ("plane", "boundary", "orders", "motion"):
                 changes.setdefault(k, None)
-        elif "plane" in changes or "boundary" in changes:
+        elif "plane" in changes or "boundary" in changes or "motion" in changes:
             changes["spec"] = None
         return dataclasses.replace(self, **changes)
 
@@ -228,6 +242,12 @@ class Model:
     def harmonic(self) -> int:
         """Angular harmonic n of the bound spec (u ~ cos n phi, v ~ sin n phi)."""
         return self._solution.harmonic
+
+    @property
+    def _load_length(self) -> float:
+        """What a load value is divided by for the generated factors: h (u0 in m), or h/b
+        for a rotation (theta in rad; :func:`pdlsym.quantities.load_length`)."""
+        return float(quantities.load_length(self._solution, self.h, self.b))
 
     # ------------------------------------------------------------------ evaluation helpers
     def _radius(self, r: ArrayLike) -> np.ndarray:
@@ -277,7 +297,7 @@ class Model:
             load,
             T,
             t0=self.t0,
-            h=self.h,
+            h=self._load_length,
             kind=kind,
             orders=self.orders,
             **self._core_options(load),
@@ -309,7 +329,7 @@ class Model:
             load,
             self._times(t),
             t0=self.t0,
-            h=self.h,
+            h=self._load_length,
             kind=kind,
             orders=self.orders,
             **self._core_options(load),
@@ -404,9 +424,30 @@ class Model:
         F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
         return self._finite("reaction force", quantities.field_sum(self.E0, self.eps, F, G), load)
 
+    def reaction_moment(
+        self, t: ArrayLike, load: Load | Force, **inversion_options: Any
+    ) -> np.ndarray:
+        """Moment per unit root height (N m/m) about the root's axis that the ligament exerts
+        on the root turned by theta(t) (``motion="rotation"``).
+
+        M_z = b^2 int_0^{2 pi} sigma_rphi(b, phi, t) dphi = 2 pi b^2 sigma_rphi(b, t)
+        (:func:`pdlsym.quantities.reaction_moment_factor`); at t = 0+ it is -k theta with
+        k = 4 pi mu b^2 b1^2/(b1^2 - b^2) (plane strain) and relaxes with the translation's
+        time function.  Under a :class:`~pdlsym.forces.Force` (a moment per unit height M(t),
+        N m/m) its order-0 part is -M(t).  A translation model raises ValueError naming the
+        motion.
+        """
+        T = self._times(t)
+        quantities.reaction_moment_factor(self._solution, self.b, np.zeros(4))  # motion check
+        G = self._factors(T, load, "stress", **inversion_options)
+        _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
+        M = quantities.reaction_moment_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
+        return self._finite("reaction moment", quantities.field_sum(self.E0, self.eps, M, G), load)
+
     def elastic_stiffness(self) -> float:
         """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2 (|k_el|; see
-        :attr:`stiffness` for the signed value that force control needs)."""
+        :attr:`stiffness` for the signed value that force control needs); for a rotation the
+        moment per unit height per radian, N m/m/rad."""
         k = quantities.elastic_stiffness(
             self._solution, self.E0, self.nu, self.h, self.b, self.b1, restoring=False
         )
@@ -415,7 +456,9 @@ class Model:
     @property
     def stiffness(self) -> float:
         """k_el = -E0 F_1(b)/h in N/m^2: the instantaneous stiffness of force control,
-        k*(p) = k_el (1 - K*(p)) (:func:`pdlsym.quantities.elastic_stiffness`)."""
+        k*(p) = k_el (1 - K*(p)) (:func:`pdlsym.quantities.elastic_stiffness`).  For a
+        rotation the torsional stiffness per unit height, N m/m/rad (= N):
+        4 pi mu b^2 b1^2/(b1^2 - b^2) in plane strain."""
         return float(
             quantities.elastic_stiffness(self._solution, self.E0, self.nu, self.h, self.b, self.b1)
         )
@@ -423,11 +466,12 @@ class Model:
     def root_displacement(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
     ) -> np.ndarray:
-        """Root displacement u0(t) in m (+x) at t [s].
+        """Root displacement u0(t) in m (+x) at t [s]; theta(t) in rad for a rotation.
 
         For a displacement load its value; for a :class:`~pdlsym.forces.Force` the creep
         response u0 = L^-1[F*/(k_el (1 - K*))] (order-0 equilibrium of the massless root,
-        :mod:`pdlsym.forces`), inverted by the evaluation core.
+        :mod:`pdlsym.forces`; theta = L^-1[M*/(k_el (1 - K*))] for a rotation), inverted by
+        the evaluation core.
         """
         self._check_load(load)
         T = self._times(t)
@@ -439,16 +483,17 @@ class Model:
             load,
             T,
             t0=self.t0,
-            h=self.h,
+            h=self._load_length,
             kind="displacement",
             orders=1,
             stiffness=self.stiffness,
             **inversion_options,
         )
-        return self.h * X[0, 0]
+        return self._load_length * X[0, 0]
 
     def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:
         """Tooth mobility u0(t)/F in m/N under a total force F applied at t = 0 and held,
         spread uniformly over the root height h (force per unit height F/h): the creep
-        compliance J(t)/(h k_el); t = 0 gives the instantaneous mobility 1/(h k_el R(0+))."""
+        compliance J(t)/(h k_el); t = 0 gives the instantaneous mobility 1/(h k_el R(0+)).
+        For a rotation theta(t)/M in rad/(N m) under a total moment M about the axis."""
         return self.root_displacement(t, Force(Step(1.0 / self.h)), **inversion_options)

@@ -5,8 +5,10 @@ E0, nu, h, b, b1 and eps, plus the time factors of :mod:`pdlsym.timefactors`.  A
 :class:`pdlsym.Model` is one column; a parameter study (:mod:`pdlsym.sweep`) is many.  The
 Model, the sweep, the claims, the figures and the CLI all evaluate through these functions.
 
-Units: SI throughout (Pa, m, N/m, s).  The unit fields are dimensionless (radii / h, stress /
-E0, displacement per unit root displacement); the time factors are dimensionless (u0/h).
+Units: SI throughout (Pa, m, N/m, s; rad and N m/m for a rotation).  The unit fields are
+dimensionless (radii / h, stress / E0, displacement per unit root-surface displacement); the
+time factors are dimensionless: u0/h for a translation, b theta/h for a rotation about the
+root's axis (:func:`load_length`).
 """
 
 from __future__ import annotations
@@ -34,7 +36,9 @@ __all__ = [
     "eps",
     "evaluate",
     "field_sum",
+    "load_length",
     "reaction_force_factor",
+    "reaction_moment_factor",
     "relaxation_time",
 ]
 
@@ -64,14 +68,31 @@ def field_sum(scale, eps_, fields: NDArray[Any], factors: NDArray[Any]) -> NDArr
     return out
 
 
+def load_length(solution: Solution, h, b):
+    """The length a load value is divided by to give the generated modules' U0 (m).
+
+    Translation: h (U0 = u0/h, u0 in m).  Rotation by theta (rad) about the root's axis: the
+    unit fields are per unit root-surface displacement b theta (boundary data u_phi(b) =
+    b theta), so U0 = b theta / h and the length is h / b.  Broadcasts over columns."""
+    if solution.motion == "rotation":
+        return np.asarray(h, dtype=float) / np.asarray(b, dtype=float)
+    return np.asarray(h, dtype=float)
+
+
 def reaction_force_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArray[Any]:
     """F_x / (E0 G) per unit root height: b int_0^{2 pi} (S_rr cos phi - S_rphi sin phi) dphi.
 
     With sigma_rr = A_rr a_rr(n phi) and sigma_rphi = A_rp a_rp(n phi) (a = cos or sin, from
     the module's manifest) the integral is pi b (A_rr [a_rr = cos] - A_rp [a_rp = sin]) for
     n = 1 and zero otherwise.  ``S_at_b`` has the component axis first.  Negative for a root
-    pushed in +x: the ligament pulls it back.
+    pushed in +x: the ligament pulls it back.  A rotation has no net force (ValueError naming
+    the motion: see :func:`reaction_moment_factor`).
     """
+    if solution.motion != "translation":
+        raise ValueError(
+            f"motion={solution.motion!r} (spec {solution.name!r}) exerts no net force on the "
+            "root: reaction_force needs motion='translation'; use reaction_moment"
+        )
     if solution.harmonic != 1:
         raise ValueError(
             f"reaction_force needs the first harmonic (n = 1): spec {solution.name!r} has "
@@ -83,26 +104,56 @@ def reaction_force_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArra
     return math.pi * b * (rr - rp)
 
 
-def elastic_stiffness(solution: Solution, E0, nu, h, b, b1, *, restoring: bool = True):
-    """k_el = -E0 F_1(b) / h in N/m^2: the instantaneous force per unit root height per metre
-    of root displacement, from the order-0 field (:func:`reaction_force_factor`).
+def reaction_moment_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArray[Any]:
+    """M_z / (E0 G) per unit root height: b^2 int_0^{2 pi} S_rphi dphi = 2 pi b^2 S_rphi(b).
 
-    Positive: the ligament pulls a root pushed in +x back (its reaction force is -k_el u0 at
-    t = 0+).  The stiffness of force control, k*(p) = k_el (1 - K*(p)) (:mod:`pdlsym.forces`).
-    Broadcasts over parameter columns.  A model whose k_el is not positive cannot be
-    force-controlled: ValueError (``restoring=False`` returns it whatever its sign).
+    The moment about the root's axis of the ligament's shear traction on the root surface
+    r = b (b in m, so the factor is in m^2); the torsion field (harmonic 0) has no angular
+    factor.  ``S_at_b`` has the component axis first.  Negative for a root turned by
+    theta > 0: the ligament turns it back.  A translation has no moment about the axis
+    (ValueError naming the motion).
     """
-    if solution.harmonic != 1:
+    if solution.motion != "rotation":
+        raise ValueError(
+            f"motion={solution.motion!r} (spec {solution.name!r}) exerts no moment about the "
+            "root's axis: reaction_moment needs motion='rotation'; use reaction_force"
+        )
+    return 2.0 * math.pi * np.asarray(b) ** 2 * S_at_b[solution.components.index("rp")]
+
+
+def _reaction_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArray[Any]:
+    """The reaction conjugate to the root's motion: force (translation) or moment (rotation)."""
+    if solution.motion == "rotation":
+        return reaction_moment_factor(solution, b, S_at_b)
+    return reaction_force_factor(solution, b, S_at_b)
+
+
+def elastic_stiffness(solution: Solution, E0, nu, h, b, b1, *, restoring: bool = True):
+    """k_el = -E0 F_1(b) / h: the instantaneous reaction per unit root height per unit root
+    motion, from the order-0 field (:func:`reaction_force_factor`).
+
+    Translation: force per unit height per metre of u0, N/m^2.  Rotation: moment per unit
+    height per radian of theta, N m/m/rad = N, -E0 M_1(b) b / h (:func:`reaction_moment_factor`,
+    :func:`load_length`); for plane strain it is 4 pi mu b^2 b1^2 / (b1^2 - b^2).
+    Positive: the ligament pulls a root pushed in +x (turned by theta > 0) back (its reaction
+    is -k_el u0 at t = 0+).  The stiffness of force control, k*(p) = k_el (1 - K*(p))
+    (:mod:`pdlsym.forces`).  Broadcasts over parameter columns.  A model whose k_el is not
+    positive cannot be force-controlled: ValueError (``restoring=False`` returns it whatever
+    its sign).
+    """
+    if solution.motion == "translation" and solution.harmonic != 1:
         raise ValueError(
             f"spec={solution.name!r} has harmonic n = {solution.harmonic}, whose net force is "
             "zero: force control (a Force load) needs the first harmonic, n = 1"
         )
     h = np.asarray(h, dtype=float)
     _, S = solution.unit_fields(np.asarray(b) / h, nu, np.asarray(b) / h, np.asarray(b1) / h, 1)
-    k = -np.asarray(E0) * reaction_force_factor(solution, np.asarray(b), S[0]) / h
+    react = _reaction_factor(solution, np.asarray(b), S[0])
+    k = -np.asarray(E0) * react / load_length(solution, h, b)
     if restoring and not np.all(k > 0):
+        unit = "N (N m/m per rad)" if solution.motion == "rotation" else "N/m^2"
         raise ValueError(
-            f"stiffness={k!r} N/m^2 is out of range: force control needs k_el > 0 "
+            f"stiffness={k!r} {unit} is out of range: force control needs k_el > 0 "
             f"(spec {solution.name!r})"
         )
     return k
@@ -137,12 +188,14 @@ def _factors(solution: Solution, cols: Columns, load: Load | Force, t, orders: i
     """G_k(t) per point, (orders, n, T), for the reference load scaled by the amplitudes.
 
     A Force is inverted once per kernel for unit k_el and divided by each point's h k_el
-    (u0*/h = F*/(h k_el (1 - K*)) is linear in 1/(h k_el))."""
+    (u0*/h = F*/(h k_el (1 - K*)) is linear in 1/(h k_el)); for a rotation h is
+    :func:`load_length`, h / b."""
+    length = load_length(solution, cols.h, cols.b)
     if isinstance(load, Force):
         opts["stiffness"] = 1.0
-        scale = cols.h * elastic_stiffness(solution, cols.E0, cols.nu, cols.h, cols.b, cols.b1)
+        scale = length * elastic_stiffness(solution, cols.E0, cols.nu, cols.h, cols.b, cols.b1)
     else:
-        scale = cols.h
+        scale = length
     G = timefactors.time_factors(
         solution, cols.kernels, load, t, t0=cols.t0, h=1.0, orders=orders, **opts
     )
@@ -179,6 +232,7 @@ def _q_diff(solution, cols, load, t, orders, **opts):
 
 
 def _q_force(solution, cols, load, t, orders, **opts):
+    reaction_force_factor(solution, cols.b, np.zeros((4, 1)))  # refuse a rotation first
     G = _factors(solution, cols, load, t, orders, **opts)
     _, S = solution.unit_fields(
         cols.b / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, G.shape[0]
@@ -187,10 +241,20 @@ def _q_force(solution, cols, load, t, orders, **opts):
     return field_sum(cols.E0[:, None], cols.eps[:, None], F[:, :, None], G)
 
 
+def _q_moment(solution, cols, load, t, orders, **opts):
+    reaction_moment_factor(solution, cols.b, np.zeros((4, 1)))  # refuse a translation first
+    G = _factors(solution, cols, load, t, orders, **opts)
+    _, S = solution.unit_fields(
+        cols.b / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, G.shape[0]
+    )
+    M = reaction_moment_factor(solution, cols.b[None, :], np.moveaxis(S, 1, 0))  # (orders, n)
+    return field_sum(cols.E0[:, None], cols.eps[:, None], M[:, :, None], G)
+
+
 def _q_root(solution, cols, load, t, orders, **opts):
-    # u0(t) = h T_1(t): the load itself, or the creep under a Force (order-0 equilibrium)
+    # u0(t) = h T_1(t) (theta = h T_1 / b): the load itself, or the creep under a Force
     T1 = _factors(solution, cols, load, t, 1, kind="displacement", **opts)[0]
-    return cols.h[:, None] * T1
+    return load_length(solution, cols.h, cols.b)[:, None] * T1
 
 
 def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **opts):
@@ -221,8 +285,17 @@ QUANTITIES: dict[str, Quantity] = {
     "reaction_force": Quantity(
         "N/m", "x-force per unit root height exerted on the root", True, _q_force
     ),
+    "reaction_moment": Quantity(
+        "N m/m",
+        "moment per unit root height about the root's axis exerted on the root (rotation)",
+        True,
+        _q_moment,
+    ),
     "root_displacement": Quantity(
-        "m", "root displacement u0(t) (+x; the creep response under a Force)", True, _q_root
+        "m",
+        "root displacement u0(t) (+x; rad: theta(t) for a rotation; the creep under a Force)",
+        True,
+        _q_root,
     ),
     "relax_time": Quantity(
         "s",

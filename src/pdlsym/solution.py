@@ -2,7 +2,7 @@
 
 Every generated module (``pdlsym_generated.<name>`` or a file written by ``pdlsym generate
 --out``) publishes its manifest -- ``SPEC``, ``HARMONIC``, ``ORDERS``, ``PLANE``, ``BOUNDARY``,
-``STRESS_COMPONENTS``, ``ANGULAR`` -- and the evaluators ``order0_fields``, ``fields`` and
+``STRESS_COMPONENTS``, ``ANGULAR``, ``MOTION`` -- and the evaluators ``order0_fields``, ``fields`` and
 ``time_factors`` of the separated Laplace-domain solution (paper, (2.9), (2.12), (2.13))
 
     u1*(r, p) = sum_k eps^(k-1) T_k(p) W_k(r),   sigma*(r, p)/E0 = sum_k eps^(k-1) G_k(p) S_k(r),
@@ -13,7 +13,8 @@ angular factors or stress components.
 
 Accepted specs
 --------------
-* a built-in spec name (``"paper"``, ``"as_printed"``, ``"plane_stress"``, ``"harmonic2"``);
+* a built-in spec name (``"paper"``, ``"as_printed"``, ``"plane_stress"``, ``"harmonic2"``,
+  ``"rotation"``);
 * a generated module file (``*.py``), e.g. written by ``pdlsym generate --spec my.toml --out gen``;
 * a spec TOML file (``*.toml``): generated on first use into the cache directory
   (:func:`cache_dir`; needs the ``pdlsym_derivation`` layer, i.e. SymPy and Jinja2), with
@@ -53,6 +54,8 @@ REQUIRED = (
 )
 
 _ANGULAR = {"cos": np.cos, "sin": np.sin}
+#: the root's rigid motions a generated module can describe (manifest ``MOTION``)
+MOTIONS = ("translation", "rotation")
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,6 +78,10 @@ class Solution:
         Stress components in the order of the ``fields`` output (``rr, pp, rp, zz``).
     angular : dict
         Angular factor name (``"cos"``/``"sin"``) of ``u``, ``v`` and every stress component.
+    motion : str
+        ``"translation"`` (the root moves by u0(t) along x; harmonic 1) or ``"rotation"``
+        (it turns by theta(t) about its axis; harmonic 0, unit fields per unit b theta).  A
+        module generated before ``MOTION`` existed is a translation.
     """
 
     module: types.ModuleType
@@ -86,6 +93,7 @@ class Solution:
     boundary: str
     components: tuple[str, ...]
     angular: dict[str, str]
+    motion: str = "translation"
 
     @classmethod
     def from_module(cls, module: types.ModuleType, source: str = "") -> Solution:
@@ -102,6 +110,12 @@ class Solution:
             raise ValueError(
                 f"spec={source or module.__name__!r}: ANGULAR lacks a cos/sin factor for {bad}"
             )
+        motion = str(getattr(module, "MOTION", "translation"))
+        if motion not in MOTIONS:
+            raise ValueError(
+                f"spec={source or module.__name__!r}: MOTION={motion!r} is invalid: need one of "
+                f"{', '.join(MOTIONS)}"
+            )
         return cls(
             module=module,
             name=str(module.SPEC.get("name", module.__name__)),
@@ -112,6 +126,7 @@ class Solution:
             boundary=str(module.BOUNDARY),
             components=comps,
             angular=ang,
+            motion=motion,
         )
 
     # ------------------------------------------------------------------ evaluators
@@ -143,7 +158,7 @@ class Solution:
     def __repr__(self) -> str:
         return (
             f"Solution({self.source!r}: harmonic={self.harmonic}, orders={self.orders}, "
-            f"plane={self.plane!r}, boundary={self.boundary!r})"
+            f"plane={self.plane!r}, boundary={self.boundary!r}, motion={self.motion!r})"
         )
 
 
@@ -266,18 +281,22 @@ def bind(spec: Any) -> Solution:
     return _BOUND[stamp]
 
 
-def select(plane: str, boundary: str, harmonic: int = 1) -> str:
-    """The built-in spec with this plane, boundary and harmonic (read from the manifests)."""
+def select(plane: str, boundary: str, harmonic: int = 1, motion: str = "translation") -> str:
+    """The built-in spec with this plane, boundary, harmonic and motion (from the manifests)."""
     found = []
+    want = (plane, boundary, harmonic, motion)
     for name in sorted(builtin()):
         s = bind(name)
-        found.append((s.plane, s.boundary, s.harmonic))
-        if (s.plane, s.boundary, s.harmonic) == (plane, boundary, harmonic):
+        found.append((s.plane, s.boundary, s.harmonic, s.motion))
+        if found[-1] == want:
             return name
     avail = ", ".join(
-        f"plane={p!r} boundary={b!r}" for p, b, h in sorted(set(found)) if h == harmonic
+        f"plane={p!r} boundary={b!r}"
+        for p, b, h, m in sorted(set(found))
+        if (h, m) == (harmonic, motion)
     )
     raise ValueError(
         f"plane={plane!r} with boundary={boundary!r} has no built-in generated module "
-        f"(harmonic {harmonic}); available: {avail}; generate one with `pdlsym generate --spec`"
+        f"(harmonic {harmonic}, motion {motion!r}); available: {avail or 'none'}; generate one "
+        "with `pdlsym generate --spec`"
     )

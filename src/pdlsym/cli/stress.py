@@ -24,7 +24,9 @@ HELP_LOAD = (
     f"({published.U0_PER_H_1N:g} for {published.LOAD_1N:g} N), with a length unit it is metres "
     f"(e.g. step:{published.U0_PER_H_1N * published.ROOT_HEIGHT * 1e6:.3g}um); T with a time unit; "
     "force:F or force:F:T applies a force (held, or ramped over T): F per unit root height "
-    "(N/m, N/mm) or in total (N, cN), spread uniformly over the root height h"
+    "(N/m, N/mm) or in total (N, cN), spread uniformly over the root height h.  "
+    "With --motion rotation U0 is the angle theta (rad, mrad, deg; bare: rad) and F a moment "
+    "about the root's axis per unit height (Nm/m, Nmm/mm) or in total (Nm, Nmm)"
 )
 
 
@@ -66,14 +68,24 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--boundary", default=None, choices=("rigid", "as-printed"), help="default: rigid"
     )
+    p.add_argument(
+        "--motion",
+        default=None,
+        help="the root's rigid motion: translation (default) or rotation (about its long "
+        "axis: harmonic 0, torsion; loads are angles or moments)",
+    )
     p.add_argument("--load", default=PAPER_LOAD, help=HELP_LOAD)
     p.add_argument("--format", default="csv", choices=("csv", "json"))
     p.set_defaults(func=run)
 
 
-def parse_load(text: str, h: float):
+def parse_load(text: str, h: float, motion: str = "translation"):
+    """A Step, Ramp or Force from ``step:U0``, ``ramp:U0:T``, ``force:F[:T]``: U0 in m (or
+    u0/h), F in N/m (or N over h); for ``motion="rotation"`` U0 in rad and F in N m/m."""
     parts = text.split(":")
     kind = parts[0].strip().lower()
+    if motion == "rotation":
+        return _rotation_load(text, parts, kind, h)
 
     def amplitude(s: str) -> float:
         s = s.strip()
@@ -109,8 +121,44 @@ def parse_load(text: str, h: float):
     raise ValueError(f"load={text!r} is invalid: need {HELP_LOAD}")
 
 
+def _rotation_load(text: str, parts: list[str], kind: str, h: float):
+    """A root turning about its axis: angles (rad, mrad, deg) and moments (N m/m, N m)."""
+
+    def angle(s: str) -> float:
+        s = s.strip()
+        if unit_kind(s) not in (None, "angle") or (s[-1:].isalpha() and unit_kind(s) is None):
+            raise ValueError(
+                f"load amplitude={s!r} is invalid for motion='rotation': need a rotation angle "
+                "theta (rad, mrad, deg; a bare number is rad), e.g. step:0.5deg"
+            )
+        return parse_quantity(s, "angle", name="load amplitude")
+
+    def moment(s: str) -> float:
+        s = s.strip()
+        kind_ = unit_kind(s)
+        if kind_ == "moment":  # a total moment, spread uniformly over the root height
+            return parse_quantity(s, "moment", name="force") / h
+        if kind_ == "moment per length":
+            return parse_quantity(s, "moment per length", name="force")
+        raise ValueError(
+            f"force={s!r} is invalid for motion='rotation': need a moment about the root's "
+            "axis with a unit, per unit root height (Nm/m, Nmm/mm, Nmm/m, cNmm/mm) or in total "
+            "(Nm, Nmm, cNmm), e.g. force:1Nmm/mm"
+        )
+
+    if kind == "step" and len(parts) == 2:
+        return Step(angle(parts[1]))
+    if kind == "ramp" and len(parts) == 3:
+        return Ramp(angle(parts[1]), parse_quantity(parts[2], "time", name="ramp time"))
+    if kind == "force" and len(parts) == 2:
+        return Force(Step(moment(parts[1])))
+    if kind == "force" and len(parts) == 3:
+        return Force(Ramp(moment(parts[1]), parse_quantity(parts[2], "time", name="ramp time")))
+    raise ValueError(f"load={text!r} is invalid: need {HELP_LOAD}")
+
+
 def build_model(args) -> Model:
-    m = Model(spec=args.spec, boundary=args.boundary)
+    m = Model(spec=args.spec, boundary=args.boundary, motion=getattr(args, "motion", None))
     changes = {}
     if args.nu is not None:
         try:
@@ -141,7 +189,12 @@ def run(args) -> int:
             else parse_quantity(s, "length", name="r")
         )
     phis = parse_angles(args.phi)
-    load = parse_load(args.load, model.h)
+    if model.motion == "rotation" and args.load == PAPER_LOAD:
+        raise ValueError(
+            "load is needed for motion='rotation': the paper's load is a translation; give "
+            "e.g. --load step:0.5deg or --load force:1Nmm/mm"
+        )
+    load = parse_load(args.load, model.h, model.motion)
     R, P, T = np.meshgrid(np.array(radii), np.array(phis), np.array(times), indexing="ij")
     s = model.stress(R, P, T, load)
     rows = [

@@ -1,5 +1,5 @@
 """Parsing of quantities with units for the command line: ``2h``, ``680kPa``, ``0.229mm``,
-``1N``, ``1N/mm``, ``45deg``.
+``1N``, ``1N/mm``, ``45deg``, ``5mrad``, ``1Nmm/mm``.
 
 One table (:data:`UNITS`) for every subcommand; a bare number is in SI units.
 """
@@ -18,8 +18,10 @@ UNITS: dict[str, dict[str, float]] = {
     "force": {"N": 1.0, "cN": 1e-2, "mN": 1e-3},
     # force per unit root height (a plane-strain slice)
     "force per length": {"N/m": 1.0, "N/mm": 1e3, "kN/m": 1e3, "cN/mm": 10.0, "mN/mm": 1.0},
-    "moment": {"Nm": 1.0, "Nmm": 1e-3},
-    "angle": {"rad": 1.0, "deg": math.pi / 180.0},
+    "moment": {"Nm": 1.0, "Nmm": 1e-3, "cNmm": 1e-5},
+    # moment per unit root height (a root turning about its axis): N m/m = N
+    "moment per length": {"Nm/m": 1.0, "Nmm/mm": 1.0, "Nmm/m": 1e-3, "cNmm/mm": 1e-2},
+    "angle": {"rad": 1.0, "mrad": 1e-3, "deg": math.pi / 180.0},
     "1": {},  # dimensionless: a bare number only
 }
 #: the SI unit a bare number is read in
@@ -30,6 +32,7 @@ DEFAULT_UNIT = {
     "force": "N",
     "force per length": "N/m",
     "moment": "Nm",
+    "moment per length": "Nm/m",
     "angle": "rad",
     "1": "",
 }
