@@ -239,3 +239,18 @@ def test_cli_rotation_errors_are_one_line_exit_2(args, needle):
     assert res.returncode == 2 and res.stdout == ""
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0], res.stderr
+
+
+def test_report_section_numbers_and_csv_are_the_models(tmp_path):
+    pytest.importorskip("matplotlib")
+    from pdlsym.report import rotation
+
+    paths, numbers = rotation.figure_rotation(Model(), tmp_path)
+    assert {p.name for p in paths} == {"fig_rotation.png", "fig_rotation.svg", "fig_rotation.csv"}
+    assert numbers["k_err"] <= 1e-12 and numbers["ratio_err"] <= 1e-12
+    rows = np.loadtxt(tmp_path / "fig_rotation.csv", delimiter=",", skiprows=1)
+    k = torsional_stiffness(ROT)
+    assert abs(rows[0, 1] / (k * rotation.THETA) - 1) <= 1e-12  # -M(0+) = k theta
+    assert np.max(np.abs(rows[:, 2] / rows[:, 3] - 1)) <= 1e-12
+    text = rotation.section(numbers)
+    assert text.startswith("## Root rotation") and f"{numbers['k']:.6g}" in text

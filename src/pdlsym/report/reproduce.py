@@ -1,5 +1,5 @@
-"""The main job: figures 2-4, the paper's numbers, creep under a held force, the audit and a
-report, written into a directory."""
+"""The main job: figures 2-4, the paper's numbers, creep under a held force, the root's
+rotation, the audit and a report, written into a directory."""
 
 from __future__ import annotations
 
@@ -73,6 +73,7 @@ def report(
     audit_results: list | None = None,
     creep_section: str = "",
     tooth: str = "",
+    rotation: str = "",
 ) -> str:
     m = models["rigid"]
     keys = list(models)
@@ -118,6 +119,7 @@ def report(
         "![Fig. 4](fig4.png)",
         "",
         creep_section,
+        *([rotation] if rotation else []),
         *([tooth] if tooth else []),
         "## Audit of the printed derivation",
         "",
@@ -155,12 +157,12 @@ def _audit(out: Path) -> tuple[str, list | None]:
 
 
 def reproduce(out: Path, audit: bool = True) -> Path:
-    """Figures 2-4, the creep figure and the whole tooth (PNG, SVG, CSV), audit.md,
+    """Figures 2-4, the creep and root-rotation figures and the whole tooth (PNG, SVG, CSV), audit.md,
     derivation.md/.html and report.md in ``out``; progress on stderr.
 
     Returns the path of report.md.
     """
-    from . import creep, figures  # matplotlib: imported only when figures are drawn
+    from . import creep, figures, rotation  # matplotlib: imported only when figures are drawn
     from . import tooth as whole_tooth
 
     t0 = time.perf_counter()
@@ -176,9 +178,11 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     figures.figure3(models, out)
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
-    _progress(5, n, "creep under a held force; whole tooth (stack of slices)", t0)
+    _progress(5, n, "creep under a held force; root rotation; whole tooth (stack of slices)", t0)
     _, numbers = creep.figure_creep(models["rigid"], out)
     creep_md = creep.section(models["rigid"], numbers)
+    _, rot_numbers = rotation.figure_rotation(models["rigid"], out)
+    rotation_md = rotation.section(rot_numbers)
     tooth_md = whole_tooth.section(models)
     whole_tooth.figure(models["rigid"], out)
     _progress(6, n, "audit and derivation document" + (" (skipped)" if not audit else ""), t0)
@@ -190,7 +194,16 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     _progress(7, n, "report", t0)
     _write_text(
         out / "report.md",
-        report(models, claims, summary, time.perf_counter() - t0, results, creep_md, tooth_md),
+        report(
+            models,
+            claims,
+            summary,
+            time.perf_counter() - t0,
+            results,
+            creep_md,
+            tooth_md,
+            rotation_md,
+        ),
     )
     print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return out / "report.md"
