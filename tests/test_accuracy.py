@@ -51,7 +51,12 @@ def test_fields_match_closed_form_in_high_precision(name):
             assert errs["S"][k] <= tol, f"{name} S_{k + 1} at nu={nu}, b1/b={q}: {errs['S'][k]:.1e}"
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize(
+    "name",
+    # the annulus solver has one harmonic n >= 1; the rotation (n = 0) has its own
+    # independent solver (tests/test_independent_torsion.py) and closed forms (test_rotation.py)
+    [n for n in NAMES if pdlsym_generated.load(n).HARMONIC >= 1],
+)
 def test_order1_matches_independent_solver(name):
     g = pdlsym_generated.load(name)
     b = accuracy.B

@@ -250,7 +250,8 @@ def test_report_section_numbers_and_csv_are_the_models(tmp_path):
     assert numbers["k_err"] <= 1e-12 and numbers["ratio_err"] <= 1e-12
     rows = np.loadtxt(tmp_path / "fig_rotation.csv", delimiter=",", skiprows=1)
     k = torsional_stiffness(ROT)
-    assert abs(rows[0, 1] / (k * rotation.THETA) - 1) <= 1e-12  # -M(0+) = k theta
-    assert np.max(np.abs(rows[:, 2] / rows[:, 3] - 1)) <= 1e-12
+    # the CSV keeps 10 significant digits
+    assert abs(rows[0, 1] / (k * rotation.THETA) - 1) <= 1e-9  # -M(0+) = k theta
+    assert np.max(np.abs(rows[:, 2] / rows[:, 3] - 1)) <= 1e-9
     text = rotation.section(numbers)
     assert text.startswith("## Root rotation") and f"{numbers['k']:.6g}" in text

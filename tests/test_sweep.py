@@ -163,7 +163,11 @@ def test_relax_times_match_closed_form():
 # --------------------------------------------------------------------------- agreement with Model
 
 
-@pytest.mark.parametrize("q", list(QUANTITIES))
+#: quantities of a rotation model (Model(motion="rotation")): swept with that base
+ROTATION_ONLY = ("reaction_moment",)
+
+
+@pytest.mark.parametrize("q", [q for q in QUANTITIES if q not in ROTATION_ONLY])
 def test_random_study_agrees_with_model(q):
     ds = sweep(q, RANGES, T, samples=600, seed=11, chunk_size=250)
     assert ds[q].dims == (("sample", "t") if QUANTITIES[q][2] else ("sample",))
@@ -177,6 +181,19 @@ def test_random_study_agrees_with_model(q):
         np.testing.assert_allclose(got, ref, rtol=RTOL, atol=0)
         finite += int(np.all(np.isfinite(ref)))
     assert finite >= 2
+
+
+@pytest.mark.parametrize("q", ["reaction_moment", "root_displacement"])
+def test_rotation_study_agrees_with_model(q):
+    """A rotation base: u0 is the angle theta (rad), the moment per unit height in N m/m."""
+    base = Model(motion="rotation")
+    ds = sweep(q, RANGES, T, samples=200, seed=3, chunk_size=90, base=base)
+    for k in (0, 77, 199):
+        m, ld = model_and_load(point(ds, RANGES, k), base=base)
+        ref = m.reaction_moment(T, ld) if q == "reaction_moment" else m.root_displacement(T, ld)
+        np.testing.assert_allclose(ds[q].values[k], ref, rtol=RTOL, atol=0)
+    with pytest.raises(ValueError, match="^motion='translation'"):
+        sweep("reaction_moment", {"nu": [0.3, 0.4]}, T)
 
 
 def test_grid_agrees_with_model_with_ramp_and_u0():

@@ -42,6 +42,10 @@ class Force:
         ``Force(Step(1.0 / 0.013))`` is 1 N spread uniformly over a 13 mm root, held;
         ``Force(History((0, 3600, 3600.001), (F, F, 0)))`` is creep and recovery.
 
+    For a rotation model (``Model(motion="rotation")``) the values are a moment per unit
+    root height about the root's axis in N m/m (= N), turning the root by theta > 0, and the
+    root turns by theta*(p) = M*(p)/(k (1 - K*(p))), k in N m/m per rad.
+
     Accepted wherever a load is (``Model.stress``, ``displacement``, ``reaction_force``,
     ``root_displacement``, :func:`pdlsym.timefactors.time_factors`); forces form a vector
     space like loads (``2 * Force(a) + Force(b)``), but a force plus a displacement is an

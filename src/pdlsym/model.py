@@ -93,9 +93,9 @@ class Model:
         Relaxation kernel; default ``Rabotnov(gamma=0.3, tau=550.0)``.
     spec : str, path or module, optional
         The generated module to evaluate: a built-in spec name (``"paper"``, ``"as_printed"``,
-        ``"plane_stress"``, ``"harmonic2"``), a generated module file (``.py``), a spec file
-        (``.toml``: generated into the user cache on first use, progress on stderr) or a
-        module.  Default: the built-in first-harmonic spec with ``plane`` and ``boundary``.
+        ``"plane_stress"``, ``"harmonic2"``, ``"rotation"``), a generated module file
+        (``.py``), a spec file (``.toml``: generated into the user cache on first use, progress
+        on stderr) or a module.  Default: the built-in first-harmonic spec with ``plane`` and ``boundary``.
     boundary : {"rigid", "as-printed"}, optional
         Without ``spec``: selects the built-in module.  ``"rigid"`` (default):
         u_r(b) = u0 cos(phi), u_phi(b) = -u0 sin(phi) (a rigid translation).  ``"as-printed"``:
