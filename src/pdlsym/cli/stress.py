@@ -189,12 +189,13 @@ def run(args) -> int:
             else parse_quantity(s, "length", name="r")
         )
     phis = parse_angles(args.phi)
-    if model.motion == "rotation" and args.load == PAPER_LOAD:
+    motion = model.solution.motion
+    if motion == "rotation" and args.load == PAPER_LOAD:
         raise ValueError(
             "load is needed for motion='rotation': the paper's load is a translation; give "
             "e.g. --load step:0.5deg or --load force:1Nmm/mm"
         )
-    load = parse_load(args.load, model.h, model.motion)
+    load = parse_load(args.load, model.h, motion)
     R, P, T = np.meshgrid(np.array(radii), np.array(phis), np.array(times), indexing="ij")
     s = model.stress(R, P, T, load)
     rows = [
