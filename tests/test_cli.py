@@ -136,7 +136,7 @@ def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     rc = main(["reproduce", "--out", str(tmp_path), "--no-audit"])
     err = capsys.readouterr().err
     assert rc == 0 and "[7/7]" in err
-    for stem in ("fig2", "fig3", "fig4", "fig_creep", "tooth"):
+    for stem in ("fig2", "fig3", "fig4", "fig_creep", "fig_rotation", "tooth"):
         for ext in ("png", "svg", "csv"):
             assert (tmp_path / f"{stem}.{ext}").stat().st_size > 1000
     assert not list(tmp_path.glob(".*"))  # no temp files left
@@ -163,6 +163,7 @@ def test_reproduce_writes_figures_data_and_report(tmp_path, capsys):
     np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-8 * want.max())
     report = (tmp_path / "report.md").read_text()
     assert "![Creep under a held force](fig_creep.png)" in report and "unbounded" in report
+    assert "## Root rotation" in report and "![Root rotation](fig_rotation.png)" in report
     from pdlsym.report.claims import evaluate_claims
     from pdlsym.report.reproduce import _cell
 
