@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 import subprocess
-import sys
 
 import mpmath as mp
 import numpy as np
@@ -189,16 +188,20 @@ def test_force_controlled_rotation_creeps_like_the_translation():
 # ------------------------------------------------------------------ command line
 
 
-def _cli(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "pdlsym", "stress", *args],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+@pytest.fixture
+def _cli(capsys):
+    """``pdlsym stress ARGS`` in-process: (returncode, stdout, stderr)."""
+    from pdlsym.cli import main
+
+    def run(*args):
+        rc = main(["stress", *args])
+        out = capsys.readouterr()
+        return subprocess.CompletedProcess(args, rc, out.out, out.err)
+
+    return run
 
 
-def test_cli_rotation_stress_is_the_models():
+def test_cli_rotation_stress_is_the_models(_cli):
     res = _cli("--motion", "rotation", "--load", "step:0.5deg", "--t", "0,1h", "--r", "inner")
     assert res.returncode == 0, res.stderr
     rows = [line.split(",") for line in res.stdout.splitlines()]
@@ -211,7 +214,7 @@ def test_cli_rotation_stress_is_the_models():
     assert abs(float(m.stdout.splitlines()[1].split(",")[col]) / got[0] - 1) <= 1e-15
 
 
-def test_cli_rotation_moment_load():
+def test_cli_rotation_moment_load(_cli):
     res = _cli("--motion", "rotation", "--load", "force:1Nmm/mm", "--t", "0", "--r", "inner")
     assert res.returncode == 0, res.stderr
     srp = float(res.stdout.splitlines()[1].split(",")[5])
@@ -234,13 +237,14 @@ def test_cli_rotation_moment_load():
         ),
     ],
 )
-def test_cli_rotation_errors_are_one_line_exit_2(args, needle):
+def test_cli_rotation_errors_are_one_line_exit_2(_cli, args, needle):
     res = _cli(*args)
     assert res.returncode == 2 and res.stdout == ""
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0], res.stderr
 
 
+@pytest.mark.slow  # draws and saves the figure (PNG and SVG)
 def test_report_section_numbers_and_csv_are_the_models(tmp_path):
     pytest.importorskip("matplotlib")
     from pdlsym.report import rotation
