@@ -7,6 +7,7 @@ import sys
 import time
 import uuid
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 
@@ -25,31 +26,53 @@ def chunk_task(study: Study, i: int, parts_dir: str | None) -> np.ndarray | None
 
 
 class ProgressBar:
-    """A minimal stderr progress bar for the local loop."""
+    """A minimal stderr progress bar for the local loop.
 
-    def __init__(self, total: int, done: int, enabled: bool) -> None:
+    On a terminal it redraws one line with ``\\r``; otherwise (a log file, a pipe) it writes one
+    line per milestone -- the start, every ``MILESTONES``-th of the chunks, the end -- so logs
+    hold no carriage-return frames.
+    """
+
+    #: milestones of a non-terminal stream: at every 1/MILESTONES of the chunks
+    MILESTONES = 10
+
+    def __init__(self, total: int, done: int, enabled: bool, stream: TextIO | None = None) -> None:
         self.total, self.done, self.enabled = total, done, enabled
+        self.stream = sys.stderr if stream is None else stream
+        isatty = getattr(self.stream, "isatty", None)
+        self.tty = bool(isatty and isatty())
         self.t0 = time.perf_counter()
+        self._milestone = -1
         self.draw()
+
+    def _text(self) -> str:
+        frac = self.done / self.total if self.total else 1.0
+        bar = "#" * int(30 * frac)
+        elapsed = time.perf_counter() - self.t0
+        return f"sweep [{bar:<30}] {self.done}/{self.total} chunks {elapsed:.1f} s"
 
     def draw(self) -> None:
         if not self.enabled:
             return
-        frac = self.done / self.total if self.total else 1.0
-        bar = "#" * int(30 * frac)
-        sys.stderr.write(
-            f"\rsweep [{bar:<30}] {self.done}/{self.total} chunks {time.perf_counter() - self.t0:.1f} s"
-        )
-        sys.stderr.flush()
+        if self.tty:
+            self.stream.write(f"\r{self._text()}")
+        else:
+            frac = self.done / self.total if self.total else 1.0
+            milestone = int(frac * self.MILESTONES)
+            if milestone == self._milestone:
+                return
+            self._milestone = milestone
+            self.stream.write(f"{self._text()}\n")
+        self.stream.flush()
 
     def step(self) -> None:
         self.done += 1
         self.draw()
 
     def close(self) -> None:
-        if self.enabled:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
+        if self.enabled and self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
 
 
 def run_local(study, todo, parts_dir, results, bar) -> None:
