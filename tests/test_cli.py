@@ -64,7 +64,7 @@ def test_stress_csv_equals_the_model(capsys):
             "--E0",
             "0.5MPa",
             "--load",
-            "step:18.15e-6",
+            "step:18.15e-6*h",
         ],
         capsys,
     )

@@ -52,7 +52,7 @@ def test_fit_force_relaxation_with_fixed_kernel_part(tmp_path, capsys):
             "--kind",
             "force-relaxation",
             "--load",
-            f"step:{published.U0_PER_H_1N}",
+            f"step:{published.U0_PER_H_1N}*h",
             "--fix",
             "relaxed_ratio=0",
             "--json",

@@ -80,6 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(_command(argv))
     args = parser.parse_args(argv)
+    args.argv = ["pdlsym", *argv]  # the command line, for the NetCDF history attribute
     try:
         return int(args.func(args) or 0)
     except BrokenPipeError:  # e.g. `pdlsym audit --json | head`: stop quietly (Python docs' recipe)

@@ -13,16 +13,17 @@ from .. import published
 from ..forces import Force
 from ..loads import Ramp, Step
 from ..model import Model
-from .units import parse_angles, parse_list, parse_quantity, unit_kind
+from .units import parse_angles, parse_displacement, parse_list, parse_quantity, unit_kind
 
 #: the paper's plot times (Fig. 2) and load (1 N), as command-line text
 PAPER_TIMES = ",".join(f"{t / 3600:g}h" for t in published.FIG_TIMES)
-PAPER_LOAD = f"step:{published.U0_PER_H_1N:g}"
+PAPER_LOAD = f"step:{published.U0_PER_H_1N:g}*h"
 
 HELP_LOAD = (
-    "step:U0 or ramp:U0:T; a bare U0 is the paper's dimensionless displacement u0/h "
-    f"({published.U0_PER_H_1N:g} for {published.LOAD_1N:g} N), with a length unit it is metres "
-    f"(e.g. step:{published.U0_PER_H_1N * published.ROOT_HEIGHT * 1e6:.3g}um); T with a time unit; "
+    "step:U0 or ramp:U0:T; U0 is a length "
+    f"(e.g. step:{published.U0_PER_H_1N * published.ROOT_HEIGHT * 1e6:.3g}um) or a multiple of "
+    f"the root height h (step:{published.U0_PER_H_1N:g}*h, the paper's u0/h for "
+    f"{published.LOAD_1N:g} N); a bare number is refused; T with a time unit; "
     "force:F or force:F:T applies a force (held, or ramped over T): F per unit root height "
     "(N/m, N/mm) or in total (N, cN), spread uniformly over the root height h"
 )
@@ -82,9 +83,7 @@ def parse_load(text: str, h: float):
                 f"load amplitude={s!r} is a force where a root displacement is meant: "
                 f"write force:{s} (or a length, e.g. step:0.2um)"
             )
-        if s and s[-1].isalpha():  # has a unit: metres
-            return parse_quantity(s, "length", name="load amplitude")
-        return parse_quantity(s, "length", name="load amplitude") * h  # dimensionless u0/h
+        return parse_displacement(s, name="load amplitude", h=h)
 
     def force(s: str) -> float:
         s = s.strip()

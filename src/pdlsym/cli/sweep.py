@@ -21,14 +21,20 @@ import numpy as np
 from .. import published
 from ..relaxation_time import FRACTION
 from ..sweep import DEFAULT_CHUNK_SIZE, PARAMETERS, QUANTITIES
-from .units import parse_quantity
+from .units import parse_displacement, parse_quantity
 
 #: the unit kind of each sweep parameter's SI unit (sweep.PARAMETERS), in the table of .units
 _KIND = {"Pa": "pressure", "m": "length", "s": "time", "1": "1"}
 
 
-def parse_value(text: str, kind: str, what: str) -> float:
-    """``"0.25h"`` -> 900.0: a number with an optional unit of ``kind`` (SI if none)."""
+def parse_value(text: str, kind: str, what: str, h: float | None = None) -> float:
+    """``"0.25h"`` -> 900.0: a number with an optional unit of ``kind`` (SI if none).
+
+    Kind ``"displacement"`` (u0) needs a length unit or ``*h`` (:func:`.units.parse_displacement`,
+    the parser of ``stress --load`` too); ``h`` is the root height ``*h`` multiplies.
+    """
+    if kind == "displacement":
+        return parse_displacement(text, name=what, h=h)
     return parse_quantity(text.strip(), kind, name=what)
 
 
@@ -46,8 +52,11 @@ def _range(lo: float, hi: float, count: str, what: str) -> np.ndarray:
     return np.linspace(lo, hi, n)
 
 
-def parse_param(text: str, sampling: bool):
-    """``"E0=0.01MPa:2MPa:log20"`` -> ("E0", array); with ``sampling`` -> (lo, hi, scale)."""
+def parse_param(text: str, sampling: bool, h: float | None = None):
+    """``"E0=0.01MPa:2MPa:log20"`` -> ("E0", array); with ``sampling`` -> (lo, hi, scale).
+
+    ``h``: the fixed root height (m) that ``u0=...*h`` multiplies, None if h is swept.
+    """
     name, sep, spec = text.partition("=")
     name = name.strip()
     what = f"--param {text}"
@@ -55,10 +64,10 @@ def parse_param(text: str, sampling: bool):
         raise ValueError(f"{what}: need NAME=SPEC, e.g. nu=0.28:0.49:50")
     if name not in PARAMETERS:
         raise ValueError(f"{what}: unknown parameter {name!r}: need one of {', '.join(PARAMETERS)}")
-    kind = _KIND[PARAMETERS[name][0]]
+    kind = "displacement" if name == "u0" else _KIND[PARAMETERS[name][0]]
     parts = spec.split(":")
     if len(parts) == 1:
-        values = [parse_value(v, kind, f"--param {name}") for v in spec.split(",")]
+        values = [parse_value(v, kind, f"--param {name}", h) for v in spec.split(",")]
         if len(values) == 1:
             return name, values[0]
         if sampling:
@@ -66,7 +75,7 @@ def parse_param(text: str, sampling: bool):
         return name, np.array(values)
     if len(parts) not in (2, 3):
         raise ValueError(f"{what}: need LO:HI:N, LO:HI:logN, V1,V2,... or one value")
-    lo, hi = (parse_value(p, kind, f"--param {name}") for p in parts[:2])
+    lo, hi = (parse_value(p, kind, f"--param {name}", h) for p in parts[:2])
     if sampling:
         scale = parts[2].strip() if len(parts) == 3 else "lin"
         if scale not in ("lin", "log"):
@@ -95,7 +104,8 @@ def add_parser(sub) -> None:
         help="parameter study over material/geometry ranges, written to NetCDF",
         description=(
             "Grid (cartesian product) or random (--samples) study of a quantity. "
-            f"Parameters: {', '.join(PARAMETERS)}. Units: Pa/kPa/MPa/GPa, m/mm/um, s/min/h."
+            f"Parameters: {', '.join(PARAMETERS)}. Units: Pa/kPa/MPa/GPa, m/mm/um, s/min/h; "
+            "u0 needs a length unit or a multiple of the root height (u0=18.15e-6*h)."
         ),
     )
     p.add_argument(
@@ -148,6 +158,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from ..model import Model
+    from ..netcdf import command_line
     from ..sweep import sweep
     from .paths import output_dir, output_file
 
@@ -156,14 +167,16 @@ def run(args) -> int:
     sampling = args.samples is not None
     if args.seed is not None and not sampling:
         raise ValueError("--seed needs --samples N (a grid is not random)")
+    base = Model(spec=args.spec, plane=args.plane, boundary=args.boundary)
     params: dict = {}
-    for text in args.param:
-        name, value = parse_param(text, sampling)
+    # u0 last: its "*h" multiplies the root height, fixed (a single value or base's) or swept
+    for text in sorted(args.param, key=lambda a: a.partition("=")[0].strip() == "u0"):
+        h = params.get("h", base.h)
+        name, value = parse_param(text, sampling, h if isinstance(h, float) else None)
         if name in params:
             raise ValueError(f"--param {name} is given twice")
         params[name] = value
     t = parse_times(args.t)
-    base = Model(spec=args.spec, plane=args.plane, boundary=args.boundary)
     scheduler = "local-cluster" if args.scheduler == "local" else args.scheduler
     t0 = time.perf_counter()
     try:
@@ -180,6 +193,7 @@ def run(args) -> int:
             progress=not args.quiet,
             threshold=args.threshold,
             keep_parts=args.keep_parts,
+            history=command_line(getattr(args, "argv", None)),
         )
     except ImportError as exc:
         raise ValueError(str(exc)) from None

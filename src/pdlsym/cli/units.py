@@ -1,7 +1,9 @@
 """Parsing of quantities with units for the command line: ``2h``, ``680kPa``, ``0.229mm``,
 ``1N``, ``1N/mm``, ``45deg``.
 
-One table (:data:`UNITS`) for every subcommand; a bare number is in SI units.
+One table (:data:`UNITS`) for every subcommand; a bare number is in SI units, except where
+it would be ambiguous: a root displacement u0 (:func:`parse_displacement`) needs a length unit
+or an explicit multiple of the root height, ``18.15e-6*h`` (the paper's u0/h).
 """
 
 from __future__ import annotations
@@ -58,6 +60,57 @@ def parse_quantity(text: str, kind: str, *, name: str) -> float:
     if not math.isfinite(x):
         raise ValueError(f"{name}={text!r} is invalid: need a finite number")
     return x
+
+
+#: the marker of a displacement given as a multiple of the root height h (dimensionless u0/h)
+PER_HEIGHT = "*h"
+
+
+def parse_displacement(text: str, *, name: str, h: float | None) -> float:
+    """Root displacement in m from ``0.236um`` (a length) or ``18.15e-6*h`` (u0/h times h).
+
+    A bare number is refused: it has meant u0/h in ``stress --load`` and metres in
+    ``sweep --param u0``, so the unit (or the ``*h`` marker) is required everywhere.
+
+    Parameters
+    ----------
+    text : str
+        A number with a length unit (:data:`UNITS`) or followed by ``*h``.
+    name : str
+        The option, for the message.
+    h : float or None
+        Root height in m that ``*h`` multiplies; None where it is not fixed (then ``*h`` is
+        refused).
+
+    Returns
+    -------
+    float
+        The displacement in m.
+
+    Raises
+    ------
+    ValueError
+        A bare number, a unit of another kind, or ``*h`` without a fixed h; one line naming
+        ``name`` and the accepted forms.
+    """
+    s = text.strip()
+    forms = (
+        f"a length (e.g. 0.236um, 2.4e-7m) or a multiple of the root height (18.15e-6{PER_HEIGHT})"
+    )
+    if s.replace(" ", "").endswith(PER_HEIGHT):
+        number = s.replace(" ", "")[: -len(PER_HEIGHT)]
+        if h is None:
+            raise ValueError(
+                f"{name}={text!r} is invalid: {PER_HEIGHT} needs a fixed root height h "
+                "(h is swept here); give a length"
+            )
+        return parse_quantity(number, "1", name=name) * h
+    m = _NUM.match(s)
+    if m and not m.group(2):
+        raise ValueError(f"{name}={text!r} is ambiguous without a unit: need {forms}")
+    if unit_kind(s) != "length":
+        raise ValueError(f"{name}={text!r} is invalid: need {forms}")
+    return parse_quantity(s, "length", name=name)
 
 
 def unit_kind(text: str) -> str | None:
