@@ -53,20 +53,113 @@ _array = _v.array
 
 @dataclass(frozen=True)
 class StressField:
-    """Stress components in Pa, broadcast over (r, phi, t)."""
+    """Stress components in Pa, broadcast over (r, phi, t).
+
+    ``r``, ``phi``, ``t`` are the points :meth:`Model.stress` evaluated at (m, rad, s; None
+    for a field built by hand); :meth:`to_xarray` labels the grid with them.
+    """
 
     rr: np.ndarray
     pp: np.ndarray
     rp: np.ndarray
     zz: np.ndarray
+    r: np.ndarray | None = field(default=None, repr=False, compare=False)
+    phi: np.ndarray | None = field(default=None, repr=False, compare=False)
+    t: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    #: component -> (variable name, long_name); all in Pa
+    NAMES = {
+        "rr": ("sigma_rr", "radial normal stress"),
+        "pp": ("sigma_phiphi", "hoop normal stress"),
+        "rp": ("sigma_rphi", "shear stress"),
+        "zz": ("sigma_zz", "axial normal stress (plane strain)"),
+    }
+
+    def to_xarray(self) -> Any:
+        """The stresses as an :class:`xarray.Dataset` with dims ``r``, ``phi``, ``t``.
+
+        Variables ``sigma_rr``, ``sigma_phiphi``, ``sigma_rphi``, ``sigma_zz`` (Pa);
+        coordinates ``r`` (m), ``phi`` (rad), ``t`` (s), each with ``units`` and ``long_name``;
+        the CF global attributes of :mod:`pdlsym.netcdf`, so that ``pdlsym.netcdf.write(ds,
+        "s.nc")`` gives a CF-1.10 file.  Needs xarray (``pip install 'pdlsym[sweep]'``).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``("r", "phi", "t")``; a scalar r, phi or t is a dimension of length 1.
+
+        Raises
+        ------
+        ValueError
+            The field was not computed by :meth:`Model.stress`, or its points are not a grid
+            (``r[:, None, None], phi[None, :, None], t[None, None, :]``, 1-D along one axis,
+            or scalars).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pdlsym import Model, Step
+        >>> m = Model.paper()
+        >>> s = m.stress(np.linspace(m.b, m.b1, 5)[:, None, None],
+        ...              np.array([0.0, 0.5])[None, :, None], np.array([0.0, 3600.0]), Step(2e-7))
+        >>> ds = s.to_xarray()
+        >>> ds["sigma_rr"].dims, ds["sigma_rr"].attrs["units"]
+        (('r', 'phi', 't'), 'Pa')
+        """
+        from .field_dataset import field_dataset
+
+        return field_dataset(
+            {
+                self.NAMES[k][0]: (getattr(self, k), "Pa", self.NAMES[k][1])
+                for k in ("rr", "pp", "rp", "zz")
+            },
+            _points(self, "StressField"),
+            "pdlsym stress field",
+        )
 
 
 @dataclass(frozen=True)
 class DisplacementField:
-    """Displacements in m, broadcast over (r, phi, t)."""
+    """Displacements in m, broadcast over (r, phi, t) (points as in :class:`StressField`)."""
 
     ur: np.ndarray
     uphi: np.ndarray
+    r: np.ndarray | None = field(default=None, repr=False, compare=False)
+    phi: np.ndarray | None = field(default=None, repr=False, compare=False)
+    t: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    def to_xarray(self) -> Any:
+        """The displacements ``u_r``, ``u_phi`` (m) as an :class:`xarray.Dataset` with dims
+        ``r``, ``phi``, ``t`` (as :meth:`StressField.to_xarray`).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``("r", "phi", "t")``.
+
+        Raises
+        ------
+        ValueError
+            Not computed by :meth:`Model.displacement`, or the points are not a grid.
+        """
+        from .field_dataset import field_dataset
+
+        return field_dataset(
+            {
+                "u_r": (self.ur, "m", "radial displacement"),
+                "u_phi": (self.uphi, "m", "circumferential displacement"),
+            },
+            _points(self, "DisplacementField"),
+            "pdlsym displacement field",
+        )
+
+
+def _points(f: StressField | DisplacementField, what: str) -> dict[str, np.ndarray]:
+    if f.r is None or f.phi is None or f.t is None:
+        raise ValueError(
+            f"{what} has no points (r, phi, t): to_xarray needs a field computed by Model"
+        )
+    return {"r": f.r, "phi": f.phi, "t": f.t}
 
 
 @dataclass(frozen=True)
@@ -350,7 +443,7 @@ class Model:
             val = quantities.field_sum(self.E0, self.eps, S[:, i], G) * sol.angular_factor(key, P)
             val = self._finite("stress", val, load)
             out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
-        return StressField(**out)
+        return StressField(**out, r=R, phi=P, t=T)
 
     def displacement(
         self,
@@ -383,7 +476,11 @@ class Model:
                 load, T, validity.kink_window(self.eps, self.t0), np.hypot(U - U1, V - V1)
             )
         return DisplacementField(
-            ur=np.broadcast_to(U, shape).copy(), uphi=np.broadcast_to(V, shape).copy()
+            ur=np.broadcast_to(U, shape).copy(),
+            uphi=np.broadcast_to(V, shape).copy(),
+            r=R,
+            phi=P,
+            t=T,
         )
 
     def reaction_force(

@@ -39,13 +39,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import netcdf
 from .._extras import require
 from ..forces import Force
 from ..loads import Load
 from ..model import Model
 from ..relaxation_time import FRACTION
 from .runners import ProgressBar, run_dask, run_local
-from .store import dataset, part_path, read_part, write_atomic
+from .store import dataset, part_path, read_part
 from .study import (
     DEFAULT_CHUNK_SIZE,
     DEFAULT_U0_PER_H,
@@ -78,6 +79,7 @@ def sweep(
     progress: bool = False,
     threshold: float = FRACTION,
     keep_parts: bool = False,
+    history: str | None = None,
 ):
     """Evaluate ``quantity`` over a parameter grid or random samples; return an xarray Dataset.
 
@@ -117,6 +119,9 @@ def sweep(
         relax_time threshold fraction, 0 < threshold < 1.
     keep_parts : bool
         Keep ``<store>.parts/`` after assembly (default: remove this study's parts).
+    history : str, optional
+        The command recorded in the CF ``history`` attribute; default this process's command
+        line (:func:`pdlsym.netcdf.command_line`).
 
     Returns
     -------
@@ -161,9 +166,9 @@ def sweep(
         if v is None:
             raise RuntimeError(f"part {i} of the study is missing from {parts_dir}")
         values[start:stop] = v
-    ds = dataset(study, values)
+    ds = dataset(study, values, history)
     if store is not None:
-        write_atomic(ds, store, "netcdf4")
+        netcdf.write(ds, store)  # CF attributes, compressed, no _FillValue on coordinates
         if not keep_parts:
             for i in range(study.n_chunks):
                 with contextlib.suppress(FileNotFoundError):

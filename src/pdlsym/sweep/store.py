@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from ..netcdf import global_attributes
 from .study import PARAMETERS, QUANTITIES, Study
 
 
@@ -71,7 +72,8 @@ def read_part(path: Path, study: Study, i: int, values: bool = True) -> Any:
         return None
 
 
-def dataset(study: Study, values: np.ndarray):
+def dataset(study: Study, values: np.ndarray, history: str | None = None):
+    """The study's Dataset, with the CF global attributes (:mod:`pdlsym.netcdf`)."""
     import xarray as xr
 
     units, long_name, timed = QUANTITIES[study.quantity]
@@ -105,7 +107,7 @@ def dataset(study: Study, values: np.ndarray):
     import pdlsym
 
     attrs: dict[str, Any] = {
-        "title": "pdlsym parameter study",
+        **global_attributes(f"pdlsym parameter study: {study.quantity}", history),
         "quantity": study.quantity,
         "mode": study.mode,
         "parameters": " ".join(study.names),
