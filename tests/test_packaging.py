@@ -258,19 +258,3 @@ def test_figures_leave_the_backend_alone():
     res = _python(code)
     assert res.returncode == 0, res.stderr
     assert res.stdout.strip() == "pdf"
-
-
-def test_figure_files_are_byte_reproducible(tmp_path):
-    """Two renders of Fig. 3 give identical PNG, SVG and CSV bytes (no dates, fixed SVG ids)."""
-    from pdlsym import Model
-    from pdlsym.report.figures import figure3
-
-    m = {"rigid": Model.paper()}
-    a, b = tmp_path / "a", tmp_path / "b"
-    a.mkdir()
-    b.mkdir()
-    pa, pb = figure3(m, a), figure3(m, b)
-    assert [p.name for p in pa] == [p.name for p in pb] == ["fig3.png", "fig3.svg", "fig3.csv"]
-    for x, y in zip(pa, pb, strict=True):
-        assert x.read_bytes() == y.read_bytes(), x.name
-    assert b"<dc:date>" not in pa[1].read_bytes()

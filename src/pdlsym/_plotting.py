@@ -14,6 +14,49 @@ from typing import Any
 
 from ._extras import load
 
+#: Okabe & Ito, "Color Universal Design" (2008; Wong, Nature Methods 8:441, 2011): eight
+#: colours told apart under the common colour-vision deficiencies
+OKABE_ITO = {
+    "black": "#000000",
+    "orange": "#E69F00",
+    "sky blue": "#56B4E9",
+    "bluish green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "reddish purple": "#CC79A7",
+}
+#: the order series take: the strongest contrasts first, yellow (faint on white) last
+PALETTE = tuple(
+    OKABE_ITO[c]
+    for c in (
+        "blue", "vermillion", "bluish green", "orange", "reddish purple", "sky blue", "black",
+        "yellow",
+    )
+)  # fmt: skip
+#: markers paired with PALETTE, so that a series is told by its marker without colour as well
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+#: line styles for a second distinction (e.g. boundary conditions), also without colour
+LINESTYLES = ("-", "--", ":", "-.")
+
+
+def series_style(i: int, n_points: int = 0, linestyle: str = "-") -> dict[str, Any]:
+    """Keyword arguments of ``Axes.plot`` for series ``i``: colour, marker (about ten per
+    curve of ``n_points`` points) and ``linestyle``."""
+    return {
+        "color": PALETTE[i % len(PALETTE)],
+        "marker": MARKERS[i % len(MARKERS)],
+        "markevery": max(1, n_points // 10),
+        "markersize": 4,
+        "linestyle": linestyle,
+    }
+
+
+def target(fig: Any, **kw: Any) -> Any:
+    """``fig`` if given (a Figure or SubFigure to draw into), else a new Figure (``kw``)."""
+    return new_figure(**kw) if fig is None else fig
+
+
 #: metadata per format that leaves dates out (other formats: matplotlib's defaults)
 _METADATA: dict[str, dict[str, Any]] = {
     "svg": {"Date": None},

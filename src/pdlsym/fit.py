@@ -43,7 +43,7 @@ from scipy import optimize, stats
 from . import _validate as _v
 from . import quantities, timefactors
 from ._atomic import save_figure
-from ._plotting import new_figure
+from ._plotting import PALETTE, new_figure
 from .creep import creep_response
 from .kernels import Kernel, Prony, Rabotnov
 from .loads import Load, Step
@@ -366,13 +366,15 @@ class FitResult:
             a1, a2 = ax
             fig = a1.figure
         pos = self.t > 0
-        a1.semilogx(self.t[pos], self.y[pos], "o", ms=3, label="data")
-        a1.semilogx(self.t[pos], self.fitted[pos], "-", label=f"{self.family} fit")
+        a1.semilogx(self.t[pos], self.y[pos], "o", ms=3, color=PALETTE[0], label="data")
+        a1.semilogx(
+            self.t[pos], self.fitted[pos], "-", color=PALETTE[1], label=f"{self.family} fit"
+        )
         a1.set_ylabel(f"{self.kind} ({self.unit})")
         txt = ", ".join(f"{n} = {self.params[n]:.3g}" for n in self.names[:4])
         a1.set_title(txt, fontsize=9)
         a1.legend()
-        a2.semilogx(self.t[pos], self.residuals[pos], ".", ms=3)
+        a2.semilogx(self.t[pos], self.residuals[pos], ".", ms=3, color=PALETTE[0])
         a2.axhline(0.0, color="k", lw=0.5)
         a2.set_xlabel("t (s)")
         a2.set_ylabel(f"residual ({self.unit})")

@@ -37,7 +37,7 @@ from scipy import optimize
 
 from . import _validate as _v
 from ._atomic import save_figure, write_text
-from ._plotting import new_figure
+from ._plotting import PALETTE, new_figure
 from .inversion import invert
 from .kernels import Kernel, Prony
 
@@ -175,10 +175,10 @@ class PronySeries:
         if ax is None:
             ax = new_figure(figsize=(6.4, 3.6), pyplot=path is None).subplots()
         fig = ax.figure
-        ax.semilogx(self.t_check, self.error, "-")
+        ax.semilogx(self.t_check, self.error, "-", color=PALETTE[0])
         ax.axhline(0.0, color="k", lw=0.5)
         for s in (-1, 1):
-            ax.axhline(s * self.max_error, color="C3", lw=0.5, ls="--")
+            ax.axhline(s * self.max_error, color=PALETTE[1], lw=0.5, ls="--")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("R - R_Prony")
         ax.set_title(f"{self.terms}-term Prony series: max error {self.max_error:.2e}", fontsize=9)

@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .. import published
-from .._plotting import new_figure
+from .._plotting import series_style, target
 from ..forces import Force
 from ..kernels import Rabotnov
 from ..loads import Superposition
@@ -47,21 +48,23 @@ def _kernel_text(k) -> str:
     return repr(k)
 
 
-def figure_creep(model: Model, out: Path) -> tuple[list[Path], dict]:
+def figure_creep(model: Model, out: Path | None = None, *, fig=None) -> tuple[Any, dict]:
     """Creep and recovery in µm under 0.5/1/3 N held 5 h, and the mobility in µm/N over
     1 s .. 1000 h for the paper's kernel (unbounded) and relaxed kernels (bounded).
 
-    Returns the paths written and the numbers quoted in the report.
+    Draws into ``fig`` (default a new Figure); writes fig_creep.png/.svg/.csv and
+    fig_creep_mobility.csv into ``out`` if given.  Returns the figure and the numbers quoted
+    in the report.
     """
     t = np.concatenate([[0.0], np.linspace(1.0, 10 * HOUR, 600)])
     t = np.unique(np.concatenate([t, [HOLD]]))
-    fig = new_figure(figsize=(12, 4.5), layout="constrained")
+    fig = target(fig, figsize=(12, 4.5), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2)
     header, cols = ["t_h"], [t / HOUR]
     numbers: dict = {"u0_5h_um": {}, "u0_10h_um": {}}
-    for F, c in zip(FORCES, ("C0", "C1", "C3"), strict=True):
+    for i, F in enumerate(FORCES):
         u = model.root_displacement(t, creep_and_recovery(model, F)) * 1e6
-        ax1.plot(t / HOUR, u, color=c, label=f"{F:g} N")
+        ax1.plot(t / HOUR, u, label=f"{F:g} N", **series_style(i, t.size))
         header.append(f"u0_um_{F:g}N")
         cols.append(u)
         # at t = 5 h the force is still on (the removal is right-continuous: not yet felt)
@@ -86,14 +89,15 @@ def figure_creep(model: Model, out: Path) -> tuple[list[Path], dict]:
     kernels = (
         [k] + [Rabotnov(k.gamma, k.tau, r) for r in RELAXED] if isinstance(k, Rabotnov) else [k]
     )
-    for kk, c in zip(kernels, ("C0", "C2", "C4"), strict=False):
+    for i, kk in enumerate(kernels):
+        st = series_style(i, tl.size)
         mm = model.replace(kernel=kk)
         mob = mm.mobility(tl) * 1e6
         r = getattr(kk, "relaxed_ratio", None)
         lab = f"E∞/E0 = {r:g}" + (" (fluid: unbounded)" if r == 0 else "")
-        ax2.plot(tl / HOUR, mob, color=c, label=lab)
+        ax2.plot(tl / HOUR, mob, label=lab, **st)
         if r:
-            ax2.axhline(m0 / r, color=c, lw=0.8, ls="--")
+            ax2.axhline(m0 / r, color=st["color"], lw=0.8, ls="--")
         mob_head.append(f"mobility_um_per_N_relaxed_{r:g}")
         rows.append(mob)
     if isinstance(k, Rabotnov) and k.relaxed_ratio == 0.0:
@@ -112,19 +116,16 @@ def figure_creep(model: Model, out: Path) -> tuple[list[Path], dict]:
         f"Creep under a held force (force control): b = {model.b * 1e3:.3f} mm, ν = {model.nu}, "
         f"E0 = {model.E0 / 1e3:g} kPa, h = {model.h * 1e3:g} mm; F/h per unit root height"
     )
-    paths = save(fig, out, "fig_creep")
-    paths.append(
+    if out is not None:
+        save(fig, out, "fig_creep")
         write_csv(out, "fig_creep", header, zip(*[list(map(float, c)) for c in cols], strict=True))
-    )
-    paths.append(
         write_csv(
             out,
             "fig_creep_mobility",
             mob_head,
             zip(*[list(map(float, c)) for c in rows], strict=True),
         )
-    )
-    return paths, numbers
+    return fig, numbers
 
 
 def section(model: Model, numbers: dict) -> str:

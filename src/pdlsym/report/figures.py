@@ -1,4 +1,10 @@
-"""Figures 2-4 of the paper, recomputed: each as PNG + SVG with the data behind it as CSV."""
+"""Figures 2-4 of the paper, recomputed: each as PNG + SVG with the data behind it as CSV.
+
+Every figure function draws into ``fig`` (a Figure or SubFigure; default a new Figure that no
+backend owns), writes ``<stem>.png``, ``.svg`` and ``.csv`` into ``out`` if given, and returns
+the figure.  Colours are the colour-blind-safe Okabe-Ito palette, and each series also has its
+own marker; boundary conditions differ by line style (:mod:`pdlsym._plotting`).
+"""
 
 from __future__ import annotations
 
@@ -6,15 +12,15 @@ import csv
 from pathlib import Path
 
 import numpy as np
-from matplotlib import colormaps
 
 from .. import published
 from .._atomic import write_with
-from .._plotting import new_figure, savefig
+from .._plotting import LINESTYLES, savefig, series_style, target
 from ..model import Model
 from .claims import HOUR, step
 
-STYLE = {"rigid": "-", "as-printed": "--"}
+#: line style per boundary condition (the colour and marker tell the other parameter)
+STYLE = {"rigid": LINESTYLES[0], "as-printed": LINESTYLES[1]}
 
 
 def _atomic(path: Path, writer) -> None:
@@ -22,6 +28,8 @@ def _atomic(path: Path, writer) -> None:
 
 
 def save(fig, out: Path, stem: str) -> list[Path]:
+    """PNG and SVG of ``fig`` (a SubFigure: its whole figure) as ``out/stem.*``, atomically."""
+    fig = getattr(fig, "figure", fig)  # a SubFigure's root Figure (a Figure's is itself)
     paths = []
     for ext in ("png", "svg"):
         p = out / f"{stem}.{ext}"
@@ -44,14 +52,18 @@ def write_csv(out: Path, stem: str, header: list[str], rows) -> Path:
     return p
 
 
-def figure2(models: dict[str, Model], out: Path) -> list[Path]:
-    """sigma_rr over -pi/2 <= phi <= pi/2 and across the thickness at 0.25, 1, 2, 5 h (1 N)."""
+def figure2(models: dict[str, Model], out: Path | None = None, *, fig=None):
+    """sigma_rr over -pi/2 <= phi <= pi/2 and across the thickness at 0.25, 1, 2, 5 h (1 N).
+
+    The paper's Fig. 2: ``models["rigid"]`` in the maps, every model of :data:`STYLE` in the
+    line panels.  Returns the figure; writes fig2.png/.svg/.csv into ``out`` if given.
+    """
     m = models["rigid"]
     phi = np.linspace(-np.pi / 2, np.pi / 2, 91)
     r = np.linspace(m.b, m.b1, 31)
     t = np.array(published.FIG_TIMES)
     s = m.stress(r[:, None, None], phi[None, :, None], t[None, None, :], step(m)).rr / 1e3
-    fig = new_figure(figsize=(13, 7.5), layout="constrained")
+    fig = target(fig, figsize=(13, 7.5), layout="constrained")
     gs = fig.add_gridspec(2, 4, height_ratios=[1.1, 1])
     lim = float(np.max(np.abs(s)))
     axes = [fig.add_subplot(gs[0, k]) for k in range(4)]
@@ -75,7 +87,6 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
     fig.colorbar(pc, ax=axes, label="σ_rr (kPa)", shrink=0.9)
     ax1 = fig.add_subplot(gs[1, :2])
     ax2 = fig.add_subplot(gs[1, 2:])
-    colors = colormaps["viridis"](np.linspace(0, 0.85, len(t)))
     for name, mm in models.items():
         if name not in STYLE:
             continue
@@ -84,8 +95,10 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
         sr = mm.stress(rr[:, None], 0.0, t[None, :], step(mm)).rr / 1e3
         for k in range(len(t)):
             lab = f"{t[k] / HOUR:g} h, {name}"
-            ax1.plot(np.degrees(phi), sb[:, k], STYLE[name], color=colors[k], label=lab)
-            ax2.plot((rr - mm.b) * 1e6, sr[:, k], STYLE[name], color=colors[k], label=lab)
+            ax1.plot(np.degrees(phi), sb[:, k], label=lab, **series_style(k, phi.size, STYLE[name]))
+            ax2.plot(
+                (rr - mm.b) * 1e6, sr[:, k], label=lab, **series_style(k, rr.size, STYLE[name])
+            )
     ax1.set(
         xlabel="polar angle φ (deg)",
         ylabel="σ_rr(b, φ, t) (kPa)",
@@ -112,35 +125,42 @@ def figure2(models: dict[str, Model], out: Path) -> list[Path]:
     fig.suptitle(
         f"Fig. 2 — radial stress σ_rr for a {published.LOAD_1N:g} N load (u0/h = {published.U0_PER_H_1N:g}), ν = {m.nu}, b = {m.b * 1e3:.3f} mm"
     )
-    paths = save(fig, out, "fig2")
+    if out is None:
+        return fig
+    save(fig, out, "fig2")
     rows = [
         (float(t[k] / HOUR), float(r[i]), float(phi[j]), float(s[i, j, k] * 1e3))
         for k in range(len(t))
         for i in range(len(r))
         for j in range(len(phi))
     ]
-    paths.append(write_csv(out, "fig2", ["t_h", "r_m", "phi_rad", "sigma_rr_Pa"], rows))
-    return paths
+    write_csv(out, "fig2", ["t_h", "r_m", "phi_rad", "sigma_rr_Pa"], rows)
+    return fig
 
 
-def figure3(models: dict[str, Model], out: Path) -> list[Path]:
-    """sigma_rr(b, 0, t) against time for u0/h = 18.15e-6 (1 N) and 90.75e-6 (5 N)."""
+def figure3(models: dict[str, Model], out: Path | None = None, *, fig=None):
+    """sigma_rr(b, 0, t) against time for u0/h = 18.15e-6 (1 N) and 90.75e-6 (5 N).
+
+    The paper's Fig. 3, absolute and normalised.  Returns the figure; writes
+    fig3.png/.svg/.csv into ``out`` if given.
+    """
     t = np.concatenate([[0.0], np.geomspace(1.0, 10 * HOUR, 300)])
-    fig = new_figure(figsize=(12, 4.5), layout="constrained")
+    fig = target(fig, figsize=(12, 4.5), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2)
     header, cols = ["t_h"], [t / HOUR]
     for name, mm in models.items():
         if name not in STYLE:
             continue
-        for u0, lab, c in (
-            (published.U0_PER_H_1N, f"{published.LOAD_1N:g} N", "C0"),
-            (published.U0_PER_H_5N, f"{published.LOAD_5N:g} N", "C3"),
+        for i, (u0, lab) in enumerate(
+            (
+                (published.U0_PER_H_1N, f"{published.LOAD_1N:g} N"),
+                (published.U0_PER_H_5N, f"{published.LOAD_5N:g} N"),
+            )
         ):
             s = mm.stress(mm.b, 0.0, t, step(mm, u0)).rr
-            ax1.plot(
-                t / HOUR, s / 1e3, STYLE[name], color=c, label=f"u0/h = {u0:g} ({lab}), {name}"
-            )
-            ax2.plot(t[1:] / HOUR, s[1:] / s[0], STYLE[name], color=c, label=f"{lab}, {name}")
+            st = series_style(i, t.size, STYLE[name])
+            ax1.plot(t / HOUR, s / 1e3, label=f"u0/h = {u0:g} ({lab}), {name}", **st)
+            ax2.plot(t[1:] / HOUR, s[1:] / s[0], label=f"{lab}, {name}", **st)
             header.append(f"sigma_rr_Pa_{lab.replace(' ', '')}_{name}")
             cols.append(s)
     ax1.set(
@@ -164,24 +184,27 @@ def figure3(models: dict[str, Model], out: Path) -> list[Path]:
         f"Fig. 3 — stress relaxation for {published.LOAD_1N:g} N and {published.LOAD_5N:g} N "
         f"(Rabotnov kernel γ = {published.GAMMA:g}, τ = {published.TAU:g} s)"
     )
-    paths = save(fig, out, "fig3")
-    paths.append(
+    if out is not None:
+        save(fig, out, "fig3")
         write_csv(out, "fig3", header, zip(*[list(map(float, c)) for c in cols], strict=True))
-    )
-    return paths
+    return fig
 
 
-def figure4(models: dict[str, Model], out: Path) -> list[Path]:
-    """sigma_rr at t = 2 h for nu = 0.49, 0.45, 0.30."""
+def figure4(models: dict[str, Model], out: Path | None = None, *, fig=None):
+    """sigma_rr at t = 2 h for nu = 0.49, 0.45, 0.30 (the paper's Fig. 4).
+
+    Each nu has its own colour and marker, each boundary condition its line style.  Returns
+    the figure; writes fig4.png/.svg/.csv into ``out`` if given.
+    """
     t = published.FIG4_TIME
     phi = np.linspace(-np.pi / 2, np.pi / 2, 91)
-    fig = new_figure(figsize=(12, 4.5), layout="constrained")
+    fig = target(fig, figsize=(12, 4.5), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2)
     rows = []
     for name, base in models.items():
         if name not in STYLE:
             continue
-        for nu, c in zip(published.FIG4_NU, ("C0", "C1", "C2"), strict=True):
+        for i, nu in enumerate(published.FIG4_NU):
             mm = base.replace(nu=nu)
             r = np.linspace(mm.b, mm.b1, 31)
             sr = mm.stress(r, 0.0, t, step(mm)).rr
@@ -190,11 +213,15 @@ def figure4(models: dict[str, Model], out: Path) -> list[Path]:
             ax1.plot(
                 (r - mm.b) * 1e6,
                 sr / sr[0],
-                STYLE[name],
-                color=c,
                 label=f"ν = {nu}, {name}: {diff:.2f} %",
+                **series_style(i, r.size, STYLE[name]),
             )
-            ax2.plot(np.degrees(phi), sp_ / 1e3, STYLE[name], color=c, label=f"ν = {nu}, {name}")
+            ax2.plot(
+                np.degrees(phi),
+                sp_ / 1e3,
+                label=f"ν = {nu}, {name}",
+                **series_style(i, phi.size, STYLE[name]),
+            )
             rows += [(name, nu, float(ri), 0.0, float(si)) for ri, si in zip(r, sr, strict=True)]
             rows += [
                 (name, nu, float(mm.b), float(pj), float(sj))
@@ -210,6 +237,7 @@ def figure4(models: dict[str, Model], out: Path) -> list[Path]:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle("Fig. 4 — effect of Poisson's ratio on σ_rr at t = 2 h (1 N displacement)")
-    paths = save(fig, out, "fig4")
-    paths.append(write_csv(out, "fig4", ["boundary", "nu", "r_m", "phi_rad", "sigma_rr_Pa"], rows))
-    return paths
+    if out is not None:
+        save(fig, out, "fig4")
+        write_csv(out, "fig4", ["boundary", "nu", "r_m", "phi_rad", "sigma_rr_Pa"], rows)
+    return fig

@@ -146,13 +146,17 @@ def section(models: dict[str, Model]) -> str:
     return "\n".join(lines)
 
 
-def figure(model: Model, out: Path) -> list[Path]:
+def figure(model: Model, out: Path | None = None, *, fig=None):
     """sigma_rr on the root surface, unrolled (z x phi) at the paper's times and as a 3-D
     surface, for a 1 N crown force at the crest: the motion 1 N gives at t = 0+ held (the
-    paper's protocol: stress relaxes) and, right, the creep of the motion under 1 N held."""
+    paper's protocol: stress relaxes) and, right, the creep of the motion under 1 N held.
+
+    Draws into ``fig`` (default a new Figure); writes tooth.png/.svg/.csv into ``out`` if
+    given.  Returns the figure.
+    """
     from matplotlib import colormaps
 
-    from .._plotting import new_figure
+    from .._plotting import series_style, target
     from .figures import save, write_csv
 
     tooth = Tooth(model, Root.paraboloid())
@@ -164,7 +168,7 @@ def figure(model: Model, out: Path) -> list[Path]:
     t = np.array(published.FIG_TIMES)
     s = tooth.surface_stress(z, phi, t, u, th) / 1e3  # kPa, (z, phi, t)
     lim = float(np.max(np.abs(s)))
-    fig = new_figure(figsize=(14, 8.5), layout="constrained")
+    fig = target(fig, figsize=(14, 8.5), layout="constrained")
     gs = fig.add_gridspec(2, 4)
     for k in range(t.size):
         ax = fig.add_subplot(gs[0, k])
@@ -194,8 +198,10 @@ def figure(model: Model, out: Path) -> list[Path]:
     ax4 = fig.add_subplot(gs[1, 2:])
     tc = np.concatenate([[0.0], np.geomspace(1.0, 10 * HOUR, 200)])
     mo = tooth.motion(tc, CrownForce(published.LOAD_1N, at=FORCE_DEPTH))
-    ax4.plot(tc / HOUR, mo.u * 1e6, label="crest")
-    ax4.plot(tc / HOUR, mo.displacement(root.length) * 1e6, label="apex")
+    ax4.plot(tc / HOUR, mo.u * 1e6, label="crest", **series_style(0, tc.size))
+    ax4.plot(
+        tc / HOUR, mo.displacement(root.length) * 1e6, label="apex", **series_style(1, tc.size)
+    )
     for ti in t:
         ax4.axvline(ti / HOUR, color="grey", lw=0.6, ls=":")
     ax4.set(
@@ -209,12 +215,14 @@ def figure(model: Model, out: Path) -> list[Path]:
         f"Whole tooth — σ_rr on the paraboloid root, {published.LOAD_1N:g} N at the crest "
         f"(motion held from t = 0+), boundary {model.boundary}; dotted: centre of resistance"
     )
-    paths = save(fig, out, "tooth")
+    if out is None:
+        return fig
+    save(fig, out, "tooth")
     rows = [
         (float(t[k] / HOUR), float(z[i]), float(phi[j]), float(s[i, j, k] * 1e3))
         for k in range(t.size)
         for i in range(z.size)
         for j in range(phi.size)
     ]
-    paths.append(write_csv(out, "tooth", ["t_h", "z_m", "phi_rad", "sigma_rr_Pa"], rows))
-    return paths
+    write_csv(out, "tooth", ["t_h", "z_m", "phi_rad", "sigma_rr_Pa"], rows)
+    return fig
