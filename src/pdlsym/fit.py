@@ -219,6 +219,8 @@ def forward(
         sol = model.solution if model is not None else bind("paper")
         return creep_response(sol, list(kernels), Step(1.0), T) / E
     if kind == "force-relaxation":
+        if load is None:
+            raise ValueError("load=None is invalid for kind='force-relaxation': need the load")
         sol = model.solution
         G = timefactors.time_factors(
             sol, list(kernels), load, T, t0=model.t0, h=model.h, orders=model.orders
@@ -586,6 +588,8 @@ def fit_kernel(
         nfev += res.nfev
         if best is None or res.cost < best.cost:
             best = res
+    if best is None:  # pragma: no cover - _starts gives at least one start
+        raise RuntimeError("fit_kernel: no starting point")
     theta = best.x
     return _result(
         space,
@@ -671,7 +675,7 @@ def _starts(
             "relaxed_ratio": [0.02, 0.3, 0.6],
         }
         free = [nm for nm in space.free if nm != "E0"]
-        rows = [[]]
+        rows: list[list[float]] = [[]]
         for nm in free:
             rows = [r + [v] for r in rows for v in grids[nm]]
         cands = [dict(zip(free, r, strict=True)) for r in rows]

@@ -33,7 +33,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,6 +41,9 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as _v
 from .kernels import Kernel
 from .loads import Load
+
+if TYPE_CHECKING:  # forces imports loads, as this module does: no import cycle at run time
+    from .forces import Force
 
 __all__ = [
     "Contour",
@@ -517,7 +520,7 @@ CLUSTER_ORDER = 8
 
 
 def clustered_pieces(
-    load: Load,
+    load: Load | Force,
     flat: NDArray[np.float64],
     *,
     unit: float = 1.0,
@@ -693,8 +696,8 @@ def response(
             rel = next(outs) if need_r else np.zeros(s.size)
             integ = next(outs) if need_i else np.zeros(s.size)
         g += np.bincount(idx, weights=jumps * rel + slopes * integ, minlength=flat.size)
-    g = g.reshape(x.shape)
-    return g[()] if g.ndim == 0 else g
+    out = g.reshape(x.shape)
+    return out[()] if out.ndim == 0 else out
 
 
 def invert_mpmath(F_mp: Callable[[Any], Any], t: ArrayLike, dps: int = 30) -> Any:

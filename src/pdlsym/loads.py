@@ -115,9 +115,9 @@ class Load(ABC):
             size[k] = size[k - 1] + abs(rise) + abs(jk[k])
         # a load that returns to zero is exactly zero there (not 1e-16 of its past values)
         start[np.abs(start) <= 8 * np.finfo(np.float64).eps * size] = 0.0
-        k = np.searchsorted(tk, x, side="right") - 1
-        kc = np.maximum(k, 0)
-        out = np.where(k >= 0, start[kc] + slope[kc] * (x - tk[kc]), 0.0)
+        seg = np.searchsorted(tk, x, side="right") - 1  # the piece each x lies in
+        kc = np.maximum(seg, 0)
+        out = np.where(seg >= 0, start[kc] + slope[kc] * (x - tk[kc]), 0.0)
         return _scalar(out)
 
     def transform(self, p: ArrayLike) -> Any:

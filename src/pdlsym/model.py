@@ -343,7 +343,7 @@ class Model:
             )
         return T
 
-    def _finite(self, what: str, value: np.ndarray, load: Load) -> np.ndarray:
+    def _finite(self, what: str, value: np.ndarray, load: Load | Force) -> np.ndarray:
         return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load | Force) -> None:

@@ -274,7 +274,8 @@ def _minimax(A: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np
     res = optimize.linprog(c, A_ub=A_ub, b_ub=b_ub, bounds=[(0, None)] * (n + 1), method="highs")
     if not res.success:  # pragma: no cover - the LP is always feasible (g = 0)
         raise RuntimeError(f"minimax Prony moduli: {res.message}")
-    return np.maximum(res.x[:n], 0.0), float(res.x[-1])
+    x = np.asarray(res.x)
+    return np.maximum(x[:n], 0.0), float(x[-1])
 
 
 # --------------------------------------------------------------------------- readers
@@ -292,6 +293,8 @@ def read_febio(text: str) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
         gi, ti = mat.findtext(f"g{i}"), mat.findtext(f"t{i}")
         if gi is None:
             break
+        if ti is None:
+            raise ValueError(f"<g{i}> has no <t{i}>: every FEBio term needs its time")
         g.append(float(gi))
         tau.append(float(ti))
     return g0, tuple(g), tuple(tau)

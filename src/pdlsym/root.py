@@ -106,6 +106,13 @@ class Root:
                 "need apex_cutoff > 0 for a root that closes at the apex"
             )
 
+    @property
+    def cutoff(self) -> float:
+        """``apex_cutoff`` as resolved at construction (m; the default when None was given)."""
+        if self.apex_cutoff is None:  # pragma: no cover - __post_init__ resolves it
+            return float(self.default_cutoff())
+        return self.apex_cutoff
+
     # ------------------------------------------------------------------ construction
     @classmethod
     def paraboloid(

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import sys
 import warnings
+from typing import Any
 
 from .. import published
 from ..fit import INTERVALS, KERNELS, KINDS, LOSSES, fit_kernel
@@ -97,12 +98,14 @@ def run(args) -> int:
         time_unit=args.time_unit,
         value_unit=args.unit,
     )
-    opts = {}
+    # keyword arguments of fit_kernel: the model and load, then the fixed parameters
+    opts: dict[str, Any] = {}
     if args.kind == "force-relaxation":
         model = _model(args)
         if args.load is None:
             raise ValueError(f"--load is required for --kind force-relaxation: {HELP_LOAD}")
         opts = {"model": model, "load": parse_load(args.load, model.h)}
+    opts.update(_fixed(args.fix))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # listed in the output instead
         res = fit_kernel(
@@ -117,7 +120,6 @@ def run(args) -> int:
             level=args.level,
             starts=args.starts,
             **opts,
-            **_fixed(args.fix),
         )
     if args.plot:
         res.plot(args.plot)

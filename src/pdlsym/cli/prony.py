@@ -29,7 +29,10 @@ def run(args) -> int:
     parts = args.range.split(":")
     if len(parts) != 2:
         raise ValueError(f"range={args.range!r} is invalid: need t_min:t_max, e.g. 1s:5h")
-    t_range = tuple(parse_quantity(s, "time", name="range") for s in parts)
+    t_range = (
+        parse_quantity(parts[0], "time", name="range"),
+        parse_quantity(parts[1], "time", name="range"),
+    )
     k = Rabotnov(
         gamma=args.gamma,
         tau=parse_quantity(args.tau, "time", name="tau"),

@@ -14,6 +14,7 @@ import io
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -112,7 +113,7 @@ def summary(tooth: Tooth, at: float) -> dict[str, float]:
     zc = tooth.centre_of_resistance()
     return {
         "root_length_m": tooth.root.length,
-        "apex_cutoff_m": float(tooth.root.apex_cutoff),
+        "apex_cutoff_m": tooth.root.cutoff,
         "cr_depth_m": zc,
         "cr_fraction_of_root": zc / tooth.root.length,
         "force_depth_m": at,
@@ -169,7 +170,7 @@ def run(args) -> int:
     return 0
 
 
-def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, float]]) -> str:
+def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> str:
     r = tooth.root
     out = [
         f"root: {r.shape}, length {r.length * 1e3:g} mm, ligament {r.thickness * 1e3:g} mm "

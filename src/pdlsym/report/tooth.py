@@ -53,7 +53,7 @@ def numbers(model: Model, mode: str, root: Root | None = None) -> ToothNumbers:
     F = float(tooth.force(0.0, Step(u0)))
     u1 = published.U0_PER_H_1N * published.LOAD_1N / F
     u5 = published.U0_PER_H_1N * published.LOAD_5N / F
-    cuts = sorted({float(root.apex_cutoff), *CUTOFFS})
+    cuts = sorted({root.cutoff, *CUTOFFS})
     horiz = Tooth(model, root.replace(thickness_along="horizontal"))
     return ToothNumbers(
         mode=mode,
@@ -87,7 +87,7 @@ def section(models: dict[str, Model]) -> str:
         f"ligament {root.thickness * 1e3:g} mm thick along the normal, i.e. b1 − b = "
         "δ √(1 + b′²) in each horizontal slice. Each slice is the 2-D plane-strain model with its "
         "own b, b1; the root moves rigidly (translation plus tipping about a horizontal axis); "
-        f"the last {root.apex_cutoff * 1e3:.3f} mm at the apex, where the surface is steeper than "
+        f"the last {root.cutoff * 1e3:.3f} mm at the apex, where the surface is steeper than "
         "45°, are excluded. Quadrature: Gauss–Legendre on panels graded toward the apex, "
         f"{rows[0].nodes} nodes in all; the error column compares with twice as many. Force = "
         "the force applied to hold a bodily translation u0 = (u0/h)·h at t = 0+.",

@@ -162,12 +162,16 @@ def sweep(
     values = np.empty((study.n_points, study.t.size) if timed else (study.n_points,))
     for i in range(study.n_chunks):
         start, stop = study.bounds(i)
-        v = results.pop(i) if i in results else read_part(part_path(parts_dir, study, i), study, i)
+        v: np.ndarray | None
+        if i in results:
+            v = results.pop(i)
+        else:  # written to the parts directory (this run or an earlier one)
+            v = None if parts_dir is None else read_part(part_path(parts_dir, study, i), study, i)
         if v is None:
             raise RuntimeError(f"part {i} of the study is missing from {parts_dir}")
         values[start:stop] = v
     ds = dataset(study, values, history)
-    if store is not None:
+    if store is not None and parts_dir is not None:  # (parts_dir is set with store)
         netcdf.write(ds, store)  # CF attributes, compressed, no _FillValue on coordinates
         if not keep_parts:
             for i in range(study.n_chunks):

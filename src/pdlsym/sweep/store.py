@@ -94,7 +94,7 @@ def dataset(study: Study, values: np.ndarray, history: str | None = None):
             kind = "log-uniform" if scale == "log" else "uniform"
             coords[name] = (
                 "sample",
-                study.values[:, j],
+                study.sample_values[:, j],
                 {**pattrs(name), "sampling": f"{kind} in [{lo!r}, {hi!r}]"},
             )
     for name, v in study.fixed:

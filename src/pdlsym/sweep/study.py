@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import math
+import secrets
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,7 +19,7 @@ import numpy as np
 
 from .. import inversion, published, quantities
 from ..forces import Force
-from ..kernels import Rabotnov
+from ..kernels import Kernel, Rabotnov
 from ..loads import Load, Step
 from ..model import Model
 
@@ -70,7 +71,14 @@ class Study:
     def shape(self) -> tuple[int, ...]:
         if self.mode == "grid":
             return tuple(a.size for a in self.axes)
-        return (self.values.shape[0],)
+        return (self.sample_values.shape[0],)
+
+    @property
+    def sample_values(self) -> np.ndarray:
+        """The samples, shape (N, len(names)) (mode "samples" only)."""
+        if self.values is None:
+            raise ValueError(f"a study of mode {self.mode!r} has no sample values")
+        return self.values
 
     @property
     def n_points(self) -> int:
@@ -85,7 +93,7 @@ class Study:
         return QUANTITIES[self.quantity][2]
 
     @property
-    def load_ref(self) -> Load:
+    def load_ref(self) -> Load | Force:
         return Step(1.0) if self.load is None else self.load
 
     def bounds(self, i: int) -> tuple[int, int]:
@@ -98,7 +106,7 @@ class Study:
             idx = np.unravel_index(np.arange(start, stop), self.shape) if self.names else ()
             P = {name: ax[k] for name, ax, k in zip(self.names, self.axes, idx, strict=True)}
         else:
-            P = {name: self.values[start:stop, j] for j, name in enumerate(self.names)}
+            P = {name: self.sample_values[start:stop, j] for j, name in enumerate(self.names)}
         for name, v in self.fixed:
             P[name] = np.full(n, v)
         return P, n
@@ -113,6 +121,10 @@ def model_for(base: Model, values: Mapping[str, float]) -> Model:
         kw["b1"] = values.get("b", base.b) + values["thickness"]
     if any(k in values for k in _KERNEL_PARAMS):
         k = base.kernel
+        if not isinstance(k, Rabotnov):
+            raise ValueError(
+                f"parameters {', '.join(_KERNEL_PARAMS)} need a Rabotnov base kernel, not {k!r}"
+            )
         kw["kernel"] = Rabotnov(
             gamma=values.get("gamma", k.gamma),
             tau=values.get("tau", k.tau),
@@ -227,7 +239,7 @@ def build_study(quantity, params, t, load, base, samples, seed, chunk_size, thre
         mode = "samples"
         samples = _positive_int("samples", samples)
         if seed is None:
-            seed = int(np.random.SeedSequence().entropy)
+            seed = secrets.randbits(128)  # what numpy.random.SeedSequence() draws
         else:
             seed = _positive_int("seed", seed, 0)
 
@@ -380,7 +392,7 @@ def evaluate_chunk(study: Study, P: Mapping[str, np.ndarray], n: int) -> np.ndar
             ]
         )
         uniq, inv = np.unique(kp, axis=0, return_inverse=True)
-        kernels = tuple(Rabotnov(*row) for row in uniq)
+        kernels: tuple[Kernel, ...] = tuple(Rabotnov(*row) for row in uniq)
         index = inv.ravel()
     else:
         kernels, index = (kernel,), np.zeros(n, dtype=np.intp)
