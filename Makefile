@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
-.PHONY: run test test-fast generate check-generated fingerprints browser docs-check lint typecheck format bench check-wheel check-floors clean
+.PHONY: run test test-fast generate check-generated fingerprints browser docs docs-check lint typecheck format bench check-wheel check-floors clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -37,6 +37,15 @@ browser:
 	  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; } >/dev/null 2>&1; \
 	  then echo "browser: installed $$(chromium --version 2>/dev/null)"; \
 	else echo "browser: no Chromium could be installed; the derivation.html render check will be skipped"; fi
+
+DOCS_STAMP := $(VENV)/.docs-stamp
+$(DOCS_STAMP): $(STAMP)
+	$(BIN)/python -m pip install -q -e '.[all,docs]'
+	touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)  ## the documentation site (Sphinx, numpydoc API pages) into build/docs/index.html
+	$(BIN)/sphinx-build -q -b html docs build/docs
+	@echo "docs: build/docs/index.html"
 
 docs-check: $(STAMP) browser  ## build derivation.md/.html and check the HTML in headless Chromium
 	$(BIN)/python -m pytest -q tests/test_derivation_document.py
