@@ -209,6 +209,26 @@ def forward(
     ``scales`` are E0 (Pa) per kernel (1 for dimensionless relaxation/creep curves).  For
     ``"force-relaxation"``: -F_x(t) of ``model`` (a :class:`pdlsym.Model`) under ``load``, in
     N/m if ``per_height`` else in N (x h).
+
+    Parameters
+    ----------
+    kind : str
+        As in :func:`fit_kernel`.
+    kernels : sequence of Kernel
+        The kernels, one curve each.
+    scales : array_like of float
+        E0 per kernel (Pa), or 1.
+    t : array_like of float
+        Times, s.
+    model, load, per_height
+        force-relaxation: the ligament, the root displacement and the unit (N/m or N).
+    tooth, force, compliance
+        tooth-creep: the tooth, the crown force and ``(a_F, a_C)`` of
+        :func:`tooth_compliance` (m per N of the force history and per N m of its couple).
+
+    Returns
+    -------
+    ndarray, shape (len(kernels), len(t))
     """
     T = np.asarray(t, dtype=float)
     E = np.asarray(scales, dtype=float).reshape(-1, 1)
@@ -271,6 +291,28 @@ class FitResult:
 
     Attributes
     ----------
+    kind, family, unit : str
+        What was fitted (:func:`fit_kernel`'s ``kind``), the kernel family and the SI unit of y.
+    names : tuple of str
+        The fitted parameters, in the order of ``covariance``.
+    level : float
+        Coverage of ``intervals``.
+    interval : str
+        Their method.
+    covariance : ndarray (P, P)
+        Covariance of the fitted parameters.
+    t, y, fitted : ndarray
+        Times (s), data and the fitted curve (units of y).
+    rms : float
+        Root-mean-square residual.
+    dof : int
+        Degrees of freedom (points - fitted parameters).
+    nfev, starts : int
+        Function evaluations and optimiser starts.
+    loss : str
+        The loss of :func:`scipy.optimize.least_squares`.
+    kernel : Kernel or None
+        The fitted kernel.
     params, stderr : dict
         Estimate and standard error of every fitted parameter (``gamma``, ``tau`` [s],
         ``relaxed_ratio``, ``E0`` [Pa]; Prony ``g1..gN``, ``tau1..tauN`` [s], sorted by time).
@@ -359,7 +401,16 @@ class FitResult:
     def plot(self, path: str | None = None, ax=None):
         """Data, fit and residuals against log time; saved to ``path`` (atomically) if given.
 
-        Returns the matplotlib figure.
+        Parameters
+        ----------
+        path : str, optional
+            File to save (format from the suffix); without it a pyplot figure is made.
+        ax : pair of matplotlib Axes, optional
+            The data and residual axes to draw into.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
         """
         if ax is None:
             fig = new_figure(figsize=(6.4, 5.2), pyplot=path is None)
@@ -473,10 +524,15 @@ def fit_kernel(
         relaxation: "1" (R(t), default), "Pa", "kPa", "MPa"; creep: "1" (E0 J(t), default),
         "1/Pa", "1/kPa", "1/MPa"; force-relaxation: "N" (default, per unit height x h) or
         "N/m".  Results are in SI units.
+    terms : int
+        Prony terms N, 1 <= terms <= 12.
     model, load
         force-relaxation only: the ligament (:class:`pdlsym.Model`, default
         ``Model.paper()``; its kernel and E0 are replaced by the fitted ones) and the
         prescribed root displacement u0(t) (a :class:`pdlsym.Load`, required).
+    tooth, force, depth
+        tooth-creep only: the :class:`pdlsym.Tooth`, the :class:`pdlsym.CrownForce` and the
+        depth (m below the crest) where the displacement was measured.
     sigma : array_like or float, optional
         Standard deviation of each point (weights 1/sigma); the covariance is scaled by the
         residual variance anyway (like ``curve_fit(absolute_sigma=False)``).
@@ -488,7 +544,11 @@ def fit_kernel(
     starts : int
         Number of best points of the log start grid from which the optimiser runs.
     interval : {"wald", "profile", "bootstrap"}
-        Interval method; ``level`` its coverage, ``n_boot``/``seed`` for the bootstrap.
+        Interval method.
+    level : float
+        Coverage of the intervals, 0 < level < 1 (default 0.95).
+    n_boot, seed : int
+        Bootstrap resamples and their seed (``interval="bootstrap"``).
     warn : bool
         Issue :class:`IdentifiabilityWarning` (they are listed in ``.warnings`` anyway).
     **fixed
@@ -497,6 +557,20 @@ def fit_kernel(
     Returns
     -------
     FitResult
+
+    Raises
+    ------
+    ValueError
+        An invalid option or curve (named, with its value and the valid choices or range).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pdlsym import Rabotnov, fit_kernel
+    >>> t = np.geomspace(1.0, 5 * 3600.0, 40)
+    >>> res = fit_kernel(t, Rabotnov(0.3, 550.0).relaxation(t), relaxed_ratio=0.0)
+    >>> round(res.params["gamma"], 3), round(res.params["tau"])
+    (0.3, 550)
     """
     if kind not in KINDS:
         raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(KINDS)}")

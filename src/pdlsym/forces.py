@@ -70,11 +70,33 @@ class Force:
         return self.load.pieces()
 
     def value(self, t: ArrayLike) -> Any:
-        """F(t) in N/m (right-continuous; 0 for t < 0)."""
+        """F(t) in N/m (right-continuous; 0 for t < 0).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s.
+
+        Returns
+        -------
+        float or ndarray
+            The force per unit root height in N/m, the shape of ``t``.
+        """
         return self.load.value(t)
 
     def transform(self, p: ArrayLike) -> Any:
-        """Laplace transform F*(p) in N s/m."""
+        """Laplace transform F*(p) in N s/m.
+
+        Parameters
+        ----------
+        p : array_like of complex
+            Laplace variable in 1/s.
+
+        Returns
+        -------
+        complex or ndarray of complex
+            F*(p), the shape of ``p``.
+        """
         return self.load.transform(p)
 
     @property
@@ -89,6 +111,18 @@ class Force:
     # -- linear structure (forces only) -----------------------------------------------
 
     def scaled(self, c: float) -> Force:
+        """``c * self``: the wrapped load scaled by ``c``.
+
+        Parameters
+        ----------
+        c : float
+            Finite factor.
+
+        Returns
+        -------
+        Force
+            The force times ``c``.
+        """
         return Force(self.load.scaled(c))
 
     def __add__(self, other: Any) -> Force:
@@ -128,7 +162,25 @@ class Force:
 
 
 def check_displacement(name: str, load: Any) -> Load:
-    """``load`` if it is a displacement load; a ValueError naming ``name`` for a Force."""
+    """``load`` if it is a displacement load; a ValueError naming ``name`` for a Force.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    load : Load or Force
+        The load to check.
+
+    Returns
+    -------
+    Load
+        ``load``.
+
+    Raises
+    ------
+    ValueError
+        ``load`` is a :class:`Force` (a displacement is needed here).
+    """
     if isinstance(load, Force):
         raise ValueError(
             f"{name}={load!r} is a Force (N/m) but a root displacement (m) is needed here: "

@@ -233,7 +233,17 @@ class Contour:
 
     def apply_per_time(self, Fz: ArrayLike) -> NDArray[np.float64]:
         """Inverse at each time from its own transform: ``Fz[i]`` at :meth:`nodes_per_time`
-        ``[i]`` (shape (T, N)), e.g. a different kernel for every time.  Returns shape (T,)."""
+        ``[i]`` (shape (T, N)), e.g. a different kernel for every time.  Returns shape (T,).
+
+        Parameters
+        ----------
+        Fz : array_like of complex, shape (T, N)
+            Row ``i``: the transform at the nodes of time ``i``.
+
+        Returns
+        -------
+        ndarray of float, shape (T,)
+        """
         F = np.asarray(Fz, dtype=np.complex128)
         if F.shape != (self._ts.size, self.N):
             raise ValueError(f"Fz has shape {F.shape}: need ({self._ts.size}, {self.N})")
@@ -484,6 +494,18 @@ def shifted_pieces(load: Load, flat: NDArray[np.float64]):
     start, ``idx`` (index into ``flat``), the shifted time ``s > 0`` and the piece's jump and
     slope -- so one inversion at all shifted times serves every piece, and no delay factor
     e^{-pT} ever reaches a contour.
+
+    Parameters
+    ----------
+    load : Load or Force
+        The load.
+    flat : ndarray of float
+        Flat evaluation times, s.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``(jump0, idx, s, jumps, slopes)`` as above.
     """
     jump0 = np.zeros(flat.size)
     idx_parts, s_parts, j_parts, sl_parts = [], [], [], []
@@ -553,6 +575,10 @@ def clustered_pieces(
         Shifted times 0 < t - t_i <= at_kink (s) count as t = t_i: a jump contributes its
         initial value (``jump0``), a slope nothing -- the limit s -> 0+, whose error is of
         the order of at_kink (the contour cannot resolve such s: its nodes scale like 1/s).
+    span : float
+        Kinks within ``span * (t - t_c)`` of the group's latest kink t_c are merged.
+    order : int
+        Highest moment M_k of the Taylor expansion (truncation ~span^order relative).
 
     Returns
     -------

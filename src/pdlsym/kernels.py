@@ -119,6 +119,21 @@ class Kernel(ABC):
         The default integrates :meth:`relaxation` with adaptive quadrature
         (``scipy.integrate.quad``, slow: reference use only); kernels with a closed form
         override it.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Returns
+        -------
+        float or ndarray
+            The integral in s, the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            ``t`` negative or not finite.
         """
         from scipy.integrate import quad
 
@@ -195,7 +210,18 @@ class Rabotnov(Kernel):
         return np.power(self.tau * p, self.gamma)
 
     def K_star(self, p: ArrayLike) -> Any:
-        """:math:`K^*(p) = (1 - E_\\infty/E_0)/(1 + (\\tau p)^\\gamma)`, vectorised."""
+        """:math:`K^*(p) = (1 - E_\\infty/E_0)/(1 + (\\tau p)^\\gamma)`, vectorised.
+
+        Parameters
+        ----------
+        p : array_like of complex
+            Laplace variable in 1/s (any shape, finite).
+
+        Returns
+        -------
+        complex or ndarray of complex
+            K*(p), the shape of ``p``.
+        """
         z = _as_complex(p)
         return _scalar((1.0 - self.relaxed_ratio) / (1.0 + self._x(z)))
 
@@ -206,6 +232,21 @@ class Rabotnov(Kernel):
         """:math:`R(t) = E_\\infty/E_0 + (1 - E_\\infty/E_0)\\,E_\\gamma(-(t/\\tau)^\\gamma)`.
 
         :math:`E_\\gamma` is evaluated with ``pymittagleffler`` (Garrappa's algorithm).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Returns
+        -------
+        float or ndarray
+            R(t) (dimensionless, R(0) = 1), the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            ``t`` negative or not finite.
         """
         x = _as_times(t)
         e = np.asarray(mittag_leffler(-((x / self.tau) ** self.gamma), self.gamma, 1.0)).real
@@ -214,7 +255,23 @@ class Rabotnov(Kernel):
 
     def relaxation_integral(self, t: ArrayLike) -> Any:
         """:math:`\\int_0^t R = (E_\\infty/E_0)\\,t + (1 - E_\\infty/E_0)\\,t\\,
-        E_{\\gamma,2}(-(t/\\tau)^\\gamma)`."""
+        E_{\\gamma,2}(-(t/\\tau)^\\gamma)`.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Returns
+        -------
+        float or ndarray
+            The integral in s, the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            ``t`` negative or not finite.
+        """
         x = _as_times(t)
         e2 = np.asarray(mittag_leffler(-((x / self.tau) ** self.gamma), self.gamma, 2.0)).real
         r = self.relaxed_ratio
@@ -243,6 +300,19 @@ def rabotnov_one_minus_K_star(
     ``1 - (1 - r)/(1 + x)`` at small ``|x|`` and is accurate to a few ulps for large ``|x|``;
     where ``|x|`` overflows the limit 1 is used.  No validation: :class:`Rabotnov` validates
     its parameters.
+
+    Parameters
+    ----------
+    gamma, tau, relaxed_ratio : array_like of float
+        Rabotnov parameters (exponent, relaxation time in s, E_inf/E0), broadcasting together
+        with ``p``.
+    p : array_like of complex
+        Laplace variable in 1/s.
+
+    Returns
+    -------
+    ndarray of complex
+        1 - K*(p), the broadcast shape.
     """
     z = np.asarray(p, dtype=np.complex128)
     g, ta, r = (np.asarray(a, dtype=np.float64) for a in (gamma, tau, relaxed_ratio))
@@ -264,6 +334,29 @@ def one_minus_K_star(kernels: Kernel | Sequence[Kernel], p: ArrayLike) -> NDArra
     The batched form used by the evaluation core (one call for every unique kernel of a
     parameter study).  Rabotnov kernels are evaluated together with
     :func:`rabotnov_one_minus_K_star`; other kernels one by one.  ``p`` in 1/s.
+
+    Parameters
+    ----------
+    kernels : Kernel or sequence of Kernel
+        The kernels (a single kernel counts as one).
+    p : array_like of complex
+        Laplace variable in 1/s, any shape.
+
+    Returns
+    -------
+    ndarray of complex, shape (len(kernels), *p.shape)
+        Row ``j``: 1 - K*(p) of ``kernels[j]``.
+
+    Raises
+    ------
+    ValueError
+        An element of ``kernels`` is not a :class:`Kernel`.
+
+    Examples
+    --------
+    >>> from pdlsym.kernels import Elastic, Rabotnov, one_minus_K_star
+    >>> one_minus_K_star([Rabotnov(0.3, 550.0), Elastic()], [1e-3, 1.0]).shape
+    (2, 2)
     """
     ks = (kernels,) if isinstance(kernels, Kernel) else tuple(kernels)
     for i, k in enumerate(ks):
@@ -289,6 +382,20 @@ def one_minus_K_star_rows(
 
     For root finding over many kernels, where every kernel has its own nodes.  Rabotnov
     kernels are gathered into parameter columns (one vectorised call); others by kernel.
+
+    Parameters
+    ----------
+    kernels : sequence of Kernel
+        The kernels.
+    owner : array_like of int, shape (n,)
+        Row ``i`` belongs to ``kernels[owner[i]]``.
+    p : array_like of complex, shape (n, ...)
+        Laplace variable in 1/s, one row per owner entry.
+
+    Returns
+    -------
+    ndarray of complex
+        1 - K*(p), the shape of ``p``.
     """
     ks = tuple(kernels)
     idx = np.asarray(owner, dtype=np.intp)
@@ -356,7 +463,18 @@ class Prony(Kernel):
     _vector = staticmethod(_v.vector)
 
     def K_star(self, p: ArrayLike) -> Any:
-        """:math:`K^*(p) = \\sum_i g_i/(1 + \\tau_i p)`, vectorised."""
+        """:math:`K^*(p) = \\sum_i g_i/(1 + \\tau_i p)`, vectorised.
+
+        Parameters
+        ----------
+        p : array_like of complex
+            Laplace variable in 1/s (any shape, finite).
+
+        Returns
+        -------
+        complex or ndarray of complex
+            K*(p), the shape of ``p``.
+        """
         z = _as_complex(p)
         out = np.zeros(z.shape, dtype=np.complex128)
         for gi, ti in zip(self.moduli, self.times, strict=True):
@@ -372,7 +490,23 @@ class Prony(Kernel):
         return out
 
     def relaxation(self, t: ArrayLike) -> Any:
-        """:math:`R(t) = 1 - \\sum_i g_i (1 - e^{-t/\\tau_i})`."""
+        """:math:`R(t) = 1 - \\sum_i g_i (1 - e^{-t/\\tau_i})`.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Returns
+        -------
+        float or ndarray
+            R(t) (dimensionless, R(0) = 1), the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            ``t`` negative or not finite.
+        """
         x = _as_times(t)
         out = np.full(x.shape, self.relaxed)
         for gi, ti in zip(self.moduli, self.times, strict=True):
@@ -380,7 +514,23 @@ class Prony(Kernel):
         return _scalar(out)
 
     def relaxation_integral(self, t: ArrayLike) -> Any:
-        """:math:`\\int_0^t R = (1 - \\sum g_i)\\,t + \\sum_i g_i\\tau_i(1 - e^{-t/\\tau_i})`."""
+        """:math:`\\int_0^t R = (1 - \\sum g_i)\\,t + \\sum_i g_i\\tau_i(1 - e^{-t/\\tau_i})`.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Returns
+        -------
+        float or ndarray
+            The integral in s, the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            ``t`` negative or not finite.
+        """
         x = _as_times(t)
         out = self.relaxed * x
         for gi, ti in zip(self.moduli, self.times, strict=True):
@@ -406,7 +556,18 @@ class Elastic(Kernel):
     """Purely elastic material: :math:`K = 0`, :math:`R = 1`."""
 
     def K_star(self, p: ArrayLike) -> Any:
-        """:math:`K^*(p) = 0`."""
+        """:math:`K^*(p) = 0`.
+
+        Parameters
+        ----------
+        p : array_like of complex
+            Laplace variable in 1/s (any shape, finite).
+
+        Returns
+        -------
+        complex or ndarray of complex
+            K*(p), the shape of ``p``.
+        """
         z = _as_complex(p)
         return _scalar(np.zeros(z.shape, dtype=np.complex128))
 
@@ -414,12 +575,44 @@ class Elastic(Kernel):
         return np.ones(p.shape, dtype=np.complex128)
 
     def relaxation(self, t: ArrayLike) -> Any:
-        """:math:`R(t) = 1`."""
+        """:math:`R(t) = 1`.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Returns
+        -------
+        float or ndarray
+            R(t) (dimensionless, R(0) = 1), the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            ``t`` negative or not finite.
+        """
         x = _as_times(t)
         return _scalar(np.ones(x.shape))
 
     def relaxation_integral(self, t: ArrayLike) -> Any:
-        """:math:`\\int_0^t R = t`."""
+        """:math:`\\int_0^t R = t`.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, finite and ``>= 0``.
+
+        Returns
+        -------
+        float or ndarray
+            The integral in s, the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            ``t`` negative or not finite.
+        """
         x = _as_times(t)
         return _scalar(x.copy())
 

@@ -153,7 +153,23 @@ class Load(ABC):
     # -- linear structure ---------------------------------------------------------------
 
     def scaled(self, c: float) -> Load:
-        """``c * self``; subclasses return their own type where possible."""
+        """``c * self``; subclasses return their own type where possible.
+
+        Parameters
+        ----------
+        c : float
+            Finite factor.
+
+        Returns
+        -------
+        Load
+            The load times ``c`` (metres scale with it).
+
+        Raises
+        ------
+        ValueError
+            ``c`` not a finite real number.
+        """
         c = _real("factor", c)
         return Superposition(tuple((ti, c * j, c * s) for ti, j, s in self.pieces()))
 

@@ -57,6 +57,13 @@ class StressField:
 
     ``r``, ``phi``, ``t`` are the points :meth:`Model.stress` evaluated at (m, rad, s; None
     for a field built by hand); :meth:`to_xarray` labels the grid with them.
+
+    Attributes
+    ----------
+    rr, pp, rp, zz : ndarray
+        sigma_rr, sigma_phiphi, sigma_rphi, sigma_zz in Pa, all of one shape.
+    r, phi, t : ndarray or None
+        The evaluation points (m, rad, s), broadcasting to that shape.
     """
 
     rr: np.ndarray
@@ -120,7 +127,15 @@ class StressField:
 
 @dataclass(frozen=True)
 class DisplacementField:
-    """Displacements in m, broadcast over (r, phi, t) (points as in :class:`StressField`)."""
+    """Displacements in m, broadcast over (r, phi, t) (points as in :class:`StressField`).
+
+    Attributes
+    ----------
+    ur, uphi : ndarray
+        u_r and u_phi in m, of one shape.
+    r, phi, t : ndarray or None
+        The evaluation points (m, rad, s), broadcasting to that shape.
+    """
 
     ur: np.ndarray
     uphi: np.ndarray
@@ -287,7 +302,29 @@ class Model:
     def replace(self, **changes: Any) -> Model:
         """A copy with ``changes`` (validated); see the class docstring for spec/plane/boundary.
 
-        An unknown name raises :class:`pdlsym.ParameterError` (a ValueError and a TypeError)."""
+        An unknown name raises :class:`pdlsym.ParameterError` (a ValueError and a TypeError).
+
+        Parameters
+        ----------
+        **changes
+            Constructor parameters (``E0``, ``nu``, ``b``, ``b1``, ``kernel``, ``spec``, ...).
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        ValueError
+            A value out of range (:class:`pdlsym.ParameterError` for an unknown name or a wrong
+            type).
+
+        Examples
+        --------
+        >>> from pdlsym import Model
+        >>> Model.paper().replace(nu=0.45).nu
+        0.45
+        """
         names = [f.name for f in dataclasses.fields(self) if f.init]
         for k in changes:
             if k not in names:
@@ -394,6 +431,23 @@ class Model:
 
         Shape (orders, *t.shape); sigma = E0 sum_k eps^(k-1) G_k S_k and
         u = h sum_k eps^(k-1) T_k W_k.  See :mod:`pdlsym.timefactors` for what is evaluated.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, ``>= 0``.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        kind : {"stress", "displacement"}
+            G_k (stress) or T_k (displacement).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray, shape (orders, *t.shape)
+            Dimensionless factors.
         """
         self._check_load(load)
         return timefactors.time_factors(
@@ -412,7 +466,23 @@ class Model:
     def stress_time_factor(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
     ) -> np.ndarray:
-        """g(t) = h G_1(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0)."""
+        """g(t) = h G_1(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, ``>= 0``.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            g(t) in m, the shape of ``t``.
+        """
         return self.h * self.time_factors(t, load, "stress", **inversion_options)[0]
 
     def stress(
@@ -430,6 +500,39 @@ class Model:
         t = 0 gives the instantaneous elastic response.  All ``orders`` eps-terms are summed;
         the order-eps stress factor is a sum of impulses at the kinks of the load, so its
         regular part vanishes between kinks (see :mod:`pdlsym.timefactors`).
+
+        Parameters
+        ----------
+        r : array_like of float
+            Radius, m, ``b <= r <= b1``.
+        phi : array_like of float
+            Polar angle from the direction of the root displacement, rad.
+        t : array_like of float
+            Time, s, ``0 <= t <= TAU_MAX t0``.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        StressField
+            ``rr``, ``pp``, ``rp``, ``zz`` in Pa, of the broadcast shape of r, phi, t;
+            :meth:`StressField.to_xarray` labels a grid.
+
+        Raises
+        ------
+        ValueError
+            A point out of range, or a non-finite result (named, with the load and parameters).
+
+        Examples
+        --------
+        >>> from pdlsym import Model, Step
+        >>> m = Model.paper()
+        >>> s = m.stress(m.b, 0.0, [0.0, 3600.0], Step(18.15e-6 * m.h))
+        >>> bool(s.rr[0] < s.rr[1] < 0)  # compressive, and relaxing
+        True
         """
         R = self._radius(r)
         P = _array("phi", phi)
@@ -457,6 +560,26 @@ class Model:
 
         Order 1 is W_1(r) u0(t) exactly; orders >= 2 add the regular part of the order-eps
         factors (nonzero between the kinks of ramps and histories; zero for steps).
+
+        Parameters
+        ----------
+        r, phi, t : array_like of float
+            Radius (m, ``b <= r <= b1``), angle (rad) and time (s), broadcasting.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        DisplacementField
+            ``ur``, ``uphi`` in m.
+
+        Raises
+        ------
+        ValueError
+            A point out of range or a non-finite result.
         """
         self._check_load(load)
         R = self._radius(r)
@@ -493,6 +616,21 @@ class Model:
         :func:`pdlsym.quantities.reaction_force_factor`).  Negative for a root pushed in +x:
         the ligament pulls it back.  Under a :class:`~pdlsym.forces.Force` F(t) its order-0
         part is -F(t) (equilibrium); orders >= 2 add the ligament's order-eps inertia.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            F_x in N/m (per unit root height), the shape of ``t``.
         """
         T = self._times(t)
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
@@ -525,6 +663,21 @@ class Model:
         For a displacement load its value; for a :class:`~pdlsym.forces.Force` the creep
         response u0 = L^-1[F*/(k_el (1 - K*))] (order-0 equilibrium of the massless root,
         :mod:`pdlsym.forces`), inverted by the evaluation core.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            u0(t) in m, the shape of ``t``.
         """
         self._check_load(load)
         T = self._times(t)
@@ -547,5 +700,25 @@ class Model:
     def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:
         """Tooth mobility u0(t)/F in m/N under a total force F applied at t = 0 and held,
         spread uniformly over the root height h (force per unit height F/h): the creep
-        compliance J(t)/(h k_el); t = 0 gives the instantaneous mobility 1/(h k_el R(0+))."""
+        compliance J(t)/(h k_el); t = 0 gives the instantaneous mobility 1/(h k_el R(0+)).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s after the force was applied (default 0: t = 0+).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            Mobility in m/N (1e6 x: um/N), the shape of ``t``.
+
+        Examples
+        --------
+        >>> from pdlsym import Model
+        >>> m = Model.paper()
+        >>> bool(m.mobility(3600.0) > m.mobility(0.0) > 0)  # the tooth creeps
+        True
+        """
         return self.root_displacement(t, Force(Step(1.0 / self.h)), **inversion_options)

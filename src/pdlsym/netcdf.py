@@ -28,7 +28,18 @@ COMPLEVEL = 4
 
 
 def command_line(argv: list[str] | None = None) -> str:
-    """The command line of this process, shell-quoted (program name without its directory)."""
+    """The command line of this process, shell-quoted (program name without its directory).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments, program first; default ``sys.argv``.
+
+    Returns
+    -------
+    str
+        E.g. ``"pdlsym sweep --param nu=0.3:0.49:5 ..."``.
+    """
     args = list(sys.argv if argv is None else argv)
     if args:
         args[0] = Path(args[0]).name
@@ -65,7 +76,18 @@ def global_attributes(title: str, history: str | None = None) -> dict[str, str]:
 
 def encoding(ds: Any) -> dict[str, dict[str, Any]]:
     """netCDF4 encoding: zlib compression of the data variables, no ``_FillValue`` on the
-    coordinates."""
+    coordinates.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset to be written.
+
+    Returns
+    -------
+    dict
+        Variable name -> netCDF4 encoding (``Dataset.to_netcdf(encoding=...)``).
+    """
     enc: dict[str, dict[str, Any]] = {}
     for name, var in ds.data_vars.items():
         enc[name] = {"zlib": True, "complevel": COMPLEVEL} if var.ndim else {}

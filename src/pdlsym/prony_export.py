@@ -205,6 +205,8 @@ def prony(
         Number of exponentials, 1 <= terms <= 30.
     t_range : (t_min, t_max)
         Range in s, 0 < t_min < t_max; the error is measured on ``points`` log-spaced times.
+    points : int
+        Number of those times (default 400).
 
     Returns
     -------

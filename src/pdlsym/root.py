@@ -63,6 +63,38 @@ class Root:
     (linear between the points); the analytic shapes use ``crest_radius``, ``apex_radius``
     and ``length``.  ``apex_cutoff`` (m) is the excluded length at the apex (see the module
     docstring); ``None`` at construction selects the default criterion.
+
+    Parameters
+    ----------
+    shape : {"paraboloid", "cone", "cylinder", "table"}
+        The profile b(z).
+    length : float
+        Root length L from the crest to the apex, m.
+    thickness : float
+        Ligament thickness, m (along ``thickness_along``).
+    crest_radius : float
+        Radius at the crest, m.
+    apex_radius : float
+        Radius at the apex, m (cone, cylinder).
+
+    thickness_along : {"normal", "horizontal"}
+        ``thickness`` is measured along the surface normal (default) or horizontally.
+    apex_cutoff : float, optional
+        Excluded length at the apex, m; default: where the surface is steeper than 45 degrees.
+    z_table, b_table : tuple of float
+        Depths and radii (m) of a ``"table"`` root.
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range (named, with its value and the valid range).
+
+    Examples
+    --------
+    >>> from pdlsym import Root
+    >>> root = Root.paraboloid()
+    >>> round(root.length * 1e3, 3), round(float(root.radius(0.0)) * 1e3, 3)
+    (13.0, 3.9)
     """
 
     shape: str
@@ -124,7 +156,26 @@ class Root:
         thickness_along: str = "normal",
         apex_cutoff: float | None = None,
     ) -> Root:
-        """Circular paraboloid b(z) = R sqrt(1 - z/L) (the paper's root: R = 3.9 mm, L = 13 mm)."""
+        """Circular paraboloid b(z) = R sqrt(1 - z/L) (the paper's root: R = 3.9 mm, L = 13 mm).
+
+        Parameters
+        ----------
+        crest_radius : float
+            R, m (default 3.9 mm).
+        height : float
+            L, m (default 13 mm).
+        thickness : float
+            Ligament thickness, m (default 0.229 mm).
+
+        thickness_along : {"normal", "horizontal"}
+            ``thickness`` is measured along the surface normal (default) or horizontally.
+        apex_cutoff : float, optional
+            Excluded length at the apex, m; default: where the surface is steeper than 45 degrees.
+
+        Returns
+        -------
+        Root
+        """
         return cls("paraboloid", height, thickness, crest_radius, 0.0, thickness_along, apex_cutoff)
 
     @classmethod
@@ -138,7 +189,28 @@ class Root:
         thickness_along: str = "normal",
         apex_cutoff: float | None = None,
     ) -> Root:
-        """Truncated cone b(z) = R + (a - R) z/L (a = ``apex_radius``, 0: a pointed cone)."""
+        """Truncated cone b(z) = R + (a - R) z/L (a = ``apex_radius``, 0: a pointed cone).
+
+        Parameters
+        ----------
+        crest_radius : float
+            R, m.
+        height : float
+            L, m.
+        thickness : float
+            Ligament thickness, m.
+        apex_radius : float
+            a, m (0: pointed).
+
+        thickness_along : {"normal", "horizontal"}
+            ``thickness`` is measured along the surface normal (default) or horizontally.
+        apex_cutoff : float, optional
+            Excluded length at the apex, m; default: where the surface is steeper than 45 degrees.
+
+        Returns
+        -------
+        Root
+        """
         return cls(
             "cone", height, thickness, crest_radius, apex_radius, thickness_along, apex_cutoff
         )
@@ -153,7 +225,26 @@ class Root:
         thickness_along: str = "normal",
         apex_cutoff: float | None = None,
     ) -> Root:
-        """Cylinder b(z) = radius: every slice is the same annulus (b' = 0, no cut-off)."""
+        """Cylinder b(z) = radius: every slice is the same annulus (b' = 0, no cut-off).
+
+        Parameters
+        ----------
+        radius : float
+            The radius, m.
+        height : float
+            Root length, m.
+        thickness : float
+            Ligament thickness, m.
+
+        thickness_along : {"normal", "horizontal"}
+            ``thickness`` is measured along the surface normal (default) or horizontally.
+        apex_cutoff : float, optional
+            Excluded length at the apex, m; default: where the surface is steeper than 45 degrees.
+
+        Returns
+        -------
+        Root
+        """
         return cls("cylinder", height, thickness, radius, radius, thickness_along, apex_cutoff)
 
     @classmethod
@@ -170,6 +261,29 @@ class Root:
 
         ``z`` must start at 0 (the crest) and increase strictly; the last point is the apex
         (its radius may be 0).  The root length is ``z[-1]``.
+
+        Parameters
+        ----------
+        z : array_like of float
+            Depths below the crest, m, from 0, strictly increasing.
+        b : array_like of float
+            Radii at ``z``, m (>= 0; positive except at the apex).
+        thickness : float
+            Ligament thickness, m.
+
+        thickness_along : {"normal", "horizontal"}
+            ``thickness`` is measured along the surface normal (default) or horizontally.
+        apex_cutoff : float, optional
+            Excluded length at the apex, m; default: where the surface is steeper than 45 degrees.
+
+        Returns
+        -------
+        Root
+
+        Raises
+        ------
+        ValueError
+            ``z`` not starting at 0 or not increasing, or a radius out of range.
         """
         zt, bt = _v.vector("z", z), _v.vector("b", b)
         if len(zt) != len(bt) or len(zt) < 2:
@@ -202,7 +316,26 @@ class Root:
     @classmethod
     def from_csv(cls, path: str | Path, thickness: float = published.THICKNESS, **options) -> Root:
         """:meth:`table` from a CSV file with columns ``z_m,b_m`` (depth below the crest and
-        radius, metres; a header row naming them is required)."""
+        radius, metres; a header row naming them is required).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The CSV file.
+        thickness : float
+            Ligament thickness, m.
+        **options
+            ``thickness_along``, ``apex_cutoff`` as in :meth:`table`.
+
+        Returns
+        -------
+        Root
+
+        Raises
+        ------
+        ValueError
+            No ``z_m,b_m`` header, a non-numeric entry, or an invalid profile (:meth:`table`).
+        """
         with open(path, newline="") as fh:
             rows = list(csv.DictReader(fh))
         if not rows or not {"z_m", "b_m"} <= set(rows[0]):
@@ -215,7 +348,17 @@ class Root:
         return cls.table(z, b, thickness, **options)
 
     def replace(self, **changes) -> Root:
-        """A copy with ``changes``; ``apex_cutoff=None`` re-selects the default criterion."""
+        """A copy with ``changes``; ``apex_cutoff=None`` re-selects the default criterion.
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value (as in the class).
+
+        Returns
+        -------
+        Root
+        """
         import dataclasses
 
         return dataclasses.replace(self, **changes)
@@ -242,7 +385,23 @@ class Root:
         return np.array([0.0, *inner, self.end])
 
     def radius(self, z: ArrayLike) -> NDArray[np.float64]:
-        """b(z) in m at depth z (m) below the crest, 0 <= z <= length."""
+        """b(z) in m at depth z (m) below the crest, 0 <= z <= length.
+
+        Parameters
+        ----------
+        z : array_like of float
+            Depth below the crest, m, ``0 <= z <= length``.
+
+        Returns
+        -------
+        ndarray
+            The shape of ``z``.
+
+        Raises
+        ------
+        ValueError
+            ``z`` out of range.
+        """
         x = self._depth(z)
         R, L = self.crest_radius, self.length
         if self.shape == "paraboloid":
@@ -252,7 +411,23 @@ class Root:
         return np.interp(x, self.z_table, self.b_table)
 
     def slope(self, z: ArrayLike) -> NDArray[np.float64]:
-        """db/dz (dimensionless) at depth z; on a table, the slope of the segment below z."""
+        """db/dz (dimensionless) at depth z; on a table, the slope of the segment below z.
+
+        Parameters
+        ----------
+        z : array_like of float
+            Depth below the crest, m, ``0 <= z <= length``.
+
+        Returns
+        -------
+        ndarray
+            The shape of ``z``.
+
+        Raises
+        ------
+        ValueError
+            ``z`` out of range.
+        """
         x = self._depth(z)
         R, L = self.crest_radius, self.length
         if self.shape == "paraboloid":
@@ -265,7 +440,23 @@ class Root:
         return (bt[k + 1] - bt[k]) / (zt[k + 1] - zt[k])
 
     def width(self, z: ArrayLike) -> NDArray[np.float64]:
-        """Radial width b1 - b (m) of the ligament in the horizontal slice at depth z."""
+        """Radial width b1 - b (m) of the ligament in the horizontal slice at depth z.
+
+        Parameters
+        ----------
+        z : array_like of float
+            Depth below the crest, m, ``0 <= z <= length``.
+
+        Returns
+        -------
+        ndarray
+            The shape of ``z``.
+
+        Raises
+        ------
+        ValueError
+            ``z`` out of range.
+        """
         x = self._depth(z)
         if self.thickness_along == "horizontal":
             return np.full(x.shape, self.thickness)

@@ -89,6 +89,24 @@ class Solution:
 
     @classmethod
     def from_module(cls, module: types.ModuleType, source: str = "") -> Solution:
+        """The Solution of a generated module, read from its manifest.
+
+        Parameters
+        ----------
+        module : module
+            A generated module (its ``MANIFEST`` and evaluators).
+        source : str
+            Where it came from (spec name or file), for messages.
+
+        Returns
+        -------
+        Solution
+
+        Raises
+        ------
+        ValueError
+            The module is not a generated module (no or an invalid manifest).
+        """
         missing = [k for k in REQUIRED if not hasattr(module, k)]
         if missing:
             where = getattr(module, "__file__", None) or module.__name__
@@ -116,7 +134,20 @@ class Solution:
 
     # ------------------------------------------------------------------ evaluators
     def angular_factor(self, key: str, phi: np.ndarray) -> np.ndarray:
-        """cos(n phi) or sin(n phi), as the manifest says for ``key`` (u, v or a component)."""
+        """cos(n phi) or sin(n phi), as the manifest says for ``key`` (u, v or a component).
+
+        Parameters
+        ----------
+        key : str
+            ``"u"``, ``"v"`` or a stress component (``"rr"``, ``"pp"``, ``"rp"``, ``"zz"``).
+        phi : ndarray of float
+            Polar angle, rad.
+
+        Returns
+        -------
+        ndarray
+            The factor, the shape of ``phi``.
+        """
         return _ANGULAR[self.angular[key]](self.harmonic * phi)
 
     def unit_fields(self, r, nu, b, b1, orders: int | None = None):
@@ -126,6 +157,20 @@ class Solution:
         (orders, 2, *shape) -- (u, v) per unit root displacement -- and ``S`` of shape
         (orders, len(components), *shape) -- stresses / E0.  Order 1 always comes from the
         generated ``order0_fields``, so adding orders never changes the order-1 term.
+
+        Parameters
+        ----------
+        r, b, b1 : array_like of float
+            Radius and the inner and outer radii, divided by the root height.
+        nu : array_like of float
+            Poisson's ratio.
+        orders : int, optional
+            Number of eps-orders (default: all of the module's).
+
+        Returns
+        -------
+        W, S : ndarray
+            As above.
         """
         k = self.orders if orders is None else orders
         W1, S1 = (np.asarray(x) for x in self.module.order0_fields(r, nu, b, b1))
@@ -137,7 +182,23 @@ class Solution:
         return W, S
 
     def time_factors(self, p, f, U0hat, U0init) -> np.ndarray:
-        """The generated T_k(p), shape (orders, *shape) (see the module docstring)."""
+        """The generated T_k(p), shape (orders, *shape) (see the module docstring).
+
+        Parameters
+        ----------
+        p : ndarray of complex
+            Dimensionless Laplace variable (of tau = t/t0).
+        f : ndarray of complex
+            1 - K*(p) of the kernel at ``p`` (the paper's f*(p)).
+        U0hat : ndarray of complex
+            Transform of the dimensionless root displacement u0/h.
+        U0init : ndarray
+            Its initial value u0(0+)/h.
+
+        Returns
+        -------
+        ndarray of complex, shape (orders, *p.shape)
+        """
         return np.asarray(self.module.time_factors(p, f, U0hat, U0init))
 
     def __repr__(self) -> str:
@@ -225,6 +286,23 @@ def bind(spec: Any) -> Solution:
     ValueError
         Unknown name, missing file, a file that is not a generated module, or a spec TOML
         that cannot be generated (the message names ``spec`` and its value).
+
+    Parameters
+    ----------
+    spec : str, path or module
+        ``"paper"``, ``"as_printed"``, ``"plane_stress"``, ``"harmonic2"``, a generated ``.py``
+        file, a spec ``.toml`` (generated on first use into the user cache) or a module.
+
+    Returns
+    -------
+    Solution
+
+    Examples
+    --------
+    >>> from pdlsym.solution import bind
+    >>> s = bind("paper")
+    >>> s.harmonic, s.plane, s.boundary
+    (1, 'strain', 'rigid')
     """
     if isinstance(spec, Solution):
         return spec
@@ -267,7 +345,25 @@ def bind(spec: Any) -> Solution:
 
 
 def select(plane: str, boundary: str, harmonic: int = 1) -> str:
-    """The built-in spec with this plane, boundary and harmonic (read from the manifests)."""
+    """The built-in spec with this plane, boundary and harmonic (read from the manifests).
+
+    Parameters
+    ----------
+    plane : {"strain", "stress"}
+    boundary : {"rigid", "as-printed"}
+    harmonic : int
+        The harmonic n >= 1.
+
+    Returns
+    -------
+    str
+        The spec name.
+
+    Raises
+    ------
+    ValueError
+        No built-in spec has this combination.
+    """
     found = []
     for name in sorted(builtin()):
         s = bind(name)

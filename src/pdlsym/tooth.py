@@ -91,7 +91,21 @@ class CrownForce:
 @dataclass(frozen=True)
 class Motion:
     """Rigid motion at times ``t`` (s): translation ``u`` (m) of the reference depth ``z_ref``
-    (m below the crest) and tipping ``theta`` (rad)."""
+    (m below the crest) and tipping ``theta`` (rad).
+
+    Attributes
+    ----------
+    t : ndarray of float
+        Times, s.
+    u : ndarray of float
+        Translation of the section at depth ``z_ref``, m, one per time.
+    theta : ndarray of float
+        Tipping angle, rad, one per time (positive: the crown moves with +x).
+    z_ref : float
+        Reference depth below the crest, m.
+    length : float
+        Root length, m (the apex is at depth ``length``).
+    """
 
     t: NDArray[np.float64]
     u: NDArray[np.float64]
@@ -101,7 +115,18 @@ class Motion:
     length: float = 1.0
 
     def displacement(self, z: ArrayLike) -> NDArray[np.float64]:
-        """Horizontal displacement (m) of the root section at depth z: shape (*z, *t)."""
+        """Horizontal displacement (m) of the root section at depth z: shape (*z, *t).
+
+        Parameters
+        ----------
+        z : array_like of float
+            Depth below the crest, m.
+
+        Returns
+        -------
+        ndarray
+            Displacement in m.
+        """
         zz = np.asarray(z, dtype=float)[..., None]
         return self.u + self.theta * (zz - self.z_ref)
 
@@ -186,7 +211,18 @@ class Tooth:
 
     def slice_stiffness(self, z: ArrayLike | None = None) -> NDArray[np.float64]:
         """k(z) = |f| per unit slice displacement at t = 0+ (N/m^2), at depths z (default: the
-        quadrature nodes).  Through the core: the reaction force of a unit step."""
+        quadrature nodes).  Through the core: the reaction force of a unit step.
+
+        Parameters
+        ----------
+        z : array_like of float, optional
+            Depths below the crest, m.
+
+        Returns
+        -------
+        ndarray
+            k(z) in N/m^2.
+        """
         zz = self.z if z is None else np.atleast_1d(np.asarray(z, dtype=float))
         f = self._evaluate("reaction_force", zz, [0.0], Step(1.0), 1.0)[:, 0]
         return -f
@@ -208,7 +244,24 @@ class Tooth:
         self, t: ArrayLike, load: Load | None, tipping: Load | None = None, **opts: Any
     ) -> NDArray[np.float64]:
         """Force (N) applied to the tooth for the translation ``load`` (m, of z_ref) and the
-        tipping ``tipping`` (a load whose values are radians), shape of t."""
+        tipping ``tipping`` (a load whose values are radians), shape of t.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        load : Load or None
+            Translation of the section at ``z_ref`` (m); None: none.
+        tipping : Load or None
+            Tipping (a load whose values are radians); None: none.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray
+            Force in N, the shape of ``t``.
+        """
         shape = np.shape(t)
         f = self._reaction(t, load, tipping, self.z, **opts)
         return (-(self.weights @ f)).reshape(shape)
@@ -216,14 +269,43 @@ class Tooth:
     def moment(
         self, t: ArrayLike, load: Load | None, tipping: Load | None = None, **opts: Any
     ) -> NDArray[np.float64]:
-        """Moment (N m) about z_ref applied to the tooth for the motion (see :meth:`force`)."""
+        """Moment (N m) about z_ref applied to the tooth for the motion (see :meth:`force`).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        load : Load or None
+            Translation of the section at ``z_ref`` (m); None: none.
+        tipping : Load or None
+            Tipping (a load whose values are radians); None: none.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray
+            Moment in N m, the shape of ``t``.
+        """
         shape = np.shape(t)
         f = self._reaction(t, load, tipping, self.z, **opts)
         return (-((self.weights * (self.z - self.z_ref)) @ f)).reshape(shape)
 
     def stiffness(self, t: ArrayLike = 0.0, **opts: Any) -> NDArray[np.float64]:
         """2x2 stiffness [[K11, K12], [K12, K22]] (N/m, N, N m) for a step motion, at times t:
-        shape (*t.shape, 2, 2).  [F, M] = K [u, theta]."""
+        shape (*t.shape, 2, 2).  [F, M] = K [u, theta].
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times after the step, s (default t = 0+).
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray, shape (*t.shape, 2, 2)
+        """
         shape = np.shape(t)
         k = -self._reaction(t, Step(1.0), None, self.z, **opts)  # (n, T)
         lev = self.z - self.z_ref
@@ -240,7 +322,18 @@ class Tooth:
 
     def moment_to_force_ratio(self, at: float = 0.0) -> float:
         """M/F (m) for bodily movement with the force at depth ``at`` (negative: on the crown):
-        the couple per unit force that cancels the tipping, z_CR - at."""
+        the couple per unit force that cancels the tipping, z_CR - at.
+
+        Parameters
+        ----------
+        at : float
+            Depth of the force below the crest, m.
+
+        Returns
+        -------
+        float
+            M/F in m.
+        """
         return self.centre_of_resistance() - _v.real("at", at)
 
     def mobility(self, at: float = 0.0, t: ArrayLike | None = None) -> Any:
@@ -249,6 +342,26 @@ class Tooth:
         At t = 0+ (``t=None``) the elastic value [1, a - z_ref] K^-1 [1, a - z_ref]^T; with
         ``t`` it creeps for a force held from t = 0.  At the centre of resistance it is 1/K11
         (pure translation).  Multiply by 1e6 for um/N.
+
+        Parameters
+        ----------
+        at : float
+            Depth of the force below the crest, m (negative: on the crown).
+        t : array_like of float, optional
+            Times after the force was applied, s; None: t = 0+.
+
+        Returns
+        -------
+        float or ndarray
+            Mobility in m/N.
+
+        Examples
+        --------
+        >>> from pdlsym import Model, Root, Tooth
+        >>> tooth = Tooth(Model.paper(), Root.paraboloid())
+        >>> at_cr = tooth.mobility(at=tooth.centre_of_resistance())
+        >>> bool(tooth.mobility(at=0.0) > at_cr > 0)  # tipping adds to the crest's mobility
+        True
         """
         a = _v.real("at", at)
         v = np.array([1.0, a - self.z_ref])
@@ -264,7 +377,19 @@ class Tooth:
         return self.stiffness(0.0) / self.model.kernel.initial
 
     def generalized_force(self, t: ArrayLike, force: CrownForce) -> NDArray[np.float64]:
-        """[F(t), M(t)] (N, N m about z_ref) of ``force``: shape (2, *t.shape)."""
+        """[F(t), M(t)] (N, N m about z_ref) of ``force``: shape (2, *t.shape).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        force : CrownForce
+            The force applied to the crown (its depth and couple).
+
+        Returns
+        -------
+        ndarray, shape (2, *t.shape)
+        """
         if not isinstance(force, CrownForce):
             raise ValueError(f"force={force!r} is invalid: need a pdlsym.CrownForce")
         T = _v.times(t)
@@ -276,7 +401,22 @@ class Tooth:
 
     def motion(self, t: ArrayLike, force: CrownForce, **opts: Any) -> Motion:
         """The creeping rigid motion under ``force`` (quasi-static, order 1 of (2.9)):
-        [u, theta] = K_E0^-1 L^-1[[F*, M*] / (1 - K*)] (:mod:`pdlsym.creep`)."""
+        [u, theta] = K_E0^-1 L^-1[[F*, M*] / (1 - K*)] (:mod:`pdlsym.creep`).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        force : CrownForce
+            The force (N) applied to the crown and its depth.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        Motion
+            Translation and tipping at every time.
+        """
         if not isinstance(force, CrownForce):
             raise ValueError(f"force={force!r} is invalid: need a pdlsym.CrownForce")
         T = _v.times(t)
@@ -308,6 +448,33 @@ class Tooth:
         relaxation.  For a prescribed ``force``, the order-1 stress is the elastic stress of
         the displacement K_E0^-1 [F(t), M(t)]: int R d(J * F) = F, so under a held force the
         stresses do not relax while the root creeps.
+
+        Parameters
+        ----------
+        z, phi : array_like of float
+            Depths below the crest (m) and polar angles (rad), 1-D.
+        t : array_like of float
+            Times, s.
+        load : Load or None
+            Translation of the section at ``z_ref`` (m); None: none.
+        tipping : Load or None
+            Tipping (a load whose values are radians); None: none.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+        force : CrownForce, optional
+            A prescribed force instead of ``load`` and ``tipping``.
+        side : {"root", "bone"}
+            The root surface r = b(z) or the alveolar wall r = b1(z).
+
+        Returns
+        -------
+        ndarray, shape (len(z), len(phi), len(t))
+            sigma_rr in Pa.
+
+        Raises
+        ------
+        ValueError
+            ``force`` given with ``load`` or ``tipping``; ``side`` invalid.
         """
         if side not in ("root", "bone"):
             raise ValueError(f"side={side!r} is invalid: need 'root' or 'bone'")
@@ -351,7 +518,25 @@ def apex_sensitivity(
 ) -> list[dict[str, float]]:
     """Force at t = 0+ for a translation u0 (m), CR depth and crest mobility for each apex
     cut-off (m): one dict per cut-off (keys ``cutoff_m``, ``force_N``, ``cr_m``,
-    ``mobility_um_per_N``, ``quadrature_error``)."""
+    ``mobility_um_per_N``, ``quadrature_error``).
+
+    Parameters
+    ----------
+    model : Model
+        The 2-D model of every slice.
+    root : Root
+        The root shape.
+    cutoffs : array_like of float
+        Apex cut-offs to compare, m.
+    u0 : float
+        Translation, m.
+    **tooth_options
+        Options of :class:`Tooth` (e.g. ``nodes``).
+
+    Returns
+    -------
+    list of dict
+    """
     rows = []
     for c in np.atleast_1d(np.asarray(cutoffs, dtype=float)):
         tooth = Tooth(model, root.replace(apex_cutoff=float(c)), **tooth_options)
