@@ -344,7 +344,7 @@ def one_minus_K_star(kernels: Kernel | Sequence[Kernel], p: ArrayLike) -> NDArra
 
     Returns
     -------
-    ndarray of complex, shape (len(kernels), *p.shape)
+    ndarray of complex, shape ``(len(kernels), *p.shape)``
         Row ``j``: 1 - K*(p) of ``kernels[j]``.
 
     Raises

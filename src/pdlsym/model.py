@@ -446,7 +446,7 @@ class Model:
 
         Returns
         -------
-        ndarray, shape (orders, *t.shape)
+        ndarray, shape ``(orders, *t.shape)``
             Dimensionless factors.
         """
         self._check_load(load)

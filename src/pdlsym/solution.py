@@ -197,7 +197,7 @@ class Solution:
 
         Returns
         -------
-        ndarray of complex, shape (orders, *p.shape)
+        ndarray of complex, shape ``(orders, *p.shape)``
         """
         return np.asarray(self.module.time_factors(p, f, U0hat, U0init))
 

@@ -304,7 +304,7 @@ class Tooth:
 
         Returns
         -------
-        ndarray, shape (*t.shape, 2, 2)
+        ndarray, shape ``(*t.shape, 2, 2)``
         """
         shape = np.shape(t)
         k = -self._reaction(t, Step(1.0), None, self.z, **opts)  # (n, T)
@@ -388,7 +388,7 @@ class Tooth:
 
         Returns
         -------
-        ndarray, shape (2, *t.shape)
+        ndarray, shape ``(2, *t.shape)``
         """
         if not isinstance(force, CrownForce):
             raise ValueError(f"force={force!r} is invalid: need a pdlsym.CrownForce")
