@@ -43,7 +43,7 @@ from scipy import optimize, stats
 from . import _validate as _v
 from . import quantities, timefactors
 from ._atomic import save_figure
-from ._plotting import new_figure
+from ._plotting import PALETTE, new_figure
 from .creep import creep_response
 from .kernels import Kernel, Prony, Rabotnov
 from .loads import Load, Step
@@ -209,6 +209,26 @@ def forward(
     ``scales`` are E0 (Pa) per kernel (1 for dimensionless relaxation/creep curves).  For
     ``"force-relaxation"``: -F_x(t) of ``model`` (a :class:`pdlsym.Model`) under ``load``, in
     N/m if ``per_height`` else in N (x h).
+
+    Parameters
+    ----------
+    kind : str
+        As in :func:`fit_kernel`.
+    kernels : sequence of Kernel
+        The kernels, one curve each.
+    scales : array_like of float
+        E0 per kernel (Pa), or 1.
+    t : array_like of float
+        Times, s.
+    model, load, per_height
+        force-relaxation: the ligament, the root displacement and the unit (N/m or N).
+    tooth, force, compliance
+        tooth-creep: the tooth, the crown force and ``(a_F, a_C)`` of
+        :func:`tooth_compliance` (m per N of the force history and per N m of its couple).
+
+    Returns
+    -------
+    ndarray, shape (len(kernels), len(t))
     """
     T = np.asarray(t, dtype=float)
     E = np.asarray(scales, dtype=float).reshape(-1, 1)
@@ -219,6 +239,8 @@ def forward(
         sol = model.solution if model is not None else bind("paper")
         return creep_response(sol, list(kernels), Step(1.0), T) / E
     if kind == "force-relaxation":
+        if load is None:
+            raise ValueError("load=None is invalid for kind='force-relaxation': need the load")
         sol = model.solution
         G = timefactors.time_factors(
             sol, list(kernels), load, T, t0=model.t0, h=model.h, orders=model.orders
@@ -269,6 +291,28 @@ class FitResult:
 
     Attributes
     ----------
+    kind, family, unit : str
+        What was fitted (:func:`fit_kernel`'s ``kind``), the kernel family and the SI unit of y.
+    names : tuple of str
+        The fitted parameters, in the order of ``covariance``.
+    level : float
+        Coverage of ``intervals``.
+    interval : str
+        Their method.
+    covariance : ndarray (P, P)
+        Covariance of the fitted parameters.
+    t, y, fitted : ndarray
+        Times (s), data and the fitted curve (units of y).
+    rms : float
+        Root-mean-square residual.
+    dof : int
+        Degrees of freedom (points - fitted parameters).
+    nfev, starts : int
+        Function evaluations and optimiser starts.
+    loss : str
+        The loss of :func:`scipy.optimize.least_squares`.
+    kernel : Kernel or None
+        The fitted kernel.
     params, stderr : dict
         Estimate and standard error of every fitted parameter (``gamma``, ``tau`` [s],
         ``relaxed_ratio``, ``E0`` [Pa]; Prony ``g1..gN``, ``tau1..tauN`` [s], sorted by time).
@@ -357,7 +401,16 @@ class FitResult:
     def plot(self, path: str | None = None, ax=None):
         """Data, fit and residuals against log time; saved to ``path`` (atomically) if given.
 
-        Returns the matplotlib figure.
+        Parameters
+        ----------
+        path : str, optional
+            File to save (format from the suffix); without it a pyplot figure is made.
+        ax : pair of matplotlib Axes, optional
+            The data and residual axes to draw into.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
         """
         if ax is None:
             fig = new_figure(figsize=(6.4, 5.2), pyplot=path is None)
@@ -366,13 +419,15 @@ class FitResult:
             a1, a2 = ax
             fig = a1.figure
         pos = self.t > 0
-        a1.semilogx(self.t[pos], self.y[pos], "o", ms=3, label="data")
-        a1.semilogx(self.t[pos], self.fitted[pos], "-", label=f"{self.family} fit")
+        a1.semilogx(self.t[pos], self.y[pos], "o", ms=3, color=PALETTE[0], label="data")
+        a1.semilogx(
+            self.t[pos], self.fitted[pos], "-", color=PALETTE[1], label=f"{self.family} fit"
+        )
         a1.set_ylabel(f"{self.kind} ({self.unit})")
         txt = ", ".join(f"{n} = {self.params[n]:.3g}" for n in self.names[:4])
         a1.set_title(txt, fontsize=9)
         a1.legend()
-        a2.semilogx(self.t[pos], self.residuals[pos], ".", ms=3)
+        a2.semilogx(self.t[pos], self.residuals[pos], ".", ms=3, color=PALETTE[0])
         a2.axhline(0.0, color="k", lw=0.5)
         a2.set_xlabel("t (s)")
         a2.set_ylabel(f"residual ({self.unit})")
@@ -469,10 +524,15 @@ def fit_kernel(
         relaxation: "1" (R(t), default), "Pa", "kPa", "MPa"; creep: "1" (E0 J(t), default),
         "1/Pa", "1/kPa", "1/MPa"; force-relaxation: "N" (default, per unit height x h) or
         "N/m".  Results are in SI units.
+    terms : int
+        Prony terms N, 1 <= terms <= 12.
     model, load
         force-relaxation only: the ligament (:class:`pdlsym.Model`, default
         ``Model.paper()``; its kernel and E0 are replaced by the fitted ones) and the
         prescribed root displacement u0(t) (a :class:`pdlsym.Load`, required).
+    tooth, force, depth
+        tooth-creep only: the :class:`pdlsym.Tooth`, the :class:`pdlsym.CrownForce` and the
+        depth (m below the crest) where the displacement was measured.
     sigma : array_like or float, optional
         Standard deviation of each point (weights 1/sigma); the covariance is scaled by the
         residual variance anyway (like ``curve_fit(absolute_sigma=False)``).
@@ -484,7 +544,11 @@ def fit_kernel(
     starts : int
         Number of best points of the log start grid from which the optimiser runs.
     interval : {"wald", "profile", "bootstrap"}
-        Interval method; ``level`` its coverage, ``n_boot``/``seed`` for the bootstrap.
+        Interval method.
+    level : float
+        Coverage of the intervals, 0 < level < 1 (default 0.95).
+    n_boot, seed : int
+        Bootstrap resamples and their seed (``interval="bootstrap"``).
     warn : bool
         Issue :class:`IdentifiabilityWarning` (they are listed in ``.warnings`` anyway).
     **fixed
@@ -493,6 +557,20 @@ def fit_kernel(
     Returns
     -------
     FitResult
+
+    Raises
+    ------
+    ValueError
+        An invalid option or curve (named, with its value and the valid choices or range).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pdlsym import Rabotnov, fit_kernel
+    >>> t = np.geomspace(1.0, 5 * 3600.0, 40)
+    >>> res = fit_kernel(t, Rabotnov(0.3, 550.0).relaxation(t), relaxed_ratio=0.0)
+    >>> round(res.params["gamma"], 3), round(res.params["tau"])
+    (0.3, 550)
     """
     if kind not in KINDS:
         raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(KINDS)}")
@@ -584,6 +662,8 @@ def fit_kernel(
         nfev += res.nfev
         if best is None or res.cost < best.cost:
             best = res
+    if best is None:  # pragma: no cover - _starts gives at least one start
+        raise RuntimeError("fit_kernel: no starting point")
     theta = best.x
     return _result(
         space,
@@ -669,7 +749,7 @@ def _starts(
             "relaxed_ratio": [0.02, 0.3, 0.6],
         }
         free = [nm for nm in space.free if nm != "E0"]
-        rows = [[]]
+        rows: list[list[float]] = [[]]
         for nm in free:
             rows = [r + [v] for r in rows for v in grids[nm]]
         cands = [dict(zip(free, r, strict=True)) for r in rows]

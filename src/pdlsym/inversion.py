@@ -33,7 +33,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,6 +41,9 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as _v
 from .kernels import Kernel
 from .loads import Load
+
+if TYPE_CHECKING:  # forces imports loads, as this module does: no import cycle at run time
+    from .forces import Force
 
 __all__ = [
     "Contour",
@@ -230,7 +233,17 @@ class Contour:
 
     def apply_per_time(self, Fz: ArrayLike) -> NDArray[np.float64]:
         """Inverse at each time from its own transform: ``Fz[i]`` at :meth:`nodes_per_time`
-        ``[i]`` (shape (T, N)), e.g. a different kernel for every time.  Returns shape (T,)."""
+        ``[i]`` (shape (T, N)), e.g. a different kernel for every time.  Returns shape (T,).
+
+        Parameters
+        ----------
+        Fz : array_like of complex, shape (T, N)
+            Row ``i``: the transform at the nodes of time ``i``.
+
+        Returns
+        -------
+        ndarray of float, shape (T,)
+        """
         F = np.asarray(Fz, dtype=np.complex128)
         if F.shape != (self._ts.size, self.N):
             raise ValueError(f"Fz has shape {F.shape}: need ({self._ts.size}, {self.N})")
@@ -481,6 +494,18 @@ def shifted_pieces(load: Load, flat: NDArray[np.float64]):
     start, ``idx`` (index into ``flat``), the shifted time ``s > 0`` and the piece's jump and
     slope -- so one inversion at all shifted times serves every piece, and no delay factor
     e^{-pT} ever reaches a contour.
+
+    Parameters
+    ----------
+    load : Load or Force
+        The load.
+    flat : ndarray of float
+        Flat evaluation times, s.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``(jump0, idx, s, jumps, slopes)`` as above.
     """
     jump0 = np.zeros(flat.size)
     idx_parts, s_parts, j_parts, sl_parts = [], [], [], []
@@ -517,7 +542,7 @@ CLUSTER_ORDER = 8
 
 
 def clustered_pieces(
-    load: Load,
+    load: Load | Force,
     flat: NDArray[np.float64],
     *,
     unit: float = 1.0,
@@ -550,6 +575,10 @@ def clustered_pieces(
         Shifted times 0 < t - t_i <= at_kink (s) count as t = t_i: a jump contributes its
         initial value (``jump0``), a slope nothing -- the limit s -> 0+, whose error is of
         the order of at_kink (the contour cannot resolve such s: its nodes scale like 1/s).
+    span : float
+        Kinks within ``span * (t - t_c)`` of the group's latest kink t_c are merged.
+    order : int
+        Highest moment M_k of the Taylor expansion (truncation ~span^order relative).
 
     Returns
     -------
@@ -693,8 +722,8 @@ def response(
             rel = next(outs) if need_r else np.zeros(s.size)
             integ = next(outs) if need_i else np.zeros(s.size)
         g += np.bincount(idx, weights=jumps * rel + slopes * integ, minlength=flat.size)
-    g = g.reshape(x.shape)
-    return g[()] if g.ndim == 0 else g
+    out = g.reshape(x.shape)
+    return out[()] if out.ndim == 0 else out
 
 
 def invert_mpmath(F_mp: Callable[[Any], Any], t: ArrayLike, dps: int = 30) -> Any:

@@ -115,9 +115,9 @@ class Load(ABC):
             size[k] = size[k - 1] + abs(rise) + abs(jk[k])
         # a load that returns to zero is exactly zero there (not 1e-16 of its past values)
         start[np.abs(start) <= 8 * np.finfo(np.float64).eps * size] = 0.0
-        k = np.searchsorted(tk, x, side="right") - 1
-        kc = np.maximum(k, 0)
-        out = np.where(k >= 0, start[kc] + slope[kc] * (x - tk[kc]), 0.0)
+        seg = np.searchsorted(tk, x, side="right") - 1  # the piece each x lies in
+        kc = np.maximum(seg, 0)
+        out = np.where(seg >= 0, start[kc] + slope[kc] * (x - tk[kc]), 0.0)
         return _scalar(out)
 
     def transform(self, p: ArrayLike) -> Any:
@@ -153,7 +153,23 @@ class Load(ABC):
     # -- linear structure ---------------------------------------------------------------
 
     def scaled(self, c: float) -> Load:
-        """``c * self``; subclasses return their own type where possible."""
+        """``c * self``; subclasses return their own type where possible.
+
+        Parameters
+        ----------
+        c : float
+            Finite factor.
+
+        Returns
+        -------
+        Load
+            The load times ``c`` (metres scale with it).
+
+        Raises
+        ------
+        ValueError
+            ``c`` not a finite real number.
+        """
         c = _real("factor", c)
         return Superposition(tuple((ti, c * j, c * s) for ti, j, s in self.pieces()))
 

@@ -53,20 +53,128 @@ _array = _v.array
 
 @dataclass(frozen=True)
 class StressField:
-    """Stress components in Pa, broadcast over (r, phi, t)."""
+    """Stress components in Pa, broadcast over (r, phi, t).
+
+    ``r``, ``phi``, ``t`` are the points :meth:`Model.stress` evaluated at (m, rad, s; None
+    for a field built by hand); :meth:`to_xarray` labels the grid with them.
+
+    Attributes
+    ----------
+    rr, pp, rp, zz : ndarray
+        sigma_rr, sigma_phiphi, sigma_rphi, sigma_zz in Pa, all of one shape.
+    r, phi, t : ndarray or None
+        The evaluation points (m, rad, s), broadcasting to that shape.
+    """
 
     rr: np.ndarray
     pp: np.ndarray
     rp: np.ndarray
     zz: np.ndarray
+    r: np.ndarray | None = field(default=None, repr=False, compare=False)
+    phi: np.ndarray | None = field(default=None, repr=False, compare=False)
+    t: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    #: component -> (variable name, long_name); all in Pa
+    NAMES = {
+        "rr": ("sigma_rr", "radial normal stress"),
+        "pp": ("sigma_phiphi", "hoop normal stress"),
+        "rp": ("sigma_rphi", "shear stress"),
+        "zz": ("sigma_zz", "axial normal stress (plane strain)"),
+    }
+
+    def to_xarray(self) -> Any:
+        """The stresses as an :class:`xarray.Dataset` with dims ``r``, ``phi``, ``t``.
+
+        Variables ``sigma_rr``, ``sigma_phiphi``, ``sigma_rphi``, ``sigma_zz`` (Pa);
+        coordinates ``r`` (m), ``phi`` (rad), ``t`` (s), each with ``units`` and ``long_name``;
+        the CF global attributes of :mod:`pdlsym.netcdf`, so that ``pdlsym.netcdf.write(ds,
+        "s.nc")`` gives a CF-1.10 file.  Needs xarray (``pip install 'pdlsym[sweep]'``).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``("r", "phi", "t")``; a scalar r, phi or t is a dimension of length 1.
+
+        Raises
+        ------
+        ValueError
+            The field was not computed by :meth:`Model.stress`, or its points are not a grid
+            (``r[:, None, None], phi[None, :, None], t[None, None, :]``, 1-D along one axis,
+            or scalars).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from pdlsym import Model, Step
+        >>> m = Model.paper()
+        >>> s = m.stress(np.linspace(m.b, m.b1, 5)[:, None, None],
+        ...              np.array([0.0, 0.5])[None, :, None], np.array([0.0, 3600.0]), Step(2e-7))
+        >>> ds = s.to_xarray()
+        >>> ds["sigma_rr"].dims, ds["sigma_rr"].attrs["units"]
+        (('r', 'phi', 't'), 'Pa')
+        """
+        from .field_dataset import field_dataset
+
+        return field_dataset(
+            {
+                self.NAMES[k][0]: (getattr(self, k), "Pa", self.NAMES[k][1])
+                for k in ("rr", "pp", "rp", "zz")
+            },
+            _points(self, "StressField"),
+            "pdlsym stress field",
+        )
 
 
 @dataclass(frozen=True)
 class DisplacementField:
-    """Displacements in m, broadcast over (r, phi, t)."""
+    """Displacements in m, broadcast over (r, phi, t) (points as in :class:`StressField`).
+
+    Attributes
+    ----------
+    ur, uphi : ndarray
+        u_r and u_phi in m, of one shape.
+    r, phi, t : ndarray or None
+        The evaluation points (m, rad, s), broadcasting to that shape.
+    """
 
     ur: np.ndarray
     uphi: np.ndarray
+    r: np.ndarray | None = field(default=None, repr=False, compare=False)
+    phi: np.ndarray | None = field(default=None, repr=False, compare=False)
+    t: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    def to_xarray(self) -> Any:
+        """The displacements ``u_r``, ``u_phi`` (m) as an :class:`xarray.Dataset` with dims
+        ``r``, ``phi``, ``t`` (as :meth:`StressField.to_xarray`).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``("r", "phi", "t")``.
+
+        Raises
+        ------
+        ValueError
+            Not computed by :meth:`Model.displacement`, or the points are not a grid.
+        """
+        from .field_dataset import field_dataset
+
+        return field_dataset(
+            {
+                "u_r": (self.ur, "m", "radial displacement"),
+                "u_phi": (self.uphi, "m", "circumferential displacement"),
+            },
+            _points(self, "DisplacementField"),
+            "pdlsym displacement field",
+        )
+
+
+def _points(f: StressField | DisplacementField, what: str) -> dict[str, np.ndarray]:
+    if f.r is None or f.phi is None or f.t is None:
+        raise ValueError(
+            f"{what} has no points (r, phi, t): to_xarray needs a field computed by Model"
+        )
+    return {"r": f.r, "phi": f.phi, "t": f.t}
 
 
 @dataclass(frozen=True)
@@ -208,7 +316,29 @@ class Model:
     def replace(self, **changes: Any) -> Model:
         """A copy with ``changes`` (validated); see the class docstring for spec/plane/boundary.
 
-        An unknown name raises :class:`pdlsym.ParameterError` (a ValueError and a TypeError)."""
+        An unknown name raises :class:`pdlsym.ParameterError` (a ValueError and a TypeError).
+
+        Parameters
+        ----------
+        **changes
+            Constructor parameters (``E0``, ``nu``, ``b``, ``b1``, ``kernel``, ``spec``, ...).
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        ValueError
+            A value out of range (:class:`pdlsym.ParameterError` for an unknown name or a wrong
+            type).
+
+        Examples
+        --------
+        >>> from pdlsym import Model
+        >>> Model.paper().replace(nu=0.45).nu
+        0.45
+        """
         names = [f.name for f in dataclasses.fields(self) if f.init]
         for k in changes:
             if k not in names:
@@ -270,7 +400,7 @@ class Model:
             )
         return T
 
-    def _finite(self, what: str, value: np.ndarray, load: Load) -> np.ndarray:
+    def _finite(self, what: str, value: np.ndarray, load: Load | Force) -> np.ndarray:
         return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load | Force) -> None:
@@ -321,6 +451,23 @@ class Model:
 
         Shape (orders, *t.shape); sigma = E0 sum_k eps^(k-1) G_k S_k and
         u = h sum_k eps^(k-1) T_k W_k.  See :mod:`pdlsym.timefactors` for what is evaluated.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, ``>= 0``.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        kind : {"stress", "displacement"}
+            G_k (stress) or T_k (displacement).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray, shape ``(orders, *t.shape)``
+            Dimensionless factors.
         """
         self._check_load(load)
         return timefactors.time_factors(
@@ -339,7 +486,23 @@ class Model:
     def stress_time_factor(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
     ) -> np.ndarray:
-        """g(t) = h G_1(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0)."""
+        """g(t) = h G_1(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, ``>= 0``.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            g(t) in m, the shape of ``t``.
+        """
         return self.h * self.time_factors(t, load, "stress", **inversion_options)[0]
 
     def stress(
@@ -357,6 +520,39 @@ class Model:
         t = 0 gives the instantaneous elastic response.  All ``orders`` eps-terms are summed;
         the order-eps stress factor is a sum of impulses at the kinks of the load, so its
         regular part vanishes between kinks (see :mod:`pdlsym.timefactors`).
+
+        Parameters
+        ----------
+        r : array_like of float
+            Radius, m, ``b <= r <= b1``.
+        phi : array_like of float
+            Polar angle from the direction of the root displacement, rad.
+        t : array_like of float
+            Time, s, ``0 <= t <= TAU_MAX t0``.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        StressField
+            ``rr``, ``pp``, ``rp``, ``zz`` in Pa, of the broadcast shape of r, phi, t;
+            :meth:`StressField.to_xarray` labels a grid.
+
+        Raises
+        ------
+        ValueError
+            A point out of range, or a non-finite result (named, with the load and parameters).
+
+        Examples
+        --------
+        >>> from pdlsym import Model, Step
+        >>> m = Model.paper()
+        >>> s = m.stress(m.b, 0.0, [0.0, 3600.0], Step(18.15e-6 * m.h))
+        >>> bool(s.rr[0] < s.rr[1] < 0)  # compressive, and relaxing
+        True
         """
         R = self._radius(r)
         P = _array("phi", phi)
@@ -370,7 +566,7 @@ class Model:
             val = quantities.field_sum(self.E0, self.eps, S[:, i], G) * sol.angular_factor(key, P)
             val = self._finite("stress", val, load)
             out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
-        return StressField(**out)
+        return StressField(**out, r=R, phi=P, t=T)
 
     def displacement(
         self,
@@ -384,6 +580,26 @@ class Model:
 
         Order 1 is W_1(r) u0(t) exactly; orders >= 2 add the regular part of the order-eps
         factors (nonzero between the kinks of ramps and histories; zero for steps).
+
+        Parameters
+        ----------
+        r, phi, t : array_like of float
+            Radius (m, ``b <= r <= b1``), angle (rad) and time (s), broadcasting.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        DisplacementField
+            ``ur``, ``uphi`` in m.
+
+        Raises
+        ------
+        ValueError
+            A point out of range or a non-finite result.
         """
         self._check_load(load)
         R = self._radius(r)
@@ -403,7 +619,11 @@ class Model:
                 load, T, validity.kink_window(self.eps, self.t0), np.hypot(U - U1, V - V1)
             )
         return DisplacementField(
-            ur=np.broadcast_to(U, shape).copy(), uphi=np.broadcast_to(V, shape).copy()
+            ur=np.broadcast_to(U, shape).copy(),
+            uphi=np.broadcast_to(V, shape).copy(),
+            r=R,
+            phi=P,
+            t=T,
         )
 
     def reaction_force(
@@ -416,6 +636,21 @@ class Model:
         :func:`pdlsym.quantities.reaction_force_factor`).  Negative for a root pushed in +x:
         the ligament pulls it back.  Under a :class:`~pdlsym.forces.Force` F(t) its order-0
         part is -F(t) (equilibrium); orders >= 2 add the ligament's order-eps inertia.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            F_x in N/m (per unit root height), the shape of ``t``.
         """
         T = self._times(t)
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
@@ -472,6 +707,21 @@ class Model:
         response u0 = L^-1[F*/(k_el (1 - K*))] (order-0 equilibrium of the massless root,
         :mod:`pdlsym.forces`; theta = L^-1[M*/(k_el (1 - K*))] for a rotation), inverted by
         the evaluation core.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s.
+        load : Load or Force
+            A root displacement (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; m) or a
+            :class:`~pdlsym.forces.Force` (N/m per unit root height; N m/m for a rotation).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            u0(t) in m (theta(t) in rad for a rotation), the shape of ``t``.
         """
         self._check_load(load)
         T = self._times(t)
@@ -495,5 +745,24 @@ class Model:
         """Tooth mobility u0(t)/F in m/N under a total force F applied at t = 0 and held,
         spread uniformly over the root height h (force per unit height F/h): the creep
         compliance J(t)/(h k_el); t = 0 gives the instantaneous mobility 1/(h k_el R(0+)).
-        For a rotation theta(t)/M in rad/(N m) under a total moment M about the axis."""
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s after the force was applied (default 0: t = 0+).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            Mobility in m/N (1e6 x: um/N), the shape of ``t``; rad/(N m) for a rotation.
+
+        Examples
+        --------
+        >>> from pdlsym import Model
+        >>> m = Model.paper()
+        >>> bool(m.mobility(3600.0) > m.mobility(0.0) > 0)  # the tooth creeps
+        True
+        """
         return self.root_displacement(t, Force(Step(1.0 / self.h)), **inversion_options)

@@ -37,7 +37,7 @@ from scipy import optimize
 
 from . import _validate as _v
 from ._atomic import save_figure, write_text
-from ._plotting import new_figure
+from ._plotting import PALETTE, new_figure
 from .inversion import invert
 from .kernels import Kernel, Prony
 
@@ -175,10 +175,10 @@ class PronySeries:
         if ax is None:
             ax = new_figure(figsize=(6.4, 3.6), pyplot=path is None).subplots()
         fig = ax.figure
-        ax.semilogx(self.t_check, self.error, "-")
+        ax.semilogx(self.t_check, self.error, "-", color=PALETTE[0])
         ax.axhline(0.0, color="k", lw=0.5)
         for s in (-1, 1):
-            ax.axhline(s * self.max_error, color="C3", lw=0.5, ls="--")
+            ax.axhline(s * self.max_error, color=PALETTE[1], lw=0.5, ls="--")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("R - R_Prony")
         ax.set_title(f"{self.terms}-term Prony series: max error {self.max_error:.2e}", fontsize=9)
@@ -205,6 +205,8 @@ def prony(
         Number of exponentials, 1 <= terms <= 30.
     t_range : (t_min, t_max)
         Range in s, 0 < t_min < t_max; the error is measured on ``points`` log-spaced times.
+    points : int
+        Number of those times (default 400).
 
     Returns
     -------
@@ -274,7 +276,8 @@ def _minimax(A: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np
     res = optimize.linprog(c, A_ub=A_ub, b_ub=b_ub, bounds=[(0, None)] * (n + 1), method="highs")
     if not res.success:  # pragma: no cover - the LP is always feasible (g = 0)
         raise RuntimeError(f"minimax Prony moduli: {res.message}")
-    return np.maximum(res.x[:n], 0.0), float(res.x[-1])
+    x = np.asarray(res.x)
+    return np.maximum(x[:n], 0.0), float(x[-1])
 
 
 # --------------------------------------------------------------------------- readers
@@ -292,6 +295,8 @@ def read_febio(text: str) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
         gi, ti = mat.findtext(f"g{i}"), mat.findtext(f"t{i}")
         if gi is None:
             break
+        if ti is None:
+            raise ValueError(f"<g{i}> has no <t{i}>: every FEBio term needs its time")
         g.append(float(gi))
         tau.append(float(ti))
     return g0, tuple(g), tuple(tau)
