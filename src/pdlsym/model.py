@@ -669,8 +669,27 @@ class Model:
         (:func:`pdlsym.quantities.reaction_moment_factor`); at t = 0+ it is -k theta with
         k = 4 pi mu b^2 b1^2/(b1^2 - b^2) (plane strain) and relaxes with the translation's
         time function.  Under a :class:`~pdlsym.forces.Force` (a moment per unit height M(t),
-        N m/m) its order-0 part is -M(t).  A translation model raises ValueError naming the
-        motion.
+        N m/m) its order-0 part is -M(t).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s.
+        load : Load or Force
+            A root rotation theta(t) (:class:`~pdlsym.loads.Step`, ``Ramp``, ``History``; rad)
+            or a :class:`~pdlsym.forces.Force` (a moment per unit root height, N m/m).
+        **inversion_options
+            Contour options of :func:`pdlsym.inversion.invert` (``N``, ``window``, ``delta``).
+
+        Returns
+        -------
+        ndarray
+            M_z in N m/m (per unit root height), the shape of ``t``.
+
+        Raises
+        ------
+        ValueError
+            For a translation model (the message names the motion).
         """
         T = self._times(t)
         quantities.reaction_moment_factor(self._solution, self.b, np.zeros(4))  # motion check
