@@ -1,4 +1,5 @@
-"""Entry point: validate the items, judge each one (memoised), in the order given."""
+"""Entry point: validate the items, judge each one (memoised in the process and on disk,
+:mod:`.cache`), in the order given."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from pdlsym_derivation.paper import PrintedItem, load_printed
 
 from pdlsym.verdicts import NOT_CHECKED
 
+from . import cache
 from .numbers import not_printed
 from .references import Context
 from .registry import EXPECTED_KIND, REGISTRY
@@ -25,7 +27,8 @@ _DEPENDS = {
 }
 
 
-def _memo_key(d: Any, item: PrintedItem, items: dict[str, PrintedItem]) -> Any:
+def _deps(item: PrintedItem, items: dict[str, PrintedItem]) -> tuple[PrintedItem | None, ...]:
+    """The items judged together with ``item`` (its verdict depends on them too)."""
     deps: Iterable[str]
     if item.label.startswith("2.14:"):
         deps = sorted(lab for lab in items if lab.startswith("2.14:"))
@@ -33,7 +36,7 @@ def _memo_key(d: Any, item: PrintedItem, items: dict[str, PrintedItem]) -> Any:
         deps = sorted(lab for lab in items if lab.startswith("2.13:") and lab != item.label)
     else:
         deps = _DEPENDS.get(item.label, ())
-    return (id(d), item, tuple(items.get(lab) for lab in deps))
+    return tuple(items.get(lab) for lab in deps)
 
 
 def validate_items(items: Sequence[PrintedItem]) -> None:
@@ -74,29 +77,57 @@ def _residual_or_none(item: PrintedItem) -> Any:
 
 
 def run_audit(
-    printed_items: Sequence[PrintedItem] | None = None, derivation: Any = None
+    printed_items: Sequence[PrintedItem] | None = None,
+    derivation: Any = None,
+    *,
+    use_cache: bool | None = None,
 ) -> list[AuditResult]:
     """One :class:`AuditResult` per printed item, in the order of ``printed_items``.
 
     ``printed_items`` defaults to :func:`load_printed` (the packaged printed.toml),
     ``derivation`` to ``derive(Spec())``.  Raises :class:`AuditInputError` for a label the audit
     does not know.
+
+    ``use_cache`` (default: when no ``derivation`` is given) reads and writes the verdicts in
+    the on-disk cache (:mod:`.cache`); a given ``derivation`` must then be
+    ``derive(derivation.spec)``.  On a full hit nothing is derived.
     """
     items = list(load_printed() if printed_items is None else printed_items)
     validate_items(items)
-    if derivation is None:
-        from pdlsym_derivation.pipeline import derive
+    if use_cache is None:
+        use_cache = derivation is None
+    by_label = {it.label: it for it in items}
+    disk: dict[str, AuditResult] = {}
+    keys: list[str] = []
+    if use_cache:
         from pdlsym_derivation.spec import Spec
 
-        derivation = derive(Spec())
-    ctx = Context(derivation, items)
+        inputs = cache.inputs_key(derivation.spec if derivation is not None else Spec())
+        disk = cache.load(inputs)
+        keys = [cache.item_key(inputs, it, _deps(it, by_label)) for it in items]
+    ctx: Context | None = None
+    fresh = 0
     out = []
-    for item in items:
-        key = _memo_key(derivation, item, ctx.items)
-        if key not in _MEMO:
-            _MEMO[key] = _judge(ctx, item)
-        res = _MEMO[key]
+    for i, item in enumerate(items):
+        res = disk.get(keys[i]) if use_cache else None
+        if res is None:
+            if ctx is None:  # derive only when a verdict is missing
+                if derivation is None:
+                    from pdlsym_derivation.pipeline import derive
+                    from pdlsym_derivation.spec import Spec
+
+                    derivation = derive(Spec())
+                ctx = Context(derivation, items)
+            memo = (id(derivation), item, _deps(item, ctx.items))
+            if memo not in _MEMO:
+                _MEMO[memo] = _judge(ctx, item)
+            res = _MEMO[memo]
+            if use_cache:
+                disk[keys[i]] = res
+                fresh += 1
         if res.status not in STATUSES:  # pragma: no cover - internal consistency
             raise AssertionError(f"{item.label}: status {res.status!r}")
         out.append(res)
+    if use_cache and fresh:
+        cache.store(inputs, disk)
     return out
