@@ -28,7 +28,7 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
-from pdlsym_derivation import codegen
+from pdlsym_derivation import codegen, rendercache
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.spec import SPEC_DIR, Spec, builtin_specs
 
@@ -563,7 +563,7 @@ def test_generate_spec_into_generated_adds_only_its_module(extra_spec, tmp_path,
     for path in GENERATED.glob("*.py"):
         (gen / path.name).write_bytes(path.read_bytes())
     before = _snapshot(gen)
-    monkeypatch.setattr(codegen, "DEFAULT_OUT", gen)
+    monkeypatch.setattr(rendercache, "DEFAULT_OUT", gen)
     assert cli.main(["generate", "--spec", str(extra_spec)]) == 0
     after = _snapshot(gen)
     assert set(after) == set(before) | {"extra.py"}
@@ -588,7 +588,7 @@ def test_generate_spec_refuses_to_replace_a_builtin_module(tmp_path, monkeypatch
     gen = tmp_path / "generated"
     gen.mkdir()
     (gen / "paper.py").write_bytes((GENERATED / "paper.py").read_bytes())
-    monkeypatch.setattr(codegen, "DEFAULT_OUT", gen)
+    monkeypatch.setattr(rendercache, "DEFAULT_OUT", gen)
     spec = tmp_path / "paper.toml"
     spec.write_text("harmonic = 2\n")  # named like the built-in spec, but another model
     assert cli.main(["generate", "--spec", str(spec)]) == 2

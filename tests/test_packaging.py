@@ -116,9 +116,9 @@ def test_runtime_imports_no_optional_dependency():
 
 def test_generate_refuses_to_write_outside_the_source_tree(tmp_path, monkeypatch, capsys):
     """Installed from a wheel there is no default output directory: one line, exit 2."""
-    from pdlsym_derivation import codegen
+    from pdlsym_derivation import rendercache
 
-    monkeypatch.setattr(codegen, "DEFAULT_OUT", None)
+    monkeypatch.setattr(rendercache, "DEFAULT_OUT", None)
     monkeypatch.chdir(tmp_path)
     assert main(["generate"]) == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -5,6 +5,10 @@ generated modules that no spec produces.  With ``--spec`` it writes only those s
 (and an ``__init__.py`` listing every generated module in the directory) and removes nothing;
 into generated/ it refuses a spec that would replace a built-in module by a different model.
 Files that pdlsym did not generate are never overwritten.
+
+``--check`` on a warm render cache compares the cached texts without importing SymPy or
+Jinja2 (:mod:`pdlsym_derivation.rendercache`): the same files, so the same verdict, in a
+fraction of the time; on any miss it renders as usual.
 """
 
 from __future__ import annotations
@@ -42,10 +46,10 @@ def add_parser(sub) -> None:
 def default_out(check: bool) -> Path:
     """generated/ of the source tree; for ``--check`` on an installed wheel the imported
     ``pdlsym_generated`` package.  Writing into an installation is refused (one line)."""
-    from pdlsym_derivation import codegen
+    from pdlsym_derivation import rendercache
 
-    if codegen.DEFAULT_OUT is not None:
-        return codegen.DEFAULT_OUT
+    if rendercache.DEFAULT_OUT is not None:
+        return rendercache.DEFAULT_OUT
     if check:
         import pdlsym_generated
 
@@ -60,7 +64,7 @@ def run(args) -> int:
     from .._extras import require
 
     require("derive", "pdlsym generate")
-    from pdlsym_derivation import codegen
+    from pdlsym_derivation import rendercache
     from pdlsym_derivation.spec import Spec, builtin_specs
 
     from .paths import output_dir
@@ -74,15 +78,21 @@ def run(args) -> int:
         builtin = {s.name: s for s in builtin_specs()}
         for s in specs:
             if s.name in builtin and s != builtin[s.name]:
-                raise codegen.GenerateError(
+                raise rendercache.GenerateError(
                     f"spec {s.name!r} differs from the built-in spec of that name and would "
                     f"replace generated/{s.name}.py; rename it or pass --out DIR"
                 )
     t0 = time.perf_counter()
-    keep = [n for n in codegen.generated_modules(out) if n not in {s.name for s in specs}]
-    files = codegen.render_all(specs, use_cache=not args.no_cache, keep=keep if partial else ())
+    keep = [n for n in rendercache.generated_modules(out) if n not in {s.name for s in specs}]
+    keep = keep if partial else []
+    # --check on a warm cache needs neither SymPy nor Jinja2: the cached files are the render
+    files = rendercache.cached_files(specs, keep) if args.check and not args.no_cache else None
+    if files is None:
+        from pdlsym_derivation import codegen
+
+        files = codegen.render_all(specs, use_cache=not args.no_cache, keep=keep)
     if args.check:
-        diffs = codegen.stale(files, out, prune=not partial)
+        diffs = rendercache.stale(files, out, prune=not partial)
         if diffs:
             sys.stdout.write("".join(diffs))
             print(
@@ -95,6 +105,8 @@ def run(args) -> int:
             file=sys.stderr,
         )
         return 0
+    from pdlsym_derivation import codegen
+
     changed = codegen.write(files, out, prune=not partial)
     print(
         f"{out}: {len(changed)} of {len(files)} files changed ({time.perf_counter() - t0:.1f} s)",
