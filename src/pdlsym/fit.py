@@ -38,7 +38,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import optimize, stats
 
 from . import _validate as _v
 from . import quantities, timefactors
@@ -639,6 +638,8 @@ class _Fitter:
         return ((vals[0::2] - vals[1::2]) / (up - dn)[:, None]).T
 
     def solve(self, theta0, loss, f_scale, mask=None, base=None):
+        from scipy import optimize  # imported when used: `pdlsym fit --help` stays fast
+
         lo = self.lo if mask is None else self.lo[mask]
         hi = self.hi if mask is None else self.hi[mask]
         x0 = np.clip(theta0 if mask is None else theta0[mask], lo, hi)
@@ -729,6 +730,8 @@ def _result(
     nfev,
     nstarts,
 ) -> FitResult:
+    from scipy import stats
+
     r = fitter.fun(theta)
     n, P = Y.size, theta.size
     dof = n - P
@@ -810,6 +813,8 @@ def _result(
 def _profile(space, fitter, theta, ssr, dof, level, se_th, loss, fs):
     """Profile-likelihood interval of every parameter: the theta_i where the SSR with the
     others refitted reaches SSR_min (1 + F_{level}(1, n-p)/(n-p))."""
+    from scipy import optimize, stats
+
     target = ssr * (1.0 + float(stats.f.ppf(level, 1, dof)) / dof)
     out = {}
     P = theta.size

@@ -33,7 +33,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import optimize
 
 from . import _validate as _v
 from ._atomic import save_figure, write_text
@@ -210,6 +209,8 @@ def prony(
     -------
     PronySeries
     """
+    from scipy import optimize  # imported when used: `pdlsym prony --help` stays fast
+
     if not isinstance(kernel, Kernel):
         raise ValueError(f"kernel={kernel!r} is invalid: need a pdlsym Kernel")
     if isinstance(terms, bool) or not isinstance(terms, int | np.integer) or not 1 <= terms <= 30:
@@ -263,6 +264,8 @@ def prony(
 
 def _minimax(A: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
     """min_g max_j |A g - b|, g >= 0, sum g <= 1: a linear programme in (g, e)."""
+    from scipy import optimize
+
     m, n = A.shape
     c = np.zeros(n + 1)
     c[-1] = 1.0
