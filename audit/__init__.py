@@ -28,6 +28,12 @@ How each kind is compared
 * **numbers** -- recomputed from the paper's constants (see :data:`PAPER_CONSTANTS`); a printed
   number matches when the recomputed value rounds to it at the printed number of digits.
 
+The second opinions are asked only where the symbolic comparison is inconclusive: an equality
+it proves (exact arithmetic, ``expand``/``cancel``/``simplify`` to zero) stands; a difference it
+finds may be a failure to simplify, so it is confirmed numerically, and a numeric "equal" turns
+the verdict into ``not-checked``.  Verdicts are cached on disk (:mod:`.cache`), keyed by
+everything they depend on.
+
 Modules: :mod:`.comparison` (zero tests, canonical forms, term-by-term comparison),
 :mod:`.numeric` (the numeric second opinion), :mod:`.references` (the derived form of every
 printed item, read from the Derivation), the checkers :mod:`.checks`, :mod:`.solutions`,

@@ -51,15 +51,13 @@ def _check_expression_like(
     """Shared body of the operator / coefficient / equation comparisons."""
     P = printed_residual(item)
     cmp = compare_exprs(P, derived, free_factor=free_factor, designated=designated)
-    if numeric is None:
-        agree, worst = numeric_agree(P, derived, cmp.factor)
-    else:
-        agree, worst = numeric()
     if display_scale is not None:
         form = display_scale(cmp.factor)
-    disagreement = numeric_note(agree, worst, cmp.ok)
-    if disagreement:
-        return make_result(item, NOT_CHECKED, disagreement, form)
+    if not cmp.ok:  # equality proven exactly needs no second opinion; a failed proof does
+        agree, worst = numeric_agree(P, derived, cmp.factor) if numeric is None else numeric()
+        disagreement = numeric_note(agree, worst, cmp.ok)
+        if disagreement:
+            return make_result(item, NOT_CHECKED, disagreement, form)
     if cmp.ok:
         note = f"{what} agree"
         if free_factor and cmp.factor != 1:

@@ -63,16 +63,17 @@ def check_boundary(ctx: Context, item: PrintedItem) -> AuditResult:
     j = table["perm"][i]
     lhs, rhs = derived[j]
     cmp = table["cmps"][(i, j)]
-    agree, worst = numeric_agree(item.lhs - item.rhs, lhs - rhs, cmp.factor)
     form = (lhs, rhs)
     sign = "-" if V_SIGN[ctx.d.spec.boundary] < 0 else "+"
     base = (
         f"boundary '{ctx.d.spec.boundary}': u_r(b) = u0 cos(phi), u_phi(b) = {sign}u0 sin(phi), "
         "u_r(b1) = u_phi(b1) = 0 for all t >= 0, compared at t = 0 as printed"
     )
-    disagreement = numeric_note(agree, worst, cmp.ok)
-    if disagreement:
-        return make_result(item, NOT_CHECKED, disagreement, form)
+    if not cmp.ok:  # a failed proof of equality gets the numeric second opinion
+        agree, worst = numeric_agree(item.lhs - item.rhs, lhs - rhs, cmp.factor)
+        disagreement = numeric_note(agree, worst, cmp.ok)
+        if disagreement:
+            return make_result(item, NOT_CHECKED, disagreement, form)
     if cmp.ok:
         return make_result(
             item,

@@ -1,7 +1,8 @@
 """Numeric second opinion: random smooth test functions, mpmath at 30 digits.
 
-Every symbolic verdict is checked by evaluating both sides at random points, the unknown
-functions replaced by random smooth functions and hereditary integrals by quadrature.
+A symbolic comparison that fails to prove equality is checked by evaluating both sides at
+random points, the unknown functions replaced by random smooth functions and hereditary
+integrals by quadrature (an equality proven symbolically needs no second opinion).
 """
 
 from __future__ import annotations

@@ -43,24 +43,13 @@ def check_rabotnov(ctx: Context, item: PrintedItem) -> AuditResult:
     expected = (-1) ** nn * (tau_eps * Pp) ** (-gamma_ * (nn + 1))
     ratio = sp.simplify(sp.powsimp(sp.expand_power_base(lt / expected, force=True), force=True))
     symbolic_ok = ratio == 1
-    # numeric second opinion: the first terms' transforms by quadrature, and the resummation
-    g, tau, pv = mp.mpf("0.3"), mp.mpf(550), mp.mpf("0.05")
-    worst = 0.0
-    vals = {gamma_: sp.Rational(3, 10), tau_eps: sp.Integer(550)}
-    with mp.workdps(NUM_DPS):
-        for k in range(4):
-            fn = sp.lambdify(Tp, term.subs(nn, k).xreplace(vals), "mpmath")
-            num = mp.quad(lambda x, fn=fn: fn(x) * mp.exp(-pv * x), [0, 1, 10, 100, 1000, mp.inf])
-            ref = (-1) ** k * (tau * pv) ** (-g * (k + 1))
-            worst = max(worst, float(abs(num - ref) / abs(ref)))
-        partial = mp.nsum(lambda k: (-1) ** int(k) * (tau * pv) ** (-g * (k + 1)), [0, mp.inf])
-        closed = 1 / (1 + (tau * pv) ** g)
-        worst = max(worst, float(abs(partial - closed) / closed))
-    numeric_ok = worst < 1e-10
-    if symbolic_ok != numeric_ok:
-        return make_result(
-            item, NOT_CHECKED, f"symbolic and numeric checks disagree ({worst:.1e})", derived
-        )
+    # numeric second opinion, when the symbolic ratio is not proven to be 1
+    if not symbolic_ok:
+        worst = _numeric_residual(term, nn, Tp)
+        if worst < 1e-10:
+            return make_result(
+                item, NOT_CHECKED, f"symbolic and numeric checks disagree ({worst:.1e})", derived
+            )
     if symbolic_ok:
         return make_result(
             item,
@@ -77,3 +66,21 @@ def check_rabotnov(ctx: Context, item: PrintedItem) -> AuditResult:
         f"K*(p) = {to_vocab_source(kst)}",
         derived,
     )
+
+
+def _numeric_residual(term: sp.Expr, nn: sp.Symbol, Tp: sp.Symbol) -> float:
+    """Worst relative error of the first terms' transforms (by quadrature) against the kernel
+    series at gamma = 0.3, tau = 550, p = 0.05, and of the resummed series against K*(p)."""
+    g, tau, pv = mp.mpf("0.3"), mp.mpf(550), mp.mpf("0.05")
+    worst = 0.0
+    vals = {gamma_: sp.Rational(3, 10), tau_eps: sp.Integer(550)}
+    with mp.workdps(NUM_DPS):
+        for k in range(4):
+            fn = sp.lambdify(Tp, term.subs(nn, k).xreplace(vals), "mpmath")
+            num = mp.quad(lambda x, fn=fn: fn(x) * mp.exp(-pv * x), [0, 1, 10, 100, 1000, mp.inf])
+            ref = (-1) ** k * (tau * pv) ** (-g * (k + 1))
+            worst = max(worst, float(abs(num - ref) / abs(ref)))
+        partial = mp.nsum(lambda k: (-1) ** int(k) * (tau * pv) ** (-g * (k + 1)), [0, mp.inf])
+        closed = 1 / (1 + (tau * pv) ** g)
+        worst = max(worst, float(abs(partial - closed) / closed))
+    return worst

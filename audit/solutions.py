@@ -279,15 +279,17 @@ def check_solution(ctx: Context, item: PrintedItem, order: int, comp: int) -> Au
     else:  # the pair fails: the entry is right if it works alone and its partner does not
         status = MATCH if alone and not other_alone else MISMATCH
 
-    # numeric second opinion on the substitutions that decided
+    # numeric second opinion on the substitutions that decided and were not proven zero
     checks = []
     if other is not None:
         checks.append(pair(mine, other, comp))
     if order == 0:
         checks.append(pair(mine, refs.general()[1 - comp], comp))
     for X in checks:
+        if residual_zero(X):  # exact: nothing for a second opinion to add
+            continue
         worst = _numeric_solution_residual(refs, order, X)
-        if residual_zero(X) != (worst < 1e-18):
+        if worst < 1e-18:
             return make_result(
                 item,
                 NOT_CHECKED,

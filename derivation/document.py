@@ -659,7 +659,7 @@ def build(d: Derivation, audit: list | None = None, fingerprints: dict | None = 
             f"{len(audit)} printed items of the paper compared with this derivation: "
             + ", ".join(f"{v} {k}" for k, v in counts.items())
             + ".  Operators by their action on an arbitrary w, equations up to a nonzero factor "
-            "term by term, each with a 30-digit numeric second opinion (pdlsym audit)."
+            "term by term; each difference confirmed by a 30-digit numeric second opinion (pdlsym audit)."
         )
     fp_note = (
         "Fingerprints not computed."
