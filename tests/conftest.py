@@ -10,7 +10,8 @@ most once per session and cached here:
   (slow) resolved expressions;
   ``derived.timings`` records the wall time of each first derivation.
 * ``rendered`` -- ``codegen.render_all(use_cache=False)``: all built-in specs regenerated
-  from the derivation, bypassing the render cache (user cache directory) (~1 min on 2 cores).
+  from the derivation, bypassing the render cache (user cache directory) (~1 min on 2 cores),
+  in forked workers that inherit this process's derivations.
 
 Measured wall times are printed in the terminal summary (timing belongs to benchmarks; the
 tests never assert on it).
@@ -125,14 +126,17 @@ def spec_names() -> list[str]:
 
 
 @pytest.fixture(scope="session")
-def rendered() -> dict[str, str]:
+def rendered(derived) -> dict[str, str]:
     """{filename: text} of every built-in spec (and __init__.py), rendered without the cache.
 
-    Rendered in worker processes (``jobs=2``); on Linux they are forked and inherit any
-    derivation already cached in this process.
+    Every spec is derived here first, in this process, where the symbolic tests need the
+    derivations anyway; the render workers (``jobs=2``, forked on Linux) inherit them, so each
+    spec is derived once per run, not once here and once in a worker.
     """
     from pdlsym_derivation import codegen
 
+    for name in SPECS:
+        derived(name)
     t0 = time.perf_counter()
     files = codegen.render_all(use_cache=False)
     TIMINGS["render_all(use_cache=False)"] = time.perf_counter() - t0

@@ -7,10 +7,11 @@
   evaluated with mpmath at 30 digits, broadcast like NumPy, import only numpy and the standard
   library, and carry a header without timestamps or machine paths.
 
-Slow parts (rendering ~1 min on 2 cores, two fresh-interpreter renders ~20 s each) run once: the
-``rendered`` session fixture (conftest.py) and the ``hashseed_renders`` subprocesses, which are
-started when this module begins and collected at the end.  The CLI tests use the render cache
-in the user cache directory (``make test`` warms it through ``make check-generated``).
+Slow parts (rendering ~1 min on 2 cores, two fresh-interpreter renders of the orders-1 spec)
+run once: the ``rendered`` session fixture (conftest.py) and the ``hashseed_renders``
+subprocesses, which are started when this module begins and collected at the end.  The CLI
+tests use the render cache in the user cache directory (``make test`` warms it through
+``make check-generated``).
 """
 
 from __future__ import annotations
@@ -53,13 +54,16 @@ def pdlsym(*args, cwd):
 
 
 # ---------------------------------------------------------------------------------------
-# Background: render the paper spec in fresh interpreters with two hash seeds
+# Background: render the orders-1 spec in fresh interpreters with two hash seeds (it runs
+# every step of the derivation and every kind of block of the templates at a fraction of the
+# paper spec's cost; the paper spec itself is compared with generated/ below)
 # ---------------------------------------------------------------------------------------
-RENDER_PAPER = (
+RENDER_ORDERS1 = (
     "import sys\n"
     "from pdlsym_derivation import codegen\n"
     "from pdlsym_derivation.spec import Spec\n"
-    "sys.stdout.buffer.write(codegen.render_spec(Spec(), use_cache=False).encode())\n"
+    "spec = Spec(name='orders1', orders=1)\n"
+    "sys.stdout.buffer.write(codegen.render_spec(spec, use_cache=False).encode())\n"
 )
 SEEDS = ("1", "12345")
 
@@ -72,7 +76,7 @@ def hashseed_renders(tmp_path_factory):
     for seed in SEEDS:
         env = dict(os.environ, PYTHONHASHSEED=seed)
         procs[seed] = subprocess.Popen(
-            [sys.executable, "-c", RENDER_PAPER],
+            [sys.executable, "-c", RENDER_ORDERS1],
             cwd=cwd,
             env=env,
             preexec_fn=(lambda: os.nice(5)) if hasattr(os, "nice") else None,  # yield to pytest

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import random
 import sys
-import time
 from collections import Counter
 from pathlib import Path
 
@@ -24,8 +23,7 @@ import numpy as np
 import pytest
 import sympy as sp
 from pdlsym_derivation import symbols as S
-from pdlsym_derivation.pipeline import GAMMA, Derivation, derive, field_constants, residual
-from pdlsym_derivation.spec import Spec
+from pdlsym_derivation.pipeline import GAMMA, Derivation, field_constants, residual
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from independent.annulus import solve_chebyshev  # noqa: E402
@@ -88,21 +86,6 @@ def random_geometry(rng):
 def apply_C(d: Derivation, X):
     C = d.hierarchy.C
     return tuple(C[i][0](X[0]) + C[i][1](X[1]) for i in range(2))
-
-
-# ---------------------------------------------------------------------------------------
-# Timing (printed, never asserted: timing belongs to benchmarks)
-# ---------------------------------------------------------------------------------------
-def test_derive_wall_time(derived):
-    d = derived("paper")
-    dt = derived.timings.get("derive(paper)")
-    if dt is None:  # already derived before the fixture saw it: measure once more
-        t0 = time.perf_counter()
-        derive.__wrapped__(Spec())
-        dt = time.perf_counter() - t0
-        derived.timings["derive(paper)"] = dt
-    print(f"derive(Spec()) wall time: {dt:.2f} s")
-    assert isinstance(d, Derivation) and d.spec == Spec()
 
 
 # ---------------------------------------------------------------------------------------
