@@ -62,7 +62,7 @@ def write_document(spec, out: str | Path, audit: bool = True):
     if audit:
         from pdlsym_audit import run_audit
 
-        results = run_audit(derivation=d)
+        results = run_audit(derivation=d, use_cache=True)  # d is derive(spec): cacheable
     doc = document.build(d, results, fingerprints.compute(d))
     out = Path(out)
     md, html = out / "derivation.md", out / "derivation.html"
