@@ -15,7 +15,9 @@ $(STAMP): pyproject.toml
 run: $(STAMP)  ## reproduce the paper's results into out/
 	$(BIN)/pdlsym reproduce --out out
 
-test: $(STAMP) check-generated browser  ## set up and pass the tests
+# generated/ is checked inside the suite, against a fresh render (test_codegen.py): a
+# check-generated first would render every spec once more on a cold cache
+test: $(STAMP) browser  ## set up and pass the tests
 	$(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)  ## runtime and generated-code tests, no symbolic derivation (< 60 s)

@@ -11,7 +11,8 @@ most once per session and cached here:
   ``derived.timings`` records the wall time of each first derivation.
 * ``rendered`` -- ``codegen.render_all(use_cache=False)``: all built-in specs regenerated
   from the derivation, bypassing the render cache (user cache directory) (~1 min on 2 cores),
-  in forked workers that inherit this process's derivations.
+  in forked workers that inherit this process's derivations; the results are then stored in
+  the render cache (they are its entries for the current inputs).
 
 Measured wall times are printed in the terminal summary (timing belongs to benchmarks; the
 tests never assert on it).
@@ -133,13 +134,21 @@ def rendered(derived) -> dict[str, str]:
     derivations anyway; the render workers (``jobs=2``, forked on Linux) inherit them, so each
     spec is derived once per run, not once here and once in a worker.
     """
-    from pdlsym_derivation import codegen
+    from pdlsym_derivation import codegen, rendercache
 
     for name in SPECS:
         derived(name)
     t0 = time.perf_counter()
     files = codegen.render_all(use_cache=False)
     TIMINGS["render_all(use_cache=False)"] = time.perf_counter() - t0
+    # the fresh renders are what the render cache holds under their keys: store them, so that
+    # the CLI tests (`pdlsym generate`, `--check`) hit instead of rendering once more
+    try:
+        for spec in SPECS.values():
+            codegen._atomic_write(rendercache.spec_entry(spec), files[f"{spec.name}.py"])
+        codegen._atomic_write(rendercache.init_entry(SPECS), files["__init__.py"])
+    except OSError:  # an unwritable cache only costs the CLI tests their speed
+        pass
     return files
 
 

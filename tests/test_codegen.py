@@ -10,8 +10,8 @@
 Slow parts (rendering ~1 min on 2 cores, two fresh-interpreter renders of the orders-1 spec)
 run once: the ``rendered`` session fixture (conftest.py) and the ``hashseed_renders``
 subprocesses, which are started when this module begins and collected at the end.  The CLI
-tests use the render cache in the user cache directory (``make test`` warms it through
-``make check-generated``).
+tests use the render cache in the user cache directory, where the ``rendered`` fixture stores
+its fresh renders.
 """
 
 from __future__ import annotations
