@@ -230,6 +230,7 @@ def test_seeded_study_is_reproducible():
     assert a.attrs["seed"] == "42"
 
 
+@pytest.mark.slow  # expensive: in `make test`, not in `make test-fast`
 def test_random_study_of_1e5_samples_and_4_times():
     """A large random study completes with finite values (its time is measured in bench/)."""
     ds = sweep("srr_inner_peak", RANGES, T4, samples=100_000, seed=1)

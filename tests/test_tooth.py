@@ -97,7 +97,15 @@ def test_cylinder_tipping_moments_by_integration() -> None:
 # ------------------------------------------------------------------ paraboloid, quadrature
 
 
-@pytest.mark.parametrize("along,cutoff", [("normal", None), ("horizontal", None), ("normal", 1e-6)])
+@pytest.mark.parametrize(
+    "along,cutoff",
+    [
+        ("normal", None),
+        ("horizontal", None),
+        # expensive (the apex cut-off): in `make test`, not in `make test-fast`
+        pytest.param("normal", 1e-6, marks=pytest.mark.slow),
+    ],
+)
 def test_paraboloid_stack_against_scipy_quadrature_of_the_closed_form(along, cutoff) -> None:
     """scipy's adaptive Gauss-Kronrod (QUADPACK) on the closed-form K(z); at a cut-off of
     1 um the integrand is nearly singular (b ~ sqrt(L - z)), which the graded panels absorb."""
@@ -250,6 +258,7 @@ def test_bad_input_names_the_parameter(make, fragment) -> None:
         make()
 
 
+@pytest.mark.slow  # expensive: in `make test`, not in `make test-fast`
 def test_report_section_states_the_whole_root_numbers() -> None:
     from pdlsym.report.tooth import section
     from pdlsym.verdicts import rounds_to_printed, verdict
