@@ -7,10 +7,11 @@
   evaluated with mpmath at 30 digits, broadcast like NumPy, import only numpy and the standard
   library, and carry a header without timestamps or machine paths.
 
-Slow parts (rendering ~1 min on 2 cores, two fresh-interpreter renders ~20 s each) run once: the
-``rendered`` session fixture (conftest.py) and the ``hashseed_renders`` subprocesses, which are
-started when this module begins and collected at the end.  The CLI tests use the render cache
-in the user cache directory (``make test`` warms it through ``make check-generated``).
+Slow parts (rendering ~1 min on 2 cores, two fresh-interpreter renders of the orders-1 spec)
+run once: the ``rendered`` session fixture (conftest.py) and the ``hashseed_renders``
+subprocesses, which are started when this module begins and collected at the end.  The CLI
+tests use the render cache in the user cache directory, where the ``rendered`` fixture stores
+its fresh renders.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
-from pdlsym_derivation import codegen
+from pdlsym_derivation import codegen, rendercache
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.spec import SPEC_DIR, Spec, builtin_specs
 
@@ -53,13 +54,16 @@ def pdlsym(*args, cwd):
 
 
 # ---------------------------------------------------------------------------------------
-# Background: render the paper spec in fresh interpreters with two hash seeds
+# Background: render the orders-1 spec in fresh interpreters with two hash seeds (it runs
+# every step of the derivation and every kind of block of the templates at a fraction of the
+# paper spec's cost; the paper spec itself is compared with generated/ below)
 # ---------------------------------------------------------------------------------------
-RENDER_PAPER = (
+RENDER_ORDERS1 = (
     "import sys\n"
     "from pdlsym_derivation import codegen\n"
     "from pdlsym_derivation.spec import Spec\n"
-    "sys.stdout.buffer.write(codegen.render_spec(Spec(), use_cache=False).encode())\n"
+    "spec = Spec(name='orders1', orders=1)\n"
+    "sys.stdout.buffer.write(codegen.render_spec(spec, use_cache=False).encode())\n"
 )
 SEEDS = ("1", "12345")
 
@@ -72,7 +76,7 @@ def hashseed_renders(tmp_path_factory):
     for seed in SEEDS:
         env = dict(os.environ, PYTHONHASHSEED=seed)
         procs[seed] = subprocess.Popen(
-            [sys.executable, "-c", RENDER_PAPER],
+            [sys.executable, "-c", RENDER_ORDERS1],
             cwd=cwd,
             env=env,
             preexec_fn=(lambda: os.nice(5)) if hasattr(os, "nice") else None,  # yield to pytest
@@ -563,7 +567,7 @@ def test_generate_spec_into_generated_adds_only_its_module(extra_spec, tmp_path,
     for path in GENERATED.glob("*.py"):
         (gen / path.name).write_bytes(path.read_bytes())
     before = _snapshot(gen)
-    monkeypatch.setattr(codegen, "DEFAULT_OUT", gen)
+    monkeypatch.setattr(rendercache, "DEFAULT_OUT", gen)
     assert cli.main(["generate", "--spec", str(extra_spec)]) == 0
     after = _snapshot(gen)
     assert set(after) == set(before) | {"extra.py"}
@@ -588,7 +592,7 @@ def test_generate_spec_refuses_to_replace_a_builtin_module(tmp_path, monkeypatch
     gen = tmp_path / "generated"
     gen.mkdir()
     (gen / "paper.py").write_bytes((GENERATED / "paper.py").read_bytes())
-    monkeypatch.setattr(codegen, "DEFAULT_OUT", gen)
+    monkeypatch.setattr(rendercache, "DEFAULT_OUT", gen)
     spec = tmp_path / "paper.toml"
     spec.write_text("harmonic = 2\n")  # named like the built-in spec, but another model
     assert cli.main(["generate", "--spec", str(spec)]) == 2
