@@ -18,11 +18,16 @@ from .homogeneous import HomogeneousSolution
 V_SIGN = {"rigid": -1, "as-printed": +1}
 
 
-def basis_matrix(hom: HomogeneousSolution) -> sp.Matrix:
-    """Rows u(b), v(b), u(b1), v(b1); one column per basis function of (2.12)."""
+def basis_matrix(hom: HomogeneousSolution, radii=(S.b, S.b1), subs=None) -> sp.Matrix:
+    """Rows u(b), v(b), u(b1), v(b1); one column per basis function of (2.12).
+
+    ``radii`` and ``subs`` (e.g. nu -> nu_b) give the same matrix for another layer
+    (:mod:`.bone`)."""
     rows = []
-    for rad in (S.b, S.b1):
+    for rad in radii:
         comps = [bf.components(rad) for bf in hom.basis]
+        if subs:
+            comps = [tuple(c.xreplace(subs) for c in cc) for cc in comps]
         rows.append([c[0] for c in comps])
         rows.append([c[1] for c in comps])
     return sp.Matrix(rows)
@@ -33,13 +38,13 @@ def boundary_data(boundary: str) -> sp.Matrix:
     return sp.Matrix([1, V_SIGN[boundary], 0, 0])
 
 
-def inverse_matrix(hom: HomogeneousSolution) -> list[list[sp.Expr]]:
+def inverse_matrix(hom: HomogeneousSolution, radii=(S.b, S.b1), subs=None) -> list[list[sp.Expr]]:
     """Inverse of the basis matrix by Cramer's rule: cofactors over the factored determinant.
 
     Symbolic, not numeric, because near incompressibility the system is ill-conditioned
     (condition number ~1e5 at nu = 0.49, docs/numerics.md).  Cofactors and determinant are each
     small; a generic LU solve followed by simplification costs ~30x more."""
-    M = basis_matrix(hom)
+    M = basis_matrix(hom, radii, subs)
     D = sp.factor(sp.expand(M.det(method="berkowitz")))
     if D == 0:
         raise ArithmeticError("the boundary-value problem is singular")

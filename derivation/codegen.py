@@ -461,7 +461,14 @@ def render_spec(spec: Spec, use_cache: bool = True) -> str:
     cached = render_cache_dir() / f"{spec.name}-{cache_key(spec)}.py"
     if use_cache and cached.exists():
         return cached.read_text()
-    text = _finish(environment().get_template(MODEL_TEMPLATES[0]).render(**context(spec)))
+    if spec.outer == "bone":  # two layers: its own template (pdlsym_derivation.bonegen)
+        from .bonegen import BONE_TEMPLATES
+        from .bonegen import context as bone_context
+
+        template, ctx = BONE_TEMPLATES[0], bone_context(spec)
+    else:
+        template, ctx = MODEL_TEMPLATES[0], context(spec)
+    text = _finish(environment().get_template(template).render(**ctx))
     if use_cache:
         try:
             _atomic_write(cached, text)

@@ -6,8 +6,10 @@ A spec is a frozen dataclass, loadable from a small TOML file::
     orders = 2              # number of terms of the eps-expansion (2.9)
     plane = "strain"        # "strain" (the paper) or "stress"
     boundary = "rigid"      # "rigid" translation of the root, or "as-printed" (2.14)
+    outer = "rigid"         # socket wall: "rigid" (the paper) or "bone", an elastic layer
+                            # b1 <= r <= b2 bonded to the ligament and clamped at b2
 
-Unknown keys and bad values raise :class:`SpecError` naming the key.
+``outer = "bone"`` needs orders = 1 (see :class:`Spec`).  Unknown keys and bad values raise :class:`SpecError` naming the key.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from pathlib import Path
 
 PLANES = ("strain", "stress")
 BOUNDARIES = ("rigid", "as-printed")
+OUTERS = ("rigid", "bone")
 SPEC_DIR = Path(__file__).parent / "specs"
 
 
@@ -34,6 +37,7 @@ class Spec:
     orders: int = 2
     plane: str = "strain"
     boundary: str = "rigid"
+    outer: str = "rigid"
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -50,9 +54,25 @@ class Spec:
             raise SpecError(
                 f"boundary={self.boundary!r} is invalid: need one of {', '.join(BOUNDARIES)}"
             )
+        if self.outer not in OUTERS:
+            raise SpecError(f"outer={self.outer!r} is invalid: need one of {', '.join(OUTERS)}")
+        if self.outer == "bone" and (self.orders != 1 or self.harmonic != 1):
+            # the eps-terms of (2.11) would need the inertia of both layers with a p-dependent
+            # interface (the bone's modulus is not scaled by f(p)): not derived
+            bad = "orders" if self.orders != 1 else "harmonic"
+            raise SpecError(
+                f"{bad}={getattr(self, bad)!r} is out of range for outer='bone': need "
+                f"{bad} = 1 (the quasi-static translation; the inertia eps-terms of a two-layer "
+                "wall, whose bone modulus is not scaled by f(p), are not derived)"
+            )
 
     def as_dict(self) -> dict:
-        return asdict(self)
+        """The spec's keys; ``outer`` only when it is not the paper's rigid wall (so that the
+        rigid-wall modules, which print this dict, do not change)."""
+        d = asdict(self)
+        if d["outer"] == "rigid":
+            del d["outer"]
+        return d
 
     def to_toml(self) -> str:
         lines = []

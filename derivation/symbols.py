@@ -67,3 +67,12 @@ def c(order: int, k: int) -> sp.Symbol:
 def pconst(k: int) -> sp.Symbol:
     """Constant p_{0k} of the initial displacement u2, v2 in the basis of (2.12)."""
     return sp.Symbol(f"p0{k}")
+
+
+# --- compliant alveolar bone (spec outer = "bone") ---------------------------------------------
+#: Poisson's ratio of the bone layer and its outer (clamped) radius / h, b2 > b1
+nu_b = sp.Symbol("nu_b", real=True)
+b2 = sp.Symbol("b2", positive=True)
+#: beta = E0 (1 - K*(p)) / E_bone = -E0 f / E_bone: the ligament's Laplace-domain modulus over
+#: the bone's (complex on the inversion contour, E0/E_bone for an elastic ligament)
+beta = sp.Symbol("beta")

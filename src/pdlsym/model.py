@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _validate as _v
-from . import published, quantities, timefactors, validity
+from . import bone, published, quantities, timefactors, validity
 from .forces import Force
 from .kernels import Kernel, Rabotnov
 from .loads import Load, Step
@@ -106,6 +106,16 @@ class Model:
         Like ``boundary``: plane strain (the paper, default) or plane stress.
     orders : int, optional
         Number of eps-terms evaluated, ``1 <= orders <= `` the module's (default: all).
+    outer : {"rigid", "bone"}, optional
+        The socket wall.  ``"rigid"`` (default): the paper's, u = 0 at b1.  ``"bone"``: the
+        ligament is bonded at b1 to an elastic bone layer b1 <= r <= b2 clamped at b2 (built-in
+        spec ``bone``, quasi-static: orders = 1; :mod:`pdlsym.bone`).  With ``spec``: read from
+        the module.
+    E_bone, nu_bone, b2 : float, optional
+        The bone layer (``outer="bone"`` only; an error otherwise): Young's modulus in Pa
+        (default 15 GPa, alveolar/cortical bone 10-20 GPa), Poisson's ratio (0.3) and outer
+        radius in m (default b1 + 2 mm).  ``E_bone > 0``, ``-1 < nu_bone < 0.5``, ``b2 > b1``
+        with (b2 - b1)/b1 >= 1e-3.
 
     Validation (:mod:`pdlsym.validity`, docs/evaluation.md): eps = rho h^2 (1+nu)(1-2nu) /
     (E0 t0^2) <= 1e-2; 1e-6 <= b/h, b1/h <= 1e6; (b1 - b)/b >= 1e-3; 1e-9 <= t0 <= 1e12 s;
@@ -129,6 +139,10 @@ class Model:
     orders: int | None = None
     plane: str | None = None
     spec: Any = None
+    outer: str | None = None
+    E_bone: float | None = None
+    nu_bone: float | None = None
+    b2: float | None = None
     _solution: Solution = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -154,6 +168,7 @@ class Model:
         for name, allowed in (
             ("boundary", ("rigid", "as-printed")),
             ("plane", ("strain", "stress")),
+            ("outer", ("rigid", "bone")),
         ):
             v = getattr(self, name)
             if v is not None and v not in allowed:
@@ -161,11 +176,13 @@ class Model:
                     f"{name}={v!r} is invalid: need one of {', '.join(map(repr, allowed))}"
                 )
         if self.spec is None:
-            spec = select(self.plane or "strain", self.boundary or "rigid")
+            spec = select(
+                self.plane or "strain", self.boundary or "rigid", outer=self.outer or "rigid"
+            )
         else:
             spec = self.spec
         sol = bind(spec)
-        for name in ("plane", "boundary"):
+        for name in ("plane", "boundary", "outer"):
             v, have = getattr(self, name), getattr(sol, name)
             if v is not None and v != have:
                 raise ValueError(
@@ -181,9 +198,66 @@ class Model:
         object.__setattr__(self, "orders", int(o))
         object.__setattr__(self, "plane", sol.plane)
         object.__setattr__(self, "boundary", sol.boundary)
+        object.__setattr__(self, "outer", sol.outer)
+        self._check_bone()
         keep = spec if isinstance(spec, types.ModuleType) else sol.source
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
+
+    def _check_bone(self) -> None:
+        """Defaults and ranges of the bone layer (docs/evaluation.md, validation rules)."""
+        names = ("E_bone", "nu_bone", "b2")
+        if self.outer != "bone":
+            for name in names:
+                if getattr(self, name) is not None:
+                    raise ValueError(
+                        f"{name}={getattr(self, name)!r} is invalid for outer={self.outer!r}: "
+                        "the bone layer exists only with outer='bone' (Model(outer='bone', ...))"
+                    )
+            return
+        defaults = {
+            "E_bone": bone.E_BONE,
+            "nu_bone": bone.NU_BONE,
+            "b2": self.b1 + bone.BONE_THICKNESS,
+        }
+        for name in names:
+            v = getattr(self, name)
+            object.__setattr__(self, name, _finite(name, defaults[name] if v is None else v))
+        if not self.E_bone > 0:  # type: ignore[operator]
+            raise ValueError(f"E_bone={self.E_bone!r} Pa is out of range: need E_bone > 0")
+        if not -1.0 < self.nu_bone < 0.5:  # type: ignore[operator]
+            raise ValueError(f"nu_bone={self.nu_bone!r} is out of range: need -1 < nu_bone < 0.5")
+        b2 = self.b2
+        assert b2 is not None
+        if not b2 > self.b1 or (b2 - self.b1) / self.b1 < 1e-3 or b2 / self.h > 1e6:
+            raise ValueError(
+                f"b2={b2!r} m is out of range: need b1 < b2 (b1 = {self.b1!r} m) with "
+                f"(b2 - b1)/b1 >= 1e-3 and b2/h <= 1e6"
+            )
+
+    @property
+    def _wall(self) -> bone.Wall:
+        return bone.Wall(
+            self._solution,
+            self.kernel,
+            E0=self.E0,
+            nu=self.nu,
+            h=self.h,
+            b=self.b,
+            b1=self.b1,
+            t0=self.t0,
+            E_bone=float(self.E_bone),  # type: ignore[arg-type]
+            nu_bone=float(self.nu_bone),  # type: ignore[arg-type]
+            b2=float(self.b2),  # type: ignore[arg-type]
+        )
+
+    def _not_separated(self, what: str) -> None:
+        if self.outer == "bone":
+            raise ValueError(
+                f"outer='bone' has no separated time factors: {what} is not defined for a "
+                "compliant wall (its field depends on p through E0 (1 - K*)/E_bone); use "
+                "stress(), displacement(), reaction_force(), root_displacement()"
+            )
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -202,10 +276,15 @@ class Model:
                     f"{k}={changes[k]!r} is not a Model parameter: need one of {', '.join(names)}"
                 )
         if "spec" in changes:
-            for k in ("plane", "boundary", "orders"):
+            for k in ("plane", "boundary", "orders", "outer"):
                 changes.setdefault(k, None)
-        elif "plane" in changes or "boundary" in changes:
+        elif "plane" in changes or "boundary" in changes or "outer" in changes:
             changes["spec"] = None
+            if "outer" in changes:
+                changes.setdefault("orders", None)
+        if changes.get("outer", self.outer) != "bone":
+            for k in ("E_bone", "nu_bone", "b2"):  # the bone layer goes with the wall
+                changes.setdefault(k, None)
         return dataclasses.replace(self, **changes)
 
     # ------------------------------------------------------------------ derived numbers
@@ -232,13 +311,14 @@ class Model:
     # ------------------------------------------------------------------ evaluation helpers
     def _radius(self, r: ArrayLike) -> np.ndarray:
         a = _array("r", r)
-        tol = 1e-12 * self.b1
-        if np.any(a < self.b - tol) or np.any(a > self.b1 + tol):
+        top, name = (self.b2, "b2") if self.outer == "bone" else (self.b1, "b1")
+        tol = 1e-12 * top
+        if np.any(a < self.b - tol) or np.any(a > top + tol):
             raise ValueError(
                 f"r={float(a.min()) if a.min() < self.b else float(a.max())!r} m is out of range: "
-                f"need b <= r <= b1 = [{self.b!r}, {self.b1!r}] m"
+                f"need b <= r <= {name} = [{self.b!r}, {top!r}] m"
             )
-        return np.clip(a, self.b, self.b1)
+        return np.clip(a, self.b, top)
 
     def _times(self, t: ArrayLike) -> np.ndarray:
         T = _v.array("t", t, lower=0.0, unit=" s")
@@ -302,6 +382,7 @@ class Model:
         Shape (orders, *t.shape); sigma = E0 sum_k eps^(k-1) G_k S_k and
         u = h sum_k eps^(k-1) T_k W_k.  See :mod:`pdlsym.timefactors` for what is evaluated.
         """
+        self._not_separated("time_factors")
         self._check_load(load)
         return timefactors.time_factors(
             self._solution,
@@ -320,6 +401,7 @@ class Model:
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
     ) -> np.ndarray:
         """g(t) = h G_1(t) = L^-1[(1 - K*) u0hat](t) in m: sigma = E0 S_1(r) g(t)/h (order 0)."""
+        self._not_separated("stress_time_factor")
         return self.h * self.time_factors(t, load, "stress", **inversion_options)[0]
 
     def stress(
@@ -342,6 +424,8 @@ class Model:
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
+        if self.outer == "bone":
+            return self._bone_stress(R, P, T, shape, load, inversion_options)
         G = self._factors(T, load, "stress", **inversion_options)
         _, S = self._unit_fields(R, G.shape[0])
         sol = self._solution
@@ -370,6 +454,8 @@ class Model:
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
+        if self.outer == "bone":
+            return self._bone_displacement(R, P, T, shape, load, inversion_options)
         X = self._factors(T, load, "displacement", **inversion_options)
         W, _ = self._unit_fields(R, X.shape[0])
         sol = self._solution
@@ -399,6 +485,10 @@ class Model:
         """
         T = self._times(t)
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
+        if self.outer == "bone":
+            self._check_load(load)
+            F = bone.response(self._wall, load, np.zeros(()), T, "reaction", **inversion_options)
+            return self._finite("reaction force", F[0], load)
         G = self._factors(T, load, "stress", **inversion_options)
         _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
         F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
@@ -407,6 +497,8 @@ class Model:
     def elastic_stiffness(self) -> float:
         """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2 (|k_el|; see
         :attr:`stiffness` for the signed value that force control needs)."""
+        if self.outer == "bone":
+            return abs(self.stiffness)
         k = quantities.elastic_stiffness(
             self._solution, self.E0, self.nu, self.h, self.b, self.b1, restoring=False
         )
@@ -415,7 +507,11 @@ class Model:
     @property
     def stiffness(self) -> float:
         """k_el = -E0 F_1(b)/h in N/m^2: the instantaneous stiffness of force control,
-        k*(p) = k_el (1 - K*(p)) (:func:`pdlsym.quantities.elastic_stiffness`)."""
+        k*(p) = k_el (1 - K*(p)) (:func:`pdlsym.quantities.elastic_stiffness`).  With
+        ``outer="bone"``: the elastic stiffness of ligament and bone (springs in series,
+        :func:`pdlsym.bone.stiffness`), and k*(p) is not proportional to 1 - K*."""
+        if self.outer == "bone":
+            return bone.stiffness(self._wall)
         return float(
             quantities.elastic_stiffness(self._solution, self.E0, self.nu, self.h, self.b, self.b1)
         )
@@ -433,6 +529,11 @@ class Model:
         T = self._times(t)
         if not isinstance(load, Force):
             return np.asarray(load.value(T), dtype=float)
+        if self.outer == "bone":  # u0* = F*/k*(p), k* of the two-layer wall
+            W = bone.response(
+                self._wall, load, np.asarray(self.b), T, "displacement", **inversion_options
+            )
+            return self._finite("root displacement", self.h * W[0], load)
         X = timefactors.time_factors(
             self._solution,
             self.kernel,
@@ -446,6 +547,36 @@ class Model:
             **inversion_options,
         )
         return self.h * X[0, 0]
+
+    def _bone_eval(self, R, T, load, kind: str, opts) -> np.ndarray:
+        """sigma/E0 or u/h of the two-layer wall on broadcast(R, T): (components, *shape).
+        The field depends on r and t jointly (:mod:`pdlsym.bone`): evaluated at the unique
+        radii and times."""
+        self._check_load(load)
+        ru, ri = np.unique(R, return_inverse=True)
+        tu, ti = np.unique(T, return_inverse=True)
+        X = bone.response(self._wall, load, ru, tu, kind, **opts)  # (C, radii, times)
+        shape = np.broadcast_shapes(R.shape, T.shape)
+        ri = np.broadcast_to(ri.reshape(R.shape), shape)
+        ti = np.broadcast_to(ti.reshape(T.shape), shape)
+        return X[:, ri, ti]
+
+    def _bone_stress(self, R, P, T, shape, load, opts) -> StressField:
+        X = self._bone_eval(R, T, load, "stress", opts)
+        sol, out = self._solution, {}
+        for i, key in enumerate(sol.components):
+            val = self._finite("stress", self.E0 * X[i] * sol.angular_factor(key, P), load)
+            out[key] = np.broadcast_to(val, shape).copy()
+        return StressField(**out)
+
+    def _bone_displacement(self, R, P, T, shape, load, opts) -> DisplacementField:
+        X = self._bone_eval(R, T, load, "displacement", opts)
+        sol = self._solution
+        U = self._finite("displacement", self.h * X[0] * sol.angular_factor("u", P), load)
+        V = self._finite("displacement", self.h * X[1] * sol.angular_factor("v", P), load)
+        return DisplacementField(
+            ur=np.broadcast_to(U, shape).copy(), uphi=np.broadcast_to(V, shape).copy()
+        )
 
     def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:
         """Tooth mobility u0(t)/F in m/N under a total force F applied at t = 0 and held,

@@ -75,6 +75,9 @@ class Solution:
         Stress components in the order of the ``fields`` output (``rr, pp, rp, zz``).
     angular : dict
         Angular factor name (``"cos"``/``"sin"``) of ``u``, ``v`` and every stress component.
+    outer : str
+        The socket wall: ``"rigid"`` (the paper), or ``"bone"`` -- an elastic bone layer whose
+        module's fields take beta = E0 (1 - K*) / E_bone (:mod:`pdlsym.bone`).
     """
 
     module: types.ModuleType
@@ -86,6 +89,7 @@ class Solution:
     boundary: str
     components: tuple[str, ...]
     angular: dict[str, str]
+    outer: str = "rigid"
 
     @classmethod
     def from_module(cls, module: types.ModuleType, source: str = "") -> Solution:
@@ -112,6 +116,7 @@ class Solution:
             boundary=str(module.BOUNDARY),
             components=comps,
             angular=ang,
+            outer=str(getattr(module, "OUTER", "rigid")),
         )
 
     # ------------------------------------------------------------------ evaluators
@@ -266,18 +271,20 @@ def bind(spec: Any) -> Solution:
     return _BOUND[stamp]
 
 
-def select(plane: str, boundary: str, harmonic: int = 1) -> str:
-    """The built-in spec with this plane, boundary and harmonic (read from the manifests)."""
+def select(plane: str, boundary: str, harmonic: int = 1, outer: str = "rigid") -> str:
+    """The built-in spec with this plane, boundary, harmonic and outer wall (read from the
+    manifests)."""
     found = []
     for name in sorted(builtin()):
         s = bind(name)
         found.append((s.plane, s.boundary, s.harmonic))
-        if (s.plane, s.boundary, s.harmonic) == (plane, boundary, harmonic):
+        if (s.plane, s.boundary, s.harmonic, s.outer) == (plane, boundary, harmonic, outer):
             return name
     avail = ", ".join(
         f"plane={p!r} boundary={b!r}" for p, b, h in sorted(set(found)) if h == harmonic
     )
+    wall = "" if outer == "rigid" else f" and outer={outer!r}"
     raise ValueError(
-        f"plane={plane!r} with boundary={boundary!r} has no built-in generated module "
+        f"plane={plane!r} with boundary={boundary!r}{wall} has no built-in generated module "
         f"(harmonic {harmonic}); available: {avail}; generate one with `pdlsym generate --spec`"
     )
