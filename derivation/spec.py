@@ -74,6 +74,11 @@ class Spec:
             del d["outer"]
         return d
 
+    def __repr__(self) -> str:
+        # the dataclass repr without a default ``outer``: the rigid-wall modules' inputs hash
+        # (which reads the spec's repr) stays what it was before the key existed
+        return f"Spec({', '.join(f'{k}={v!r}' for k, v in self.as_dict().items())})"
+
     def to_toml(self) -> str:
         lines = []
         for k, v in self.as_dict().items():

@@ -150,6 +150,7 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
 #: tests marked ``slow`` they are left out of ``make test-fast`` (``pytest -m "not slow"``)
 SLOW_FILES = {
     "test_audit.py",
+    "test_bone_derivation.py",
     "test_bench_smoke.py",
     "test_claims_audit.py",
     "test_codegen.py",

@@ -40,7 +40,9 @@ def add_parser(sub) -> None:
         help=f"times, e.g. 0,15min,2h (default: the paper's {PAPER_TIMES})",
     )
     p.add_argument(
-        "--r", default="inner,outer", help="radii: inner, outer, or lengths (e.g. 2.8mm)"
+        "--r",
+        default="inner,outer",
+        help="radii: inner, outer (b1), b2 (with --outer bone), or lengths (e.g. 2.8mm)",
     )
     p.add_argument("--phi", default="0", help="angles in rad: 0,pi/4,-pi/2 or 45deg")
     p.add_argument("--nu", default=None, help=f"Poisson's ratio (default {published.NU:g})")
@@ -66,6 +68,19 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--boundary", default=None, choices=("rigid", "as-printed"), help="default: rigid"
     )
+    p.add_argument(
+        "--outer",
+        default=None,
+        choices=("rigid", "bone"),
+        help="socket wall: rigid (the paper, default) or bone (an elastic layer b1..b2)",
+    )
+    p.add_argument(
+        "--E-bone", dest="E_bone", default=None, help="bone modulus with --outer bone (15GPa)"
+    )
+    p.add_argument(
+        "--nu-bone", dest="nu_bone", default=None, help="bone Poisson's ratio (default 0.3)"
+    )
+    p.add_argument("--b2", default=None, help="outer radius of the bone layer (default b1 + 2mm)")
     p.add_argument("--load", default=PAPER_LOAD, help=HELP_LOAD)
     p.add_argument("--format", default="csv", choices=("csv", "json"))
     p.set_defaults(func=run)
@@ -110,8 +125,9 @@ def parse_load(text: str, h: float):
 
 
 def build_model(args) -> Model:
-    m = Model(spec=args.spec, boundary=args.boundary)
-    changes = {}
+    outer = getattr(args, "outer", None)
+    m = Model(spec=args.spec, boundary=args.boundary, outer=outer)
+    changes: dict = {}
     if args.nu is not None:
         try:
             changes["nu"] = float(args.nu)
@@ -124,6 +140,29 @@ def build_model(args) -> Model:
         parse_quantity(args.thickness, "length", name="thickness") if args.thickness else m.b1 - m.b
     )
     changes.update(b=b, b1=b + thick)
+    bone = {
+        "E_bone": getattr(args, "E_bone", None),
+        "nu_bone": getattr(args, "nu_bone", None),
+        "b2": getattr(args, "b2", None),
+    }
+    if m.outer != "bone":
+        for name, text in bone.items():
+            if text is not None:
+                flag = "--" + name.replace("_", "-")
+                raise ValueError(
+                    f"{name}={text!r} ({flag}) is invalid without --outer bone: the bone layer "
+                    "exists only with a compliant wall"
+                )
+        return m.replace(**changes)
+    if bone["E_bone"] is not None:
+        changes["E_bone"] = parse_quantity(bone["E_bone"], "pressure", name="E_bone")
+    if bone["nu_bone"] is not None:
+        changes["nu_bone"] = parse_quantity(bone["nu_bone"], "1", name="nu_bone")
+    changes["b2"] = (
+        parse_quantity(bone["b2"], "length", name="b2")
+        if bone["b2"] is not None
+        else changes["b1"] + (m.b2 - m.b1)  # type: ignore[operator]
+    )
     return m.replace(**changes)
 
 
@@ -138,6 +177,8 @@ def run(args) -> int:
             if s == "inner"
             else model.b1
             if s == "outer"
+            else model.b2
+            if s == "b2" and model.outer == "bone"
             else parse_quantity(s, "length", name="r")
         )
     phis = parse_angles(args.phi)
