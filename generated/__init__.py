@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 418107e7634c8ec470ded00abc6bf2526e8425164f5ecda1c1e306e029ecda5e
+# inputs-sha256: 44f7a3b2c58e79341f1aebf01130d8bb46ea31a4d692757e1df8ab419ad8ee3f
 """pdlsym_generated -- NumPy evaluators emitted from the SymPy derivation of pdlsym.
 
 One module per spec; import only numpy.  ``MODULES`` maps spec name -> module name.  The module
@@ -15,6 +15,7 @@ import importlib
 
 MODULES = {
     "as_printed": f"{__name__}.as_printed",
+    "bone": f"{__name__}.bone",
     "harmonic2": f"{__name__}.harmonic2",
     "paper": f"{__name__}.paper",
     "plane_stress": f"{__name__}.plane_stress",

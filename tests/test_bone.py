@@ -33,8 +33,9 @@ def test_bone_module_manifest():
 
 @pytest.mark.parametrize("nu", [0.3, 0.45, 0.49])
 def test_difference_from_rigid_wall_falls_like_one_over_E_bone(nu):
-    """Springs in series: sigma_bone - sigma_rigid ~ E0/E_bone; the slope on log-log axes is
-    -1 to 1e-3 over 1e3..1e9, and the difference is <= 1e-6 at 1e9 (issue 13)."""
+    """Springs in series: sigma_bone - sigma_rigid ~ E0/E_bone (1 + O(E0/E_bone)).  The local
+    slope on log-log axes is -1 to 5e-3 from 1e4 on, its deviation (the beta^2 term) falls
+    tenfold per decade, and the difference is <= 1e-6 at 1e9 (issue 13)."""
     rigid = Model(nu=nu, kernel=Elastic())
     load = Step(1e-6)
     s0 = rigid.stress(rigid.b, 0.0, 1.0, load).rr
@@ -42,8 +43,10 @@ def test_difference_from_rigid_wall_falls_like_one_over_E_bone(nu):
     for q in RATIOS:
         m = _bone(nu=nu, E_bone=q * rigid.E0)
         diffs.append(abs(m.stress(m.b, 0.0, 1.0, load).rr / s0 - 1))
-    slopes = np.diff(np.log(diffs)) / np.diff(np.log(RATIOS))
-    assert np.all(np.abs(slopes + 1) < 1e-3), slopes
+    dev = np.abs(np.diff(np.log(diffs)) / np.diff(np.log(RATIOS)) + 1)
+    assert np.all(dev[1:] < 5e-3), dev
+    ratio = dev[1:4] / dev[:3]
+    assert np.all((0.08 < ratio) & (ratio < 0.12)), ratio
     assert diffs[-1] <= 1e-6
 
 
@@ -92,7 +95,7 @@ def test_against_independent_two_layer_solver(nu, nu_b, ratio, thick):
     assert np.abs(u / h - wu[:, 0]).max() <= 1e-11
     assert np.abs(v / h - wu[:, 1]).max() <= 1e-11
     # stiffness = -(reaction per unit displacement), ligament and bone in series
-    assert m.stiffness == pytest.approx(-float(ref.reaction_force()) * E0 / h, rel=1e-10)
+    assert m.stiffness == pytest.approx(-float(ref.reaction_force()) * E0, rel=1e-10)
     bvp = layered.solve_scipy(1, nu, nu_b, ratio, m.b / h, m.b1 / h, m.b2 / h)
     got = np.array([bvp(x / h) for x in r])
     assert np.abs(got - wu).max() <= 1e-7

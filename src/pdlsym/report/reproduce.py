@@ -73,6 +73,7 @@ def report(
     audit_results: list | None = None,
     creep_section: str = "",
     tooth: str = "",
+    bone: str = "",
 ) -> str:
     m = models["rigid"]
     keys = list(models)
@@ -119,6 +120,7 @@ def report(
         "",
         creep_section,
         *([tooth] if tooth else []),
+        *([bone] if bone else []),
         "## Audit of the printed derivation",
         "",
         audit_summary,
@@ -161,6 +163,7 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     Returns the path of report.md.
     """
     from . import creep, figures  # matplotlib: imported only when figures are drawn
+    from . import bone as compliant_bone
     from . import tooth as whole_tooth
 
     t0 = time.perf_counter()
@@ -176,11 +179,13 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     figures.figure3(models, out)
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
-    _progress(5, n, "creep under a held force; whole tooth (stack of slices)", t0)
+    _progress(5, n, "creep under a held force; whole tooth (stack of slices); bone", t0)
     _, numbers = creep.figure_creep(models["rigid"], out)
     creep_md = creep.section(models["rigid"], numbers)
     tooth_md = whole_tooth.section(models)
     whole_tooth.figure(models["rigid"], out)
+    _, bone_numbers = compliant_bone.figure_bone(models["rigid"], out)
+    bone_md = compliant_bone.section(models["rigid"], bone_numbers)
     _progress(6, n, "audit and derivation document" + (" (skipped)" if not audit else ""), t0)
     summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
     if audit:  # symbolic, like the audit: derivation.md and derivation.html
@@ -190,7 +195,16 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     _progress(7, n, "report", t0)
     _write_text(
         out / "report.md",
-        report(models, claims, summary, time.perf_counter() - t0, results, creep_md, tooth_md),
+        report(
+            models,
+            claims,
+            summary,
+            time.perf_counter() - t0,
+            results,
+            creep_md,
+            tooth_md,
+            bone_md,
+        ),
     )
     print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return out / "report.md"
