@@ -181,3 +181,32 @@ def test_rabotnov_bone_matches_elastic_at_zero_plus():
     a = Model(outer="bone", kernel=Rabotnov()).stress(2.9e-3, 0.2, 0.0, load)
     b = Model(outer="bone", kernel=Elastic()).stress(2.9e-3, 0.2, 1.0, load)
     assert a.rr == pytest.approx(b.rr, rel=1e-12)
+
+
+def test_cli_bone_values_and_errors(capsys):
+    """`pdlsym stress --outer bone` prints the Model's values (units through the unit table);
+    bad bone input exits 2 with one line naming the parameter."""
+    import csv
+    import io
+
+    from pdlsym.cli import main
+
+    rc = main(
+        ["stress", "--outer", "bone", "--E-bone", "10GPa", "--nu-bone", "0.25"]
+        + ["--b2", "5mm", "--r", "inner,b2", "--t", "0,1h", "--load", "step:1um"]
+    )
+    assert rc == 0
+    rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
+    m = Model(outer="bone", E_bone=10e9, nu_bone=0.25, b2=5e-3)
+    want = m.stress(np.array([m.b, m.b2])[:, None], 0.0, np.array([0.0, 3600.0]), Step(1e-6)).rr
+    got = np.array([float(r["sigma_rr_Pa"]) for r in rows]).reshape(2, 2)
+    assert np.allclose(got, want, rtol=1e-12)
+    for argv, name in (
+        (["--E-bone", "15GPa"], "E_bone"),
+        (["--outer", "bone", "--b2", "2mm"], "b2"),
+        (["--outer", "bone", "--E-bone", "15mm"], "E_bone"),
+        (["--outer", "bone", "--nu-bone", "0.7"], "nu_bone"),
+    ):
+        assert main(["stress", *argv]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and f"error: {name}=" in err[0], err
