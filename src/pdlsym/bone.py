@@ -99,20 +99,17 @@ def stiffness(wall: Wall) -> float:
 
 def _transfer(wall: Wall, r, g, kind: str, force: bool) -> NDArray[np.complex128]:
     """Transform per unit transform of the load (m, or N/m under force control), at radii r
-    (leading axes) and 1 - K* = g (trailing axes): components first.
+    (leading axes) and 1 - K* = g (trailing axes), components first.
 
-    kind "stress": sigma/E0 (4 components), "displacement": u/h (2), "reaction": F_x/F (1) --
-    the reaction per unit height of the ligament on the root, N/m per unit load."""
+    ``"stress"``: sigma/E0 = g (u0*/h) S; ``"displacement"``: u/h = (u0*/h) W; ``"reaction"``:
+    the ligament's force on the root per unit height, F_x = -k* u0* (N/m).  Under a force
+    u0* = F*/k*."""
     if kind == "reaction":
-        W, S = wall.fields(np.asarray(wall.b), g)
-        X = -wall.stiffness(g)[None]  # F_x = -k* u0*
-    else:
-        W, S = wall.fields(r, g)
-        X = g * S if kind == "stress" else W
-    scale = wall.stiffness(g) * wall.h if force else wall.h
-    if kind == "reaction":
-        return X / (wall.stiffness(g) if force else 1.0)
-    return X / scale
+        k = wall.stiffness(g)
+        return (-np.ones_like(k) if force else -k)[None]
+    W, S = wall.fields(r, g)
+    X = g * S if kind == "stress" else W
+    return X / (wall.stiffness(g) * wall.h if force else wall.h)
 
 
 def response(

@@ -132,6 +132,12 @@ class Solution:
         (orders, len(components), *shape) -- stresses / E0.  Order 1 always comes from the
         generated ``order0_fields``, so adding orders never changes the order-1 term.
         """
+        if self.outer == "bone":  # its field depends on p (pdlsym.bone): no fields of r alone
+            raise ValueError(
+                f"spec={self.name!r} has outer='bone': its field depends on p through "
+                "E0 (1 - K*)/E_bone and has no separated unit fields; evaluate it through "
+                "pdlsym.Model (stress, displacement, reaction_force, root_displacement)"
+            )
         k = self.orders if orders is None else orders
         W1, S1 = (np.asarray(x) for x in self.module.order0_fields(r, nu, b, b1))
         if k == 1:

@@ -111,7 +111,7 @@ def section(model: Model, numbers: dict) -> str:
         [
             "## Compliant alveolar bone",
             "",
-            "`Model(outer=\"bone\")` bonds the ligament at r = b1 to an elastic bone layer "
+            '`Model(outer="bone")` bonds the ligament at r = b1 to an elastic bone layer '
             f"b1 ≤ r ≤ b2 = b1 + {BONE_THICKNESS * 1e3:g} mm clamped at b2 (spec `bone`: eight "
             "constants, displacement and traction continuous at b1). In the Laplace domain the "
             "ligament's modulus E0 (1 − K*(p)) meets the bone's E_bone, so the field depends on p "
