@@ -89,7 +89,9 @@ def figure_bone(model: Model, out: Path) -> tuple[list[Path], dict]:
         write_csv(out, "fig_bone_ratio", ["E_bone_over_E0", "stress_diff", "mobility_diff"], rows)
     )
     paths.append(
-        write_csv(out, "fig_bone_relaxation", head, zip(*[list(map(float, c)) for c in cols]))
+        write_csv(
+            out, "fig_bone_relaxation", head, zip(*[list(map(float, c)) for c in cols], strict=True)
+        )
     )
     return paths, numbers
 

@@ -162,8 +162,8 @@ def reproduce(out: Path, audit: bool = True) -> Path:
 
     Returns the path of report.md.
     """
-    from . import creep, figures  # matplotlib: imported only when figures are drawn
     from . import bone as compliant_bone
+    from . import creep, figures  # matplotlib: imported only when figures are drawn
     from . import tooth as whole_tooth
 
     t0 = time.perf_counter()
