@@ -2,8 +2,9 @@
 
 Left: relative difference of the root-surface stress sigma_rr(b, 0) and of the mobility
 (µm/N) from the rigid wall against E_bone/E0 on log-log axes, for an elastic ligament, with
-the slope -1 of springs in series.  Right: stress relaxation at the root with the paper's
-Rabotnov kernel, rigid wall against cortical bone (15 GPa) and a soft woven bone (1 GPa).
+the slope -1 of springs in series.  Right: with the paper's Rabotnov kernel, how much the
+root stress under a held displacement is below the rigid wall's as it relaxes, for cortical
+bone (15 GPa) and a soft woven bone (1 GPa): the relaxing ligament softens relative to the bone.
 """
 
 from __future__ import annotations
@@ -53,10 +54,9 @@ def figure_bone(model: Model, out: Path) -> tuple[list[Path], dict]:
     )
     ax1.grid(alpha=0.3, which="both")
     ax1.legend(fontsize=8)
-    t = np.concatenate([[0.0], np.linspace(60.0, 10 * HOUR, 300)])
+    t = np.concatenate([[0.0], np.geomspace(1.0, 10 * HOUR, 200)])
     sr = model.stress(model.b, 0.0, t, load).rr
     cols, head = [t / HOUR, sr / 1e3], ["t_h", "srr_kPa_rigid"]
-    ax2.plot(t / HOUR, sr / 1e3, color="k", label="rigid wall")
     numbers: dict = {
         "slope": slope,
         "ratios": RATIOS,
@@ -68,16 +68,17 @@ def figure_bone(model: Model, out: Path) -> tuple[list[Path], dict]:
     for E, c in zip(MODULI, ("C0", "C1"), strict=True):
         mb = model.replace(outer="bone", E_bone=E)
         sb = mb.stress(model.b, 0.0, t, load).rr
-        ax2.plot(t / HOUR, sb / 1e3, color=c, ls="--", label=f"bone, E_bone = {E / 1e9:g} GPa")
+        ax2.loglog(t[1:] / HOUR, 1 - sb[1:] / sr[1:], color=c, label=f"E_bone = {E / 1e9:g} GPa")
+        ax2.plot(t[1] / HOUR, 1 - sb[0] / sr[0], "o", color=c, ms=4)
         cols.append(sb / 1e3)
         head.append(f"srr_kPa_bone_{E / 1e9:g}GPa")
         numbers["bone_kPa"][E] = (float(sb[0]) / 1e3, float(np.interp(5 * HOUR, t, sb)) / 1e3)
     ax2.set(
-        xlabel="time t (h)",
-        ylabel="σ_rr(b, 0, t) (kPa)",
-        title=f"relaxation, u0 = {load.u0 * 1e6:g} µm held (kernel {model.kernel})",
+        xlabel="time t (h, log scale; dots: t = 0+)",
+        ylabel="1 − σ_rr,bone / σ_rr,rigid at r = b",
+        title=f"relaxation under a held u0 (Rabotnov γ = {getattr(model.kernel, 'gamma', '-')})",
     )
-    ax2.grid(alpha=0.3)
+    ax2.grid(alpha=0.3, which="both")
     ax2.legend(fontsize=8)
     fig.suptitle(
         f"Compliant alveolar bone: ν = {model.nu}, E0 = {model.E0 / 1e3:g} kPa, "
