@@ -32,7 +32,12 @@ from independent.annulus import solve_exact  # noqa: E402
 
 from pdlsym import Elastic, Model, Step  # noqa: E402
 
-NAMES = sorted(pdlsym_generated.MODULES)
+#: the separated rigid-wall modules (the bone module's closed form: tests/test_bone_derivation.py)
+NAMES = sorted(
+    n
+    for n in pdlsym_generated.MODULES
+    if getattr(pdlsym_generated.load(n), "OUTER", "rigid") == "rigid"
+)
 #: where the closed form loses most (thin and incompressible), and the thick, compressible end
 CORNERS = [(0.49999, 1.001), (0.4999, 1.01), (0.49, 1.083), (0.28, 1.001), (0.45, 5.0)]
 TOL = {1: 1e-12}  # order 1; higher orders 1e-10

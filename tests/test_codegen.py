@@ -36,6 +36,9 @@ ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"
 SPECS = {s.name: s for s in builtin_specs()}
 NAMES = sorted(SPECS)
+#: the separated rigid-wall modules (a bone module, outer = "bone", has fields of (r, beta):
+#: tests/test_bone.py, tests/test_bone_derivation.py)
+RIGID = [n for n in NAMES if SPECS[n].outer == "rigid"]
 COMPONENTS = ("rr", "pp", "rp", "zz")
 HAT_ARGS = (S.r, S.p, S.nu, S.b, S.b1, S.f, S.U0hat, S.U0init, S.eps)
 
@@ -150,7 +153,7 @@ def _normwise_error(got, ref, what):
 
 @pytest.mark.parametrize(
     "name",
-    NAMES,
+    RIGID,
 )
 def test_generated_matches_symbolic(derived, name):
     """g.displacement_hat / g.stress_hat vs d.displacement_hat() / stress_hat (30 digits):
@@ -189,7 +192,7 @@ def test_generated_matches_symbolic(derived, name):
     assert worst <= 1e-12
 
 
-FIELD_CASES = [(name, order) for name in NAMES for order in range(1, SPECS[name].orders + 1)]
+FIELD_CASES = [(name, order) for name in RIGID for order in range(1, SPECS[name].orders + 1)]
 _FIELD_FNS: dict = {}
 
 
@@ -279,7 +282,7 @@ def _close(batched, scalar, where):
         assert np.max(np.abs(x - y)) <= 1e-12 * np.max(np.abs(y)), f"{where}, row {k}"
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", RIGID)
 def test_batched_equals_scalar_loop(name):
     """Outputs take the broadcast shape and equal a loop over scalars."""
     g = module(name)

@@ -34,7 +34,7 @@ def by_step(record: dict, names) -> str:
     return "; ".join(f"step {s}: {', '.join(v)}" for s, v in sorted(steps.items()))
 
 
-@pytest.mark.parametrize("name", sorted(SPECS))
+@pytest.mark.parametrize("name", sorted(n for n in SPECS if SPECS[n].outer == "rigid"))
 def test_fingerprints_unchanged(derived, name):
     old, new = committed(name), F.compute(derived(name))
     assert old["spec"] == new["spec"] and old["points"] == new["points"]
