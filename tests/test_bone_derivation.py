@@ -32,63 +32,83 @@ POINT = {
 
 @pytest.fixture(scope="module")
 def solved():
+    """The eight constants at POINT, block by block (each value cancelled: rational
+    functions of the log symbols), and the layers' basis functions."""
     B = derive_bone(SPEC)
-    C = derive(SPEC).hierarchy.C
-    fields = {}
-    for layer in ("ligament", "bone"):
-        fields[layer] = tuple(e.xreplace(LOGS).xreplace(POINT) for e in B.field(layer))
-    return B, C, fields
+    vals: dict = {}
+    for syms, exprs in B.blocks.items():
+        for s_, e in zip(syms, exprs, strict=True):
+            vals[s_] = sp.cancel(e.xreplace(LOGS).xreplace(POINT).xreplace(vals))
+    lig = [sp.cancel(c.xreplace(vals).xreplace(POINT)) for c in B.ligament]
+    bone = [sp.cancel(POINT[S.beta] * d.xreplace(vals)) for d in B.bone]
+    return B, {"ligament": lig, "bone": bone}
+
+
+def _field(B, consts, layer, rad=None):
+    """(u, v) of ``layer`` at POINT; at r = rad (b, b1 or b2) with log r -> log rad."""
+    nu = POINT[S.nu] if layer == "ligament" else POINT[S.nu_b]
+    out = []
+    for i in range(2):
+        e = sum(c * bf[i] for c, bf in zip(consts, B.basis(layer), strict=True))
+        e = e.xreplace({S.nu: nu, S.nu_b: nu})
+        if rad is not None:
+            e = e.xreplace({sp.log(S.r): LOGS[sp.log(rad)]}).xreplace({S.r: POINT[rad]})
+        out.append(e)
+    return out
 
 
 def _exact_zero(e) -> bool:
     return sp.cancel(sp.together(sp.expand(e))) == 0
 
 
-def _on(e, rad):
-    """e at r = rad (rad one of b, b1, b2), log r becoming log rad."""
-    return e.xreplace({LOGS[sp.log(S.r)]: LOGS[sp.log(rad)]}).xreplace({S.r: POINT[rad]})
-
-
-def _operator(C, nu):
+def _tractions_at(B, consts, layer, rad):
+    nu = POINT[S.nu] if layer == "ligament" else POINT[S.nu_b]
+    u, v = _field(B, consts, layer)
+    amp = stress_amplitudes(u, v, 1, "strain")
     return [
-        [
-            LinOp(op.variables, tuple((k, c.xreplace({S.nu: nu})) for k, c in op.coeffs))
-            for op in row
-        ]
-        for row in C
+        amp[k]
+        .xreplace({S.nu: nu})
+        .xreplace({sp.log(S.r): LOGS[sp.log(rad)]})
+        .xreplace({S.r: POINT[rad]})
+        for k in ("rr", "rp")
     ]
 
 
-def _plain_log(X):
-    """Put log r back (for differentiation), keeping the other logs as symbols."""
-    return tuple(e.xreplace({LOGS[sp.log(S.r)]: sp.log(S.r)}) for e in X)
-
-
-def _tractions(X, nu):
-    amp = stress_amplitudes(X[0], X[1], 1, "strain")
-    return [amp[k].xreplace({S.nu: nu}).xreplace(LOGS) for k in ("rr", "rp")]
-
-
 def test_equations_hold_in_both_layers(solved):
-    B, C, fields = solved
+    """Each layer's field is sum_k c_k phi_k with constants free of r, and C phi_k = 0 for
+    every basis function of (2.12) with the layer's own Poisson's ratio (residual 0)."""
+    B, consts = solved
+    C = derive(SPEC).hierarchy.C
     for layer, nu in (("ligament", POINT[S.nu]), ("bone", POINT[S.nu_b])):
-        X = _plain_log(fields[layer])
-        Cn = _operator(C, nu)
-        for i in range(2):
-            assert _exact_zero((Cn[i][0](X[0]) + Cn[i][1](X[1])).xreplace(LOGS)), (layer, i)
+        assert not any(c.has(S.r) for c in consts[layer])
+        Cn = [
+            [
+                LinOp(op.variables, tuple((k, c.xreplace({S.nu: nu})) for k, c in op.coeffs))
+                for op in row
+            ]
+            for row in C
+        ]
+        for u, v in B.basis(layer):
+            u, v = u.xreplace({S.nu: nu, S.nu_b: nu}), v.xreplace({S.nu: nu, S.nu_b: nu})
+            for i in range(2):
+                assert sp.simplify(Cn[i][0](u) + Cn[i][1](v)) == 0, (layer, i)
 
 
 def test_root_interface_and_clamp_conditions(solved):
-    B, C, fields = solved
-    L, Bo = fields["ligament"], fields["bone"]
-    assert _exact_zero(_on(L[0], S.b) - 1) and _exact_zero(_on(L[1], S.b) + 1)
+    B, consts = solved
+    L, Bo = consts["ligament"], consts["bone"]
+    ub, vb = _field(B, L, "ligament", S.b)
+    assert _exact_zero(ub - 1) and _exact_zero(vb + 1)
+    for i, (a, c) in enumerate(
+        zip(_field(B, L, "ligament", S.b1), _field(B, Bo, "bone", S.b1), strict=True)
+    ):
+        assert _exact_zero(a - c), f"continuity {i}"
+    for i, e in enumerate(_field(B, Bo, "bone", S.b2)):
+        assert _exact_zero(e), f"clamp {i}"
+    tl = _tractions_at(B, L, "ligament", S.b1)
+    tb = _tractions_at(B, Bo, "bone", S.b1)
     for i in range(2):
-        assert _exact_zero(_on(L[i] - Bo[i], S.b1)), f"u/v continuity {i}"
-        assert _exact_zero(_on(Bo[i], S.b2)), f"clamp {i}"
-    tl = _tractions(_plain_log(L), POINT[S.nu])
-    tb = _tractions(_plain_log(Bo), POINT[S.nu_b])
-    for i in range(2):
-        assert _exact_zero(_on(POINT[S.beta] * tl[i] - tb[i], S.b1)), f"traction {i}"
+        assert _exact_zero(POINT[S.beta] * tl[i] - tb[i]), f"traction {i}"
 
 
 def test_orders_above_one_are_refused_with_the_reason():
@@ -99,43 +119,79 @@ def test_orders_above_one_are_refused_with_the_reason():
 
 
 def test_generated_fields_against_mpmath_of_the_symbolic_solution():
-    """The generated closed form against the derivation's constants evaluated at 40 digits,
-    over b1/b = 1.001..5, nu up to 0.499, E_bone/E0 = 1..1e9.  Measured worst relative error
-    (stress normwise over r, displacement normwise): asserted below with the digits lost."""
+    """The generated closed form against the derivation's blocks evaluated in mpmath at 40
+    digits, block by block (the nesting of ``BoneSolution.blocks``), over b1/b = 1.001..5,
+    nu up to 0.499, E_bone/E0 = 1..1e9.  Worst relative error, normwise over r (both layers):
+    printed, and asserted with the digits the closed form loses (docs/numerics.md)."""
     B = derive_bone(SPEC)
-    args = (S.r, S.nu, S.b, S.b1, S.beta, S.nu_b, S.b2)
-    exprs = []
+    geo = (S.b, S.b1, S.b2, S.nu, S.nu_b, S.beta)
+    blocks = []
+    for syms, exprs in B.blocks.items():
+        args = [*geo, *[s_ for prev, _ in blocks for s_ in prev]]
+        blocks.append((syms, sp.lambdify(args, list(exprs), "mpmath")))
+    comps = {}
     for layer in ("ligament", "bone"):
-        u, v = B.field(layer)
-        amp = stress_amplitudes(u, v, 1, "strain")
-        if layer == "bone":  # the bone's stress per unit ligament modulus: over beta
-            amp = {k: e.xreplace({S.nu: S.nu_b}) / S.beta for k, e in amp.items()}
-        exprs.append([u, v] + [amp[k] for k in ("rr", "pp", "rp", "zz")])
-    fns = [sp.lambdify(args, e, "mpmath") for e in exprs]
-    worst_s = worst_u = 0.0
+        row = []
+        for u, v in B.basis(layer):
+            amp = stress_amplitudes(
+                u.xreplace({S.nu_b: S.nu}), v.xreplace({S.nu_b: S.nu}), 1, "strain"
+            )
+            row.append(
+                [u.xreplace({S.nu_b: S.nu}), v.xreplace({S.nu_b: S.nu})]
+                + [amp[k] for k in ("rr", "pp", "rp", "zz")]
+            )
+        comps[layer] = sp.lambdify((S.r, S.nu), row, "mpmath")
+    lig = sp.lambdify(
+        [s_ for syms, _ in blocks for s_ in syms] + [S.beta], list(B.ligament), "mpmath"
+    )
+    bon = sp.lambdify([s_ for syms, _ in blocks for s_ in syms], list(B.bone), "mpmath")
+
+    def reference(r, nu, b, b1, beta, nu_b, b2):
+        with mpmath.workdps(40):
+            g = [mpmath.mpf(x) for x in (b, b1, b2, nu, nu_b, beta)]
+            known: list = []
+            for _, fn in blocks:
+                known += fn(*g, *known)
+            c, d = lig(*known, g[5]), bon(*known)
+            out = []
+            for x in r:
+                layer, cc, nn = ("ligament", c, g[3]) if x <= b1 else ("bone", d, g[4])
+                rows = comps[layer](mpmath.mpf(x), nn)
+                vals = [mpmath.fsum(cc[k] * rows[k][j] for k in range(4)) for j in range(6)]
+                if layer == "bone":  # displacement beta * d; stress per unit ligament modulus
+                    vals = [g[5] * v for v in vals[:2]] + vals[2:]
+                out.append([float(v) for v in vals])
+            return np.array(out)
+
+    worst: dict = {}
+    by_ratio: dict = {}
     b = 0.21
     for thin in (1.001, 1.01, 1.08, 2.0, 5.0):
         b1 = b * thin
         b2 = b1 + 0.15
         for nu in (0.3, 0.45, 0.49, 0.499):
             for q in (1.0, 1e3, 1e6, 1e9):
-                beta = 1 / q
                 r = np.concatenate([np.linspace(b, b1, 5), np.linspace(b1, b2, 4)[1:]])
-                W, Sg = gen.fields(r, nu, b, b1, beta, 0.3, b2)
-                with mpmath.workdps(40):
-                    ref = np.array(
-                        [
-                            [
-                                float(x)
-                                for x in fns[0 if x <= b1 else 1](x, nu, b, b1, beta, 0.3, b2)
-                            ]
-                            for x in r
-                        ]
-                    )
-                worst_u = max(worst_u, np.abs(W[0].T - ref[:, :2]).max() / np.abs(ref[:, :2]).max())
-                worst_s = max(
-                    worst_s, np.abs(Sg[0].T - ref[:, 2:]).max() / np.abs(ref[:, 2:]).max()
-                )
-    print(f"bone fields vs mpmath: stress {worst_s:.2e}, displacement {worst_u:.2e}")
-    assert worst_s <= 1e-9
-    assert worst_u <= 1e-5
+                W, Sg = gen.fields(r, nu, b, b1, 1 / q, 0.3, b2)
+                ref = reference(r, nu, b, b1, 1 / q, 0.3, b2)
+                eu = np.abs(W[0].T - ref[:, :2]).max() / np.abs(ref[:, :2]).max()
+                es = np.abs(Sg[0].T - ref[:, 2:]).max() / np.abs(ref[:, 2:]).max()
+                old = worst.get((thin, nu), (0.0, 0.0))
+                worst[(thin, nu)] = (max(old[0], es), max(old[1], eu))
+                if thin >= 1.08:
+                    old = by_ratio.get(q, (0.0, 0.0))
+                    by_ratio[q] = (max(old[0], es), max(old[1], eu))
+    for (thin, nu), (es, eu) in worst.items():
+        print(f"b1/b = {thin:g}, nu = {nu:g}: stress {es:.1e}, displacement {eu:.1e}")
+    # the closed form of a thin, nearly incompressible ligament cancels (like the rigid-wall
+    # _closed_form, docs/numerics.md): the bounds are the measured losses, with a margin
+    for (thin, nu), (es, eu) in worst.items():
+        s_tol, u_tol = (
+            (1e-14, 1e-14) if thin >= 2 else (1e-12, 1e-9) if thin >= 1.08 else (1e-8, 2e-3)
+        )
+        assert es <= s_tol, (thin, nu, es)
+        assert eu <= u_tol, (thin, nu, eu)
+    # no loss at large E_bone/E0 (the constants are rational in beta, exact as beta -> 0)
+    for q, (es, eu) in by_ratio.items():
+        print(f"E_bone/E0 = {q:g} (b1/b >= 1.08): stress {es:.1e}, displacement {eu:.1e}")
+        assert es <= 1e-12 and eu <= 1e-9, (q, es, eu)
