@@ -133,7 +133,8 @@ def response(
     T = np.asarray(t, dtype=float)
     flat = T.ravel()
     t0 = wall.t0
-    jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
+    pieces = load.load if isinstance(load, Force) else load  # a Force has its load's pieces
+    jump0, idx, s, jumps, slopes = clustered_pieces(pieces, flat, unit=t0, at_kink=TAU_MIN * t0)
     # t = t_i: the limit p -> oo of p (1/p) Phi(p), with 1 - K* -> R(0+)
     g_inf = np.array(complex(wall.kernel.initial))
     ncomp = {"stress": 4, "displacement": 2, "reaction": 1}[kind]
@@ -154,7 +155,8 @@ def response(
                 with np.errstate(over="ignore", invalid="ignore"):
                     vals = phi * (z ** (d - 1) if jump else z ** (d - 2))
                     inv = c.apply(vals)  # (ncomp, R, S)
-                contrib = np.where(w != 0.0, w * inv, 0.0)
-                np.add.at(out, (slice(None), slice(None), idx), contrib)
+                contrib = np.where(w != 0.0, w * inv, 0.0).reshape(-1, idx.size)
+                # times may own several groups: unbuffered sum over the time axis
+                np.add.at(out.reshape(-1, flat.size).T, idx, contrib.T)
     shape = (ncomp,) + (() if kind == "reaction" else R.shape) + T.shape
     return out.reshape(shape)

@@ -246,9 +246,9 @@ class Model:
             b=self.b,
             b1=self.b1,
             t0=self.t0,
-            E_bone=float(self.E_bone),  # type: ignore[arg-type]
-            nu_bone=float(self.nu_bone),  # type: ignore[arg-type]
-            b2=float(self.b2),  # type: ignore[arg-type]
+            E_bone=float(self.E_bone),
+            nu_bone=float(self.nu_bone),
+            b2=float(self.b2),
         )
 
     def _not_separated(self, what: str) -> None:
@@ -311,7 +311,7 @@ class Model:
     # ------------------------------------------------------------------ evaluation helpers
     def _radius(self, r: ArrayLike) -> np.ndarray:
         a = _array("r", r)
-        top, name = (self.b2, "b2") if self.outer == "bone" else (self.b1, "b1")
+        top, name = (self.b1, "b1") if self.b2 is None else (self.b2, "b2")
         tol = 1e-12 * top
         if np.any(a < self.b - tol) or np.any(a > top + tol):
             raise ValueError(
