@@ -210,3 +210,24 @@ def test_cli_bone_values_and_errors(capsys):
         assert main(["stress", *argv]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and f"error: {name}=" in err[0], err
+
+
+def test_ramps_and_creep_recovery_follow_the_load_for_an_elastic_ligament():
+    """With an elastic ligament the two-layer wall answers instantly: sigma(t) = sigma_unit
+    u0(t) for a ramp (the slope pieces and the moments of close kinks on the contour), and a
+    force applied then removed gives u0 = F/k, then 0."""
+    from pdlsym import Ramp
+    from pdlsym.loads import Superposition
+
+    m = _bone()
+    unit = m.stress(m.b, 0.0, 1.0, Step(1.0)).rr
+    t = np.array([0.5, 30.0, 59.0, 60.0, 61.0, 600.0])
+    for T in (60.0, 1e-9):
+        ramp = Ramp(1e-6, T)
+        got = m.stress(m.b, 0.0, t, ramp).rr
+        assert np.allclose(got, unit * ramp.value(t), rtol=1e-10, atol=1e-10 * abs(unit) * 1e-6)
+    F = 1.0 / m.h
+    cr = Force(Superposition(((0.0, F, 0.0), (100.0, -F, 0.0))))
+    u = m.root_displacement(np.array([50.0, 150.0]), cr)
+    assert u[0] == pytest.approx(F / m.stiffness, rel=1e-10)
+    assert abs(u[1]) <= 1e-10 * u[0]
