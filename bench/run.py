@@ -637,6 +637,8 @@ def bench_fields(cfg: Config, ctx: dict) -> dict:
     )
     for name in sorted(pdlsym_generated.MODULES):
         g = pdlsym_generated.load(name)
+        if getattr(g, "OUTER", "rigid") != "rigid":  # fields of (r, beta): tests/test_bone*
+            continue
         amap = accuracy.accuracy_map(g, nus, ratios, n_r=7 if not cfg.quick else 3)
         for key in [k for k in amap if k[0] in "WS"]:
             res[f"{name}_{key}_worst"] = accuracy.worst(amap, key)
