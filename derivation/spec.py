@@ -7,11 +7,14 @@ A spec is a frozen dataclass, loadable from a small TOML file::
     plane = "strain"        # "strain" (the paper) or "stress"
     boundary = "rigid"      # "rigid" translation of the root, or "as-printed" (2.14)
     motion = "translation"  # the root's rigid motion: "translation" (x) or "rotation" (axis)
+    outer = "rigid"         # socket wall: "rigid" (the paper) or "bone", an elastic layer
+                            # b1 <= r <= b2 bonded to the ligament and clamped at b2
 
 ``motion = "rotation"`` is the root turning about its long axis by theta(t): harmonic 0
 (torsion), u_r = 0, u_phi(b) = b theta, u = 0 at b1.  It implies ``harmonic = 0`` (the key may
 be omitted; any other harmonic is an error), and harmonic 0 needs the rotation (a translation is
 the first harmonic).  The "as-printed" boundary conditions are the translation's (2.14).
+``outer = "bone"`` needs orders = 1 and harmonic = 1 (see :class:`Spec`).
 Unknown keys and bad values raise :class:`SpecError` naming the key.
 """
 
@@ -24,6 +27,7 @@ from pathlib import Path
 PLANES = ("strain", "stress")
 BOUNDARIES = ("rigid", "as-printed")
 MOTIONS = ("translation", "rotation")
+OUTERS = ("rigid", "bone")
 SPEC_DIR = Path(__file__).parent / "specs"
 
 
@@ -42,6 +46,7 @@ class Spec:
     plane: str = "strain"
     boundary: str = "rigid"
     motion: str = "translation"
+    outer: str = "rigid"
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.isidentifier():
@@ -78,15 +83,32 @@ class Spec:
             raise SpecError(
                 f"boundary={self.boundary!r} is invalid: need one of {', '.join(BOUNDARIES)}"
             )
+        if self.outer not in OUTERS:
+            raise SpecError(f"outer={self.outer!r} is invalid: need one of {', '.join(OUTERS)}")
+        if self.outer == "bone" and (self.orders != 1 or self.harmonic != 1):
+            # the eps-terms of (2.11) would need the inertia of both layers with a p-dependent
+            # interface (the bone's modulus is not scaled by f(p)): not derived
+            bad = "orders" if self.orders != 1 else "harmonic"
+            raise SpecError(
+                f"{bad}={getattr(self, bad)!r} is out of range for outer='bone': need "
+                f"{bad} = 1 (the quasi-static translation; the inertia eps-terms of a two-layer "
+                "wall, whose bone modulus is not scaled by f(p), are not derived)"
+            )
 
     def as_dict(self) -> dict:
-        """The keys and values; ``motion`` only when it is not the default "translation", so
-        the specs (and their fingerprints and cache keys) written before it existed stay
-        valid."""
-        data = asdict(self)
-        if data["motion"] == "translation":
-            del data["motion"]
-        return data
+        """The spec's keys; ``motion`` and ``outer`` only when they are not the defaults (a
+        translation, the paper's rigid wall), so the specs, fingerprints and cache keys written
+        before these keys existed stay valid."""
+        d = asdict(self)
+        for key, default in (("motion", "translation"), ("outer", "rigid")):
+            if d[key] == default:
+                del d[key]
+        return d
+
+    def __repr__(self) -> str:
+        # the dataclass repr without default keys: the rigid-wall modules' inputs hash (which
+        # reads the spec's repr) stays what it was before the keys existed
+        return f"Spec({', '.join(f'{k}={v!r}' for k, v in self.as_dict().items())})"
 
     def to_toml(self) -> str:
         lines = []

@@ -82,6 +82,9 @@ class Solution:
         ``"translation"`` (the root moves by u0(t) along x; harmonic 1) or ``"rotation"``
         (it turns by theta(t) about its axis; harmonic 0, unit fields per unit b theta).  A
         module generated before ``MOTION`` existed is a translation.
+    outer : str
+        The socket wall: ``"rigid"`` (the paper), or ``"bone"`` -- an elastic bone layer whose
+        module's fields take beta = E0 (1 - K*) / E_bone (:mod:`pdlsym.bone`).
     """
 
     module: types.ModuleType
@@ -94,6 +97,7 @@ class Solution:
     components: tuple[str, ...]
     angular: dict[str, str]
     motion: str = "translation"
+    outer: str = "rigid"
 
     @classmethod
     def from_module(cls, module: types.ModuleType, source: str = "") -> Solution:
@@ -145,6 +149,7 @@ class Solution:
             components=comps,
             angular=ang,
             motion=motion,
+            outer=str(getattr(module, "OUTER", "rigid")),
         )
 
     # ------------------------------------------------------------------ evaluators
@@ -187,6 +192,12 @@ class Solution:
         W, S : ndarray
             As above.
         """
+        if self.outer == "bone":  # its field depends on p (pdlsym.bone): no fields of r alone
+            raise ValueError(
+                f"spec={self.name!r} has outer='bone': its field depends on p through "
+                "E0 (1 - K*)/E_bone and has no separated unit fields; evaluate it through "
+                "pdlsym.Model (stress, displacement, reaction_force, root_displacement)"
+            )
         k = self.orders if orders is None else orders
         W1, S1 = (np.asarray(x) for x in self.module.order0_fields(r, nu, b, b1))
         if k == 1:
@@ -359,8 +370,15 @@ def bind(spec: Any) -> Solution:
     return _BOUND[stamp]
 
 
-def select(plane: str, boundary: str, harmonic: int = 1, motion: str = "translation") -> str:
-    """The built-in spec with this plane, boundary, harmonic and motion (read from the manifests).
+def select(
+    plane: str,
+    boundary: str,
+    harmonic: int = 1,
+    motion: str = "translation",
+    outer: str = "rigid",
+) -> str:
+    """The built-in spec with this plane, boundary, harmonic, motion and outer wall (read from
+    the manifests).
 
     Parameters
     ----------
@@ -369,6 +387,7 @@ def select(plane: str, boundary: str, harmonic: int = 1, motion: str = "translat
     harmonic : int
         The harmonic n (0 for a rotation).
     motion : {"translation", "rotation"}
+    outer : {"rigid", "bone"}
 
     Returns
     -------
@@ -381,19 +400,20 @@ def select(plane: str, boundary: str, harmonic: int = 1, motion: str = "translat
         No built-in spec has this combination.
     """
     found = []
-    want = (plane, boundary, harmonic, motion)
+    want = (plane, boundary, harmonic, motion, outer)
     for name in sorted(builtin()):
         s = bind(name)
-        found.append((s.plane, s.boundary, s.harmonic, s.motion))
+        found.append((s.plane, s.boundary, s.harmonic, s.motion, s.outer))
         if found[-1] == want:
             return name
     avail = ", ".join(
         f"plane={p!r} boundary={b!r}"
-        for p, b, h, m in sorted(set(found))
-        if (h, m) == (harmonic, motion)
+        for p, b, h, m, o in sorted(set(found))
+        if (h, m, o) == (harmonic, motion, outer)
     )
+    wall = "" if outer == "rigid" else f" and outer={outer!r}"
     raise ValueError(
-        f"plane={plane!r} with boundary={boundary!r} has no built-in generated module "
+        f"plane={plane!r} with boundary={boundary!r}{wall} has no built-in generated module "
         f"(harmonic {harmonic}, motion {motion!r}); available: {avail or 'none'}; generate one "
         "with `pdlsym generate --spec`"
     )

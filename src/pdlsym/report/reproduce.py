@@ -74,6 +74,7 @@ def report(
     creep_section: str = "",
     tooth: str = "",
     rotation: str = "",
+    bone: str = "",
 ) -> str:
     m = models["rigid"]
     keys = list(models)
@@ -121,6 +122,7 @@ def report(
         creep_section,
         *([rotation] if rotation else []),
         *([tooth] if tooth else []),
+        *([bone] if bone else []),
         "## Audit of the printed derivation",
         "",
         audit_summary,
@@ -162,6 +164,7 @@ def reproduce(out: Path, audit: bool = True) -> Path:
 
     Returns the path of report.md.
     """
+    from . import bone as compliant_bone
     from . import creep, figures, rotation  # matplotlib: imported only when figures are drawn
     from . import tooth as whole_tooth
 
@@ -178,13 +181,15 @@ def reproduce(out: Path, audit: bool = True) -> Path:
     figures.figure3(models, out)
     _progress(4, n, "figure 4", t0)
     figures.figure4(models, out)
-    _progress(5, n, "creep under a held force; root rotation; whole tooth (stack of slices)", t0)
+    _progress(5, n, "creep under a held force; root rotation; whole tooth; bone", t0)
     _, numbers = creep.figure_creep(models["rigid"], out)
     creep_md = creep.section(models["rigid"], numbers)
     _, rot_numbers = rotation.figure_rotation(models["rigid"], out)
     rotation_md = rotation.section(rot_numbers)
     tooth_md = whole_tooth.section(models)
     whole_tooth.figure(models["rigid"], out)
+    _, bone_numbers = compliant_bone.figure_bone(models["rigid"], out)
+    bone_md = compliant_bone.section(models["rigid"], bone_numbers)
     _progress(6, n, "audit and derivation document" + (" (skipped)" if not audit else ""), t0)
     summary, results = ("Audit skipped (--no-audit).", None) if not audit else _audit(out)
     if audit:  # symbolic, like the audit: derivation.md and derivation.html
@@ -203,6 +208,7 @@ def reproduce(out: Path, audit: bool = True) -> Path:
             creep_md,
             tooth_md,
             rotation_md,
+            bone_md,
         ),
     )
     print(f"wrote {out}/report.md and figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
