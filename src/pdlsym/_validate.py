@@ -79,6 +79,9 @@ def array(
     hint: str = "",
 ) -> NDArray[np.float64]:
     """A float array of finite values, optionally >= lower (> lower if ``strict``)."""
+    if type(value) is float and math.isfinite(value):  # the common scalar: no array checks
+        if lower is None or (value > lower if strict else value >= lower):
+            return np.asarray(value)
     _check_type(name, value, "an array of real numbers")
     try:
         x = np.asarray(value, dtype=np.float64)

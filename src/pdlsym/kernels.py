@@ -34,6 +34,7 @@ __all__ = [
     "Elastic",
     "one_minus_K_star",
     "one_minus_K_star_rows",
+    "one_minus_K_star_unchecked",
     "rabotnov_one_minus_K_star",
 ]
 
@@ -232,7 +233,11 @@ class Rabotnov(Kernel):
 
 
 def rabotnov_one_minus_K_star(
-    gamma: ArrayLike, tau: ArrayLike, relaxed_ratio: ArrayLike, p: ArrayLike
+    gamma: ArrayLike,
+    tau: ArrayLike,
+    relaxed_ratio: ArrayLike,
+    p: ArrayLike,
+    log_p: NDArray[np.complex128] | None = None,
 ):
     """Rabotnov :math:`1 - K^*(p) = (r + x)/(1 + x)`, :math:`x = (\\tau p)^\\gamma`, batched.
 
@@ -242,16 +247,19 @@ def rabotnov_one_minus_K_star(
     moves the branch cut).  ``(r + x)/(1 + x)`` avoids the cancellation of
     ``1 - (1 - r)/(1 + x)`` at small ``|x|`` and is accurate to a few ulps for large ``|x|``;
     where ``|x|`` overflows the limit 1 is used.  No validation: :class:`Rabotnov` validates
-    its parameters.
+    its parameters.  ``log_p``, if given, is ``log(p)`` (principal branch), e.g. of contour
+    nodes shared by many calls.
     """
-    z = np.asarray(p, dtype=np.complex128)
-    g, ta, r = (np.asarray(a, dtype=np.float64) for a in (gamma, tau, relaxed_ratio))
-    lz = np.log(z)
+    if log_p is None:
+        log_p = np.log(np.asarray(p, dtype=np.complex128))
     with np.errstate(over="ignore", invalid="ignore"):
-        a = g * (np.log(ta) + lz.real)
-        th = g * lz.imag
-        x = np.exp(a + 1j * th)
-        out = (r + x) / (1.0 + x)
+        if isinstance(gamma, float) and isinstance(tau, float):  # one kernel: scalar algebra
+            x = np.exp(gamma * (math.log(tau) + log_p))
+        else:
+            g, ta = (np.asarray(a, dtype=np.float64) for a in (gamma, tau))
+            lz = log_p
+            x = np.exp(g * (np.log(ta) + lz.real) + 1j * (g * lz.imag))
+        out = (relaxed_ratio + x) / (1.0 + x)
     bad = ~np.isfinite(out)
     if np.any(bad):  # |x| overflowed: inf/inf; the limit is 1 - (1 - r)/(1 + x) = 1
         out[bad] = 1.0
@@ -269,13 +277,29 @@ def one_minus_K_star(kernels: Kernel | Sequence[Kernel], p: ArrayLike) -> NDArra
     for i, k in enumerate(ks):
         if not isinstance(k, Kernel):
             raise ValueError(f"kernels[{i}]={k!r} is invalid: need a pdlsym Kernel")
-    z = _as_complex(p)
+    return one_minus_K_star_unchecked(ks, _as_complex(p))
+
+
+def one_minus_K_star_unchecked(
+    ks: tuple[Kernel, ...],
+    z: NDArray[np.complex128],
+    log_z: NDArray[np.complex128] | None = None,
+) -> NDArray[np.complex128]:
+    """:func:`one_minus_K_star` without checks: ``ks`` a tuple of kernels, ``z`` complex and
+    finite (the evaluation core's own contour nodes), ``log_z`` optionally its logarithm."""
+    if len(ks) == 1:  # one kernel (a Model): no gathering of parameters
+        k = ks[0]
+        if isinstance(k, Rabotnov):
+            return rabotnov_one_minus_K_star(k.gamma, k.tau, k.relaxed_ratio, z, log_z)[None]
+        return k._one_minus_K_star(z)[None]
     out = np.empty((len(ks), *z.shape), dtype=np.complex128)
     rab = [i for i, k in enumerate(ks) if isinstance(k, Rabotnov)]
     if rab:
         pad = (slice(None),) + (None,) * z.ndim
         par = np.array([(ks[i].gamma, ks[i].tau, ks[i].relaxed_ratio) for i in rab])
-        out[rab] = rabotnov_one_minus_K_star(par[:, 0][pad], par[:, 1][pad], par[:, 2][pad], z)
+        out[rab] = rabotnov_one_minus_K_star(
+            par[:, 0][pad], par[:, 1][pad], par[:, 2][pad], z, log_z
+        )
     for i, k in enumerate(ks):
         if not isinstance(k, Rabotnov):
             out[i] = k._one_minus_K_star(z)

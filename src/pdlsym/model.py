@@ -130,6 +130,8 @@ class Model:
     plane: str | None = None
     spec: Any = None
     _solution: Solution = field(init=False, repr=False, compare=False)
+    #: numbers derived from the parameters alone (eps, k_el), computed once per Model
+    _memo: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
@@ -184,6 +186,7 @@ class Model:
         keep = spec if isinstance(spec, types.ModuleType) else sol.source
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
+        object.__setattr__(self, "_memo", {})
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -212,7 +215,12 @@ class Model:
     @property
     def eps(self) -> float:
         """eps = rho h^2 (1+nu)(1-2nu) / (E0 t0^2), the paper's small parameter after (2.4)."""
-        return float(quantities.eps(self.rho, self.h, self.nu, self.E0, self.t0))
+        e = self._memo.get("eps")
+        if e is None:
+            e = self._memo["eps"] = float(
+                quantities.eps(self.rho, self.h, self.nu, self.E0, self.t0)
+            )
+        return e
 
     @property
     def solution(self) -> Solution:
@@ -232,6 +240,8 @@ class Model:
     # ------------------------------------------------------------------ evaluation helpers
     def _radius(self, r: ArrayLike) -> np.ndarray:
         a = _array("r", r)
+        if a.ndim == 0 and self.b <= a <= self.b1:  # one radius inside: nothing to clip
+            return a
         tol = 1e-12 * self.b1
         if np.any(a < self.b - tol) or np.any(a > self.b1 + tol):
             raise ValueError(
@@ -250,7 +260,9 @@ class Model:
             )
         return T
 
-    def _finite(self, what: str, value: np.ndarray, load: Load) -> np.ndarray:
+    def _finite(self, what: str, value: np.ndarray, load: Load | Force) -> np.ndarray:
+        if np.isfinite(value).all():  # the message (and the load's repr) only when needed
+            return value
         return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load | Force) -> None:
@@ -268,25 +280,36 @@ class Model:
             r / self.h, self.nu, self.b / self.h, self.b1 / self.h, orders
         )
 
-    def _factors(self, T: np.ndarray, load: Load | Force, kind: str, **opts: Any) -> np.ndarray:
-        """Time factors (orders, *T.shape), trailing orders that vanish identically dropped."""
+    def _factors(
+        self, T: np.ndarray, load: Load | Force, kind: str, orders: int | None = None, **opts: Any
+    ) -> np.ndarray:
+        """Time factors (orders, *T.shape) of validated times ``T``, trailing orders that
+        vanish identically dropped.
+
+        Everything but the inversion options was validated at the public boundary (the
+        Model's parameters in ``__post_init__``, t by :meth:`_times`), so the core runs
+        without re-validation (:func:`pdlsym.timefactors.evaluate`); options go through the
+        validating :func:`pdlsym.timefactors.time_factors`."""
         self._check_load(load)
-        X = timefactors.time_factors(
-            self._solution,
-            self.kernel,
-            load,
-            T,
-            t0=self.t0,
-            h=self.h,
-            kind=kind,
-            orders=self.orders,
-            **self._core_options(load),
-            **opts,
-        )[:, 0]
-        return timefactors.trim(X)
+        nk = self.orders if orders is None else orders
+        if opts:
+            X = timefactors.time_factors(
+                self._solution, self.kernel, load, T, t0=self.t0, h=self.h, kind=kind,
+                orders=nk, **self._core_options(load), **opts,
+            )[:, 0]  # fmt: skip
+        else:
+            scale = self.h * self.stiffness if isinstance(load, Force) else self.h
+            X = timefactors.evaluate(
+                self._solution, (self.kernel,), load, T, t0=self.t0, h=self.h, scale=scale,
+                kind=kind, orders=nk,
+            )[:, 0]  # fmt: skip
+        return timefactors.trim(X) if orders is None else X
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
+        shapes = {a.shape for a in arrays if a.ndim}
+        if len(shapes) <= 1:  # scalars and one shape: nothing to broadcast
+            return shapes.pop() if shapes else ()
         try:
             return np.broadcast_shapes(*(a.shape for a in arrays))
         except ValueError:
@@ -302,19 +325,9 @@ class Model:
         Shape (orders, *t.shape); sigma = E0 sum_k eps^(k-1) G_k S_k and
         u = h sum_k eps^(k-1) T_k W_k.  See :mod:`pdlsym.timefactors` for what is evaluated.
         """
-        self._check_load(load)
-        return timefactors.time_factors(
-            self._solution,
-            self.kernel,
-            load,
-            self._times(t),
-            t0=self.t0,
-            h=self.h,
-            kind=kind,
-            orders=self.orders,
-            **self._core_options(load),
-            **inversion_options,
-        )[:, 0]
+        if kind not in timefactors.KINDS:  # (the core trusts its caller)
+            raise ValueError(f"kind={kind!r} is invalid: need 'stress' or 'displacement'")
+        return self._factors(self._times(t), load, kind, orders=self.orders, **inversion_options)
 
     def stress_time_factor(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
@@ -345,12 +358,34 @@ class Model:
         G = self._factors(T, load, "stress", **inversion_options)
         _, S = self._unit_fields(R, G.shape[0])
         sol = self._solution
-        out = {}
-        for i, key in enumerate(sol.components):
-            val = quantities.field_sum(self.E0, self.eps, S[:, i], G) * sol.angular_factor(key, P)
-            val = self._finite("stress", val, load)
-            out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
-        return StressField(**out)
+        # every component at once: fields (orders, C, r) x factors (orders, t) x angles (C, phi)
+        nd, C = len(shape), len(sol.components)
+        S = S.reshape(*S.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
+        G = G.reshape(G.shape[0], 1, *(1,) * (nd - T.ndim), *T.shape)
+        val = quantities.field_sum(self.E0, self.eps, S, G) * self._angular(sol.components, P, nd)
+        val = self._finite("stress", val, load)
+        if val.shape != (C, *shape):
+            val = np.broadcast_to(val, (C, *shape)).copy()
+        return StressField(**{key: val[i] for i, key in enumerate(sol.components)})
+
+    def _angular(self, keys: tuple[str, ...], P: np.ndarray, nd: int) -> np.ndarray:
+        """cos(n phi) / sin(n phi) of each key (manifest), shape (len(keys), *phi padded to nd)."""
+        key = ("angular", keys, nd, P.shape, P.tobytes()) if P.size <= 64 else None
+        A = self._memo.get(key) if key else None
+        if A is not None:
+            return A
+        sol, trig = self._solution, {}
+        for k in keys:  # each distinct factor once
+            if sol.angular[k] not in trig:
+                trig[sol.angular[k]] = sol.angular_factor(k, P)
+        A = np.stack([trig[sol.angular[k]] for k in keys])
+        A = A.reshape(len(keys), *(1,) * (nd - P.ndim), *P.shape)
+        if key:
+            if len(self._memo) > 64:  # a few angles per model are typical; keep it small
+                self._memo.clear()
+            A.flags.writeable = False
+            self._memo[key] = A
+        return A
 
     def displacement(
         self,
@@ -400,8 +435,12 @@ class Model:
         T = self._times(t)
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
         G = self._factors(T, load, "stress", **inversion_options)
-        _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
-        F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
+        F = self._memo.get(("force_factor", G.shape[0]))
+        if F is None:  # a property of the model: per unit E0 and G, per order
+            _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
+            F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
+            self._memo[("force_factor", G.shape[0])] = F
+        F = F.reshape(F.shape[0], *(1,) * T.ndim)
         return self._finite("reaction force", quantities.field_sum(self.E0, self.eps, F, G), load)
 
     def elastic_stiffness(self) -> float:
@@ -416,9 +455,14 @@ class Model:
     def stiffness(self) -> float:
         """k_el = -E0 F_1(b)/h in N/m^2: the instantaneous stiffness of force control,
         k*(p) = k_el (1 - K*(p)) (:func:`pdlsym.quantities.elastic_stiffness`)."""
-        return float(
-            quantities.elastic_stiffness(self._solution, self.E0, self.nu, self.h, self.b, self.b1)
-        )
+        k = self._memo.get("stiffness")
+        if k is None:
+            k = self._memo["stiffness"] = float(
+                quantities.elastic_stiffness(
+                    self._solution, self.E0, self.nu, self.h, self.b, self.b1
+                )
+            )
+        return k
 
     def root_displacement(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
@@ -433,19 +477,7 @@ class Model:
         T = self._times(t)
         if not isinstance(load, Force):
             return np.asarray(load.value(T), dtype=float)
-        X = timefactors.time_factors(
-            self._solution,
-            self.kernel,
-            load,
-            T,
-            t0=self.t0,
-            h=self.h,
-            kind="displacement",
-            orders=1,
-            stiffness=self.stiffness,
-            **inversion_options,
-        )
-        return self.h * X[0, 0]
+        return self.h * self._factors(T, load, "displacement", orders=1, **inversion_options)[0]
 
     def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:
         """Tooth mobility u0(t)/F in m/N under a total force F applied at t = 0 and held,

@@ -30,7 +30,7 @@ import os
 import sys
 import time
 import types
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -86,6 +86,9 @@ class Solution:
     boundary: str
     components: tuple[str, ...]
     angular: dict[str, str]
+    #: unit fields of recent small calls (:func:`_field_key`): W_k, S_k depend on (r, nu, b,
+    #: b1) only, and a loop over times or kernels asks for the same ones again
+    _fields_memo: dict = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
     def from_module(cls, module: types.ModuleType, source: str = "") -> Solution:
@@ -128,12 +131,22 @@ class Solution:
         generated ``order0_fields``, so adding orders never changes the order-1 term.
         """
         k = self.orders if orders is None else orders
+        key = _field_key(r, nu, b, b1, k)
+        hit = self._fields_memo.get(key) if key is not None else None
+        if hit is not None:
+            return hit
         W1, S1 = (np.asarray(x) for x in self.module.order0_fields(r, nu, b, b1))
         if k == 1:
-            return W1[None], S1[None]
-        W, S = (np.array(x[:k]) for x in self.module.fields(r, nu, b, b1))
-        # order 1 always from order0_fields: the same values whatever the number of orders
-        W[0], S[0] = W1, S1
+            W, S = W1[None], S1[None]
+        else:
+            W, S = (np.array(x[:k]) for x in self.module.fields(r, nu, b, b1))
+            # order 1 always from order0_fields: the same values whatever the number of orders
+            W[0], S[0] = W1, S1
+        if key is not None:  # the memo hands out read-only arrays: callers never write
+            W.flags.writeable = S.flags.writeable = False
+            if len(self._fields_memo) >= _FIELDS_MEMO:
+                self._fields_memo.pop(next(iter(self._fields_memo)))
+            self._fields_memo[key] = (W, S)
         return W, S
 
     def time_factors(self, p, f, U0hat, U0init) -> np.ndarray:
@@ -148,6 +161,19 @@ class Solution:
 
 
 # ---------------------------------------------------------------------- binding
+
+
+#: unit-field calls memoised per Solution, and the largest one (values of r, nu, b, b1)
+_FIELDS_MEMO, _FIELDS_MEMO_SIZE = 32, 4096
+
+
+def _field_key(r, nu, b, b1, orders: int) -> tuple | None:
+    """A key for the unit fields of these arguments (their bytes and shapes), or None when
+    they are large (a parameter study: the generated module caches its own solves)."""
+    arrs = [np.asarray(a, dtype=float) for a in (r, nu, b, b1)]
+    if sum(a.size for a in arrs) > _FIELDS_MEMO_SIZE:
+        return None
+    return (orders, *((a.shape, a.tobytes()) for a in arrs))
 
 
 def builtin() -> dict[str, str]:

@@ -62,12 +62,19 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
 from .forces import Force, check_displacement
-from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, clustered_pieces
-from .kernels import Kernel, one_minus_K_star, one_minus_K_star_rows
+from .inversion import (
+    DEFAULT_DELTA,
+    DEFAULT_WINDOW,
+    Contour,
+    _check_contour_options,
+    _int_param,
+    clustered_pieces,
+)
+from .kernels import Kernel, one_minus_K_star_rows, one_minus_K_star_unchecked
 from .loads import Load
 from .solution import Solution
 
-__all__ = ["KINDS", "at_own_times", "time_factors", "trim"]
+__all__ = ["KINDS", "at_own_times", "evaluate", "time_factors", "trim"]
 
 #: "stress": G_k; "displacement": T_k
 KINDS = ("stress", "displacement")
@@ -155,68 +162,254 @@ def time_factors(
             f"orders={orders!r} is out of range: need 1 <= orders <= {solution.orders} "
             f"(the eps-terms of spec {solution.name!r})"
         )
-    T = _v.times(t)
-    flat = T.ravel()
-    K, n = len(ks), flat.size
-    out = np.zeros((nk, K, n))
-    # close kinks as moments (no cancellation after short ramps); s <= TAU_MIN t0 is the kink
-    jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
-    # dimensionless pieces: u0/h (or F/(h k_el)) against tau = t/t0 (a slope in m/s becomes
-    # t0/h per unit tau)
-    jumps, slopes, jump0 = jumps / scale, slopes * (t0 / scale), jump0 / scale
-    initial = np.array([k.initial for k in ks])
+    if N is not None:
+        N = _int_param("N", N, 8)
+    window, delta = _check_contour_options(window, delta)
+    return evaluate(
+        solution, ks, load, _v.times(t), t0=float(t0), h=float(h), scale=float(scale),
+        kind=kind, orders=nk, N=N, window=window, delta=delta,
+    )  # fmt: skip
+
+
+class _Plan:
+    """Everything of one evaluation that depends on the load and the times but not on the
+    kernels: the clustered pieces, the (unit, order, derivative) triples to invert, the
+    contour (its exps are computed on first use and kept) and the unit transforms on its
+    nodes.  Cached by :func:`_plan`, so that a loop over kernels (a fit, an optimiser, Monte
+    Carlo over kernel parameters) pays for none of it twice."""
+
+    __slots__ = (
+        "n", "jump0", "idx", "units", "todo", "exact_T1", "t1_is_u0hat", "T1", "contour",
+        "z", "zt0", "log_zt0", "pre", "higher", "rows", "zero_w", "weights", "nbytes", "fused",
+        "sorted_idx",
+    )  # fmt: skip
+
+    def __init__(
+        self, solution, load, flat, *, t0, h, scale, kind, orders, N, window, delta
+    ) -> None:
+        n = flat.size
+        stress = kind == "stress"
+        force = isinstance(load, Force)
+        self.n = n
+        # close kinks as moments (no cancellation after short ramps); s <= TAU_MIN t0 is the kink
+        jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
+        # dimensionless pieces: u0/h (or F/(h k_el)) against tau = t/t0 (a slope in m/s becomes
+        # t0/h per unit tau)
+        jumps, slopes = jumps / scale, slopes * (t0 / scale)
+        self.jump0, self.idx = jump0 / scale, idx
+        self.units = [(jmp, w) for jmp, w in ((True, jumps), (False, slopes)) if np.any(w != 0.0)]
+        # the (unit, order, derivative) triples that have a regular part and a nonzero moment;
+        # T_1 = u0hat is u0(t) itself
+        self.t1_is_u0hat = _is_u0hat(solution)
+        self.exact_T1 = not stress and not force and self.t1_is_u0hat
+        self.todo = [
+            (u, o, d)
+            for u, (jmp, wts) in enumerate(self.units)
+            for o in range(orders)
+            if not _no_regular_part(solution, jmp, stress, force)[o]
+            and not (o == 0 and self.exact_T1)
+            for d in range(wts.shape[0])
+            if np.any(wts[d] != 0.0)
+        ]
+        self.T1 = np.asarray(load.value(flat), dtype=float) / h if self.exact_T1 else None
+        self.contour = self.z = self.zt0 = self.log_zt0 = None
+        self.pre: list = []
+        self.higher: set[int] = set()
+        self.rows = np.zeros(0, dtype=np.intp)
+        self.weights: list = []
+        self.zero_w: list = []
+        self.nbytes = 0
+        if not (idx.size and self.todo):
+            return
+        c = Contour(s / t0, N=N, window=window, delta=delta)
+        self.contour, self.z = c, c.nodes
+        self.zt0 = c.nodes / t0
+        self.log_zt0 = np.log(self.zt0)  # shared by every kernel's (tau p)^gamma
+        # order-1 stress of a displacement load is (1 - K*) u0hat: the kernel-independent
+        # factor u0hat p^d of each triple is computed here once
+        with np.errstate(over="ignore", invalid="ignore"):  # p^d: only where M_d != 0
+            zpow = [c.nodes**d for d in range(max(d for _, _, d in self.todo) + 1)]
+            for u, o, d in self.todo:
+                jmp = self.units[u][0]
+                if o == 0 and self.t1_is_u0hat and not force:
+                    Fhat = 1.0 / c.nodes if jmp else 1.0 / (c.nodes * c.nodes)
+                    self.pre.append(Fhat * zpow[d] if d else Fhat)
+                else:
+                    self.pre.append(zpow[d] if d else None)
+                    self.higher.add(u)
+        for u, _, d in self.todo:
+            w = self.units[u][1][d]
+            self.weights.append(w)
+            # p^d overflows on the nodes of tiny s, whose moment M_d (d >= 1) is zero
+            self.zero_w.append(np.flatnonzero(w == 0.0) if d else None)
+        self.nbytes = sum(x.nbytes for x in self.pre if x is not None) + 40 * idx.size * c.N
+        self.fused = self._fuse() if stress and not force and self.t1_is_u0hat else None
+
+    def _fuse(self):
+        """Order 1 of a displacement load is linear in the kernel's 1 - K* on the nodes:
+
+            G_1(s) = Im sum_n (1 - K*)(z_n) Q(s, n),
+            Q(s, n) = sum_(triples of order 1) M_d(s) u0hat(z_n) z_n^d w_n e^{s z_n}
+
+        (w_n: the quadrature weights of s's window).  Q is summed here once over the triples
+        (jump, slope and their moments), so a call costs one product with the kernel's values
+        per shifted time -- the same terms as the contour sum, added in another order.
+        Returns {order index: Q in the contour's sorted time order}, or None when Q would be
+        large (then every call sums the triples itself)."""
+        c = self.contour
+        mine = [i for i, (_, o, _) in enumerate(self.todo) if o == 0]
+        if not mine or self.idx.size * c.N * 16 > _FUSED_BYTES:
+            return None
+        order = c._order
+        win = c._win  # window of each sorted time
+        e = np.exp(c._ts[:, None] * c.nodes[win])  # (S, N): e^{s z} on each time's nodes
+        Q = np.zeros((c._ts.size, c.N), dtype=np.complex128)
+        with np.errstate(over="ignore", invalid="ignore"):
+            for i in mine:
+                w = self.weights[i][order]
+                term = w[:, None] * (self.pre[i] * c._weights)[win] * e
+                if self.zero_w[i] is not None:  # p^d overflowed where M_d = 0
+                    term[w == 0.0] = 0.0
+                Q += term
+        self.sorted_idx = self.idx[order]
+        self.nbytes += Q.nbytes + e.nbytes
+        # the triples of order 1 are done by Q; the others (orders >= 2) stay in todo
+        return {0: Q}
+
+
+#: largest fused order-1 sum Q kept in a plan (bytes; above it each call sums the triples)
+_FUSED_BYTES = 1 << 24
+#: plans of the last evaluations (load, times, options), at most _PLAN_BYTES in all
+_PLANS: dict = {}
+_PLAN_BYTES = 1 << 26
+
+
+def _plan(solution, load, flat, **opts) -> _Plan:
+    try:
+        key = (solution, type(load), load, flat.tobytes(), *sorted(opts.items()))
+        hash(key)
+    except TypeError:  # an unhashable user load: no reuse
+        return _Plan(solution, load, flat, **opts)
+    plan = _PLANS.get(key)
+    if plan is not None:
+        return plan
+    plan = _PLANS[key] = _Plan(solution, load, flat, **opts)
+    total = sum(p.nbytes for p in _PLANS.values())
+    while len(_PLANS) > 1 and (total > _PLAN_BYTES or len(_PLANS) > 64):
+        total -= _PLANS.pop(next(iter(_PLANS))).nbytes  # the oldest first
+    return plan
+
+
+def evaluate(
+    solution: Solution,
+    ks: tuple[Kernel, ...],
+    load: Load | Force,
+    T: NDArray[np.float64],
+    *,
+    t0: float,
+    h: float,
+    scale: float,
+    kind: str,
+    orders: int,
+    N: int | None = None,
+    window: float = DEFAULT_WINDOW,
+    delta: float = DEFAULT_DELTA,
+) -> NDArray[np.float64]:
+    """:func:`time_factors` without validation, for callers that validated every argument
+    (:class:`pdlsym.Model` validates once at its public boundary): ``ks`` a tuple of kernels,
+    ``T`` times in s (>= 0, finite), ``scale`` = h (displacement) or h k_el (Force).
+
+    The kernel-independent work is cached per (load, times, options) (:class:`_Plan`).
+    """
+    force = isinstance(load, Force)
     stress = kind == "stress"
+    flat = T.ravel()
+    K, n, nk = len(ks), flat.size, orders
+    plan = _plan(
+        solution, load, flat, t0=t0, h=h, scale=scale, kind=kind, orders=nk, N=N,
+        window=window, delta=delta,
+    )  # fmt: skip
+    out = np.zeros((nk, K, n))
+    if len(ks) == 1:
+        initial = np.array([ks[0].initial])
+    else:
+        initial = np.array([k.initial for k in ks])
     # initial-value theorem: G_1(0+) = J R(0+), T_1(0+) = J; under force control
     # u0(0+) = J / R(0+) and G_1(0+) = J
     at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
-    out[0] += at0[:, None] * jump0
-    if not idx.size:
+    out[0] += at0[:, None] * plan.jump0
+    if plan.exact_T1:
+        out[0] = plan.T1
+    todo = plan.todo
+    if plan.contour is None:
         return out.reshape(nk, K, *T.shape)
-    units = [(jmp, wts) for jmp, wts in ((True, jumps), (False, slopes)) if np.any(wts != 0.0)]
-    # the (unit, order, derivative) triples that have a regular part and a nonzero moment;
-    # T_1 = u0hat is u0(t) itself
-    t1_is_u0hat = _is_u0hat(solution)
-    exact_T1 = not stress and not force and t1_is_u0hat
-    todo = [
-        (u, o, d)
-        for u, (jmp, wts) in enumerate(units)
-        for o in range(nk)
-        if not _no_regular_part(solution, jmp, stress, force)[o] and not (o == 0 and exact_T1)
-        for d in range(wts.shape[0])
-        if np.any(wts[d] != 0.0)
-    ]
-    if exact_T1:
-        out[0] = np.broadcast_to(np.asarray(load.value(flat), dtype=float) / h, (K, n))
-    if todo:
-        c = Contour(s / t0, N=N, window=window, delta=delta)
-        z = c.nodes
-        nb = -(-K // max(1, _BATCH_NODES // (len(todo) * z.size)))  # kernel batches
-        for k0, k1 in itertools.pairwise(np.linspace(0, K, nb + 1).astype(int)):
-            kk = ks[k0:k1]
-            B = len(kk)
-            f = -one_minus_K_star(kk, z / t0)  # (B, W, N): f = -1 + K*
-            unit_args = [_unit(z, f, jmp, force, kk) for jmp, _ in units]
+    c, z, idx = plan.contour, plan.z, plan.idx
+    if plan.fused is not None:
+        todo = [x for x in todo if x[1] > 0]
+        _fused_order1(plan, ks, out[0], stress)
+        if not todo:
+            return out.reshape(nk, K, *T.shape)
+    nb = -(-K // max(1, _BATCH_NODES // (len(todo) * z.size)))  # kernel batches
+    bounds = [0, K] if nb == 1 else np.linspace(0, K, nb + 1).astype(int)
+    for k0, k1 in itertools.pairwise(bounds):
+        kk = ks[k0:k1]
+        B = len(kk)
+        omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, W, N)
+        f = -omk  # f = -1 + K*
+        TF = {}
+        if plan.higher:
+            unit_args = [_unit(z, f, jmp, force, kk) for jmp, _ in plan.units]
             # T_1 = u0hat was established on exact probes: order 1 needs no generated call
-            higher = {u for u, o, _ in todo if o > 0 or not t1_is_u0hat}
-            TF = {u: solution.time_factors(z, f, *unit_args[u]) for u in higher}
-            vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
-            for i, (u, o, d) in enumerate(todo):
-                X = unit_args[u][0] if (o == 0 and t1_is_u0hat) else TF[u][o]
-                vals[i] = -f * X if stress else X
-                if d:  # the d-th derivative in tau for tau > 0: p^d times the transform
-                    with np.errstate(over="ignore", invalid="ignore"):  # only where M_d != 0
-                        vals[i] *= z**d
-            with np.errstate(over="ignore", invalid="ignore"):
-                inv = c.apply(vals)  # (triples, B, S)
-            rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
-            for i, (u, o, d) in enumerate(todo):
-                w = units[u][1][d]
-                # p^d overflows on the nodes of tiny s, whose moment M_d (d >= 1) is zero
-                contrib = np.where(w != 0.0, w * inv[i], 0.0).ravel()
-                out[o, k0 : k0 + B] += np.bincount(rows, weights=contrib, minlength=B * n).reshape(
-                    B, n
-                )
+            TF = {
+                u: (solution.time_factors(z, f, *unit_args[u]), unit_args[u]) for u in plan.higher
+            }
+        vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
+        with np.errstate(over="ignore", invalid="ignore"):  # p^d: only where M_d != 0
+            for i, (u, o, _) in enumerate(todo):
+                pre = plan.pre[plan.todo.index((u, o, _))]
+                if u not in TF or (o == 0 and plan.t1_is_u0hat and not force):
+                    np.multiply(omk, pre, out=vals[i])  # (1 - K*) u0hat p^d
+                    continue
+                tf, args = TF[u]
+                X = args[0] if (o == 0 and plan.t1_is_u0hat) else tf[o]
+                v = omk * X if stress else X
+                vals[i] = v if pre is None else v * pre
+            inv = c.apply(vals)  # (triples, B, S)
+        for i, (u, o, d) in enumerate(todo):
+            j = plan.todo.index((u, o, d))
+            contrib = plan.weights[j] * inv[i]
+            zw = plan.zero_w[j]
+            if zw is not None and zw.size:
+                contrib[:, zw] = 0.0
+            if B == 1:
+                out[o, k0] += np.bincount(idx, weights=contrib[0], minlength=n)
+            else:
+                rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
+                out[o, k0:k1] += np.bincount(
+                    rows, weights=contrib.ravel(), minlength=B * n
+                ).reshape(B, n)
     return out.reshape(nk, K, *T.shape)
+
+
+def _fused_order1(plan: _Plan, ks: tuple[Kernel, ...], out0: NDArray[np.float64], stress: bool):
+    """Add G_1 of every kernel to ``out0`` (K, n) from the plan's fused sum (``_Plan._fuse``)."""
+    c, Q = plan.contour, plan.fused[0]
+    K = len(ks)
+    res = np.empty((K, c._ts.size))
+    for k0 in range(0, K, max(1, _BATCH_NODES // c.nodes.size)):
+        kk = ks[k0 : k0 + max(1, _BATCH_NODES // c.nodes.size)]
+        omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, W, N)
+        for w, (i, j) in enumerate(c._bounds):  # Im sum_n omk Q, window by window (einsum, no BLAS)
+            o = omk[:, w]
+            res[k0 : k0 + len(kk), i:j] = np.einsum("bn,sn->bs", o.real, Q[i:j].imag) + np.einsum(
+                "bn,sn->bs", o.imag, Q[i:j].real
+            )
+    n = out0.shape[1]
+    if K == 1:
+        out0[0] += np.bincount(plan.sorted_idx, weights=res[0], minlength=n)
+    else:
+        rows = (np.arange(K)[:, None] * n + plan.sorted_idx[None, :]).ravel()
+        out0 += np.bincount(rows, weights=res.ravel(), minlength=K * n).reshape(K, n)
 
 
 def _stiffness(stiffness: float | None) -> float:
