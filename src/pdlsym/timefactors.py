@@ -181,7 +181,6 @@ class _Plan:
     __slots__ = (
         "n", "jump0", "idx", "units", "todo", "exact_T1", "t1_is_u0hat", "T1", "contour",
         "z", "zt0", "log_zt0", "pre", "higher", "rows", "zero_w", "weights", "nbytes", "fused",
-        "sorted_idx",
     )  # fmt: skip
 
     def __init__(
@@ -248,37 +247,60 @@ class _Plan:
     def _fuse(self):
         """Order 1 of a displacement load is linear in the kernel's 1 - K* on the nodes:
 
-            G_1(s) = Im sum_n (1 - K*)(z_n) Q(s, n),
-            Q(s, n) = sum_(triples of order 1) M_d(s) u0hat(z_n) z_n^d w_n e^{s z_n}
+            G_1(t) = Im sum_(windows w) sum_n (1 - K*)(z_wn) Q(t, w, n),
+            Q(t, w, n) = sum_(shifted times s of t in window w) sum_(triples of order 1)
+                         M_d(s) u0hat(z_wn) z_wn^d h_wn e^{s z_wn}
 
-        (w_n: the quadrature weights of s's window).  Q is summed here once over the triples
-        (jump, slope and their moments), so a call costs one product with the kernel's values
-        per shifted time -- the same terms as the contour sum, added in another order.
-        Returns {order index: Q in the contour's sorted time order}, or None when Q would be
-        large (then every call sums the triples itself)."""
+        (h_wn: the quadrature weights of window w).  Q is summed here once over the triples
+        (jump, slope and their moments) and over the pieces whose shifted times share a
+        window, so a call costs one product with the kernel's values per (time, window) --
+        the terms of the contour sum, added in another order.  A load of many pieces then
+        costs about as much per call as a step.  Sets ``fused`` = (Q, the time of each row,
+        the row range of each window), or None when Q would be large (then every call sums
+        the triples itself)."""
         c = self.contour
         mine = [i for i, (_, o, _) in enumerate(self.todo) if o == 0]
-        if not mine or self.idx.size * c.N * 16 > _FUSED_BYTES:
+        if not mine:
             return None
         order = c._order
-        win = c._win  # window of each sorted time
-        e = np.exp(c._ts[:, None] * c.nodes[win])  # (S, N): e^{s z} on each time's nodes
-        Q = np.zeros((c._ts.size, c.N), dtype=np.complex128)
+        idx = self.idx[order]
+        rows_t, rows_w, blocks, size = [], [], [], 0
         with np.errstate(over="ignore", invalid="ignore"):
-            for i in mine:
-                w = self.weights[i][order]
-                term = w[:, None] * (self.pre[i] * c._weights)[win] * e
-                if self.zero_w[i] is not None:  # p^d overflowed where M_d = 0
-                    term[w == 0.0] = 0.0
-                Q += term
-        self.sorted_idx = self.idx[order]
-        self.nbytes += Q.nbytes + e.nbytes
-        # the triples of order 1 are done by Q; the others (orders >= 2) stay in todo
-        return {0: Q}
+            for w, (i, j) in enumerate(c._bounds):
+                for lo in range(i, j, _FUSE_CHUNK):
+                    hi = min(j, lo + _FUSE_CHUNK)
+                    e = np.exp(c._ts[lo:hi, None] * c.nodes[w])  # (rows, N)
+                    q = np.zeros((hi - lo, c.N), dtype=np.complex128)
+                    for k in mine:
+                        m = self.weights[k][order[lo:hi]]
+                        term = m[:, None] * ((self.pre[k][w] * c._weights[w]) * e)
+                        if self.zero_w[k] is not None:  # p^d overflowed where M_d = 0
+                            term[m == 0.0] = 0.0
+                        q += term
+                    # pieces of the same time in this window: one row
+                    t_of, first = np.unique(idx[lo:hi], return_inverse=True)
+                    if t_of.size < hi - lo:
+                        agg = np.zeros((t_of.size, c.N), dtype=np.complex128)
+                        np.add.at(agg, first, q)
+                        q = agg
+                    else:  # one shifted time per time (a step): rows stay in s order
+                        t_of = idx[lo:hi]
+                    size += q.nbytes
+                    if size > _FUSED_BYTES:
+                        return None
+                    rows_t.append(t_of)
+                    rows_w.append(np.full(t_of.size, w))
+                    blocks.append(q)
+        Q = np.concatenate(blocks)
+        win = np.concatenate(rows_w)
+        spans = np.searchsorted(win, np.arange(len(c._bounds) + 1))
+        self.nbytes += Q.nbytes
+        return Q, np.concatenate(rows_t), spans
 
 
 #: largest fused order-1 sum Q kept in a plan (bytes; above it each call sums the triples)
-_FUSED_BYTES = 1 << 24
+#: and the rows of shifted times fused at a time
+_FUSED_BYTES, _FUSE_CHUNK = 1 << 25, 1 << 14
 #: plans of the last evaluations (load, times, options), at most _PLAN_BYTES in all
 _PLANS: dict = {}
 _PLAN_BYTES = 1 << 26
@@ -346,7 +368,7 @@ def evaluate(
     c, z, idx = plan.contour, plan.z, plan.idx
     if plan.fused is not None:
         todo = [x for x in todo if x[1] > 0]
-        _fused_order1(plan, ks, out[0], stress)
+        _fused_order1(plan, ks, out[0])
         if not todo:
             return out.reshape(nk, K, *T.shape)
     nb = -(-K // max(1, _BATCH_NODES // (len(todo) * z.size)))  # kernel batches
@@ -391,24 +413,26 @@ def evaluate(
     return out.reshape(nk, K, *T.shape)
 
 
-def _fused_order1(plan: _Plan, ks: tuple[Kernel, ...], out0: NDArray[np.float64], stress: bool):
+def _fused_order1(plan: _Plan, ks: tuple[Kernel, ...], out0: NDArray[np.float64]) -> None:
     """Add G_1 of every kernel to ``out0`` (K, n) from the plan's fused sum (``_Plan._fuse``)."""
-    c, Q = plan.contour, plan.fused[0]
-    K = len(ks)
-    res = np.empty((K, c._ts.size))
-    for k0 in range(0, K, max(1, _BATCH_NODES // c.nodes.size)):
-        kk = ks[k0 : k0 + max(1, _BATCH_NODES // c.nodes.size)]
+    Q, t_of, spans = plan.fused
+    K, n = len(ks), out0.shape[1]
+    res = np.empty((K, Q.shape[0]))
+    step = max(1, _BATCH_NODES // plan.zt0.size)
+    for k0 in range(0, K, step):
+        kk = ks[k0 : k0 + step]
         omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, W, N)
-        for w, (i, j) in enumerate(c._bounds):  # Im sum_n omk Q, window by window (einsum, no BLAS)
-            o = omk[:, w]
-            res[k0 : k0 + len(kk), i:j] = np.einsum("bn,sn->bs", o.real, Q[i:j].imag) + np.einsum(
-                "bn,sn->bs", o.imag, Q[i:j].real
-            )
-    n = out0.shape[1]
+        for w in range(omk.shape[1]):  # Im sum_n omk Q, window by window (einsum, no BLAS)
+            i, j = spans[w], spans[w + 1]
+            if j > i:
+                o = omk[:, w]
+                res[k0 : k0 + len(kk), i:j] = np.einsum(
+                    "bn,sn->bs", o.real, Q[i:j].imag
+                ) + np.einsum("bn,sn->bs", o.imag, Q[i:j].real)
     if K == 1:
-        out0[0] += np.bincount(plan.sorted_idx, weights=res[0], minlength=n)
+        out0[0] += np.bincount(t_of, weights=res[0], minlength=n)
     else:
-        rows = (np.arange(K)[:, None] * n + plan.sorted_idx[None, :]).ravel()
+        rows = (np.arange(K)[:, None] * n + t_of[None, :]).ravel()
         out0 += np.bincount(rows, weights=res.ravel(), minlength=K * n).reshape(K, n)
 
 
