@@ -17,6 +17,14 @@ Sections (each measured within one run, competitors interleaved repeat by repeat
    (log10 normwise relative error over nu x b1/b against the closed form in mpmath at 60 digits,
    bench/accuracy.py), and the cost of ``order0_fields`` / ``fields`` (collocation) next to the
    closed form ``_closed_form`` they replaced, per 1,000 points and per 1,000 parameter sets.
+6. ``percall`` -- the cost users feel in loops (issue 19): one call at one time, the cost per
+   point at 100 and 10,000 times, ramps and a 20-point history against a step, a fit-like loop
+   (a new kernel every call) and first calls (new times every call), a 1e5-sample sweep; each
+   next to its baselines measured in the same run: the closed form (elastic field x
+   pymittagleffler), a lean NumPy floor (the same hyperbola with everything but the kernel
+   precomputed: one exp and one product per node), mpmath.invertlaplace (talbot) per point,
+   and the previous pdlsym (``--previous REV``, default the branch point; its ``src/pdlsym``
+   and ``generated`` from git, timed in a subprocess by the same script).
 
 Results go to bench/results.json (atomically).  Exit status 1 if any section failed or
 produced a non-finite figure (missed targets do not change the exit status).
@@ -64,7 +72,9 @@ U0_PER_H = published.U0_PER_H_1N
 T_END = 36000.0  # 10 h
 RAMP_T = 600.0
 COMPONENTS = ("rr", "pp", "rp", "zz")
-N_SMALL = 28  # hyperbola nodes of a cheaper variant (docs/numerics.md quotes 3e-13 for R(t) at N = 28)
+N_SMALL = (
+    28  # hyperbola nodes of a cheaper variant (docs/numerics.md quotes 3e-13 for R(t) at N = 28)
+)
 
 
 @dataclass(frozen=True)
@@ -686,9 +696,183 @@ def bench_fields(cfg: Config, ctx: dict) -> dict:
     return res
 
 
+_PERCALL = r"""
+import itertools, json, sys, time
+import numpy as np
+from pdlsym import History, Model, Rabotnov, Ramp, Step, published
+
+m = Model()
+u0 = published.U0_PER_H_1N * m.h
+th = np.linspace(0.0, 36000.0, 20)
+loads = {
+    "step": Step(u0),
+    "ramp": Ramp(u0, 600.0),
+    "history20": History(th, u0 * np.minimum(1.0, th / 3600.0 + 0.1)),
+}
+budget = float(sys.argv[1])
+
+
+def per_call(fn):
+    fn()
+    t0 = time.perf_counter()
+    fn()
+    n = max(3, int(budget / max(time.perf_counter() - t0, 1e-7)))
+    best = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fn()
+        best.append((time.perf_counter() - t0) / n)
+    return float(np.median(best))
+
+
+out = {}
+step = loads["step"]
+out["single_us"] = 1e6 * per_call(lambda: m.stress(m.b, 0.0, 3600.0, step))
+fit = itertools.cycle([m.replace(kernel=Rabotnov(0.3 + 0.01 * i, 550.0)) for i in range(16)])
+out["single_new_kernel_us"] = 1e6 * per_call(lambda: next(fit).stress(m.b, 0.0, 3600.0, step))
+fresh = itertools.cycle(3600.0 + np.arange(200.0))  # a new time every call: no reuse
+out["single_new_time_us"] = 1e6 * per_call(lambda: m.stress(m.b, 0.0, next(fresh), step))
+out["force_single_us"] = 1e6 * per_call(lambda: m.reaction_force(3600.0, step))
+for n in (100, 10000):
+    t = np.logspace(0.0, np.log10(36000.0), n)
+    for name, load in loads.items():
+        v = per_call(lambda load=load: m.stress(m.b, 0.0, t, load))
+        out[f"{name}_{n}_us_per_point"] = 1e6 * v / n
+if len(sys.argv) > 2:  # the random study of tests/test_sweep.py, with its ranges
+    from pdlsym.sweep import sweep
+
+    ranges = {
+        "nu": (0.28, 0.49), "E0": (1e4, 2e6, "log"), "b": (2.0e-3, 3.5e-3),
+        "thickness": (1e-4, 4e-4), "h": (1.0e-2, 1.6e-2), "gamma": (0.6, 1.0),
+        "tau": (10.0, 2e3, "log"), "relaxed_ratio": (0.0, 0.05),
+    }
+    t0 = time.perf_counter()
+    sweep("srr_inner_peak", ranges, [900.0, 3600.0, 7200.0, 18000.0], samples=int(sys.argv[2]), seed=1)
+    out["sweep_s"] = time.perf_counter() - t0
+print(json.dumps(out))
+"""
+
+
+def _previous_tree(rev: str, into: Path) -> Path | None:
+    """``src/pdlsym`` and ``generated`` of ``rev`` as importable packages under ``into``."""
+    with contextlib.suppress(Exception):
+        arch = subprocess.run(
+            ["git", "archive", rev, "src/pdlsym", "generated"], cwd=ROOT, capture_output=True,
+            check=True,
+        ).stdout  # fmt: skip
+        subprocess.run(["tar", "-x", "-C", str(into)], input=arch, check=True)
+        (into / "src" / "pdlsym").rename(into / "pdlsym")
+        (into / "generated").rename(into / "pdlsym_generated")
+        return into
+    return None
+
+
+def _percall_child(script: Path, budget: float, samples: int | None, path: Path | None) -> dict:
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    if path is not None:  # the previous version first on the path
+        env["PYTHONPATH"] = str(path)
+    args = [sys.executable, str(script), str(budget), *([str(samples)] if samples else [])]
+    proc = subprocess.run(args, cwd=ROOT, env=env, capture_output=True, text=True, check=True)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def _floor_and_closed(cfg: Config) -> dict:
+    """Baselines in this process: the closed form and a lean NumPy floor, one point and 100."""
+    from pdlsym.inversion import Contour
+
+    m = model()
+    k = m.kernel
+    u0 = U0_PER_H * m.h
+    S1 = float(field_scale(m, m.b)[0])
+    amp = m.E0 * S1 * u0 / m.h
+    res: dict[str, float] = {}
+    lt, g = math.log(k.tau), k.gamma
+    for n in (1, 100):
+        t = times(n) if n > 1 else np.array([3600.0])
+        c = Contour(t / m.t0)
+        e = np.exp((t / m.t0)[:, None] * c.nodes_per_time())
+        Q = amp * e * c._per_time(c._weights) / c.nodes_per_time()  # E0 S1 u0/h e^{tz} w / z
+        lz = np.log(c.nodes_per_time() / m.t0)
+
+        def floor(Q=Q, lz=lz) -> np.ndarray:  # (1 - K*) on the nodes, one product, Im sum
+            x = np.exp(g * (lt + lz))
+            return ((x / (1.0 + x)) * Q).imag.sum(axis=1)
+
+        def closed(t=t) -> np.ndarray:
+            return amp * k.relaxation(t)
+
+        med, _ = interleave({"floor": floor, "closed": closed}, {}, cfg)
+        res[f"floor_{n}_us"] = 1e6 * med["floor"]
+        res[f"closed_{n}_us"] = 1e6 * med["closed"]
+        if n > 1:
+            ref = m.stress(m.b, 0.0, t, Step(u0)).rr
+            res["floor_rel_diff_from_pdlsym_100"] = float(np.max(np.abs(floor() / ref - 1)))
+    return res
+
+
+def bench_percall(cfg: Config, ctx: dict) -> dict:
+    res: dict[str, Any] = _floor_and_closed(cfg)
+    budget = 0.02 if cfg.quick else 0.2
+    samples = 2000 if cfg.quick else 100_000
+    with tempfile.TemporaryDirectory(prefix="pdlsym-percall-") as tmp:
+        script = Path(tmp) / "percall.py"
+        script.write_text(_PERCALL)
+        (Path(tmp) / "prev").mkdir()
+        prev = _previous_tree(ctx.get("previous", "HEAD"), Path(tmp) / "prev")
+        runs = {"now": [], "previous": []}
+        for rep in range(1 if cfg.quick else 2):  # interleaved: now, previous, now, previous
+            runs["now"].append(_percall_child(script, budget, samples if rep == 0 else None, None))
+            if prev is not None:
+                runs["previous"].append(
+                    _percall_child(script, budget, samples if rep == 0 else None, prev)
+                )
+    for who, rs in runs.items():
+        for key in rs[0] if rs else ():
+            vals = [r[key] for r in rs if key in r]
+            res[f"{who}_{key}"] = min(vals)
+    for n in (100, 10000):
+        for name in ("ramp", "history20"):
+            res[f"ratio_{name}_over_step_{n}"] = (
+                res[f"now_{name}_{n}_us_per_point"] / res[f"now_step_{n}_us_per_point"]
+            )
+    res["ratio_single_over_closed"] = res["now_single_us"] / res["closed_1_us"]
+    res["ratio_single_over_floor"] = res["now_single_us"] / res["floor_1_us"]
+    res["ratio_100_over_floor"] = 100 * res["now_step_100_us_per_point"] / res["floor_100_us"]
+    res["ratio_100_over_closed"] = 100 * res["now_step_100_us_per_point"] / res["closed_100_us"]
+    if "step" in ctx:  # mpmath talbot per point, measured in section step of this run
+        mp_us = ctx["step"]["mpmath_us_per_point"]
+        res["speedup_vs_mpmath_single"] = mp_us / res["now_single_us"]
+        res["speedup_vs_mpmath_100"] = mp_us / res["now_step_100_us_per_point"]
+    if runs["previous"]:
+        for key in ("single_us", "step_100_us_per_point", "history20_10000_us_per_point"):
+            res[f"speedup_vs_previous_{key}"] = res[f"previous_{key}"] / res[f"now_{key}"]
+        if "previous_sweep_s" in res:
+            res["speedup_vs_previous_sweep"] = res["previous_sweep_s"] / res["now_sweep_s"]
+    res["sweep_samples"] = samples
+    return res
+
+
 TARGETS = (
-    Target("step: speedup vs mpmath per point", "step", "speedup_vs_mpmath", ">=", 1000.0, "x"),
-    Target("step: pdlsym error vs 30-digit ref", "step", "err_pdlsym", "<=", 1e-12, ""),
+    Target("step: speedup vs mpmath per point", "step", "speedup_vs_mpmath", ">=", 3000.0, "x"),
+    Target("step: pdlsym error vs 30-digit ref", "step", "err_pdlsym", "<=", 1e-13, ""),
+    Target("percall: one call, one time", "percall", "now_single_us", "<=", 50.0, "us"),
+    Target(
+        "percall: per point at 100 times", "percall", "now_step_100_us_per_point", "<=", 1.5, "us"
+    ),
+    *(
+        Target(
+            f"percall: {name} / step at {n} times",
+            "percall",
+            f"ratio_{name}_over_step_{n}",
+            "<=",
+            1.5,
+            "x",
+        )
+        for name in ("ramp", "history20")
+        for n in (100, 10000)
+    ),  # fmt: skip
+    Target("percall: 1e5-sample sweep", "percall", "now_sweep_s", "<=", 2.5, "s"),
     Target("step: pdlsym time / closed form", "step", "ratio_pdlsym_over_closed", "<=", 3.0, "x"),
     Target("grid: wall time (first call)", "grid", "wall_first_s", "<", 1.0, "s"),
     Target("grid: wall time (median)", "grid", "wall_median_s", "<", 1.0, "s"),
@@ -713,6 +897,7 @@ SECTIONS = {
     "ramp": bench_ramp,
     "regen": bench_regen,
     "fields": bench_fields,
+    "percall": bench_percall,
 }
 PROFILE_OF = {"step": "step_profile", "grid": "grid_profile", "ramp": "ramp_profile"}
 
@@ -773,6 +958,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--only", action="append", choices=sorted(SECTIONS), help="run only this section"
     )
+    ap.add_argument(
+        "--previous", default=None,
+        help="git revision timed as 'the previous pdlsym' in section percall "
+        "(default: the merge base with main, else HEAD~1)",
+    )  # fmt: skip
     args = ap.parse_args(argv)
     cfg = QUICK if args.quick else FULL
     t_start = time.perf_counter()
@@ -791,7 +981,10 @@ def main(argv: list[str] | None = None) -> int:
         },
         "errors": [],
     }
-    ctx: dict[str, Any] = {}
+    ctx: dict[str, Any] = {
+        "previous": args.previous or _git("merge-base", "HEAD", "main") or "HEAD~1"
+    }
+    results["meta"]["previous"] = ctx["previous"]
     for name, fn in SECTIONS.items():
         if args.only and name not in args.only:
             continue
@@ -799,6 +992,7 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.perf_counter()
         try:
             results[name] = fn(cfg, ctx)
+            ctx[name] = results[name]
             results[name]["section_wall_s"] = time.perf_counter() - t0
         except Exception:
             results["errors"].append(f"{name}: {traceback.format_exc()}")

@@ -362,7 +362,9 @@ class Model:
         nd, C = len(shape), len(sol.components)
         S = S.reshape(*S.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
         G = G.reshape(G.shape[0], 1, *(1,) * (nd - T.ndim), *T.shape)
-        val = quantities.field_sum(self.E0, self.eps, S, G) * self._angular(sol.components, P, nd)
+        val = quantities.field_sum(self.E0, self.eps, S, G)
+        with np.errstate(over="ignore", invalid="ignore"):  # _finite refuses inf/NaN next
+            val = val * self._angular(sol.components, P, nd)
         val = self._finite("stress", val, load)
         if val.shape != (C, *shape):
             val = np.broadcast_to(val, (C, *shape)).copy()
