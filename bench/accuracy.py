@@ -69,9 +69,12 @@ def cell(module: Any, nu: float, ratio: float, *, n_r: int = 7, dps: int = 60) -
     disp, stress = module.fields(r, nu, b, b1)
     got = np.concatenate([disp, stress], axis=1)  # (orders, 6, r)
     ref = reference(module, r, nu, b, b1, dps)
+    d0, s0 = module.order0_fields(r, nu, b, b1)  # order 1 alone: its own solve (LU)
     return {
         "W": [normwise(got[k, :2], ref[k, :2]) for k in range(module.ORDERS)],
         "S": [normwise(got[k, 2:], ref[k, 2:]) for k in range(module.ORDERS)],
+        "W0": normwise(d0, ref[0, :2]),
+        "S0": normwise(s0, ref[0, 2:]),
     }
 
 
@@ -94,6 +97,11 @@ def accuracy_map(module: Any, nus=NUS, ratios=RATIOS, *, n_r: int = 7, dps: int 
                 [round(math.log10(max(cells[(nu, q)][kind][k], 1e-17)), 2) for nu in nus]
                 for q in ratios
             ]
+    for kind in ("W", "S"):  # order0_fields, named W1o/S1o
+        out[f"{kind}1o"] = [
+            [round(math.log10(max(cells[(nu, q)][f"{kind}0"], 1e-17)), 2) for nu in nus]
+            for q in ratios
+        ]
     return out
 
 

@@ -791,13 +791,14 @@ def _floor_and_closed(cfg: Config) -> dict:
     for n in (1, 100):
         t = times(n) if n > 1 else np.array([3600.0])
         c = Contour(t / m.t0)
-        e = np.exp((t / m.t0)[:, None] * c.nodes_per_time())
-        Q = amp * e * c._per_time(c._weights) / c.nodes_per_time()  # E0 S1 u0/h e^{tz} w / z
-        lz = np.log(c.nodes_per_time() / m.t0)
+        win = c._win[np.argsort(c._order)]  # the window of each time, in the order of t
+        # E0 S1 u0/h e^{tz} w / z on each time's nodes: everything but the kernel
+        Q = amp * np.exp((t / m.t0)[:, None] * c.nodes[win]) * (c._weights / c.nodes)[win]
+        lz = np.log(c.nodes / m.t0)
 
-        def floor(Q=Q, lz=lz) -> np.ndarray:  # (1 - K*) on the nodes, one product, Im sum
+        def floor(Q=Q, lz=lz, win=win) -> np.ndarray:  # 1 - K* on the nodes, one product-sum
             x = np.exp(g * (lt + lz))
-            return ((x / (1.0 + x)) * Q).imag.sum(axis=1)
+            return np.einsum("tn,tn->t", (x / (1.0 + x))[win], Q).imag
 
         def closed(t=t) -> np.ndarray:
             return amp * k.relaxation(t)
@@ -887,7 +888,14 @@ TARGETS = (
     *(
         Target(f"fields: {name} {key} worst error", "fields", f"{name}_{key}_worst", "<=", lim, "")
         for name in ("as_printed", "harmonic2", "paper", "plane_stress")
-        for key, lim in (("W1", 1e-12), ("S1", 1e-12), ("W2", 1e-10), ("S2", 1e-10))
+        for key, lim in (
+            ("W1", 1e-12),
+            ("S1", 1e-12),
+            ("W1o", 1e-12),
+            ("S1o", 1e-12),
+            ("W2", 1e-10),
+            ("S2", 1e-10),
+        )  # fmt: skip
     ),
 )
 

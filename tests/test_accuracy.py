@@ -49,6 +49,10 @@ def test_fields_match_closed_form_in_high_precision(name):
             tol = TOL.get(k + 1, 1e-10)
             assert errs["W"][k] <= tol, f"{name} W_{k + 1} at nu={nu}, b1/b={q}: {errs['W'][k]:.1e}"
             assert errs["S"][k] <= tol, f"{name} S_{k + 1} at nu={nu}, b1/b={q}: {errs['S'][k]:.1e}"
+        for kind in ("W0", "S0"):  # order0_fields: order 1 by its own (LU) solve
+            assert errs[kind] <= TOL[1], (
+                f"{name} order0 {kind} at nu={nu}, b1/b={q}: {errs[kind]:.1e}"
+            )
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -266,7 +266,7 @@ class Model:
         return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load | Force) -> None:
-        if not isinstance(load, Load | Force):
+        if not isinstance(load, (Load, Force)):  # noqa: UP038 - a tuple checks faster
             raise ValueError(
                 f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
             )
@@ -301,8 +301,9 @@ class Model:
             scale = self.h * self.stiffness if isinstance(load, Force) else self.h
             X = timefactors.evaluate(
                 self._solution, (self.kernel,), load, T, t0=self.t0, h=self.h, scale=scale,
-                kind=kind, orders=nk,
+                kind=kind, orders=nk, trimmed=orders is None,
             )[:, 0]  # fmt: skip
+            return X
         return timefactors.trim(X) if orders is None else X
 
     @staticmethod
@@ -362,10 +363,8 @@ class Model:
         nd, C = len(shape), len(sol.components)
         S = S.reshape(*S.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
         G = G.reshape(G.shape[0], 1, *(1,) * (nd - T.ndim), *T.shape)
-        val = quantities.field_sum(self.E0, self.eps, S, G)
-        with np.errstate(over="ignore", invalid="ignore"):  # _finite refuses inf/NaN next
-            val = val * self._angular(sol.components, P, nd)
-        val = self._finite("stress", val, load)
+        A = self._angular(sol.components, P, nd)
+        val = self._finite("stress", quantities.field_sum(self.E0, self.eps, S, G, A), load)
         if val.shape != (C, *shape):
             val = np.broadcast_to(val, (C, *shape)).copy()
         return StressField(**{key: val[i] for i, key in enumerate(sol.components)})

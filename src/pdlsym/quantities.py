@@ -49,18 +49,23 @@ def eps(rho, h, nu, E0, t0):
         return rho * (1 + nu) * (1 - 2 * nu) * (ratio * ratio / E0)
 
 
-def field_sum(scale, eps_, fields: NDArray[Any], factors: NDArray[Any]) -> NDArray[Any]:
+def field_sum(
+    scale, eps_, fields: NDArray[Any], factors: NDArray[Any], angular: Any = None
+) -> NDArray[Any]:
     """sum_k scale eps^(k-1) F_k(r) X_k(t): the eps-series (2.9) in the time domain.
 
     ``fields`` has a leading order axis (then components, then r's shape); ``factors`` has a
     leading order axis (then t's shape); the remaining axes must broadcast against each other
     (e.g. r[:, None] against t[None, :]).  Order 1 is multiplied first (it is the result for
-    the paper's eps ~ 6e-16); higher orders are added as corrections.
+    the paper's eps ~ 6e-16); higher orders are added as corrections.  ``angular``, if given,
+    multiplies the sum (the cos/sin factors of the components, broadcasting against it).
     """
     with np.errstate(over="ignore", invalid="ignore"):  # callers refuse non-finite results
         out = fields[0] * (scale * factors[0])
         for k in range(1, min(fields.shape[0], factors.shape[0])):
             out = out + fields[k] * (scale * eps_**k * factors[k])
+        if angular is not None:
+            out = out * angular
     return out
 
 

@@ -170,10 +170,10 @@ _FIELDS_MEMO, _FIELDS_MEMO_SIZE = 32, 4096
 def _field_key(r, nu, b, b1, orders: int) -> tuple | None:
     """A key for the unit fields of these arguments (their bytes and shapes), or None when
     they are large (a parameter study: the generated module caches its own solves)."""
-    arrs = [np.asarray(a, dtype=float) for a in (r, nu, b, b1)]
+    arrs = [a if type(a) is np.ndarray else np.asarray(a, dtype=float) for a in (r, nu, b, b1)]
     if sum(a.size for a in arrs) > _FIELDS_MEMO_SIZE:
         return None
-    return (orders, *((a.shape, a.tobytes()) for a in arrs))
+    return (orders, *((a.shape, a.dtype.str, a.tobytes()) for a in arrs))
 
 
 def builtin() -> dict[str, str]:

@@ -181,6 +181,7 @@ class _Plan:
     __slots__ = (
         "n", "jump0", "idx", "units", "todo", "exact_T1", "t1_is_u0hat", "T1", "contour",
         "z", "zt0", "log_zt0", "pre", "higher", "rows", "zero_w", "weights", "nbytes", "fused",
+        "live_orders", "any_jump0",
     )  # fmt: skip
 
     def __init__(
@@ -211,6 +212,9 @@ class _Plan:
             if np.any(wts[d] != 0.0)
         ]
         self.T1 = np.asarray(load.value(flat), dtype=float) / h if self.exact_T1 else None
+        self.any_jump0 = bool(np.any(self.jump0 != 0.0))
+        # orders after the last one with a triple are zero (order 1 may hold u0 or R(0+) J)
+        self.live_orders = max([o + 1 for _, o, _ in self.todo], default=1)
         self.contour = self.z = self.zt0 = self.log_zt0 = None
         self.pre: list = []
         self.higher: set[int] = set()
@@ -308,7 +312,7 @@ _PLAN_BYTES = 1 << 26
 
 def _plan(solution, load, flat, **opts) -> _Plan:
     try:
-        key = (solution, type(load), load, flat.tobytes(), *sorted(opts.items()))
+        key = (solution, type(load), load, flat.tobytes(), *opts.values())
         hash(key)
     except TypeError:  # an unhashable user load: no reuse
         return _Plan(solution, load, flat, **opts)
@@ -336,12 +340,15 @@ def evaluate(
     N: int | None = None,
     window: float = DEFAULT_WINDOW,
     delta: float = DEFAULT_DELTA,
+    trimmed: bool = False,
 ) -> NDArray[np.float64]:
     """:func:`time_factors` without validation, for callers that validated every argument
     (:class:`pdlsym.Model` validates once at its public boundary): ``ks`` a tuple of kernels,
     ``T`` times in s (>= 0, finite), ``scale`` = h (displacement) or h k_el (Force).
 
     The kernel-independent work is cached per (load, times, options) (:class:`_Plan`).
+    ``trimmed``: drop the trailing orders that vanish identically (as :func:`trim`, known
+    from the plan without looking at the values).
     """
     force = isinstance(load, Force)
     stress = kind == "stress"
@@ -351,17 +358,17 @@ def evaluate(
         solution, load, flat, t0=t0, h=h, scale=scale, kind=kind, orders=nk, N=N,
         window=window, delta=delta,
     )  # fmt: skip
+    if trimmed:  # orders without a triple are exactly zero: not even allocated
+        nk = plan.live_orders
     out = np.zeros((nk, K, n))
-    if len(ks) == 1:
-        initial = np.array([ks[0].initial])
-    else:
-        initial = np.array([k.initial for k in ks])
-    # initial-value theorem: G_1(0+) = J R(0+), T_1(0+) = J; under force control
-    # u0(0+) = J / R(0+) and G_1(0+) = J
-    at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
-    out[0] += at0[:, None] * plan.jump0
     if plan.exact_T1:
         out[0] = plan.T1
+    elif plan.any_jump0:
+        initial = np.array([k.initial for k in ks])
+        # initial-value theorem: G_1(0+) = J R(0+), T_1(0+) = J; under force control
+        # u0(0+) = J / R(0+) and G_1(0+) = J
+        at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
+        out[0] += at0[:, None] * plan.jump0
     todo = plan.todo
     if plan.contour is None:
         return out.reshape(nk, K, *T.shape)
