@@ -144,8 +144,8 @@ class Solution:
             W[0], S[0] = W1, S1
         if key is not None:  # the memo hands out read-only arrays: callers never write
             W.flags.writeable = S.flags.writeable = False
-            if len(self._fields_memo) >= _FIELDS_MEMO:
-                self._fields_memo.pop(next(iter(self._fields_memo)))
+            if len(self._fields_memo) >= _FIELDS_MEMO:  # the oldest; threads may race here
+                self._fields_memo.pop(next(iter(self._fields_memo), None), None)
             self._fields_memo[key] = (W, S)
         return W, S
 

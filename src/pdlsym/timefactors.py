@@ -180,7 +180,7 @@ class _Plan:
 
     __slots__ = (
         "n", "jump0", "idx", "units", "todo", "exact_T1", "t1_is_u0hat", "T1", "contour",
-        "z", "zt0", "log_zt0", "pre", "higher", "rows", "zero_w", "weights", "nbytes", "fused",
+        "z", "zt0", "log_zt0", "pre", "higher", "zero_w", "weights", "nbytes", "fused",
         "live_orders", "any_jump0",
     )  # fmt: skip
 
@@ -218,10 +218,10 @@ class _Plan:
         self.contour = self.z = self.zt0 = self.log_zt0 = None
         self.pre: list = []
         self.higher: set[int] = set()
-        self.rows = np.zeros(0, dtype=np.intp)
         self.weights: list = []
         self.zero_w: list = []
         self.nbytes = 0
+        self.fused = None
         if not (idx.size and self.todo):
             return
         c = Contour(s / t0, N=N, window=window, delta=delta)
@@ -245,6 +245,7 @@ class _Plan:
             self.weights.append(w)
             # p^d overflows on the nodes of tiny s, whose moment M_d (d >= 1) is zero
             self.zero_w.append(np.flatnonzero(w == 0.0) if d else None)
+        # the unit transforms, and the contour's weights and exps (kept once computed)
         self.nbytes = sum(x.nbytes for x in self.pre if x is not None) + 40 * idx.size * c.N
         self.fused = self._fuse() if stress and not force and self.t1_is_u0hat else None
 
@@ -320,9 +321,12 @@ def _plan(solution, load, flat, **opts) -> _Plan:
     if plan is not None:
         return plan
     plan = _PLANS[key] = _Plan(solution, load, flat, **opts)
-    total = sum(p.nbytes for p in _PLANS.values())
-    while len(_PLANS) > 1 and (total > _PLAN_BYTES or len(_PLANS) > 64):
-        total -= _PLANS.pop(next(iter(_PLANS))).nbytes  # the oldest first
+    try:  # the oldest first; another thread (a threaded sweep) may be evicting too
+        total = sum(p.nbytes for p in list(_PLANS.values()))
+        while len(_PLANS) > 1 and (total > _PLAN_BYTES or len(_PLANS) > 64):
+            total -= _PLANS.pop(next(iter(_PLANS))).nbytes
+    except (KeyError, RuntimeError, StopIteration):
+        pass
     return plan
 
 
