@@ -69,6 +69,7 @@ def cell(module: Any, nu: float, ratio: float, *, n_r: int = 7, dps: int = 60) -
     disp, stress = module.fields(r, nu, b, b1)
     got = np.concatenate([disp, stress], axis=1)  # (orders, 6, r)
     ref = reference(module, r, nu, b, b1, dps)
+    module._LAST[0] = None  # not the coefficients fields() just solved for every order
     d0, s0 = module.order0_fields(r, nu, b, b1)  # order 1 alone: its own solve (LU)
     return {
         "W": [normwise(got[k, :2], ref[k, :2]) for k in range(module.ORDERS)],

@@ -300,12 +300,15 @@ class _Plan:
         win = np.concatenate(rows_w)
         spans = np.searchsorted(win, np.arange(len(c._bounds) + 1))
         self.nbytes += Q.nbytes
-        return Q, np.concatenate(rows_t), spans
+        return Q, np.concatenate(rows_t), spans, win
 
 
 #: largest fused order-1 sum Q kept in a plan (bytes; above it each call sums the triples)
 #: and the rows of shifted times fused at a time
 _FUSED_BYTES, _FUSE_CHUNK = 1 << 25, 1 << 14
+#: up to this many fused rows a call gathers the kernel's values per row (one einsum pair)
+#: instead of looping over the windows
+_GATHER_ROWS = 4096
 #: plans of the last evaluations (load, times, options), at most _PLAN_BYTES in all
 _PLANS: dict = {}
 _PLAN_BYTES = 1 << 26
@@ -426,13 +429,19 @@ def evaluate(
 
 def _fused_order1(plan: _Plan, ks: tuple[Kernel, ...], out0: NDArray[np.float64]) -> None:
     """Add G_1 of every kernel to ``out0`` (K, n) from the plan's fused sum (``_Plan._fuse``)."""
-    Q, t_of, spans = plan.fused
+    Q, t_of, spans, row_win = plan.fused
     K, n = len(ks), out0.shape[1]
     res = np.empty((K, Q.shape[0]))
     step = max(1, _BATCH_NODES // plan.zt0.size)
     for k0 in range(0, K, step):
         kk = ks[k0 : k0 + step]
         omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, W, N)
+        if Q.shape[0] <= _GATHER_ROWS:  # few rows: each row with its window's values at once
+            o = omk[:, row_win]  # (B, rows, N)
+            res[k0 : k0 + len(kk)] = np.einsum("brn,rn->br", o.real, Q.imag) + np.einsum(
+                "brn,rn->br", o.imag, Q.real
+            )
+            continue
         for w in range(omk.shape[1]):  # Im sum_n omk Q, window by window (einsum, no BLAS)
             i, j = spans[w], spans[w + 1]
             if j > i:
