@@ -252,6 +252,7 @@ def rabotnov_one_minus_K_star(
     """
     if log_p is None:
         log_p = np.log(np.asarray(p, dtype=np.complex128))
+    x: Any
     with np.errstate(over="ignore", invalid="ignore"):
         if isinstance(gamma, float) and isinstance(tau, float):  # one kernel: scalar algebra
             x = np.exp(gamma * (math.log(tau) + log_p))

@@ -314,8 +314,8 @@ class Model:
         try:
             return np.broadcast_shapes(*(a.shape for a in arrays))
         except ValueError:
-            shapes = ", ".join(str(a.shape) for a in arrays)
-            raise ValueError(f"r, phi, t have shapes {shapes} that do not broadcast") from None
+            listed = ", ".join(str(a.shape) for a in arrays)
+            raise ValueError(f"r, phi, t have shapes {listed} that do not broadcast") from None
 
     # ------------------------------------------------------------------ results
     def time_factors(

@@ -56,6 +56,7 @@ from __future__ import annotations
 import functools
 import itertools
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -183,6 +184,12 @@ class _Plan:
         "z", "zt0", "log_zt0", "pre", "higher", "zero_w", "weights", "nbytes", "fused",
         "live_orders", "any_jump0",
     )  # fmt: skip
+    # set in __init__; None when there is nothing to invert
+    contour: Any
+    z: Any
+    zt0: Any
+    log_zt0: Any
+    fused: Any
 
     def __init__(
         self, solution, load, flat, *, t0, h, scale, kind, orders, N, window, delta
