@@ -262,6 +262,8 @@ class Model:
     nu_bone: float | None = None
     b2: float | None = None
     _solution: Solution = field(init=False, repr=False, compare=False)
+    #: numbers derived from the parameters alone (eps, k_el), computed once per Model
+    _memo: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
@@ -329,6 +331,7 @@ class Model:
         keep = spec if isinstance(spec, types.ModuleType) else sol.source
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
+        object.__setattr__(self, "_memo", {})
 
     def _check_bone(self) -> None:
         """Defaults and ranges of the bone layer (docs/evaluation.md, validation rules)."""
@@ -439,7 +442,12 @@ class Model:
     @property
     def eps(self) -> float:
         """eps = rho h^2 (1+nu)(1-2nu) / (E0 t0^2), the paper's small parameter after (2.4)."""
-        return float(quantities.eps(self.rho, self.h, self.nu, self.E0, self.t0))
+        e = self._memo.get("eps")
+        if e is None:
+            e = self._memo["eps"] = float(
+                quantities.eps(self.rho, self.h, self.nu, self.E0, self.t0)
+            )
+        return e
 
     @property
     def solution(self) -> Solution:
@@ -466,6 +474,8 @@ class Model:
     def _radius(self, r: ArrayLike) -> np.ndarray:
         a = _array("r", r)
         top, name = (self.b1, "b1") if self.b2 is None else (self.b2, "b2")
+        if a.ndim == 0 and self.b <= a <= top:  # one radius inside: nothing to clip
+            return a
         tol = 1e-12 * top
         if np.any(a < self.b - tol) or np.any(a > top + tol):
             raise ValueError(
@@ -485,10 +495,12 @@ class Model:
         return T
 
     def _finite(self, what: str, value: np.ndarray, load: Load | Force) -> np.ndarray:
+        if np.isfinite(value).all():  # the message (and the load's repr) only when needed
+            return value
         return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load | Force) -> None:
-        if not isinstance(load, Load | Force):
+        if not isinstance(load, (Load, Force)):  # noqa: UP038 - a tuple checks faster
             raise ValueError(
                 f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
             )
@@ -502,30 +514,43 @@ class Model:
             r / self.h, self.nu, self.b / self.h, self.b1 / self.h, orders
         )
 
-    def _factors(self, T: np.ndarray, load: Load | Force, kind: str, **opts: Any) -> np.ndarray:
-        """Time factors (orders, *T.shape), trailing orders that vanish identically dropped."""
+    def _factors(
+        self, T: np.ndarray, load: Load | Force, kind: str, orders: int | None = None, **opts: Any
+    ) -> np.ndarray:
+        """Time factors (orders, *T.shape) of validated times ``T``, trailing orders that
+        vanish identically dropped.
+
+        Everything but the inversion options was validated at the public boundary (the
+        Model's parameters in ``__post_init__``, t by :meth:`_times`), so the core runs
+        without re-validation (:func:`pdlsym.timefactors.evaluate`); options go through the
+        validating :func:`pdlsym.timefactors.time_factors`."""
         self._check_load(load)
-        X = timefactors.time_factors(
-            self._solution,
-            self.kernel,
-            load,
-            T,
-            t0=self.t0,
-            h=self._load_length,
-            kind=kind,
-            orders=self.orders,
-            **self._core_options(load),
-            **opts,
-        )[:, 0]
-        return timefactors.trim(X)
+        nk = self.orders if orders is None else orders
+        if opts:
+            X = timefactors.time_factors(
+                self._solution, self.kernel, load, T, t0=self.t0, h=self._load_length, kind=kind,
+                orders=nk, **self._core_options(load), **opts,
+            )[:, 0]  # fmt: skip
+        else:
+            length = self._load_length  # h, or h/b for a rotation (theta in rad)
+            scale = length * self.stiffness if isinstance(load, Force) else length
+            X = timefactors.evaluate(
+                self._solution, (self.kernel,), load, T, t0=self.t0, h=length, scale=scale,
+                kind=kind, orders=nk, trimmed=orders is None,
+            )[:, 0]  # fmt: skip
+            return X
+        return timefactors.trim(X) if orders is None else X
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
+        shapes = {a.shape for a in arrays if a.ndim}
+        if len(shapes) <= 1:  # scalars and one shape: nothing to broadcast
+            return shapes.pop() if shapes else ()
         try:
             return np.broadcast_shapes(*(a.shape for a in arrays))
         except ValueError:
-            shapes = ", ".join(str(a.shape) for a in arrays)
-            raise ValueError(f"r, phi, t have shapes {shapes} that do not broadcast") from None
+            listed = ", ".join(str(a.shape) for a in arrays)
+            raise ValueError(f"r, phi, t have shapes {listed} that do not broadcast") from None
 
     # ------------------------------------------------------------------ results
     def time_factors(
@@ -554,19 +579,9 @@ class Model:
             Dimensionless factors.
         """
         self._not_separated("time_factors")
-        self._check_load(load)
-        return timefactors.time_factors(
-            self._solution,
-            self.kernel,
-            load,
-            self._times(t),
-            t0=self.t0,
-            h=self._load_length,
-            kind=kind,
-            orders=self.orders,
-            **self._core_options(load),
-            **inversion_options,
-        )[:, 0]
+        if kind not in timefactors.KINDS:  # (the core trusts its caller)
+            raise ValueError(f"kind={kind!r} is invalid: need 'stress' or 'displacement'")
+        return self._factors(self._times(t), load, kind, orders=self.orders, **inversion_options)
 
     def stress_time_factor(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
@@ -649,12 +664,34 @@ class Model:
         G = self._factors(T, load, "stress", **inversion_options)
         _, S = self._unit_fields(R, G.shape[0])
         sol = self._solution
-        out = {}
-        for i, key in enumerate(sol.components):
-            val = quantities.field_sum(self.E0, self.eps, S[:, i], G) * sol.angular_factor(key, P)
-            val = self._finite("stress", val, load)
-            out[key] = val if val.shape == shape else np.broadcast_to(val, shape).copy()
-        return StressField(**out, r=R, phi=P, t=T)
+        # every component at once: fields (orders, C, r) x factors (orders, t) x angles (C, phi)
+        nd, C = len(shape), len(sol.components)
+        S = S.reshape(*S.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
+        G = G.reshape(G.shape[0], 1, *(1,) * (nd - T.ndim), *T.shape)
+        A = self._angular(sol.components, P, nd)
+        val = self._finite("stress", quantities.field_sum(self.E0, self.eps, S, G, A), load)
+        if val.shape != (C, *shape):
+            val = np.broadcast_to(val, (C, *shape)).copy()
+        return StressField(**{key: val[i] for i, key in enumerate(sol.components)}, r=R, phi=P, t=T)
+
+    def _angular(self, keys: tuple[str, ...], P: np.ndarray, nd: int) -> np.ndarray:
+        """cos(n phi) / sin(n phi) of each key (manifest), shape (len(keys), *phi padded to nd)."""
+        key = ("angular", keys, nd, P.shape, P.tobytes()) if P.size <= 64 else None
+        A = self._memo.get(key) if key else None
+        if A is not None:
+            return A
+        sol, trig = self._solution, {}
+        for k in keys:  # each distinct factor once
+            if sol.angular[k] not in trig:
+                trig[sol.angular[k]] = sol.angular_factor(k, P)
+        A = np.stack([trig[sol.angular[k]] for k in keys])
+        A = A.reshape(len(keys), *(1,) * (nd - P.ndim), *P.shape)
+        if key:
+            if len(self._memo) > 64:  # a few angles per model are typical; keep it small
+                self._memo.clear()
+            A.flags.writeable = False
+            self._memo[key] = A
+        return A
 
     def displacement(
         self,
@@ -749,8 +786,12 @@ class Model:
             F = bone.response(self._wall, load, np.zeros(()), T, "reaction", **inversion_options)
             return self._finite("reaction force", F[0], load)
         G = self._factors(T, load, "stress", **inversion_options)
-        _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
-        F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
+        F = self._memo.get(("force_factor", G.shape[0]))
+        if F is None:  # a property of the model: per unit E0 and G, per order
+            _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
+            F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
+            self._memo[("force_factor", G.shape[0])] = F
+        F = F.reshape(F.shape[0], *(1,) * T.ndim)
         return self._finite("reaction force", quantities.field_sum(self.E0, self.eps, F, G), load)
 
     def reaction_moment(
@@ -813,9 +854,14 @@ class Model:
         k*(p) is not proportional to 1 - K*."""
         if self.outer == "bone":
             return bone.stiffness(self._wall)
-        return float(
-            quantities.elastic_stiffness(self._solution, self.E0, self.nu, self.h, self.b, self.b1)
-        )
+        k = self._memo.get("stiffness")
+        if k is None:
+            k = self._memo["stiffness"] = float(
+                quantities.elastic_stiffness(
+                    self._solution, self.E0, self.nu, self.h, self.b, self.b1
+                )
+            )
+        return k
 
     def root_displacement(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
@@ -851,19 +897,10 @@ class Model:
                 self._wall, load, np.asarray(self.b), T, "displacement", **inversion_options
             )
             return self._finite("root displacement", self.h * W[0], load)
-        X = timefactors.time_factors(
-            self._solution,
-            self.kernel,
-            load,
-            T,
-            t0=self.t0,
-            h=self._load_length,
-            kind="displacement",
-            orders=1,
-            stiffness=self.stiffness,
-            **inversion_options,
+        return (
+            self._load_length
+            * self._factors(T, load, "displacement", orders=1, **inversion_options)[0]
         )
-        return self._load_length * X[0, 0]
 
     def _bone_eval(self, R, T, load, kind: str, opts) -> np.ndarray:
         """sigma/E0 or u/h of the two-layer wall on broadcast(R, T): (components, *shape).
@@ -884,7 +921,7 @@ class Model:
         for i, key in enumerate(sol.components):
             val = self._finite("stress", self.E0 * X[i] * sol.angular_factor(key, P), load)
             out[key] = np.broadcast_to(val, shape).copy()
-        return StressField(**out)
+        return StressField(**out, r=R, phi=P, t=T)
 
     def _bone_displacement(self, R, P, T, shape, load, opts) -> DisplacementField:
         X = self._bone_eval(R, T, load, "displacement", opts)
@@ -892,7 +929,11 @@ class Model:
         U = self._finite("displacement", self.h * X[0] * sol.angular_factor("u", P), load)
         V = self._finite("displacement", self.h * X[1] * sol.angular_factor("v", P), load)
         return DisplacementField(
-            ur=np.broadcast_to(U, shape).copy(), uphi=np.broadcast_to(V, shape).copy()
+            ur=np.broadcast_to(U, shape).copy(),
+            uphi=np.broadcast_to(V, shape).copy(),
+            r=R,
+            phi=P,
+            t=T,
         )
 
     def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:

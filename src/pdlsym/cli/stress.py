@@ -77,6 +77,7 @@ def add_parser(sub) -> None:
         help="the root's rigid motion: translation (default) or rotation (about its long "
         "axis: harmonic 0, torsion; loads are angles or moments)",
     )
+    p.add_argument(
         "--outer",
         default=None,
         choices=("rigid", "bone"),
