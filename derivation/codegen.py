@@ -36,6 +36,9 @@ from pathlib import Path
 
 import jinja2
 import sympy as sp
+from sympy.core.mul import _keep_coeff
+from sympy.polys.orderings import lex
+from sympy.polys.rings import PolyRing
 
 from . import symbols as S
 from .boundary import boundary_data
@@ -165,20 +168,44 @@ def cache_key(spec: Spec) -> str:
     return h.hexdigest()
 
 
+@functools.cache
+def _factor_in_eta(coeffs: tuple[tuple[int, sp.Rational], ...]) -> sp.Expr:
+    """``sp.factor`` of the polynomial sum(c eta^k) over (k, c) in ``coeffs``.
+
+    The expression ``sp.factor`` builds (content times the irreducible factors; SymPy is pinned),
+    from ``Poly.factor_list`` directly: ``factor`` on an expression first re-parses it with
+    ``together`` and a domain search, which was ~4x the factorisation itself.  Cached: the same
+    coefficient recurs across the components of a block."""
+    poly = sp.Poly.from_dict({(k,): c for k, c in coeffs}, ETA, domain=sp.QQ)
+    content, factors = poly.factor_list()
+    return _keep_coeff(sp.sympify(content), sp.Mul(*[f.as_expr() ** k for f, k in factors]))
+
+
 def _factored_coefficients(p: sp.Expr) -> sp.Expr:
-    """Write a polynomial as sum(monomial * factor(coefficient in eta))."""
-    p = sp.expand(p)
-    if p == 0:
-        return p
+    """Write a polynomial as sum(monomial * factor(coefficient in eta)).
+
+    ``p`` (a numerator or denominator from ``together``, unexpanded) is multiplied out in a
+    sparse polynomial ring over QQ in its symbols, its logarithms and eta -- not by
+    ``sp.expand``, which builds every intermediate product as a SymPy expression and was most
+    of the cost of regeneration at three or more orders."""
     gens = sorted(p.free_symbols - {ETA}, key=str)
     gens += sorted((a for a in p.atoms(sp.log)), key=str)
     if not gens:
-        return sp.factor(p)
-    poly = sp.Poly(p, *gens)
+        p = sp.expand(p)
+        return p if p == 0 else sp.factor(p)
+    ring = PolyRing([*gens, ETA], sp.QQ, lex)
+    poly = ring.from_expr(p)
+    if not poly:
+        return sp.Integer(0)
+    coeffs: dict[tuple[int, ...], list[tuple[int, sp.Rational]]] = {}
+    for monom, c in poly.terms():
+        coeffs.setdefault(monom[:-1], []).append(
+            (monom[-1], sp.Rational(c.numerator, c.denominator))
+        )
     return sp.Add(
         *[
-            sp.factor(c) * sp.Mul(*[g**k for g, k in zip(gens, m, strict=True)])
-            for m, c in poly.terms()
+            _factor_in_eta(tuple(cs)) * sp.Mul(*[g**k for g, k in zip(gens, m, strict=True)])
+            for m, cs in coeffs.items()
         ]
     )
 
