@@ -21,8 +21,8 @@ class LinOp:
 
     @classmethod
     def from_dict(cls, variables, coeffs: dict) -> LinOp:
-        items = tuple((k, sp.simplify(c)) for k, c in sorted(coeffs.items()) if sp.simplify(c) != 0)
-        return cls(tuple(variables), items)
+        simplified = ((k, sp.simplify(c)) for k, c in sorted(coeffs.items()))
+        return cls(tuple(variables), tuple((k, c) for k, c in simplified if c != 0))
 
     @classmethod
     def extract(cls, expr: sp.Expr, func: sp.Expr, variables) -> LinOp:
@@ -44,12 +44,13 @@ class LinOp:
         coeffs = {(0,) * len(variables): sp.diff(e, z0)}
         for s, orders in placeholders.values():
             coeffs[orders] = coeffs.get(orders, 0) + sp.diff(e, s)
-        rest = sp.simplify(
+        rest = (
             e
             - sum(sp.diff(e, s) * s for s, _ in placeholders.values())
             - coeffs[(0,) * len(variables)] * z0
         )
-        if rest != 0:
+        # expand proves the usual zero remainder; simplify only when it does not
+        if sp.expand(rest) != 0 and (rest := sp.simplify(rest)) != 0:
             raise ValueError(f"expression is not linear homogeneous in {func}: remainder {rest}")
         return cls.from_dict(variables, coeffs)
 
