@@ -46,6 +46,7 @@ from .firstorder import first_order_system
 from .pipeline import derive, field_constants
 from .printer import cse_block
 from .spec import Spec, builtin_specs
+from .stresses import COMPONENTS
 
 HERE = Path(__file__).parent
 TEMPLATES = HERE / "templates"
@@ -277,18 +278,30 @@ def _helper(name: str, summary: str, blocks: list[dict], returns: str, returns_d
     }
 
 
-def _system_helper(d, order) -> dict:
-    """``_system(r, eta)``: the first-order system of :mod:`.firstorder` in t = log r.
-
-    Returns r A (4 x 4), r F (4 x 2) and O (2 x 4): dy/dt = r A y + r F w, S_pp, S_zz = O y.
-    """
+@functools.cache
+def _system_entries(spec: Spec) -> tuple[tuple[str, ...], tuple[sp.Expr, ...]]:
+    """Names and entries (before :func:`_stable`) of r A, r F and O of :mod:`.firstorder`."""
+    d = derive(spec)
     fo = first_order_system(d.hierarchy.C, d.spec.harmonic, d.spec.plane)
     exprs, names = [], []
     for label, M, scale in (("A", fo.A, S.r), ("F", fo.F, S.r), ("O", fo.O, 1)):
         for i in range(M.rows):
             for j in range(M.cols):
                 names.append(f"{label}{i + 1}_{j + 1}")
-                exprs.append(_stable(sp.factor(sp.cancel(scale * M[i, j]))))
+                exprs.append(sp.factor(sp.cancel(scale * M[i, j])))
+    return tuple(names), tuple(exprs)
+
+
+def _system_helper(d, order, stable=None) -> dict:
+    """``_system(r, eta)``: the first-order system of :mod:`.firstorder` in t = log r.
+
+    Returns r A (4 x 4), r F (4 x 2) and O (2 x 4): dy/dt = r A y + r F w, S_pp, S_zz = O y.
+    ``stable`` is :func:`_stable` or a lookup of its precomputed results.
+    """
+    stable = stable or _stable
+    names_, entries = _system_entries(d.spec)
+    names = list(names_)
+    exprs = [stable(e) for e in entries]
     block = _block(
         [
             "first-order system in t = log r for y = (U, V, T_r, T_phi), T = tractions S_rr, S_rphi:",
@@ -332,8 +345,41 @@ def _gamma_comment(boundary: str) -> list[str]:
     ]
 
 
-def context(spec: Spec) -> dict:
+def _stable_inputs(spec: Spec) -> list[sp.Expr]:
+    """Every expression :func:`context` rewrites with :func:`_stable`, each once."""
     d = derive(spec)
+    exprs = list(d.gamma)
+    for fld in d.fields:
+        exprs += [*(fld.constants if fld.order > 1 else ()), fld.u, fld.v]
+        exprs += [fld.stress[c] for c in COMPONENTS]
+    exprs += _system_entries(spec)[1]
+    return list(dict.fromkeys(exprs))
+
+
+def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
+    """{e: _stable(e)} for ``exprs``, on ``jobs`` processes.
+
+    The blocks are independent, and :func:`_stable` is a pure function of its argument, so the
+    result does not depend on the number of workers or on the order they finish in.  The last
+    expressions (the highest order's fields and constants) are the largest: submitted first,
+    they do not leave one worker running alone at the end."""
+    if jobs <= 1 or len(exprs) < 2:
+        return {e: _stable(e) for e in exprs}
+    with ProcessPoolExecutor(
+        max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)
+    ) as pool:
+        done = list(pool.map(_stable, exprs[::-1]))
+    return dict(zip(exprs[::-1], done, strict=True))
+
+
+def context(spec: Spec, jobs: int = 1) -> dict:
+    """The template context of ``spec``; ``jobs`` processes run the rewriting :func:`_stable`."""
+    d = derive(spec)
+    rewritten = rewrite_all(_stable_inputs(spec), jobs)
+
+    def stable(e: sp.Expr) -> sp.Expr:
+        return rewritten[e] if e in rewritten else _stable(e)
+
     n_orders = spec.orders
     const_symbols = [c for k in range(1, n_orders + 1) for c in field_constants(k)]
     order = [S.r, ETA, L1, S.b, S.b1, *const_symbols]  # the helpers' argument order
@@ -360,7 +406,7 @@ def context(spec: Spec) -> dict:
         _helper(
             "_gamma",
             "Boundary constants gamma_k of W_1 per unit root displacement: conditions (2.14).",
-            [_block(_gamma_comment(spec.boundary), "_g", gnames, [_stable(g) for g in d.gamma])],
+            [_block(_gamma_comment(spec.boundary), "_g", gnames, [stable(g) for g in d.gamma])],
             ", ".join(gnames),
             "gamma1, ..., gamma4, each of the broadcast shape of the arguments",
             order,
@@ -384,7 +430,7 @@ def context(spec: Spec) -> dict:
                         ],
                         f"_q{k}_",
                         q,
-                        [_stable(c) for c in fld.constants],
+                        [stable(c) for c in fld.constants],
                     )
                 ],
                 ", ".join(q),
@@ -406,7 +452,7 @@ def context(spec: Spec) -> dict:
             f"_field{k}",
             f"The unit field W_{k}(r) and its elastic stresses S_{k}(r) / E0.",
             [
-                _block(wcomment, f"_w{k}_", wnames, [_stable(e) for e in (fld.u, fld.v)]),
+                _block(wcomment, f"_w{k}_", wnames, [stable(e) for e in (fld.u, fld.v)]),
                 _block(
                     [
                         f"stresses S_{k} / E0 of W_{k}: Hooke's law (2.1) of the strains (2.2), "
@@ -414,7 +460,7 @@ def context(spec: Spec) -> dict:
                     ],
                     f"_s{k}_",
                     snames,
-                    [_stable(fld.stress[c]) for c in comp_names],
+                    [stable(fld.stress[c]) for c in comp_names],
                 ),
             ],
             f"({', '.join(wnames)}), ({', '.join(snames)})",
@@ -427,7 +473,7 @@ def context(spec: Spec) -> dict:
         if k == 1:
             order0_calls.append(call)
 
-    system = _system_helper(d, order)
+    system = _system_helper(d, order, stable)
 
     tnames = [f"T{k + 1}" for k in range(n_orders)]
     time_block = _block(
@@ -483,12 +529,15 @@ def _finish(text: str) -> str:
     return format_source(text) if formatter() is not None else text
 
 
-def render_spec(spec: Spec, use_cache: bool = True) -> str:
-    """The module text of ``spec`` (formatted; from the render cache when ``use_cache``)."""
+def render_spec(spec: Spec, use_cache: bool = True, jobs: int = 1) -> str:
+    """The module text of ``spec`` (formatted; from the render cache when ``use_cache``).
+
+    ``jobs``: processes for the rewriting of its blocks (:func:`rewrite_all`); the text is the
+    same for any number."""
     cached = render_cache_dir() / f"{spec.name}-{cache_key(spec)}.py"
     if use_cache and cached.exists():
         return cached.read_text()
-    text = _finish(environment().get_template(MODEL_TEMPLATES[0]).render(**context(spec)))
+    text = _finish(environment().get_template(MODEL_TEMPLATES[0]).render(**context(spec, jobs)))
     if use_cache:
         try:
             _atomic_write(cached, text)
@@ -527,8 +576,8 @@ def _die_with_parent(parent: int) -> None:
 
 
 def _render_one(args):
-    spec, use_cache = args
-    return spec.name + ".py", render_spec(spec, use_cache)
+    spec, use_cache, jobs = args
+    return spec.name + ".py", render_spec(spec, use_cache, jobs)
 
 
 def render_all(
@@ -553,9 +602,9 @@ def render_all(
         with ProcessPoolExecutor(
             max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)
         ) as pool:
-            files = dict(pool.map(_render_one, [(s, use_cache) for s in specs]))
-    else:
-        files = dict(map(_render_one, [(s, use_cache) for s in specs]))
+            files = dict(pool.map(_render_one, [(s, use_cache, 1) for s in specs]))
+    else:  # one spec: its blocks share the workers instead
+        files = dict(map(_render_one, [(s, use_cache, jobs) for s in specs]))
     files["__init__.py"] = render_init([*names, *keep])
     return dict(sorted(files.items()))
 
