@@ -357,7 +357,7 @@ def _stable_inputs(spec: Spec) -> list[sp.Expr]:
 
 
 def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
-    """{e: _stable(e)} for ``exprs``, on ``jobs`` processes.
+    """{e: _stable(e)} for ``exprs`` (in their order), on ``jobs`` processes.
 
     The blocks are independent, and :func:`_stable` is a pure function of its argument, so the
     result does not depend on the number of workers or on the order they finish in.  The last
@@ -369,7 +369,7 @@ def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
         max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)
     ) as pool:
         done = list(pool.map(_stable, exprs[::-1]))
-    return dict(zip(exprs[::-1], done, strict=True))
+    return dict(zip(exprs, done[::-1], strict=True))
 
 
 def context(spec: Spec, jobs: int = 1) -> dict:

@@ -1,0 +1,95 @@
+"""The fast rewriting path of the code generator (issue 19) gives the expressions of the plain one.
+
+* ``_factored_coefficients`` (sparse-ring expansion, ``Poly.factor_list`` per coefficient) is
+  structurally equal to the definition it replaced -- ``sp.expand``, ``sp.Poly`` in the same
+  generators, ``sp.factor`` of each coefficient in eta -- on random polynomials of the shape
+  ``together`` produces (unexpanded products of sums in b, b1, L1, log b, gamma_k and eta);
+* ``rewrite_all`` on two workers maps every expression to its own ``_stable`` result;
+* (slow) the module of a three-order spec is the same text on one and on two workers.
+
+Each can fail: a lost or reordered coefficient, a different factor normalisation (content,
+signs, powers), a worker result assigned to the wrong block.
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+import sympy as sp
+from pdlsym_derivation import codegen
+from pdlsym_derivation import symbols as S
+from pdlsym_derivation.pipeline import GAMMA
+from pdlsym_derivation.spec import Spec
+
+ETA, L1 = codegen.ETA, codegen.L1
+ATOMS = (S.b, S.b1, L1, sp.log(S.b), GAMMA[0], GAMMA[2], ETA, ETA, sp.Rational(1, 2) - ETA)
+
+
+def reference_factored_coefficients(p: sp.Expr) -> sp.Expr:
+    """The definition before issue 19, kept here as the reference."""
+    p = sp.expand(p)
+    if p == 0:
+        return p
+    gens = sorted(p.free_symbols - {ETA}, key=str)
+    gens += sorted((a for a in p.atoms(sp.log)), key=str)
+    if not gens:
+        return sp.factor(p)
+    poly = sp.Poly(p, *gens)
+    return sp.Add(
+        *[
+            sp.factor(c) * sp.Mul(*[g**k for g, k in zip(gens, m, strict=True)])
+            for m, c in poly.terms()
+        ]
+    )
+
+
+def random_polynomial(rng: random.Random) -> sp.Expr:
+    """An unexpanded product of sums with rational coefficients, like a ``together`` numerator."""
+    factors = []
+    for _ in range(rng.randint(1, 4)):
+        terms = [
+            sp.Rational(rng.randint(-9, 9), rng.choice((1, 2, 3, 4)))
+            * sp.Mul(*rng.sample(ATOMS, rng.randint(0, 3)))
+            for _ in range(rng.randint(1, 4))
+        ]
+        factors.append(sp.Add(*terms) ** rng.randint(1, 2))
+    return sp.Mul(*factors)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_factored_coefficients_equal_the_reference(seed):
+    p = random_polynomial(random.Random(seed))
+    got = codegen._factored_coefficients(p)
+    want = reference_factored_coefficients(p)
+    assert sp.srepr(got) == sp.srepr(want), f"{p}:\n{got}\n!=\n{want}"
+
+
+def test_factored_coefficients_of_constants_and_zero():
+    for p in (sp.Integer(0), sp.Integer(6), (1 - 2 * ETA) ** 2 * 4, GAMMA[0] - GAMMA[0]):
+        assert sp.srepr(codegen._factored_coefficients(p)) == sp.srepr(
+            reference_factored_coefficients(p)
+        )
+
+
+def test_rewrite_all_maps_each_expression_to_its_own_result():
+    nu = S.nu
+    exprs = [
+        (1 - 2 * nu) / (sp.log(S.b1) - sp.log(S.b)),
+        (16 * nu**2 - 24 * nu + 9) * S.r**2 / (S.b1**2 - S.b**2),
+        GAMMA[1] * sp.log(S.b1) + nu * GAMMA[3] / (1 - nu),
+        S.r * sp.log(S.r) / (3 - 4 * nu),
+    ]
+    parallel = codegen.rewrite_all(exprs, jobs=2)
+    assert list(parallel) == exprs
+    for e in exprs:
+        assert sp.srepr(parallel[e]) == sp.srepr(codegen._stable(e))
+    assert sp.srepr(codegen.rewrite_all(exprs, jobs=1)) == sp.srepr(parallel)
+
+
+@pytest.mark.slow
+def test_three_orders_render_the_same_on_one_and_two_workers():
+    spec = Spec(name="orders3", orders=3)
+    two = codegen.render_spec(spec, use_cache=False, jobs=2)
+    one = codegen.render_spec(spec, use_cache=False, jobs=1)
+    assert two == one
