@@ -147,7 +147,7 @@ def test_render_cache_is_in_the_user_cache_directory(tmp_path, monkeypatch):
 
     monkeypatch.setenv("PDLSYM_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setattr(codegen, "environment", lambda: _Env())
-    monkeypatch.setattr(codegen, "context", lambda spec: {})
+    monkeypatch.setattr(codegen, "context", lambda spec, jobs=1: {})
     monkeypatch.setattr(codegen, "_finish", lambda text: text)
     spec = Spec()
     text = codegen.render_spec(spec, use_cache=True)
