@@ -2,7 +2,7 @@
 # Regenerate with `make generate` (or `pdlsym generate`).
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 572680235a169de904cea2728be7cde4a93f0177c5ab5188e077899c0912013e
+# inputs-sha256: b5434de8d0bde647b9ac7b86cdfc942475b1931a9c16f596c3f965cb5064f06f
 """pdlsym_generated -- NumPy evaluators emitted from the SymPy derivation of pdlsym.
 
 One module per spec; import only numpy.  ``MODULES`` maps spec name -> module name.  The module
@@ -15,6 +15,7 @@ import importlib
 
 MODULES = {
     "as_printed": f"{__name__}.as_printed",
+    "bone": f"{__name__}.bone",
     "harmonic2": f"{__name__}.harmonic2",
     "paper": f"{__name__}.paper",
     "plane_stress": f"{__name__}.plane_stress",

@@ -3,7 +3,7 @@
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: aaeea138aaea721fb67dba25f5a8c61dd38210b1dbb41514f4ad7dc80825296d
+# inputs-sha256: 38631c3c54bb25fc7cd9039ddff5a060cb63793904037f0320dba383947d6f25
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
 boundary conditions "rigid".
 
@@ -794,15 +794,16 @@ def _full(x, shape):
     return np.broadcast_to(np.asarray(x, dtype=float), shape)
 
 
-def _collocate(eta, b, b1, N):
-    """Chebyshev coefficients of (U, V, S_rr, S_pp, S_rp, S_zz) of W_1 .. W_ORDERS in
-    x = 2 log(r/b) / log(b1/b) - 1 for P parameter sets of N nodes: shape (P, ORDERS, 6, N).
+def _collocate(eta, b, b1, N, orders=ORDERS):
+    """Chebyshev coefficients of (U, V, S_rr, S_pp, S_rp, S_zz) of W_1 .. W_orders in
+    x = 2 log(r/b) / log(b1/b) - 1 for P parameter sets of N nodes: shape (P, orders, 6, N).
 
     Unknowns y = (U, V, T_r, T_phi) at the nodes; the ODEs dy/dt = rA y + rF w, resampled to
     N - 1 points, and the four boundary values make a square system per set.  Its rows are
-    equilibrated, its inverse is shared by the orders, and one step of iterative refinement
-    makes the solve accurate to rounding although the unknowns differ in size by ~1/thickness^3
-    (tractions of a thin, nearly incompressible layer).
+    equilibrated, and one step of iterative refinement makes the solve accurate to rounding
+    although the unknowns differ in size by ~1/thickness^3 (tractions of a thin, nearly
+    incompressible layer).  Several orders share one inverse; order 1 alone is solved by two
+    LU solves (a quarter of the flops of an inverse and its products).
     """
     PD, Pm, C = _chebyshev(N)
     P, m, n = eta.shape[0], N - 1, 4 * N
@@ -821,14 +822,23 @@ def _collocate(eta, b, b1, N):
         M[:, 4 * m + q, col] = 1.0
     scale = 1 / np.abs(M).max(axis=2)
     M *= scale[:, :, None]
-    inv = np.linalg.inv(M)
+    if orders == 1:
+
+        def solve(v):
+            return np.linalg.solve(M, v[:, :, None])[:, :, 0]
+    else:
+        inv = np.linalg.inv(M)
+
+        def solve(v):
+            return np.einsum("pij,pj->pi", inv, v)
+
     rhs = np.zeros((P, n))
     rhs[:, 4 * m :] = _DATA
-    out = np.empty((P, ORDERS, 6, N))
-    for k in range(ORDERS):
+    out = np.empty((P, orders, 6, N))
+    for k in range(orders):
         rhs *= scale
-        y = np.einsum("pij,pj->pi", inv, rhs)
-        y += np.einsum("pij,pj->pi", inv, rhs - np.einsum("pij,pj->pi", M, y))
+        y = solve(rhs)
+        y += solve(rhs - np.einsum("pij,pj->pi", M, y))
         y = y.reshape(P, 4, N)
         S = [sum(_full(O[i][j], (P, N)) * y[:, j] for j in range(4)) for i in range(2)]
         out[:, k] = np.stack([y[:, 0], y[:, 1], y[:, 2], S[0], y[:, 3], S[1]], axis=1)
@@ -859,17 +869,19 @@ def _collocation(r, nu, b, b1, orders):
     N = np.where(ok, N, _N_MIN).astype(int)
     key = sets.tobytes()
     last = _LAST[0]  # (key, coefficients) of the previous call: order0_fields, then fields
-    if last is not None and last[0] == key:
+    if last is not None and last[0] == key and last[1].shape[1] >= orders:
         coef = last[1]
     else:
+        # order 1 alone (a quasi-static study) by its own cheaper solve, else every order
+        need = 1 if orders == 1 else ORDERS
         solved = np.where(ok[:, None], sets, [[0.25, 1.0, 2.0]])  # a harmless stand-in
-        coef = np.zeros((len(sets), ORDERS, 6, N.max(initial=_N_MIN)))
+        coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
         for nodes in np.unique(N):
             idx = np.flatnonzero(N == nodes)
             step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
             for lo in range(0, idx.size, step):
                 sel = idx[lo : lo + step]
-                coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes)
+                coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)
         coef[~ok] = np.nan
         _LAST[0] = (key, coef) if coef.nbytes <= 2**26 else None
     coef = coef[:, :orders].reshape(len(sets), orders * 6, -1)
