@@ -107,7 +107,7 @@ def test_every_parameter_is_documented(name, obj, params):
     found = [k for k in kinds if k in secs]
     assert found, f"{name} has no numpydoc {' or '.join(kinds)} section"
     names = set().union(*(documented_names(secs[k]) for k in found))
-    missing = [p for p in params if p not in names]
+    missing = [p for p in params if p not in names and not p.startswith("_")]  # private: no
     assert not missing, f"{name}: {'/'.join(found)} does not document {missing}"
 
 

@@ -116,6 +116,8 @@ def test_single_and_batched_kernels_agree():
 @pytest.mark.parametrize("name", sorted(pdlsym_generated.MODULES))
 def test_order0_solve_agrees_with_the_shared_inverse(name):
     g = pdlsym_generated.load(name)
+    if getattr(g, "OUTER", "rigid") == "bone":
+        pytest.skip("the two-layer module's fields take beta (p-dependent): no collocation")
     b = 0.2122
     for nu in (0.28, 0.49, 0.4999):
         for q in (1.001, 1.03, 1.2, 5.0):

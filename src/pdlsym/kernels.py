@@ -381,8 +381,22 @@ def one_minus_K_star_unchecked(
     z: NDArray[np.complex128],
     log_z: NDArray[np.complex128] | None = None,
 ) -> NDArray[np.complex128]:
-    """:func:`one_minus_K_star` without checks: ``ks`` a tuple of kernels, ``z`` complex and
-    finite (the evaluation core's own contour nodes), ``log_z`` optionally its logarithm."""
+    """:func:`one_minus_K_star` without checks, for the evaluation core's own contour nodes.
+
+    Parameters
+    ----------
+    ks : tuple of Kernel
+        The kernels.
+    z : ndarray of complex
+        Laplace variable in 1/s, finite.
+    log_z : ndarray of complex, optional
+        ``log(z)`` (principal branch) if already known.
+
+    Returns
+    -------
+    ndarray of complex, shape ``(len(ks), *z.shape)``
+        1 - K*(z) of each kernel.
+    """
     if len(ks) == 1:  # one kernel (a Model): no gathering of parameters
         k = ks[0]
         if isinstance(k, Rabotnov):
