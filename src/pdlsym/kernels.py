@@ -406,7 +406,7 @@ def one_minus_K_star_unchecked(
     rab = [i for i, k in enumerate(ks) if isinstance(k, Rabotnov)]
     if rab:
         pad = (slice(None),) + (None,) * z.ndim
-        par = np.array([(ks[i].gamma, ks[i].tau, ks[i].relaxed_ratio) for i in rab])
+        par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in ks if isinstance(k, Rabotnov)])
         out[rab] = rabotnov_one_minus_K_star(
             par[:, 0][pad], par[:, 1][pad], par[:, 2][pad], z, log_z
         )

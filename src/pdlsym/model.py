@@ -375,9 +375,9 @@ class Model:
             b=self.b,
             b1=self.b1,
             t0=self.t0,
-            E_bone=float(self.E_bone),
-            nu_bone=float(self.nu_bone),
-            b2=float(self.b2),
+            E_bone=float(self.E_bone),  # type: ignore[arg-type]  # set by _check_bone
+            nu_bone=float(self.nu_bone),  # type: ignore[arg-type]
+            b2=float(self.b2),  # type: ignore[arg-type]
         )
 
     def _not_separated(self, what: str) -> None:
@@ -526,6 +526,7 @@ class Model:
         validating :func:`pdlsym.timefactors.time_factors`."""
         self._check_load(load)
         nk = self.orders if orders is None else orders
+        assert nk is not None  # resolved in __post_init__
         if opts:
             X = timefactors.time_factors(
                 self._solution, self.kernel, load, T, t0=self.t0, h=self._load_length, kind=kind,
@@ -783,10 +784,10 @@ class Model:
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
         if self.outer == "bone":
             self._check_load(load)
-            F = bone.response(self._wall, load, np.zeros(()), T, "reaction", **inversion_options)
-            return self._finite("reaction force", F[0], load)
+            Fb = bone.response(self._wall, load, np.zeros(()), T, "reaction", **inversion_options)
+            return self._finite("reaction force", Fb[0], load)
         G = self._factors(T, load, "stress", **inversion_options)
-        F = self._memo.get(("force_factor", G.shape[0]))
+        F: Any = self._memo.get(("force_factor", G.shape[0]))
         if F is None:  # a property of the model: per unit E0 and G, per order
             _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
             F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
