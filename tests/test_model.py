@@ -200,7 +200,9 @@ def test_reaction_force_matches_independent_solver(plane, boundary, va, nu) -> N
 
 # ------------------------------------------------------------------ linearity, symmetry
 
-_u = st.floats(-2e-5, 2e-5, allow_nan=False)
+# root displacements in m; below ~1e-250 m the inversion's intermediate products (u0/h times
+# contour weights) are subnormal and lose relative precision: IEEE underflow, not linearity
+_u = st.floats(-2e-5, 2e-5, allow_nan=False).filter(lambda u: u == 0.0 or abs(u) > 1e-250)
 _steps = st.builds(Step, _u)
 _ramps = st.builds(Ramp, _u, st.floats(0.5, 5000.0))
 
