@@ -306,8 +306,9 @@ def test_broadcasting_matches_scalar_calls() -> None:
         di = m.displacement(r[i], phi[j], t[k], load)
         for key in ("rr", "pp", "rp", "zz"):
             assert getattr(s, key)[i, j, k] == pytest.approx(float(getattr(si, key)), rel=1e-11)
-        assert d.ur[i, j, k] == pytest.approx(float(di.ur), rel=1e-11, abs=1e-25)
-        assert d.uphi[i, j, k] == pytest.approx(float(di.uphi), rel=1e-11, abs=1e-25)
+        # at the wall (r = b1) u = 0: both are rounding of the unit field, ~1e-16 of U0
+        assert d.ur[i, j, k] == pytest.approx(float(di.ur), rel=1e-11, abs=1e-15 * U0)
+        assert d.uphi[i, j, k] == pytest.approx(float(di.uphi), rel=1e-11, abs=1e-15 * U0)
 
 
 # ------------------------------------------------------------------ ramp-and-hold vs quadrature
