@@ -48,7 +48,7 @@ $(DOCS_STAMP): $(STAMP)
 	touch $(DOCS_STAMP)
 
 docs: $(DOCS_STAMP)  ## the documentation site (Sphinx, numpydoc API pages) into build/docs/index.html
-	$(BIN)/sphinx-build -q -b html docs build/docs
+	$(BIN)/sphinx-build -q -W --keep-going -b html docs build/docs
 	@echo "docs: build/docs/index.html"
 
 docs-check: $(STAMP) browser  ## build derivation.md/.html and check the HTML in headless Chromium

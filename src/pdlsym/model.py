@@ -213,7 +213,7 @@ class Model:
     plane : {"strain", "stress"}, optional
         Like ``boundary``: plane strain (the paper, default) or plane stress.
     orders : int, optional
-        Number of eps-terms evaluated, ``1 <= orders <= `` the module's (default: all).
+        Number of eps-terms evaluated, ``1 <= orders <= N``, N the module's (default: all, N).
     motion : {"translation", "rotation"}, optional
         Like ``boundary``: the root's rigid motion.  ``"translation"`` (default): u0(t) along
         x, harmonic 1.  ``"rotation"``: the root turns by theta(t) about its long axis
@@ -559,7 +559,7 @@ class Model:
     ) -> np.ndarray:
         """Dimensionless time factors G_k(t) (``kind="stress"``) or T_k(t) of every order.
 
-        Shape (orders, *t.shape); sigma = E0 sum_k eps^(k-1) G_k S_k and
+        Shape ``(orders, *t.shape)``; sigma = E0 sum_k eps^(k-1) G_k S_k and
         u = h sum_k eps^(k-1) T_k W_k.  See :mod:`pdlsym.timefactors` for what is evaluated.
 
         Parameters
@@ -835,7 +835,7 @@ class Model:
         return self._finite("reaction moment", quantities.field_sum(self.E0, self.eps, M, G), load)
 
     def elastic_stiffness(self) -> float:
-        """|F_x| per unit height per metre of root displacement at t = 0+, N/m^2 (|k_el|; see
+        """``abs(F_x)`` per unit height per metre of root displacement at t = 0+, N/m^2 (``abs(k_el)``; see
         :attr:`stiffness` for the signed value that force control needs); for a rotation the
         moment per unit height per radian, N m/m/rad."""
         if self.outer == "bone":

@@ -11,7 +11,7 @@ optimised by variable projection (the moduli are a non-negative linear least-squ
 for given times, :func:`scipy.optimize.nnls`, the times a smooth least-squares problem,
 :func:`scipy.optimize.least_squares`); the moduli are then the exact minimax solution for
 those times, a linear programme (:func:`scipy.optimize.linprog`), so ``max_error`` is the
-smallest max |R - R_P| on the sampled range that these times allow.
+smallest ``max abs(R - R_P)`` on the sampled range that these times allow.
 
 Writers:
 
@@ -67,7 +67,7 @@ class PronySeries:
     equilibrium : float
         g_inf = 1 - sum g_i.
     max_error : float
-        max |R - R_P| over the sampled range (R(0+) = 1, so also relative to E0).
+        ``max abs(R - R_P)`` over the sampled range (R(0+) = 1, so also relative to E0).
     t_range : (float, float)
         The range in s.
     source : str

@@ -10,7 +10,7 @@ Which thickness each slice gets (``thickness_along``)
 -----------------------------------------------------
 * ``"normal"`` (default, the paper's statement): the ligament is a layer of constant thickness
   delta along the normal to the root surface.  A horizontal plane cuts a layer inclined at
-  alpha to the vertical (tan alpha = |db/dz|) into an annulus of radial width
+  alpha to the vertical (tan alpha = ``abs(db/dz)``) into an annulus of radial width
   delta / cos(alpha) = delta sqrt(1 + b'(z)^2), so b1(z) = b(z) + delta sqrt(1 + b'(z)^2).
 * ``"horizontal"``: the given thickness is the radial width of every slice, b1 = b + delta.
 
@@ -21,7 +21,7 @@ ligament thin against the radius.  Both fail at an apex: on a paraboloid b' -> i
 horizontal width diverges; on a cone b -> 0.  The stack therefore ends ``apex_cutoff`` above the
 apex (that length of root is *excluded*: it carries no load).  By default the cut-off is the
 length over which the root surface is inclined more than 45 degrees to the vertical
-(|b'| > 1) or the radius is smaller than the ligament thickness (b < delta), whichever is longer;
+(``abs(b') > 1``) or the radius is smaller than the ligament thickness (b < delta), whichever is longer;
 :func:`pdlsym.tooth.apex_sensitivity` measures what the results do when it is changed.
 """
 
@@ -472,7 +472,7 @@ class Root:
 
     # ------------------------------------------------------------------ apex
     def default_cutoff(self) -> float:
-        """Excluded apical length (m): where |b'| > 1 or b < thickness (module docstring)."""
+        """Excluded apical length (m): where ``abs(b') > 1`` or b < thickness (module docstring)."""
         R, L, d = self.crest_radius, self.length, self.thickness
         rmin = MIN_RADIUS_PER_THICKNESS * d
         if self.shape == "paraboloid":

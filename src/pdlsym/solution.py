@@ -177,8 +177,8 @@ class Solution:
         """Dimensionless unit fields (W, S) for orders ``1..orders``.
 
         ``r, b, b1`` are divided by the root height.  Returns ``W`` of shape
-        (orders, 2, *shape) -- (u, v) per unit root displacement -- and ``S`` of shape
-        (orders, len(components), *shape) -- stresses / E0.  Order 1 always comes from the
+        ``(orders, 2, *shape)`` -- (u, v) per unit root displacement -- and ``S`` of shape
+        ``(orders, len(components), *shape)`` -- stresses / E0.  Order 1 always comes from the
         generated ``order0_fields``, so adding orders never changes the order-1 term.
 
         Parameters
@@ -221,7 +221,7 @@ class Solution:
         return W, S
 
     def time_factors(self, p, f, U0hat, U0init) -> np.ndarray:
-        """The generated T_k(p), shape (orders, *shape) (see the module docstring).
+        """The generated T_k(p), shape ``(orders, *shape)`` (see the module docstring).
 
         Parameters
         ----------

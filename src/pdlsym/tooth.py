@@ -115,7 +115,7 @@ class Motion:
     length: float = 1.0
 
     def displacement(self, z: ArrayLike) -> NDArray[np.float64]:
-        """Horizontal displacement (m) of the root section at depth z: shape (*z, *t).
+        """Horizontal displacement (m) of the root section at depth z: shape ``(*z, *t)``.
 
         Parameters
         ----------
@@ -132,7 +132,7 @@ class Motion:
 
     def centre_of_rotation(self) -> NDArray[np.float64]:
         """Depth (m) where the displacement is zero, z_ref - u/theta; +inf for a translation
-        (|theta| length <= 1e-12 |u|: a tipping of the size of the rounding)."""
+        (``abs(theta)`` length <= 1e-12 ``abs(u)``: a tipping of the size of the rounding)."""
         translating = np.abs(self.theta) * self.length <= 1e-12 * np.abs(self.u)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(translating, np.inf, self.z_ref - self.u / self.theta)
@@ -210,7 +210,7 @@ class Tooth:
         )
 
     def slice_stiffness(self, z: ArrayLike | None = None) -> NDArray[np.float64]:
-        """k(z) = |f| per unit slice displacement at t = 0+ (N/m^2), at depths z (default: the
+        """k(z) = ``abs(f)`` per unit slice displacement at t = 0+ (N/m^2), at depths z (default: the
         quadrature nodes).  Through the core: the reaction force of a unit step.
 
         Parameters
@@ -293,7 +293,7 @@ class Tooth:
 
     def stiffness(self, t: ArrayLike = 0.0, **opts: Any) -> NDArray[np.float64]:
         """2x2 stiffness [[K11, K12], [K12, K22]] (N/m, N, N m) for a step motion, at times t:
-        shape (*t.shape, 2, 2).  [F, M] = K [u, theta].
+        shape ``(*t.shape, 2, 2)``.  [F, M] = K [u, theta].
 
         Parameters
         ----------
@@ -377,7 +377,7 @@ class Tooth:
         return self.stiffness(0.0) / self.model.kernel.initial
 
     def generalized_force(self, t: ArrayLike, force: CrownForce) -> NDArray[np.float64]:
-        """[F(t), M(t)] (N, N m about z_ref) of ``force``: shape (2, *t.shape).
+        """[F(t), M(t)] (N, N m about z_ref) of ``force``: shape ``(2, *t.shape)``.
 
         Parameters
         ----------
@@ -500,7 +500,7 @@ class Tooth:
 
     # ------------------------------------------------------------------ accuracy
     def quadrature_error(self) -> float:
-        """max_ij |K_ij(n) - K_ij(2n)| / max |K_ij(2n)| of the elastic stiffness: the error of
+        """``max_ij abs(K_ij(n) - K_ij(2n)) / max abs(K_ij(2n))`` of the elastic stiffness: the error of
         the rule in use, estimated against a rule with twice the nodes per panel."""
         fine = Tooth(self.model, self.root, nodes=2 * self.nodes, z_ref=self.z_ref)
         K, Kf = self.stiffness(0.0), fine.stiffness(0.0)

@@ -90,7 +90,7 @@ def sweep(
         ``"inner_outer_diff"`` ((sigma_rr(b) - sigma_rr(b1))/sigma_rr(b) at phi = 0, "1"),
         ``"reaction_force"`` (N/m), ``"root_displacement"`` (u0(t), m: the creep under a
         Force) or ``"relax_time"`` (s: first t <= max(t) with
-        |sigma_rr(b, 0, t)| < threshold |sigma_rr(b, 0, 0)|, NaN if none; no t dimension).
+        ``abs(sigma_rr(b, 0, t)) < threshold * abs(sigma_rr(b, 0, 0))``, NaN if none; no t dimension).
     params : mapping
         Parameter name (see :data:`PARAMETERS`) -> values, SI units.  Grid (``samples=None``):
         1-D arrays, combined as a cartesian product in the mapping's order.  Samples:
