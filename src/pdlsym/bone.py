@@ -126,7 +126,7 @@ def response(
     """sigma/E0 (``kind="stress"``, 4 components), u/h (``"displacement"``, 2) or the
     reaction force per unit height in N/m (``"reaction"``, 1) at radii r (m) and times t (s).
 
-    Returns shape (components, *r.shape, *t.shape) (``"reaction"``: (1, *t.shape)).
+    Returns shape ``(components, *r.shape, *t.shape)`` (``"reaction"``: ``(1, *t.shape)``).
     """
     force = isinstance(load, Force)
     R = np.asarray(r, dtype=float) if kind != "reaction" else np.zeros(())

@@ -39,14 +39,14 @@ def creep_response(
     t: ArrayLike,
     **opts: Any,
 ) -> NDArray[np.float64]:
-    """c(t) = L^-1[y*(p) / (1 - K*(p))](t) = int_0^t J(t - s) dy(s) for a load history y(t).
+    """``c(t) = L^-1[y*(p) / (1 - K*(p))](t)`` = int_0^t J(t - s) dy(s) for a load history y(t).
 
     The inverse of :func:`pdlsym.inversion.response` (which gives int R dy): a force history
     divided by an elastic stiffness goes in, the creeping displacement comes out, in the
     units of ``y``.  ``t`` in s, any shape, >= 0; at t = t_i a jump J_i gives J_i / R(0+)
     (initial-value theorem).  ``solution`` is the model's bound module (its T_1 is used).
     One kernel gives the shape of ``t``; a sequence of K kernels (all on the same contour
-    nodes) gives (K, *t.shape).
+    nodes) gives ``(K, *t.shape)``.
     """
     many = not isinstance(kernel, Kernel)
     ks: tuple[Kernel, ...] = (kernel,) if isinstance(kernel, Kernel) else tuple(kernel)

@@ -375,12 +375,12 @@ def relaxation_time(
     **options: Any,
 ) -> NDArray[np.float64]:
     """Relaxation time of each kernel: the first t in (0, horizon] with
-    |G_1(t)| <= threshold |G_1(0+)| (s); NaN where none is found.
+    ``abs(G_1(t))`` <= threshold ``abs(G_1(0+))`` (s); NaN where none is found.
 
     The definition is :mod:`pdlsym.relaxation_time`'s (used by the claims and the audit, one
     ratio at a time); this is its vectorised form over many kernels, for parameter studies.
 
-    G_1 is the order-0 stress factor, so this is the first time |sigma(r, phi, t)| falls below
+    G_1 is the order-0 stress factor, so this is the first time ``abs(sigma(r, phi, t))`` falls below
     ``threshold`` times its instantaneous value at every point (the order-eps correction
     vanishes between kinks).  The crossing is bracketed on a log grid (8 points per decade over
     9 decades below the horizon, and [0, first point]), then refined by vectorised Illinois

@@ -1,7 +1,7 @@
-"""The relaxation time: the first t with |sigma(t)| <= fraction * |sigma(0+)|.
+"""The relaxation time: the first t with ``abs(sigma(t))`` <= fraction * ``abs(sigma(0+))``.
 
 One definition for the claims (runtime, double precision) and the audit (mpmath): both pass
-their own ratio |sigma(t)| / |sigma(0+)| for a step load to :func:`relaxation_time`.  The
+their own ratio ``abs(sigma(t))`` / ``abs(sigma(0+))`` for a step load to :func:`relaxation_time`.  The
 paper ("the time of the stress relaxation in the PDL is about five hours", Sec. 2) names no
 fraction; :data:`FRACTION` = 0.1 (90 % relaxed) is this package's reading.  Parameter studies
 use the vectorised form of the same definition over many kernels,
@@ -34,7 +34,7 @@ def relaxation_time(
 ) -> float | None:
     """First t in [t_min, t_max] with ratio(t) <= fraction, or None if there is none.
 
-    ``ratio(t)`` is |sigma(t)| / |sigma(0+)| (any real-valued callable, float or mpmath).
+    ``ratio(t)`` is ``abs(sigma(t))`` / ``abs(sigma(0+))`` (any real-valued callable, float or mpmath).
     A log-spaced scan finds the first grid point at or below ``fraction``; the crossing in the
     bracket before it is refined in log t by the Illinois (modified regula falsi) method to
     relative accuracy ``rtol``.

@@ -137,13 +137,13 @@ def time_factors(
         Number of eps-terms (default: all of the module's).
     stiffness : float, optional
         k_el in N/m^2 (:func:`pdlsym.quantities.elastic_stiffness`), needed for a Force
-        (u0*/h = F*/(h k_el (1 - K*))); ignored for a displacement load.
+        (``u0*/h = F*/(h k_el (1 - K*))``); ignored for a displacement load.
     method, N, window, delta
         Contour options (see :func:`pdlsym.inversion.invert`); only the hyperbola.
 
     Returns
     -------
-    ndarray, shape (orders, K, *t.shape)
+    ndarray, shape ``(orders, K, *t.shape)``
         The factor of order k for kernel j at every time (multiply by eps^(k-1) and by the
         unit field of order k).
     """

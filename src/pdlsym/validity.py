@@ -5,7 +5,7 @@ numbers (docs/evaluation.md, "Validation rules"):
 
 * **eps <= EPS_MAX.**  The quasi-static expansion (2.9) is a series in eps = rho h^2 (1 + nu)
   (1 - 2 nu) / (E0 t0^2); its terms grow by ~eps (t0/s)^2 from one order to the next at a
-  time s after a kink (T_(k+1) = -p^2 T_k / f with |f| ~ 1), so eps ~ 1 leaves no time at
+  time s after a kink (T_(k+1) = -p^2 T_k / f with ``abs(f)`` ~ 1), so eps ~ 1 leaves no time at
   which it converges.  The paper's eps is 6e-16.
 * **Geometry.**  b/h and b1/h in [RADIUS_RATIO_MIN, RADIUS_RATIO_MAX] and a relative thickness
   (b1 - b)/b >= THICKNESS_RATIO_MIN: the fields of a thinner annulus cancel in r^2 and r^-2
@@ -21,7 +21,7 @@ numbers (docs/evaluation.md, "Validation rules"):
   like (t - t_i)^(gamma - 1) there (Rabotnov kernel) and the impulses at the kink, which
   carry the inertia, are not represented.  Stresses have no regular order-eps part between
   kinks; displacements with ``orders >= 2`` warn (:class:`ExpansionWarning`) at such times,
-  and wherever the order-eps correction exceeds CORRECTION_MAX max |u0| so far.
+  and wherever the order-eps correction exceeds CORRECTION_MAX max ``abs(u0)`` so far.
   For the paper's parameters the window is 89 us (measured correction there: 3e-7).
 """
 
@@ -102,7 +102,7 @@ def kink_window(eps: float, t0: float) -> float:
 
 
 def history_max(load, t: NDArray[np.float64]) -> NDArray[np.float64]:
-    """max |u0(t')| over 0 <= t' <= t (m): the scale of the order-1 displacement (|W_1| <= 1).
+    """max ``abs(u0(t'))`` over 0 <= t' <= t (m): the scale of the order-1 displacement (``abs(W_1)`` <= 1).
 
     u0 is piecewise linear, so the maximum is at a kink (either side of a jump) or at t."""
     kinks = np.asarray(load.kinks, dtype=float)

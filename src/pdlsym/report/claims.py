@@ -43,7 +43,7 @@ def inner_outer_difference(model: Model, t: float = published.FIG4_TIME) -> floa
 
 
 def force_newton(model: Model, u0_per_h: float = published.U0_PER_H_1N) -> float:
-    """|F| in N at t = 0+ for the root displaced by u0: force per unit height times h (the 2-D
+    """``abs(F)`` in N at t = 0+ for the root displaced by u0: force per unit height times h (the 2-D
     section taken as representative of the whole root, as a plane-strain model implies)."""
     return float(abs(model.reaction_force(0.0, step(model, u0_per_h))) * model.h)
 
@@ -70,14 +70,14 @@ def b_for(target, fn, model: Model, lo: float = 0.3e-3, hi: float | None = None)
 
 
 def relaxed_fraction(model: Model, t: float) -> float:
-    """|sigma_rr(b, 0, t)| / |sigma_rr(b, 0, 0+)| for a step: the relaxation function R(t)."""
+    """``abs(sigma_rr(b, 0, t))`` / ``abs(sigma_rr(b, 0, 0+))`` for a step: the relaxation function R(t)."""
     s = model.stress(model.b, 0.0, np.array([0.0, t]), step(model)).rr
     return float(abs(s[1]) / abs(s[0]))
 
 
 def time_to_fraction(model: Model, fraction: float = FRACTION) -> float | None:
     """The relaxation time of :mod:`pdlsym.relaxation_time`: first t with
-    |sigma(t)| <= fraction |sigma(0+)| for a step load, or None within its window."""
+    ``abs(sigma(t))`` <= fraction ``abs(sigma(0+))`` for a step load, or None within its window."""
     return relaxation_time(lambda t: relaxed_fraction(model, t), fraction)
 
 
