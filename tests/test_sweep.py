@@ -196,6 +196,17 @@ def test_rotation_study_agrees_with_model(q):
         sweep("reaction_moment", {"nu": [0.3, 0.4]}, T)
 
 
+def test_root_displacement_units_follow_the_motion():
+    """A rotation's root displacement is theta (rad); a translation's u0 (m)."""
+    grid = {"nu": [0.3, 0.4]}
+    rot = sweep("root_displacement", grid, T, base=Model(motion="rotation"))
+    assert rot["root_displacement"].attrs["units"] == "rad"
+    assert sweep("reaction_moment", grid, T, base=Model(motion="rotation"))[
+        "reaction_moment"
+    ].attrs["units"] == ("N m/m")
+    assert sweep("root_displacement", grid, T)["root_displacement"].attrs["units"] == "m"
+
+
 def test_grid_agrees_with_model_with_ramp_and_u0():
     load = Ramp(1e-4, 60.0)
     params = {

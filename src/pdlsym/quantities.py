@@ -272,12 +272,21 @@ def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **
 
 @dataclass(frozen=True)
 class Quantity:
-    """A named result: units, definition, whether it has a time axis, and its evaluator."""
+    """A named result: units, definition, whether it has a time axis, and its evaluator.
+
+    ``motion_units`` gives the units where the root's motion changes them (a rotation's
+    root displacement is theta in rad); :meth:`units_for` reads it.
+    """
 
     units: str
     description: str
     timed: bool
     evaluate: Callable[..., NDArray[np.float64]]
+    motion_units: tuple[tuple[str, str], ...] = ()
+
+    def units_for(self, motion: str) -> str:
+        """The units of this quantity for a model with this root motion."""
+        return dict(self.motion_units).get(motion, self.units)
 
 
 #: the named quantities of the runtime (sweep, CLI, reports); one definition each
@@ -301,6 +310,7 @@ QUANTITIES: dict[str, Quantity] = {
         "root displacement u0(t) (+x; rad: theta(t) for a rotation; the creep under a Force)",
         True,
         _q_root,
+        motion_units=(("rotation", "rad"),),
     ),
     "relax_time": Quantity(
         "s",

@@ -88,8 +88,8 @@ def sweep(
     quantity : str
         ``"srr_inner_peak"`` (sigma_rr(b, 0, t), Pa), ``"srr_outer"`` (sigma_rr(b1, 0, t), Pa),
         ``"inner_outer_diff"`` ((sigma_rr(b) - sigma_rr(b1))/sigma_rr(b) at phi = 0, "1"),
-        ``"reaction_force"`` (N/m), ``"root_displacement"`` (u0(t), m: the creep under a
-        Force) or ``"relax_time"`` (s: first t <= max(t) with
+        ``"reaction_force"`` (N/m), ``"root_displacement"`` (u0(t), m, or theta(t),
+        rad, for a rotation base: the creep under a Force) or ``"relax_time"`` (s: first t <= max(t) with
         ``abs(sigma_rr(b, 0, t)) < threshold * abs(sigma_rr(b, 0, 0))``, NaN if none; no t dimension).
     params : mapping
         Parameter name (see :data:`PARAMETERS`) -> values, SI units.  Grid (``samples=None``):

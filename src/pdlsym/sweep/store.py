@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import quantities
 from ..netcdf import global_attributes
 from .study import PARAMETERS, QUANTITIES, Study
 
@@ -76,7 +77,9 @@ def dataset(study: Study, values: np.ndarray, history: str | None = None):
     """The study's Dataset, with the CF global attributes (:mod:`pdlsym.netcdf`)."""
     import xarray as xr
 
-    units, long_name, timed = QUANTITIES[study.quantity]
+    _, long_name, timed = QUANTITIES[study.quantity]
+    # per motion: a rotation's root displacement is an angle
+    units = quantities.QUANTITIES[study.quantity].units_for(study.base.motion or "translation")
 
     def pattrs(name: str) -> dict[str, str]:
         u, desc = PARAMETERS[name]
