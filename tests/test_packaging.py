@@ -53,6 +53,26 @@ def test_every_package_is_typed():
         assert (Path(mod.__file__).parent / "py.typed").is_file(), mod.__name__
 
 
+def test_every_package_directory_is_declared():
+    """setuptools ships only declared packages ("Package would be ignored" otherwise): every
+    directory of a mapped package that holds files (derivation/specs, /templates) is one."""
+    import tomllib
+
+    setup = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    declared = set(setup["packages"])
+    found = set()
+    for name, where in setup["package-dir"].items():
+        for d in (ROOT / where).rglob("*"):
+            if d.is_dir() and d.name != "__pycache__" and any(f.is_file() for f in d.iterdir()):
+                found.add(".".join([name, *d.relative_to(ROOT / where).parts]))
+    assert found - declared == set()
+    data = setup["package-data"]
+    for pkg in ("pdlsym_derivation.specs", "pdlsym_derivation.templates"):
+        pkg_dir = ROOT / setup["package-dir"]["pdlsym_derivation"] / pkg.rsplit(".", 1)[1]
+        shipped = {p for pattern in data[pkg] for p in pkg_dir.glob(pattern)}
+        assert shipped == {p for p in pkg_dir.iterdir() if p.is_file()}, pkg
+
+
 # --------------------------------------------------------------------------- optional extras
 
 # Hide a module from the interpreter (sys.modules[name] = None makes find_spec and import fail,
