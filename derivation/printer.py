@@ -75,20 +75,3 @@ def cse_block(names, exprs, prefix: str) -> list[tuple[str, str]]:
     lines = [(str(s_), print_expr(e)) for s_, e in reps]
     lines += [(name, print_expr(e)) for name, e in zip(names, reduced, strict=True)]
     return lines
-
-
-def cse_blocks(blocks, prefix: str = "_x"):
-    """CSE over ordered blocks [(names, exprs)], with temporaries numbered by one counter.
-
-    Returns a list of (target, code) assignments in evaluation order.  Deterministic: SymPy's
-    ``cse`` with ``order="canonical"`` and a counter-based symbol generator.
-    """
-    counter = sp.numbered_symbols(prefix)
-    lines: list[tuple[str, str]] = []
-    for names, exprs in blocks:
-        reps, reduced = sp.cse(list(exprs), symbols=counter, order="canonical")
-        for s_, e in reps:
-            lines.append((str(s_), print_expr(e)))
-        for name, e in zip(names, reduced, strict=True):
-            lines.append((name, print_expr(e)))
-    return lines

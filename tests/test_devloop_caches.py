@@ -158,7 +158,9 @@ def test_render_cache_key_covers_the_derivation_sources():
     hashed = {p.name for p in rendercache.HERE.glob("*.py")} - rendercache.NOT_INPUTS
     for name in ("codegen.py", "pipeline.py", "printer.py", "spec.py", "boundary.py"):
         assert name in hashed
-    assert rendercache.NOT_INPUTS <= {"audit.py", "document.py", "rendercache.py"}
+    assert rendercache.NOT_INPUTS <= {"document.py", "rendercache.py"}
+    # no stale names: each exclusion is a module that exists
+    assert all((rendercache.HERE / name).is_file() for name in rendercache.NOT_INPUTS)
 
 
 # ------------------------------------------------------------------------------- the audit

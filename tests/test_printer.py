@@ -6,7 +6,7 @@ import numpy as np
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from pdlsym_derivation.printer import cse_blocks, print_expr
+from pdlsym_derivation.printer import cse_block, print_expr
 
 r, nu, b = sp.symbols("r nu b", positive=True)
 LEAVES = [r, nu, b, sp.Integer(3), sp.Rational(1, 3), sp.Float(0.1)]
@@ -49,8 +49,8 @@ def test_floats_round_trip():
 
 def test_cse_is_deterministic_and_correct():
     es = [(r + nu) ** 2 / (r + nu + 1), sp.log(r + nu) * (r + nu) ** 2]
-    a = cse_blocks([(["y0", "y1"], es)])
-    assert a == cse_blocks([(["y0", "y1"], es)])
+    a = cse_block(["y0", "y1"], es, "_x")
+    assert a == cse_block(["y0", "y1"], es, "_x")
     env = {"r": 0.3, "nu": 0.2, "b": 1.0, "np": np}
     for target, code in a:
         env[target] = eval(code, {"np": np}, env)  # noqa: S307
