@@ -66,6 +66,8 @@ def _messages(obj) -> list[str]:
     ]
 
 
+# numpydoc's note on the free-form sections of module docstrings is not a rendering error
+@pytest.mark.filterwarnings("ignore:Unknown section:UserWarning")
 def test_public_docstrings_render_without_docutils_warnings():
     bad = {name: msgs for name, obj in _public_objects() if (msgs := _messages(obj))}
     assert not bad, bad
