@@ -3,7 +3,7 @@
 # spec: name=as_printed harmonic=1 orders=2 plane=strain boundary=as-printed
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: d09e08484ad12df59c004e900dc4165e94e4e8bd0866ac151e9f9dc0163dfba3
+# inputs-sha256: 7454f4796906e7fea6e0ded0b6c5b116dd1ed5a7577aed64cd8fa5753e5cdf2f
 """Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "as-printed".
 
@@ -917,11 +917,16 @@ def _collocate(eta, b, b1, N, orders=ORDERS):
     r[:, 0], r[:, -1] = b, b1
     eta = eta[:, None]  # one row of nodes per set
     A, F, O = _system(r, eta)
-    M = np.zeros((P, n, n))
+    LA = np.empty((P, 4, 1, 4, N))
     for i in range(4):
         for j in range(4):
-            blk = -Pm * _full(L * A[i][j], (P, N))[:, None, :]
-            M[:, i * m : (i + 1) * m, j * N : (j + 1) * N] = blk + PD if i == j else blk
+            LA[:, i, 0, j] = L * A[i][j]
+    # the ODE rows in place as blocks (i, ., j, .): -Pm diag(L A_ij), plus PD where i == j
+    M = np.zeros((P, n, n))
+    blocks = M[:, : 4 * m].reshape(P, 4, m, 4, N)  # splitting axes: a view, no copy
+    np.multiply(LA, -Pm[:, None, :], out=blocks)
+    for i in range(4):
+        blocks[:, i, :, i] += PD
     for q, col in enumerate((0, N, N - 1, 2 * N - 1)):  # U(b), V(b), U(b1), V(b1)
         M[:, 4 * m + q, col] = 1.0
     scale = 1 / np.abs(M).max(axis=2)

@@ -3,7 +3,7 @@
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: f906830c241cb44f0875485f6de803401562ab978564bccb20efcafa73b9448f
+# inputs-sha256: 296d89caae0682d458e0aabfd2bdb242f3996ae67fc5e427130542ea5183aeb5
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -743,11 +743,16 @@ def _collocate(eta, b, b1, N, orders=ORDERS):
     r[:, 0], r[:, -1] = b, b1
     eta = eta[:, None]  # one row of nodes per set
     A, F, O = _system(r, eta)
-    M = np.zeros((P, n, n))
+    LA = np.empty((P, 4, 1, 4, N))
     for i in range(4):
         for j in range(4):
-            blk = -Pm * _full(L * A[i][j], (P, N))[:, None, :]
-            M[:, i * m : (i + 1) * m, j * N : (j + 1) * N] = blk + PD if i == j else blk
+            LA[:, i, 0, j] = L * A[i][j]
+    # the ODE rows in place as blocks (i, ., j, .): -Pm diag(L A_ij), plus PD where i == j
+    M = np.zeros((P, n, n))
+    blocks = M[:, : 4 * m].reshape(P, 4, m, 4, N)  # splitting axes: a view, no copy
+    np.multiply(LA, -Pm[:, None, :], out=blocks)
+    for i in range(4):
+        blocks[:, i, :, i] += PD
     for q, col in enumerate((0, N, N - 1, 2 * N - 1)):  # U(b), V(b), U(b1), V(b1)
         M[:, 4 * m + q, col] = 1.0
     scale = 1 / np.abs(M).max(axis=2)

@@ -3,7 +3,7 @@
 # spec: name=paper harmonic=1 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 249caa062f7df033bef348ab7b8a0d469de4ed045d55418371d82de694ec4f9e
+# inputs-sha256: e41983343dc90ad6b77e4764b13d4db3b04a4de30a431089722a2e5f3d986c83
 """Evaluators for the spec ``paper``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -918,11 +918,16 @@ def _collocate(eta, b, b1, N, orders=ORDERS):
     r[:, 0], r[:, -1] = b, b1
     eta = eta[:, None]  # one row of nodes per set
     A, F, O = _system(r, eta)
-    M = np.zeros((P, n, n))
+    LA = np.empty((P, 4, 1, 4, N))
     for i in range(4):
         for j in range(4):
-            blk = -Pm * _full(L * A[i][j], (P, N))[:, None, :]
-            M[:, i * m : (i + 1) * m, j * N : (j + 1) * N] = blk + PD if i == j else blk
+            LA[:, i, 0, j] = L * A[i][j]
+    # the ODE rows in place as blocks (i, ., j, .): -Pm diag(L A_ij), plus PD where i == j
+    M = np.zeros((P, n, n))
+    blocks = M[:, : 4 * m].reshape(P, 4, m, 4, N)  # splitting axes: a view, no copy
+    np.multiply(LA, -Pm[:, None, :], out=blocks)
+    for i in range(4):
+        blocks[:, i, :, i] += PD
     for q, col in enumerate((0, N, N - 1, 2 * N - 1)):  # U(b), V(b), U(b1), V(b1)
         M[:, 4 * m + q, col] = 1.0
     scale = 1 / np.abs(M).max(axis=2)

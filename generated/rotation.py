@@ -3,7 +3,7 @@
 # spec: name=rotation harmonic=0 orders=2 plane=strain boundary=rigid motion=rotation
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: eb14d8ef1e6d430f818fc1e62d49c0fd217ec154d568db4bcf94f90cb9d58332
+# inputs-sha256: 5c701561efb82e8179970598a5cf06ba6372ea7b5077ca3e5bb23a59353f2ad8
 """Evaluators for the spec ``rotation``: harmonic n = 0, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -484,11 +484,16 @@ def _collocate(eta, b, b1, N, orders=ORDERS):
     r[:, 0], r[:, -1] = b, b1
     eta = eta[:, None]  # one row of nodes per set
     A, F, O = _system(r, eta)
-    M = np.zeros((P, n, n))
+    LA = np.empty((P, 4, 1, 4, N))
     for i in range(4):
         for j in range(4):
-            blk = -Pm * _full(L * A[i][j], (P, N))[:, None, :]
-            M[:, i * m : (i + 1) * m, j * N : (j + 1) * N] = blk + PD if i == j else blk
+            LA[:, i, 0, j] = L * A[i][j]
+    # the ODE rows in place as blocks (i, ., j, .): -Pm diag(L A_ij), plus PD where i == j
+    M = np.zeros((P, n, n))
+    blocks = M[:, : 4 * m].reshape(P, 4, m, 4, N)  # splitting axes: a view, no copy
+    np.multiply(LA, -Pm[:, None, :], out=blocks)
+    for i in range(4):
+        blocks[:, i, :, i] += PD
     for q, col in enumerate((0, N, N - 1, 2 * N - 1)):  # U(b), V(b), U(b1), V(b1)
         M[:, 4 * m + q, col] = 1.0
     scale = 1 / np.abs(M).max(axis=2)
