@@ -3,7 +3,7 @@
 # spec: name=as_printed harmonic=1 orders=2 plane=strain boundary=as-printed
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 7454f4796906e7fea6e0ded0b6c5b116dd1ed5a7577aed64cd8fa5753e5cdf2f
+# inputs-sha256: 6c7e36c558afd720d868dacefa536be3227f25961093ea0967331f95bfbd0633
 """Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "as-printed".
 
@@ -987,7 +987,7 @@ def _collocation(r, nu, b, b1, orders):
         coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
         for nodes in np.unique(N):
             idx = np.flatnonzero(N == nodes)
-            step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+            step = max(1, 2**19 // (4 * nodes) ** 2)  # <= 4 MB of matrices: they stay in cache
             for lo in range(0, idx.size, step):
                 sel = idx[lo : lo + step]
                 coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)

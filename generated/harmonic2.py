@@ -3,7 +3,7 @@
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 296d89caae0682d458e0aabfd2bdb242f3996ae67fc5e427130542ea5183aeb5
+# inputs-sha256: 09fc1c791850c50f7db973d12dda4adb7bdde74a92c8b76ef298d96e91601a72
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -813,7 +813,7 @@ def _collocation(r, nu, b, b1, orders):
         coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
         for nodes in np.unique(N):
             idx = np.flatnonzero(N == nodes)
-            step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+            step = max(1, 2**19 // (4 * nodes) ** 2)  # <= 4 MB of matrices: they stay in cache
             for lo in range(0, idx.size, step):
                 sel = idx[lo : lo + step]
                 coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)

@@ -3,7 +3,7 @@
 # spec: name=paper harmonic=1 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: e41983343dc90ad6b77e4764b13d4db3b04a4de30a431089722a2e5f3d986c83
+# inputs-sha256: 05acb9d5cf93b517421278e994250e5fede739ae4a824a8e02e2a61f6c141580
 """Evaluators for the spec ``paper``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -988,7 +988,7 @@ def _collocation(r, nu, b, b1, orders):
         coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
         for nodes in np.unique(N):
             idx = np.flatnonzero(N == nodes)
-            step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+            step = max(1, 2**19 // (4 * nodes) ** 2)  # <= 4 MB of matrices: they stay in cache
             for lo in range(0, idx.size, step):
                 sel = idx[lo : lo + step]
                 coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)

@@ -3,7 +3,7 @@
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: d0263e25f9442bb23cc3f9de04a6861d05d7e381fd5b3f6db827db1b839c461b
+# inputs-sha256: a6ac4a061a82701355113bca40b3326dc704f97c24e2cdbbc0d3d06d787e7f87
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
 boundary conditions "rigid".
 
@@ -883,7 +883,7 @@ def _collocation(r, nu, b, b1, orders):
         coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
         for nodes in np.unique(N):
             idx = np.flatnonzero(N == nodes)
-            step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+            step = max(1, 2**19 // (4 * nodes) ** 2)  # <= 4 MB of matrices: they stay in cache
             for lo in range(0, idx.size, step):
                 sel = idx[lo : lo + step]
                 coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)

@@ -3,7 +3,7 @@
 # spec: name=rotation harmonic=0 orders=2 plane=strain boundary=rigid motion=rotation
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 5c701561efb82e8179970598a5cf06ba6372ea7b5077ca3e5bb23a59353f2ad8
+# inputs-sha256: ec7ee4aedf7899e4284d0b73f7202a04fdf4053e87dd15fcf7a6fef28cbc3c32
 """Evaluators for the spec ``rotation``: harmonic n = 0, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -554,7 +554,7 @@ def _collocation(r, nu, b, b1, orders):
         coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
         for nodes in np.unique(N):
             idx = np.flatnonzero(N == nodes)
-            step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+            step = max(1, 2**19 // (4 * nodes) ** 2)  # <= 4 MB of matrices: they stay in cache
             for lo in range(0, idx.size, step):
                 sel = idx[lo : lo + step]
                 coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)
