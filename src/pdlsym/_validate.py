@@ -45,11 +45,14 @@ def _check_type(name: str, value: Any, what: str) -> None:
 
 def real(name: str, value: Any) -> float:
     """A finite float, or a ValueError naming ``name`` (ParameterError for a wrong type)."""
-    _check_type(name, value, "a real number")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} is not a real number") from None
+    if type(value) is float:  # exactly a float: only finiteness to check (sweeps build 1e5)
+        x = value
+    else:
+        _check_type(name, value, "a real number")
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}={value!r} is not a real number") from None
     if not math.isfinite(x):
         raise ValueError(f"{name}={x!r} is out of range: need a finite value")
     return x

@@ -392,7 +392,9 @@ def evaluate_chunk(study: Study, P: Mapping[str, np.ndarray], n: int) -> np.ndar
             ]
         )
         uniq, inv = np.unique(kp, axis=0, return_inverse=True)
-        kernels: tuple[Kernel, ...] = tuple(Rabotnov(*row) for row in uniq)
+        kernels: tuple[Kernel, ...] = tuple(
+            Rabotnov(*row) for row in uniq.tolist()
+        )  # floats: fast checks
         index = inv.ravel()
     else:
         kernels, index = (kernel,), np.zeros(n, dtype=np.intp)
