@@ -3,7 +3,7 @@
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 38631c3c54bb25fc7cd9039ddff5a060cb63793904037f0320dba383947d6f25
+# inputs-sha256: a6ac4a061a82701355113bca40b3326dc704f97c24e2cdbbc0d3d06d787e7f87
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
 boundary conditions "rigid".
 
@@ -813,11 +813,16 @@ def _collocate(eta, b, b1, N, orders=ORDERS):
     r[:, 0], r[:, -1] = b, b1
     eta = eta[:, None]  # one row of nodes per set
     A, F, O = _system(r, eta)
-    M = np.zeros((P, n, n))
+    LA = np.empty((P, 4, 1, 4, N))
     for i in range(4):
         for j in range(4):
-            blk = -Pm * _full(L * A[i][j], (P, N))[:, None, :]
-            M[:, i * m : (i + 1) * m, j * N : (j + 1) * N] = blk + PD if i == j else blk
+            LA[:, i, 0, j] = L * A[i][j]
+    # the ODE rows in place as blocks (i, ., j, .): -Pm diag(L A_ij), plus PD where i == j
+    M = np.zeros((P, n, n))
+    blocks = M[:, : 4 * m].reshape(P, 4, m, 4, N)  # splitting axes: a view, no copy
+    np.multiply(LA, -Pm[:, None, :], out=blocks)
+    for i in range(4):
+        blocks[:, i, :, i] += PD
     for q, col in enumerate((0, N, N - 1, 2 * N - 1)):  # U(b), V(b), U(b1), V(b1)
         M[:, 4 * m + q, col] = 1.0
     scale = 1 / np.abs(M).max(axis=2)
@@ -878,7 +883,7 @@ def _collocation(r, nu, b, b1, orders):
         coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
         for nodes in np.unique(N):
             idx = np.flatnonzero(N == nodes)
-            step = max(1, 2**21 // (4 * nodes) ** 2)  # <= 16 MB of matrices at a time
+            step = max(1, 2**19 // (4 * nodes) ** 2)  # <= 4 MB of matrices: they stay in cache
             for lo in range(0, idx.size, step):
                 sel = idx[lo : lo + step]
                 coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)
