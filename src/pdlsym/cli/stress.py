@@ -100,30 +100,9 @@ def parse_load(text: str, h: float, motion: str = "translation"):
     u0/h), F in N/m (or N over h); for ``motion="rotation"`` U0 in rad and F in N m/m."""
     parts = text.split(":")
     kind = parts[0].strip().lower()
-    if motion == "rotation":
-        return _rotation_load(text, parts, kind, h)
-
-    def amplitude(s: str) -> float:
-        s = s.strip()
-        if unit_kind(s) in ("force", "force per length"):
-            raise ValueError(
-                f"load amplitude={s!r} is a force where a root displacement is meant: "
-                f"write force:{s} (or a length, e.g. step:0.2um)"
-            )
-        return parse_displacement(s, name="load amplitude", h=h)
-
-    def force(s: str) -> float:
-        s = s.strip()
-        kind_ = unit_kind(s)
-        if kind_ == "force":  # a total force, spread uniformly over the root height
-            return parse_quantity(s, "force", name="force") / h
-        if kind_ == "force per length":
-            return parse_quantity(s, "force per length", name="force")
-        raise ValueError(
-            f"force={s!r} is invalid: need a force with a unit, per unit root height "
-            "(N/m, N/mm, kN/m, cN/mm, mN/mm) or in total (N, cN, mN), e.g. force:1N/mm"
-        )
-
+    amplitude, force = (
+        (_angle, _moment(h)) if motion == "rotation" else (_displacement(h), _force(h))
+    )
     if kind == "step" and len(parts) == 2:
         return Step(amplitude(parts[1]))
     if kind == "ramp" and len(parts) == 3:
@@ -135,40 +114,66 @@ def parse_load(text: str, h: float, motion: str = "translation"):
     raise ValueError(f"load={text!r} is invalid: need {HELP_LOAD}")
 
 
-def _rotation_load(text: str, parts: list[str], kind: str, h: float):
-    """A root turning about its axis: angles (rad, mrad, deg) and moments (N m/m, N m)."""
+def _displacement(h: float):
+    """The root displacement of a translation (m, or ``*h``)."""
 
-    def angle(s: str) -> float:
+    def amplitude(s: str) -> float:
         s = s.strip()
-        if unit_kind(s) not in (None, "angle") or (s[-1:].isalpha() and unit_kind(s) is None):
+        if unit_kind(s) in ("force", "force per length"):
             raise ValueError(
-                f"load amplitude={s!r} is invalid for motion='rotation': need a rotation angle "
-                "theta (rad, mrad, deg; a bare number is rad), e.g. step:0.5deg"
+                f"load amplitude={s!r} is a force where a root displacement is meant: "
+                f"write force:{s} (or a length, e.g. step:0.2um)"
             )
-        return parse_quantity(s, "angle", name="load amplitude")
+        return parse_displacement(s, name="load amplitude", h=h)
 
-    def moment(s: str) -> float:
-        s = s.strip()
-        kind_ = unit_kind(s)
-        if kind_ == "moment":  # a total moment, spread uniformly over the root height
-            return parse_quantity(s, "moment", name="force") / h
-        if kind_ == "moment per length":
-            return parse_quantity(s, "moment per length", name="force")
+    return amplitude
+
+
+def _angle(s: str) -> float:
+    """The rotation angle theta of a root turning about its axis (rad, mrad, deg)."""
+    s = s.strip()
+    if unit_kind(s) not in (None, "angle") or (s[-1:].isalpha() and unit_kind(s) is None):
         raise ValueError(
-            f"force={s!r} is invalid for motion='rotation': need a moment about the root's "
-            "axis with a unit, per unit root height (Nm/m, Nmm/mm, Nmm/m, cNmm/mm) or in total "
-            "(Nm, Nmm, cNmm), e.g. force:1Nmm/mm"
+            f"load amplitude={s!r} is invalid for motion='rotation': need a rotation angle "
+            "theta (rad, mrad, deg; a bare number is rad), e.g. step:0.5deg"
         )
+    return parse_quantity(s, "angle", name="load amplitude")
 
-    if kind == "step" and len(parts) == 2:
-        return Step(angle(parts[1]))
-    if kind == "ramp" and len(parts) == 3:
-        return Ramp(angle(parts[1]), parse_quantity(parts[2], "time", name="ramp time"))
-    if kind == "force" and len(parts) == 2:
-        return Force(Step(moment(parts[1])))
-    if kind == "force" and len(parts) == 3:
-        return Force(Ramp(moment(parts[1]), parse_quantity(parts[2], "time", name="ramp time")))
-    raise ValueError(f"load={text!r} is invalid: need {HELP_LOAD}")
+
+def _per_height(h: float, total: str, per_length: str, need: str):
+    """A reader of a load per unit root height: ``per_length`` units as they are, ``total``
+    units spread uniformly over the root height h; else a ValueError that says ``need``."""
+
+    def value(s: str) -> float:
+        s = s.strip()
+        kind = unit_kind(s)
+        if kind == total:
+            return parse_quantity(s, total, name="force") / h
+        if kind == per_length:
+            return parse_quantity(s, per_length, name="force")
+        raise ValueError(f"force={s!r} is invalid: {need}")
+
+    return value
+
+
+def _force(h: float):
+    return _per_height(
+        h,
+        "force",
+        "force per length",
+        "need a force with a unit, per unit root height (N/m, N/mm, kN/m, cN/mm, mN/mm) or in "
+        "total (N, cN, mN), e.g. force:1N/mm",
+    )
+
+
+def _moment(h: float):
+    return _per_height(
+        h,
+        "moment",
+        "moment per length",
+        "for motion='rotation' need a moment about the root's axis with a unit, per unit root "
+        "height (Nm/m, Nmm/mm, Nmm/m, cNmm/mm) or in total (Nm, Nmm, cNmm), e.g. force:1Nmm/mm",
+    )
 
 
 def build_model(args) -> Model:
