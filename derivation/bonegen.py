@@ -9,10 +9,6 @@ The generated ``fields`` combines them as the derivation does (docs/evaluation.m
 
 from __future__ import annotations
 
-import json
-
-import sympy as sp
-
 from . import symbols as S
 from .bone import KB, T0, TAB, Y, derive_bone
 from .boundary import boundary_data, inverse_matrix
@@ -24,7 +20,7 @@ from .codegen import (
     _block,
     _helper,
     _stable,
-    format_line,
+    header_context,
     output_hash,
 )
 from .spec import Spec
@@ -115,12 +111,7 @@ def context(spec: Spec) -> dict:
         order,
     )
     ctx = {
-        "spec": spec,
-        "spec_items": [(k, json.dumps(v)) for k, v in spec.as_dict().items()],
-        "spec_line": " ".join(f"{k}={v}" for k, v in spec.as_dict().items()),
-        "sympy_version": sp.__version__,
-        "format_line": format_line(),
-        "template": BONE_TEMPLATES[0],
+        **header_context(spec, BONE_TEMPLATES[0]),
         "helpers": [inverse, basis, bstress, interface],
         "boundary_data": ", ".join(repr(float(x)) for x in boundary_data(spec.boundary)),
         "basis_desc": _basis_desc(_Basis(hom)),

@@ -128,6 +128,19 @@ def _template_sources(names) -> list[bytes]:
     return [n.encode() + b"\0" + (TEMPLATES / n).read_bytes() for n in names]
 
 
+def header_context(spec: Spec, template: str) -> dict:
+    """The context every module template's header reads: the spec, versions, template name."""
+    return {
+        "spec": spec,
+        # one key per line (exploded by the trailing comma): a changed value is a one-line diff
+        "spec_items": [(k, json.dumps(v)) for k, v in spec.as_dict().items()],
+        "spec_line": " ".join(f"{k}={v}" for k, v in spec.as_dict().items()),
+        "sympy_version": sp.__version__,
+        "format_line": format_line(),
+        "template": template,
+    }
+
+
 def output_hash(*, templates, context: dict) -> str:
     """sha256 of what determines a file: templates, rendered context, SymPy, formatter.
 
@@ -479,13 +492,7 @@ def context(spec: Spec, jobs: int = 1) -> dict:
         )
     ]
     ctx = {
-        "spec": spec,
-        # one key per line (exploded by the trailing comma): a changed value is a one-line diff
-        "spec_items": [(k, json.dumps(v)) for k, v in spec.as_dict().items()],
-        "spec_line": " ".join(f"{k}={v}" for k, v in spec.as_dict().items()),
-        "sympy_version": sp.__version__,
-        "format_line": format_line(),
-        "template": MODEL_TEMPLATES[0],
+        **header_context(spec, MODEL_TEMPLATES[0]),
         "helpers": helpers,
         "system": system,
         # the angular factor of (u, v) and the stresses, of n phi (n = 0: cos(0) = 1 for all)
@@ -537,10 +544,7 @@ def render_spec(spec: Spec, use_cache: bool = True, jobs: int = 1) -> str:
         template, ctx = MODEL_TEMPLATES[0], context(spec, jobs)
     text = _finish(environment().get_template(template).render(**ctx))
     if use_cache:
-        try:
-            _atomic_write(cached, text)
-        except OSError:  # an unwritable cache only costs the next run its speed
-            pass
+        _cache_write(cached, text)
     return text
 
 
@@ -559,10 +563,7 @@ def render_init(names, use_cache: bool = True) -> str:
     ctx["input_hash"] = output_hash(templates=INIT_TEMPLATES, context=ctx)
     text = _finish(environment().get_template(INIT_TEMPLATES[0]).render(**ctx))
     if use_cache:
-        try:
-            _atomic_write(cached, text)
-        except OSError:  # an unwritable cache only costs the next run its speed
-            pass
+        _cache_write(cached, text)
     return text
 
 
@@ -615,6 +616,13 @@ def render_all(
         files = dict(map(_render_one, [(s, use_cache, jobs) for s in specs]))
     files["__init__.py"] = render_init([*names, *keep], use_cache)
     return dict(sorted(files.items()))
+
+
+def _cache_write(path: Path, text: str) -> None:
+    try:
+        _atomic_write(path, text)
+    except OSError:  # an unwritable cache only costs the next run its speed
+        pass
 
 
 def _atomic_write(path: Path, text: str) -> None:
