@@ -5,8 +5,8 @@ max_r |got - ref| / max_r |ref| per component, the worst over the components of 
 separately, of S_k (rr, pp, rp, zz).  The reference is the derivation's closed form executed in
 mpmath (:func:`refs.mp_fields`, ``dps`` digits; the closed form cancels by up to ~1e27 in the
 thinnest cells, so its own error is estimated by repeating the cells at ``dps + 20`` digits).
-The generated ``fields`` solve the same problems by collocation, so they share no code path
-with the reference.
+The generated ``fields`` solve the same problems by a matrix exponential of their
+constant-coefficient form in log r, so they share no code path with the reference.
 """
 
 from __future__ import annotations
@@ -69,8 +69,7 @@ def cell(module: Any, nu: float, ratio: float, *, n_r: int = 7, dps: int = 60) -
     disp, stress = module.fields(r, nu, b, b1)
     got = np.concatenate([disp, stress], axis=1)  # (orders, 6, r)
     ref = reference(module, r, nu, b, b1, dps)
-    module._LAST[0] = None  # not the coefficients fields() just solved for every order
-    d0, s0 = module.order0_fields(r, nu, b, b1)  # order 1 alone: its own solve (LU)
+    d0, s0 = module.order0_fields(r, nu, b, b1)  # order 1 alone: its own (4 x 4) propagator
     return {
         "W": [normwise(got[k, :2], ref[k, :2]) for k in range(module.ORDERS)],
         "S": [normwise(got[k, 2:], ref[k, 2:]) for k in range(module.ORDERS)],

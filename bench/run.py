@@ -670,21 +670,15 @@ def bench_fields(cfg: Config, ctx: dict) -> dict:
         eta, L1 = g._stable_inputs(nu_, b_, b1_)
         return g._field1(r_, eta, *g._gamma(eta, L1, b_, b1_))
 
-    def cold(fn: Callable[[], Any]) -> Callable[[], Any]:
-        def run() -> Any:
-            g._LAST[0] = None  # no reuse of the previous call's parameter sets
-            return fn()
-
-        return run
-
     fast = {
-        "order0_1000_points": cold(lambda: g.order0_fields(r, nu, b, b1)),
-        "order0_1000_sets": cold(lambda: g.order0_fields(bs, nus_, bs, b1s)),
-        "fields_1000_points": cold(lambda: g.fields(r, nu, b, b1)),
-        "fields_1000_sets": cold(lambda: g.fields(bs, nus_, bs, b1s)),
+        "order0_1000_points": lambda: g.order0_fields(r, nu, b, b1),
+        "order0_1000_sets": lambda: g.order0_fields(bs, nus_, bs, b1s),
+        "fields_1000_points": lambda: g.fields(r, nu, b, b1),
+        "fields_1000_sets": lambda: g.fields(bs, nus_, bs, b1s),
         # order0_fields then fields on the same sets (what Model and the sweep do)
-        "order0_then_fields_1000_sets": cold(
-            lambda: (g.order0_fields(bs, nus_, bs, b1s), g.fields(bs, nus_, bs, b1s))
+        "order0_then_fields_1000_sets": lambda: (
+            g.order0_fields(bs, nus_, bs, b1s),
+            g.fields(bs, nus_, bs, b1s),
         ),
         # the closed forms that order0_fields (W_1 only) and fields evaluated before
         "closed_order0_1000_points": lambda: closed_order0(r, nu, b, b1),

@@ -39,7 +39,7 @@ from sympy.polys.rings import PolyRing
 
 from . import symbols as S
 from .boundary import boundary_data
-from .firstorder import first_order_system
+from .firstorder import euler_form, first_order_system
 from .pipeline import derive, field_constants
 from .printer import cse_block
 from .rendercache import (
@@ -264,24 +264,31 @@ def _helper(name: str, summary: str, blocks: list[dict], returns: str, returns_d
 
 
 @functools.cache
-def _system_entries(spec: Spec) -> tuple[tuple[str, ...], tuple[sp.Expr, ...]]:
-    """Names and entries (before :func:`_stable`) of r A, r F and O of :mod:`.firstorder`."""
+def _euler(spec: Spec):
+    """The Euler form (:func:`.firstorder.euler_form`) of the spec's unit-field problems."""
     d = derive(spec)
-    fo = first_order_system(d.hierarchy.C, d.spec.harmonic, d.spec.plane)
+    return euler_form(first_order_system(d.hierarchy.C, d.spec.harmonic, d.spec.plane))
+
+
+@functools.cache
+def _system_entries(spec: Spec) -> tuple[tuple[str, ...], tuple[sp.Expr, ...]]:
+    """Names and entries (before :func:`_stable`) of M, G and Ot of :func:`.firstorder.euler_form`."""
+    eu = _euler(spec)
     exprs, names = [], []
-    for label, M, scale in (("A", fo.A, S.r), ("F", fo.F, S.r), ("O", fo.O, 1)):
+    for label, M in (("M", eu.M), ("G", eu.G), ("O", eu.Ot)):
         for i in range(M.rows):
             for j in range(M.cols):
                 names.append(f"{label}{i + 1}_{j + 1}")
-                exprs.append(sp.factor(sp.cancel(scale * M[i, j])))
+                exprs.append(sp.factor(sp.cancel(M[i, j])))
     return tuple(names), tuple(exprs)
 
 
 def _system_helper(d, order, stable=None) -> dict:
-    """``_system(r, eta)``: the first-order system of :mod:`.firstorder` in t = log r.
+    """``_system(eta)``: the unit-field problems in Euler form (:func:`.firstorder.euler_form`).
 
-    Returns r A (4 x 4), r F (4 x 2) and O (2 x 4): dy/dt = r A y + r F w, S_pp, S_zz = O y.
-    ``stable`` is :func:`_stable` or a lookup of its precomputed results.
+    Returns M (4 x 4), G (4 x 2) and Ot (2 x 4): dz/dt = M z + r^q G w in t = log r for
+    z = (U, V, r T_r, r T_phi), and r (S_pp, S_zz) = Ot z.  ``stable`` is :func:`_stable` or a
+    lookup of its precomputed results.
     """
     stable = stable or _stable
     names_, entries = _system_entries(d.spec)
@@ -289,9 +296,10 @@ def _system_helper(d, order, stable=None) -> dict:
     exprs = [stable(e) for e in entries]
     block = _block(
         [
-            "first-order system in t = log r for y = (U, V, T_r, T_phi), T = tractions S_rr, S_rphi:",
-            "dy/dt = rA y + rF w (w = (U, V) of the previous order, C W_k = W_(k-1) of (2.11));",
-            "S_pp, S_zz = O y (Hooke's law (2.1) of the strains (2.2) with U', V' eliminated)",
+            "the unit-field problems in t = log r for z = (U, V, r T_r, r T_phi), T = tractions",
+            "S_rr, S_rphi: dz/dt = M z + r^q G w (w = (U, V) of the previous order, C W_k = W_(k-1)",
+            "of (2.11)); r (S_pp, S_zz) = Ot z (Hooke's law (2.1) of the strains (2.2), U', V'",
+            "eliminated); M, G, Ot do not depend on r (equidimensional operators)",
         ],
         "_a",
         names,
@@ -299,10 +307,10 @@ def _system_helper(d, order, stable=None) -> dict:
     )
     h = _helper(
         "_system",
-        "Coefficients of the unit-field problems as a first-order system (see ``fields``).",
+        "Constant coefficients of the unit-field problems in Euler form (see ``fields``).",
         [block],
         ", ".join(names),
-        "rA (A1_1 .. A4_4), rF (F1_1 .. F4_2) and O (O1_1 .. O2_4), row by row",
+        "M (M1_1 .. M4_4), G (G1_1 .. G4_2) and Ot (O1_1 .. O2_4), row by row",
         order,
     )
     rows = []
@@ -503,9 +511,8 @@ def context(spec: Spec, jobs: int = 1) -> dict:
         "boundary_data": ", ".join(
             repr(float(x)) for x in boundary_data(spec.boundary, spec.motion)
         ),
-        # Chebyshev nodes grow with the number of e-folds of r: the fields are sums of
-        # r^(+-(n+1)), r^(+-(n-1)) times powers of log r (up to r^(2 orders) beyond)
-        "node_growth": 4 + 2 * spec.harmonic + 2 * spec.orders,
+        # the forcing of order k + 1 by order k carries r^q (the inertia term of (2.11))
+        "euler_power": _euler(spec).power,
         "gamma_names": gnames,
         "gamma_args": helpers[0]["args"],
         "field_calls": calls,

@@ -13,8 +13,16 @@ a scalar factor Q_i per row (the normalisation of (2.4)/(2.8)), checked here sym
 
 Unlike the second-order form, this system stays regular as nu -> 1/2: the tractions carry the
 finite pressure lambda div u, and A, F, O are rational in eta = 1/2 - nu without a pole at
-eta = 0 (F has a factor 1/eta, which only scales W_k).  Its collocation (codegen) keeps
-1e-13 accuracy in thin ligaments where the closed form of W_k cancels (issue 12).
+eta = 0 (F has a factor 1/eta, which only scales W_k).
+
+The system is equidimensional (Euler type): in t = log r and for z = (U, V, r T_r, r T_phi),
+
+    dz/dt = M z + r^q G W_(k-1),        (S_pp, S_zz) = Ot z / r,
+
+with M, G, Ot constant in r (functions of nu only) and q = 2 (the inertia term of (2.11)),
+checked here symbolically (:func:`euler_form`).  The orders then form one constant-coefficient
+system whose solution is a matrix exponential; the generated ``fields`` evaluate it (codegen)
+and keep ~1e-15 accuracy in thin ligaments where the closed form of W_k cancels (issue 12).
 """
 
 from __future__ import annotations
@@ -85,3 +93,39 @@ def first_order_system(C, n: int, plane: str) -> FirstOrderSystem:
     F[2, 0], F[3, 1] = 1 / F_rows[0], 1 / F_rows[1]
     O = sp.Matrix(2, 4, lambda i, j: sp.factor(sp.expand(rest[("pp", "zz")[i]]).coeff(y[j])))
     return FirstOrderSystem(A=A, F=sp.simplify(F), O=O)
+
+
+@dataclass(frozen=True)
+class EulerSystem:
+    """dz/dt = M z + r^power G w in t = log r, z = (U, V, r T_r, r T_phi); r (S_pp, S_zz) = Ot z."""
+
+    M: sp.Matrix  # 4 x 4, entries in nu
+    G: sp.Matrix  # 4 x 2
+    Ot: sp.Matrix  # 2 x 4
+    power: int  # q: the forcing of order k + 1 by order k carries r^q
+
+
+def euler_form(fo: FirstOrderSystem) -> EulerSystem:
+    """The constant-coefficient form of ``fo``: z = D y, D = diag(1, 1, r, r), t = log r.
+
+    dz/dt = r dz/dr = (r D A D^-1 + r D' D^-1) z + r D F w, and r D F = r^q G.  Raises
+    AssertionError when M, G or Ot depend on r, or no integer power q makes G constant (the
+    unit-field evaluators rely on this form).
+    """
+    r = S.r
+    D = sp.diag(1, 1, r, r)
+    Dinv = sp.diag(1, 1, 1 / r, 1 / r)
+    M = (r * D * fo.A * Dinv + r * sp.diff(D, r) * Dinv).applyfunc(sp.cancel)
+    rDF = (r * D * fo.F).applyfunc(sp.cancel)
+    Ot = (r * fo.O * Dinv).applyfunc(sp.cancel)
+    nonzero = [e for e in rDF if e != 0]
+    if not nonzero:
+        raise AssertionError("the first-order system has no forcing: no inertia term")
+    q = sp.degree(sp.numer(sp.together(nonzero[0])), r) - sp.degree(
+        sp.denom(sp.together(nonzero[0])), r
+    )
+    G = (rDF / r**q).applyfunc(sp.cancel)
+    for name, mat in (("M", M), ("G", G), ("Ot", Ot)):
+        if any(e.has(r) for e in mat):
+            raise AssertionError(f"{name} of the Euler form depends on r: {mat}")
+    return EulerSystem(M=M.applyfunc(sp.factor), G=G.applyfunc(sp.factor), Ot=Ot.applyfunc(sp.factor), power=int(q))

@@ -3,7 +3,7 @@
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 09fc1c791850c50f7db973d12dda4adb7bdde74a92c8b76ef298d96e91601a72
+# inputs-sha256: bb1019ad0831b61b84b2fa3250860d4dc1ef9d6ddfd456d6d78caa1c086fdacf
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -604,7 +604,7 @@ def _closed_form(r, nu, b, b1):
     Exact algebra, but the global basis of (2.12) is nearly dependent across a thin ligament:
     its terms cancel by up to ~1e17 (W_2, b1/b = 1.001), so in double precision this is a
     reference for thick ligaments and, evaluated in high precision, everywhere; ``fields``
-    solves the same problems by collocation instead.
+    solves the same problems by a matrix exponential instead.
     """
     r, nu, b, b1 = _inputs(r, nu, b, b1)
     eta, L1 = _stable_inputs(nu, b, b1)
@@ -617,19 +617,19 @@ def _closed_form(r, nu, b, b1):
     return disp, stress
 
 
-def _system(r, eta):
-    """Coefficients of the unit-field problems as a first-order system (see ``fields``).
+def _system(eta):
+    """Constant coefficients of the unit-field problems in Euler form (see ``fields``).
 
     Args:
-        r: radius / h, b <= r <= b1.
         eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
 
     Returns:
-        rA (A1_1 .. A4_4), rF (F1_1 .. F4_2) and O (O1_1 .. O2_4), row by row.
+        M (M1_1 .. M4_4), G (G1_1 .. G4_2) and Ot (O1_1 .. O2_4), row by row.
     """
-    # first-order system in t = log r for y = (U, V, T_r, T_phi), T = tractions S_rr, S_rphi:
-    # dy/dt = rA y + rF w (w = (U, V) of the previous order, C W_k = W_(k-1) of (2.11));
-    # S_pp, S_zz = O y (Hooke's law (2.1) of the strains (2.2) with U', V' eliminated)
+    # the unit-field problems in t = log r for z = (U, V, r T_r, r T_phi), T = tractions
+    # S_rr, S_rphi: dz/dt = M z + r^q G w (w = (U, V) of the previous order, C W_k = W_(k-1)
+    # of (2.11)); r (S_pp, S_zz) = Ot z (Hooke's law (2.1) of the strains (2.2), U', V'
+    # eliminated); M, G, Ot do not depend on r (equidimensional operators)
     _a0 = 2 * eta
     _a1 = _a0 - 1
     _a2 = _a0 + 1
@@ -638,35 +638,35 @@ def _system(r, eta):
     _a5 = 2 * _a4
     _a6 = _a0 - 3
     _a7 = 1 / _a6
-    _a8 = _a7 / (_a2 * r)
+    _a8 = _a7 / _a2
     _a9 = 4 * _a8
     _a10 = -_a9
     _a11 = -8 * _a8
-    _a12 = -_a7 * r / eta
-    A1_1 = -_a1 * _a3
-    A1_2 = -_a5
-    A1_3 = _a0 * _a3 * _a6 * r
-    A1_4 = 0
-    A2_1 = 2
-    A2_2 = 1
-    A2_3 = 0
-    A2_4 = -_a6 * r
-    A3_1 = _a10
-    A3_2 = _a11
-    A3_3 = 4 * _a3 * eta
-    A3_4 = -2
-    A4_1 = _a11
-    A4_2 = -16 * _a8
-    A4_3 = _a5
-    A4_4 = -2
-    F1_1 = 0
-    F1_2 = 0
-    F2_1 = 0
-    F2_2 = 0
-    F3_1 = _a12
-    F3_2 = 0
-    F4_1 = 0
-    F4_2 = _a12
+    _a12 = -_a7 / eta
+    M1_1 = -_a1 * _a3
+    M1_2 = -_a5
+    M1_3 = _a0 * _a3 * _a6
+    M1_4 = 0
+    M2_1 = 2
+    M2_2 = 1
+    M2_3 = 0
+    M2_4 = -_a6
+    M3_1 = _a10
+    M3_2 = _a11
+    M3_3 = _a4
+    M3_4 = -2
+    M4_1 = _a11
+    M4_2 = -16 * _a8
+    M4_3 = _a5
+    M4_4 = -1
+    G1_1 = 0
+    G1_2 = 0
+    G2_1 = 0
+    G2_2 = 0
+    G3_1 = _a12
+    G3_2 = 0
+    G4_1 = 0
+    G4_2 = _a12
     O1_1 = _a10
     O1_2 = _a11
     O1_3 = _a4
@@ -678,119 +678,133 @@ def _system(r, eta):
 
     return (
         (
-            (A1_1, A1_2, A1_3, A1_4),
-            (A2_1, A2_2, A2_3, A2_4),
-            (A3_1, A3_2, A3_3, A3_4),
-            (A4_1, A4_2, A4_3, A4_4),
+            (M1_1, M1_2, M1_3, M1_4),
+            (M2_1, M2_2, M2_3, M2_4),
+            (M3_1, M3_2, M3_3, M3_4),
+            (M4_1, M4_2, M4_3, M4_4),
         ),
-        ((F1_1, F1_2), (F2_1, F2_2), (F3_1, F3_2), (F4_1, F4_2)),
+        ((G1_1, G1_2), (G2_1, G2_2), (G3_1, G3_2), (G4_1, G4_2)),
         ((O1_1, O1_2, O1_3, O1_4), (O2_1, O2_2, O2_3, O2_4)),
     )
 
 
 #: unit data (U(b), V(b), U(b1), V(b1)) of W_1: the boundary conditions, cf. (2.14)
 _DATA = (1.0, -1.0, 0.0, 0.0)
-#: Chebyshev nodes per parameter set: N_MIN + NODE_GROWTH * log(b1/b), a multiple of 4
-_N_MIN, _N_MAX, _NODE_GROWTH = 12, 64, 12
-_CHEBYSHEV = {}
-#: the last parameter sets solved and their coefficients (all orders: the solves share one
-#: inverse, so the higher orders cost little), <= 64 MB; reused by a call with the same sets
-_LAST = [None]
-
-
-def _chebyshev(N):
-    """Chebyshev-Lobatto points x on [-1, 1] (ascending), d/ds on s = (1 + x)/2, the
-    resampling to the N - 1 first-kind points of rectangular collocation (T. A. Driscoll and
-    N. Hale, IMA J. Numer. Anal. 36 (2016) 108-132) and the map from values to coefficients.
-    """
-    if N not in _CHEBYSHEV:
-        j = np.arange(N)
-        x = np.sin(np.pi * (2 * j - (N - 1)) / (2 * (N - 1)))  # -cos(pi j/(N-1)), symmetric
-        c = np.where((j == 0) | (j == N - 1), 2.0, 1.0) * (-1.0) ** j
-        D = np.outer(c, 1 / c) / (x[:, None] - x[None, :] + np.eye(N))
-        D -= np.diag(D.sum(axis=1))  # rows of a differentiation matrix sum to zero
-        m = N - 1
-        t = np.sin(np.pi * (2 * np.arange(m) - (m - 1)) / (2 * m))
-        P = (1 / c) / (t[:, None] - x[None, :])  # barycentric weights of the Lobatto points
-        P /= P.sum(axis=1, keepdims=True)
-        k = np.arange(N)[:, None]
-        C = (2.0 / m) * (-1.0) ** k * np.cos(np.pi * k * j / m) / np.abs(c)
-        C[[0, -1]] /= 2
-        _CHEBYSHEV[N] = (P @ (2 * D), P, C)
-    return _CHEBYSHEV[N]
+#: q: the forcing of W_(k+1) by W_k carries r^q in the Euler form of ``_system``
+_POWER = 2
+#: coefficients b_0 .. b_13 of the [13/13] Pade approximant of exp, and the 1-norm up to which
+#: it is accurate to double precision (N. J. Higham, SIAM J. Matrix Anal. Appl. 26 (2005)
+#: 1179-1193, Table 2.3)
+_PADE13 = (
+    64764752532480000.0,
+    32382376266240000.0,
+    7771770303897600.0,
+    1187353796428800.0,
+    129060195264000.0,
+    10559470521600.0,
+    670442572800.0,
+    33522128640.0,
+    1323241920.0,
+    40840800.0,
+    960960.0,
+    16380.0,
+    182.0,
+    1.0,
+)
+_THETA13 = 5.371920351148152
+#: parameter sets, resp. (set, radius) pairs, per chunk: the temporaries stay a few MB
+_CHUNK = 4096
 
 
 def _full(x, shape):
     return np.broadcast_to(np.asarray(x, dtype=float), shape)
 
 
-def _collocate(eta, b, b1, N, orders=ORDERS):
-    """Chebyshev coefficients of (U, V, S_rr, S_pp, S_rp, S_zz) of W_1 .. W_orders in
-    x = 2 log(r/b) / log(b1/b) - 1 for P parameter sets of N nodes: shape (P, orders, 6, N).
+def _matmul(a, c):
+    """a @ c over the last two axes, summed in a fixed order: no BLAS, so a value does not
+    depend on how many matrices share the call."""
+    out = a[..., :, :1] * c[..., :1, :]
+    for k in range(1, a.shape[-1]):
+        out += a[..., :, k : k + 1] * c[..., k : k + 1, :]
+    return out
 
-    Unknowns y = (U, V, T_r, T_phi) at the nodes; the ODEs dy/dt = rA y + rF w, resampled to
-    N - 1 points, and the four boundary values make a square system per set.  Its rows are
-    equilibrated, and one step of iterative refinement makes the solve accurate to rounding
-    although the unknowns differ in size by ~1/thickness^3 (tractions of a thin, nearly
-    incompressible layer).  Several orders share one inverse; order 1 alone is solved by two
-    LU solves (a quarter of the flops of an inverse and its products).
+
+def _expm(A):
+    """exp(A) for a stack of square matrices (..., n, n): scaling and squaring with the
+    [13/13] Pade approximant (Higham 2005, Algorithm 2.3), the scaling chosen per matrix, so a
+    matrix's exponential does not depend on the others in the stack."""
+    norm = np.abs(A).sum(axis=-2).max(axis=-1)  # the 1-norm
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.ceil(np.log2(norm / _THETA13))
+    s = np.where(np.isfinite(s) & (s > 0), s, 0).astype(int)
+    A = A * np.ldexp(1.0, -s)[..., None, None]  # by a power of two: exact
+    eye = np.eye(A.shape[-1])
+    A2 = _matmul(A, A)
+    A4 = _matmul(A2, A2)
+    A6 = _matmul(A4, A2)
+    c = _PADE13
+    U = _matmul(A6, c[13] * A6 + c[11] * A4 + c[9] * A2) + c[7] * A6 + c[5] * A4 + c[3] * A2
+    U = _matmul(A, U + c[1] * eye)
+    V = _matmul(A6, c[12] * A6 + c[10] * A4 + c[8] * A2) + c[6] * A6 + c[4] * A4 + c[2] * A2
+    V += c[0] * eye
+    X = np.linalg.solve(V - U, V + U)
+    for j in range(int(s.max(initial=0))):
+        sq = s > j
+        X[sq] = _matmul(X[sq], X[sq])
+    return X
+
+
+def _coefficients(eta, b, orders):
+    """The orders' problems as one system dZ/dt = K Z in t = log(r/b) with constant K, shape
+    (P, 4 orders, 4 orders); the scales c^k (r/b)^(q k) that give z_k = c^k (r/b)^(q k) Z_k,
+    shape (P,); and Ot of ``_system`` (2 x 4 nested, entries of shape (P,)).
+
+    Z_k = (r/b)^(-q k) z_k / c^k for the order k = 0, 1, ..: the forcing r^q G w of
+    ``_system`` becomes b^q G / c (W_(k-1) in the sub-diagonal block) and the diagonal block
+    M - q k I.  c, a power of two near b^q max|G|, balances the blocks (G ~ 1/eta grows as
+    nu -> 1/2): exp(K t) then needs no more squarings than one order alone.
     """
-    PD, Pm, C = _chebyshev(N)
-    P, m, n = eta.shape[0], N - 1, 4 * N
-    L = np.log1p((b1 - b) / b)[:, None]  # log(b1/b): the interval of t
-    x = np.sin(np.pi * (2 * np.arange(N) - (N - 1)) / (2 * (N - 1)))
-    r = b[:, None] * np.exp(L * (1 + x) / 2)
-    r[:, 0], r[:, -1] = b, b1
-    eta = eta[:, None]  # one row of nodes per set
-    A, F, O = _system(r, eta)
-    LA = np.empty((P, 4, 1, 4, N))
-    for i in range(4):
-        for j in range(4):
-            LA[:, i, 0, j] = L * A[i][j]
-    # the ODE rows in place as blocks (i, ., j, .): -Pm diag(L A_ij), plus PD where i == j
-    M = np.zeros((P, n, n))
-    blocks = M[:, : 4 * m].reshape(P, 4, m, 4, N)  # splitting axes: a view, no copy
-    np.multiply(LA, -Pm[:, None, :], out=blocks)
-    for i in range(4):
-        blocks[:, i, :, i] += PD
-    for q, col in enumerate((0, N, N - 1, 2 * N - 1)):  # U(b), V(b), U(b1), V(b1)
-        M[:, 4 * m + q, col] = 1.0
-    scale = 1 / np.abs(M).max(axis=2)
-    M *= scale[:, :, None]
-    if orders == 1:
-
-        def solve(v):
-            return np.linalg.solve(M, v[:, :, None])[:, :, 0]
-    else:
-        inv = np.linalg.inv(M)
-
-        def solve(v):
-            return np.einsum("pij,pj->pi", inv, v)
-
-    rhs = np.zeros((P, n))
-    rhs[:, 4 * m :] = _DATA
-    out = np.empty((P, orders, 6, N))
+    M, G, Ot = _system(eta)
+    P = eta.shape[0]
+    K = np.zeros((P, 4 * orders, 4 * orders))
+    sub = [[_full(b**_POWER * G[i][j], (P,)) for j in range(2)] for i in range(4)]
+    size = np.max([np.abs(g) for row in sub for g in row], axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = np.log2(size)
+    c = np.ldexp(1.0, np.where(np.isfinite(e), np.round(e), 0.0).astype(int))
     for k in range(orders):
-        rhs *= scale
-        y = solve(rhs)
-        y += solve(rhs - np.einsum("pij,pj->pi", M, y))
-        y = y.reshape(P, 4, N)
-        S = [sum(_full(O[i][j], (P, N)) * y[:, j] for j in range(4)) for i in range(2)]
-        out[:, k] = np.stack([y[:, 0], y[:, 1], y[:, 2], S[0], y[:, 3], S[1]], axis=1)
-        rhs = np.zeros((P, n))
         for i in range(4):
-            w = _full(F[i][0], (P, N)) * y[:, 0] + _full(F[i][1], (P, N)) * y[:, 1]
-            rhs[:, i * m : (i + 1) * m] = np.einsum("pj,ij->pi", L * w, Pm)
-    return np.einsum("pkcj,ij->pkci", out, C)
+            for j in range(4):
+                K[:, 4 * k + i, 4 * k + j] = M[i][j] - (_POWER * k if i == j else 0)
+            if k:
+                for j in range(2):
+                    K[:, 4 * k + i, 4 * (k - 1) + j] = sub[i][j] / c
+    return K, c, [[_full(o, (P,)) for o in row] for row in Ot]
 
 
-def _collocation(r, nu, b, b1, orders):
+def _root_state(K, L):
+    """Z at r = b for each set, shape (P, 4 orders): the data (U, V) and the tractions for
+    which exp(K L) Z(b) meets the data at r = b1 (a 2 orders x 2 orders solve)."""
+    n = K.shape[1]
+    disp = np.array([4 * k + i for k in range(n // 4) for i in (0, 1)])
+    Phi = _expm(K * L[:, None, None])
+    target = np.zeros((K.shape[0], disp.size))
+    target[:, :2] = _DATA[2:]
+    target -= Phi[:, disp, 0] * _DATA[0] + Phi[:, disp, 1] * _DATA[1]
+    Z = np.zeros((K.shape[0], n))
+    Z[:, :2] = _DATA[:2]
+    Z[:, disp + 2] = np.linalg.solve(Phi[:, disp][:, :, disp + 2], target[:, :, None])[:, :, 0]
+    return Z
+
+
+def _propagation(r, nu, b, b1, orders):
     """U, V, S_rr, S_pp, S_rp, S_zz of W_1 .. W_orders at r: shape (orders, 6, *shape).
 
-    Each distinct parameter set (nu, b, b1) is solved once, in groups of equal node counts and
-    in chunks that bound the memory; the values at r follow from the Chebyshev series.  Sets
-    without a solution (b1 <= b, NaN) give NaN.  No BLAS product: a value does not depend on
-    how many points or sets share the call (einsum and elementwise sums in a fixed order).
+    Each distinct parameter set (nu, b, b1) is solved once (``_root_state``), each distinct
+    (set, r) pair propagated once, Z(r) = exp(K log(r/b)) Z(b), in chunks that bound the
+    memory.  Sets without a solution (b1 <= b, NaN) give NaN.  No BLAS product (``_matmul``;
+    LAPACK solves one small matrix at a time): a value does not depend on how many points or
+    sets share the call.
     """
     pset = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (nu, b, b1)))
     r = np.asarray(r, dtype=float)
@@ -800,44 +814,48 @@ def _collocation(r, nu, b, b1, orders):
     with np.errstate(all="ignore"):
         L = np.log1p((sets[:, 2] - sets[:, 1]) / sets[:, 1])
         ok = np.isfinite(sets).all(axis=1) & (L > 0) & np.isfinite(L)
-        N = np.clip(4 * np.ceil((_N_MIN + _NODE_GROWTH * L) / 4), _N_MIN, _N_MAX)
-    N = np.where(ok, N, _N_MIN).astype(int)
-    key = sets.tobytes()
-    last = _LAST[0]  # (key, coefficients) of the previous call: order0_fields, then fields
-    if last is not None and last[0] == key and last[1].shape[1] >= orders:
-        coef = last[1]
-    else:
-        # order 1 alone (a quasi-static study) by its own cheaper solve, else every order
-        need = 1 if orders == 1 else ORDERS
-        solved = np.where(ok[:, None], sets, [[0.25, 1.0, 2.0]])  # a harmless stand-in
-        coef = np.zeros((len(sets), need, 6, N.max(initial=_N_MIN)))
-        for nodes in np.unique(N):
-            idx = np.flatnonzero(N == nodes)
-            step = max(1, 2**19 // (4 * nodes) ** 2)  # <= 4 MB of matrices: they stay in cache
-            for lo in range(0, idx.size, step):
-                sel = idx[lo : lo + step]
-                coef[sel, :, :, :nodes] = _collocate(*solved[sel].T, nodes, need)
-        coef[~ok] = np.nan
-        _LAST[0] = (key, coef) if coef.nbytes <= 2**26 else None
-    coef = coef[:, :orders].reshape(len(sets), orders * 6, -1)
+    solved = np.where(ok[:, None], sets, [[0.25, 1.0, 2.0]])  # a harmless stand-in
+    L = np.where(ok, L, np.log(2.0))
+    n = 4 * orders
+    K, c, Ot = _coefficients(solved[:, 0], solved[:, 1], orders)
+    Z0 = np.empty((len(sets), n))
+    for lo in range(0, len(sets), _CHUNK):
+        Z0[lo : lo + _CHUNK] = _root_state(K[lo : lo + _CHUNK], L[lo : lo + _CHUNK])
+    Z0[~ok] = np.nan
     pidx = np.broadcast_to(inverse.reshape(pset[0].shape), shape).reshape(-1)
     rb = np.broadcast_to(r, shape).reshape(-1)
-    out = np.empty((rb.size, orders * 6))
-    for lo in range(0, rb.size, 8192):
-        p = pidx[lo : lo + 8192]
+    # distinct (set, r) pairs: a field on a grid broadcast against other axes is solved once
+    order = np.lexsort((rb, pidx))
+    ps, xs = pidx[order], rb[order]
+    first = np.ones(ps.size, dtype=bool)
+    first[1:] = (ps[1:] != ps[:-1]) | (xs[1:] != xs[:-1])
+    back = np.empty(ps.size, dtype=int)
+    back[order] = np.cumsum(first) - 1
+    ps, xs = ps[first], xs[first]
+    out = np.empty((ps.size, orders, 6))
+    for lo in range(0, ps.size, _CHUNK):
+        p, x = ps[lo : lo + _CHUNK], xs[lo : lo + _CHUNK]
+        bp = solved[p, 1]
         with np.errstate(all="ignore"):
-            x = 2 * np.log1p((rb[lo : lo + 8192] - sets[p, 1]) / sets[p, 1]) / L[p] - 1
-        T = np.empty((x.size, coef.shape[2]))  # T_j(x) by the three-term recurrence
-        T[:, 0] = 1.0
-        if T.shape[1] > 1:
-            T[:, 1] = x
-        for j in range(2, T.shape[1]):
-            T[:, j] = 2 * x * T[:, j - 1] - T[:, j - 2]
-        c = coef[:1] if len(sets) == 1 else coef[p]
-        acc = T[:, :1] * c[:, :, 0]
-        for j in range(1, T.shape[1]):
-            acc += T[:, j : j + 1] * c[:, :, j]
-        out[lo : lo + 8192] = acc
+            t = np.log1p((x - bp) / bp)
+        E = _expm(K[p] * t[:, None, None])
+        E[t == 0] = np.eye(n)  # at the root exactly (the Pade quotient is 1 - 2^-53 there)
+        Zp = Z0[p]
+        Z = E[:, :, 0] * Zp[:, :1]
+        for j in range(1, n):
+            Z += E[:, :, j] * Zp[:, j : j + 1]
+        wall = x == solved[p, 2]  # the data hold there exactly
+        for k in range(orders):
+            z = Z[:, 4 * k : 4 * k + 4] * (c[p] ** k * (x / bp) ** (_POWER * k))[:, None]
+            if k == 0:
+                z[wall, 0], z[wall, 1] = _DATA[2], _DATA[3]
+            else:
+                z[wall, :2] = 0.0
+            S = [sum(Ot[i][j][p] * z[:, j] for j in range(4)) / x for i in range(2)]
+            out[lo : lo + _CHUNK, k] = np.stack(
+                [z[:, 0], z[:, 1], z[:, 2] / x, S[0], z[:, 3] / x, S[1]], axis=1
+            )
+    out = out[back]
     return np.moveaxis(out.reshape(*shape, orders, 6), (-2, -1), (0, 1))
 
 
@@ -846,9 +864,10 @@ def fields(r, nu, b, b1):
 
     W_1 solves C W_1 = 0 with the boundary data (2.14) (its closed form is (2.12) with the
     constants gamma_k); W_(k+1) solves C W_(k+1) = W_k ((2.11), (2.13)) with zero data.
-    Evaluated by Chebyshev collocation in t = log r of the first-order system of ``_system``
-    (displacements and tractions), whose accuracy (~1e-14, normwise over r) holds for thin
-    ligaments and nu -> 1/2, where the closed form (``_closed_form``) cancels.
+    Evaluated as the matrix exponential of the orders' constant-coefficient system in
+    t = log r (``_system``: displacements and tractions in Euler form), whose accuracy
+    (~1e-15, normwise over r) holds for thin ligaments and nu -> 1/2, where the closed form
+    (``_closed_form``) cancels: for a thin ligament exp(K log(b1/b)) is close to the identity.
 
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
               W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
@@ -864,7 +883,7 @@ def fields(r, nu, b, b1):
         displacement, dimensionless -- and stress of shape (ORDERS, 4, *shape) -- S_k / E0 =
         (rr, pp, rp, zz), dimensionless; shape = broadcast(r, nu, b, b1).
     """
-    out = _collocation(r, nu, b, b1, ORDERS)
+    out = _propagation(r, nu, b, b1, ORDERS)
     return out[:, :2], out[:, 2:]
 
 
@@ -882,7 +901,7 @@ def order0_fields(r, nu, b, b1):
         ``(disp, stress)`` of shapes (2, *shape) -- W_1 = (u, v) -- and (4, *shape) --
         S_1 / E0 = (rr, pp, rp, zz); dimensionless, shape = broadcast(r, nu, b, b1).
     """
-    out = _collocation(r, nu, b, b1, 1)[0]
+    out = _propagation(r, nu, b, b1, 1)[0]
     return out[:2], out[2:]
 
 

@@ -114,19 +114,17 @@ def test_single_and_batched_kernels_agree():
 
 
 @pytest.mark.parametrize("name", sorted(pdlsym_generated.MODULES))
-def test_order0_solve_agrees_with_the_shared_inverse(name):
+def test_order0_propagator_agrees_with_the_all_orders_one(name):
     g = pdlsym_generated.load(name)
     if getattr(g, "OUTER", "rigid") == "bone":
-        pytest.skip("the two-layer module's fields take beta (p-dependent): no collocation")
+        pytest.skip("the two-layer module's fields take beta (p-dependent): no propagator")
     b = 0.2122
     for nu in (0.28, 0.49, 0.4999):
         for q in (1.001, 1.03, 1.2, 5.0):
             r = np.linspace(b, b * q, 9)
             r[-1] = b * q
-            g._LAST[0] = None
-            d1, s1 = g.order0_fields(r, nu, b, b * q)  # order 1 alone: LU solves
-            g._LAST[0] = None
-            d, s = g.fields(r, nu, b, b * q)  # every order: one inverse
+            d1, s1 = g.order0_fields(r, nu, b, b * q)  # order 1 alone: a 4 x 4 exponential
+            d, s = g.fields(r, nu, b, b * q)  # every order: one block-triangular exponential
             for got, ref in ((d1, d[0]), (s1, s[0])):
                 scale = np.max(np.abs(ref), axis=-1)
                 err = np.max(np.abs(got - ref), axis=-1) / np.where(scale > 0, scale, 1.0)

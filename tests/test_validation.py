@@ -77,10 +77,13 @@ def test_subnormal_time_is_the_initial_value():
 
 
 def test_order_eps_displacement_right_after_a_kink_warns():
-    """At t = 1e-30 s after the start of a ramp the order-eps term is -1e-5 m against a
-    2.4e-37 m displacement: the expansion is invalid and says so; orders=1 does not warn."""
+    """At t = 1e-30 s after the start of a ramp the order-eps term inside the ligament is
+    orders above the 2.4e-37 m displacement: the expansion is invalid and says so; at the root,
+    where W_2 = 0 exactly, the kink window says so; orders=1 does not warn."""
     load = Ramp(U0, 1.0)
     with pytest.warns(ExpansionWarning, match="eps-expansion is not valid"):
+        M.displacement(0.5 * (M.b + M.b1), 0.0, 1e-30, load)
+    with pytest.warns(ExpansionWarning, match="eps-expansion is invalid there"):
         M.displacement(M.b, 0.0, 1e-30, load)
     with pytest.warns(ExpansionWarning, match="within"):
         M.displacement(M.b, 0.0, 1.0 + 0.5 * kink_window(M.eps, M.t0), load)

@@ -1,0 +1,110 @@
+"""The generated unit fields as a matrix exponential (``_propagation`` in
+derivation/templates/model.py.jinja): exp(K log(r/b)) of the orders' constant-coefficient
+system, solved per parameter set and propagated per (set, r) pair, in chunks.
+
+A value must not depend on the chunk it lands in, its neighbours or the broadcasting (no
+product mixes sets or points); the exponential must agree with SciPy's; the boundary data must
+hold exactly; and the Euler form the evaluator relies on must be refused when it does not hold.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg
+import sympy as sp
+from pdlsym_generated import paper
+from pdlsym_derivation import symbols as S
+from pdlsym_derivation.firstorder import FirstOrderSystem, euler_form
+
+
+def _thin_sets(n: int, seed: int = 7):
+    rng = np.random.default_rng(seed)
+    b = rng.uniform(0.13, 0.3, n)
+    b1 = b * (1 + rng.uniform(0.03, 0.2, n))
+    nu = rng.uniform(0.28, 0.49, n)
+    r = b + rng.uniform(0, 1, n) * (b1 - b)
+    return r, nu, b, b1
+
+
+@pytest.mark.parametrize("fn", ["order0_fields", "fields"])
+def test_sets_across_several_chunks_equal_one_set_at_a_time(fn, monkeypatch) -> None:
+    """600 sets in three chunks (of 227) against single-set calls, bitwise."""
+    monkeypatch.setattr(paper, "_CHUNK", 227)
+    r, nu, b, b1 = _thin_sets(600)
+    disp, stress = getattr(paper, fn)(r, nu, b, b1)
+    for i in range(600):  # every set, so the chunk edges are among them
+        d1, s1 = getattr(paper, fn)(r[i], nu[i], b[i], b1[i])
+        assert np.array_equal(disp[..., i], d1), f"set {i}: displacement"
+        assert np.array_equal(stress[..., i], s1), f"set {i}: stress"
+
+
+def test_a_broadcast_grid_equals_its_points_one_at_a_time() -> None:
+    """r on one axis, nu on another, repeated along a third (each (set, r) pair solved once)."""
+    b, b1 = 0.2122, 0.2298
+    r = np.linspace(b, b1, 7)[:, None, None]
+    nu = np.array([0.3, 0.45, 0.4999])[None, :, None]
+    disp, stress = paper.fields(r, nu, b, b1 + 0 * np.zeros((1, 1, 4)))
+    assert disp.shape == (paper.ORDERS, 2, 7, 3, 4)
+    for i in range(7):
+        for j in range(3):
+            d1, s1 = paper.fields(r[i, 0, 0], nu[0, j, 0], b, b1)
+            for k in range(4):
+                assert np.array_equal(disp[..., i, j, k], d1)
+                assert np.array_equal(stress[..., i, j, k], s1)
+
+
+@pytest.mark.parametrize("size", [1e-6, 1e-2, 0.5, 4.0, 30.0, 300.0])
+def test_matrix_exponential_agrees_with_scipy(size) -> None:
+    """Normwise 1e-13 over random 4 x 4 and 8 x 8 (block lower-triangular) matrices; norms up
+    to 300 (eight squarings) -- the fields' largest is ~10 (b1/b = 5)."""
+    rng = np.random.default_rng(int(size * 1e6) % 2**32)
+    for n in (4, 8):
+        A = rng.standard_normal((50, n, n))
+        if n == 8:
+            A[:, :4, 4:] = 0.0
+        A *= size / np.abs(A).sum(axis=-2).max(axis=-1)[:, None, None]
+        got = paper._expm(A)
+        for a, g in zip(A, got, strict=True):
+            ref = scipy.linalg.expm(a)
+            err = np.abs(g - ref).max() / np.abs(ref).max()
+            assert err <= 1e-13 * max(1.0, size), f"n={n}, |A|={size}: {err:.1e}"
+
+
+def test_boundary_data_hold_exactly() -> None:
+    """W_1 = data and W_k = 0 (k >= 2) at r = b and b1, to the bit, thin and thick."""
+    for nu, q in ((0.4999, 1.001), (0.3, 1.2), (0.45, 5.0)):
+        b = 0.2122
+        disp, _ = paper.fields(np.array([b, b * q]), nu, b, b * q)
+        assert np.array_equal(disp[0, :, 0], paper._DATA[:2])
+        assert np.array_equal(disp[0, :, 1], paper._DATA[2:])
+        assert np.array_equal(disp[1:], np.zeros_like(disp[1:]))
+
+
+def test_sets_without_a_solution_give_nan_and_leave_the_others_alone() -> None:
+    b = np.array([0.2, 0.2, 0.2, np.nan])
+    b1 = np.array([0.22, 0.2, 0.18, 0.22])
+    disp, stress = paper.fields(0.21, 0.3, b, b1)
+    assert np.isfinite(disp[..., 0]).all() and np.isfinite(stress[..., 0]).all()
+    assert np.isnan(disp[..., 1:]).all() and np.isnan(stress[..., 1:]).all()
+    d1, s1 = paper.fields(0.21, 0.3, 0.2, 0.22)
+    assert np.array_equal(disp[..., 0], d1) and np.array_equal(stress[..., 0], s1)
+
+
+def test_euler_form_refuses_a_system_that_is_not_equidimensional() -> None:
+    """A coefficient with an extra power of r, or forcing without a power law, is an error."""
+    r, nu = S.r, S.nu
+    A = sp.Matrix(4, 4, lambda i, j: 1 / r if i == j else 0)
+    F = sp.zeros(4, 2)
+    F[2, 0] = F[3, 1] = 1 / (1 - 2 * nu)
+    O = sp.zeros(2, 4)
+    ok = euler_form(FirstOrderSystem(A=A, F=F, O=O))
+    assert ok.power == 2 and not any(e.has(r) for e in ok.M)
+    bad = A.copy()
+    bad[0, 1] = 1  # d U/dr gains V: not r^-1 times a constant
+    with pytest.raises(AssertionError, match="M of the Euler form depends on r"):
+        euler_form(FirstOrderSystem(A=bad, F=F, O=O))
+    F2 = F.copy()
+    F2[3, 1] = 1 + r  # no single power of r
+    with pytest.raises(AssertionError, match="G of the Euler form depends on r"):
+        euler_form(FirstOrderSystem(A=A, F=F2, O=O))
