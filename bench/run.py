@@ -15,8 +15,9 @@ Sections (each measured within one run, competitors interleaved repeat by repeat
    module, and a run-time check that SymPy is never imported.
 5. ``fields`` -- accuracy map of the generated unit fields W_k, S_k of every built-in module
    (log10 normwise relative error over nu x b1/b against the closed form in mpmath at 60 digits,
-   bench/accuracy.py), and the cost of ``order0_fields`` / ``fields`` (collocation) next to the
-   closed form ``_closed_form`` they replaced, per 1,000 points and per 1,000 parameter sets.
+   bench/accuracy.py), and the cost of ``order0_fields`` / ``fields`` (matrix exponential)
+   next to the closed form ``_closed_form`` they replaced, per 1,000 points and per 1,000
+   parameter sets.
 6. ``percall`` -- the cost users feel in loops (issue 19): one call at one time, the cost per
    point at 100 and 10,000 times, ramps and a 20-point history against a step, a fit-like loop
    (a new kernel every call) and first calls (new times every call), a 1e5-sample sweep; each
