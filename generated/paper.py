@@ -3,7 +3,7 @@
 # spec: name=paper harmonic=1 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 3a23262c89760be2c35e7ca1a9dcad47c38117a531a82695100d0b099049ea92
+# inputs-sha256: f2e4bb37149be89983d9693438044ee94cb04144fa6bc632609c6d10b58b3e17
 """Evaluators for the spec ``paper``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -895,37 +895,29 @@ def _full(x, shape):
     return np.broadcast_to(np.asarray(x, dtype=float), shape)
 
 
-def _matmul(a, c):
-    """a @ c over the last two axes, summed in a fixed order: no BLAS, so a value does not
-    depend on how many matrices share the call."""
-    out = a[..., :, :1] * c[..., :1, :]
-    for k in range(1, a.shape[-1]):
-        out += a[..., :, k : k + 1] * c[..., k : k + 1, :]
-    return out
-
-
 def _expm(A):
-    """exp(A) for a stack of square matrices (..., n, n): scaling and squaring with the
-    [13/13] Pade approximant (Higham 2005, Algorithm 2.3), the scaling chosen per matrix, so a
-    matrix's exponential does not depend on the others in the stack."""
+    """exp(A) for a stack of square matrices (P, n, n): scaling and squaring with the [13/13]
+    Pade approximant (Higham 2005, Algorithm 2.3), the scaling chosen per matrix.  A matrix's
+    exponential does not depend on the others in the stack: ``@`` and ``np.linalg.solve``
+    treat each matrix of a stack on its own (one small gemm, resp. gesv, per matrix)."""
     norm = np.abs(A).sum(axis=-2).max(axis=-1)  # the 1-norm
     with np.errstate(divide="ignore", invalid="ignore"):
         s = np.ceil(np.log2(norm / _THETA13))
     s = np.where(np.isfinite(s) & (s > 0), s, 0).astype(int)
     A = A * np.ldexp(1.0, -s)[..., None, None]  # by a power of two: exact
     eye = np.eye(A.shape[-1])
-    A2 = _matmul(A, A)
-    A4 = _matmul(A2, A2)
-    A6 = _matmul(A4, A2)
+    A2 = A @ A
+    A4 = A2 @ A2
+    A6 = A4 @ A2
     c = _PADE13
-    U = _matmul(A6, c[13] * A6 + c[11] * A4 + c[9] * A2) + c[7] * A6 + c[5] * A4 + c[3] * A2
-    U = _matmul(A, U + c[1] * eye)
-    V = _matmul(A6, c[12] * A6 + c[10] * A4 + c[8] * A2) + c[6] * A6 + c[4] * A4 + c[2] * A2
+    U = A6 @ (c[13] * A6 + c[11] * A4 + c[9] * A2) + c[7] * A6 + c[5] * A4 + c[3] * A2
+    U = A @ (U + c[1] * eye)
+    V = A6 @ (c[12] * A6 + c[10] * A4 + c[8] * A2) + c[6] * A6 + c[4] * A4 + c[2] * A2
     V += c[0] * eye
     X = np.linalg.solve(V - U, V + U)
     for j in range(int(s.max(initial=0))):
         sq = s > j
-        X[sq] = _matmul(X[sq], X[sq])
+        X[sq] = X[sq] @ X[sq]
     return X
 
 
@@ -977,9 +969,9 @@ def _propagation(r, nu, b, b1, orders):
 
     Each distinct parameter set (nu, b, b1) is solved once (``_root_state``), each distinct
     (set, r) pair propagated once, Z(r) = exp(K log(r/b)) Z(b), in chunks that bound the
-    memory.  Sets without a solution (b1 <= b, NaN) give NaN.  No BLAS product (``_matmul``;
-    LAPACK solves one small matrix at a time): a value does not depend on how many points or
-    sets share the call.
+    memory.  Sets without a solution (b1 <= b, NaN) give NaN.  Every product and solve treats one
+    small matrix at a time (``_expm``) and the sums over components run in a fixed order: a
+    value does not depend on how many points or sets share the call.
     """
     pset = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (nu, b, b1)))
     r = np.asarray(r, dtype=float)
