@@ -295,6 +295,7 @@ def rabotnov_one_minus_K_star(
     relaxed_ratio: ArrayLike,
     p: ArrayLike,
     log_p: NDArray[np.complex128] | None = None,
+    log_p_real_max: float | None = None,
 ):
     """Rabotnov :math:`1 - K^*(p) = (r + x)/(1 + x)`, :math:`x = (\\tau p)^\\gamma`, batched.
 
@@ -305,7 +306,10 @@ def rabotnov_one_minus_K_star(
     ``1 - (1 - r)/(1 + x)`` at small ``|x|`` and is accurate to a few ulps for large ``|x|``;
     where ``|x|`` overflows the limit 1 is used.  No validation: :class:`Rabotnov` validates
     its parameters.  ``log_p``, if given, is ``log(p)`` (principal branch), e.g. of contour
-    nodes shared by many calls.
+    nodes shared by many calls.  ``log_p_real_max``, if given, bounds ``log_p.real`` from
+    above: for one kernel with ``gamma (log tau + log_p_real_max) < 700`` no power can
+    overflow, and the overflow guard (an error-state context and a finiteness scan, most of
+    the cost of a few dozen nodes) is skipped; the values are the same.
 
     Parameters
     ----------
@@ -316,15 +320,25 @@ def rabotnov_one_minus_K_star(
         Laplace variable in 1/s.
     log_p : array_like of complex, optional
         ``log(p)`` if already known.
+    log_p_real_max : float, optional
+        An upper bound of ``log_p.real`` (with ``log_p``).
 
     Returns
     -------
     ndarray of complex
         1 - K*(p), the broadcast shape.
     """
+    x: Any
     if log_p is None:
         log_p = np.log(np.asarray(p, dtype=np.complex128))
-    x: Any
+    elif (
+        log_p_real_max is not None
+        and type(gamma) is float
+        and type(tau) is float
+        and gamma * (math.log(tau) + log_p_real_max) < _EXP_SAFE
+    ):  # |x| <= e^700: finite, (r + x)/(1 + x) too -- the guard below has nothing to do
+        x = np.exp(gamma * (math.log(tau) + log_p))
+        return (relaxed_ratio + x) / (1.0 + x)
     with np.errstate(over="ignore", invalid="ignore"):
         if isinstance(gamma, float) and isinstance(tau, float):  # one kernel: scalar algebra
             x = np.exp(gamma * (math.log(tau) + log_p))
@@ -337,6 +351,10 @@ def rabotnov_one_minus_K_star(
     if np.any(bad):  # |x| overflowed: inf/inf; the limit is 1 - (1 - r)/(1 + x) = 1
         out[bad] = 1.0
     return out
+
+
+#: exponents below which exp() is finite with a margin (log of the largest double: 709.78)
+_EXP_SAFE = 700.0
 
 
 def one_minus_K_star(kernels: Kernel | Sequence[Kernel], p: ArrayLike) -> NDArray[np.complex128]:
@@ -380,6 +398,7 @@ def one_minus_K_star_unchecked(
     ks: tuple[Kernel, ...],
     z: NDArray[np.complex128],
     log_z: NDArray[np.complex128] | None = None,
+    log_z_real_max: float | None = None,
 ) -> NDArray[np.complex128]:
     """:func:`one_minus_K_star` without checks, for the evaluation core's own contour nodes.
 
@@ -391,6 +410,9 @@ def one_minus_K_star_unchecked(
         Laplace variable in 1/s, finite.
     log_z : ndarray of complex, optional
         ``log(z)`` (principal branch) if already known.
+    log_z_real_max : float, optional
+        An upper bound of ``log_z.real``: lets one Rabotnov kernel skip its overflow guard
+        (:func:`rabotnov_one_minus_K_star`).
 
     Returns
     -------
@@ -400,7 +422,9 @@ def one_minus_K_star_unchecked(
     if len(ks) == 1:  # one kernel (a Model): no gathering of parameters
         k = ks[0]
         if isinstance(k, Rabotnov):
-            return rabotnov_one_minus_K_star(k.gamma, k.tau, k.relaxed_ratio, z, log_z)[None]
+            return rabotnov_one_minus_K_star(
+                k.gamma, k.tau, k.relaxed_ratio, z, log_z, log_z_real_max
+            )[None]
         return k._one_minus_K_star(z)[None]
     out = np.empty((len(ks), *z.shape), dtype=np.complex128)
     rab = [i for i, k in enumerate(ks) if isinstance(k, Rabotnov)]

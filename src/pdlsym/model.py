@@ -50,6 +50,14 @@ DEFAULT_B = CREST_RADIUS / math.sqrt(2.0)
 _finite = _v.real
 _array = _v.array
 
+#: the single-point path (:meth:`Model._point`): scalar types of r, phi, t it takes as they
+#: are, and the loads it memoises (by value: equal means equal)
+_SCALARS = (float, np.float64)
+_VALUE_LOADS = timefactors.VALUE_LOADS
+#: single-point calls memoised per Model (the oldest dropped first), as many as plans are kept
+_POINTS = 64
+_COMPONENTS = ("rr", "pp", "rp", "zz")
+
 
 @dataclass(frozen=True)
 class StressField:
@@ -264,6 +272,8 @@ class Model:
     _solution: Solution = field(init=False, repr=False, compare=False)
     #: numbers derived from the parameters alone (eps, k_el), computed once per Model
     _memo: dict = field(init=False, repr=False, compare=False)
+    #: single-point calls: (what, r, phi, t, load) -> what a call needs besides the kernel
+    _points: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
@@ -332,6 +342,7 @@ class Model:
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
         object.__setattr__(self, "_memo", {})
+        object.__setattr__(self, "_points", {})
 
     def _check_bone(self) -> None:
         """Defaults and ranges of the bone layer (docs/evaluation.md, validation rules)."""
@@ -656,6 +667,10 @@ class Model:
         >>> bool(s.rr[0] < s.rr[1] < 0)  # compressive, and relaxing
         True
         """
+        if not inversion_options and type(t) in _SCALARS and type(load) in _VALUE_LOADS:
+            at = self._stress_point(r, phi, t, load)
+            if at is not None:
+                return at
         R = self._radius(r)
         P = _array("phi", phi)
         T = self._times(t)
@@ -674,6 +689,90 @@ class Model:
         if val.shape != (C, *shape):
             val = np.broadcast_to(val, (C, *shape)).copy()
         return StressField(**{key: val[i] for i, key in enumerate(sol.components)}, r=R, phi=P, t=T)
+
+    # ------------------------------------------------------------------ one point, one time
+    def _point(self, key: tuple, build) -> Any:
+        """The memo of single-point calls: ``build()`` on a miss (its None, "not this path",
+        is memoised too).  Keyed by values: floats r, phi, t and a load of
+        :data:`_VALUE_LOADS`; the kernel is evaluated by every call (a Model has one)."""
+        points = self._points
+        try:
+            return points[key]
+        except KeyError:
+            pass
+        hit = points[key] = build()
+        if len(points) > _POINTS:  # the oldest; another thread may be evicting too
+            points.pop(next(iter(points), None), None)
+        return hit
+
+    def _stress_point(self, r: Any, phi: Any, t: Any, load: Any) -> StressField | None:
+        """:meth:`stress` at one radius, angle and time (floats) by the fused order-1 sum
+        (:class:`pdlsym.timefactors.Point`), or None: then the general path validates and
+        evaluates.  The same values as the general path: sigma = (S_1(r) (E0 G_1(t))) a(phi)
+        (:func:`pdlsym.quantities.field_sum`); results are fresh arrays."""
+        if not (
+            type(r) in _SCALARS
+            and type(phi) in _SCALARS
+            and self.b <= r <= self.b1  # a rigid wall: b2 is None
+            and self.b2 is None
+            and math.isfinite(phi)
+            and (phi != 0.0 or math.copysign(1.0, phi) > 0.0)  # -0.0: its own sin
+            and 0.0 < t <= timefactors.TAU_MAX * self.t0
+        ):
+            return None  # out of range (the general path says so), or not this path
+        at = self._point(("stress", r, phi, t, load), lambda: self._build_stress(r, phi, t, load))
+        if at is None:
+            return None
+        pt, S0, A, bound = at
+        g = self.E0 * pt.order1(self.kernel)
+        val = (S0 * g) * A
+        if not abs(g) * bound < 1e300:  # NaN, or a product that may overflow: check it
+            val = self._finite("stress", val, load)
+        rr, pp, rp, zz = val
+        return StressField(rr, pp, rp, zz, np.asarray(r), np.asarray(phi), np.asarray(t))
+
+    def _force_point(self, t: Any, load: Any) -> Any:
+        """:meth:`reaction_force` at one time (a float) by the fused order-1 sum, or None (as
+        :meth:`_stress_point`): F_x = F_1 (E0 G_1(t)) (:func:`pdlsym.quantities.field_sum`)."""
+        if self.outer == "bone" or not 0.0 < t <= timefactors.TAU_MAX * self.t0:
+            return None
+        at = self._point(("force", t, load), lambda: self._build_force(t, load))
+        if at is None:
+            return None
+        pt, F1 = at
+        val = F1 * (self.E0 * pt.order1(self.kernel))
+        return val if math.isfinite(val) else self._finite("reaction force", val, load)
+
+    def _build_stress(self, r: float, phi: float, t: float, load: Load) -> tuple | None:
+        """(Point, S_1(r), a(phi), max |S_1 a|) in the order of :class:`StressField`'s
+        components, or None (then :meth:`stress` takes the general path)."""
+        length = self._load_length
+        assert self.orders is not None
+        pt = timefactors.point(
+            self._solution, load, float(t), t0=self.t0, h=length, orders=self.orders
+        )
+        if pt is None:
+            return None
+        sol = self._solution
+        _, S = self._unit_fields(np.asarray(r), 1)  # (1, C): the memoised fields
+        A = self._angular(sol.components, np.asarray(phi), 0)  # (C,)
+        order = [sol.components.index(k) for k in _COMPONENTS]
+        S0, A = S[0][order], A[order]
+        S0.flags.writeable = A.flags.writeable = False
+        return pt, S0, A, float(np.max(np.abs(S0)) * np.max(np.abs(A)))
+
+    def _build_force(self, t: float, load: Load) -> tuple | None:
+        """(Point, F_1): the order-1 reaction factor per unit E0 G_1 (:meth:`reaction_force`)."""
+        quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
+        assert self.orders is not None
+        pt = timefactors.point(
+            self._solution, load, float(t), t0=self.t0, h=self._load_length, orders=self.orders
+        )
+        if pt is None:
+            return None
+        _, S = self._unit_fields(np.asarray(self.b), 1)
+        F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
+        return pt, F[0]
 
     def _angular(self, keys: tuple[str, ...], P: np.ndarray, nd: int) -> np.ndarray:
         """cos(n phi) / sin(n phi) of each key (manifest), shape (len(keys), *phi padded to nd)."""
@@ -780,6 +879,10 @@ class Model:
         ndarray
             F_x in N/m (per unit root height), the shape of ``t``.
         """
+        if not inversion_options and type(t) in _SCALARS and type(load) in _VALUE_LOADS:
+            at = self._force_point(t, load)
+            if at is not None:
+                return at
         T = self._times(t)
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
         if self.outer == "bone":

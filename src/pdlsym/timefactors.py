@@ -72,10 +72,10 @@ from .inversion import (
     clustered_pieces,
 )
 from .kernels import Kernel, one_minus_K_star_rows, one_minus_K_star_unchecked
-from .loads import Load
+from .loads import History, Load, Ramp, Step, Superposition
 from .solution import Solution
 
-__all__ = ["KINDS", "at_own_times", "evaluate", "time_factors", "trim"]
+__all__ = ["KINDS", "Point", "at_own_times", "evaluate", "point", "time_factors", "trim"]
 
 #: "stress": G_k; "displacement": T_k
 KINDS = ("stress", "displacement")
@@ -321,12 +321,21 @@ _PLANS: dict = {}
 _PLAN_BYTES = 1 << 26
 
 
+#: loads whose equality is equality of their values (frozen dataclasses of floats and tuples):
+#: the only ones a plan (or a memoised call, :class:`pdlsym.Model`) is kept for -- a Load
+#: subclass of a user may be mutable and hash by identity
+VALUE_LOADS = (Step, Ramp, History, Superposition)
+
+
+def by_value(load: Load | Force) -> bool:
+    """Whether ``load`` (or the load a Force wraps) is one of :data:`VALUE_LOADS`."""
+    return type(load.load if type(load) is Force else load) in VALUE_LOADS
+
+
 def _plan(solution, load, flat, **opts) -> _Plan:
-    try:
-        key = (solution, type(load), load, flat.tobytes(), *opts.values())
-        hash(key)
-    except TypeError:  # an unhashable user load: no reuse
+    if not by_value(load):  # a user's load may change under the same hash: no reuse
         return _Plan(solution, load, flat, **opts)
+    key = (solution, type(load), load, flat.tobytes(), *opts.values())
     plan = _PLANS.get(key)
     if plan is not None:
         return plan
@@ -438,6 +447,10 @@ def _fused_order1(plan: _Plan, ks: tuple[Kernel, ...], out0: NDArray[np.float64]
     """Add G_1 of every kernel to ``out0`` (K, n) from the plan's fused sum (``_Plan._fuse``)."""
     Q, t_of, spans, row_win = plan.fused
     K, n = len(ks), out0.shape[1]
+    if K == 1 and n == 1:  # one kernel at one time: the sum of :class:`Point` (same values)
+        omk = one_minus_K_star_unchecked(ks, plan.zt0, plan.log_zt0)[0, row_win]
+        out0[0, 0] += _im_sum(omk.ravel(), Q.real.ravel(), Q.imag.ravel())
+        return
     res = np.empty((K, Q.shape[0]))
     step = max(1, _BATCH_NODES // plan.zt0.size)
     for k0 in range(0, K, step):
@@ -461,6 +474,59 @@ def _fused_order1(plan: _Plan, ks: tuple[Kernel, ...], out0: NDArray[np.float64]
     else:
         rows = (np.arange(K)[:, None] * n + t_of[None, :]).ravel()
         out0 += np.bincount(rows, weights=res.ravel(), minlength=K * n).reshape(K, n)
+
+
+def _im_sum(omk, q_real, q_imag) -> float:
+    """Im sum_i omk_i Q_i of flat arrays: two real dot products (no complex temporaries)."""
+    return float(np.dot(omk.real, q_imag) + np.dot(omk.imag, q_real))
+
+
+class Point:
+    """The order-1 stress factor G_1(t) of a displacement load at one time t, for any kernel:
+    the fused sum of its plan (:meth:`_Plan._fuse`) flattened over the windows of t's
+    shifted times,
+
+        G_1(t) = Im sum_(w, n) (1 - K*)(z_wn) Q(t, w, n),
+
+    one kernel evaluation on those nodes and two real dot products per call (what
+    :func:`evaluate` computes for one kernel at one time, with the same values).  Holds
+    copies of the plan's arrays, a few kB.  Built by :func:`point`."""
+
+    __slots__ = ("zt0", "log_zt0", "log_zt0_real_max", "q_real", "q_imag")
+
+    def __init__(self, plan: _Plan) -> None:
+        Q, _, _, row_win = plan.fused
+        self.zt0 = plan.zt0[row_win].ravel()
+        self.log_zt0 = plan.log_zt0[row_win].ravel()
+        # bounds |(tau p)^gamma| so that a Rabotnov kernel can skip its overflow guard
+        self.log_zt0_real_max = float(self.log_zt0.real.max())
+        self.q_real = np.ascontiguousarray(Q.real).ravel()
+        self.q_imag = np.ascontiguousarray(Q.imag).ravel()
+        for a in (self.zt0, self.log_zt0, self.q_real, self.q_imag):
+            a.flags.writeable = False
+
+    def order1(self, kernel: Kernel) -> float:
+        """G_1(t) for ``kernel`` (dimensionless, per unit u0/h of the load)."""
+        omk = one_minus_K_star_unchecked((kernel,), self.zt0, self.log_zt0, self.log_zt0_real_max)
+        return 0.0 + _im_sum(omk[0], self.q_real, self.q_imag)
+
+
+def point(
+    solution: Solution, load: Load, t: float, *, t0: float, h: float, orders: int
+) -> Point | None:
+    """G_1 of a displacement ``load`` at one time ``t`` (s, > 0) as a :class:`Point`, or None
+    when the stress factor there is more than the fused order-1 sum (an order >= 2 with a
+    regular part, a jump at t itself, nothing to invert): then :func:`evaluate` is the path.
+
+    Validated arguments only (as :func:`evaluate`); the plan is the one :func:`evaluate`
+    builds and caches for these arguments (``kind="stress"``, default contour options)."""
+    plan = _plan(
+        solution, load, np.array([t], dtype=float), t0=t0, h=h, scale=h, kind="stress",
+        orders=orders, N=None, window=DEFAULT_WINDOW, delta=DEFAULT_DELTA,
+    )  # fmt: skip
+    if plan.fused is None or plan.any_jump0 or any(o for _, o, _ in plan.todo):
+        return None
+    return Point(plan)
 
 
 def _stiffness(stiffness: float | None) -> float:
