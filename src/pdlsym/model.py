@@ -725,10 +725,9 @@ class Model:
             return None
         pt, S0, A, bound = at
         g = self.E0 * pt.order1(self.kernel)
-        val = (S0 * g) * A
-        if not abs(g) * bound < 1e300:  # NaN, or a product that may overflow: check it
-            val = self._finite("stress", val, load)
-        rr, pp, rp, zz = val
+        if not abs(g) * bound < 1e300:  # NaN, or a product that may overflow
+            return None  # the general path refuses it, naming the load
+        rr, pp, rp, zz = (S0 * g) * A
         return StressField(rr, pp, rp, zz, np.asarray(r), np.asarray(phi), np.asarray(t))
 
     def _force_point(self, t: Any, load: Any) -> Any:
@@ -740,8 +739,8 @@ class Model:
         if at is None:
             return None
         pt, F1 = at
-        val = F1 * (self.E0 * pt.order1(self.kernel))
-        return val if math.isfinite(val) else self._finite("reaction force", val, load)
+        val = F1 * (self.E0 * pt.order1(self.kernel))  # floats: an overflow is inf, no warning
+        return np.float64(val) if math.isfinite(val) else None  # the general path refuses it
 
     def _build_stress(self, r: float, phi: float, t: float, load: Load) -> tuple | None:
         """(Point, S_1(r), a(phi), max |S_1 a|) in the order of :class:`StressField`'s
@@ -772,7 +771,7 @@ class Model:
             return None
         _, S = self._unit_fields(np.asarray(self.b), 1)
         F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
-        return pt, F[0]
+        return pt, float(F[0])
 
     def _angular(self, keys: tuple[str, ...], P: np.ndarray, nd: int) -> np.ndarray:
         """cos(n phi) / sin(n phi) of each key (manifest), shape (len(keys), *phi padded to nd)."""
