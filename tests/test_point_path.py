@@ -51,7 +51,7 @@ def test_memoised_point_equals_a_fresh_general_evaluation(spec):
                     for c in COMPONENTS:
                         assert getattr(first, c) == want[c], (spec, kernel, load, t, c)
                         assert getattr(again, c) == want[c], (spec, kernel, load, t, c)
-        assert m._points, "the single-point path was not taken"
+        assert m._calls, "the single-point path was not taken"
 
 
 def test_point_agrees_with_the_multi_time_path_and_the_closed_form():
@@ -112,6 +112,37 @@ def test_the_memo_never_answers_for_other_inputs():
         assert got[id(m), i][0] != got[id(m), 0][0]
     assert got[id(other), 0][0] != got[id(m), 0][0]
     assert got[id(m), 7][0] == got[id(m), 5][0]
+
+
+def test_only_a_new_kernel_shares_the_memo():
+    """replace(kernel=...) shares the memo (a fit's loop); any other change starts afresh,
+    and every copy gives what a fresh Model with its parameters gives."""
+    m = Model()
+    load = Ramp(2e-7, 600.0)
+    args = (m.b, 0.2, 3600.0, load)
+    m.stress(*args), m.reaction_force(3600.0, load)
+    changes = [
+        {"kernel": Rabotnov(0.5, 40.0, 0.05)},
+        {"kernel": Prony((0.6,), (300.0,))},
+        {"nu": 0.45},
+        {"E0": 1.2e6},
+        {"b1": m.b1 * 1.1},
+        {"h": 0.015},
+        {"t0": 60.0},  # only the contour's unit: the same values up to its rounding
+        {"rho": 2000.0},  # only in eps: the order-1 stress does not change
+        {"spec": "as_printed"},
+    ]
+    for change in changes:
+        c = m.replace(**change)
+        assert (c._calls is m._calls) == ("kernel" in change)
+        s, f = c.stress(*args), c.reaction_force(3600.0, load)
+        timefactors._PLANS.clear()
+        fresh = Model(**{"kernel": m.kernel, **change})
+        want = fresh.stress(np.array(m.b), np.array(0.2), np.array([3600.0]), load)
+        assert [getattr(s, k) for k in COMPONENTS] == [getattr(want, k)[0] for k in COMPONENTS]
+        assert f == fresh.reaction_force(np.array([3600.0]), load)[0]
+        if change.keys() - {"t0", "rho"}:  # the change shows in the values
+            assert s.rr != m.stress(*args).rr
 
 
 def test_results_are_fresh_and_arrays_are_not_memoised():
@@ -200,7 +231,7 @@ def test_bone_points_take_the_general_path():
         one = m.stress(r, 0.3, 3600.0, load)
         many = m.stress(np.array([r]), 0.3, np.array([3600.0]), load)
         assert [getattr(one, c) for c in COMPONENTS] == [getattr(many, c)[0] for c in COMPONENTS]
-    assert not m._points
+    assert not m._calls
     assert m.reaction_force(3600.0, load) == m.reaction_force(np.array([3600.0]), load)[0]
 
 

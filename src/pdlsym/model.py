@@ -54,8 +54,9 @@ _array = _v.array
 #: are, and the loads it memoises (by value: equal means equal)
 _SCALARS = (float, np.float64)
 _VALUE_LOADS = timefactors.VALUE_LOADS
-#: single-point calls memoised per Model (the oldest dropped first), as many as plans are kept
-_POINTS = 64
+#: single-point calls memoised per Model and its replace(kernel=...) copies (the oldest
+#: dropped first), as many as plans are kept
+_CALLS = 64
 _COMPONENTS = ("rr", "pp", "rp", "zz")
 
 
@@ -272,8 +273,9 @@ class Model:
     _solution: Solution = field(init=False, repr=False, compare=False)
     #: numbers derived from the parameters alone (eps, k_el), computed once per Model
     _memo: dict = field(init=False, repr=False, compare=False)
-    #: single-point calls: (what, r, phi, t, load) -> what a call needs besides the kernel
-    _points: dict = field(init=False, repr=False, compare=False)
+    #: single-point calls: (what, r, phi, t, load) -> what a call needs besides the kernel;
+    #: like _memo, shared with replace(kernel=...) copies
+    _calls: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
@@ -342,7 +344,7 @@ class Model:
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
         object.__setattr__(self, "_memo", {})
-        object.__setattr__(self, "_points", {})
+        object.__setattr__(self, "_calls", {})
 
     def _check_bone(self) -> None:
         """Defaults and ranges of the bone layer (docs/evaluation.md, validation rules)."""
@@ -444,10 +446,15 @@ class Model:
             changes["spec"] = None
             if "outer" in changes:
                 changes.setdefault("orders", None)
+        only_kernel = changes.keys() <= {"kernel"}
         if changes.get("outer", self.outer) != "bone":
             for k in ("E_bone", "nu_bone", "b2"):  # the bone layer goes with the wall
                 changes.setdefault(k, None)
-        return dataclasses.replace(self, **changes)
+        new = dataclasses.replace(self, **changes)
+        if only_kernel:  # a fit's loop: the memos hold nothing that depends on the kernel
+            object.__setattr__(new, "_memo", self._memo)
+            object.__setattr__(new, "_calls", self._calls)
+        return new
 
     # ------------------------------------------------------------------ derived numbers
     @property
@@ -694,15 +701,16 @@ class Model:
     def _point(self, key: tuple, build) -> Any:
         """The memo of single-point calls: ``build()`` on a miss (its None, "not this path",
         is memoised too).  Keyed by values: floats r, phi, t and a load of
-        :data:`_VALUE_LOADS`; the kernel is evaluated by every call (a Model has one)."""
-        points = self._points
+        :data:`_VALUE_LOADS`.  Nothing in it depends on the kernel (every call evaluates
+        its own), so ``replace(kernel=...)`` shares it with the copy."""
+        calls = self._calls
         try:
-            return points[key]
+            return calls[key]
         except KeyError:
             pass
-        hit = points[key] = build()
-        if len(points) > _POINTS:  # the oldest; another thread may be evicting too
-            points.pop(next(iter(points), None), None)
+        hit = calls[key] = build()
+        if len(calls) > _CALLS:  # the oldest; another thread may be evicting too
+            calls.pop(next(iter(calls), None), None)
         return hit
 
     def _stress_point(self, r: Any, phi: Any, t: Any, load: Any) -> StressField | None:

@@ -182,7 +182,7 @@ class _Plan:
     __slots__ = (
         "n", "jump0", "idx", "units", "todo", "exact_T1", "t1_is_u0hat", "T1", "contour",
         "z", "zt0", "log_zt0", "pre", "higher", "zero_w", "weights", "nbytes", "fused",
-        "live_orders", "any_jump0",
+        "live_orders", "any_jump0", "point",
     )  # fmt: skip
     # set in __init__; None when there is nothing to invert
     contour: Any
@@ -229,6 +229,7 @@ class _Plan:
         self.zero_w: list = []
         self.nbytes = 0
         self.fused = None
+        self.point: Any = False  # the Point of a one-time plan (:func:`point`), once asked for
         if not (idx.size and self.todo):
             return
         c = Contour(s / t0, N=N, window=window, delta=delta)
@@ -524,9 +525,10 @@ def point(
         solution, load, np.array([t], dtype=float), t0=t0, h=h, scale=h, kind="stress",
         orders=orders, N=None, window=DEFAULT_WINDOW, delta=DEFAULT_DELTA,
     )  # fmt: skip
-    if plan.fused is None or plan.any_jump0 or any(o for _, o, _ in plan.todo):
-        return None
-    return Point(plan)
+    if plan.point is False:  # shared by every Model (kernel) that asks for this plan
+        only_order1 = plan.fused is not None and not any(o for _, o, _ in plan.todo)
+        plan.point = Point(plan) if only_order1 and not plan.any_jump0 else None
+    return plan.point
 
 
 def _stiffness(stiffness: float | None) -> float:
