@@ -209,14 +209,14 @@ class _Plan:
         # T_1 = u0hat is u0(t) itself
         self.t1_is_u0hat = _is_u0hat(solution)
         self.exact_T1 = not stress and not force and self.t1_is_u0hat
+        moments = [np.flatnonzero(np.any(w != 0.0, axis=1)).tolist() for _, w in self.units]
         self.todo = [
             (u, o, d)
-            for u, (jmp, wts) in enumerate(self.units)
+            for u, (jmp, _) in enumerate(self.units)
             for o in range(orders)
             if not _no_regular_part(solution, jmp, stress, force)[o]
             and not (o == 0 and self.exact_T1)
-            for d in range(wts.shape[0])
-            if np.any(wts[d] != 0.0)
+            for d in moments[u]  # the nonzero moments M_d of this unit
         ]
         self.T1 = np.asarray(load.value(flat), dtype=float) / h if self.exact_T1 else None
         self.any_jump0 = bool(np.any(self.jump0 != 0.0))
@@ -290,8 +290,12 @@ class _Plan:
                         if self.zero_w[k] is not None:  # p^d overflowed where M_d = 0
                             term[m == 0.0] = 0.0
                         q += term
-                    # pieces of the same time in this window: one row
-                    t_of, first = np.unique(idx[lo:hi], return_inverse=True)
+                    # pieces of the same time in this window: one row (one row is one time)
+                    t_of, first = (
+                        np.unique(idx[lo:hi], return_inverse=True)
+                        if hi - lo > 1
+                        else (idx[lo:hi], None)
+                    )
                     if t_of.size < hi - lo:
                         agg = np.zeros((t_of.size, c.N), dtype=np.complex128)
                         np.add.at(agg, first, q)
