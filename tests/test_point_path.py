@@ -249,3 +249,19 @@ def test_rabotnov_bound_skips_only_a_guard_with_nothing_to_do():
     with np.errstate(all="raise"):  # the guard's own errstate hides the overflow
         out = rabotnov_one_minus_K_star(1.0, 1e300, 0.0, huge, np.log(huge), 461.0)
     assert out[0] == 1.0 and np.isfinite(out[1])
+
+
+def test_threads_share_one_memo():
+    """Many threads on one Model (a threaded study): more distinct calls than the memo keeps,
+    so entries are evicted while others look them up; every answer is the sequential one."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    m = Model()
+    load = Ramp(2e-7, 600.0)
+    times = [float(t) for t in np.linspace(700.0, 9000.0, 97)]
+    want = {t: m.replace(nu=m.nu).stress(m.b, 0.1, t, load).rr for t in times}  # own memo
+    calls = times * 6
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda t: (t, m.stress(m.b, 0.1, t, load).rr), calls))
+    assert all(v == want[t] for t, v in got)
+    assert len(m._calls) <= 64 + 4  # bounded (a racing thread may add one before it evicts)

@@ -709,8 +709,11 @@ class Model:
         except KeyError:
             pass
         hit = calls[key] = build()
-        if len(calls) > _CALLS:  # the oldest; another thread may be evicting too
-            calls.pop(next(iter(calls), None), None)
+        try:  # the oldest first; another thread may be evicting too
+            while len(calls) > _CALLS:
+                calls.pop(next(iter(calls), None), None)
+        except RuntimeError:  # changed size while we looked: the next miss evicts
+            pass
         return hit
 
     def _stress_point(self, r: Any, phi: Any, t: Any, load: Any) -> StressField | None:
