@@ -43,7 +43,7 @@ def test_memoised_point_equals_a_fresh_general_evaluation(spec):
     for kernel in KERNELS:
         m = Model(spec=spec, kernel=kernel)
         for load in LOADS.values():
-            for t in TIMES:
+            for t in (1.0, 600.0, 1200.0, 5.0e4):  # around and at kinks (a jump at 1200 s)
                 for r, phi in ((m.b, 0.0), (0.5 * (m.b + m.b1), 0.4), (m.b1, -2.0)):
                     first = m.stress(r, phi, t, load)  # builds the memo entry
                     again = m.stress(r, phi, t, load)  # a hit
