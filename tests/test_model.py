@@ -221,6 +221,18 @@ _loads = st.one_of(_steps, _ramps, _histories())
 _T_LIN = np.array([0.0, 0.7, 5.0, 100.0, 640.0, 3600.0, 20000.0])
 
 
+class _RIGID:
+    """R = 1 (no relaxation): :func:`_piece_sum` is then the size of the load's own pieces."""
+
+    @staticmethod
+    def relaxation(s):
+        return np.ones_like(s)
+
+    @staticmethod
+    def relaxation_integral(s):
+        return s
+
+
 def _piece_sum(kernel, load, t):
     """sum_i |J_i| R(t - t_i) + |S_i| int_0^(t - t_i) R (m): the size of the terms that the
     hereditary response adds up.  A history that rises and falls within seconds is a sum of
@@ -249,9 +261,11 @@ def test_stress_displacement_force_are_linear_in_the_load(l1, l2, a) -> None:
         rounding = 1e-14 * m.E0 * np.abs(S1[i]) * pieces / m.h
         assert np.all(np.abs(getattr(s, key) - (x1 + x2)) <= 1e-10 * scale + rounding), key
     d, d1, d2 = (m.displacement(r, 0.6, t, L) for L in (a * l1 + l2, l1, l2))
-    # u0(t) of the sum rounds at 1e-16 of the summands' past values (a step of 1e-12 m on a
-    # 1.5e-5 m history that returns to zero)
-    past = abs(a) * history_max(l1, _T_LIN) + history_max(l2, _T_LIN)
+    # u0(t) of the sum rounds relative to its pieces sum_i |J_i| + |S_i| (t - t_i), not to
+    # the result: a history back at zero is a sum of large ramps that cancel (hypothesis found
+    # -8.8e-20 m after a 6.3e-6 m history, 1.4e-14 of its peak)
+    past = sum(abs(c) * _piece_sum(_RIGID, L, _T_LIN) for c, L in ((a, l1), (1.0, l2)))
+    past = np.maximum(past, abs(a) * history_max(l1, _T_LIN) + history_max(l2, _T_LIN))
     for key in ("ur", "uphi"):
         x1, x2 = a * getattr(d1, key), getattr(d2, key)
         scale = max(np.max(np.abs(x1)), np.max(np.abs(x2)), 1e-300)
