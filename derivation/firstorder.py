@@ -128,4 +128,6 @@ def euler_form(fo: FirstOrderSystem) -> EulerSystem:
     for name, mat in (("M", M), ("G", G), ("Ot", Ot)):
         if any(e.has(r) for e in mat):
             raise AssertionError(f"{name} of the Euler form depends on r: {mat}")
-    return EulerSystem(M=M.applyfunc(sp.factor), G=G.applyfunc(sp.factor), Ot=Ot.applyfunc(sp.factor), power=int(q))
+    return EulerSystem(
+        M=M.applyfunc(sp.factor), G=G.applyfunc(sp.factor), Ot=Ot.applyfunc(sp.factor), power=int(q)
+    )

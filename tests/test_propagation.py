@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import scipy.linalg
 import sympy as sp
-from pdlsym_generated import paper
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.firstorder import FirstOrderSystem, euler_form
+from pdlsym_generated import paper
 
 
 def _thin_sets(n: int, seed: int = 7):
