@@ -5,7 +5,7 @@
   generators, ``sp.factor`` of each coefficient in eta -- on random polynomials of the shape
   ``together`` produces (unexpanded products of sums in b, b1, L1, log b, gamma_k and eta);
 * ``rewrite_all`` on two workers maps every expression to its own ``_stable`` result;
-* (slow) the module of a three-order spec is the same text on one and on two workers.
+* (slow) the paper spec's module is the same text on two workers as on one (the committed file).
 
 Each can fail: a lost or reordered coefficient, a different factor normalisation (content,
 signs, powers), a worker result assigned to the wrong block.
@@ -14,6 +14,7 @@ signs, powers), a worker result assigned to the wrong block.
 from __future__ import annotations
 
 import random
+from pathlib import Path
 
 import pytest
 import sympy as sp
@@ -21,6 +22,8 @@ from pdlsym_derivation import codegen
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.pipeline import GAMMA
 from pdlsym_derivation.spec import Spec
+
+GENERATED = Path(__file__).resolve().parents[1] / "generated"
 
 ETA, L1 = codegen.ETA, codegen.L1
 ATOMS = (S.b, S.b1, L1, sp.log(S.b), GAMMA[0], GAMMA[2], ETA, ETA, sp.Rational(1, 2) - ETA)
@@ -88,8 +91,18 @@ def test_rewrite_all_maps_each_expression_to_its_own_result():
 
 
 @pytest.mark.slow
-def test_three_orders_render_the_same_on_one_and_two_workers():
-    spec = Spec(name="orders3", orders=3)
-    two = codegen.render_spec(spec, use_cache=False, jobs=2)
-    one = codegen.render_spec(spec, use_cache=False, jobs=1)
-    assert two == one
+def test_the_paper_module_renders_the_same_on_two_workers_as_on_one():
+    """The paper spec (two orders, 32 blocks rewritten on two workers) rendered on two workers is
+    byte for byte the committed generated/paper.py, which is the one-worker render:
+    ``render_all`` gives each spec one worker, and test_codegen.py's
+    test_generated_files_are_up_to_date checks that a fresh one-worker render equals it.
+
+    The one-worker render is not repeated here: it is the committed file.  The three-order
+    spec (20 s per render) shows nothing more: the blocks of every spec go through the same
+    ``rewrite_all``."""
+    two = codegen.render_spec(Spec(), use_cache=False, jobs=2)
+    committed = (GENERATED / "paper.py").read_text()
+    assert two == committed, (
+        "the two-worker render of the paper spec differs from generated/paper.py "
+        "(if test_generated_files_are_up_to_date fails too, generated/ is only stale)"
+    )
