@@ -20,11 +20,18 @@ tests never assert on it).
 
 from __future__ import annotations
 
-import sys
-import time
-from pathlib import Path
+import os
 
-import pytest
+# One OpenBLAS thread per process, set before NumPy loads it (subprocesses inherit it): the
+# suite runs one pytest-xdist worker per core, and OpenBLAS's own threads on the small
+# collocation solves then only wait for each other (tests/test_tooth.py: 8.4 -> 3.1 CPU-s).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.pipeline import derive
 from pdlsym_derivation.spec import builtin_specs
