@@ -3,7 +3,8 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
-# pytest-xdist workers: the cores, at most 4 (each worker derives and renders what its tests need)
+# pytest-xdist workers: the cores, at most 4; --dist loadgroup keeps the tests sharing an expensive
+# fixture (a derivation, the audit, render_all) on one worker (tests/conftest.py: xdist_group)
 TEST_JOBS ?= $(shell n=$$(nproc 2>/dev/null || echo 2); [ $$n -gt 4 ] && n=4; echo $$n)
 
 .PHONY: run test test-fast generate check-generated fingerprints browser docs docs-check lint typecheck format bench check-wheel check-floors clean
@@ -20,10 +21,10 @@ run: $(STAMP)  ## reproduce the paper's results into out/
 # generated/ is checked inside the suite, against a fresh render (test_codegen.py): a
 # check-generated first would render every spec once more on a cold cache
 test: $(STAMP) browser  ## set up and pass the tests
-	$(BIN)/python -m pytest -q -n $(TEST_JOBS)
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadgroup
 
 test-fast: $(STAMP)  ## runtime and generated-code tests, no symbolic derivation (< 60 s)
-	$(BIN)/python -m pytest -q -n $(TEST_JOBS) -m "not slow"
+	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadgroup -m "not slow"
 
 generate: $(STAMP)  ## regenerate generated/ from the derivation
 	$(BIN)/pdlsym generate

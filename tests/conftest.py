@@ -181,7 +181,43 @@ SLOW_FILES = {
 }
 
 
+#: xdist groups (``make test`` runs ``--dist loadgroup``): a session or module fixture is built
+#: once per worker that runs one of its tests, so the tests sharing an expensive one go to the
+#: same worker.  The audit files share the in-process audit of the paper spec (``run_audit``
+#: memoises per derivation object), the ``rendered`` users and the benchmark smoke test (whose
+#: ``pdlsym generate`` of the paper spec then hits the render cache) share ``render_all``.
+FILE_GROUPS = {
+    "test_audit.py": "audit:paper",
+    "test_claims_audit.py": "audit:paper",
+    "test_derivation_document.py": "audit:paper",
+    "test_generated_vs_printed.py": "audit:paper",
+    "test_bench_smoke.py": "render_all",
+    "test_model_edits.py": "model_edits",  # the session fixture `edits` (two generated specs)
+    "test_bone_derivation.py": "spec:bone",
+    "test_rotation_derivation.py": "spec:rotation",
+    "test_sweep.py": "sweep",  # the module's dask cluster
+}
+
+
+def xdist_group(item) -> str | None:
+    """The xdist group of ``item``: by file, then ``render_all`` for the ``rendered`` fixture,
+    then ``spec:NAME`` for a test of one built-in spec through ``derived`` (the spec is
+    derived and its expressions resolved once per run, not once per worker)."""
+    if item.path.name in FILE_GROUPS:
+        return FILE_GROUPS[item.path.name]
+    if "rendered" in item.fixturenames:
+        return "render_all"
+    callspec = getattr(item, "callspec", None)
+    name = callspec.params.get("name") if callspec is not None else None
+    if "derived" in item.fixturenames and isinstance(name, str) and name in SPECS:
+        return f"spec:{name}"
+    return None
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.path.name in SLOW_FILES:
             item.add_marker(pytest.mark.slow)
+        group = xdist_group(item)
+        if group is not None and item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(name=group))

@@ -89,7 +89,13 @@ def _leaves(obj, path=""):
 
 
 @pytest.fixture(scope="module")
-def results(tmp_path_factory) -> dict:
+def results(tmp_path_factory, request) -> dict:
+    # When the session renders every spec anyway (the `rendered` fixture, which stores its
+    # renders in the render cache), render first: the benchmark's cached `pdlsym generate` of
+    # the paper spec is then a hit, not a second derivation and render of it in a subprocess
+    # (conftest.py puts this module in the `rendered` tests' xdist group).
+    if any("rendered" in item.fixturenames for item in request.session.items):
+        request.getfixturevalue("rendered")
     out = tmp_path_factory.mktemp("bench") / "results.json"
     proc = subprocess.run(
         [sys.executable, str(RUN), "--quick", "--out", str(out)],

@@ -9,9 +9,8 @@
 
 Slow parts (rendering ~1 min on 2 cores, two fresh-interpreter renders of the orders-1 spec)
 run once: the ``rendered`` session fixture (conftest.py) and the ``hashseed_renders``
-subprocesses, which are started when this module begins and collected at the end.  The CLI
-tests use the render cache in the user cache directory, where the ``rendered`` fixture stores
-its fresh renders.
+subprocesses of the hash-seed test.  The CLI tests use the render cache in the user cache
+directory, where the ``rendered`` fixture stores its fresh renders.
 """
 
 from __future__ import annotations
@@ -71,9 +70,11 @@ RENDER_ORDERS1 = (
 SEEDS = ("1", "12345")
 
 
-@pytest.fixture(scope="module", autouse=True)
+@pytest.fixture
 def hashseed_renders(tmp_path_factory):
-    """Started at the beginning of this module so that they overlap with the other tests."""
+    """Two fresh-interpreter renders, started together when the test needs them (under
+    pytest-xdist a module fixture would start them on every worker that runs a test of this
+    module, and all but one pair would be rendered for nothing)."""
     cwd = tmp_path_factory.mktemp("hashseed")
     procs = {}
     for seed in SEEDS:
