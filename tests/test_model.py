@@ -20,7 +20,7 @@ from pathlib import Path
 import mpmath as mp
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
@@ -218,6 +218,13 @@ def _histories(draw):
 
 
 _loads = st.one_of(_steps, _ramps, _histories())
+
+
+def _amplitudes(load) -> tuple[float, ...]:
+    """The root displacements (m) a load is built from."""
+    return tuple(load.values) if isinstance(load, History) else (load.u0,)
+
+
 _T_LIN = np.array([0.0, 0.7, 5.0, 100.0, 640.0, 3600.0, 20000.0])
 
 
@@ -236,6 +243,8 @@ def _piece_sum(kernel, load, t):
 @settings(max_examples=40, deadline=None)
 @given(l1=_loads, l2=_loads, a=st.floats(-3.0, 3.0, allow_nan=False))
 def test_stress_displacement_force_are_linear_in_the_load(l1, l2, a) -> None:
+    # the scaled load a * l1 obeys the same floor as _u (a = 2.2e-313 gave u0 ~ 8e-319 m)
+    assume(all(u == 0.0 or abs(a * u) > 1e-250 for u in _amplitudes(l1)))
     m = Model(kernel=KERNELS["rabotnov-relaxed"])
     r = np.array([m.b, 0.5 * (m.b + m.b1), m.b1])[:, None]
     t = _T_LIN[None, :]
