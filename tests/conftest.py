@@ -200,9 +200,11 @@ FILE_GROUPS = {
 
 
 def xdist_group(item) -> str | None:
-    """The xdist group of ``item``: by file, then ``render_all`` for the ``rendered`` fixture,
-    then ``spec:NAME`` for a test of one built-in spec through ``derived`` (the spec is
-    derived and its expressions resolved once per run, not once per worker)."""
+    """The xdist group of ``item``: by file, else ``render_all`` for the ``rendered`` fixture
+    and for a test of one built-in spec through ``derived``: ``rendered`` derives every
+    built-in spec on its worker anyway, so each is derived once per run, not once per worker
+    (cold cache, 2 workers, one run each: 362 -> 321 CPU-s for the suite against one group
+    per spec)."""
     if item.path.name in FILE_GROUPS:
         return FILE_GROUPS[item.path.name]
     if "rendered" in item.fixturenames:
@@ -210,7 +212,7 @@ def xdist_group(item) -> str | None:
     callspec = getattr(item, "callspec", None)
     name = callspec.params.get("name") if callspec is not None else None
     if "derived" in item.fixturenames and isinstance(name, str) and name in SPECS:
-        return f"spec:{name}"
+        return "render_all"
     return None
 
 
