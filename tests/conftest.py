@@ -193,6 +193,9 @@ FILE_GROUPS = {
     "test_generated_vs_printed.py": "audit:paper",
     "test_bench_smoke.py": "render_all",
     "test_model_edits.py": "model_edits",  # the session fixture `edits` (two generated specs)
+    # the README's orders-3 block (~20 s, the longest ungrouped test): scheduled with the model
+    # edits, early, instead of being the last long test on one worker while the other idles
+    "test_readme_examples.py": "model_edits",
     "test_bone_derivation.py": "spec:bone",
     "test_rotation_derivation.py": "spec:rotation",
     "test_sweep.py": "sweep",  # the module's dask cluster
