@@ -190,6 +190,7 @@ FILE_GROUPS = {
     "test_audit.py": "audit:paper",
     "test_claims_audit.py": "audit:paper",
     "test_derivation_document.py": "audit:paper",
+    "test_devloop_caches.py": "audit:paper",  # its fresh audit of the paper spec (12 CPU-s)
     "test_generated_vs_printed.py": "audit:paper",
     "test_bench_smoke.py": "render_all",
     "test_model_edits.py": "model_edits",  # the session fixture `edits` (two generated specs)
