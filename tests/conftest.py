@@ -20,11 +20,18 @@ tests never assert on it).
 
 from __future__ import annotations
 
-import sys
-import time
-from pathlib import Path
+import os
 
-import pytest
+# One OpenBLAS thread per process, set before NumPy loads it (subprocesses inherit it): the
+# suite runs one pytest-xdist worker per core, and OpenBLAS's own threads on the small
+# collocation solves then only wait for each other (tests/test_tooth.py: 8.4 -> 3.1 CPU-s).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.pipeline import derive
 from pdlsym_derivation.spec import builtin_specs
@@ -174,7 +181,49 @@ SLOW_FILES = {
 }
 
 
+#: xdist groups (``make test`` runs ``--dist loadgroup``): a session or module fixture is built
+#: once per worker that runs one of its tests, so the tests sharing an expensive one go to the
+#: same worker.  The audit files share the in-process audit of the paper spec (``run_audit``
+#: memoises per derivation object), the ``rendered`` users and the benchmark smoke test (whose
+#: ``pdlsym generate`` of the paper spec then hits the render cache) share ``render_all``.
+FILE_GROUPS = {
+    "test_audit.py": "audit:paper",
+    "test_claims_audit.py": "audit:paper",
+    "test_derivation_document.py": "audit:paper",
+    "test_devloop_caches.py": "audit:paper",  # its fresh audit of the paper spec (12 CPU-s)
+    "test_generated_vs_printed.py": "audit:paper",
+    "test_bench_smoke.py": "render_all",
+    "test_model_edits.py": "model_edits",  # the session fixture `edits` (two generated specs)
+    # the README's orders-3 block (~20 s, the longest ungrouped test): scheduled with the model
+    # edits, early, instead of being the last long test on one worker while the other idles
+    "test_readme_examples.py": "model_edits",
+    "test_bone_derivation.py": "spec:bone",
+    "test_rotation_derivation.py": "spec:rotation",
+    "test_sweep.py": "sweep",  # the module's dask cluster
+}
+
+
+def xdist_group(item) -> str | None:
+    """The xdist group of ``item``: by file, else ``render_all`` for the ``rendered`` fixture
+    and for a test of one built-in spec through ``derived``: ``rendered`` derives every
+    built-in spec on its worker anyway, so each is derived once per run, not once per worker
+    (cold cache, 2 workers, one run each: 362 -> 321 CPU-s for the suite against one group
+    per spec)."""
+    if item.path.name in FILE_GROUPS:
+        return FILE_GROUPS[item.path.name]
+    if "rendered" in item.fixturenames:
+        return "render_all"
+    callspec = getattr(item, "callspec", None)
+    name = callspec.params.get("name") if callspec is not None else None
+    if "derived" in item.fixturenames and isinstance(name, str) and name in SPECS:
+        return "render_all"
+    return None
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.path.name in SLOW_FILES:
             item.add_marker(pytest.mark.slow)
+        group = xdist_group(item)
+        if group is not None and item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(name=group))
