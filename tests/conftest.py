@@ -23,8 +23,9 @@ from __future__ import annotations
 import os
 
 # One OpenBLAS thread per process, set before NumPy loads it (subprocesses inherit it): the
-# suite runs one pytest-xdist worker per core, and OpenBLAS's own threads on the small
-# collocation solves then only wait for each other (tests/test_tooth.py: 8.4 -> 3.1 CPU-s).
+# suite runs one pytest-xdist worker per core, and OpenBLAS's own threads on small linear
+# solves then only wait for each other (tests/test_tooth.py: 8.4 -> 3.1 CPU-s, measured with
+# the earlier Chebyshev collocation of the unit fields).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import sys  # noqa: E402
