@@ -6,7 +6,9 @@ separately, of S_k (rr, pp, rp, zz).  The reference is the derivation's closed f
 mpmath (:func:`refs.mp_fields`, ``dps`` digits; the closed form cancels by up to ~1e27 in the
 thinnest cells, so its own error is estimated by repeating the cells at ``dps + 20`` digits).
 The generated ``fields`` solve the same problems by a matrix exponential of their
-constant-coefficient form in log r, so they share no code path with the reference.
+constant-coefficient form in log r, so they share no code path with the reference -- except for
+b1/b > 4, where they evaluate the same closed form in double precision (the cells there check
+its rounding; the independent solver of tests/independent checks order 1 at b1/b = 5).
 """
 
 from __future__ import annotations

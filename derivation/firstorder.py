@@ -22,7 +22,8 @@ The system is equidimensional (Euler type): in t = log r and for z = (U, V, r T_
 with M, G, Ot constant in r (functions of nu only) and q = 2 (the inertia term of (2.11)),
 checked here symbolically (:func:`euler_form`).  The orders then form one constant-coefficient
 system whose solution is a matrix exponential; the generated ``fields`` evaluate it (codegen)
-and keep ~1e-15 accuracy in thin ligaments where the closed form of W_k cancels (issue 12).
+and keep 1e-15 .. 1e-12 accuracy in thin ligaments where the closed form of W_k cancels
+(issue 12).
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 01e9f7642dadf4b508c98e0419755d46d76beb7b4be3018f6e6de3fb72dd96d6
+# inputs-sha256: aa9572c2b788272878c411ed1799bf62ced897a7113766721fc3958a5637728f
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
 boundary conditions "rigid".
 
@@ -783,15 +783,35 @@ _PADE13 = (
 _THETA13 = 5.371920351148152
 #: parameter sets, resp. (set, radius) pairs, per chunk: the temporaries stay a few MB
 _CHUNK = 4096
+#: log(b1/b) above which the closed form is evaluated instead (b1/b > 4): measured against
+#: 60-digit references, the exponential is <= 4e-14 up to b1/b = 3 and 2e-13 at 5, 1e-8 at
+#: 100 (harmonic 2); the closed form <= 5e-13 from b1/b = 3 and <= 6e-14 from 5
+_THICK = 1.3862943611198906
 
 
 def _full(x, shape):
     return np.broadcast_to(np.asarray(x, dtype=float), shape)
 
 
+def _solve(A, B):
+    """np.linalg.solve per matrix of a stack; a singular matrix gives NaN for its own set
+    instead of aborting the stack."""
+    try:
+        return np.linalg.solve(A, B)
+    except np.linalg.LinAlgError:
+        out = np.full(np.broadcast_shapes(A.shape[:-2], B.shape[:-2]) + B.shape[-2:], np.nan)
+        for i in range(A.shape[0]):
+            try:
+                out[i] = np.linalg.solve(A[i], B[i])
+            except np.linalg.LinAlgError:
+                pass
+        return out
+
+
 def _expm(A):
     """exp(A) for a stack of square matrices (P, n, n): scaling and squaring with the [13/13]
-    Pade approximant (Higham 2005, Algorithm 2.3), the scaling chosen per matrix.  A matrix's
+    Pade approximant (Higham 2005, Algorithm 2.3, its degree-13 branch for every matrix), the
+    scaling chosen per matrix.  A matrix's
     exponential does not depend on the others in the stack: ``@`` and ``np.linalg.solve``
     treat each matrix of a stack on its own (one small gemm, resp. gesv, per matrix)."""
     norm = np.abs(A).sum(axis=-2).max(axis=-1)  # the 1-norm
@@ -808,7 +828,7 @@ def _expm(A):
     U = A @ (U + c[1] * eye)
     V = A6 @ (c[12] * A6 + c[10] * A4 + c[8] * A2) + c[6] * A6 + c[4] * A4 + c[2] * A2
     V += c[0] * eye
-    X = np.linalg.solve(V - U, V + U)
+    X = _solve(V - U, V + U)
     for j in range(int(s.max(initial=0))):
         sq = s > j
         X[sq] = X[sq] @ X[sq]
@@ -823,7 +843,8 @@ def _coefficients(eta, b, orders):
     Z_k = (r/b)^(-q k) z_k / c^k for the order k = 0, 1, ..: the forcing r^q G w of
     ``_system`` becomes b^q G / c (W_(k-1) in the sub-diagonal block) and the diagonal block
     M - q k I.  c, a power of two near b^q max|G|, balances the blocks (G ~ 1/eta grows as
-    nu -> 1/2): exp(K t) then needs no more squarings than one order alone.
+    nu -> 1/2): the norm of K, and with it the squarings of exp(K t), stays near one order's
+    (unbalanced, W_1 of two orders lost four digits at nu = 0.49999).
     """
     M, G, Ot = _system(eta)
     P = eta.shape[0]
@@ -854,7 +875,7 @@ def _root_state(K, L):
     target -= Phi[:, disp, 0] * _DATA[0] + Phi[:, disp, 1] * _DATA[1]
     Z = np.zeros((K.shape[0], n))
     Z[:, :2] = _DATA[:2]
-    Z[:, disp + 2] = np.linalg.solve(Phi[:, disp][:, :, disp + 2], target[:, :, None])[:, :, 0]
+    Z[:, disp + 2] = _solve(Phi[:, disp][:, :, disp + 2], target[:, :, None])[:, :, 0]
     return Z
 
 
@@ -863,26 +884,34 @@ def _propagation(r, nu, b, b1, orders):
 
     Each distinct parameter set (nu, b, b1) is solved once (``_root_state``), each distinct
     (set, r) pair propagated once, Z(r) = exp(K log(r/b)) Z(b), in chunks that bound the
-    memory.  Sets without a solution (b1 <= b, NaN) give NaN.  Every product and solve treats one
-    small matrix at a time (``_expm``) and the sums over components run in a fixed order: a
-    value does not depend on how many points or sets share the call.
+    memory.  A thick ligament (b1/b > e^_THICK) takes the closed form instead: shooting across
+    it is conditioned like (b1/b)^(2 (n + 1)), the closed form's basis is not nearly dependent
+    there.  The data hold exactly at r = b and b1.  Sets without a solution (b1 <= b, NaN,
+    coefficients that overflow) give NaN.  Every product and solve treats one small matrix at
+    a time (``_expm``) and the sums over components run in a fixed order: a value does not
+    depend on how many points or sets share the call.
     """
     pset = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (nu, b, b1)))
     r = np.asarray(r, dtype=float)
     shape = np.broadcast_shapes(r.shape, pset[0].shape)
     flat = np.stack([0.5 - pset[0].reshape(-1), pset[1].reshape(-1), pset[2].reshape(-1)], 1)
     sets, inverse = np.unique(flat, axis=0, return_inverse=True)
-    with np.errstate(all="ignore"):
+    n = 4 * orders
+    standin = [[0.25, 1.0, 2.0]]  # a harmless set in place of one without a solution
+    with np.errstate(all="ignore"):  # bad sets become NaN, without warnings
         L = np.log1p((sets[:, 2] - sets[:, 1]) / sets[:, 1])
         ok = np.isfinite(sets).all(axis=1) & (L > 0) & np.isfinite(L)
-    solved = np.where(ok[:, None], sets, [[0.25, 1.0, 2.0]])  # a harmless stand-in
-    L = np.where(ok, L, np.log(2.0))
-    n = 4 * orders
-    K, c, Ot = _coefficients(solved[:, 0], solved[:, 1], orders)
-    Z0 = np.empty((len(sets), n))
-    for lo in range(0, len(sets), _CHUNK):
-        Z0[lo : lo + _CHUNK] = _root_state(K[lo : lo + _CHUNK], L[lo : lo + _CHUNK])
-    Z0[~ok] = np.nan
+        solved = np.where(ok[:, None], sets, standin)
+        Z0 = np.empty((len(sets), n))
+        for lo in range(0, len(sets), _CHUNK):
+            sel = slice(lo, lo + _CHUNK)
+            K = _coefficients(solved[sel, 0], solved[sel, 1], orders)[0]
+            bad = ~np.isfinite(K).all(axis=(1, 2))  # e.g. nu = 1/2: G has a pole
+            K[bad] = 0.0
+            ok[sel] &= ~bad
+            Z0[sel] = _root_state(K, np.where(ok[sel], L[sel], 1.0))
+    solved = np.where(ok[:, None], sets, standin)
+    thick = ok & (L > _THICK)
     pidx = np.broadcast_to(inverse.reshape(pset[0].shape), shape).reshape(-1)
     rb = np.broadcast_to(r, shape).reshape(-1)
     # distinct (set, r) pairs: a field on a grid broadcast against other axes is solved once
@@ -896,26 +925,32 @@ def _propagation(r, nu, b, b1, orders):
     out = np.empty((ps.size, orders, 6))
     for lo in range(0, ps.size, _CHUNK):
         p, x = ps[lo : lo + _CHUNK], xs[lo : lo + _CHUNK]
-        bp = solved[p, 1]
-        with np.errstate(all="ignore"):
+        eta, bp, b1p = solved[p, 0], solved[p, 1], solved[p, 2]
+        with np.errstate(all="ignore"):  # G's pole at nu = 1/2 does not enter order 1
+            K, c, Ot = _coefficients(eta, bp, orders)
             t = np.log1p((x - bp) / bp)
-        E = _expm(K[p] * t[:, None, None])
-        E[t == 0] = np.eye(n)  # at the root exactly (the Pade quotient is 1 - 2^-53 there)
-        Zp = Z0[p]
-        Z = E[:, :, 0] * Zp[:, :1]
-        for j in range(1, n):
-            Z += E[:, :, j] * Zp[:, j : j + 1]
-        wall = x == solved[p, 2]  # the data hold there exactly
-        for k in range(orders):
-            z = Z[:, 4 * k : 4 * k + 4] * (c[p] ** k * (x / bp) ** (_POWER * k))[:, None]
-            if k == 0:
-                z[wall, 0], z[wall, 1] = _DATA[2], _DATA[3]
-            else:
-                z[wall, :2] = 0.0
-            S = [sum(Ot[i][j][p] * z[:, j] for j in range(4)) / x for i in range(2)]
-            out[lo : lo + _CHUNK, k] = np.stack(
-                [z[:, 0], z[:, 1], z[:, 2] / x, S[0], z[:, 3] / x, S[1]], axis=1
-            )
+            E = _expm(K * t[:, None, None])
+            E[t == 0] = np.eye(n)  # at the root exactly (the Pade quotient is 1 - 2^-53 there)
+            Zp = Z0[p]
+            Z = E[:, :, 0] * Zp[:, :1]
+            for j in range(1, n):
+                Z += E[:, :, j] * Zp[:, j : j + 1]
+            for k in range(orders):
+                z = Z[:, 4 * k : 4 * k + 4] * (c**k * (x / bp) ** (_POWER * k))[:, None]
+                S = [sum(Ot[i][j] * z[:, j] for j in range(4)) / x for i in range(2)]
+                out[lo : lo + _CHUNK, k] = np.stack(
+                    [z[:, 0], z[:, 1], z[:, 2] / x, S[0], z[:, 3] / x, S[1]], axis=1
+                )
+            far = thick[p]
+            if far.any():
+                disp, stress = _closed_form(x[far], 0.5 - eta[far], bp[far], b1p[far])
+                out[lo : lo + _CHUNK][far] = np.concatenate(
+                    [disp[:orders], stress[:orders]], axis=1
+                ).transpose(2, 0, 1)
+        for at, data in ((x == bp, _DATA[:2]), (x == b1p, _DATA[2:])):  # the data, exactly
+            out[lo : lo + _CHUNK, 0, :2][at] = data
+            out[lo : lo + _CHUNK, 1:, :2][at] = 0.0
+        out[lo : lo + _CHUNK][~ok[p]] = np.nan
     out = out[back]
     return np.moveaxis(out.reshape(*shape, orders, 6), (-2, -1), (0, 1))
 
@@ -926,9 +961,10 @@ def fields(r, nu, b, b1):
     W_1 solves C W_1 = 0 with the boundary data (2.14) (its closed form is (2.12) with the
     constants gamma_k); W_(k+1) solves C W_(k+1) = W_k ((2.11), (2.13)) with zero data.
     Evaluated as the matrix exponential of the orders' constant-coefficient system in
-    t = log r (``_system``: displacements and tractions in Euler form), whose accuracy
-    (~1e-15, normwise over r) holds for thin ligaments and nu -> 1/2, where the closed form
+    t = log r (``_system``: displacements and tractions in Euler form), accurate (1e-15 ..
+    1e-12 normwise over r, measured) for thin ligaments and nu -> 1/2, where the closed form
     (``_closed_form``) cancels: for a thin ligament exp(K log(b1/b)) is close to the identity.
+    For b1/b > 4 the closed form is evaluated instead (see ``_propagation``).
 
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad C\,W_{k+1} = W_k,\quad
               W_{k+1}(b) = W_{k+1}(b_1) = 0, \qquad S_k = s[W_k]
@@ -950,7 +986,8 @@ def fields(r, nu, b, b1):
 
 def order0_fields(r, nu, b, b1):
     r"""The order-0 unit field W_1(r) and its stresses S_1(r) / E0 only (what a quasi-static
-    evaluation needs).  The same values as ``fields(...)[k=0]``, to rounding.
+    evaluation needs).  The same values as ``fields(...)[k=0]`` to ~1e-13 (a 4 x 4 exponential
+    instead of the all-orders one).
 
     .. math:: W_1 = \sum_{k=1}^{4} \gamma_k \phi_k(r), \qquad
               S_1 = s[W_1] \;\text{(Hooke's law (2.1) of the strains (2.2))}

@@ -60,6 +60,19 @@ def test_fields_match_closed_form_in_high_precision(name):
             )
 
 
+@pytest.mark.parametrize("name", NAMES)
+def test_thick_ligaments_match_closed_form_in_high_precision(name):
+    """b1/b = 10 and 1000 (the Model accepts b1/h up to 1e6): shooting across a thick
+    ligament is conditioned like (b1/b)^(2 (n + 1)) (1e-4 for harmonic 2 at 1000), so the
+    fields switch to the closed form there; W_k, S_k <= 1e-12 normwise."""
+    g = pdlsym_generated.load(name)
+    for nu, q in ((0.28, 10.0), (0.49, 1000.0), (0.4999, 1000.0)):
+        errs = accuracy.cell(g, nu, q, n_r=5, dps=60)
+        for kind in ("W", "S"):
+            for k, err in enumerate(errs[kind]):
+                assert err <= 1e-12, f"{name} {kind}_{k + 1} at nu={nu}, b1/b={q}: {err:.1e}"
+
+
 @pytest.mark.parametrize(
     "name",
     # the annulus solver has one harmonic n >= 1; the rotation (n = 0) has its own

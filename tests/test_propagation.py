@@ -9,6 +9,8 @@ hold exactly; and the Euler form the evaluator relies on must be refused when it
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 import scipy.linalg
@@ -81,14 +83,44 @@ def test_boundary_data_hold_exactly() -> None:
         assert np.array_equal(disp[1:], np.zeros_like(disp[1:]))
 
 
-def test_sets_without_a_solution_give_nan_and_leave_the_others_alone() -> None:
-    b = np.array([0.2, 0.2, 0.2, np.nan])
-    b1 = np.array([0.22, 0.2, 0.18, 0.22])
-    disp, stress = paper.fields(0.21, 0.3, b, b1)
+@pytest.mark.parametrize("r", [0.21, 1.0, 2.0])  # 1.0, 2.0: b, b1 of the internal stand-in set
+def test_sets_without_a_solution_give_nan_and_leave_the_others_alone(r) -> None:
+    """b1 <= b, NaN, nu = 1/2 (a pole of G: W_2 diverges, W_1 is the incompressible limit)
+    and nu = 1e300 (coefficients overflow): NaN for those sets only, without an exception or a
+    warning, also where r is the stand-in's wall."""
+    nu = np.array([0.3, 0.3, 0.3, 0.3, 0.5, 1e300])
+    b = np.array([0.2, 0.2, 0.2, np.nan, 0.2, 0.2])
+    b1 = np.array([0.22, 0.2, 0.18, 0.22, 0.22, 0.22])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        disp, stress = paper.fields(r, nu, b, b1)
+        d0, s0 = paper.order0_fields(r, nu, b, b1)
     assert np.isfinite(disp[..., 0]).all() and np.isfinite(stress[..., 0]).all()
-    assert np.isnan(disp[..., 1:]).all() and np.isnan(stress[..., 1:]).all()
-    d1, s1 = paper.fields(0.21, 0.3, 0.2, 0.22)
+    for out in (disp, stress):
+        assert np.isnan(out[..., 1:]).all()
+    for out in (d0, s0):
+        assert np.isnan(out[..., [1, 2, 3, 5]]).all() and np.isfinite(out[..., [0, 4]]).all()
+    near = paper.order0_fields(r, 0.5 - 1e-13, 0.2, 0.22)  # the limit nu -> 1/2 (linear in
+    assert np.allclose(d0[..., 4], near[0], rtol=1e-8, atol=0)  # eta, slope ~4e4 here)
+    d1, s1 = paper.fields(r, 0.3, 0.2, 0.22)
     assert np.array_equal(disp[..., 0], d1) and np.array_equal(stress[..., 0], s1)
+
+
+def test_thick_ligaments_take_the_closed_form_and_agree_across_the_switch(monkeypatch) -> None:
+    """Above b1/b = 4 the closed form is evaluated; at the switch both evaluators agree to
+    1e-12 normwise (each is ~1e-13 from the 60-digit reference there, tests/test_accuracy.py)."""
+    b = 0.2122
+    b1 = b * np.exp(paper._THICK)
+    r = b + (b1 - b) * np.linspace(0.0, 1.0, 9)
+    for nu in (0.28, 0.49, 0.4999):
+        closed = np.concatenate(paper.fields(r, nu, b, b1 * (1 + 1e-15)), axis=1)
+        ref = np.concatenate(paper._closed_form(r, nu, b, b1 * (1 + 1e-15)), axis=1)
+        assert np.array_equal(closed[:, 2:, 1:-1], ref[:, 2:, 1:-1])  # the closed form indeed
+        monkeypatch.setattr(paper, "_THICK", np.inf)  # the exponential, at the same point
+        expo = np.concatenate(paper.fields(r, nu, b, b1 * (1 + 1e-15)), axis=1)
+        monkeypatch.undo()
+        scale = np.max(np.abs(expo), axis=-1, keepdims=True)
+        assert np.all(np.abs(expo - closed) <= 1e-12 * scale), f"nu={nu}"
 
 
 def test_euler_form_refuses_a_system_that_is_not_equidimensional() -> None:
