@@ -753,14 +753,18 @@ class Model:
         val = F1 * (self.E0 * pt.order1(self.kernel))  # floats: an overflow is inf, no warning
         return np.float64(val) if math.isfinite(val) else None  # the general path refuses it
 
+    def _time_point(self, t: float, load: Load) -> timefactors.Point | None:
+        """The order-1 stress factor of ``load`` at the one time ``t`` (shared by the stress
+        and the reaction force: :func:`pdlsym.timefactors.point` keeps it on the plan)."""
+        assert self.orders is not None
+        return timefactors.point(
+            self._solution, load, float(t), t0=self.t0, h=self._load_length, orders=self.orders
+        )
+
     def _build_stress(self, r: float, phi: float, t: float, load: Load) -> tuple | None:
         """(Point, S_1(r), a(phi), max |S_1 a|) in the order of :class:`StressField`'s
         components, or None (then :meth:`stress` takes the general path)."""
-        length = self._load_length
-        assert self.orders is not None
-        pt = timefactors.point(
-            self._solution, load, float(t), t0=self.t0, h=length, orders=self.orders
-        )
+        pt = self._time_point(t, load)
         if pt is None:
             return None
         sol = self._solution
@@ -774,10 +778,7 @@ class Model:
     def _build_force(self, t: float, load: Load) -> tuple | None:
         """(Point, F_1): the order-1 reaction factor per unit E0 G_1 (:meth:`reaction_force`)."""
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
-        assert self.orders is not None
-        pt = timefactors.point(
-            self._solution, load, float(t), t0=self.t0, h=self._load_length, orders=self.orders
-        )
+        pt = self._time_point(t, load)
         if pt is None:
             return None
         _, S = self._unit_fields(np.asarray(self.b), 1)
