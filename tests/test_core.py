@@ -356,5 +356,4 @@ def test_the_batched_relaxation_time_is_the_claims_definition() -> None:
 
 def test_no_positive_times_invert_to_nothing() -> None:
     assert inversion.invert(lambda p: 1 / p, np.array([])).shape == (0,)
-    c = inversion.Contour(np.array([]))
-    assert c.apply(np.zeros((3, *c.nodes.shape))).shape == (3, 0)
+    assert inversion.response(Rabotnov(), Step(1.0), np.array([])).shape == (0,)

@@ -111,19 +111,29 @@ def test_more_nodes_converge() -> None:
     assert errs[0] > errs[1] > errs[2]
 
 
-def test_hyperbola_uses_upper_half_nodes_shared_per_decade() -> None:
+def test_hyperbola_uses_upper_half_nodes_one_contour_per_time() -> None:
     seen = []
 
     def F(p):
         seen.append(p.copy())
         return 1 / (p + 1)
 
-    t = np.logspace(0, 4, 500)  # 4 decades -> 5 greedy windows at most
+    t = np.logspace(0, 4, 500)
     invert(F, t)
     nodes = np.concatenate([s.ravel() for s in seen])
-    assert len(seen) == 1  # all windows in one call
+    assert len(seen) == 1  # every time's contour in one call
     assert np.all(nodes.imag > 0)  # conjugate symmetry: upper half only
-    assert nodes.size <= 5 * DEFAULT_N
+    assert nodes.size == t.size * DEFAULT_N  # N nodes per time: the unit contour scaled by 1/t
+
+
+def test_a_time_does_not_depend_on_the_other_times_of_the_call() -> None:
+    """The engine's contours are anchored at each time: bitwise the same value alone and in
+    any grid (issue 24: k = 2 at 300 s was 2.5e-13 alone and 7e-12 in an 11-time grid)."""
+    t = np.array([1.0, 7.0, 300.0, 3600.0, 36000.0])
+    grid = np.concatenate([np.logspace(0, 4.6, 11), t])
+    together = invert(RABOTNOV.relaxation_transform, grid)[-t.size :]
+    alone = np.array([invert(RABOTNOV.relaxation_transform, x) for x in t])
+    assert np.array_equal(together, alone)
 
 
 def test_window_splitting_handles_unsorted_and_shaped_times() -> None:
@@ -176,7 +186,7 @@ def hereditary_ramp(kernel, u0: float, T: float, t: float) -> float:
     return val * u0 / T
 
 
-@pytest.mark.parametrize("method", [*METHODS, "closed"])
+@pytest.mark.parametrize("method", ["hyperbola", "closed"])
 @pytest.mark.parametrize("kernel", [RABOTNOV, PRONY], ids=["rabotnov", "prony"])
 def test_ramp_and_hold_vs_hereditary_integral(kernel, method: str) -> None:
     u0, T = 1e-4, 60.0
@@ -191,7 +201,7 @@ def test_step_response_is_relaxation() -> None:
     assert max_rel(g, 2e-4 * RABOTNOV.relaxation(T_FINE)) < 1e-12
 
 
-@pytest.mark.parametrize("method", [*METHODS, "closed"])
+@pytest.mark.parametrize("method", ["hyperbola", "closed"])
 def test_t_zero_gives_instantaneous_elastic_response(method: str) -> None:
     t = np.array([0.0, 0.0, 1.0])
     for kernel in (RABOTNOV, PRONY, Elastic()):

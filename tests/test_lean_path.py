@@ -1,7 +1,7 @@
-"""The lean evaluation path (issue 19): caches and fused sums change the cost, not the values.
+"""The lean evaluation path: caches change the cost, not the values.
 
-* the fused order-1 sum of a plan equals the triple-by-triple contour sum it replaces (the same
-  terms in another order) and the Mittag-Leffler closed form;
+* order 1 of the engine equals the Mittag-Leffler and Prony closed forms, many kernels at once
+  as each alone;
 * plans, memoised fields and angular factors never leak between loads, times, kernels or
   calls (a result a caller mutates does not change the next call);
 * the single-kernel and batched kernel evaluations agree;
@@ -16,7 +16,7 @@ import numpy as np
 import pdlsym_generated
 import pytest
 
-from pdlsym import History, Model, Prony, Rabotnov, Ramp, Step, timefactors
+from pdlsym import History, Model, Prony, Rabotnov, Ramp, Step, engine, timefactors
 from pdlsym.inversion import response
 from pdlsym.kernels import one_minus_K_star, one_minus_K_star_unchecked
 
@@ -29,13 +29,13 @@ LOADS = {
 
 
 def _cold() -> None:
-    timefactors._PLANS.clear()
+    engine._cached.cache_clear()
 
 
 @pytest.mark.parametrize("name", sorted(LOADS))
-def test_fused_order1_is_as_accurate_as_the_triple_by_triple_sum(name, monkeypatch):
+def test_order1_matches_the_closed_forms(name):
     """Against the closed forms (Mittag-Leffler, Prony exponentials: inversion.response
-    method="closed"), the fused sum errs no more than the sum it replaces."""
+    method="closed"), for several kernels in one call and each alone."""
     load = LOADS[name]
     kernels = (Rabotnov(), Rabotnov(0.7, 80.0, 0.1), Prony((0.3, 0.4), (20.0, 900.0)))
     m = Model()
@@ -43,16 +43,13 @@ def test_fused_order1_is_as_accurate_as_the_triple_by_triple_sum(name, monkeypat
     ref = np.array([response(k, load, T, method="closed") / m.h for k in kernels])
     scale = np.max(np.abs(ref), axis=-1)
     _cold()
-    fused = timefactors.time_factors(sol, kernels, load, T, t0=m.t0, h=m.h, orders=1)[0]
-    _cold()
-    monkeypatch.setattr(timefactors, "_FUSED_BYTES", 0)  # every call sums the triples itself
-    plain = timefactors.time_factors(sol, kernels, load, T, t0=m.t0, h=m.h, orders=1)[0]
-    _cold()
-    err_fused = np.max(np.abs(fused - ref), axis=-1) / scale
-    err_plain = np.max(np.abs(plain - ref), axis=-1) / scale
-    assert np.all(err_plain <= 1e-12)
-    assert np.all(err_fused <= 2 * err_plain + 2e-15), (err_fused, err_plain)
-    assert np.max(np.abs(fused - plain)) <= 1e-13 * np.max(scale)
+    many = timefactors.time_factors(sol, kernels, load, T, t0=m.t0, h=m.h, orders=1)[0]
+    one = np.array(
+        [timefactors.time_factors(sol, k, load, T, t0=m.t0, h=m.h, orders=1)[0, 0] for k in kernels]
+    )
+    err = np.max(np.abs(many - ref), axis=-1) / scale
+    assert np.all(err <= 1e-12), err
+    assert np.max(np.abs(many - one)) <= 1e-15 * np.max(scale)
 
 
 def test_lean_stress_matches_the_closed_form():
@@ -64,7 +61,7 @@ def test_lean_stress_matches_the_closed_form():
     for _ in range(2):  # cold plan, then the cached plan
         got = m.stress(m.b, 0.0, T, Step(u0)).rr
         assert np.max(np.abs(got / want - 1)) <= 1e-13
-    for t in T[::9]:  # one time per call: the single-point path
+    for t in T[::9]:  # one time per call
         got = m.stress(m.b, 0.0, float(t), Step(u0)).rr
         assert abs(got / (want[np.searchsorted(T, t)]) - 1) <= 1e-13
 

@@ -2,7 +2,7 @@
 
 A ramp of rise time T contributes S [F(t) - F(t - T)] with S = u0/T; summed directly that
 difference loses ~1e-16 t/T of the result (+176 % at T/t = 1e-16).  The evaluation core sums
-close kinks as moments of a Taylor series instead (:func:`pdlsym.inversion.clustered_pieces`).
+close kinks as moments of a Taylor series instead (:func:`pdlsym.engine.clustered_pieces`).
 References: the Prony kernel's ramp response in closed form, evaluated with expm1 (no
 cancellation), and the elastic kernel, for which a ramp is a step once it is held.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import pdlsym.inversion as inversion
+import pdlsym.engine as engine
 from pdlsym import Elastic, History, Model, Prony, Rabotnov, Ramp, Step
 
 U0 = 2.4e-7
@@ -57,7 +57,7 @@ def test_moments_agree_with_the_direct_sum_where_it_is_accurate(kernel, monkeypa
     for ratio in (9e-3, 3e-3, 1e-3):
         loads = [Ramp(U0, float(ti * ratio)) for ti in t]
         series = [m.stress(m.b, 0.0, ti, L).rr for ti, L in zip(t, loads, strict=True)]
-        monkeypatch.setitem(inversion.clustered_pieces.__kwdefaults__, "span", 0.0)
+        monkeypatch.setitem(engine.clustered_pieces.__kwdefaults__, "span", 0.0)
         direct = [m.stress(m.b, 0.0, ti, L).rr for ti, L in zip(t, loads, strict=True)]
         monkeypatch.undo()
         np.testing.assert_allclose(series, direct, rtol=20 * 1e-16 / ratio + 1e-13, atol=0)
@@ -68,11 +68,11 @@ def test_clustered_pieces_moments_of_a_ramp():
     import math
 
     T = 1e-3
-    jump0, idx, s, jumps, slopes = inversion.clustered_pieces(Ramp(U0, T), np.array([1.0]))
+    jump0, idx, s, jumps, slopes = engine.clustered_pieces(Ramp(U0, T), np.array([1.0]))
     assert idx.tolist() == [0] and s[0] == 1.0 - T and not np.any(jumps) and not np.any(jump0)
     assert slopes[0, 0] == 0.0
     want = [U0 * T ** (k - 1) / math.factorial(k) for k in range(1, slopes.shape[0])]
     np.testing.assert_allclose(slopes[1:, 0], want, rtol=1e-14)
     # seen from t = 2T the kinks are far apart: two lone pieces, no moments
-    _, idx, s, _, slopes = inversion.clustered_pieces(Ramp(U0, T), np.array([2 * T]))
+    _, idx, s, _, slopes = engine.clustered_pieces(Ramp(U0, T), np.array([2 * T]))
     assert sorted(s.tolist()) == [T, 2 * T] and not np.any(slopes[1:])

@@ -6,11 +6,11 @@ unit field W(r; beta), S(r; beta) of the two-layer wall, beta = E0 (1 - K*(p)) /
     u*(r, p) / h = (u0*(p) / h) W(r; beta(p)),
     sigma*(r, p) / E0 = (1 - K*(p)) (u0*(p) / h) S(r; beta(p))     (both layers)
 
-The p-dependence is not separated from r, so instead of the factors T_k(t), G_k(t) of
-:mod:`pdlsym.timefactors` the whole transform is inverted at every radius, on the same
-contours (:class:`pdlsym.inversion.Contour`, the radii as leading axes) with the same load
-pieces (:func:`pdlsym.inversion.clustered_pieces`: jumps and slope changes, close kinks as
-moments; t = t_i itself by the initial-value theorem, p -> oo: 1 - K* -> R(0+)).
+The p-dependence is not separated from r: this is the engine's *coupled transfer*
+(:mod:`pdlsym.engine`).  Instead of the factors T_k(t), G_k(t) of :mod:`pdlsym.timefactors`
+the whole transform is evaluated at every radius on the plan's nodes (the radii as leading
+axes) and inverted by the same contraction, with the same load pieces (t = t_i itself by the
+initial-value theorem, p -> oo: 1 - K* -> R(0+)).
 
 Under a :class:`pdlsym.forces.Force` the root is in quasi-static equilibrium with the wall,
 u0*(p) = F*(p) / k*(p), k*(p) = -E0 (1 - K*(p)) F_S(b; beta(p)) / h with F_S the reaction
@@ -25,13 +25,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from . import quantities
+from . import engine, quantities
+from .engine import DEFAULT_DELTA, DEFAULT_WINDOW
 from .forces import Force
-from .inversion import DEFAULT_DELTA, DEFAULT_WINDOW, Contour, clustered_pieces
-from .kernels import Kernel, one_minus_K_star
+from .kernels import Kernel, one_minus_K_star_unchecked
 from .loads import Load
 from .solution import Solution
-from .timefactors import TAU_MIN
 
 __all__ = ["Wall", "response", "stiffness"]
 
@@ -124,7 +123,8 @@ def response(
     delta: float = DEFAULT_DELTA,
 ) -> NDArray[np.float64]:
     """sigma/E0 (``kind="stress"``, 4 components), u/h (``"displacement"``, 2) or the
-    reaction force per unit height in N/m (``"reaction"``, 1) at radii r (m) and times t (s).
+    reaction force per unit height in N/m (``"reaction"``, 1) at radii r (m) and times t (s):
+    the coupled transfer on the engine's plan (:func:`pdlsym.engine.contract`).
 
     Returns shape ``(components, *r.shape, *t.shape)`` (``"reaction"``: ``(1, *t.shape)``).
     """
@@ -132,31 +132,20 @@ def response(
     R = np.asarray(r, dtype=float) if kind != "reaction" else np.zeros(())
     T = np.asarray(t, dtype=float)
     flat = T.ravel()
-    t0 = wall.t0
-    pieces = load.load if isinstance(load, Force) else load  # a Force has its load's pieces
-    jump0, idx, s, jumps, slopes = clustered_pieces(pieces, flat, unit=t0, at_kink=TAU_MIN * t0)
-    # t = t_i: the limit p -> oo of p (1/p) Phi(p), with 1 - K* -> R(0+)
-    g_inf = np.array(complex(wall.kernel.initial))
+    N, window, delta = engine.check_options(N, window, delta)
+    plan, amplitude = engine.plan(load, flat, t0=wall.t0, N=N, window=window, delta=delta)
     ncomp = {"stress": 4, "displacement": 2, "reaction": 1}[kind]
     out = np.zeros((ncomp, R.size, flat.size))
-    if np.any(jump0 != 0.0):
+    if plan.any_jump0:  # t = t_i: the limit p -> oo of p (1/p) Phi(p), 1 - K* -> R(0+)
+        g_inf = np.array(complex(wall.kernel.initial))
         at0 = np.real(_transfer(wall, R, g_inf, kind, force)).reshape(ncomp, R.size, 1)
-        out += at0 * jump0
-    if idx.size:
-        c = Contour(s / t0, N=N, window=window, delta=delta)
-        z = c.nodes  # (W, N), in 1/tau
-        g = one_minus_K_star([wall.kernel], z / t0)[0]
-        phi = _transfer(wall, R, g, kind, force).reshape(ncomp, R.size, *z.shape)
-        for jump, wts in ((True, jumps), (False, slopes * t0)):
-            for d in range(wts.shape[0]):
-                w = wts[d]
-                if not np.any(w != 0.0):
-                    continue
-                with np.errstate(over="ignore", invalid="ignore"):
-                    vals = phi * (z ** (d - 1) if jump else z ** (d - 2))
-                    inv = c.apply(vals)  # (ncomp, R, S)
-                contrib = np.where(w != 0.0, w * inv, 0.0).reshape(-1, idx.size)
-                # times may own several groups: unbuffered sum over the time axis
-                np.add.at(out.reshape(-1, flat.size).T, idx, contrib.T)
+        out += at0 * (plan.jump0 * amplitude)
+    if plan.size:
+        z = plan.z  # (rows, N), in 1/tau
+        g = one_minus_K_star_unchecked((wall.kernel,), plan.zt0, plan.log_zt0)[0]
+        phi = _transfer(wall, R, g, kind, force).reshape(ncomp, R.size, 1, *z.shape)
+        units = [1.0 / z if u == 0 else 1.0 / (z * z) for u in plan.units]
+        H = phi * np.stack(units)  # (ncomp, R, units, rows, N)
+        out += engine.contract(plan, H) * amplitude
     shape = (ncomp,) + (() if kind == "reaction" else R.shape) + T.shape
     return out.reshape(shape)

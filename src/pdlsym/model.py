@@ -50,15 +50,6 @@ DEFAULT_B = CREST_RADIUS / math.sqrt(2.0)
 _finite = _v.real
 _array = _v.array
 
-#: the single-point path (:meth:`Model._point`): scalar types of r, phi, t it takes as they
-#: are, and the loads it memoises (by value: equal means equal)
-_SCALARS = (float, np.float64)
-_VALUE_LOADS = timefactors.VALUE_LOADS
-#: single-point calls memoised per Model and its replace(kernel=...) copies (the oldest
-#: dropped first), as many as plans are kept
-_CALLS = 64
-_COMPONENTS = ("rr", "pp", "rp", "zz")
-
 
 @dataclass(frozen=True)
 class StressField:
@@ -273,9 +264,6 @@ class Model:
     _solution: Solution = field(init=False, repr=False, compare=False)
     #: numbers derived from the parameters alone (eps, k_el), computed once per Model
     _memo: dict = field(init=False, repr=False, compare=False)
-    #: single-point calls: (what, r, phi, t, load) -> what a call needs besides the kernel;
-    #: like _memo, shared with replace(kernel=...) copies
-    _calls: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
@@ -344,7 +332,6 @@ class Model:
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
         object.__setattr__(self, "_memo", {})
-        object.__setattr__(self, "_calls", {})
 
     def _check_bone(self) -> None:
         """Defaults and ranges of the bone layer (docs/evaluation.md, validation rules)."""
@@ -453,7 +440,6 @@ class Model:
         new = dataclasses.replace(self, **changes)
         if only_kernel:  # a fit's loop: the memos hold nothing that depends on the kernel
             object.__setattr__(new, "_memo", self._memo)
-            object.__setattr__(new, "_calls", self._calls)
         return new
 
     # ------------------------------------------------------------------ derived numbers
@@ -674,10 +660,6 @@ class Model:
         >>> bool(s.rr[0] < s.rr[1] < 0)  # compressive, and relaxing
         True
         """
-        if not inversion_options and type(t) in _SCALARS and type(load) in _VALUE_LOADS:
-            at = self._stress_point(r, phi, t, load)
-            if at is not None:
-                return at
         R = self._radius(r)
         P = _array("phi", phi)
         T = self._times(t)
@@ -696,94 +678,6 @@ class Model:
         if val.shape != (C, *shape):
             val = np.broadcast_to(val, (C, *shape)).copy()
         return StressField(**{key: val[i] for i, key in enumerate(sol.components)}, r=R, phi=P, t=T)
-
-    # ------------------------------------------------------------------ one point, one time
-    def _point(self, key: tuple, build) -> Any:
-        """The memo of single-point calls: ``build()`` on a miss (its None, "not this path",
-        is memoised too).  Keyed by values: floats r, phi, t and a load of
-        :data:`_VALUE_LOADS`.  Nothing in it depends on the kernel (every call evaluates
-        its own), so ``replace(kernel=...)`` shares it with the copy."""
-        calls = self._calls
-        try:
-            return calls[key]
-        except KeyError:
-            pass
-        hit = calls[key] = build()
-        try:  # the oldest first; another thread may be evicting too
-            while len(calls) > _CALLS:
-                calls.pop(next(iter(calls), None), None)
-        except RuntimeError:  # changed size while we looked: the next miss evicts
-            pass
-        return hit
-
-    def _stress_point(self, r: Any, phi: Any, t: Any, load: Any) -> StressField | None:
-        """:meth:`stress` at one radius, angle and time (floats) by the fused order-1 sum
-        (:class:`pdlsym.timefactors.Point`), or None: then the general path validates and
-        evaluates.  The same values as the general path: sigma = (S_1(r) (E0 G_1(t))) a(phi)
-        (:func:`pdlsym.quantities.field_sum`); results are fresh arrays."""
-        if not (
-            type(r) in _SCALARS
-            and type(phi) in _SCALARS
-            and self.b <= r <= self.b1  # a rigid wall: b2 is None
-            and self.b2 is None
-            and math.isfinite(phi)
-            and (phi != 0.0 or math.copysign(1.0, phi) > 0.0)  # -0.0: its own sin
-            and 0.0 < t <= timefactors.TAU_MAX * self.t0
-        ):
-            return None  # out of range (the general path says so), or not this path
-        at = self._point(("stress", r, phi, t, load), lambda: self._build_stress(r, phi, t, load))
-        if at is None:
-            return None
-        pt, S0, A, bound = at
-        g = self.E0 * pt.order1(self.kernel)
-        if not abs(g) * bound < 1e300:  # NaN, or a product that may overflow
-            return None  # the general path refuses it, naming the load
-        rr, pp, rp, zz = (S0 * g) * A
-        return StressField(rr, pp, rp, zz, np.asarray(r), np.asarray(phi), np.asarray(t))
-
-    def _force_point(self, t: Any, load: Any) -> Any:
-        """:meth:`reaction_force` at one time (a float) by the fused order-1 sum, or None (as
-        :meth:`_stress_point`): F_x = F_1 (E0 G_1(t)) (:func:`pdlsym.quantities.field_sum`)."""
-        if self.outer == "bone" or not 0.0 < t <= timefactors.TAU_MAX * self.t0:
-            return None
-        at = self._point(("force", t, load), lambda: self._build_force(t, load))
-        if at is None:
-            return None
-        pt, F1 = at
-        val = F1 * (self.E0 * pt.order1(self.kernel))  # floats: an overflow is inf, no warning
-        return np.float64(val) if math.isfinite(val) else None  # the general path refuses it
-
-    def _time_point(self, t: float, load: Load) -> timefactors.Point | None:
-        """The order-1 stress factor of ``load`` at the one time ``t`` (shared by the stress
-        and the reaction force: :func:`pdlsym.timefactors.point` keeps it on the plan)."""
-        assert self.orders is not None
-        return timefactors.point(
-            self._solution, load, float(t), t0=self.t0, h=self._load_length, orders=self.orders
-        )
-
-    def _build_stress(self, r: float, phi: float, t: float, load: Load) -> tuple | None:
-        """(Point, S_1(r), a(phi), max |S_1 a|) in the order of :class:`StressField`'s
-        components, or None (then :meth:`stress` takes the general path)."""
-        pt = self._time_point(t, load)
-        if pt is None:
-            return None
-        sol = self._solution
-        _, S = self._unit_fields(np.asarray(r), 1)  # (1, C): the memoised fields
-        A = self._angular(sol.components, np.asarray(phi), 0)  # (C,)
-        order = [sol.components.index(k) for k in _COMPONENTS]
-        S0, A = S[0][order], A[order]
-        S0.flags.writeable = A.flags.writeable = False
-        return pt, S0, A, float(np.max(np.abs(S0)) * np.max(np.abs(A)))
-
-    def _build_force(self, t: float, load: Load) -> tuple | None:
-        """(Point, F_1): the order-1 reaction factor per unit E0 G_1 (:meth:`reaction_force`)."""
-        quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
-        pt = self._time_point(t, load)
-        if pt is None:
-            return None
-        _, S = self._unit_fields(np.asarray(self.b), 1)
-        F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
-        return pt, float(F[0])
 
     def _angular(self, keys: tuple[str, ...], P: np.ndarray, nd: int) -> np.ndarray:
         """cos(n phi) / sin(n phi) of each key (manifest), shape (len(keys), *phi padded to nd)."""
@@ -890,10 +784,6 @@ class Model:
         ndarray
             F_x in N/m (per unit root height), the shape of ``t``.
         """
-        if not inversion_options and type(t) in _SCALARS and type(load) in _VALUE_LOADS:
-            at = self._force_point(t, load)
-            if at is not None:
-                return at
         T = self._times(t)
         quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
         if self.outer == "bone":

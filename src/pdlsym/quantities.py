@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import timefactors
+from . import engine, timefactors
 from .forces import Force, check_displacement
 from .kernels import Kernel
 from .loads import Load
@@ -411,6 +411,11 @@ def relaxation_time(
             f"relax_time needs a load with a jump at t = 0: sigma(0+) = 0 for load={load!r}"
         )
     g0 = j0 * np.array([k.initial for k in ks])
+    n, window, delta = engine.check_options(
+        options.get("N"), options.get("window", engine.DEFAULT_WINDOW),
+        options.get("delta", engine.DEFAULT_DELTA),
+    )  # fmt: skip
+    opts = {"N": n, "window": window, "delta": delta}
     grid = horizon * np.logspace(-_RELAX_DECADES, 0.0, _RELAX_DECADES * _RELAX_PER_DECADE + 1)
     grid[-1] = horizon
     K = len(ks)
@@ -434,9 +439,10 @@ def relaxation_time(
         gsub = g0[sl][has]
 
         def f(active, x, sub=sub, gsub=gsub):
-            v = timefactors.at_own_times(
-                solution, [sub[i] for i in active], load, x, t0=t0, h=1.0, **options
-            )
+            v = timefactors.evaluate(
+                solution, tuple(sub[i] for i in active), load, np.asarray(x, dtype=float),
+                t0=t0, h=1.0, scale=1.0, kind="stress", orders=1, own_times=True, **opts,
+            )[0]  # fmt: skip
             return np.abs(v / gsub[active]) - thr
 
         out[np.arange(sl.start, sl.stop)[has]] = _illinois(f, lo, hi, flo, fhi)

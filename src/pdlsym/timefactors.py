@@ -47,38 +47,35 @@ for a step force (G_2 = L[t0^2 u0''] and the creep has curvature), and the root'
 equilibrium is kept at order 0 (k* has no eps-term), so the reaction force is -F plus the
 order-eps inertia of the ligament.
 
-Everything is vectorised over kernels: ``kernels`` may hold many kernels (a parameter study),
+This module is the *separable transfer* of the engine (:mod:`pdlsym.engine`): per unit
+(jump, slope) and order it evaluates the generated T_k or G_k on the plan's nodes, and the
+engine's one contraction inverts them.  Everything is vectorised over kernels: ``kernels`` may hold many kernels (a parameter study),
 evaluated together on one set of contour nodes (:func:`pdlsym.kernels.one_minus_K_star`).
 """
 
 from __future__ import annotations
 
 import functools
-import itertools
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
-from .forces import Force, check_displacement
-from .inversion import (
-    DEFAULT_DELTA,
-    DEFAULT_WINDOW,
-    Contour,
-    _check_contour_options,
-    _int_param,
-    clustered_pieces,
-)
+from . import engine
+from .engine import DEFAULT_DELTA, DEFAULT_WINDOW, TAU_MAX, TAU_MIN
+from .forces import Force
 from .kernels import Kernel, one_minus_K_star_rows, one_minus_K_star_unchecked
-from .loads import History, Load, Ramp, Step, Superposition
+from .loads import Load
 from .solution import Solution
 
-__all__ = ["KINDS", "Point", "at_own_times", "evaluate", "point", "time_factors", "trim"]
+__all__ = ["KINDS", "TAU_MAX", "TAU_MIN", "evaluate", "time_factors", "trim"]
 
 #: "stress": G_k; "displacement": T_k
 KINDS = ("stress", "displacement")
+#: complex values per kernel batch (kernels x orders x units x nodes): bounds the memory of a
+#: large study
+_BATCH_NODES = 1 << 20
 
 
 def _kernels(kernels: Kernel | Sequence[Kernel]) -> tuple[Kernel, ...]:
@@ -163,195 +160,11 @@ def time_factors(
             f"orders={orders!r} is out of range: need 1 <= orders <= {solution.orders} "
             f"(the eps-terms of spec {solution.name!r})"
         )
-    if N is not None:
-        N = _int_param("N", N, 8)
-    window, delta = _check_contour_options(window, delta)
+    N, window, delta = engine.check_options(N, window, delta)
     return evaluate(
         solution, ks, load, _v.times(t), t0=float(t0), h=float(h), scale=float(scale),
         kind=kind, orders=nk, N=N, window=window, delta=delta,
     )  # fmt: skip
-
-
-class _Plan:
-    """Everything of one evaluation that depends on the load and the times but not on the
-    kernels: the clustered pieces, the (unit, order, derivative) triples to invert, the
-    contour (its exps are computed on first use and kept) and the unit transforms on its
-    nodes.  Cached by :func:`_plan`, so that a loop over kernels (a fit, an optimiser, Monte
-    Carlo over kernel parameters) pays for none of it twice."""
-
-    __slots__ = (
-        "n", "jump0", "idx", "units", "todo", "exact_T1", "t1_is_u0hat", "T1", "contour",
-        "z", "zt0", "log_zt0", "pre", "higher", "zero_w", "weights", "nbytes", "fused",
-        "live_orders", "any_jump0", "point",
-    )  # fmt: skip
-    # set in __init__; None when there is nothing to invert
-    contour: Any
-    z: Any
-    zt0: Any
-    log_zt0: Any
-    fused: Any
-
-    def __init__(
-        self, solution, load, flat, *, t0, h, scale, kind, orders, N, window, delta
-    ) -> None:
-        n = flat.size
-        stress = kind == "stress"
-        force = isinstance(load, Force)
-        self.n = n
-        # close kinks as moments (no cancellation after short ramps); s <= TAU_MIN t0 is the kink
-        jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
-        # dimensionless pieces: u0/h (or F/(h k_el)) against tau = t/t0 (a slope in m/s becomes
-        # t0/h per unit tau)
-        jumps, slopes = jumps / scale, slopes * (t0 / scale)
-        self.jump0, self.idx = jump0 / scale, idx
-        self.units = [(jmp, w) for jmp, w in ((True, jumps), (False, slopes)) if np.any(w != 0.0)]
-        # the (unit, order, derivative) triples that have a regular part and a nonzero moment;
-        # T_1 = u0hat is u0(t) itself
-        self.t1_is_u0hat = _is_u0hat(solution)
-        self.exact_T1 = not stress and not force and self.t1_is_u0hat
-        moments = [np.flatnonzero(np.any(w != 0.0, axis=1)).tolist() for _, w in self.units]
-        self.todo = [
-            (u, o, d)
-            for u, (jmp, _) in enumerate(self.units)
-            for o in range(orders)
-            if not _no_regular_part(solution, jmp, stress, force)[o]
-            and not (o == 0 and self.exact_T1)
-            for d in moments[u]  # the nonzero moments M_d of this unit
-        ]
-        self.T1 = np.asarray(load.value(flat), dtype=float) / h if self.exact_T1 else None
-        self.any_jump0 = bool(np.any(self.jump0 != 0.0))
-        # orders after the last one with a triple are zero (order 1 may hold u0 or R(0+) J)
-        self.live_orders = max([o + 1 for _, o, _ in self.todo], default=1)
-        self.contour = self.z = self.zt0 = self.log_zt0 = None
-        self.pre: list = []
-        self.higher: set[int] = set()
-        self.weights: list = []
-        self.zero_w: list = []
-        self.nbytes = 0
-        self.fused = None
-        self.point: Any = False  # the Point of a one-time plan (:func:`point`), once asked for
-        if not (idx.size and self.todo):
-            return
-        c = Contour(s / t0, N=N, window=window, delta=delta)
-        self.contour, self.z = c, c.nodes
-        self.zt0 = c.nodes / t0
-        self.log_zt0 = np.log(self.zt0)  # shared by every kernel's (tau p)^gamma
-        # order-1 stress of a displacement load is (1 - K*) u0hat: the kernel-independent
-        # factor u0hat p^d of each triple is computed here once
-        with np.errstate(over="ignore", invalid="ignore"):  # p^d: only where M_d != 0
-            zpow = [c.nodes**d for d in range(max(d for _, _, d in self.todo) + 1)]
-            for u, o, d in self.todo:
-                jmp = self.units[u][0]
-                if o == 0 and self.t1_is_u0hat and not force:
-                    Fhat = 1.0 / c.nodes if jmp else 1.0 / (c.nodes * c.nodes)
-                    self.pre.append(Fhat * zpow[d] if d else Fhat)
-                else:
-                    self.pre.append(zpow[d] if d else None)
-                    self.higher.add(u)
-        for u, _, d in self.todo:
-            w = self.units[u][1][d]
-            self.weights.append(w)
-            # p^d overflows on the nodes of tiny s, whose moment M_d (d >= 1) is zero
-            self.zero_w.append(np.flatnonzero(w == 0.0) if d else None)
-        # the unit transforms, and the contour's weights and exps (kept once computed)
-        self.nbytes = sum(x.nbytes for x in self.pre if x is not None) + 40 * idx.size * c.N
-        self.fused = self._fuse() if stress and not force and self.t1_is_u0hat else None
-
-    def _fuse(self):
-        """Order 1 of a displacement load is linear in the kernel's 1 - K* on the nodes:
-
-            G_1(t) = Im sum_(windows w) sum_n (1 - K*)(z_wn) Q(t, w, n),
-            Q(t, w, n) = sum_(shifted times s of t in window w) sum_(triples of order 1)
-                         M_d(s) u0hat(z_wn) z_wn^d h_wn e^{s z_wn}
-
-        (h_wn: the quadrature weights of window w).  Q is summed here once over the triples
-        (jump, slope and their moments) and over the pieces whose shifted times share a
-        window, so a call costs one product with the kernel's values per (time, window) --
-        the terms of the contour sum, added in another order.  A load of many pieces then
-        costs about as much per call as a step.  Sets ``fused`` = (Q, the time of each row,
-        the row range of each window), or None when Q would be large (then every call sums
-        the triples itself)."""
-        c = self.contour
-        mine = [i for i, (_, o, _) in enumerate(self.todo) if o == 0]
-        if not mine:
-            return None
-        order = c._order
-        idx = self.idx[order]
-        rows_t, rows_w, blocks, size = [], [], [], 0
-        with np.errstate(over="ignore", invalid="ignore"):
-            for w, (i, j) in enumerate(c._bounds):
-                for lo in range(i, j, _FUSE_CHUNK):
-                    hi = min(j, lo + _FUSE_CHUNK)
-                    e = np.exp(c._ts[lo:hi, None] * c.nodes[w])  # (rows, N)
-                    q = np.zeros((hi - lo, c.N), dtype=np.complex128)
-                    for k in mine:
-                        m = self.weights[k][order[lo:hi]]
-                        term = m[:, None] * ((self.pre[k][w] * c._weights[w]) * e)
-                        if self.zero_w[k] is not None:  # p^d overflowed where M_d = 0
-                            term[m == 0.0] = 0.0
-                        q += term
-                    # pieces of the same time in this window: one row (one row is one time)
-                    t_of, first = (
-                        np.unique(idx[lo:hi], return_inverse=True)
-                        if hi - lo > 1
-                        else (idx[lo:hi], None)
-                    )
-                    if t_of.size < hi - lo:
-                        agg = np.zeros((t_of.size, c.N), dtype=np.complex128)
-                        np.add.at(agg, first, q)
-                        q = agg
-                    else:  # one shifted time per time (a step): rows stay in s order
-                        t_of = idx[lo:hi]
-                    size += q.nbytes
-                    if size > _FUSED_BYTES:
-                        return None
-                    rows_t.append(t_of)
-                    rows_w.append(np.full(t_of.size, w))
-                    blocks.append(q)
-        Q = np.concatenate(blocks)
-        win = np.concatenate(rows_w)
-        spans = np.searchsorted(win, np.arange(len(c._bounds) + 1))
-        self.nbytes += Q.nbytes
-        return Q, np.concatenate(rows_t), spans, win
-
-
-#: largest fused order-1 sum Q kept in a plan (bytes; above it each call sums the triples)
-#: and the rows of shifted times fused at a time
-_FUSED_BYTES, _FUSE_CHUNK = 1 << 25, 1 << 14
-#: up to this many fused rows a call gathers the kernel's values per row (one einsum pair)
-#: instead of looping over the windows
-_GATHER_ROWS = 4096
-#: plans of the last evaluations (load, times, options), at most _PLAN_BYTES in all
-_PLANS: dict = {}
-_PLAN_BYTES = 1 << 26
-
-
-#: loads whose equality is equality of their values (frozen dataclasses of floats and tuples):
-#: the only ones a plan (or a memoised call, :class:`pdlsym.Model`) is kept for -- a Load
-#: subclass of a user may be mutable and hash by identity
-VALUE_LOADS = (Step, Ramp, History, Superposition)
-
-
-def by_value(load: Load | Force) -> bool:
-    """Whether ``load`` (or the load a Force wraps) is one of :data:`VALUE_LOADS`."""
-    return type(load.load if type(load) is Force else load) in VALUE_LOADS
-
-
-def _plan(solution, load, flat, **opts) -> _Plan:
-    if not by_value(load):  # a user's load may change under the same hash: no reuse
-        return _Plan(solution, load, flat, **opts)
-    key = (solution, type(load), load, flat.tobytes(), *opts.values())
-    plan = _PLANS.get(key)
-    if plan is not None:
-        return plan
-    plan = _PLANS[key] = _Plan(solution, load, flat, **opts)
-    try:  # the oldest first; another thread (a threaded sweep) may be evicting too
-        total = sum(p.nbytes for p in list(_PLANS.values()))
-        while len(_PLANS) > 1 and (total > _PLAN_BYTES or len(_PLANS) > 64):
-            total -= _PLANS.pop(next(iter(_PLANS))).nbytes
-    except (KeyError, RuntimeError, StopIteration):
-        pass
-    return plan
 
 
 def evaluate(
@@ -369,170 +182,80 @@ def evaluate(
     window: float = DEFAULT_WINDOW,
     delta: float = DEFAULT_DELTA,
     trimmed: bool = False,
+    own_times: bool = False,
 ) -> NDArray[np.float64]:
     """:func:`time_factors` without validation, for callers that validated every argument
     (:class:`pdlsym.Model` validates once at its public boundary): ``ks`` a tuple of kernels,
     ``T`` times in s (>= 0, finite), ``scale`` = h (displacement) or h k_el (Force).
 
-    The kernel-independent work is cached per (load, times, options) (:class:`_Plan`).
     ``trimmed``: drop the trailing orders that vanish identically (as :func:`trim`, known
-    from the plan without looking at the values).
+    from the probes without looking at the values).  ``own_times``: kernel j at the time
+    T[j] only (``len(ks) == T.size``; root finding over many kernels at once, each on its
+    own time): returns shape (orders, T.size).
     """
     force = isinstance(load, Force)
     stress = kind == "stress"
     flat = T.ravel()
-    K, n, nk = len(ks), flat.size, orders
-    plan = _plan(
-        solution, load, flat, t0=t0, h=h, scale=scale, kind=kind, orders=nk, N=N,
-        window=window, delta=delta,
-    )  # fmt: skip
-    if trimmed:  # orders without a triple are exactly zero: not even allocated
-        nk = plan.live_orders
-    out = np.zeros((nk, K, n))
-    if plan.exact_T1:
-        out[0] = plan.T1
+    K, n = len(ks), flat.size
+    plan, amplitude = engine.plan(load, flat, t0=t0, N=N, window=window, delta=delta)
+    weight = amplitude / scale
+    exact_T1 = not stress and not force and _is_u0hat(solution)
+    # the (unit, order) pairs with a regular part; T_1 = u0hat is u0(t) itself
+    live = {
+        u: [
+            o
+            for o in range(orders)
+            if not _no_regular_part(solution, u == 0, stress, force)[o]
+            and not (o == 0 and exact_T1)
+        ]
+        for u in plan.units
+    }
+    top = max([o + 1 for os in live.values() for o in os], default=1)
+    nk = top if trimmed else orders
+    out = np.zeros((nk, 1 if own_times else K, n))
+    if exact_T1:
+        out[0] = np.asarray(load.value(flat), dtype=float) / scale
     elif plan.any_jump0:
-        initial = np.array([k.initial for k in ks])
         # initial-value theorem: G_1(0+) = J R(0+), T_1(0+) = J; under force control
         # u0(0+) = J / R(0+) and G_1(0+) = J
+        initial = np.array([k.initial for k in ks])
         at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
-        out[0] += at0[:, None] * plan.jump0
-    todo = plan.todo
-    if plan.contour is None:
-        return out.reshape(nk, K, *T.shape)
-    c, z, idx = plan.contour, plan.z, plan.idx
-    if plan.fused is not None:
-        todo = [x for x in todo if x[1] > 0]
-        _fused_order1(plan, ks, out[0])
-        if not todo:
-            return out.reshape(nk, K, *T.shape)
-    nb = -(-K // max(1, _BATCH_NODES // (len(todo) * z.size)))  # kernel batches
-    bounds = [0, K] if nb == 1 else np.linspace(0, K, nb + 1).astype(int)
-    for k0, k1 in itertools.pairwise(bounds):
-        kk = ks[k0:k1]
-        B = len(kk)
-        omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, W, N)
-        f = -omk  # f = -1 + K*
-        TF = {}
-        if plan.higher:
-            unit_args = [_unit(z, f, jmp, force, kk) for jmp, _ in plan.units]
-            # T_1 = u0hat was established on exact probes: order 1 needs no generated call
-            TF = {
-                u: (solution.time_factors(z, f, *unit_args[u]), unit_args[u]) for u in plan.higher
-            }
-        vals = np.empty((len(todo), B, *z.shape), dtype=np.complex128)
-        with np.errstate(over="ignore", invalid="ignore"):  # p^d: only where M_d != 0
-            for i, (u, o, _) in enumerate(todo):
-                pre = plan.pre[plan.todo.index((u, o, _))]
-                if u not in TF or (o == 0 and plan.t1_is_u0hat and not force):
-                    np.multiply(omk, pre, out=vals[i])  # (1 - K*) u0hat p^d
-                    continue
-                tf, args = TF[u]
-                X = args[0] if (o == 0 and plan.t1_is_u0hat) else tf[o]
-                v = omk * X if stress else X
-                vals[i] = v if pre is None else v * pre
-            inv = c.apply(vals)  # (triples, B, S)
-        for i, (u, o, d) in enumerate(todo):
-            j = plan.todo.index((u, o, d))
-            contrib = plan.weights[j] * inv[i]
-            zw = plan.zero_w[j]
-            if zw is not None and zw.size:
-                contrib[:, zw] = 0.0
-            if B == 1:
-                out[o, k0] += np.bincount(idx, weights=contrib[0], minlength=n)
-            else:
-                rows = (np.arange(B)[:, None] * n + idx[None, :]).ravel()
-                out[o, k0:k1] += np.bincount(
-                    rows, weights=contrib.ravel(), minlength=B * n
-                ).reshape(B, n)
-    return out.reshape(nk, K, *T.shape)
-
-
-def _fused_order1(plan: _Plan, ks: tuple[Kernel, ...], out0: NDArray[np.float64]) -> None:
-    """Add G_1 of every kernel to ``out0`` (K, n) from the plan's fused sum (``_Plan._fuse``)."""
-    Q, t_of, spans, row_win = plan.fused
-    K, n = len(ks), out0.shape[1]
-    if K == 1 and n == 1:  # one kernel at one time: the sum of :class:`Point` (same values)
-        omk = one_minus_K_star_unchecked(ks, plan.zt0, plan.log_zt0)[0, row_win]
-        out0[0, 0] += _im_sum(omk.ravel(), Q.real.ravel(), Q.imag.ravel())
-        return
-    res = np.empty((K, Q.shape[0]))
-    step = max(1, _BATCH_NODES // plan.zt0.size)
+        out[0] += (at0[:, None] if not own_times else at0) * (plan.jump0 * weight)
+    todo = [(ui, u, o) for ui, u in enumerate(plan.units) for o in live[u] if o < nk]
+    if not plan.size or not todo:
+        return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
+    z = plan.z
+    t1_is_u0hat = _is_u0hat(solution)
+    step = K if own_times else max(1, _BATCH_NODES // (max(1, len(todo)) * z.size))
     for k0 in range(0, K, step):
         kk = ks[k0 : k0 + step]
-        omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, W, N)
-        if Q.shape[0] <= _GATHER_ROWS:  # few rows: each row with its window's values at once
-            o = omk[:, row_win]  # (B, rows, N)
-            res[k0 : k0 + len(kk)] = np.einsum("brn,rn->br", o.real, Q.imag) + np.einsum(
-                "brn,rn->br", o.imag, Q.real
-            )
-            continue
-        for w in range(omk.shape[1]):  # Im sum_n omk Q, window by window (einsum, no BLAS)
-            i, j = spans[w], spans[w + 1]
-            if j > i:
-                o = omk[:, w]
-                res[k0 : k0 + len(kk), i:j] = np.einsum(
-                    "bn,sn->bs", o.real, Q[i:j].imag
-                ) + np.einsum("bn,sn->bs", o.imag, Q[i:j].real)
-    if K == 1:
-        out0[0] += np.bincount(t_of, weights=res[0], minlength=n)
-    else:
-        rows = (np.arange(K)[:, None] * n + t_of[None, :]).ravel()
-        out0 += np.bincount(rows, weights=res.ravel(), minlength=K * n).reshape(K, n)
-
-
-def _im_sum(omk, q_real, q_imag) -> float:
-    """Im sum_i omk_i Q_i of flat arrays: two real dot products (no complex temporaries)."""
-    return float(np.dot(omk.real, q_imag) + np.dot(omk.imag, q_real))
-
-
-class Point:
-    """The order-1 stress factor G_1(t) of a displacement load at one time t, for any kernel:
-    the fused sum of its plan (:meth:`_Plan._fuse`) flattened over the windows of t's
-    shifted times,
-
-        G_1(t) = Im sum_(w, n) (1 - K*)(z_wn) Q(t, w, n),
-
-    one kernel evaluation on those nodes and two real dot products per call (what
-    :func:`evaluate` computes for one kernel at one time, with the same values).  Holds
-    copies of the plan's arrays, a few kB.  Built by :func:`point`."""
-
-    __slots__ = ("zt0", "log_zt0", "log_zt0_real_max", "q_real", "q_imag")
-
-    def __init__(self, plan: _Plan) -> None:
-        Q, _, _, row_win = plan.fused
-        self.zt0 = plan.zt0[row_win].ravel()
-        self.log_zt0 = plan.log_zt0[row_win].ravel()
-        # bounds |(tau p)^gamma| so that a Rabotnov kernel can skip its overflow guard
-        self.log_zt0_real_max = float(self.log_zt0.real.max())
-        self.q_real = np.ascontiguousarray(Q.real).ravel()
-        self.q_imag = np.ascontiguousarray(Q.imag).ravel()
-        for a in (self.zt0, self.log_zt0, self.q_real, self.q_imag):
-            a.flags.writeable = False
-
-    def order1(self, kernel: Kernel) -> float:
-        """G_1(t) for ``kernel`` (dimensionless, per unit u0/h of the load)."""
-        omk = one_minus_K_star_unchecked((kernel,), self.zt0, self.log_zt0, self.log_zt0_real_max)
-        return 0.0 + _im_sum(omk[0], self.q_real, self.q_imag)
-
-
-def point(
-    solution: Solution, load: Load, t: float, *, t0: float, h: float, orders: int
-) -> Point | None:
-    """G_1 of a displacement ``load`` at one time ``t`` (s, > 0) as a :class:`Point`, or None
-    when the stress factor there is more than the fused order-1 sum (an order >= 2 with a
-    regular part, a jump at t itself, nothing to invert): then :func:`evaluate` is the path.
-
-    Validated arguments only (as :func:`evaluate`); the plan is the one :func:`evaluate`
-    builds and caches for these arguments (``kind="stress"``, default contour options)."""
-    plan = _plan(
-        solution, load, np.array([t], dtype=float), t0=t0, h=h, scale=h, kind="stress",
-        orders=orders, N=None, window=DEFAULT_WINDOW, delta=DEFAULT_DELTA,
-    )  # fmt: skip
-    if plan.point is False:  # shared by every Model (kernel) that asks for this plan
-        only_order1 = plan.fused is not None and not any(o for _, o, _ in plan.todo)
-        plan.point = Point(plan) if only_order1 and not plan.any_jump0 else None
-    return plan.point
+        if own_times:  # kernel j on the rows of time j
+            omk = one_minus_K_star_rows(kk, plan.rows, plan.zt0)[None]  # (1, R, N)
+        else:
+            omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, R, N)
+        H = np.zeros((nk, omk.shape[0], len(plan.units), *z.shape), dtype=np.complex128)
+        f = -omk  # f = -1 + K*
+        with np.errstate(over="ignore", invalid="ignore"):
+            for ui, u in enumerate(plan.units):
+                os = [o for o in live[u] if o < nk]
+                if not os:
+                    continue
+                Fhat = 1.0 / z if u == 0 else 1.0 / (z * z)
+                if os == [0] and t1_is_u0hat and not force:  # (1 - K*) u0hat: no module call
+                    H[0, :, ui] = omk * Fhat
+                    continue
+                U0hat, U0init = _unit(Fhat, f, u == 0, force, kk)
+                tf = np.asarray(solution.time_factors(z, f, U0hat, U0init))  # (orders, B, R, N)
+                for o in os:
+                    X = U0hat if (o == 0 and t1_is_u0hat) else tf[o]
+                    H[o, :, ui] = omk * X if stress else X
+        if own_times:
+            out[:, 0] += engine.contract(plan, H)[:, 0] * weight
+        else:
+            out[:, k0 : k0 + len(kk)] += engine.contract(plan, H) * weight
+    if own_times:
+        return out[:, 0]
+    return out.reshape(nk, K, *T.shape)
 
 
 def _stiffness(stiffness: float | None) -> float:
@@ -547,13 +270,12 @@ def _stiffness(stiffness: float | None) -> float:
     return k
 
 
-def _unit(z, f, jump: bool, force: bool, kernels: Sequence[Kernel]):
+def _unit(Fhat, f, jump: bool, force: bool, kernels: Sequence[Kernel]):
     """(u0hat, u0(0+)) of the unit jump (or slope) of the displacement, or of the force:
     u0hat = F*/(1 - K*) = -F*/f, u0(0+) = F(0+)/R(0+) (:mod:`pdlsym.forces`)."""
-    Fhat = 1.0 / z if jump else 1.0 / (z * z)
     if not force:
         return Fhat, 1.0 if jump else 0.0
-    init = np.array([k.initial for k in kernels]).reshape(-1, *([1] * z.ndim))
+    init = np.array([k.initial for k in kernels]).reshape(-1, *([1] * Fhat.ndim))
     return -Fhat / f, (1.0 / init if jump else 0.0)
 
 
@@ -564,16 +286,6 @@ def trim(X: NDArray[np.float64]) -> NDArray[np.float64]:
     while k > 1 and not np.any(X[k - 1]):
         k -= 1
     return X[:k]
-
-
-#: Shifted times below TAU_MIN t0 count as the kink itself (their limit s -> 0+, an error of
-#: order TAU_MIN); the contour's nodes scale like 1/s and overflow for smaller s.
-TAU_MIN = 1e-150
-#: Largest t / t0 accepted: beyond it the nodes' squares underflow.
-TAU_MAX = 1e150
-
-#: complex values per kernel batch (kernels x pairs x nodes): bounds the memory of a large study
-_BATCH_NODES = 1 << 19
 
 
 def _probe(
@@ -628,51 +340,3 @@ def _no_regular_part(
     """
     v = _probe(solution, jump, stress, force)
     return np.all(v == v[0], axis=0) & np.all(np.isfinite(v), axis=0)
-
-
-def at_own_times(
-    solution: Solution,
-    kernels: Sequence[Kernel],
-    load: Load,
-    t: NDArray[np.float64],
-    *,
-    t0: float,
-    h: float,
-    N: int | None = None,
-    window: float = DEFAULT_WINDOW,
-    delta: float = DEFAULT_DELTA,
-) -> NDArray[np.float64]:
-    """Order-1 stress factor G_1 of kernel j at its own time t[j] only, shape (K,).
-
-    For root finding over many kernels at once (each kernel iterates on its own time): the
-    same contours as :func:`time_factors`, but kernel j is evaluated only at the nodes of
-    t[j]'s window -- K values, not K x K.  Displacement loads only (the relaxation time).
-    """
-    check_displacement("load", load)
-    ks = _kernels(kernels)
-    tj = np.asarray(t, dtype=float).ravel()
-    out = np.zeros(tj.size)
-    owner_parts, s_parts, w_parts = [], [], []
-    for ti, ji, si in load.pieces():
-        d = tj - ti
-        if ji != 0.0:
-            at = d == 0.0
-            out[at] += ji / h * np.array([ks[k].initial for k in np.nonzero(at)[0]])
-        pos = np.nonzero(d > 0.0)[0]
-        for amp, unit in ((ji / h, 0), (si * t0 / h, 1)):
-            if amp != 0.0 and pos.size:
-                owner_parts.append(np.stack([pos, np.full(pos.size, unit)]))
-                s_parts.append(d[pos] / t0)
-                w_parts.append(np.full(pos.size, amp))
-    if not s_parts:
-        return out
-    owner, unit = np.concatenate(owner_parts, axis=1)
-    s, w = np.concatenate(s_parts), np.concatenate(w_parts)
-    c = Contour(s, N=N, window=window, delta=delta)
-    z = c.nodes_per_time()  # (S, N): the nodes of each time's window
-    f = -one_minus_K_star_rows(ks, owner, z / t0)
-    U0hat = np.where(unit[:, None] == 0, 1.0 / z, 1.0 / (z * z))
-    U0init = np.where(unit[:, None] == 0, 1.0, 0.0)
-    G1 = -f * np.broadcast_to(solution.time_factors(z, f, U0hat, U0init)[0], z.shape)
-    out += np.bincount(owner, weights=w * c.apply_per_time(G1), minlength=tj.size)
-    return out

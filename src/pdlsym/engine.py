@@ -1,0 +1,503 @@
+"""The Laplace-domain engine: the one inversion loop of pdlsym.
+
+Every time-domain response of the runtime -- stresses, displacements, reaction forces and
+moments, creep, the relaxation time, the compliant wall, the public :func:`pdlsym.inversion.invert`
+-- is the inverse Laplace transform of a *transfer* H(p) (the response per unit load
+transform) times a load, and is evaluated here, by :func:`plan` and :func:`contract`:
+
+    y(t) = sum_i [ J_i h_J(t - t_i) + S_i h_S(t - t_i) ],
+    h_J = L^-1[H_J],  h_S = L^-1[H_S]                          (time-shift theorem)
+
+for a load of pieces (t_i, J_i, S_i) (a jump J_i and a slope change S_i at t_i,
+:meth:`pdlsym.loads.Load.pieces`); H_J and H_S are the transfer's transforms of the response
+to a unit jump and a unit slope at t = 0 (for a separable transfer H_J = T(p)/p-like factors
+of every order, for a coupled one the whole field at every radius: :mod:`pdlsym.timefactors`,
+:mod:`pdlsym.bone`).  No delay factor e^{-p t_i} ever reaches a contour.
+
+Contours
+--------
+Weideman & Trefethen (2007), *Parabolic and hyperbolic contours for computing the Bromwich
+integral*, Math. Comp. 76, 1341-1356: the hyperbola z(u) = mu (1 + sin(iu - alpha)), midpoint
+rule with step h on u > 0 (conjugate symmetry), N nodes designed for a window of shifted times
+[s_lo, Lambda s_lo] (W&T's balance of discretisation, truncation and rounding errors;
+:func:`design`).  The windows are *anchored at each evaluation time t*: window j of t covers
+the shifted times s with t Lambda^(-j-1/2) < s <= t Lambda^(-j+1/2) and is centred (in log s)
+on t Lambda^-j.  A time's value therefore depends only on that time and the load -- never on
+the other times of the call -- and one time is the same algorithm as many (a unit contour
+scaled by 1/t).  A step has one window per time, a ramp or history one per decade its kinks
+span as seen from t.
+
+Pieces
+------
+Kinks that are close as seen from t are summed as moments of one Taylor series
+(:func:`clustered_pieces`): a ramp of rise time T << t is J R(t) - J R(t - T) = S T R'(t) + ...,
+not a difference of nearly equal numbers.  The moments M_d multiply p^d on the nodes.
+
+Plans
+-----
+What depends on the load's *shape* and the times but not on the transfer -- nodes, log nodes,
+and per unit (jump, slope) the summed weights Q = sum_groups sum_d M_d z^d w e^{s z} of each
+(time, window) row -- is a :class:`Plan`, cached per (shape, times, options) by
+:func:`plan`.  The response is linear in the load, so amplitudes are weights: ``Step(a)``,
+``Ramp(a, T)`` and their :class:`~pdlsym.forces.Force` share the plan of amplitude 1.  A call
+then evaluates the transfer on the nodes and one contraction: ``contract`` is
+Im sum_u sum_n H_u(z_rn) Q_u(r, n), summed over the rows of each time.
+
+t = t_i itself is the initial-value theorem: a jump there contributes J_i lim_{p->oo} p H_J(p)
+(``Plan.jump0`` times the transfer's initial value); shifted times 0 < s <= TAU_MIN t0 count as
+the kink itself (their limit s -> 0+, an error of order TAU_MIN).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .forces import Force
+from .loads import History, Load, Ramp, Step, Superposition
+
+__all__ = [
+    "CLUSTER_ORDER",
+    "CLUSTER_SPAN",
+    "DEFAULT_DELTA",
+    "DEFAULT_N",
+    "DEFAULT_WINDOW",
+    "TAU_MAX",
+    "TAU_MIN",
+    "Plan",
+    "clustered_pieces",
+    "contract",
+    "design",
+    "plan",
+]
+
+#: Hyperbola nodes per window: measured max relative error 6e-15 for the Rabotnov
+#: relaxation transform (gamma=0.3, tau=550 s) over 1 s - 10 h (N=32 gives 4e-13).
+DEFAULT_N = 40
+#: window ratio Lambda = s_max/s_min of one contour (one decade) and the strip angle delta
+#: kept off the negative real axis (delta = 0 loses ~3 digits on a ramp's p^(gamma-2))
+DEFAULT_WINDOW = 10.0
+DEFAULT_DELTA = 0.25
+#: Shifted times below TAU_MIN t0 count as the kink itself; the nodes scale like 1/s and
+#: overflow for smaller s.
+TAU_MIN = 1e-150
+#: Largest t / t0 accepted: beyond it the nodes' squares underflow.
+TAU_MAX = 1e150
+#: Kinks within CLUSTER_SPAN * (t - t_head) of the latest kink of their group, seen from t,
+#: are summed as one Taylor series of CLUSTER_ORDER moments (truncation ~span^order relative;
+#: a direct sum loses ~1e-16 t/T after a ramp of rise time T).
+CLUSTER_SPAN = 1e-2
+CLUSTER_ORDER = 8
+_EPS = float(np.finfo(np.float64).eps)
+#: plans of at most this many (row, node) pairs are cached (a few MB each)
+_CACHED_NODES = 1 << 18
+
+
+# --------------------------------------------------------------------------- contour design
+
+
+def _wt_terms(alpha: float, window: float, delta: float) -> tuple[float, float]:
+    """(d, a) of the W&T hyperbola for a given alpha."""
+    d = math.pi / 2 - delta - alpha
+    a = math.acosh((window * d + (alpha - d)) / ((alpha - d) * math.sin(alpha)))
+    return d, a
+
+
+@functools.lru_cache(maxsize=128)
+def design(n: int, window: float, delta: float) -> tuple[float, float, float]:
+    """Optimal (alpha, h, mu s_lo) of ``n`` nodes for shifted times in [s_lo, window s_lo].
+
+    Minimises W&T's modelled error  e^{-2 pi d n/a} + eps e^{mu window s_lo (1 - sin alpha)}
+    over alpha in (pi/4 - delta/2, pi/2 - delta), where both strip edges exist: a grid,
+    then golden-section refinement (pure Python: no optimiser to import on the first call).
+    """
+
+    def log_err(alpha: float) -> float:
+        d, a = _wt_terms(alpha, window, delta)
+        growth = 2 * math.pi * (alpha - d) * n * (1 - math.sin(alpha)) / a
+        x, y = -2 * math.pi * d * n / a, math.log(_EPS) + growth
+        return max(x, y) + math.log1p(math.exp(-abs(x - y)))
+
+    lo, hi = math.pi / 4 - delta / 2, math.pi / 2 - delta
+    grid = [lo + (hi - lo) * i / 201 for i in range(1, 201)]
+    k = min(range(len(grid)), key=lambda i: log_err(grid[i]))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    g = (math.sqrt(5) - 1) / 2
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = log_err(c), log_err(d)
+    while b - a > 1e-10:
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = log_err(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = log_err(d)
+    alpha = (a + b) / 2
+    dd, aa = _wt_terms(alpha, window, delta)
+    return alpha, aa / n, 2 * math.pi * (alpha - dd) * n / (aa * window)
+
+
+@functools.lru_cache(maxsize=128)
+def _unit_contour(n: int, window: float, delta: float):
+    """Nodes, log nodes and quadrature weights of the contour centred (in log s) on s = 1."""
+    alpha, h, mu_lo = design(n, window, delta)
+    mu = mu_lo * math.sqrt(window)  # s_lo = 1/sqrt(window): s = 1 is the window's centre
+    u = (np.arange(n) + 0.5) * h
+    z = mu * (1.0 + np.sin(1j * u - alpha))
+    w = mu * 1j * np.cos(1j * u - alpha) * (h / math.pi)
+    for x in (z, w):
+        x.flags.writeable = False
+    logz = np.log(z)
+    logz.flags.writeable = False
+    return z, logz, w
+
+
+def check_options(N: Any, window: Any, delta: Any) -> tuple[int, float, float]:
+    """Validated contour options (``N`` None: :data:`DEFAULT_N`)."""
+    if N is None:
+        n = DEFAULT_N
+    elif isinstance(N, bool) or not isinstance(N, int | np.integer) or N < 8:
+        raise ValueError(f"N={N!r} is out of range: need an integer N >= 8")
+    else:
+        n = int(N)
+    try:
+        w, dl = float(window), float(delta)
+    except (TypeError, ValueError):
+        raise ValueError(f"window={window!r}, delta={delta!r}: need real numbers") from None
+    if not (math.isfinite(w) and w > 1.0):
+        raise ValueError(f"window={window!r} is out of range: need 1 < window < inf")
+    if not (math.isfinite(dl) and 0.0 <= dl < math.pi / 2):
+        raise ValueError(f"delta={delta!r} is out of range: need 0 <= delta < pi/2")
+    return n, w, dl
+
+
+# --------------------------------------------------------------------------- pieces
+
+
+def clustered_pieces(
+    load: Load | Force,
+    flat: NDArray[np.float64],
+    *,
+    unit: float = 1.0,
+    at_kink: float = 0.0,
+    span: float = CLUSTER_SPAN,
+    order: int = CLUSTER_ORDER,
+):
+    """The load's pieces as seen from each time: (jump0, idx, s, jumps, slopes).
+
+    Every group of consecutive kinks t_i within ``span * (t - t_c)`` of its latest kink t_c is
+    expanded about s = t - t_c (Taylor's theorem, d_i = t_c - t_i >= 0):
+
+        sum_i w_i F(s + d_i) = sum_k F^(k)(s) M_k,   M_k = sum_i w_i d_i^k / k!,
+
+    with F^(k)(s) = L^-1[p^k F(p)](s) from the same contour.  A ramp has M_0 = S - S = 0
+    exactly and M_1 = S T = u0, so no digits are lost; a lone kink has M_0 = w, M_k = 0.
+
+    Parameters
+    ----------
+    load : Load or Force
+        The load (a Force has its load's pieces).
+    flat : ndarray of float
+        Flat evaluation times (s).
+    unit : float
+        Time unit of the moments (t0 for the dimensionless tau): M_k pairs with the k-th
+        derivative with respect to t/unit.
+    at_kink : float
+        Shifted times 0 < t - t_i <= at_kink (s) count as t = t_i: a jump contributes its
+        initial value (``jump0``), a slope nothing.
+    span, order
+        Kinks within ``span * (t - t_c)`` of the group's latest kink t_c are merged; the
+        Taylor series has moments M_0 .. M_order.
+
+    Returns
+    -------
+    jump0 : ndarray, shape (T,)
+        Jumps at the kink itself (t - t_i <= at_kink), per time.
+    idx, s : ndarray, shape (G,)
+        For every (time, group): the index into ``flat`` and s = t - t_c > at_kink (s).
+    jumps, slopes : ndarray, shape (order + 1, G)
+        The moments of the group's jumps and slopes.
+    """
+    n = flat.size
+    jump0 = np.zeros(n)
+    pieces = load.pieces()
+    empty = np.zeros((order + 1, 0))
+    if len(pieces) == 1:  # one kink: one group per time after it, its moments (w, 0, 0, ..)
+        ti, ji, si = pieces[0]
+        s = flat - ti
+        if ji != 0.0:
+            jump0[(s >= 0.0) & (s <= at_kink)] = ji
+        idx = np.flatnonzero(s > at_kink)
+        mj, ms = np.zeros((order + 1, idx.size)), np.zeros((order + 1, idx.size))
+        mj[0], ms[0] = ji, si
+        return jump0, idx, s[idx], mj, ms
+    if not pieces:
+        return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
+    fact = np.array([float(math.factorial(k)) for k in range(order + 1)])
+    head = np.full(n, np.nan)  # latest kink of the open group, per time
+    mj = np.zeros((order + 1, n))
+    ms = np.zeros((order + 1, n))
+    out_idx, out_s, out_j, out_s_w = [], [], [], []
+
+    def close(mask: NDArray[np.bool_]) -> None:
+        sel = np.nonzero(mask & ~np.isnan(head))[0]
+        if sel.size:
+            out_idx.append(sel)
+            out_s.append(flat[sel] - head[sel])
+            out_j.append(mj[:, sel].copy())
+            out_s_w.append(ms[:, sel].copy())
+        mj[:, mask] = 0.0
+        ms[:, mask] = 0.0
+        head[mask] = np.nan
+
+    powers = np.arange(order + 1)[:, None]
+    for ti, ji, si in reversed(pieces):
+        s = flat - ti
+        if ji != 0.0:
+            jump0[(s >= 0.0) & (s <= at_kink)] += ji
+        live = s > at_kink
+        if not np.any(live):
+            continue
+        d = head - ti
+        join = live & (d <= span * (flat - head))  # False where head is NaN
+        close(live & ~join)
+        start = live & ~join
+        head[start] = ti
+        dk = np.where(start, 0.0, d / unit)[None, :] ** powers / fact[:, None]
+        mj[:, live] += ji * dk[:, live]
+        ms[:, live] += si * dk[:, live]
+    close(np.ones(n, dtype=bool))
+    if not out_idx:
+        return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
+    return (
+        jump0,
+        np.concatenate(out_idx),
+        np.concatenate(out_s),
+        np.concatenate(out_j, axis=1),
+        np.concatenate(out_s_w, axis=1),
+    )
+
+
+# --------------------------------------------------------------------------- plans
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """Nodes and summed weights of one load shape at a set of times (see the module doc).
+
+    Attributes
+    ----------
+    n : int
+        Number of times.
+    units : tuple of int
+        The units present, in the order of ``Q``'s first axis: 0 the jump, 1 the slope.
+    rows : ndarray of int, shape (R,)
+        The time of each (time, window) row, non-decreasing.
+    starts, owners : ndarray of int
+        First row of each time that has rows, and that time (for ``np.add.reduceat``).
+    z, logz : ndarray of complex, shape (R, N)
+        Nodes in 1/tau (tau = t/t0) and their logs (principal branch).
+    zt0, log_zt0 : ndarray of complex, shape (R, N)
+        The nodes in 1/s (z/t0) and their logs: a kernel's argument.
+    Q : ndarray of complex, shape (len(units), R, N)
+        sum_groups sum_d M_d z^d w e^{s z} of each row, per unit, for amplitude 1.
+    jump0 : ndarray, shape (n,)
+        Jumps at the kink itself (initial-value theorem), for amplitude 1.
+    """
+
+    n: int
+    units: tuple[int, ...]
+    rows: NDArray[np.intp]
+    starts: NDArray[np.intp]
+    owners: NDArray[np.intp]
+    z: NDArray[np.complex128]
+    logz: NDArray[np.complex128]
+    zt0: NDArray[np.complex128]
+    log_zt0: NDArray[np.complex128]
+    Q: NDArray[np.complex128]
+    jump0: NDArray[np.float64]
+    any_jump0: bool
+    #: which derivative orders p^d appear (the unit's transforms are multiplied by them)
+    nbytes: int
+
+    @property
+    def size(self) -> int:
+        """Number of (time, window) rows."""
+        return int(self.rows.size)
+
+
+def _shape(load: Load | Force) -> tuple[Load | Force, float]:
+    """(the load of amplitude 1 with the same kinks, the amplitude): the response is linear."""
+    typ = type(load)
+    if typ is Step:
+        a = load.u0  # type: ignore[union-attr]
+        return (load, 1.0) if a == 1.0 or a == 0.0 else (Step(1.0), a)
+    if typ is Ramp:
+        a = load.u0  # type: ignore[union-attr]
+        if a == 1.0 or a == 0.0:
+            return load, 1.0
+        return Ramp(1.0, load.T), a  # type: ignore[union-attr]
+    if typ is Force:
+        inner, a = _shape(load.load)  # type: ignore[union-attr]
+        return (load if inner is load.load else Force(inner)), a  # type: ignore[union-attr, arg-type]
+    return load, 1.0
+
+
+def _by_value(load: Load | Force) -> bool:
+    """Whether equal loads are equal values (the built-in frozen loads): a user's Load
+    subclass may be mutable and hash by identity, so its plans are never reused."""
+    inner = load.load if isinstance(load, Force) else load
+    return type(inner) in (Step, Ramp, History, Superposition)
+
+
+def plan(
+    load: Load | Force,
+    flat: NDArray[np.float64],
+    *,
+    t0: float,
+    N: int | None = None,
+    window: float = DEFAULT_WINDOW,
+    delta: float = DEFAULT_DELTA,
+) -> tuple[Plan, float]:
+    """The plan of ``load`` at the flat times ``flat`` (s, >= 0) and the load's amplitude.
+
+    ``t0`` is the time unit of the nodes (p conjugate to tau = t/t0) and of the moments.
+    Validated arguments only (contour options through :func:`check_options`).  Plans of
+    built-in loads are cached per (shape, times, options); the returned amplitude weights
+    every result (``contract``, ``Plan.jump0``)."""
+    shape, amplitude = _shape(load)
+    n = DEFAULT_N if N is None else N
+    if _by_value(shape) and flat.size * n <= _CACHED_NODES:
+        return _cached(shape, flat.tobytes(), float(t0), n, float(window), float(delta)), amplitude
+    return _build(shape, flat, float(t0), n, float(window), float(delta)), amplitude
+
+
+@functools.lru_cache(maxsize=64)
+def _cached(load, times: bytes, t0: float, n: int, window: float, delta: float) -> Plan:
+    return _build(load, np.frombuffer(times, dtype=np.float64), t0, n, window, delta)
+
+
+def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
+    jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
+    # slopes per unit tau (a slope in m/s is t0 m per unit tau)
+    moments = [(u, w) for u, w in ((0, jumps), (1, slopes * t0)) if np.any(w != 0.0)]
+    zu, logzu, wu = _unit_contour(n, window, delta)
+    if not idx.size or not moments:
+        e = np.zeros((0, n), dtype=np.complex128)
+        none = np.zeros(0, dtype=np.intp)
+        return Plan(
+            flat.size, (), none, none, none, e, e, e, e, np.zeros((0, 0, n), complex),
+            jump0, bool(np.any(jump0 != 0.0)), 0,
+        )  # fmt: skip
+    tau = s / t0
+    lw = math.log(window)
+    # window j of time t: centred on t window^-j, j = round(log(t/s)/log(window)) >= 0
+    j = np.rint(np.log(flat[idx] / s) / lw).astype(np.intp)
+    j = np.maximum(j, 0)
+    key = idx.astype(np.int64) * 4096 + j  # rows sorted by (time, window)
+    if idx.size > 1:
+        order = np.argsort(key, kind="stable")
+        key, idx, j, tau = key[order], idx[order], j[order], tau[order]
+        moments = [(u, w[:, order]) for u, w in moments]
+        first = np.empty(key.size, dtype=bool)
+        first[0] = True
+        np.not_equal(key[1:], key[:-1], out=first[1:])
+        grp = np.cumsum(first) - 1
+        head = np.flatnonzero(first)
+    else:
+        first = np.ones(1, dtype=bool)
+        grp = np.zeros(1, dtype=np.intp)
+        head = np.zeros(1, dtype=np.intp)
+    rows = idx[head]
+    # the anchor of each row: tau_a = (t / t0) window^-j; nodes zu / tau_a
+    anchor = (flat[rows] / t0) * np.exp(-lw * j[head])
+    inv = 1.0 / anchor
+    z = inv[:, None] * zu  # (R, N)
+    logz = np.log(inv)[:, None] + logzu
+    w = inv[:, None] * wu
+    zg = z[grp]  # every group with its row's nodes
+    e = np.exp((tau * inv[grp])[:, None] * zu)  # e^{s z} = e^{(s/tau_a) zu}
+    ew = e * w[grp]
+    Qs = []
+    with np.errstate(over="ignore", invalid="ignore"):  # p^d only where M_d != 0
+        for _, mom in moments:
+            q = mom[0][:, None] * ew
+            zp = None
+            for d in range(1, mom.shape[0]):
+                md = mom[d]
+                if not np.any(md != 0.0):
+                    continue
+                zp = zg**d
+                q = q + np.where((md != 0.0)[:, None], md[:, None] * zp * ew, 0.0)
+            if grp.size > head.size:
+                q = np.add.reduceat(q, head, axis=0)
+            Qs.append(q)
+    Q = np.stack(Qs)
+    starts_mask = np.empty(rows.size, dtype=bool)
+    starts_mask[0] = True
+    np.not_equal(rows[1:], rows[:-1], out=starts_mask[1:])
+    starts = np.flatnonzero(starts_mask)
+    zt0 = z / t0
+    log_zt0 = logz - math.log(t0)
+    arrays = (z, logz, zt0, log_zt0, Q, rows, starts)
+    for a in arrays:
+        a.flags.writeable = False
+    jump0.flags.writeable = False
+    return Plan(
+        n=flat.size,
+        units=tuple(u for u, _ in moments),
+        rows=rows,
+        starts=starts,
+        owners=rows[starts],
+        z=z,
+        logz=logz,
+        zt0=zt0,
+        log_zt0=log_zt0,
+        Q=Q,
+        jump0=jump0,
+        any_jump0=bool(np.any(jump0 != 0.0)),
+        nbytes=int(sum(a.nbytes for a in arrays)),
+    )
+
+
+# --------------------------------------------------------------------------- the loop
+
+
+def contract(plan: Plan, H: NDArray[np.complex128]) -> NDArray[np.float64]:
+    """The inversion: Im sum_u sum_n H[..., u, r, n] Q[u, r, n] summed over each time's rows.
+
+    Parameters
+    ----------
+    plan : Plan
+    H : ndarray of complex, shape (..., len(plan.units), R, N)
+        The transfer's transforms of the unit jump / slope response at ``plan.z``, per unit
+        (in the order of ``plan.units``).
+
+    Returns
+    -------
+    ndarray of float, shape (..., plan.n)
+        The inverse at every time, for amplitude 1 (multiply by the plan's amplitude); the
+        kink's initial value (``plan.jump0``) is not included.
+    """
+    lead = H.shape[:-3]
+    out = np.zeros((*lead, plan.n))
+    if not plan.size:
+        return out
+    Q = plan.Q
+    Hf = H.reshape(-1, *H.shape[-3:])  # (B, U, R, N)
+    # Im(H Q) = Re H Im Q + Im H Re Q, summed over units and nodes; one row at a time
+    per_row = np.einsum("burn,urn->br", Hf.real, Q.imag) + np.einsum(
+        "burn,urn->br", Hf.imag, Q.real
+    )
+    if plan.starts.size == plan.size:  # one row per time
+        out.reshape(-1, plan.n)[:, plan.rows] = per_row
+    else:
+        out.reshape(-1, plan.n)[:, plan.owners] = np.add.reduceat(per_row, plan.starts, axis=1)
+    return out
