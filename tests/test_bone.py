@@ -163,7 +163,7 @@ def test_bad_bone_input(kw, name):
 
 
 def test_bone_has_no_separated_time_factors():
-    with pytest.raises(ValueError, match="outer='bone' has no separated"):
+    with pytest.raises(ValueError, match="has no separated time factors"):
         Model(outer="bone").time_factors(1.0, Step(1e-6))
 
 

@@ -324,8 +324,9 @@ class Plan:
     Q: NDArray[np.complex128]
     jump0: NDArray[np.float64]
     any_jump0: bool
-    #: which derivative orders p^d appear (the unit's transforms are multiplied by them)
     nbytes: int
+    #: an upper bound of log_zt0.real (lets one Rabotnov kernel skip its overflow guard)
+    log_zt0_real_max: float = math.inf
 
     @property
     def size(self) -> int:
@@ -386,65 +387,67 @@ def _cached(load, times: bytes, t0: float, n: int, window: float, delta: float) 
 
 def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
-    # slopes per unit tau (a slope in m/s is t0 m per unit tau)
-    moments = [(u, w) for u, w in ((0, jumps), (1, slopes * t0)) if np.any(w != 0.0)]
+    # per unit: its moments (a slope in m/s is t0 m per unit tau) and which of them are nonzero
+    moments = []
+    for u, w in ((0, jumps), (1, slopes)):
+        nz = np.flatnonzero(w.any(axis=1)) if w.size else np.zeros(0, dtype=np.intp)
+        if len(nz):
+            moments.append((u, w * t0 if u else w, nz))
     zu, logzu, wu = _unit_contour(n, window, delta)
+    any_jump0 = bool(jump0.any())
     if not idx.size or not moments:
         e = np.zeros((0, n), dtype=np.complex128)
         none = np.zeros(0, dtype=np.intp)
         return Plan(
             flat.size, (), none, none, none, e, e, e, e, np.zeros((0, 0, n), complex),
-            jump0, bool(np.any(jump0 != 0.0)), 0,
+            jump0, any_jump0, 0, -math.inf,
         )  # fmt: skip
-    tau = s / t0
     lw = math.log(window)
     # window j of time t: centred on t window^-j, j = round(log(t/s)/log(window)) >= 0
-    j = np.rint(np.log(flat[idx] / s) / lw).astype(np.intp)
-    j = np.maximum(j, 0)
-    key = idx.astype(np.int64) * 4096 + j  # rows sorted by (time, window)
+    j = np.maximum(np.rint(np.log(flat[idx] / s) * (1.0 / lw)), 0.0)
     if idx.size > 1:
+        key = idx * 4096.0 + j  # rows sorted by (time, window)
         order = np.argsort(key, kind="stable")
-        key, idx, j, tau = key[order], idx[order], j[order], tau[order]
-        moments = [(u, w[:, order]) for u, w in moments]
+        key, idx, j, s = key[order], idx[order], j[order], s[order]
+        moments = [(u, w[:, order], nz) for u, w, nz in moments]
         first = np.empty(key.size, dtype=bool)
         first[0] = True
         np.not_equal(key[1:], key[:-1], out=first[1:])
-        grp = np.cumsum(first) - 1
         head = np.flatnonzero(first)
+        grp = np.cumsum(first) - 1 if head.size < idx.size else None
     else:
-        first = np.ones(1, dtype=bool)
-        grp = np.zeros(1, dtype=np.intp)
-        head = np.zeros(1, dtype=np.intp)
-    rows = idx[head]
-    # the anchor of each row: tau_a = (t / t0) window^-j; nodes zu / tau_a
-    anchor = (flat[rows] / t0) * np.exp(-lw * j[head])
-    inv = 1.0 / anchor
+        head, grp = np.zeros(1, dtype=np.intp), None
+    rows = idx[head] if grp is not None else idx
+    # the anchor of each row, tau_a = (t / t0) window^-j, and its nodes zu / tau_a
+    log_inv = j[head] * lw - np.log(flat[rows] * (1.0 / t0)) if grp is not None else None
+    if log_inv is None:
+        log_inv = j * lw - np.log(flat[rows] * (1.0 / t0))
+    inv = np.exp(log_inv)
     z = inv[:, None] * zu  # (R, N)
-    logz = np.log(inv)[:, None] + logzu
+    logz = log_inv[:, None] + logzu
     w = inv[:, None] * wu
-    zg = z[grp]  # every group with its row's nodes
-    e = np.exp((tau * inv[grp])[:, None] * zu)  # e^{s z} = e^{(s/tau_a) zu}
-    ew = e * w[grp]
+    zg, wg, invg = (z, w, inv) if grp is None else (z[grp], w[grp], inv[grp])
+    ew = (
+        np.exp(((s * (1.0 / t0)) * invg)[:, None] * zu) * wg
+    )  # w e^{s z}, e^{s z} = e^{(s/tau_a) zu}
     Qs = []
-    with np.errstate(over="ignore", invalid="ignore"):  # p^d only where M_d != 0
-        for _, mom in moments:
-            q = mom[0][:, None] * ew
-            zp = None
-            for d in range(1, mom.shape[0]):
-                md = mom[d]
-                if not np.any(md != 0.0):
-                    continue
-                zp = zg**d
-                q = q + np.where((md != 0.0)[:, None], md[:, None] * zp * ew, 0.0)
-            if grp.size > head.size:
-                q = np.add.reduceat(q, head, axis=0)
-            Qs.append(q)
+    for _, mom, nz in moments:
+        q = mom[0][:, None] * ew if nz[0] == 0 else np.zeros_like(ew)
+        for d in nz[nz > 0]:
+            md = mom[d]
+            with np.errstate(over="ignore", invalid="ignore"):  # p^d only where M_d != 0
+                term = md[:, None] * (zg**d * ew)
+            q = q + (term if md.all() else np.where((md != 0.0)[:, None], term, 0.0))
+        Qs.append(q if grp is None else np.add.reduceat(q, head, axis=0))
     Q = np.stack(Qs)
-    starts_mask = np.empty(rows.size, dtype=bool)
-    starts_mask[0] = True
-    np.not_equal(rows[1:], rows[:-1], out=starts_mask[1:])
-    starts = np.flatnonzero(starts_mask)
-    zt0 = z / t0
+    if rows.size > 1:
+        starts_mask = np.empty(rows.size, dtype=bool)
+        starts_mask[0] = True
+        np.not_equal(rows[1:], rows[:-1], out=starts_mask[1:])
+        starts = np.flatnonzero(starts_mask)
+    else:
+        starts = np.zeros(1, dtype=np.intp)
+    zt0 = z * (1.0 / t0)
     log_zt0 = logz - math.log(t0)
     arrays = (z, logz, zt0, log_zt0, Q, rows, starts)
     for a in arrays:
@@ -452,7 +455,7 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     jump0.flags.writeable = False
     return Plan(
         n=flat.size,
-        units=tuple(u for u, _ in moments),
+        units=tuple(u for u, _, _ in moments),
         rows=rows,
         starts=starts,
         owners=rows[starts],
@@ -462,8 +465,9 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
         log_zt0=log_zt0,
         Q=Q,
         jump0=jump0,
-        any_jump0=bool(np.any(jump0 != 0.0)),
+        any_jump0=any_jump0,
         nbytes=int(sum(a.nbytes for a in arrays)),
+        log_zt0_real_max=float(log_zt0.real.max()),
     )
 
 

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
-from . import quantities, timefactors
+from . import quantities, transfer
 from ._atomic import save_figure
 from ._plotting import PALETTE, new_figure
 from .creep import creep_response
@@ -240,21 +240,18 @@ def forward(
     if kind == "force-relaxation":
         if load is None:
             raise ValueError("load=None is invalid for kind='force-relaxation': need the load")
-        sol = model.solution
-        G = timefactors.time_factors(
-            sol, list(kernels), load, T, t0=model.t0, h=model.h, orders=model.orders
-        )
-        G = timefactors.trim(G)  # (orders, K, n)
-        _, S = model.solution.unit_fields(
-            np.asarray(model.b / model.h),
-            model.nu,
-            model.b / model.h,
-            model.b1 / model.h,
-            G.shape[0],
-        )
-        F = quantities.reaction_force_factor(sol, model.b, np.moveaxis(S, 1, 0))  # (orders,)
-        eps = quantities.eps(model.rho, model.h, model.nu, E, model.t0)
-        fx = quantities.field_sum(E, eps, np.asarray(F).reshape(-1, 1, 1), G)
+        K = len(kernels)
+        one = np.ones(K)
+        E0 = np.broadcast_to(E.ravel(), (K,)).astype(float)
+        cols = transfer.Columns(
+            E0=E0, nu=model.nu * one, h=model.h * one, b=model.b * one, b1=model.b1 * one,
+            eps=quantities.eps(model.rho, model.h, model.nu, E0, model.t0),
+            kernels=tuple(kernels), kernel_index=np.arange(K), amplitude=one, t0=model.t0,
+            **transfer.layer_columns(model, model.b1 * one),
+        )  # fmt: skip
+        fx = quantities.evaluate(
+            "reaction_force", model.solution, cols, load, T, orders=model.orders
+        )  # the ligament's force on the root, (K, n)
         return -fx * (1.0 if per_height else model.h)
     if kind == "tooth-creep":
         # displacement at the measured depth = compliance of the tooth at E0 of ``tooth`` x the

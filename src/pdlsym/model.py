@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _validate as _v
-from . import bone, published, quantities, timefactors, validity
+from . import bone, published, quantities, timefactors, transfer, validity
 from .forces import Force
 from .kernels import Kernel, Rabotnov
 from .loads import Load, Step
@@ -365,27 +365,39 @@ class Model:
             )
 
     @property
-    def _wall(self) -> bone.Wall:
-        return bone.Wall(
-            self._solution,
-            self.kernel,
-            E0=self.E0,
-            nu=self.nu,
-            h=self.h,
-            b=self.b,
-            b1=self.b1,
-            t0=self.t0,
-            E_bone=float(self.E_bone),  # type: ignore[arg-type]  # set by _check_bone
-            nu_bone=float(self.nu_bone),  # type: ignore[arg-type]
-            b2=float(self.b2),  # type: ignore[arg-type]
-        )
+    def _orders(self) -> int:
+        assert self.orders is not None  # resolved in __post_init__
+        return self.orders
+
+    @property
+    def _transfer(self) -> transfer.Transfer:
+        """The transfer of the bound module's family (:func:`pdlsym.transfer.of`)."""
+        tr = self._memo.get("transfer")
+        if tr is None:
+            tr = self._memo["transfer"] = transfer.of(self._solution)
+        return tr
+
+    def _columns(self) -> transfer.Columns:
+        """This model as one parameter column (:class:`pdlsym.transfer.Columns`)."""
+        key = ("columns", self.kernel)
+        cols = self._memo.get(key)
+        if cols is None:
+            one = np.ones(1)
+            bone = transfer.layer_columns(self, self.b1 * one)
+            cols = self._memo[key] = transfer.Columns(
+                E0=self.E0 * one, nu=self.nu * one, h=self.h * one, b=self.b * one,
+                b1=self.b1 * one, eps=self.eps * one, kernels=(self.kernel,),
+                kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0, **bone,
+            )  # fmt: skip
+        return cols
 
     def _not_separated(self, what: str) -> None:
-        if self.outer == "bone":
+        if not self._transfer.separable:
             raise ValueError(
-                f"outer='bone' has no separated time factors: {what} is not defined for a "
-                "compliant wall (its field depends on p through E0 (1 - K*)/E_bone); use "
-                "stress(), displacement(), reaction_force(), root_displacement()"
+                f"spec={self._solution.name!r} (outer={self.outer!r}) has no separated time "
+                f"factors: {what} is not defined for a field that depends on p (a compliant "
+                "wall: E0 (1 - K*)/E_bone); use stress(), displacement(), reaction_force(), "
+                "root_displacement()"
             )
 
     # ------------------------------------------------------------------ construction
@@ -509,42 +521,21 @@ class Model:
                 f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
             )
 
-    def _core_options(self, load: Load | Force) -> dict[str, Any]:
-        """Options of the evaluation core for ``load``: k_el for a Force."""
-        return {"stiffness": self.stiffness} if isinstance(load, Force) else {}
-
-    def _unit_fields(self, r: np.ndarray, orders: int):
-        return self._solution.unit_fields(
-            r / self.h, self.nu, self.b / self.h, self.b1 / self.h, orders
-        )
-
     def _factors(
         self, T: np.ndarray, load: Load | Force, kind: str, orders: int | None = None, **opts: Any
     ) -> np.ndarray:
-        """Time factors (orders, *T.shape) of validated times ``T``, trailing orders that
-        vanish identically dropped.
-
-        Everything but the inversion options was validated at the public boundary (the
-        Model's parameters in ``__post_init__``, t by :meth:`_times`), so the core runs
-        without re-validation (:func:`pdlsym.timefactors.evaluate`); options go through the
-        validating :func:`pdlsym.timefactors.time_factors`."""
+        """Time factors (orders, *T.shape) of validated times ``T`` (separable transfer),
+        trailing orders that vanish identically dropped unless ``orders`` is given."""
         self._check_load(load)
         nk = self.orders if orders is None else orders
         assert nk is not None  # resolved in __post_init__
-        if opts:
-            X = timefactors.time_factors(
-                self._solution, self.kernel, load, T, t0=self.t0, h=self._load_length, kind=kind,
-                orders=nk, **self._core_options(load), **opts,
-            )[:, 0]  # fmt: skip
-        else:
-            length = self._load_length  # h, or h/b for a rotation (theta in rad)
-            scale = length * self.stiffness if isinstance(load, Force) else length
-            X = timefactors.evaluate(
-                self._solution, (self.kernel,), load, T, t0=self.t0, h=length, scale=scale,
-                kind=kind, orders=nk, trimmed=orders is None,
-            )[:, 0]  # fmt: skip
-            return X
-        return timefactors.trim(X) if orders is None else X
+        length = self._load_length  # h, or h/b for a rotation (theta in rad)
+        scale = length * self.stiffness if isinstance(load, Force) else length
+        X = timefactors.evaluate(
+            self._solution, (self.kernel,), load, T, t0=self.t0, h=length, scale=scale,
+            kind=kind, orders=nk, trimmed=orders is None, **quantities.options(opts),
+        )[:, 0]  # fmt: skip
+        return X
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
@@ -660,21 +651,26 @@ class Model:
         >>> bool(s.rr[0] < s.rr[1] < 0)  # compressive, and relaxing
         True
         """
+        self._check_load(load)
         R = self._radius(r)
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
-        if self.outer == "bone":
-            return self._bone_stress(R, P, T, shape, load, inversion_options)
-        G = self._factors(T, load, "stress", **inversion_options)
-        _, S = self._unit_fields(R, G.shape[0])
         sol = self._solution
-        # every component at once: fields (orders, C, r) x factors (orders, t) x angles (C, phi)
-        nd, C = len(shape), len(sol.components)
-        S = S.reshape(*S.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
-        G = G.reshape(G.shape[0], 1, *(1,) * (nd - T.ndim), *T.shape)
-        A = self._angular(sol.components, P, nd)
-        val = self._finite("stress", quantities.field_sum(self.E0, self.eps, S, G, A), load)
+        X = self._transfer.grid(
+            self._columns(),
+            R,
+            T,
+            load,
+            "stress",
+            self._orders,
+            quantities.options(inversion_options),
+        )  # (C, *broadcast(R, T)): amplitudes in Pa
+        X = X.reshape(X.shape[0], *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
+        A = self._angular(sol.components, P, len(shape))
+        with np.errstate(over="ignore", invalid="ignore"):
+            val = self._finite("stress", X * A, load)
+        C = len(sol.components)
         if val.shape != (C, *shape):
             val = np.broadcast_to(val, (C, *shape)).copy()
         return StressField(**{key: val[i] for i, key in enumerate(sol.components)}, r=R, phi=P, t=T)
@@ -736,20 +732,25 @@ class Model:
         P = _array("phi", phi)
         T = self._times(t)
         shape = self._shape_check(R, P, T)
-        if self.outer == "bone":
-            return self._bone_displacement(R, P, T, shape, load, inversion_options)
-        X = self._factors(T, load, "displacement", **inversion_options)
-        W, _ = self._unit_fields(R, X.shape[0])
-        sol = self._solution
-        U = quantities.field_sum(self.h, self.eps, W[:, 0], X) * sol.angular_factor("u", P)
-        V = quantities.field_sum(self.h, self.eps, W[:, 1], X) * sol.angular_factor("v", P)
-        U, V = self._finite("displacement", U, load), self._finite("displacement", V, load)
-        if X.shape[0] > 1:  # order-eps terms present: are they small?  (pdlsym.validity)
-            U1 = quantities.field_sum(self.h, 0.0, W[:1, 0], X[:1]) * sol.angular_factor("u", P)
-            V1 = quantities.field_sum(self.h, 0.0, W[:1, 1], X[:1]) * sol.angular_factor("v", P)
-            validity.warn_invalid_expansion(
-                load, T, validity.kink_window(self.eps, self.t0), np.hypot(U - U1, V - V1)
+        sol, opts = self._solution, quantities.options(inversion_options)
+        X = self._transfer.grid(self._columns(), R, T, load, "displacement", self._orders, opts)
+        X = X.reshape(2, *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
+        au, av = sol.angular_factor("u", P), sol.angular_factor("v", P)
+        with np.errstate(over="ignore", invalid="ignore"):
+            U, V = (
+                self._finite("displacement", X[0] * au, load),
+                self._finite("displacement", X[1] * av, load),
             )
+        if (
+            self._transfer.separable
+            and timefactors.live_orders(sol, load, "displacement", self._orders) > 1
+        ):  # order-eps terms present: are they small?  (pdlsym.validity)
+            X1 = self._transfer.grid(self._columns(), R, T, load, "displacement", 1, opts)
+            X1 = X1.reshape(X.shape[0], *(1,) * (X.ndim - X1.ndim), *X1.shape[1:])
+            validity.warn_invalid_expansion(
+                load, T, validity.kink_window(self.eps, self.t0),
+                np.hypot(U - X1[0] * au, V - X1[1] * av),
+            )  # fmt: skip
         return DisplacementField(
             ur=np.broadcast_to(U, shape).copy(),
             uphi=np.broadcast_to(V, shape).copy(),
@@ -785,19 +786,12 @@ class Model:
             F_x in N/m (per unit root height), the shape of ``t``.
         """
         T = self._times(t)
-        quantities.reaction_force_factor(self._solution, self.b, np.zeros(4))  # n = 1 check
-        if self.outer == "bone":
-            self._check_load(load)
-            Fb = bone.response(self._wall, load, np.zeros(()), T, "reaction", **inversion_options)
-            return self._finite("reaction force", Fb[0], load)
-        G = self._factors(T, load, "stress", **inversion_options)
-        F: Any = self._memo.get(("force_factor", G.shape[0]))
-        if F is None:  # a property of the model: per unit E0 and G, per order
-            _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
-            F = quantities.reaction_force_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
-            self._memo[("force_factor", G.shape[0])] = F
-        F = F.reshape(F.shape[0], *(1,) * T.ndim)
-        return self._finite("reaction force", quantities.field_sum(self.E0, self.eps, F, G), load)
+        self._check_load(load)
+        F = self._transfer.reaction(
+            self._columns(), load, T.ravel(), self._orders, quantities.options(inversion_options),
+            "force",
+        )[0].reshape(T.shape)  # fmt: skip
+        return self._finite("reaction force", F, load)
 
     def reaction_moment(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
@@ -832,22 +826,18 @@ class Model:
             For a translation model (the message names the motion).
         """
         T = self._times(t)
-        quantities.reaction_moment_factor(self._solution, self.b, np.zeros(4))  # motion check
-        G = self._factors(T, load, "stress", **inversion_options)
-        _, S = self._unit_fields(np.asarray(self.b), G.shape[0])
-        M = quantities.reaction_moment_factor(self._solution, self.b, np.moveaxis(S, 1, 0))
-        return self._finite("reaction moment", quantities.field_sum(self.E0, self.eps, M, G), load)
+        self._check_load(load)
+        M = self._transfer.reaction(
+            self._columns(), load, T.ravel(), self._orders, quantities.options(inversion_options),
+            "moment",
+        )[0].reshape(T.shape)  # fmt: skip
+        return self._finite("reaction moment", M, load)
 
     def elastic_stiffness(self) -> float:
         """``abs(F_x)`` per unit height per metre of root displacement at t = 0+, N/m^2 (``abs(k_el)``; see
         :attr:`stiffness` for the signed value that force control needs); for a rotation the
         moment per unit height per radian, N m/m/rad."""
-        if self.outer == "bone":
-            return abs(self.stiffness)
-        k = quantities.elastic_stiffness(
-            self._solution, self.E0, self.nu, self.h, self.b, self.b1, restoring=False
-        )
-        return float(abs(k))
+        return float(abs(self._transfer.stiffness(self._columns(), restoring=False)[0]))
 
     @property
     def stiffness(self) -> float:
@@ -855,17 +845,11 @@ class Model:
         k*(p) = k_el (1 - K*(p)) (:func:`pdlsym.quantities.elastic_stiffness`).  For a
         rotation the torsional stiffness per unit height, N m/m/rad (= N):
         4 pi mu b^2 b1^2/(b1^2 - b^2) in plane strain.  With ``outer="bone"``: the elastic
-        stiffness of ligament and bone (springs in series, :func:`pdlsym.bone.stiffness`), and
+        stiffness of ligament and bone (springs in series, :class:`pdlsym.transfer.Coupled`), and
         k*(p) is not proportional to 1 - K*."""
-        if self.outer == "bone":
-            return bone.stiffness(self._wall)
         k = self._memo.get("stiffness")
         if k is None:
-            k = self._memo["stiffness"] = float(
-                quantities.elastic_stiffness(
-                    self._solution, self.E0, self.nu, self.h, self.b, self.b1
-                )
-            )
+            k = self._memo["stiffness"] = float(self._transfer.stiffness(self._columns())[0])
         return k
 
     def root_displacement(
@@ -897,49 +881,10 @@ class Model:
         T = self._times(t)
         if not isinstance(load, Force):
             return np.asarray(load.value(T), dtype=float)
-        if self.outer == "bone":  # u0* = F*/k*(p), k* of the two-layer wall
-            W = bone.response(
-                self._wall, load, np.asarray(self.b), T, "displacement", **inversion_options
-            )
-            return self._finite("root displacement", self.h * W[0], load)
-        return (
-            self._load_length
-            * self._factors(T, load, "displacement", orders=1, **inversion_options)[0]
-        )
-
-    def _bone_eval(self, R, T, load, kind: str, opts) -> np.ndarray:
-        """sigma/E0 or u/h of the two-layer wall on broadcast(R, T): (components, *shape).
-        The field depends on r and t jointly (:mod:`pdlsym.bone`): evaluated at the unique
-        radii and times."""
-        self._check_load(load)
-        ru, ri = np.unique(R, return_inverse=True)
-        tu, ti = np.unique(T, return_inverse=True)
-        X = bone.response(self._wall, load, ru, tu, kind, **opts)  # (C, radii, times)
-        shape = np.broadcast_shapes(R.shape, T.shape)
-        ri = np.broadcast_to(ri.reshape(R.shape), shape)
-        ti = np.broadcast_to(ti.reshape(T.shape), shape)
-        return X[:, ri, ti]
-
-    def _bone_stress(self, R, P, T, shape, load, opts) -> StressField:
-        X = self._bone_eval(R, T, load, "stress", opts)
-        sol, out = self._solution, {}
-        for i, key in enumerate(sol.components):
-            val = self._finite("stress", self.E0 * X[i] * sol.angular_factor(key, P), load)
-            out[key] = np.broadcast_to(val, shape).copy()
-        return StressField(**out, r=R, phi=P, t=T)
-
-    def _bone_displacement(self, R, P, T, shape, load, opts) -> DisplacementField:
-        X = self._bone_eval(R, T, load, "displacement", opts)
-        sol = self._solution
-        U = self._finite("displacement", self.h * X[0] * sol.angular_factor("u", P), load)
-        V = self._finite("displacement", self.h * X[1] * sol.angular_factor("v", P), load)
-        return DisplacementField(
-            ur=np.broadcast_to(U, shape).copy(),
-            uphi=np.broadcast_to(V, shape).copy(),
-            r=R,
-            phi=P,
-            t=T,
-        )
+        u = self._transfer.root_displacement(
+            self._columns(), load, T.ravel(), quantities.options(inversion_options)
+        )[0].reshape(T.shape)
+        return self._finite("root displacement", u, load)
 
     def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:
         """Tooth mobility u0(t)/F in m/N under a total force F applied at t = 0 and held,

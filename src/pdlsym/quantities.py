@@ -21,12 +21,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import engine, timefactors
+from . import engine, timefactors, transfer
 from .forces import Force, check_displacement
 from .kernels import Kernel
 from .loads import Load
 from .relaxation_time import FRACTION
 from .solution import Solution
+from .transfer import Columns, load_length
 
 __all__ = [
     "QUANTITIES",
@@ -35,8 +36,8 @@ __all__ = [
     "elastic_stiffness",
     "eps",
     "evaluate",
-    "field_sum",
     "load_length",
+    "options",
     "reaction_force_factor",
     "reaction_moment_factor",
     "relaxation_time",
@@ -53,35 +54,27 @@ def eps(rho, h, nu, E0, t0):
         return rho * (1 + nu) * (1 - 2 * nu) * (ratio * ratio / E0)
 
 
-def field_sum(
-    scale, eps_, fields: NDArray[Any], factors: NDArray[Any], angular: Any = None
-) -> NDArray[Any]:
-    """sum_k scale eps^(k-1) F_k(r) X_k(t): the eps-series (2.9) in the time domain.
-
-    ``fields`` has a leading order axis (then components, then r's shape); ``factors`` has a
-    leading order axis (then t's shape); the remaining axes must broadcast against each other
-    (e.g. r[:, None] against t[None, :]).  Order 1 is multiplied first (it is the result for
-    the paper's eps ~ 6e-16); higher orders are added as corrections.  ``angular``, if given,
-    multiplies the sum (the cos/sin factors of the components, broadcasting against it).
-    """
-    with np.errstate(over="ignore", invalid="ignore"):  # callers refuse non-finite results
-        out = fields[0] * (scale * factors[0])
-        for k in range(1, min(fields.shape[0], factors.shape[0])):
-            out = out + fields[k] * (scale * eps_**k * factors[k])
-        if angular is not None:
-            out = out * angular
-    return out
-
-
-def load_length(solution: Solution, h, b):
-    """The length a load value is divided by to give the generated modules' U0 (m).
-
-    Translation: h (U0 = u0/h, u0 in m).  Rotation by theta (rad) about the root's axis: the
-    unit fields are per unit root-surface displacement b theta (boundary data u_phi(b) =
-    b theta), so U0 = b theta / h and the length is h / b.  Broadcasts over columns."""
-    if solution.motion == "rotation":
-        return np.asarray(h, dtype=float) / np.asarray(b, dtype=float)
-    return np.asarray(h, dtype=float)
+def options(opts: dict[str, Any]) -> dict[str, Any]:
+    """Validated contour options of the engine (``N``, ``window``, ``delta``; ``method`` may
+    only be "hyperbola"): the dict every quantity passes on."""
+    opts = dict(opts)
+    method = opts.pop("method", "hyperbola")
+    if method != "hyperbola":
+        raise ValueError(
+            f"method={method!r} is out of range: the evaluation core inverts on the 'hyperbola' "
+            "contour (pdlsym.inversion.invert offers 'talbot' for single transforms)"
+        )
+    n, window, delta = engine.check_options(
+        opts.pop("N", None),
+        opts.pop("window", engine.DEFAULT_WINDOW),
+        opts.pop("delta", engine.DEFAULT_DELTA),
+    )
+    if opts:
+        name = next(iter(opts))
+        raise ValueError(
+            f"{name}={opts[name]!r} is not an inversion option: need N, window or delta"
+        )
+    return {"N": n, "window": window, "delta": delta}
 
 
 def reaction_force_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArray[Any]:
@@ -91,22 +84,9 @@ def reaction_force_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArra
     the module's manifest) the integral is pi b (A_rr [a_rr = cos] - A_rp [a_rp = sin]) for
     n = 1 and zero otherwise.  ``S_at_b`` has the component axis first.  Negative for a root
     pushed in +x: the ligament pulls it back.  A rotation has no net force (ValueError naming
-    the motion: see :func:`reaction_moment_factor`).
+    the motion: see :func:`reaction_moment_factor`).  (:func:`pdlsym.transfer.reaction_factor`)
     """
-    if solution.motion != "translation":
-        raise ValueError(
-            f"motion={solution.motion!r} (spec {solution.name!r}) exerts no net force on the "
-            "root: reaction_force needs motion='translation'; use reaction_moment"
-        )
-    if solution.harmonic != 1:
-        raise ValueError(
-            f"reaction_force needs the first harmonic (n = 1): spec {solution.name!r} has "
-            f"n = {solution.harmonic}, whose net force is zero"
-        )
-    comps = solution.components
-    rr = S_at_b[comps.index("rr")] if solution.angular["rr"] == "cos" else 0.0
-    rp = S_at_b[comps.index("rp")] if solution.angular["rp"] == "sin" else 0.0
-    return math.pi * b * (rr - rp)
+    return transfer.reaction_factor(solution, b, S_at_b, "force")
 
 
 def reaction_moment_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArray[Any]:
@@ -116,150 +96,70 @@ def reaction_moment_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArr
     r = b (b in m, so the factor is in m^2); the torsion field (harmonic 0) has no angular
     factor.  ``S_at_b`` has the component axis first.  Negative for a root turned by
     theta > 0: the ligament turns it back.  A translation has no moment about the axis
-    (ValueError naming the motion).
+    (ValueError naming the motion).  (:func:`pdlsym.transfer.reaction_factor`)
     """
-    if solution.motion != "rotation":
-        raise ValueError(
-            f"motion={solution.motion!r} (spec {solution.name!r}) exerts no moment about the "
-            "root's axis: reaction_moment needs motion='rotation'; use reaction_force"
-        )
-    return 2.0 * math.pi * np.asarray(b) ** 2 * S_at_b[solution.components.index("rp")]
+    return transfer.reaction_factor(solution, b, S_at_b, "moment")
 
 
-def _reaction_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArray[Any]:
-    """The reaction conjugate to the root's motion: force (translation) or moment (rotation)."""
-    if solution.motion == "rotation":
-        return reaction_moment_factor(solution, b, S_at_b)
-    return reaction_force_factor(solution, b, S_at_b)
+def elastic_stiffness(solution: Solution, E0, nu, h, b, b1, *, restoring: bool = True, **bone):
+    """k_el: the instantaneous reaction per unit root height per unit root motion.
 
-
-def elastic_stiffness(solution: Solution, E0, nu, h, b, b1, *, restoring: bool = True):
-    """k_el = -E0 F_1(b) / h: the instantaneous reaction per unit root height per unit root
-    motion, from the order-0 field (:func:`reaction_force_factor`).
-
-    Translation: force per unit height per metre of u0, N/m^2.  Rotation: moment per unit
-    height per radian of theta, N m/m/rad = N, -E0 M_1(b) b / h (:func:`reaction_moment_factor`,
-    :func:`load_length`); for plane strain it is 4 pi mu b^2 b1^2 / (b1^2 - b^2).
-    Positive: the ligament pulls a root pushed in +x (turned by theta > 0) back (its reaction
-    is -k_el u0 at t = 0+).  The stiffness of force control, k*(p) = k_el (1 - K*(p))
+    Translation: force per unit height per metre of u0, N/m^2 (-E0 F_1(b)/h from the order-0
+    field of a rigid wall; ligament and bone in series for a compliant wall, ``bone`` =
+    E_bone, nu_bone, b2).  Rotation: moment per unit height per radian of theta, N m/m/rad =
+    N; for plane strain it is 4 pi mu b^2 b1^2 / (b1^2 - b^2).  Positive: the ligament pulls a
+    root pushed in +x (turned by theta > 0) back (its reaction is -k_el u0 at t = 0+).  The
+    stiffness of force control, k*(p) = k_el (1 - K*(p)) for a rigid wall
     (:mod:`pdlsym.forces`).  Broadcasts over parameter columns.  A model whose k_el is not
     positive cannot be force-controlled: ValueError (``restoring=False`` returns it whatever
     its sign).
     """
-    if solution.motion == "translation" and solution.harmonic != 1:
-        raise ValueError(
-            f"spec={solution.name!r} has harmonic n = {solution.harmonic}, whose net force is "
-            "zero: force control (a Force load) needs the first harmonic, n = 1"
-        )
-    h = np.asarray(h, dtype=float)
-    _, S = solution.unit_fields(np.asarray(b) / h, nu, np.asarray(b) / h, np.asarray(b1) / h, 1)
-    react = _reaction_factor(solution, np.asarray(b), S[0])
-    k = -np.asarray(E0) * react / load_length(solution, h, b)
-    if restoring and not np.all(k > 0):
-        unit = "N (N m/m per rad)" if solution.motion == "rotation" else "N/m^2"
-        raise ValueError(
-            f"stiffness={k!r} {unit} is out of range: force control needs k_el > 0 "
-            f"(spec {solution.name!r})"
-        )
-    return k
+    arrs = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (E0, nu, h, b, b1)))
+    shape = arrs[0].shape
+    flat = [a.ravel() for a in arrs]
+    extra = {k: np.broadcast_to(np.asarray(v, dtype=float), shape).ravel() for k, v in bone.items()}
+    cols = Columns(
+        E0=flat[0], nu=flat[1], h=flat[2], b=flat[3], b1=flat[4], eps=np.zeros(flat[0].size), kernels=(), kernel_index=np.zeros(0, dtype=np.intp),
+        amplitude=np.ones(flat[0].size), t0=1.0, **extra,
+    )  # fmt: skip
+    k = transfer.of(solution).stiffness(cols, restoring=restoring)
+    return k.reshape(shape) if shape else k[0]
 
 
-@dataclass(frozen=True)
-class Columns:
-    """Parameter columns of n points (SI units), all 1-D of length n.
-
-    ``kernels`` are the unique kernels and ``kernel_index[i]`` the kernel of point i, so that
-    the time factors are inverted once per unique kernel.  ``amplitude[i]`` scales the study's
-    reference load at point i (linearity).  ``t0`` is common to all points.
-    """
-
-    E0: NDArray[np.float64]
-    nu: NDArray[np.float64]
-    h: NDArray[np.float64]
-    b: NDArray[np.float64]
-    b1: NDArray[np.float64]
-    eps: NDArray[np.float64]
-    kernels: tuple[Kernel, ...]
-    kernel_index: NDArray[np.intp]
-    amplitude: NDArray[np.float64]
-    t0: float
-
-    @property
-    def n(self) -> int:
-        return int(self.E0.size)
-
-
-def _factors(solution: Solution, cols: Columns, load: Load | Force, t, orders: int, **opts: Any):
-    """G_k(t) per point, (orders, n, T), for the reference load scaled by the amplitudes.
-
-    A Force is inverted once per kernel for unit k_el and divided by each point's h k_el
-    (u0*/h = F*/(h k_el (1 - K*)) is linear in 1/(h k_el)); for a rotation h is
-    :func:`load_length`, h / b."""
-    length = load_length(solution, cols.h, cols.b)
-    if isinstance(load, Force):
-        opts["stiffness"] = 1.0
-        scale = length * elastic_stiffness(solution, cols.E0, cols.nu, cols.h, cols.b, cols.b1)
-    else:
-        scale = length
-    G = timefactors.time_factors(
-        solution, cols.kernels, load, t, t0=cols.t0, h=1.0, orders=orders, **opts
-    )
-    return timefactors.trim(G)[:, cols.kernel_index] * (cols.amplitude / scale)[None, :, None]
-
-
-def _stress_rr(solution, cols, r, G, orders):
-    orders = G.shape[0]
-    _, S = solution.unit_fields(r / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, orders)
-    rr = solution.components.index("rr")
-    # sigma_rr(r, 0, t): cos(0) = 1 (sin(0) = 0 would make it vanish)
+def _stress_rr(solution, cols, r, load, t, orders, opts):
+    """sigma_rr(r, 0, t) per column (n, T): cos(0) = 1 (a sin factor would make it vanish)."""
+    X = transfer.of(solution).field(cols, r[:, None], load, t, "stress", orders, opts)
     ang = 1.0 if solution.angular["rr"] == "cos" else 0.0
-    return ang * field_sum(cols.E0[:, None], cols.eps[:, None], S[:, rr, :, None], G)
+    return ang * X[solution.components.index("rr"), :, 0]
 
 
 def _q_inner(solution, cols, load, t, orders, **opts):
-    return _stress_rr(
-        solution, cols, cols.b, _factors(solution, cols, load, t, orders, **opts), orders
-    )
+    return _stress_rr(solution, cols, cols.b, load, t, orders, options(opts))
 
 
 def _q_outer(solution, cols, load, t, orders, **opts):
-    return _stress_rr(
-        solution, cols, cols.b1, _factors(solution, cols, load, t, orders, **opts), orders
-    )
+    return _stress_rr(solution, cols, cols.b1, load, t, orders, options(opts))
 
 
 def _q_diff(solution, cols, load, t, orders, **opts):
-    G = _factors(solution, cols, load, t, orders, **opts)
-    s_in = _stress_rr(solution, cols, cols.b, G, orders)
-    s_out = _stress_rr(solution, cols, cols.b1, G, orders)
+    r = np.stack([cols.b, cols.b1], axis=1)
+    X = transfer.of(solution).field(cols, r, load, t, "stress", orders, options(opts))
+    rr = X[solution.components.index("rr")]
     with np.errstate(divide="ignore", invalid="ignore"):
-        return (s_in - s_out) / s_in
+        return (rr[:, 0] - rr[:, 1]) / rr[:, 0]
 
 
 def _q_force(solution, cols, load, t, orders, **opts):
-    reaction_force_factor(solution, cols.b, np.zeros((4, 1)))  # refuse a rotation first
-    G = _factors(solution, cols, load, t, orders, **opts)
-    _, S = solution.unit_fields(
-        cols.b / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, G.shape[0]
-    )
-    F = reaction_force_factor(solution, cols.b[None, :], np.moveaxis(S, 1, 0))  # (orders, n)
-    return field_sum(cols.E0[:, None], cols.eps[:, None], F[:, :, None], G)
+    return transfer.of(solution).reaction(cols, load, t, orders, options(opts), "force")
 
 
 def _q_moment(solution, cols, load, t, orders, **opts):
-    reaction_moment_factor(solution, cols.b, np.zeros((4, 1)))  # refuse a translation first
-    G = _factors(solution, cols, load, t, orders, **opts)
-    _, S = solution.unit_fields(
-        cols.b / cols.h, cols.nu, cols.b / cols.h, cols.b1 / cols.h, G.shape[0]
-    )
-    M = reaction_moment_factor(solution, cols.b[None, :], np.moveaxis(S, 1, 0))  # (orders, n)
-    return field_sum(cols.E0[:, None], cols.eps[:, None], M[:, :, None], G)
+    return transfer.of(solution).reaction(cols, load, t, orders, options(opts), "moment")
 
 
 def _q_root(solution, cols, load, t, orders, **opts):
-    # u0(t) = h T_1(t) (theta = h T_1 / b): the load itself, or the creep under a Force
-    T1 = _factors(solution, cols, load, t, 1, kind="displacement", **opts)[0]
-    return load_length(solution, cols.h, cols.b)[:, None] * T1
+    # u0(t): the load itself, or the creep under a Force (theta for a rotation)
+    return transfer.of(solution).root_displacement(cols, load, t, options(opts))
 
 
 def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **opts):

@@ -232,7 +232,9 @@ def evaluate(
         if own_times:  # kernel j on the rows of time j
             omk = one_minus_K_star_rows(kk, plan.rows, plan.zt0)[None]  # (1, R, N)
         else:
-            omk = one_minus_K_star_unchecked(kk, plan.zt0, plan.log_zt0)  # (B, R, N)
+            omk = one_minus_K_star_unchecked(
+                kk, plan.zt0, plan.log_zt0, plan.log_zt0_real_max
+            )  # (B, R, N)
         H = np.zeros((nk, omk.shape[0], len(plan.units), *z.shape), dtype=np.complex128)
         f = -omk  # f = -1 + K*
         with np.errstate(over="ignore", invalid="ignore"):
@@ -256,6 +258,21 @@ def evaluate(
     if own_times:
         return out[:, 0]
     return out.reshape(nk, K, *T.shape)
+
+
+def live_orders(solution: Solution, load: Load | Force, kind: str, orders: int) -> int:
+    """How many leading orders of ``load``'s factors can be nonzero (the rest vanish
+    identically, known from the probes): what :func:`evaluate` keeps with ``trimmed``."""
+    force, stress = isinstance(load, Force), kind == "stress"
+    exact_T1 = not stress and not force and _is_u0hat(solution)
+    units = {u for _, j, sl in load.pieces() for u, w in ((0, j), (1, sl)) if w != 0.0}
+    live = [
+        o + 1
+        for u in units
+        for o in range(orders)
+        if not _no_regular_part(solution, u == 0, stress, force)[o] and not (o == 0 and exact_T1)
+    ]
+    return max(live, default=1)
 
 
 def _stiffness(stiffness: float | None) -> float:

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
-from . import quantities
+from . import quantities, transfer
 from .creep import creep_response
 from .loads import Load, Step
 from .model import Model
@@ -190,17 +190,19 @@ class Tooth:
         m = self.model
         n = z.size
         b = self.root.radius(z)
+        b1 = b + self.root.width(z)
         return quantities.Columns(
             E0=np.full(n, m.E0),
             nu=np.full(n, m.nu),
             h=np.full(n, m.h),
             b=b,
-            b1=b + self.root.width(z),
+            b1=b1,
             eps=np.full(n, m.eps),
             kernels=(m.kernel,),
             kernel_index=np.zeros(n, dtype=np.intp),
             amplitude=np.broadcast_to(np.asarray(amplitude, dtype=float), (n,)).copy(),
             t0=m.t0,
+            **transfer.layer_columns(m, b1),
         )
 
     def _evaluate(self, quantity: str, z, t, load: Load, amplitude, **opts) -> NDArray[Any]:

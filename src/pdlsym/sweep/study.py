@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import inversion, published, quantities
+from .. import engine, published, quantities, transfer
 from ..forces import Force
 from ..kernels import Kernel, Rabotnov
 from ..loads import Load, Step
@@ -347,7 +347,7 @@ def study_hash(study: Study) -> str:
     else:
         feed(study.t, repr(study.base), study.load.pieces() if study.load else "default")
     feed(study.amplitude, study.threshold, study.chunk_size)
-    feed(inversion.DEFAULT_N, inversion.DEFAULT_WINDOW, inversion.DEFAULT_DELTA)
+    feed(engine.DEFAULT_N, engine.DEFAULT_WINDOW, engine.DEFAULT_DELTA)
     src = (
         Path(gen.__file__).read_bytes()
         if getattr(gen, "__file__", None)
@@ -409,6 +409,7 @@ def evaluate_chunk(study: Study, P: Mapping[str, np.ndarray], n: int) -> np.ndar
         kernel_index=index,
         amplitude=amp,
         t0=base.t0,
+        **transfer.layer_columns(base, b1),
     )
     opts = {"threshold": study.threshold} if study.quantity == "relax_time" else {}
     return quantities.evaluate(

@@ -1,0 +1,432 @@
+"""Transfers: how a generated solution's response depends on the Laplace variable p.
+
+The engine (:mod:`pdlsym.engine`) inverts any transfer; this module says, per *family* of
+generated modules, what the transfer of each quantity is, over *parameter columns* (1-D arrays
+of n points; one :class:`pdlsym.Model` is one column, a sweep or the slices of a tooth many):
+
+:class:`Separable` (the rigid wall, one kernel: ``FAMILY = "separable"``)
+    u*(r, p) = h sum_k eps^(k-1) T_k(p) W_k(r), sigma*(r, p) = E0 sum_k eps^(k-1) G_k(p) S_k(r):
+    the engine inverts the time factors T_k, G_k (:mod:`pdlsym.timefactors`) once per kernel,
+    and the unit fields multiply them afterwards.
+:class:`Coupled` (fields that depend on p through the kernel, e.g. the ligament on
+compliant bone: ``FAMILY = "coupled"``)
+    u*(r, p)/h = (u0*/h) W(r; beta(p)), sigma*(r, p)/E0 = (1 - K*)(u0*/h) S(r; beta(p)),
+    beta = E0 (1 - K*(p))/E_bone: the whole field is evaluated on the engine's nodes at every
+    radius and inverted there (:mod:`pdlsym.bone`).
+
+A generated module names its family in its manifest (``FAMILY``; a module without it is
+separable, one with ``OUTER = "bone"`` coupled); :func:`of` returns the transfer of a bound
+solution from :data:`FAMILIES`.  Every quantity of :mod:`pdlsym.quantities` and
+:class:`pdlsym.Model` is defined once, in terms of these methods; nothing branches on a
+family's name.
+
+Units: SI (Pa, m, N/m, N m/m); the unit fields are dimensionless (radii/h, stress/E0,
+displacement per unit root-surface displacement).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import engine, timefactors
+from .forces import Force
+from .kernels import Kernel, one_minus_K_star_unchecked
+from .loads import Load
+from .solution import Solution
+
+__all__ = ["FAMILIES", "Columns", "Coupled", "Separable", "Transfer", "layer_columns", "of"]
+
+
+@dataclass(frozen=True)
+class Columns:
+    """Parameter columns of n points (SI units), all 1-D of length n.
+
+    ``kernels`` are the unique kernels and ``kernel_index[i]`` the kernel of point i, so that
+    the time factors are inverted once per unique kernel.  ``amplitude[i]`` scales the study's
+    reference load at point i (linearity).  ``t0`` is common to all points.  ``E_bone``,
+    ``nu_bone``, ``b2``: the bone layer of a coupled (bone) family, None otherwise.
+    """
+
+    E0: NDArray[np.float64]
+    nu: NDArray[np.float64]
+    h: NDArray[np.float64]
+    b: NDArray[np.float64]
+    b1: NDArray[np.float64]
+    eps: NDArray[np.float64]
+    kernels: tuple[Kernel, ...]
+    kernel_index: NDArray[np.intp]
+    amplitude: NDArray[np.float64]
+    t0: float
+    E_bone: NDArray[np.float64] | None = None
+    nu_bone: NDArray[np.float64] | None = None
+    b2: NDArray[np.float64] | None = None
+
+    @property
+    def n(self) -> int:
+        return int(self.E0.size)
+
+
+def layer_columns(model: Any, b1: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
+    """The bone layer of ``model`` (a :class:`pdlsym.Model`) as columns over the outer radii
+    ``b1`` of the ligament (its thickness b2 - b1 kept): E_bone, nu_bone, b2; {} for a model
+    without one."""
+    if getattr(model, "E_bone", None) is None:
+        return {}
+    b1 = np.asarray(b1, dtype=float)
+    return {
+        "E_bone": np.full(b1.shape, float(model.E_bone)),
+        "nu_bone": np.full(b1.shape, float(model.nu_bone)),
+        "b2": b1 + (float(model.b2) - float(model.b1)),
+    }
+
+
+def load_length(solution: Solution, h, b):
+    """The length a load value is divided by to give the generated modules' U0 (m).
+
+    Translation: h (U0 = u0/h, u0 in m).  Rotation by theta (rad) about the root's axis: the
+    unit fields are per unit root-surface displacement b theta (boundary data u_phi(b) =
+    b theta), so U0 = b theta / h and the length is h / b.  Broadcasts over columns."""
+    if solution.motion == "rotation":
+        return np.asarray(h, dtype=float) / np.asarray(b, dtype=float)
+    return np.asarray(h, dtype=float)
+
+
+def reaction_factor(solution: Solution, b, S_at_b: NDArray[Any], what: str) -> NDArray[Any]:
+    """The reaction per unit E0 G and unit root height of the unit stresses ``S_at_b`` at the
+    root (component axis first): ``what = "force"`` b int (S_rr cos - S_rphi sin) dphi (first
+    harmonic, translation), ``"moment"`` 2 pi b^2 S_rphi(b) (rotation).  A motion without
+    that reaction is a ValueError naming the motion."""
+    comps = solution.components
+    if what == "moment":
+        if solution.motion != "rotation":
+            raise ValueError(
+                f"motion={solution.motion!r} (spec {solution.name!r}) exerts no moment about "
+                "the root's axis: reaction_moment needs motion='rotation'; use reaction_force"
+            )
+        return 2.0 * math.pi * np.asarray(b) ** 2 * S_at_b[comps.index("rp")]
+    if solution.motion != "translation":
+        raise ValueError(
+            f"motion={solution.motion!r} (spec {solution.name!r}) exerts no net force on the "
+            "root: reaction_force needs motion='translation'; use reaction_moment"
+        )
+    if solution.harmonic != 1:
+        raise ValueError(
+            f"reaction_force needs the first harmonic (n = 1): spec {solution.name!r} has "
+            f"n = {solution.harmonic}, whose net force is zero"
+        )
+    rr = S_at_b[comps.index("rr")] if solution.angular["rr"] == "cos" else 0.0
+    rp = S_at_b[comps.index("rp")] if solution.angular["rp"] == "sin" else 0.0
+    return math.pi * np.asarray(b) * (rr - rp)
+
+
+def conjugate(solution: Solution) -> str:
+    """The reaction conjugate to the root's motion: "force" or "moment"."""
+    return "moment" if solution.motion == "rotation" else "force"
+
+
+def _col(x, shape):
+    return np.asarray(x, dtype=float).reshape(shape)
+
+
+class Transfer:
+    """A family of generated modules: the transfer of every quantity over parameter columns.
+
+    Subclasses implement :meth:`field` (a field at radii per column), :meth:`reaction`,
+    :meth:`root_displacement` and :meth:`stiffness`; ``opts`` are validated contour options
+    (``N``, ``window``, ``delta``)."""
+
+    FAMILY: ClassVar[str]
+    #: whether the response is sum_k W_k(r) T_k(p) (time factors exist)
+    separable: ClassVar[bool]
+
+    def __init__(self, solution: Solution) -> None:
+        self.solution = solution
+
+    def field(self, cols: Columns, r, load, t, kind: str, orders: int, opts) -> NDArray[Any]:
+        """Stress amplitudes (Pa; ``kind="stress"``, components of the manifest) or
+        displacement amplitudes (m; ``"displacement"``, u and v) at radii ``r`` (m, shape
+        (n, M)) and flat times ``t`` (s): shape (C, n, M, T); the angular factors are not
+        applied."""
+        raise NotImplementedError
+
+    def grid(self, cols: Columns, R, T, load, kind: str, orders: int, opts) -> NDArray[Any]:
+        """:meth:`field` of one column on broadcasting radii ``R`` (m) and times ``T`` (s):
+        shape (C, *broadcast(R, T)) (a field that depends on r and t jointly is evaluated at
+        the unique radii and times and gathered)."""
+        ru, ri = np.unique(R, return_inverse=True)
+        tu, ti = np.unique(T, return_inverse=True)
+        X = self.field(cols, ru[None, :], load, tu, kind, orders, opts)[:, 0]  # (C, radii, t)
+        shape = np.broadcast_shapes(R.shape, T.shape)
+        ri = np.broadcast_to(ri.reshape(R.shape), shape)
+        ti = np.broadcast_to(ti.reshape(T.shape), shape)
+        return X[:, ri, ti]
+
+    def reaction(self, cols: Columns, load, t, orders: int, opts, what: str) -> NDArray[Any]:
+        """Reaction per unit root height on the root (N/m, or N m/m for ``what="moment"``),
+        shape (n, T)."""
+        raise NotImplementedError
+
+    def root_displacement(self, cols: Columns, load, t, opts) -> NDArray[Any]:
+        """u0(t) in m (theta in rad for a rotation), shape (n, T): the load, or the creep
+        under a Force."""
+        raise NotImplementedError
+
+    def stiffness(self, cols: Columns, *, restoring: bool = True) -> NDArray[np.float64]:
+        """The instantaneous stiffness of force control per column (N/m^2; N for a
+        rotation); positive for a restoring ligament (ValueError otherwise, unless
+        ``restoring=False``)."""
+        raise NotImplementedError
+
+    def _check_restoring(self, k: NDArray[np.float64], restoring: bool) -> NDArray[np.float64]:
+        if restoring and not np.all(k > 0):
+            sol = self.solution
+            unit = "N (N m/m per rad)" if sol.motion == "rotation" else "N/m^2"
+            raise ValueError(
+                f"stiffness={k!r} {unit} is out of range: force control needs k_el > 0 "
+                f"(spec {sol.name!r})"
+            )
+        return k
+
+
+class Separable(Transfer):
+    """sum_k eps^(k-1) W_k(r) T_k(p): time factors once per kernel, unit fields afterwards."""
+
+    FAMILY = "separable"
+    separable = True
+
+    def factors(self, cols: Columns, load, t, kind: str, orders: int, opts) -> NDArray[Any]:
+        """T_k or G_k per column, (orders', n, T), for the reference load scaled by the
+        amplitudes (trailing orders that vanish identically dropped).  A Force is inverted
+        once per kernel for unit k_el and divided by each column's length k_el."""
+        sol = self.solution
+        length = load_length(sol, cols.h, cols.b) * np.ones(cols.n)
+        scale = length * self.stiffness(cols) if isinstance(load, Force) else length
+        X = timefactors.evaluate(
+            sol, cols.kernels, load, t, t0=cols.t0, h=1.0, scale=1.0, kind=kind,
+            orders=orders, trimmed=True, **opts,
+        )  # fmt: skip
+        if cols.kernels.__len__() == 1 and cols.n == 1:
+            return X * (cols.amplitude / scale)[None, :, None]
+        return X[:, cols.kernel_index] * (cols.amplitude / scale)[None, :, None]
+
+    def unit_fields(self, cols: Columns, r, orders: int):
+        """(W, S) of orders 1..orders at radii r (m, broadcasting with the columns)."""
+        h = cols.h.reshape(cols.h.shape + (1,) * (np.ndim(r) - 1))
+        pad = (1,) * (np.ndim(r) - 1)
+        return self.solution.unit_fields(
+            np.asarray(r) / h,
+            cols.nu.reshape(-1, *pad),
+            (cols.b / cols.h).reshape(-1, *pad),
+            (cols.b1 / cols.h).reshape(-1, *pad),
+            orders,
+        )
+
+    def field(self, cols, r, load, t, kind, orders, opts):
+        X = self.factors(cols, load, t, kind, orders, opts)  # (k, n, T)
+        W, S = self.unit_fields(cols, r, X.shape[0])  # (k, C, n, M)
+        F = S if kind == "stress" else W
+        # u = h sum eps^(k-1) T_k W_k: the factors are per unit load / load_length already
+        scale = np.asarray(cols.E0 if kind == "stress" else cols.h, dtype=float) * np.ones(cols.n)
+        return _series(F[..., None], X[:, None, :, None, :], scale[:, None, None], cols.eps)
+
+    def grid(self, cols, R, T, load, kind, orders, opts):
+        # the product structure: fields on R's shape, factors on T's, then broadcast
+        X = self.factors(cols, load, T.ravel(), kind, orders, opts)[:, 0]  # (k, T.size)
+        k = X.shape[0]
+        W, S = self.solution.unit_fields(
+            R / cols.h[0], cols.nu[0], cols.b[0] / cols.h[0], cols.b1[0] / cols.h[0], k
+        )
+        F = S if kind == "stress" else W
+        shape = np.broadcast_shapes(R.shape, T.shape)
+        nd = len(shape)
+        F = F.reshape(*F.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
+        X = X.reshape(k, 1, *(1,) * (nd - T.ndim), *T.shape)
+        scale = cols.E0[0] if kind == "stress" else cols.h[0]
+        return _series(F, X, float(scale), cols.eps[0])
+
+    def reaction(self, cols, load, t, orders, opts, what):
+        sol = self.solution
+        reaction_factor(sol, cols.b, np.zeros((4, 1)), what)  # the motion's check first
+        G = self.factors(cols, load, t, "stress", orders, opts)
+        _, S = self.unit_fields(cols, cols.b, G.shape[0])  # (k, C, n)
+        Fk = reaction_factor(sol, cols.b[None, :], np.moveaxis(S, 1, 0), what)  # (k, n)
+        return _series(Fk[:, :, None], G, cols.E0[:, None], cols.eps)
+
+    def root_displacement(self, cols, load, t, opts):
+        if not isinstance(load, Force):
+            v = np.asarray(load.value(t), dtype=float)
+            return cols.amplitude[:, None] * v[None, :]
+        T1 = self.factors(cols, load, t, "displacement", 1, opts)[0]
+        return load_length(self.solution, cols.h, cols.b)[:, None] * T1
+
+    def stiffness(self, cols, *, restoring=True):
+        sol = self.solution
+        if sol.motion == "translation" and sol.harmonic != 1:
+            raise ValueError(
+                f"spec={sol.name!r} has harmonic n = {sol.harmonic}, whose net force is "
+                "zero: force control (a Force load) needs the first harmonic, n = 1"
+            )
+        _, S = self.unit_fields(cols, cols.b, 1)
+        react = reaction_factor(sol, cols.b, S[0], conjugate(sol))
+        k = -cols.E0 * react / load_length(sol, cols.h, cols.b)
+        return self._check_restoring(np.asarray(k, dtype=float), restoring)
+
+
+def _series(fields, factors, scale, eps) -> NDArray[Any]:
+    """sum_k scale eps^(k-1) F_k X_k (order 1 first: it is the result for eps ~ 6e-16)."""
+    eps = np.asarray(eps, dtype=float).reshape(np.shape(scale)) if np.ndim(scale) else eps
+    with np.errstate(over="ignore", invalid="ignore"):  # callers refuse non-finite results
+        out = fields[0] * (scale * factors[0])
+        for k in range(1, min(fields.shape[0], factors.shape[0])):
+            out = out + fields[k] * (scale * eps**k * factors[k])
+    return out
+
+
+class Coupled(Transfer):
+    """The ligament on an elastic layer: fields W(r; beta(p)), S(r; beta(p)) inverted whole.
+
+    The generated module's ``fields(r, nu, b, b1, beta, nu_b, b2)`` (``FIELD_ARGS``) gives W and
+    S (stress over the ligament's modulus E0 (1 - K*)) in both layers; beta = E0 (1 - K*)/E_bone.
+    Under a Force the root is in quasi-static equilibrium with the wall, u0* = F*/k*(p),
+    k*(p) = -E0 (1 - K*) F_S(b; beta)/h (ligament and bone in series).  Quasi-static: one
+    order."""
+
+    FAMILY = "coupled"
+    separable = False
+    #: complex values per block of columns (components x radii x rows x nodes)
+    _BLOCK = 1 << 20
+
+    def _bone(self, cols: Columns):
+        if cols.E_bone is None or cols.nu_bone is None or cols.b2 is None:
+            raise ValueError(
+                f"spec={self.solution.name!r} is a compliant wall: its columns need E_bone, "
+                "nu_bone and b2 (the bone layer)"
+            )
+        return cols.E_bone, cols.nu_bone, cols.b2
+
+    def _fields(self, cols: Columns, sel, r, g):
+        """W, S of columns ``sel`` at radii r (m, (n, M)) for 1 - K* values g ((n, R, N) or
+        broadcasting): shapes (2, n, M, R, N) and (4, n, M, R, N)."""
+        E_bone, nu_b, b2 = self._bone(cols)
+        h = cols.h[sel][:, None, None, None]
+
+        def c(x):
+            return np.asarray(x)[sel][:, None, None, None]
+
+        beta = (cols.E0[sel] / E_bone[sel])[:, None, None] * g
+        W, S = self.solution.module.fields(
+            np.asarray(r)[:, :, None, None] / h,
+            c(cols.nu),
+            c(cols.b) / h,
+            c(cols.b1) / h,
+            beta[:, None],
+            c(nu_b),
+            c(b2) / h,
+        )
+        return np.asarray(W)[0], np.asarray(S)[0]
+
+    def _k_star(self, cols: Columns, sel, g):
+        """k*(p) = -E0 (1 - K*) F_S(b; beta)/h per column of ``sel``: shape of g."""
+        _, S = self._fields(cols, sel, cols.b[sel][:, None], g)
+        F = reaction_factor(self.solution, cols.b[sel][:, None, None], S[:, :, 0], "force")
+        return -cols.E0[sel][:, None, None] * g * F / cols.h[sel][:, None, None]
+
+    def _invert(self, cols, load, t, opts, transform, ncomp: int) -> NDArray[Any]:
+        """Invert ``transform(sel, g, force) -> (ncomp, n_sel, M, R, N)`` (per unit load
+        transform, complex) over blocks of columns; at the kinks the same at 1 - K* = R(0+).
+        Returns (ncomp, n, M, T) for the columns' amplitudes."""
+        force = isinstance(load, Force)
+        plan, amplitude = engine.plan(load, t, t0=cols.t0, **opts)
+        ks = cols.kernels
+        out = None
+        per = max(1, self._BLOCK // max(1, ncomp * plan.z.size))
+        for lo in range(0, cols.n, per):
+            sel = np.arange(lo, min(cols.n, lo + per))
+            ki = cols.kernel_index[sel]
+            part: Any = 0.0
+            if plan.any_jump0:  # t = t_i: 1 - K* -> R(0+), the initial-value theorem
+                g_inf = np.array([complex(k.initial) for k in ks])[ki][:, None, None]
+                at0 = np.real(transform(sel, g_inf, force))[..., 0, 0]  # (C, n, M)
+                part = at0[..., None] * (plan.jump0 * amplitude)
+            if plan.size:
+                g = one_minus_K_star_unchecked(ks, plan.zt0, plan.log_zt0)[ki]  # (n, R, N)
+                phi = transform(sel, g, force)  # (C, n, M, R, N)
+                z = plan.z
+                H = np.stack([phi / z if u == 0 else phi / (z * z) for u in plan.units], axis=3)
+                part = part + engine.contract(plan, H) * amplitude
+            block = np.broadcast_to(part, (ncomp, sel.size, *np.shape(part)[2:-1], t.size))
+            if out is None:
+                out = np.empty((ncomp, cols.n, *block.shape[2:]))
+            out[:, sel] = block
+        assert out is not None
+        return out * cols.amplitude.reshape(1, -1, *([1] * (out.ndim - 2)))
+
+    def field(self, cols, r, load, t, kind, orders, opts):
+        r = np.asarray(r, dtype=float)
+
+        def transform(sel, g, force):
+            W, S = self._fields(cols, sel, r[sel], g)
+            h = cols.h[sel][:, None, None, None]
+            X = cols.E0[sel][:, None, None, None] * g[:, None] * S if kind == "stress" else h * W
+            den = self._k_star(cols, sel, g)[:, None] * h if force else h
+            return X / den
+
+        ncomp = len(self.solution.components) if kind == "stress" else 2
+        return self._invert(cols, load, t, opts, transform, ncomp)
+
+    def reaction(self, cols, load, t, orders, opts, what):
+        reaction_factor(self.solution, cols.b, np.zeros((4, 1)), what)
+
+        def transform(sel, g, force):  # the ligament's force on the root: -k* u0*
+            k = self._k_star(cols, sel, g)
+            return (-np.ones_like(k) if force else -k)[None, :, None]
+
+        return self._invert(cols, load, t, opts, transform, 1)[0, :, 0]
+
+    def root_displacement(self, cols, load, t, opts):
+        if not isinstance(load, Force):
+            v = np.asarray(load.value(t), dtype=float)
+            return cols.amplitude[:, None] * v[None, :]
+
+        def transform(sel, g, force):  # u0* = F*/k*(p)
+            return (1.0 / self._k_star(cols, sel, g))[None, :, None]
+
+        return self._invert(cols, load, t, opts, transform, 1)[0, :, 0]
+
+    def stiffness(self, cols, *, restoring=True):
+        sel = np.arange(cols.n)
+        k = np.real(self._k_star(cols, sel, np.ones((cols.n, 1, 1), dtype=complex)))[:, 0, 0]
+        return self._check_restoring(k, restoring)
+
+
+#: the families of generated modules, by the manifest's FAMILY
+FAMILIES: dict[str, type[Transfer]] = {t.FAMILY: t for t in (Separable, Coupled)}
+
+
+def family(module: Any) -> str:
+    """The family a generated module declares (``FAMILY``; older modules: "coupled" for
+    ``OUTER = "bone"``, else "separable")."""
+    name = getattr(module, "FAMILY", None)
+    if name is None:
+        name = "coupled" if getattr(module, "OUTER", "rigid") == "bone" else "separable"
+    return str(name)
+
+
+def of(solution: Solution) -> Transfer:
+    """The transfer of a bound solution (:data:`FAMILIES`, by the module's family)."""
+    name = family(solution.module)
+    if name not in FAMILIES:
+        raise ValueError(
+            f"spec={solution.name!r} declares FAMILY={name!r}: need one of "
+            f"{', '.join(map(repr, FAMILIES))}"
+        )
+    return FAMILIES[name](solution)
+
+
+# ---------------------------------------------------------------------- units of the result
+_ = Load  # loads are Load or Force throughout
