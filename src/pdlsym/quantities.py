@@ -163,6 +163,11 @@ def _q_root(solution, cols, load, t, orders, **opts):
 
 
 def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **opts):
+    if not transfer.of(solution).separable:
+        raise ValueError(
+            f"quantity='relax_time' is not available for spec={solution.name!r}: its stress "
+            "does not relax with one time factor (a compliant wall); use srr_inner_peak over t"
+        )
     horizon = float(np.max(t))
     rt = relaxation_time(solution, cols.kernels, load, horizon, threshold, t0=cols.t0, **opts)
     out = rt[cols.kernel_index]
