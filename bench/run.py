@@ -25,7 +25,13 @@ Sections (each measured within one run, competitors interleaved repeat by repeat
    pymittagleffler), a lean NumPy floor (the same hyperbola with everything but the kernel
    precomputed: one exp and one product per node), mpmath.invertlaplace (talbot) per point,
    and the previous pdlsym (``--previous REV``, default the branch point; its ``src/pdlsym``
-   and ``generated`` from git, timed in a subprocess by the same script).
+   and ``generated`` from git, timed in a subprocess by the same script).  Issue 24: every
+   row of ``ISSUE24_LIMITS`` times pdlsym with a new input each call (time, amplitude, ramp
+   time, r, nu, b and b1, kernel, ...) against a stateless lean NumPy baseline
+   (``bench/lean.py``) in the same run, interleaved, with the memo hit (the same call
+   repeated) beside it; plus the first call in a fresh process, a 1e5-sample sweep and
+   ``Tooth.force`` at 10k slices against their lean baselines, and each baseline's relative
+   difference from pdlsym (``lean_rel_diff_*``).  Alone: ``python bench/run.py --only percall``.
 
 Results go to bench/results.json (atomically).  Exit status 1 if any section failed or
 produced a non-finite figure (missed targets do not change the exit status).
@@ -64,6 +70,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 import accuracy  # noqa: E402
+import lean  # noqa: E402
 import refs  # noqa: E402
 
 from pdlsym import Model, Ramp, Step, published  # noqa: E402
@@ -809,8 +816,347 @@ def _floor_and_closed(cfg: Config) -> dict:
     return res
 
 
+# ----------------------------------------------------------------------------- percall, issue 24
+#: first call in a fresh process: import, build the model, then time the first stress call
+_FIRST_CALL = r"""
+import sys, time
+sys.path.insert(0, sys.argv[1])
+if sys.argv[2] == "lean":
+    import lean
+    t0 = time.perf_counter()
+    lean.lean_stress(2.757716446627535e-3, 0.0, 3600.0, 2.3595e-7, 0.49, 2.757716446627535e-3,
+                     2.9867164466275352e-3, 6.8e5, 0.3, 550.0)
+else:
+    import pdlsym
+    m = pdlsym.Model()
+    load = pdlsym.Step(2.3595e-7)
+    t0 = time.perf_counter()
+    m.stress(m.b, 0.0, 3600.0, load)
+print(time.perf_counter() - t0)
+"""
+
+
+def _fresh(start: float, step: float) -> Callable[[], float]:
+    """A never-repeating sequence start, start + step, ... (no memo or cache can hit)."""
+    k = iter(range(1 << 62))
+    return lambda: start + step * next(k)
+
+
+def _rows_new_input(cfg: Config) -> dict[str, tuple[Callable, Callable, Callable]]:
+    """Per row of issue 24: (pdlsym with a new input each call, lean with the same new input,
+    pdlsym repeating one call: the memo hit)."""
+    from pdlsym import Rabotnov
+
+    m = model()
+    k = m.kernel
+    g, tau, E0, nu, b, b1 = k.gamma, k.tau, m.E0, m.nu, m.b, m.b1
+    u0 = U0_PER_H * m.h
+    step = Step(u0)
+    rows: dict[str, tuple[Callable, Callable, Callable]] = {}
+
+    def pair(make: Callable[[], Callable[[float], Any]], lean_of: Callable[[float], Any], seq):
+        """pdlsym(x) and lean(x) each with its own never-repeating x sequence."""
+        sp, sl = seq(), seq()
+        pd = make()
+        return (lambda: pd(sp())), (lambda: lean_of(sl()))
+
+    def t_seq() -> Callable[[], float]:
+        return _fresh(3600.0, 1e-3)
+
+    rows["new_t"] = (
+        *pair(
+            lambda: lambda t: m.stress(b, 0.0, t, step).rr,
+            lambda t: lean.lean_stress(b, 0.0, t, u0, nu, b, b1, E0, g, tau),
+            t_seq,
+        ),
+        lambda: m.stress(b, 0.0, 3600.0, step).rr,
+    )
+    rows["new_amplitude"] = (
+        *pair(
+            lambda: lambda a: m.stress(b, 0.0, 3600.0, Step(a)).rr,
+            lambda a: lean.lean_stress(b, 0.0, 3600.0, a, nu, b, b1, E0, g, tau),
+            lambda: _fresh(u0, u0 * 1e-9),
+        ),
+        lambda: m.stress(b, 0.0, 3600.0, Step(u0)).rr,
+    )
+    rows["new_ramp_T"] = (
+        *pair(
+            lambda: lambda T: m.stress(b, 0.0, 3600.0, Ramp(u0, T)).rr,
+            lambda T: lean.lean_stress_ramp(b, 0.0, 3600.0, u0, T, nu, b, b1, E0, g, tau),
+            lambda: _fresh(RAMP_T, 1e-4),
+        ),
+        lambda: m.stress(b, 0.0, 3600.0, Ramp(u0, RAMP_T)).rr,
+    )
+    rows["new_r"] = (
+        *pair(
+            lambda: lambda r: m.stress(r, 0.0, 3600.0, step).rr,
+            lambda r: lean.lean_stress(r, 0.0, 3600.0, u0, nu, b, b1, E0, g, tau),
+            lambda: _fresh(b * (1 + 1e-3), b * 1e-12),
+        ),
+        lambda: m.stress(b * (1 + 1e-3), 0.0, 3600.0, step).rr,
+    )
+    rows["new_nu"] = (  # a Model per nu, as a user writes it: m.replace(nu=...).stress(...)
+        *pair(
+            lambda: lambda v: m.replace(nu=v).stress(b, 0.0, 3600.0, step).rr,
+            lambda v: lean.lean_stress(b, 0.0, 3600.0, u0, v, b, b1, E0, g, tau),
+            lambda: _fresh(0.45, 1e-9),
+        ),
+        lambda: m.stress(b, 0.0, 3600.0, step).rr,
+    )
+    rows["new_b_b1"] = (
+        *pair(
+            lambda: lambda x: m.replace(b=x, b1=x + 2.29e-4).stress(x, 0.0, 3600.0, step).rr,
+            lambda x: lean.lean_stress(x, 0.0, 3600.0, u0, nu, x, x + 2.29e-4, E0, g, tau),
+            lambda: _fresh(2.5e-3, 1e-12),
+        ),
+        lambda: m.stress(b, 0.0, 3600.0, step).rr,
+    )
+    rows["new_kernel"] = (
+        *pair(
+            lambda: lambda x: m.replace(kernel=Rabotnov(x, tau)).stress(b, 0.0, 3600.0, step).rr,
+            lambda x: lean.lean_stress(b, 0.0, 3600.0, u0, nu, b, b1, E0, x, tau),
+            lambda: _fresh(0.3, 1e-9),
+        ),
+        lambda: m.stress(b, 0.0, 3600.0, step).rr,
+    )
+    rm = (b + b1) / 2
+    rows["displacement_new_t"] = (
+        *pair(
+            lambda: lambda t: m.displacement(rm, 0.0, t, step).ur,
+            lambda t: lean.lean_displacement(rm, 0.0, t, u0, nu, b, b1)[0],
+            t_seq,
+        ),
+        lambda: m.displacement(rm, 0.0, 3600.0, step).ur,
+    )
+    rows["reaction_force_new_t"] = (
+        *pair(
+            lambda: lambda t: m.reaction_force(t, step),
+            lambda t: lean.lean_reaction_force(t, u0, nu, b, b1, E0, g, tau),
+            t_seq,
+        ),
+        lambda: m.reaction_force(3600.0, step),
+    )
+    mr = Model(motion="rotation")
+    rows["reaction_moment_new_angle"] = (  # same t, a new angle each call
+        *pair(
+            lambda: lambda a: mr.reaction_moment(3600.0, Step(a)),
+            lambda a: lean.lean_reaction_moment(3600.0, a, mr.nu, mr.b, mr.b1, mr.E0, g, tau),
+            lambda: _fresh(1e-3, 1e-12),
+        ),
+        lambda: mr.reaction_moment(3600.0, Step(1e-3)),
+    )
+    rows["one_element_arrays_new_t"] = (
+        *pair(
+            lambda: lambda t: m.stress(np.array([b]), np.array([0.0]), np.array([t]), step).rr,
+            lambda t: lean.lean_stress_times(
+                np.array([b]), np.array([0.0]), np.array([t]), u0, nu, b, b1, E0, g, tau
+            ),
+            t_seq,
+        ),
+        lambda: m.stress(np.array([b]), np.array([0.0]), np.array([3600.0]), step).rr,
+    )
+    mb = Model(outer="bone")
+    rb = (mb.b1 + mb.b2) / 2
+    bone = (mb.nu, mb.b, mb.b1, mb.b2, mb.E0, mb.E_bone, mb.nu_bone, g, tau)
+    rows["bone_stress_new_t"] = (
+        *pair(
+            lambda: lambda t: mb.stress(rb, 0.0, t, step).rr,
+            lambda t: lean.lean_bone_stress(rb, 0.0, t, u0, *bone),
+            t_seq,
+        ),
+        lambda: mb.stress(rb, 0.0, 3600.0, step).rr,
+    )
+    t100 = times(100)
+    rows["times_100_new"] = (
+        *pair(
+            lambda: lambda s: m.stress(b, 0.0, t100 * s, step).rr,
+            lambda s: lean.lean_stress_times(b, 0.0, t100 * s, u0, nu, b, b1, E0, g, tau),
+            lambda: _fresh(1.0, 1e-9),
+        ),
+        lambda: m.stress(b, 0.0, t100, step).rr,
+    )
+    return rows
+
+
+def _first_call(cfg: Config) -> dict[str, float]:
+    """Seconds of the first stress call in a fresh interpreter (after import and Model())."""
+    out: dict[str, list[float]] = {"pdlsym": [], "lean": []}
+    with tempfile.TemporaryDirectory(prefix="pdlsym-first-") as tmp:
+        script = Path(tmp) / "first.py"
+        script.write_text(_FIRST_CALL)
+        for _ in range(1 if cfg.quick else 3):
+            for who in out:  # interleaved
+                proc = subprocess.run(
+                    [sys.executable, str(script), str(HERE), who],
+                    cwd=ROOT, capture_output=True, text=True, check=True,
+                )  # fmt: skip
+                out[who].append(float(proc.stdout.strip().splitlines()[-1]))
+    return {k: statistics.median(v) for k, v in out.items()}
+
+
+def _sweep_and_tooth(cfg: Config) -> dict[str, Any]:
+    """pdlsym.sweep over 1e5 random (nu, b, b1, gamma, tau) at one time, and Tooth.force at
+    10k slices, each against its lean baseline, interleaved call by call."""
+    from pdlsym import Root, Tooth
+    from pdlsym.sweep import sweep
+
+    m = model()
+    res: dict[str, Any] = {}
+    n = 2000 if cfg.quick else 100_000
+    ranges = {
+        "nu": (0.28, 0.49), "b": (2.0e-3, 3.5e-3), "thickness": (1e-4, 4e-4),
+        "gamma": (0.2, 1.0), "tau": (10.0, 2e3, "log"),
+    }  # fmt: skip
+    seeds = iter(range(1, 1 << 30))  # a new study every call: new samples
+    last: dict[str, Any] = {}
+
+    def pd_sweep() -> None:
+        last["ds"] = sweep("srr_inner_peak", ranges, [3600.0], samples=n, seed=next(seeds))
+
+    def lean_inputs(ds: Any) -> tuple:
+        b = ds["b"].values
+        return (ds["nu"].values, b, b + ds["thickness"].values, ds["gamma"].values,
+                ds["tau"].values)  # fmt: skip
+
+    pd_sweep()
+    args = lean_inputs(last["ds"])
+    u0 = U0_PER_H * m.h
+
+    def lean_sweep() -> Any:
+        nu, b, b1, g, tau = args
+        return lean.lean_sweep_srr_inner(3600.0, u0, nu, b, b1, m.E0, g, tau)
+
+    ref = last["ds"]["srr_inner_peak"].values[:, 0]
+    v = lean_sweep()
+    scale = np.abs(m.E0 * u0 * lean._elastic_rr(args[1], args[0], args[1], args[2], closed=True))
+    res["sweep_lean_max_rel_diff"] = float(np.max(np.abs(v / ref - 1)))
+    res["sweep_lean_max_diff_over_elastic"] = float(np.max(np.abs(v - ref) / scale))
+    reps = 1 if cfg.quick else 3
+    sp, sl = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        pd_sweep()
+        sp.append(time.perf_counter() - t0)
+        args = lean_inputs(last["ds"])  # the lean baseline gets this call's samples
+        t0 = time.perf_counter()
+        lean_sweep()
+        sl.append(time.perf_counter() - t0)
+    res["sweep_samples_issue24"] = n
+    res["sweep_pdlsym_s"] = statistics.median(sp)
+    res["sweep_lean_s"] = statistics.median(sl)
+    res["sweep_ratio"] = res["sweep_pdlsym_s"] / res["sweep_lean_s"]
+
+    # Tooth.force at ~10k slices: a table root (cheap Gauss-Legendre rule) of the paraboloid
+    par = Root.paraboloid()
+    n_panels = 20 if cfg.quick else 313
+    zt = np.linspace(0.0, par.length, n_panels + 1)
+    tooth = Tooth(m, Root.table(zt, par.radius(zt)), nodes=32)
+    zq, wq = tooth.z, tooth.weights
+    bz = tooth.root.radius(zq)
+    b1z = bz + tooth.root.width(zq)
+    k = m.kernel
+    ts = _fresh(3600.0, 1e-3)
+    tl = _fresh(3600.0, 1e-3)
+
+    def pd_tooth() -> float:
+        return float(tooth.force(ts(), Step(u0))[()])
+
+    def lean_tooth() -> float:
+        return lean.lean_tooth_force(tl(), u0, wq, bz, b1z, m.nu, m.E0, k.gamma, k.tau)
+
+    ref_t = float(tooth.force(3600.0, Step(u0))[()])
+    res["tooth_slices"] = int(zq.size)
+    res["tooth_lean_rel_diff"] = abs(
+        lean.lean_tooth_force(3600.0, u0, wq, bz, b1z, m.nu, m.E0, k.gamma, k.tau) / ref_t - 1
+    )
+    med, _ = interleave({"pdlsym": pd_tooth, "lean": lean_tooth}, {}, cfg)
+    res["tooth_force_pdlsym_us"] = 1e6 * med["pdlsym"]
+    res["tooth_force_lean_us"] = 1e6 * med["lean"]
+    res["tooth_force_ratio"] = med["pdlsym"] / med["lean"]
+    return res
+
+
+def _accuracy_issue24() -> dict[str, float]:
+    """max |lean / pdlsym - 1| of each lean baseline at a few points (t = 60 s .. 10 h)."""
+    m = model()
+    k = m.kernel
+    g, tau, E0, nu, b, b1 = k.gamma, k.tau, m.E0, m.nu, m.b, m.b1
+    u0 = U0_PER_H * m.h
+    step = Step(u0)
+    rs, ts = (b, (b + b1) / 2, b1), (60.0, 3600.0, T_END)
+
+    def worst(pairs: Any) -> float:
+        return float(max(abs(x / y - 1) for x, y in pairs))
+
+    out = {
+        "stress": worst(
+            (lean.lean_stress(r, 0.3, t, u0, nu, b, b1, E0, g, tau), m.stress(r, 0.3, t, step).rr)
+            for r in rs for t in ts
+        ),
+        "ramp": worst(
+            (lean.lean_stress_ramp(b, 0.3, t, u0, RAMP_T, nu, b, b1, E0, g, tau),
+             m.stress(b, 0.3, t, Ramp(u0, RAMP_T)).rr)
+            for t in ts
+        ),
+        "displacement": worst(
+            (lean.lean_displacement(r, 0.3, t, u0, nu, b, b1)[0],
+             m.displacement(r, 0.3, t, step).ur)
+            for r in rs[:2] for t in ts
+        ),
+        "reaction_force": worst(
+            (lean.lean_reaction_force(t, u0, nu, b, b1, E0, g, tau), m.reaction_force(t, step))
+            for t in ts
+        ),
+        "times_100": float(np.max(np.abs(
+            lean.lean_stress_times(b, 0.0, times(100), u0, nu, b, b1, E0, g, tau)
+            / m.stress(b, 0.0, times(100), step).rr - 1
+        ))),
+    }  # fmt: skip
+    mr = Model(motion="rotation")
+    out["reaction_moment"] = worst(
+        (lean.lean_reaction_moment(t, 1e-3, mr.nu, mr.b, mr.b1, mr.E0, g, tau),
+         mr.reaction_moment(t, Step(1e-3)))
+        for t in ts
+    )  # fmt: skip
+    mb = Model(outer="bone")
+    bone = (mb.nu, mb.b, mb.b1, mb.b2, mb.E0, mb.E_bone, mb.nu_bone, g, tau)
+    out["bone_stress"] = worst(
+        (lean.lean_bone_stress(r, 0.3, t, u0, *bone), mb.stress(r, 0.3, t, step).rr)
+        for r in (mb.b1, (mb.b1 + mb.b2) / 2)
+        for t in ts
+    )
+    return {f"lean_rel_diff_{k}": v for k, v in out.items()}
+
+
+#: rows of issue 24 and their limits (pdlsym / lean, same run)
+ISSUE24_LIMITS = {
+    "new_t": 3.0, "new_amplitude": 3.0, "new_ramp_T": 3.0, "new_r": 3.0, "new_nu": 3.0,
+    "new_b_b1": 3.0, "new_kernel": 3.0, "displacement_new_t": 3.0, "reaction_force_new_t": 3.0,
+    "reaction_moment_new_angle": 3.0, "one_element_arrays_new_t": 3.0,
+    "bone_stress_new_t": 3.0, "times_100_new": 2.0,
+}  # fmt: skip
+
+
+def bench_issue24(cfg: Config) -> dict[str, Any]:
+    """Issue 24: pdlsym with a new input every call vs a stateless lean NumPy baseline
+    (bench/lean.py), interleaved in this run; the memo hit (the same call repeated) beside."""
+    res: dict[str, Any] = _accuracy_issue24()
+    for name, (pd, ln, memo) in _rows_new_input(cfg).items():
+        med, _ = interleave({"pdlsym": pd, "lean": ln, "memo": memo}, {}, cfg)
+        res[f"{name}_pdlsym_us"] = 1e6 * med["pdlsym"]
+        res[f"{name}_lean_us"] = 1e6 * med["lean"]
+        res[f"{name}_memo_hit_us"] = 1e6 * med["memo"]
+        res[f"{name}_ratio"] = med["pdlsym"] / med["lean"]
+    first = _first_call(cfg)
+    res["first_call_fresh_process_ms"] = 1e3 * first["pdlsym"]
+    res["first_call_fresh_process_lean_ms"] = 1e3 * first["lean"]
+    res.update(_sweep_and_tooth(cfg))
+    return res
+
+
 def bench_percall(cfg: Config, ctx: dict) -> dict:
     res: dict[str, Any] = _floor_and_closed(cfg)
+    res.update(bench_issue24(cfg))
     budget = 0.02 if cfg.quick else 0.2
     samples = 2000 if cfg.quick else 100_000
     with tempfile.TemporaryDirectory(prefix="pdlsym-percall-") as tmp:
@@ -871,6 +1217,22 @@ TARGETS = (
         for n in (100, 10000)
     ),  # fmt: skip
     Target("percall: 1e5-sample sweep", "percall", "now_sweep_s", "<=", 2.5, "s"),
+    *(
+        Target(f"percall: {name} / lean", "percall", f"{name}_ratio", "<=", lim, "x")
+        for name, lim in ISSUE24_LIMITS.items()
+    ),
+    Target(
+        "percall: first call, fresh process",
+        "percall",
+        "first_call_fresh_process_ms",
+        "<=",
+        50.0,
+        "ms",
+    ),  # fmt: skip
+    Target("percall: 1e5-sample sweep / lean", "percall", "sweep_ratio", "<=", 1.5, "x"),
+    Target(
+        "percall: Tooth.force 10k slices / lean", "percall", "tooth_force_ratio", "<=", 2.0, "x"
+    ),
     Target("step: pdlsym time / closed form", "step", "ratio_pdlsym_over_closed", "<=", 3.0, "x"),
     Target("grid: wall time (first call)", "grid", "wall_first_s", "<", 1.0, "s"),
     Target("grid: wall time (median)", "grid", "wall_median_s", "<", 1.0, "s"),
