@@ -74,6 +74,19 @@ EXPECTED = {
         "import_pdlsym_runtime_ms",
         "sympy_modules",
     ),
+    "percall": (
+        "new_t_pdlsym_us",
+        "new_t_lean_us",
+        "new_t_memo_hit_us",
+        "new_t_ratio",
+        "bone_stress_new_t_ratio",
+        "times_100_new_ratio",
+        "first_call_fresh_process_ms",
+        "sweep_ratio",
+        "tooth_force_ratio",
+        "lean_rel_diff_stress",
+        "lean_rel_diff_bone_stress",
+    ),
 }
 
 
