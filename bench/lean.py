@@ -126,13 +126,49 @@ def _hooke(rho, nu):
     return (lam + 2 * mu) * dU + lam * (U + V) / rho, mu * (dV - (U + V) / rho)
 
 
+def _basis_s(rho, nu):
+    """U, V, dU/drho, dV/drho of the basis at one rho (floats; plain Python: no array setup)."""
+    r2 = rho * rho
+    ri2 = 1.0 / r2
+    lr = math.log(rho)
+    k = 0.5 / (4.0 * nu - 3.0)
+    a, c = 1.0 - 4.0 * nu, 5.0 - 4.0 * nu
+    return (
+        (a * r2, ri2, lr + k, 1.0),
+        (c * r2, ri2, -lr + k, -1.0),
+        (2 * a * rho, -2 * ri2 / rho, 1.0 / rho, 0.0),
+        (2 * c * rho, -2 * ri2 / rho, -1.0 / rho, 0.0),
+    )
+
+
+def _hooke_s(rho, nu):
+    """s_rr, s_rp rows (times b / u0) at one rho or elementwise over an array of rho."""
+    lam = nu / ((1 + nu) * (1 - 2 * nu))
+    mu = 0.5 / (1 + nu)
+    r2 = rho * rho
+    ri3 = 1.0 / (r2 * rho)
+    a, c = 1.0 - 4.0 * nu, 5.0 - 4.0 * nu
+    k2 = 1.0 / (4.0 * nu - 3.0)  # U + V of phi_3 is 2 k
+    srr = (
+        (lam + 2 * mu) * 2 * a * rho + lam * (a + c) * rho,
+        -(lam + 2 * mu) * 2 * ri3 + lam * 2 * ri3,
+        (lam + 2 * mu) / rho + lam * k2 / rho,
+        0.0 * rho,
+    )
+    srp = (
+        mu * (2 * c * rho - (a + c) * rho),
+        mu * (-2 * ri3 - 2 * ri3),
+        mu * (-1.0 / rho - k2 / rho),
+        0.0 * rho,
+    )
+    return srr, srp
+
+
 def annulus_constants(nu, b, b1):
-    """c (..., 4) of the rigid-wall annulus per unit root displacement: a 4 x 4 solve per set."""
-    U0, V0, _, _ = _basis(np.ones_like(np.asarray(b1 / b, dtype=float)), nu)
-    U1, V1, _, _ = _basis(np.asarray(b1, dtype=float) / b, nu)
-    M = np.stack([U0, V0, U1, V1], axis=-2)
-    rhs = np.broadcast_to(np.array([1.0, -1.0, 0.0, 0.0]), M.shape[:-1])
-    return np.linalg.solve(M, rhs[..., None])[..., 0]
+    """c (4,) of the rigid-wall annulus per unit root displacement: the 4 x 4 solve (floats)."""
+    U0, V0, _, _ = _basis_s(1.0, nu)
+    U1, V1, _, _ = _basis_s(b1 / b, nu)
+    return np.linalg.solve(np.array([U0, V0, U1, V1]), np.array([1.0, -1.0, 0.0, 0.0]))
 
 
 def closed_constants(nu, b, b1):
@@ -150,16 +186,22 @@ def closed_constants(nu, b, b1):
 
 def _elastic_rr(r, nu, b, b1, closed=False):
     """sigma_rr amplitude (cos phi) at r per unit E0 and unit u0 (1/m): elastic, rigid wall."""
-    c = annulus_constants(nu, b, b1) if not closed else closed_constants(nu, b, b1)
-    srr, _ = _hooke(np.asarray(r, dtype=float) / b, nu)
-    return (srr * c).sum(-1) / b
+    if closed:
+        srr, _ = _hooke(np.asarray(r, dtype=float) / b, nu)
+        return (srr * closed_constants(nu, b, b1)).sum(-1) / b
+    c = annulus_constants(nu, b, b1)
+    srr, _ = _hooke_s(r / b, nu)
+    return (c[0] * srr[0] + c[1] * srr[1] + c[2] * srr[2]) / b
 
 
 def _reaction_factor(nu, b, b1, closed=False):
     """Reaction per unit height, per unit E0 and u0: pi b (s_rr(b) - s_rp(b)) (dimensionless)."""
-    c = annulus_constants(nu, b, b1) if not closed else closed_constants(nu, b, b1)
-    srr, srp = _hooke(np.ones_like(np.asarray(b, dtype=float)), nu)
-    return math.pi * ((srr - srp) * c).sum(-1)
+    if closed:
+        srr, srp = _hooke(np.ones_like(np.asarray(b, dtype=float)), nu)
+        return math.pi * ((srr - srp) * closed_constants(nu, b, b1)).sum(-1)
+    c = annulus_constants(nu, b, b1)
+    srr, srp = _hooke_s(1.0, nu)
+    return math.pi * sum(ci * (x - y) for ci, x, y in zip(c, srr, srp, strict=True))
 
 
 # ----------------------------------------------------------------------------- the baselines
@@ -184,8 +226,10 @@ def lean_stress_ramp(r, phi, t, u0, T, nu, b, b1, E0, gamma, tau):
 def lean_displacement(r, phi, t, u0, nu, b, b1):
     """(u_r, u_phi) (m) for Step(u0) at t > 0: W_1(r) u0 (order 1, no inversion)."""
     c = annulus_constants(nu, b, b1)
-    U, V, _, _ = _basis(np.asarray(r, dtype=float) / b, nu)
-    return u0 * (U * c).sum(-1) * np.cos(phi), u0 * (V * c).sum(-1) * np.sin(phi)
+    U, V, _, _ = _basis_s(r / b, nu)
+    u = sum(ci * x for ci, x in zip(c, U, strict=True))
+    v = sum(ci * x for ci, x in zip(c, V, strict=True))
+    return u0 * u * math.cos(phi), u0 * v * math.sin(phi)
 
 
 def lean_reaction_force(t, u0, nu, b, b1, E0, gamma, tau):
@@ -209,19 +253,19 @@ def lean_bone_stress(r, phi, t, u0, nu, b, b1, b2, E0, E_bone, nu_bone, gamma, t
     the traction-continuity rows, then the inversion of E_bone u0 s_rr^bone(r; beta) / p.
     """
     p1, p2 = b1 / b, b2 / b
-    UL0, VL0, _, _ = _basis(1.0, nu)
-    UL1, VL1, _, _ = _basis(p1, nu)
-    UB1, VB1, _, _ = _basis(p1, nu_bone)
-    UB2, VB2, _, _ = _basis(p2, nu_bone)
-    rrL, rpL = _hooke(p1, nu)
-    rrB, rpB = _hooke(p1, nu_bone)
+    UL0, VL0, _, _ = _basis_s(1.0, nu)
+    UL1, VL1, _, _ = _basis_s(p1, nu)
+    UB1, VB1 = (-np.array(x) for x in _basis_s(p1, nu_bone)[:2])  # negated: bone columns
+    UB2, VB2, _, _ = _basis_s(p2, nu_bone)
+    rrL, rpL = np.array(_hooke_s(p1, nu))
+    rrB, rpB = np.array(_hooke_s(p1, nu_bone))
     z4 = np.zeros(4)
     A = np.array(
         [
             [*UL0, *z4],
             [*VL0, *z4],
-            [*UL1, *-UB1],
-            [*VL1, *-VB1],
+            [*UL1, *UB1],
+            [*VL1, *VB1],
             [*z4, *-rrB],  # + beta * rrL in the ligament columns, per node
             [*z4, *-rpB],
             [*z4, *UB2],
@@ -236,8 +280,8 @@ def lean_bone_stress(r, phi, t, u0, nu, b, b1, b2, E0, E_bone, nu_bone, gamma, t
     rhs = np.zeros((N_NODES, 8, 1), dtype=complex)
     rhs[:, 0, 0], rhs[:, 1, 0] = 1.0, -1.0
     d = np.linalg.solve(M, rhs)[:, 4:, 0]
-    srr, _ = _hooke(r / b, nu_bone)
-    S = d @ srr  # (nodes,)
+    srr, _ = _hooke_s(r / b, nu_bone)
+    S = d @ np.array(srr)  # (nodes,)
     return E_bone * u0 / b * math.cos(phi) * float((S @ C_STEP).imag)
 
 
