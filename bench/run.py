@@ -783,7 +783,7 @@ def _percall_child(script: Path, budget: float, samples: int | None, path: Path 
 
 def _floor_and_closed(cfg: Config) -> dict:
     """Baselines in this process: the closed form and a lean NumPy floor, one point and 100."""
-    from pdlsym.inversion import Contour
+    from pdlsym import engine
 
     m = model()
     k = m.kernel
@@ -794,15 +794,14 @@ def _floor_and_closed(cfg: Config) -> dict:
     lt, g = math.log(k.tau), k.gamma
     for n in (1, 100):
         t = times(n) if n > 1 else np.array([3600.0])
-        c = Contour(t / m.t0)
-        win = c._win[np.argsort(c._order)]  # the window of each time, in the order of t
-        # E0 S1 u0/h e^{tz} w / z on each time's nodes: everything but the kernel
-        Q = amp * np.exp((t / m.t0)[:, None] * c.nodes[win]) * (c._weights / c.nodes)[win]
-        lz = np.log(c.nodes / m.t0)
+        plan, _ = engine.plan(Step(1.0), t, t0=m.t0)  # a step: one row per time
+        # E0 S1 u0/h w e^{tz} / z on each time's nodes: everything but the kernel
+        Q = amp * plan.Q[0] / plan.z
+        lz = plan.log_zt0
 
-        def floor(Q=Q, lz=lz, win=win) -> np.ndarray:  # 1 - K* on the nodes, one product-sum
+        def floor(Q=Q, lz=lz) -> np.ndarray:  # 1 - K* on the nodes, one product-sum
             x = np.exp(g * (lt + lz))
-            return np.einsum("tn,tn->t", (x / (1.0 + x))[win], Q).imag
+            return np.einsum("tn,tn->t", x / (1.0 + x), Q).imag
 
         def closed(t=t) -> np.ndarray:
             return amp * k.relaxation(t)

@@ -159,6 +159,17 @@ def _unit_contour(n: int, window: float, delta: float):
     return z, logz, w
 
 
+class _RealMax(dict):
+    """max Re log of the unit contour's nodes, per (N, window, delta)."""
+
+    def __missing__(self, key):
+        v = self[key] = float(_unit_contour(*key)[1].real.max())
+        return v
+
+
+_LOGZU_REAL_MAX = _RealMax()
+
+
 def check_options(N: Any, window: Any, delta: Any) -> tuple[int, float, float]:
     """Validated contour options (``N`` None: :data:`DEFAULT_N`)."""
     if N is None:
@@ -222,22 +233,22 @@ def clustered_pieces(
         Jumps at the kink itself (t - t_i <= at_kink), per time.
     idx, s : ndarray, shape (G,)
         For every (time, group): the index into ``flat`` and s = t - t_c > at_kink (s).
-    jumps, slopes : ndarray, shape (order + 1, G)
-        The moments of the group's jumps and slopes.
+    jumps, slopes : ndarray, shape (D, G)
+        The moments M_0 .. M_(D-1) of the group's jumps and slopes (D = order + 1; D = 1 for
+        a load of one kink, whose only moment is M_0).
     """
     n = flat.size
     jump0 = np.zeros(n)
     pieces = load.pieces()
     empty = np.zeros((order + 1, 0))
-    if len(pieces) == 1:  # one kink: one group per time after it, its moments (w, 0, 0, ..)
+    if len(pieces) == 1:  # one kink: one group per time after it, its moment M_0 = w only
         ti, ji, si = pieces[0]
-        s = flat - ti
-        if ji != 0.0:
+        s = flat - ti if ti else flat
+        idx = (s > at_kink).nonzero()[0]
+        if ji != 0.0 and idx.size < n:
             jump0[(s >= 0.0) & (s <= at_kink)] = ji
-        idx = np.flatnonzero(s > at_kink)
-        mj, ms = np.zeros((order + 1, idx.size)), np.zeros((order + 1, idx.size))
-        mj[0], ms[0] = ji, si
-        return jump0, idx, s[idx], mj, ms
+        G = idx.size
+        return jump0, idx, s[idx] if G < n else s, np.full((1, G), ji), np.full((1, G), si)
     if not pieces:
         return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
     fact = np.array([float(math.factorial(k)) for k in range(order + 1)])
@@ -322,6 +333,8 @@ class Plan:
     zt0: NDArray[np.complex128]
     log_zt0: NDArray[np.complex128]
     Q: NDArray[np.complex128]
+    #: Q as (Im Q, Re Q) pairs per row, shape (R, len(units) 2N, 1): the contraction's operand
+    Qx: NDArray[np.float64]
     jump0: NDArray[np.float64]
     any_jump0: bool
     nbytes: int
@@ -339,7 +352,7 @@ def _shape(load: Load | Force) -> tuple[Load | Force, float]:
     typ = type(load)
     if typ is Step:
         a = load.u0  # type: ignore[union-attr]
-        return (load, 1.0) if a == 1.0 or a == 0.0 else (Step(1.0), a)
+        return (load, 1.0) if a == 1.0 or a == 0.0 else (_UNIT_STEP, a)
     if typ is Ramp:
         a = load.u0  # type: ignore[union-attr]
         if a == 1.0 or a == 0.0:
@@ -349,6 +362,10 @@ def _shape(load: Load | Force) -> tuple[Load | Force, float]:
         inner, a = _shape(load.load)  # type: ignore[union-attr]
         return (load if inner is load.load else Force(inner)), a  # type: ignore[union-attr, arg-type]
     return load, 1.0
+
+
+_UNIT_STEP = Step(1.0)
+_M0, _NONE = np.zeros(1, dtype=np.intp), np.zeros(0, dtype=np.intp)
 
 
 def _by_value(load: Load | Force) -> bool:
@@ -390,7 +407,10 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     # per unit: its moments (a slope in m/s is t0 m per unit tau) and which of them are nonzero
     moments = []
     for u, w in ((0, jumps), (1, slopes)):
-        nz = np.flatnonzero(w.any(axis=1)) if w.size else np.zeros(0, dtype=np.intp)
+        if w.shape[0] == 1:  # one kink: its moment M_0 only
+            nz = _M0 if w.size and w.any() else _NONE
+        else:
+            nz = np.flatnonzero(w.any(axis=1)) if w.size else _NONE
         if len(nz):
             moments.append((u, w * t0 if u else w, nz))
     zu, logzu, wu = _unit_contour(n, window, delta)
@@ -400,11 +420,14 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
         none = np.zeros(0, dtype=np.intp)
         return Plan(
             flat.size, (), none, none, none, e, e, e, e, np.zeros((0, 0, n), complex),
-            jump0, any_jump0, 0, -math.inf,
+            np.zeros((0, 0, 1)), jump0, any_jump0, 0, -math.inf,
         )  # fmt: skip
     lw = math.log(window)
     # window j of time t: centred on t window^-j, j = round(log(t/s)/log(window)) >= 0
-    j = np.maximum(np.rint(np.log(flat[idx] / s) * (1.0 / lw)), 0.0)
+    if s is flat:  # a kink at 0 seen from every time: s = t, window 0
+        j = np.zeros(idx.size)
+    else:
+        j = np.maximum(np.rint(np.log(flat[idx] / s) * (1.0 / lw)), 0.0)
     if idx.size > 1:
         key = idx * 4096.0 + j  # rows sorted by (time, window)
         order = np.argsort(key, kind="stable")
@@ -433,13 +456,17 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     Qs = []
     for _, mom, nz in moments:
         q = mom[0][:, None] * ew if nz[0] == 0 else np.zeros_like(ew)
-        for d in nz[nz > 0]:
+        for d in nz[1:] if nz[0] == 0 else nz:
             md = mom[d]
             with np.errstate(over="ignore", invalid="ignore"):  # p^d only where M_d != 0
                 term = md[:, None] * (zg**d * ew)
             q = q + (term if md.all() else np.where((md != 0.0)[:, None], term, 0.0))
         Qs.append(q if grp is None else np.add.reduceat(q, head, axis=0))
-    Q = np.stack(Qs)
+    Q = Qs[0][None] if len(Qs) == 1 else np.stack(Qs)
+    # (Im Q, Re Q) pairs matching a complex array's float view, per row: (R, U 2N, 1)
+    Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
+    Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
+    Qx = Qx.reshape(Q.shape[1], -1, 1)
     if rows.size > 1:
         starts_mask = np.empty(rows.size, dtype=bool)
         starts_mask[0] = True
@@ -449,10 +476,9 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
         starts = np.zeros(1, dtype=np.intp)
     zt0 = z * (1.0 / t0)
     log_zt0 = logz - math.log(t0)
-    arrays = (z, logz, zt0, log_zt0, Q, rows, starts)
-    for a in arrays:
+    arrays = (z, logz, zt0, log_zt0, Q, Qx, rows, starts)
+    for a in (zt0, log_zt0, Qx, jump0):  # what a call reads: shared by every call of the plan
         a.flags.writeable = False
-    jump0.flags.writeable = False
     return Plan(
         n=flat.size,
         units=tuple(u for u, _, _ in moments),
@@ -464,10 +490,11 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
         zt0=zt0,
         log_zt0=log_zt0,
         Q=Q,
+        Qx=Qx,
         jump0=jump0,
         any_jump0=any_jump0,
         nbytes=int(sum(a.nbytes for a in arrays)),
-        log_zt0_real_max=float(log_zt0.real.max()),
+        log_zt0_real_max=float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta],
     )
 
 
@@ -494,12 +521,14 @@ def contract(plan: Plan, H: NDArray[np.complex128]) -> NDArray[np.float64]:
     out = np.zeros((*lead, plan.n))
     if not plan.size:
         return out
-    Q = plan.Q
-    Hf = H.reshape(-1, *H.shape[-3:])  # (B, U, R, N)
-    # Im(H Q) = Re H Im Q + Im H Re Q, summed over units and nodes; one row at a time
-    per_row = np.einsum("burn,urn->br", Hf.real, Q.imag) + np.einsum(
-        "burn,urn->br", Hf.imag, Q.real
-    )
+    # Im(H Q) = Re H Im Q + Im H Re Q: one real dot product per row of H's (re, im) pairs
+    # with the plan's (Im Q, Re Q) pairs over units and nodes (np.matmul treats each row on
+    # its own: a row's value does not depend on the others in the call)
+    U, R, N = H.shape[-3:]
+    Hf = np.ascontiguousarray(H).reshape(-1, U, R, N).view(np.float64)  # (B, U, R, 2N)
+    if U > 1:
+        Hf = Hf.transpose(0, 2, 1, 3)
+    per_row = np.matmul(Hf.reshape(-1, R, 1, U * 2 * N), plan.Qx)[..., 0, 0]  # (B, R)
     if plan.starts.size == plan.size:  # one row per time
         out.reshape(-1, plan.n)[:, plan.rows] = per_row
     else:

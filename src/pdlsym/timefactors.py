@@ -199,18 +199,7 @@ def evaluate(
     K, n = len(ks), flat.size
     plan, amplitude = engine.plan(load, flat, t0=t0, N=N, window=window, delta=delta)
     weight = amplitude / scale
-    exact_T1 = not stress and not force and _is_u0hat(solution)
-    # the (unit, order) pairs with a regular part; T_1 = u0hat is u0(t) itself
-    live = {
-        u: [
-            o
-            for o in range(orders)
-            if not _no_regular_part(solution, u == 0, stress, force)[o]
-            and not (o == 0 and exact_T1)
-        ]
-        for u in plan.units
-    }
-    top = max([o + 1 for os in live.values() for o in os], default=1)
+    exact_T1, live, top = _live(solution, plan.units, stress, force, orders)
     nk = top if trimmed else orders
     out = np.zeros((nk, 1 if own_times else K, n))
     if exact_T1:
@@ -221,12 +210,11 @@ def evaluate(
         initial = np.array([k.initial for k in ks])
         at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
         out[0] += (at0[:, None] if not own_times else at0) * (plan.jump0 * weight)
-    todo = [(ui, u, o) for ui, u in enumerate(plan.units) for o in live[u] if o < nk]
-    if not plan.size or not todo:
+    if not plan.size or not any(o < nk for os in live for o in os):
         return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
     z = plan.z
     t1_is_u0hat = _is_u0hat(solution)
-    step = K if own_times else max(1, _BATCH_NODES // (max(1, len(todo)) * z.size))
+    step = K if own_times else max(1, _BATCH_NODES // (nk * len(plan.units) * z.size))
     for k0 in range(0, K, step):
         kk = ks[k0 : k0 + step]
         if own_times:  # kernel j on the rows of time j
@@ -239,7 +227,7 @@ def evaluate(
         f = -omk  # f = -1 + K*
         with np.errstate(over="ignore", invalid="ignore"):
             for ui, u in enumerate(plan.units):
-                os = [o for o in live[u] if o < nk]
+                os = [o for o in live[ui] if o < nk]
                 if not os:
                     continue
                 Fhat = 1.0 / z if u == 0 else 1.0 / (z * z)
@@ -258,6 +246,22 @@ def evaluate(
     if own_times:
         return out[:, 0]
     return out.reshape(nk, K, *T.shape)
+
+
+@functools.lru_cache(maxsize=256)
+def _live(solution: Solution, units: tuple[int, ...], stress: bool, force: bool, orders: int):
+    """(T_1 is u0(t) itself, the orders with a regular part of each unit, 1 + the highest)."""
+    exact_T1 = not stress and not force and _is_u0hat(solution)
+    live = tuple(
+        tuple(
+            o
+            for o in range(orders)
+            if not _no_regular_part(solution, u == 0, stress, force)[o]
+            and not (o == 0 and exact_T1)
+        )
+        for u in units
+    )
+    return exact_T1, live, max([o + 1 for os in live for o in os], default=1)
 
 
 def live_orders(solution: Solution, load: Load | Force, kind: str, orders: int) -> int:

@@ -12,7 +12,10 @@ B_k(r)`` with the layer's own basis.  Eight conditions, one 8 x 8 mpmath solve:
     E_l S_rr, E_l S_rp (ligament) = E_b S_rr, E_b S_rp (bone) at b1   (traction continuity)
     U(b2) = V(b2) = 0                                     (clamped)
 
-Only the modulus ratio ``E_l/E_b`` enters the displacements.  A second opinion in double
+Only the modulus ratio ``E_l/E_b`` enters the displacements.  ``ratio`` may be complex (an
+mpmath ``mpc`` or a Python complex: the Laplace-domain ratio of a viscoelastic ligament,
+:mod:`independent.layered_time`); :meth:`TwoLayerSolution.reaction_force` and
+:meth:`TwoLayerSolution.root_tractions` are then complex.  A second opinion in double
 precision, :func:`solve_scipy`, integrates the same problem with ``scipy.integrate.solve_bvp``
 (both layers mapped onto [0, 1], the interface conditions coupling the ends).
 """
@@ -49,19 +52,36 @@ class TwoLayerSolution:
         scale = 1 if lay is self.ligament else self.ratio
         return tuple(scale * s for s in lay.amplitudes(r))
 
+    def root_tractions(self):
+        """(S_rr(b), S_rp(b)) per unit ligament modulus, straight from the constants (no
+        conversion to real numbers: complex constants of a complex ``ratio`` pass through)."""
+        lig = self.ligament
+        with mpmath.workdps(lig.dps):
+            r, n, lam, mu = lig.b, lig.n, lig.lam, lig.mu
+            vals = [f(r) for f in lig.basis]
+            U, V, dU, dV = (
+                mpmath.fsum(c * v[i] for c, v in zip(lig.coef, vals, strict=True))
+                for i in range(4)
+            )
+            tr = dU + (U + n * V) / r
+            return lam * tr + 2 * mu * dU, mu * (dV - (V + n * U) / r)
+
     def reaction_force(self):
-        """F_x / E_l per unit height on the root, pi b (S_rr(b) - S_rp(b))."""
-        Srr, _, Srp, _ = self.amplitudes(self.ligament.b)
-        return mpmath.pi * self.ligament.b * (Srr - Srp)
+        """F_x / E_l per unit height on the root, pi b (S_rr(b) - S_rp(b)) (complex for a
+        complex ``ratio``)."""
+        Srr, Srp = self.root_tractions()
+        with mpmath.workdps(self.ligament.dps):
+            return mpmath.pi * self.ligament.b * (Srr - Srp)
 
 
 def solve_exact(
     n, nu_l, nu_b, ratio, b, b1, b2, Ua=1, Va=-1, plane="strain", dps=40
 ) -> TwoLayerSolution:
-    """The eight constants of the two-layer problem; ``ratio = E_b / E_l``."""
+    """The eight constants of the two-layer problem; ``ratio = E_b / E_l`` (real or complex)."""
     n = int(n)
     with mpmath.workdps(dps):
-        b, b1, b2, ratio = _mpf(b), _mpf(b1), _mpf(b2), _mpf(ratio)
+        b, b1, b2 = _mpf(b), _mpf(b1), _mpf(b2)
+        ratio = mpmath.mpmathify(ratio)  # mpf, or mpc for a Laplace-domain ratio
         lays = []
         for nu in (_mpf(nu_l), _mpf(nu_b)):
             lam, mu = lame_moduli(nu, plane)
