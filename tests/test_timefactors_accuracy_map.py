@@ -1,10 +1,12 @@
 """Accuracy map of pdlsym.timefactors (orders 2-4) against the independent mpmath reference
 (tests/independent/timefactors.py), on a hand-written recurrence module with four orders.
 
-The documented accuracy (docs/numerics.md: a pure slope, t >= 30 s) must hold; the targets of
-issue 24 -- the same accuracy for ramps and histories, and a value at t that does not depend
-on the other times in the call -- are strict xfails until the inversion is rewritten (they
-then pass and must be turned into plain tests).
+The documented accuracy (docs/numerics.md: a pure slope, t >= 30 s) must hold, and the
+targets of issue 24 with the engine's contours anchored at each time: the same accuracy for a
+ramp pointwise from 1 s after its kink, for a 5-piece history relative to the largest factor
+of the curve (pointwise it is limited where the pieces cancel: 1.3e-11 for T_2 at 36000 s,
+27000 s after the last kink, measured), and a value at t that does not depend on the other
+times in the call.
 """
 
 from __future__ import annotations
@@ -49,9 +51,10 @@ def _module(orders: int = 4):
     return Solution.from_module(mod)
 
 
-def _worst(load, t, kind, company: int = 1):
-    """Worst pointwise relative error per order 2..4 over KERNELS and t, each time evaluated
-    in a call with ``company - 1`` other log-spaced times."""
+def _worst(load, t, kind, company: int = 1, curve: bool = False):
+    """Worst pointwise relative error per order 2..4 over KERNELS and t (``curve``: relative
+    to the largest value of the curve), each time evaluated in a call with ``company - 1``
+    other log-spaced times."""
     sol = _module()
     ks = [Rabotnov(*k) for k in KERNELS]
     letter = "G" if kind == "stress" else "T"
@@ -67,7 +70,8 @@ def _worst(load, t, kind, company: int = 1):
             if kind == "stress" and order == 2:
                 continue  # G_2 of a displacement load is impulses only
             w = want[ref.FACTORS.index(f"{letter}{order}")]
-            e = np.max(np.abs(got[order - 1, j] - w) / np.abs(w))
+            scale = np.max(np.abs(w)) if curve else np.abs(w)
+            e = np.max(np.abs(got[order - 1, j] - w) / scale)
             worst[order] = max(worst.get(order, 0.0), float(e))
     return worst
 
@@ -84,20 +88,22 @@ RAMP = Ramp(1.0, 20.0)
 HISTORY = History((0.0, 20.0, 200.0, 2000.0, 9000.0), (0.2, 1.0, 0.7, 0.9, 0.4))
 
 
-@pytest.mark.xfail(strict=True, reason="issue 24: window grouping and polynomial rounding")
-@pytest.mark.parametrize("load", [RAMP, HISTORY], ids=["ramp", "history"])
-def test_real_loads_meet_the_target_accuracy(load) -> None:
+@pytest.mark.parametrize(
+    ("load", "curve", "company"),
+    [(RAMP, False, 1), (RAMP, False, 11), (HISTORY, True, 1), (HISTORY, True, 11)],
+    ids=["ramp", "ramp-in-grid", "history", "history-in-grid"],
+)
+def test_real_loads_meet_the_target_accuracy(load, curve, company) -> None:
     t = np.array([21.0, 30.0, 201.0, 300.0, 2001.0, 3600.0, 9001.0, 36000.0])
-    worst = _worst(load, t, "displacement")
+    worst = _worst(load, t, "displacement", company, curve)
     for order, e in worst.items():
         assert e <= TARGET[order], (order, e)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 24: a time's contour depends on the other times")
 def test_a_value_does_not_depend_on_the_other_times_in_the_call() -> None:
     sol = _module()
     k = Rabotnov(0.3, 550.0, 0.0)
     alone = timefactors.time_factors(sol, k, RAMP, [300.0], t0=T0, h=1.0, kind="displacement")
     grid = np.concatenate([[300.0], np.geomspace(1.0, 36000.0, 10) * (1 + 1e-9)])
     many = timefactors.time_factors(sol, k, RAMP, grid, t0=T0, h=1.0, kind="displacement")
-    np.testing.assert_allclose(many[1:, 0, 0], alone[1:, 0, 0], rtol=1e-14)
+    np.testing.assert_array_equal(many[1:, 0, 0], alone[1:, 0, 0])  # bitwise

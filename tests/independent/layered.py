@@ -60,8 +60,7 @@ class TwoLayerSolution:
             r, n, lam, mu = lig.b, lig.n, lig.lam, lig.mu
             vals = [f(r) for f in lig.basis]
             U, V, dU, dV = (
-                mpmath.fsum(c * v[i] for c, v in zip(lig.coef, vals, strict=True))
-                for i in range(4)
+                mpmath.fsum(c * v[i] for c, v in zip(lig.coef, vals, strict=True)) for i in range(4)
             )
             tr = dU + (U + n * V) / r
             return lam * tr + 2 * mu * dU, mu * (dV - (V + n * U) / r)

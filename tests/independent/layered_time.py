@@ -99,7 +99,9 @@ def reaction_force(lay: Layers, t: float, u0: float, dps: int = 30) -> float:
     if lay.gamma is None:
         with mpmath.workdps(dps):
             return float(mpmath.mpf(u0) * reaction_transform(lay, mpmath.mpf(1)).real)
-    return _invert(lambda p: mpmath.mpf(u0) / p * reaction_transform(lay, one_minus_K(lay, p)), t, dps)
+    return _invert(
+        lambda p: mpmath.mpf(u0) / p * reaction_transform(lay, one_minus_K(lay, p)), t, dps
+    )
 
 
 def creep(lay: Layers, t: float, F: float, dps: int = 30) -> float:
