@@ -11,9 +11,11 @@ F(t) = L^-1[(u0/p) E_l R] under a displacement step, u0(t) = L^-1[F/(p k*)], k* 
 under a force step.  pdlsym's values are read only from the public API; the model's geometry
 and kernel parameters enter the reference as plain numbers.
 
-Measured (2 cores, this file): reaction and creep against the reference <= 5e-15 relative
-over E_bone/E0 = 1, 1e3, 1e6, nu = 0.3, 0.49, t = 1 s, 100 s, 1 h; the tolerances below are
-1e-13 (20x margin).
+Measured: reaction and creep against the reference <= 5e-15 relative over E_bone/E0 = 1,
+1e3, 1e6, nu = 0.3, 0.49, t = 1 s, 100 s, 1 h (the stiffness and t = 0+ <= 1.2e-14, at
+E_bone = E0, nu = 0.49); the sweep the same (<= 5e-15); the tooth's force and moment <= 6e-16
+(elastic) and 2.4e-15 (Rabotnov); fit_kernel recovers gamma, tau, E0 to <= 5e-14 from exact
+reference data.  The tolerance is 1e-13 (fit: 1e-8, the optimiser's termination).
 """
 
 from __future__ import annotations
@@ -218,7 +220,7 @@ def test_tooth_force_rabotnov_ligament_more_times():
 def test_fit_force_relaxation_on_bone_recovers_the_kernel():
     """Force-relaxation data from the reference (the applied force -F_x, N/m) on a bone model
     (E_bone/E0 = 1e3, nu = 0.49): gamma, tau and E0 fitted (relaxed_ratio held), recovered to
-    1e-6 from exact data."""
+    1e-8 from exact data (measured 5e-14)."""
     nu, ratio = 0.49, 1e3
     times = (1.0, 10.0, 100.0, 600.0, 3600.0, 18000.0)
     u0 = 2.4e-7
@@ -228,16 +230,16 @@ def test_fit_force_relaxation_on_bone_recovers_the_kernel():
         np.array(times), y, kind="force-relaxation", unit="N/m", model=model, load=Step(u0),
         relaxed_ratio=KERNEL[2], warn=False,
     )  # fmt: skip
-    assert res.params["gamma"] == pytest.approx(KERNEL[0], rel=1e-6)
-    assert res.params["tau"] == pytest.approx(KERNEL[1], rel=1e-6)
-    assert res.params["E0"] == pytest.approx(E0, rel=1e-6)
+    assert res.params["gamma"] == pytest.approx(KERNEL[0], rel=1e-8)
+    assert res.params["tau"] == pytest.approx(KERNEL[1], rel=1e-8)
+    assert res.params["E0"] == pytest.approx(E0, rel=1e-8)
     # the default unit N is per unit height x h
     res = fit_kernel(
         np.array(times), y * model.h, kind="force-relaxation", model=model, load=Step(u0),
         relaxed_ratio=KERNEL[2], warn=False,
     )  # fmt: skip
-    assert res.params["gamma"] == pytest.approx(KERNEL[0], rel=1e-6)
-    assert res.params["tau"] == pytest.approx(KERNEL[1], rel=1e-6)
+    assert res.params["gamma"] == pytest.approx(KERNEL[0], rel=1e-8)
+    assert res.params["tau"] == pytest.approx(KERNEL[1], rel=1e-8)
 
 
 # ------------------------------------------------------------------ the denser map (slow)
@@ -252,13 +254,18 @@ DENSE_TIMES = (0.01, 10.0, 86400.0)
 @pytest.mark.parametrize("kernel", DENSE_KERNELS)
 @pytest.mark.parametrize("ratio", DENSE_RATIOS)
 def test_dense_map_against_the_reference(ratio, kernel):
+    """Relative error <= TOL, with a floor of 1e-16 of the force at t = 0+: the standard
+    linear solid (gamma = 1, tau = 50 s, E_inf = 0) has relaxed to e^-1728 at one day, where
+    the double-precision contour leaves <= 2.7e-18 k_el (measured; elsewhere <= 5.4e-15)."""
     T = np.array(DENSE_TIMES)
     for nu in DENSE_NUS:
         m = _model(nu, ratio, kernel=kernel)
         f = m.reaction_force(T, Step(1.0))
         u = m.root_displacement(T, Force(Step(1.0)))
-        assert _rel(f, [ref_reaction(nu, ratio, t, kernel) for t in DENSE_TIMES]) <= TOL
-        assert _rel(u, [ref_creep(nu, ratio, t, kernel) for t in DENSE_TIMES]) <= TOL
+        want = np.array([ref_reaction(nu, ratio, t, kernel) for t in DENSE_TIMES])
+        floor = 1e-16 * m.stiffness
+        assert np.all(np.abs(f - want) <= TOL * np.abs(want) + floor), (nu, f, want)
+        assert _rel(u, [ref_creep(nu, ratio, t, kernel) for t in DENSE_TIMES]) <= TOL, nu
 
 
 @pytest.mark.slow

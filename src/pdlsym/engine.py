@@ -155,8 +155,10 @@ def _unit_contour(n: int, window: float, delta: float):
     for x in (z, w):
         x.flags.writeable = False
     logz = np.log(z)
-    logz.flags.writeable = False
-    return z, logz, w
+    ew = np.exp(z) * w  # e^{s z} w at s = 1, the window's centre
+    for x in (logz, ew):
+        x.flags.writeable = False
+    return z, logz, w, ew
 
 
 class _RealMax(dict):
@@ -403,9 +405,75 @@ def _cached(load, times: bytes, t0: float, n: int, window: float, delta: float) 
 
 
 def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
-    jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=TAU_MIN * t0)
-    # per unit: its moments (a slope in m/s is t0 m per unit tau) and which of them are nonzero
-    moments = []
+    zu, logzu, wu, ewu = _unit_contour(n, window, delta)
+    at_kink = TAU_MIN * t0
+    pieces = load.pieces()
+    if len(pieces) == 1 and pieces[0][0] == 0.0 and flat.size and flat.min() > at_kink:
+        # one kink at t = 0 seen from every time: one row per time, s = t at the centre of
+        # its window 0, so e^{s z} w = e^{zu} w / tau exactly (the unit contour scaled by 1/t)
+        _, ji, si = pieces[0]
+        moments = [(u, w) for u, w in ((0, ji), (1, si * t0)) if w != 0.0]
+        inv = t0 / flat
+        log_inv = np.log(inv)
+        rows = np.arange(flat.size)
+        starts = rows
+        Qs = [(w * inv)[:, None] * ewu for _, w in moments]
+        jump0 = np.zeros(flat.size)
+        units = tuple(u for u, _ in moments)
+    else:
+        jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
+            pieces, load, flat, t0, at_kink, window, zu, wu
+        )
+        if not idx.size or not units:
+            e = np.zeros((0, n), dtype=np.complex128)
+            none = np.zeros(0, dtype=np.intp)
+            return Plan(
+                flat.size, (), none, none, none, e, e, e, e, np.zeros((0, 0, n), complex),
+                np.zeros((0, 0, 1)), jump0, bool(jump0.any()), 0, -math.inf,
+            )  # fmt: skip
+        if rows.size > 1:
+            starts_mask = np.empty(rows.size, dtype=bool)
+            starts_mask[0] = True
+            np.not_equal(rows[1:], rows[:-1], out=starts_mask[1:])
+            starts = np.flatnonzero(starts_mask)
+        else:
+            starts = np.zeros(1, dtype=np.intp)
+    z = inv[:, None] * zu  # (R, N): the unit contour scaled by 1/tau_a
+    logz = log_inv[:, None] + logzu
+    Q = Qs[0][None] if len(Qs) == 1 else np.stack(Qs)
+    # (Im Q, Re Q) pairs matching a complex array's float view, per row: (R, U 2N, 1)
+    Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
+    Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
+    Qx = Qx.reshape(Q.shape[1], -1, 1)
+    zt0 = z * (1.0 / t0)
+    log_zt0 = logz - math.log(t0)
+    for a in (zt0, log_zt0, Qx, jump0):  # what a call reads: shared by every call of the plan
+        a.flags.writeable = False
+    return Plan(
+        n=flat.size,
+        units=units,
+        rows=rows,
+        starts=starts,
+        owners=rows[starts],
+        z=z,
+        logz=logz,
+        zt0=zt0,
+        log_zt0=log_zt0,
+        Q=Q,
+        Qx=Qx,
+        jump0=jump0,
+        any_jump0=bool(jump0.any()),
+        nbytes=z.nbytes * 4 + Q.nbytes * 2,
+        log_zt0_real_max=float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta],
+    )
+
+
+def _rows(pieces, load, flat, t0, at_kink, window, zu, wu):
+    """The (time, window) rows of a load of several kinks (or a kink after 0): the groups of
+    :func:`clustered_pieces`, each in the window of its time centred nearest to it, their
+    weights summed per row."""
+    jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=at_kink)
+    moments = []  # per unit: its moments (a slope per unit tau is t0 m/s) and the nonzero ones
     for u, w in ((0, jumps), (1, slopes)):
         if w.shape[0] == 1:  # one kink: its moment M_0 only
             nz = _M0 if w.size and w.any() else _NONE
@@ -413,21 +481,11 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
             nz = np.flatnonzero(w.any(axis=1)) if w.size else _NONE
         if len(nz):
             moments.append((u, w * t0 if u else w, nz))
-    zu, logzu, wu = _unit_contour(n, window, delta)
-    any_jump0 = bool(jump0.any())
     if not idx.size or not moments:
-        e = np.zeros((0, n), dtype=np.complex128)
-        none = np.zeros(0, dtype=np.intp)
-        return Plan(
-            flat.size, (), none, none, none, e, e, e, e, np.zeros((0, 0, n), complex),
-            np.zeros((0, 0, 1)), jump0, any_jump0, 0, -math.inf,
-        )  # fmt: skip
+        return jump0, idx, s, (), [], idx, None, None
     lw = math.log(window)
     # window j of time t: centred on t window^-j, j = round(log(t/s)/log(window)) >= 0
-    if s is flat:  # a kink at 0 seen from every time: s = t, window 0
-        j = np.zeros(idx.size)
-    else:
-        j = np.maximum(np.rint(np.log(flat[idx] / s) * (1.0 / lw)), 0.0)
+    j = np.maximum(np.rint(np.log(flat[idx] / s) * (1.0 / lw)), 0.0)
     if idx.size > 1:
         key = idx * 4096.0 + j  # rows sorted by (time, window)
         order = np.argsort(key, kind="stable")
@@ -441,18 +499,14 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     else:
         head, grp = np.zeros(1, dtype=np.intp), None
     rows = idx[head] if grp is not None else idx
+    jr = j[head] if grp is not None else j
     # the anchor of each row, tau_a = (t / t0) window^-j, and its nodes zu / tau_a
-    log_inv = j[head] * lw - np.log(flat[rows] * (1.0 / t0)) if grp is not None else None
-    if log_inv is None:
-        log_inv = j * lw - np.log(flat[rows] * (1.0 / t0))
+    log_inv = jr * lw - np.log(flat[rows] * (1.0 / t0))
     inv = np.exp(log_inv)
-    z = inv[:, None] * zu  # (R, N)
-    logz = log_inv[:, None] + logzu
+    z = inv[:, None] * zu
     w = inv[:, None] * wu
     zg, wg, invg = (z, w, inv) if grp is None else (z[grp], w[grp], inv[grp])
-    ew = (
-        np.exp(((s * (1.0 / t0)) * invg)[:, None] * zu) * wg
-    )  # w e^{s z}, e^{s z} = e^{(s/tau_a) zu}
+    ew = np.exp(((s * (1.0 / t0)) * invg)[:, None] * zu) * wg  # w e^{s z} = w e^{(s/tau_a) zu}
     Qs = []
     for _, mom, nz in moments:
         q = mom[0][:, None] * ew if nz[0] == 0 else np.zeros_like(ew)
@@ -462,40 +516,7 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
                 term = md[:, None] * (zg**d * ew)
             q = q + (term if md.all() else np.where((md != 0.0)[:, None], term, 0.0))
         Qs.append(q if grp is None else np.add.reduceat(q, head, axis=0))
-    Q = Qs[0][None] if len(Qs) == 1 else np.stack(Qs)
-    # (Im Q, Re Q) pairs matching a complex array's float view, per row: (R, U 2N, 1)
-    Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
-    Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
-    Qx = Qx.reshape(Q.shape[1], -1, 1)
-    if rows.size > 1:
-        starts_mask = np.empty(rows.size, dtype=bool)
-        starts_mask[0] = True
-        np.not_equal(rows[1:], rows[:-1], out=starts_mask[1:])
-        starts = np.flatnonzero(starts_mask)
-    else:
-        starts = np.zeros(1, dtype=np.intp)
-    zt0 = z * (1.0 / t0)
-    log_zt0 = logz - math.log(t0)
-    arrays = (z, logz, zt0, log_zt0, Q, Qx, rows, starts)
-    for a in (zt0, log_zt0, Qx, jump0):  # what a call reads: shared by every call of the plan
-        a.flags.writeable = False
-    return Plan(
-        n=flat.size,
-        units=tuple(u for u, _, _ in moments),
-        rows=rows,
-        starts=starts,
-        owners=rows[starts],
-        z=z,
-        logz=logz,
-        zt0=zt0,
-        log_zt0=log_zt0,
-        Q=Q,
-        Qx=Qx,
-        jump0=jump0,
-        any_jump0=any_jump0,
-        nbytes=int(sum(a.nbytes for a in arrays)),
-        log_zt0_real_max=float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta],
-    )
+    return jump0, idx, s, tuple(u for u, _, _ in moments), Qs, rows, inv, log_inv
 
 
 # --------------------------------------------------------------------------- the loop

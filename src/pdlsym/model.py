@@ -488,8 +488,10 @@ class Model:
 
     # ------------------------------------------------------------------ evaluation helpers
     def _radius(self, r: ArrayLike) -> np.ndarray:
-        a = _array("r", r)
         top, name = (self.b1, "b1") if self.b2 is None else (self.b2, "b2")
+        if type(r) is float and self.b <= r <= top:  # one radius inside: nothing to check
+            return np.asarray(r)
+        a = _array("r", r)
         if a.ndim == 0 and self.b <= a <= top:  # one radius inside: nothing to clip
             return a
         tol = 1e-12 * top
@@ -501,8 +503,10 @@ class Model:
         return np.clip(a, self.b, top)
 
     def _times(self, t: ArrayLike) -> np.ndarray:
-        T = _v.array("t", t, lower=0.0, unit=" s")
         top = timefactors.TAU_MAX * self.t0
+        if type(t) is float and 0.0 <= t <= top:  # one time in range
+            return np.asarray(t)
+        T = _v.array("t", t, lower=0.0, unit=" s")
         if T.size and T.max() > top:
             raise ValueError(
                 f"t={float(T.max())!r} s is out of range: need t <= {top:g} s "

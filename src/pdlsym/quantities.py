@@ -54,9 +54,18 @@ def eps(rho, h, nu, E0, t0):
         return rho * (1 + nu) * (1 - 2 * nu) * (ratio * ratio / E0)
 
 
+_DEFAULT_OPTIONS: dict[str, Any] = {
+    "N": engine.DEFAULT_N,
+    "window": engine.DEFAULT_WINDOW,
+    "delta": engine.DEFAULT_DELTA,
+}
+
+
 def options(opts: dict[str, Any]) -> dict[str, Any]:
     """Validated contour options of the engine (``N``, ``window``, ``delta``; ``method`` may
     only be "hyperbola"): the dict every quantity passes on."""
+    if not opts:
+        return _DEFAULT_OPTIONS
     opts = dict(opts)
     method = opts.pop("method", "hyperbola")
     if method != "hyperbola":

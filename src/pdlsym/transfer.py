@@ -242,10 +242,12 @@ class Separable(Transfer):
             R / cols.h[0], cols.nu[0], cols.b[0] / cols.h[0], cols.b1[0] / cols.h[0], k
         )
         F = S if kind == "stress" else W
-        shape = np.broadcast_shapes(R.shape, T.shape)
-        nd = len(shape)
-        F = F.reshape(*F.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
-        X = X.reshape(k, 1, *(1,) * (nd - T.ndim), *T.shape)
+        if R.ndim or T.ndim:  # fields on R's axes, factors on T's, broadcast
+            nd = len(np.broadcast_shapes(R.shape, T.shape))
+            F = F.reshape(*F.shape[:2], *(1,) * (nd - R.ndim), *R.shape)
+            X = X.reshape(k, 1, *(1,) * (nd - T.ndim), *T.shape)
+        else:
+            X = X.reshape(k, 1)
         scale = cols.E0[0] if kind == "stress" else cols.h[0]
         return _series(F, X, float(scale), cols.eps[0])
 
