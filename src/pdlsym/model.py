@@ -789,13 +789,7 @@ class Model:
         ndarray
             F_x in N/m (per unit root height), the shape of ``t``.
         """
-        T = self._times(t)
-        self._check_load(load)
-        F = self._transfer.reaction(
-            self._columns(), load, T.ravel(), self._orders, quantities.options(inversion_options),
-            "force",
-        )[0].reshape(T.shape)  # fmt: skip
-        return self._finite("reaction force", F, load)
+        return self._reaction(t, load, "force", inversion_options)
 
     def reaction_moment(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any
@@ -829,13 +823,16 @@ class Model:
         ValueError
             For a translation model (the message names the motion).
         """
+        return self._reaction(t, load, "moment", inversion_options)
+
+    def _reaction(self, t: ArrayLike, load: Load | Force, what: str, opts: dict) -> np.ndarray:
+        """The reaction conjugate to ``what`` ("force" or "moment") at times t (s)."""
         T = self._times(t)
         self._check_load(load)
-        M = self._transfer.reaction(
-            self._columns(), load, T.ravel(), self._orders, quantities.options(inversion_options),
-            "moment",
-        )[0].reshape(T.shape)  # fmt: skip
-        return self._finite("reaction moment", M, load)
+        X = self._transfer.reaction(
+            self._columns(), load, T.ravel(), self._orders, quantities.options(opts), what
+        )[0].reshape(T.shape)
+        return self._finite(f"reaction {what}", X, load)
 
     def elastic_stiffness(self) -> float:
         """``abs(F_x)`` per unit height per metre of root displacement at t = 0+, N/m^2 (``abs(k_el)``; see
