@@ -52,7 +52,6 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -156,9 +155,12 @@ def _unit_contour(n: int, window: float, delta: float):
         x.flags.writeable = False
     logz = np.log(z)
     ew = np.exp(z) * w  # e^{s z} w at s = 1, the window's centre
-    for x in (logz, ew):
+    pairs = np.empty((n, 2))  # ew as (Im, Re) pairs: the contraction's operand of one unit
+    pairs[:, 0], pairs[:, 1] = ew.imag, ew.real
+    qx = pairs.reshape(1, 2 * n, 1)
+    for x in (logz, ew, qx):
         x.flags.writeable = False
-    return z, logz, w, ew
+    return z, logz, w, ew, qx
 
 
 class _RealMax(dict):
@@ -301,7 +303,6 @@ def clustered_pieces(
 # --------------------------------------------------------------------------- plans
 
 
-@dataclass(frozen=True, eq=False)
 class Plan:
     """Nodes and summed weights of one load shape at a set of times (see the module doc).
 
@@ -315,38 +316,39 @@ class Plan:
         The time of each (time, window) row, non-decreasing.
     starts, owners : ndarray of int
         First row of each time that has rows, and that time (for ``np.add.reduceat``).
-    z, logz : ndarray of complex, shape (R, N)
-        Nodes in 1/tau (tau = t/t0) and their logs (principal branch).
+    z : ndarray of complex, shape (R, N)
+        Nodes in 1/tau (tau = t/t0).
     zt0, log_zt0 : ndarray of complex, shape (R, N)
-        The nodes in 1/s (z/t0) and their logs: a kernel's argument.
+        The nodes in 1/s (z/t0) and their logs (principal branch): a kernel's argument.
     Q : ndarray of complex, shape (len(units), R, N)
         sum_groups sum_d M_d z^d w e^{s z} of each row, per unit, for amplitude 1.
+    Qx : ndarray of float, shape (R, len(units) 2N, 1)
+        Q as (Im Q, Re Q) pairs per row: the contraction's operand.
     jump0 : ndarray, shape (n,)
         Jumps at the kink itself (initial-value theorem), for amplitude 1.
+    log_zt0_real_max : float
+        An upper bound of ``log_zt0.real`` (lets one Rabotnov kernel skip its overflow guard).
     """
 
-    n: int
-    units: tuple[int, ...]
-    rows: NDArray[np.intp]
-    starts: NDArray[np.intp]
-    owners: NDArray[np.intp]
-    z: NDArray[np.complex128]
-    logz: NDArray[np.complex128]
-    zt0: NDArray[np.complex128]
-    log_zt0: NDArray[np.complex128]
-    Q: NDArray[np.complex128]
-    #: Q as (Im Q, Re Q) pairs per row, shape (R, len(units) 2N, 1): the contraction's operand
-    Qx: NDArray[np.float64]
-    jump0: NDArray[np.float64]
-    any_jump0: bool
-    nbytes: int
-    #: an upper bound of log_zt0.real (lets one Rabotnov kernel skip its overflow guard)
-    log_zt0_real_max: float = math.inf
+    __slots__ = (
+        "n", "units", "rows", "starts", "owners", "z", "zt0", "log_zt0", "Q", "Qx", "jump0",
+        "any_jump0", "log_zt0_real_max",
+    )  # fmt: skip
+
+    def __init__(self, n, units, rows, starts, owners, z, zt0, log_zt0, Q, Qx, jump0,
+                 any_jump0, log_zt0_real_max) -> None:  # fmt: skip
+        self.n, self.units, self.rows, self.starts, self.owners = n, units, rows, starts, owners
+        self.z, self.zt0, self.log_zt0, self.Q, self.Qx = z, zt0, log_zt0, Q, Qx
+        self.jump0, self.any_jump0, self.log_zt0_real_max = jump0, any_jump0, log_zt0_real_max
 
     @property
     def size(self) -> int:
         """Number of (time, window) rows."""
         return int(self.rows.size)
+
+    @property
+    def nbytes(self) -> int:
+        return int(self.z.nbytes * 3 + self.Q.nbytes + self.Qx.nbytes)
 
 
 def _shape(load: Load | Force) -> tuple[Load | Force, float]:
@@ -405,67 +407,69 @@ def _cached(load, times: bytes, t0: float, n: int, window: float, delta: float) 
 
 
 def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
-    zu, logzu, wu, ewu = _unit_contour(n, window, delta)
+    zu, logzu, wu, ewu, qxu = _unit_contour(n, window, delta)
     at_kink = TAU_MIN * t0
-    pieces = load.pieces()
+    pieces = _pieces(load) if _by_value(load) else load.pieces()
     if len(pieces) == 1 and pieces[0][0] == 0.0 and flat.size and flat.min() > at_kink:
         # one kink at t = 0 seen from every time: one row per time, s = t at the centre of
         # its window 0, so e^{s z} w = e^{zu} w / tau exactly (the unit contour scaled by 1/t)
         _, ji, si = pieces[0]
-        moments = [(u, w) for u, w in ((0, ji), (1, si * t0)) if w != 0.0]
-        inv = t0 / flat
-        log_inv = np.log(inv)
-        rows = np.arange(flat.size)
-        starts = rows
-        Qs = [(w * inv)[:, None] * ewu for _, w in moments]
-        jump0 = np.zeros(flat.size)
-        units = tuple(u for u, _ in moments)
-    else:
-        jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
-            pieces, load, flat, t0, at_kink, window, zu, wu
-        )
-        if not idx.size or not units:
-            e = np.zeros((0, n), dtype=np.complex128)
-            none = np.zeros(0, dtype=np.intp)
-            return Plan(
-                flat.size, (), none, none, none, e, e, e, e, np.zeros((0, 0, n), complex),
-                np.zeros((0, 0, 1)), jump0, bool(jump0.any()), 0, -math.inf,
-            )  # fmt: skip
-        if rows.size > 1:
-            starts_mask = np.empty(rows.size, dtype=bool)
-            starts_mask[0] = True
-            np.not_equal(rows[1:], rows[:-1], out=starts_mask[1:])
-            starts = np.flatnonzero(starts_mask)
+        units = tuple(u for u, w in ((0, ji), (1, si)) if w != 0.0)
+        if not units:
+            return _empty(flat, n)
+        inv = t0 / flat  # 1/tau
+        col = inv[:, None]
+        z = col * zu
+        zt0 = zu / flat[:, None]
+        log_zt0 = logzu - np.log(flat)[:, None]
+        w = [ji if u == 0 else si * t0 for u in units]
+        if len(units) == 1:
+            Q = (w[0] * col * ewu)[None]
+            Qx = (w[0] * col)[:, :, None] * qxu
         else:
-            starts = np.zeros(1, dtype=np.intp)
+            Q = np.stack([wi * col * ewu for wi in w])
+            Qx = np.concatenate([(wi * col)[:, :, None] * qxu for wi in w], axis=1)
+        rows = np.arange(flat.size)
+        bound = _LOGZU_REAL_MAX[n, window, delta] - math.log(float(flat.min()))
+        return Plan(flat.size, units, rows, rows, rows, z, zt0, log_zt0, Q, Qx,
+                    np.zeros(flat.size), False, bound)  # fmt: skip
+    jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
+        pieces, load, flat, t0, at_kink, window, zu, wu
+    )
+    if not idx.size or not units:
+        return _empty(flat, n, jump0)
+    if rows.size > 1:
+        starts_mask = np.empty(rows.size, dtype=bool)
+        starts_mask[0] = True
+        np.not_equal(rows[1:], rows[:-1], out=starts_mask[1:])
+        starts = np.flatnonzero(starts_mask)
+    else:
+        starts = np.zeros(1, dtype=np.intp)
     z = inv[:, None] * zu  # (R, N): the unit contour scaled by 1/tau_a
-    logz = log_inv[:, None] + logzu
+    log_zt0 = (log_inv - math.log(t0))[:, None] + logzu
     Q = Qs[0][None] if len(Qs) == 1 else np.stack(Qs)
     # (Im Q, Re Q) pairs matching a complex array's float view, per row: (R, U 2N, 1)
     Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
     Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
     Qx = Qx.reshape(Q.shape[1], -1, 1)
-    zt0 = z * (1.0 / t0)
-    log_zt0 = logz - math.log(t0)
-    for a in (zt0, log_zt0, Qx, jump0):  # what a call reads: shared by every call of the plan
-        a.flags.writeable = False
-    return Plan(
-        n=flat.size,
-        units=units,
-        rows=rows,
-        starts=starts,
-        owners=rows[starts],
-        z=z,
-        logz=logz,
-        zt0=zt0,
-        log_zt0=log_zt0,
-        Q=Q,
-        Qx=Qx,
-        jump0=jump0,
-        any_jump0=bool(jump0.any()),
-        nbytes=z.nbytes * 4 + Q.nbytes * 2,
-        log_zt0_real_max=float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta],
-    )
+    bound = float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta]
+    return Plan(flat.size, units, rows, starts, rows[starts], z, z * (1.0 / t0), log_zt0, Q, Qx,
+                jump0, bool(jump0.any()), bound)  # fmt: skip
+
+
+@functools.lru_cache(maxsize=256)
+def _pieces(load) -> tuple:
+    """The pieces of a built-in (frozen, by-value) load."""
+    return load.pieces()
+
+
+def _empty(flat, n: int, jump0=None) -> Plan:
+    """A plan with nothing to invert (no piece before any time, or a zero load)."""
+    e = np.zeros((0, n), dtype=np.complex128)
+    none = np.zeros(0, dtype=np.intp)
+    j = np.zeros(flat.size) if jump0 is None else jump0
+    return Plan(flat.size, (), none, none, none, e, e, e, np.zeros((0, 0, n), complex),
+                np.zeros((0, 0, 1)), j, bool(j.any()), -math.inf)  # fmt: skip
 
 
 def _rows(pieces, load, flat, t0, at_kink, window, zu, wu):

@@ -661,18 +661,11 @@ class Model:
         T = self._times(t)
         shape = self._shape_check(R, P, T)
         sol = self._solution
-        X = self._transfer.grid(
-            self._columns(),
-            R,
-            T,
-            load,
-            "stress",
-            self._orders,
-            quantities.options(inversion_options),
-        )  # (C, *broadcast(R, T)): amplitudes in Pa
-        X = X.reshape(X.shape[0], *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
+        opts = quantities.options(inversion_options)
         A = self._angular(sol.components, P, len(shape))
-        with np.errstate(over="ignore", invalid="ignore"):
+        with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
+            X = self._transfer.grid(self._columns(), R, T, load, "stress", self._orders, opts)
+            X = X.reshape(X.shape[0], *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
             val = self._finite("stress", X * A, load)
         C = len(sol.components)
         if val.shape != (C, *shape):
@@ -737,10 +730,10 @@ class Model:
         T = self._times(t)
         shape = self._shape_check(R, P, T)
         sol, opts = self._solution, quantities.options(inversion_options)
-        X = self._transfer.grid(self._columns(), R, T, load, "displacement", self._orders, opts)
-        X = X.reshape(2, *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
         au, av = sol.angular_factor("u", P), sol.angular_factor("v", P)
-        with np.errstate(over="ignore", invalid="ignore"):
+        with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
+            X = self._transfer.grid(self._columns(), R, T, load, "displacement", self._orders, opts)
+            X = X.reshape(2, *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
             U, V = (
                 self._finite("displacement", X[0] * au, load),
                 self._finite("displacement", X[1] * av, load),
@@ -829,10 +822,10 @@ class Model:
         """The reaction conjugate to ``what`` ("force" or "moment") at times t (s)."""
         T = self._times(t)
         self._check_load(load)
-        X = self._transfer.reaction(
-            self._columns(), load, T.ravel(), self._orders, quantities.options(opts), what
-        )[0].reshape(T.shape)
-        return self._finite(f"reaction {what}", X, load)
+        opts = quantities.options(opts)
+        with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
+            X = self._transfer.reaction(self._columns(), load, T.ravel(), self._orders, opts, what)
+        return self._finite(f"reaction {what}", X[0].reshape(T.shape), load)
 
     def elastic_stiffness(self) -> float:
         """``abs(F_x)`` per unit height per metre of root displacement at t = 0+, N/m^2 (``abs(k_el)``; see
@@ -882,9 +875,10 @@ class Model:
         T = self._times(t)
         if not isinstance(load, Force):
             return np.asarray(load.value(T), dtype=float)
-        u = self._transfer.root_displacement(
-            self._columns(), load, T.ravel(), quantities.options(inversion_options)
-        )[0].reshape(T.shape)
+        opts = quantities.options(inversion_options)
+        with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
+            u = self._transfer.root_displacement(self._columns(), load, T.ravel(), opts)
+        u = u[0].reshape(T.shape)
         return self._finite("root displacement", u, load)
 
     def mobility(self, t: ArrayLike = 0.0, **inversion_options: Any) -> np.ndarray:

@@ -250,7 +250,8 @@ def evaluate(
         raise ValueError(f"quantity={quantity!r} is invalid: need one of {', '.join(QUANTITIES)}")
     T = np.atleast_1d(np.asarray(t, dtype=float))
     k = solution.orders if orders is None else orders
-    return QUANTITIES[quantity].evaluate(solution, cols, load, T, k, **options)
+    with np.errstate(over="ignore", invalid="ignore"):  # non-finite results are refused
+        return QUANTITIES[quantity].evaluate(solution, cols, load, T, k, **options)
 
 
 # ---------------------------------------------------------------------- relaxation time

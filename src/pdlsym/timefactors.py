@@ -224,16 +224,16 @@ def evaluate(
                 kk, plan.zt0, plan.log_zt0, plan.log_zt0_real_max
             )  # (B, R, N)
         H = np.zeros((nk, omk.shape[0], len(plan.units), *z.shape), dtype=np.complex128)
-        f = -omk  # f = -1 + K*
-        with np.errstate(over="ignore", invalid="ignore"):
-            for ui, u in enumerate(plan.units):
-                os = [o for o in live[ui] if o < nk]
-                if not os:
-                    continue
-                Fhat = 1.0 / z if u == 0 else 1.0 / (z * z)
-                if os == [0] and t1_is_u0hat and not force:  # (1 - K*) u0hat: no module call
-                    H[0, :, ui] = omk * Fhat
-                    continue
+        for ui, u in enumerate(plan.units):
+            os = [o for o in live[ui] if o < nk]
+            if not os:
+                continue
+            Fhat = 1.0 / z if u == 0 else 1.0 / (z * z)
+            if os == [0] and t1_is_u0hat and not force:  # (1 - K*) u0hat: no module call
+                np.multiply(omk, Fhat, out=H[0, :, ui])
+                continue
+            with np.errstate(over="ignore", invalid="ignore"):  # the module's p^k / f^k
+                f = -omk  # f = -1 + K*
                 U0hat, U0init = _unit(Fhat, f, u == 0, force, kk)
                 tf = np.asarray(solution.time_factors(z, f, U0hat, U0init))  # (orders, B, R, N)
                 for o in os:

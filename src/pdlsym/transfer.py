@@ -280,10 +280,12 @@ class Separable(Transfer):
 
 
 def _series(fields, factors, scale, eps) -> NDArray[Any]:
-    """sum_k scale eps^(k-1) F_k X_k (order 1 first: it is the result for eps ~ 6e-16)."""
-    eps = np.asarray(eps, dtype=float).reshape(np.shape(scale)) if np.ndim(scale) else eps
-    with np.errstate(over="ignore", invalid="ignore"):  # callers refuse non-finite results
-        out = fields[0] * (scale * factors[0])
+    """sum_k scale eps^(k-1) F_k X_k (order 1 first: it is the result for eps ~ 6e-16).  An
+    overflow is inf (the callers refuse non-finite results, under one np.errstate each:
+    :class:`pdlsym.Model`, :func:`pdlsym.quantities.evaluate`)."""
+    out = fields[0] * (scale * factors[0])
+    if min(fields.shape[0], factors.shape[0]) > 1:
+        eps = np.asarray(eps, dtype=float).reshape(np.shape(scale)) if np.ndim(scale) else eps
         for k in range(1, min(fields.shape[0], factors.shape[0])):
             out = out + fields[k] * (scale * eps**k * factors[k])
     return out
