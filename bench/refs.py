@@ -89,14 +89,23 @@ class _MpNumpy(SimpleNamespace):
 def mp_fields(module: Any, r: float, nu: float, b: float, b1: float, dps: int = 40) -> dict:
     """Every scalar ``module._closed_form`` computes (gamma1, q2_1, W1_u, S1_rr, ...), in mpmath.
 
-    The module's source runs with ``np`` standing for mpmath (its import dropped), so the
-    private helpers it calls (``_gamma``, ``_field1``, ...) evaluate in mpmath too.
+    The module's source runs with ``np`` standing for mpmath (its import and the module-level
+    constants that call NumPy dropped), so the private helpers it calls (``_gamma``,
+    ``_field1``, ...) evaluate in mpmath too.
     From its body the docstring, the ``_inputs`` broadcast and the final
     ``np.stack`` are dropped; every other statement is executed with r, nu, b, b1 as mpf at
     ``dps`` digits, and the tuples W_k, S_k are unpacked into W1_u, ..., S1_rr, ...
     """
     tree = ast.parse(inspect.getsource(module))
-    defs = [s for s in tree.body if not isinstance(s, ast.Import | ast.ImportFrom)]
+    defs = [  # the functions, and the module-level constants that need no NumPy array
+        s
+        for s in tree.body
+        if isinstance(s, ast.FunctionDef)
+        or not isinstance(s, ast.Import | ast.ImportFrom)
+        and not any(
+            isinstance(n, ast.Attribute) and getattr(n.value, "id", "") == "np" for n in ast.walk(s)
+        )
+    ]
     fn = next(s for s in tree.body if isinstance(s, ast.FunctionDef) and s.name == "_closed_form")
     body = []
     for stmt in fn.body:

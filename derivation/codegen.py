@@ -39,6 +39,7 @@ from sympy.polys.rings import PolyRing
 
 from . import symbols as S
 from .boundary import boundary_data
+from .emitted import MODEL_NUMERICS, verbatim
 from .firstorder import euler_form, first_order_system
 from .pipeline import derive, field_constants
 from .printer import cse_block
@@ -283,17 +284,25 @@ def _system_entries(spec: Spec) -> tuple[tuple[str, ...], tuple[sp.Expr, ...]]:
     return tuple(names), tuple(exprs)
 
 
-def _system_helper(d, order, stable=None) -> dict:
+def _system_helper(d, stable=None) -> dict:
     """``_system(eta)``: the unit-field problems in Euler form (:func:`.firstorder.euler_form`).
 
-    Returns M (4 x 4), G (4 x 2) and Ot (2 x 4): dz/dt = M z + r^q G w in t = log r for
-    z = (U, V, r T_r, r T_phi), and r (S_pp, S_zz) = Ot z.  ``stable`` is :func:`_stable` or a
-    lookup of its precomputed results.
+    M (4 x 4), G (4 x 2) and Ot (2 x 4): dz/dt = M z + r^q G w in t = log r for
+    z = (U, V, r T_r, r T_phi), and r (S_pp, S_zz) = Ot z.  Their entries, row by row and one
+    matrix after the other, split into the constant ones (``constant``, 0 in place of the
+    others, printed as the literal ``_SYSTEM_CONSTANT``) and those that depend on eta, which
+    ``_system`` returns (their positions: ``variable``, printed as ``_SYSTEM_VARIABLE``): the
+    verbatim numerics assemble the matrices of many parameter sets in three array operations
+    (pdlsym_derivation/emitted/interface.py).  ``stable`` is :func:`_stable` or a lookup of its
+    precomputed results.
     """
     stable = stable or _stable
     names_, entries = _system_entries(d.spec)
     names = list(names_)
     exprs = [stable(e) for e in entries]
+    variable = [i for i, e in enumerate(exprs) if e.free_symbols]
+    if not variable:  # a model without eta in its Euler form would need no _system at all
+        raise ValueError("_system: no coefficient of the Euler form depends on nu")
     block = _block(
         [
             "the unit-field problems in t = log r for z = (U, V, r T_r, r T_phi), T = tractions",
@@ -302,28 +311,36 @@ def _system_helper(d, order, stable=None) -> dict:
             "eliminated); M, G, Ot do not depend on r (equidimensional operators)",
         ],
         "_a",
-        names,
-        exprs,
+        [names[i] for i in variable],
+        [exprs[i] for i in variable],
     )
     h = _helper(
         "_system",
-        "Constant coefficients of the unit-field problems in Euler form (see ``fields``).",
+        "Coefficients of the unit-field problems in Euler form that depend on eta (see ``fields``).",
         [block],
-        ", ".join(names),
-        "M (M1_1 .. M4_4), G (G1_1 .. G4_2) and Ot (O1_1 .. O2_4), row by row",
-        order,
+        ", ".join(names[i] for i in variable) + ("," if len(variable) == 1 else ""),
+        "the entries of M, G and Ot at the positions ``_SYSTEM_VARIABLE``, in that order",
+        [ETA],  # the Euler form depends on nu only; any other symbol is an error
     )
-    rows = []
-    for nr, nc, off in ((4, 4, 0), (4, 2, 16), (2, 4, 24)):
-        rows.append(
-            "("
-            + ", ".join(
-                "(" + ", ".join(names[off + i * nc + j] for j in range(nc)) + ")" for i in range(nr)
-            )
-            + ")"
-        )
-    h["returns"] = ", ".join(rows)
+    h["args"] = ["eta"]  # the signature the verbatim numerics call (emitted/interface.py)
+    h["arg_docs"] = [("eta", ARG_DOC["eta"])]
+    h["constant"] = ", ".join(
+        "0.0" if i in variable else repr(float(e)) for i, e in enumerate(exprs)
+    )
+    h["variable"] = ", ".join(map(str, variable))
     return h
+
+
+def numerics(files) -> list[dict[str, str]]:
+    """The emitted part of each file of :mod:`.emitted` (its module name, file name, text)."""
+    return [
+        {
+            "module": f"pdlsym_derivation.emitted.{f.removesuffix('.py')}",
+            "file": f,
+            "text": verbatim(f),
+        }
+        for f in files
+    ]
 
 
 def _gamma_comment(boundary: str, motion: str = "translation") -> list[str]:
@@ -478,7 +495,7 @@ def context(spec: Spec, jobs: int = 1) -> dict:
         if k == 1:
             order0_calls.append(call)
 
-    system = _system_helper(d, order, stable)
+    system = _system_helper(d, stable)
 
     tnames = [f"T{k + 1}" for k in range(n_orders)]
     time_block = _block(
@@ -525,6 +542,8 @@ def context(spec: Spec, jobs: int = 1) -> dict:
         "time_names": tnames,
         "basis_desc": _basis_desc(d),
         "basis_latex": basis_latex,
+        # the spec-independent numerics, verbatim (pdlsym_derivation.emitted)
+        "numerics": numerics(MODEL_NUMERICS),
     }
     ctx["input_hash"] = output_hash(templates=MODEL_TEMPLATES, context=ctx)
     return ctx

@@ -99,8 +99,9 @@ def cache_key(spec: Spec) -> str:
     h.update(format_line().encode())
     h.update(spec.to_toml().encode())
     sources = [p for p in sorted(HERE.glob("*.py")) if p.name not in NOT_INPUTS]
-    for path in sorted(TEMPLATES.glob("*.jinja")) + sources:
-        h.update(path.name.encode())
+    emitted = sorted((HERE / "emitted").glob("*.py"))  # copied into the modules verbatim
+    for path in sorted(TEMPLATES.glob("*.jinja")) + sources + emitted:
+        h.update(path.relative_to(HERE).as_posix().encode())
         h.update(path.read_bytes())
     return h.hexdigest()
 

@@ -3,7 +3,7 @@
 # spec: name=as_printed harmonic=1 orders=2 plane=strain boundary=as-printed
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 74992b26274449e8ceec55a7df79789abc5dff2bc7d127c4f84673e61d999a21
+# inputs-sha256: 222802c354aa4036f59bdc7fd9c79e50d3c48fff56b2af9159b4bdbcd9bfcc34
 """Evaluators for the spec ``as_printed``: harmonic n = 1, 2 eps-order(s), plane strain,
 boundary conditions "as-printed".
 
@@ -793,13 +793,13 @@ def _closed_form(r, nu, b, b1):
 
 
 def _system(eta):
-    """Constant coefficients of the unit-field problems in Euler form (see ``fields``).
+    """Coefficients of the unit-field problems in Euler form that depend on eta (see ``fields``).
 
     Args:
         eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
 
     Returns:
-        M (M1_1 .. M4_4), G (G1_1 .. G4_2) and Ot (O1_1 .. O2_4), row by row.
+        the entries of M, G and Ot at the positions ``_SYSTEM_VARIABLE``, in that order.
     """
     # the unit-field problems in t = log r for z = (U, V, r T_r, r T_phi), T = tractions
     # S_rr, S_rphi: dz/dt = M z + r^q G w (w = (U, V) of the previous order, C W_k = W_(k-1)
@@ -820,87 +820,145 @@ def _system(eta):
     M1_1 = _a4
     M1_2 = _a4
     M1_3 = _a0 * _a3 * _a5
-    M1_4 = 0
-    M2_1 = 1
-    M2_2 = 1
-    M2_3 = 0
     M2_4 = -_a5
     M3_1 = _a8
     M3_2 = _a8
     M3_3 = _a9
-    M3_4 = -1
     M4_1 = _a8
     M4_2 = _a8
     M4_3 = _a9
-    M4_4 = -1
-    G1_1 = 0
-    G1_2 = 0
-    G2_1 = 0
-    G2_2 = 0
     G3_1 = _a10
-    G3_2 = 0
-    G4_1 = 0
     G4_2 = _a10
     O1_1 = _a8
     O1_2 = _a8
     O1_3 = _a9
-    O1_4 = 0
     O2_1 = _a11
     O2_2 = _a11
     O2_3 = _a9
-    O2_4 = 0
 
     return (
-        (
-            (M1_1, M1_2, M1_3, M1_4),
-            (M2_1, M2_2, M2_3, M2_4),
-            (M3_1, M3_2, M3_3, M3_4),
-            (M4_1, M4_2, M4_3, M4_4),
-        ),
-        ((G1_1, G1_2), (G2_1, G2_2), (G3_1, G3_2), (G4_1, G4_2)),
-        ((O1_1, O1_2, O1_3, O1_4), (O2_1, O2_2, O2_3, O2_4)),
+        M1_1,
+        M1_2,
+        M1_3,
+        M2_4,
+        M3_1,
+        M3_2,
+        M3_3,
+        M4_1,
+        M4_2,
+        M4_3,
+        G3_1,
+        G4_2,
+        O1_1,
+        O1_2,
+        O1_3,
+        O2_1,
+        O2_2,
+        O2_3,
     )
 
 
+#: the entries of M (4 x 4), G (4 x 2) and Ot (2 x 4) of the Euler form, row by row, one
+#: matrix after the other (M1_1 .. M4_4, G1_1 .. G4_2, O1_1 .. O2_4): the constant ones, 0 in
+#: place of those that depend on eta
+_SYSTEM_CONSTANT = (
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    1.0,
+    1.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    -1.0,
+    0.0,
+    0.0,
+    0.0,
+    -1.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+)
+#: the positions in that layout of the entries ``_system`` returns
+_SYSTEM_VARIABLE = (
+    0,
+    1,
+    2,
+    7,
+    8,
+    9,
+    10,
+    12,
+    13,
+    14,
+    20,
+    23,
+    24,
+    25,
+    26,
+    28,
+    29,
+    30,
+)
 #: unit data (U(b), V(b), U(b1), V(b1)) of W_1: the boundary conditions, cf. (2.14)
 _DATA = (1.0, 1.0, 0.0, 0.0)
 #: q: the forcing of W_(k+1) by W_k carries r^q in the Euler form of ``_system``
 _POWER = 2
-#: coefficients b_0 .. b_13 of the [13/13] Pade approximant of exp, and the 1-norm up to which
-#: it is accurate to double precision (N. J. Higham, SIAM J. Matrix Anal. Appl. 26 (2005)
-#: 1179-1193, Table 2.3)
-_PADE13 = (
-    64764752532480000.0,
-    32382376266240000.0,
-    7771770303897600.0,
-    1187353796428800.0,
-    129060195264000.0,
-    10559470521600.0,
-    670442572800.0,
-    33522128640.0,
-    1323241920.0,
-    40840800.0,
-    960960.0,
-    16380.0,
-    182.0,
-    1.0,
+
+
+# ---- verbatim from pdlsym_derivation.emitted.expm (derivation/emitted/expm.py): edit it there ----
+#: coefficients b_0 .. b_13 of the [13/13] Pade approximant of exp (N. J. Higham, SIAM J.
+#: Matrix Anal. Appl. 26 (2005) 1179-1193, Table 2.3 and Algorithm 2.3), divided by b_0: the
+#: quotient is the same, and with b_0 = 1 its denominator at A = 0 is I, so exp(0) = I exactly
+_PADE13 = tuple(
+    b / 64764752532480000.0
+    for b in (
+        64764752532480000.0,
+        32382376266240000.0,
+        7771770303897600.0,
+        1187353796428800.0,
+        129060195264000.0,
+        10559470521600.0,
+        670442572800.0,
+        33522128640.0,
+        1323241920.0,
+        40840800.0,
+        960960.0,
+        16380.0,
+        182.0,
+        1.0,
+    )
 )
+#: the 1-norm up to which the approximant is accurate to double precision (Higham 2005)
 _THETA13 = 5.371920351148152
-#: parameter sets, resp. (set, radius) pairs, per chunk: the temporaries stay a few MB
-_CHUNK = 4096
-#: log(b1/b) above which the closed form is evaluated instead (b1/b > 4): measured against
-#: 60-digit references, the exponential is <= 4e-14 up to b1/b = 3 and 2e-13 at 5, 1e-8 at
-#: 100 (harmonic 2); the closed form <= 5e-13 from b1/b = 3 and <= 6e-14 from 5
-_THICK = 1.3862943611198906
+#: the coefficients of A^6, A^4, A^2 (axis 0) in the inner and the outer sum of U and of V
+#: (axis 1), shaped to multiply a stack: U = A (A^6 inner_U + outer_U + b_1 I),
+#: V = A^6 inner_V + outer_V + b_0 I
+_PADE13_INNER = np.array([_PADE13[13:11:-1], _PADE13[11:9:-1], _PADE13[9:7:-1]]).reshape(
+    3, 2, 1, 1, 1
+)
+_PADE13_OUTER = np.array([_PADE13[7:5:-1], _PADE13[5:3:-1], _PADE13[3:1:-1]]).reshape(3, 2, 1, 1, 1)
 
 
-def _full(x, shape):
-    return np.broadcast_to(np.asarray(x, dtype=float), shape)
-
-
-def _solve(A, B):
-    """np.linalg.solve per matrix of a stack; a singular matrix gives NaN for its own set
-    instead of aborting the stack."""
+def _solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``np.linalg.solve`` per matrix of a stack (P, n, n), (P, n, m); a singular matrix gives
+    NaN for its own set instead of aborting the stack."""
     try:
         return np.linalg.solve(A, B)
     except np.linalg.LinAlgError:
@@ -913,151 +971,192 @@ def _solve(A, B):
         return out
 
 
-def _expm(A):
-    """exp(A) for a stack of square matrices (P, n, n): scaling and squaring with the [13/13]
+def _expm(A: np.ndarray) -> np.ndarray:
+    """exp(A) for a stack of square matrices (..., n, n): scaling and squaring with the [13/13]
     Pade approximant (Higham 2005, Algorithm 2.3, its degree-13 branch for every matrix), the
-    scaling chosen per matrix.  A matrix's
-    exponential does not depend on the others in the stack: ``@`` and ``np.linalg.solve``
-    treat each matrix of a stack on its own (one small gemm, resp. gesv, per matrix)."""
-    norm = np.abs(A).sum(axis=-2).max(axis=-1)  # the 1-norm
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.ceil(np.log2(norm / _THETA13))
-    s = np.where(np.isfinite(s) & (s > 0), s, 0).astype(int)
-    A = A * np.ldexp(1.0, -s)[..., None, None]  # by a power of two: exact
-    eye = np.eye(A.shape[-1])
+    scaling 2^-s chosen per matrix: s >= 0 is the binary exponent of |A|_1 / theta_13, the
+    least s with |2^-s A|_1 < theta_13 (Higham's ceil(log2(|A|_1 / theta_13)), or one more
+    where the ratio is a power of two), exact, without a warning for a zero or non-finite norm.
+
+    The two sums of the approximant share their products: the inner and the outer sums of U
+    and V are one elementwise expression over a pair of stacks.  A matrix's exponential does
+    not depend on the others in the stack (see the module docstring).
+    """
+    shape, n = A.shape, A.shape[-1]
+    A = A.reshape(-1, n, n)
+    norm = np.maximum.reduce(np.add.reduce(np.abs(A), axis=-2), axis=-1)  # the 1-norm
+    s = np.maximum(np.frexp(norm / _THETA13)[1], 0)  # norm / theta = frac 2^s, frac < 1
+    A = A * np.ldexp(1.0, -s)[:, None, None]  # by a power of two: exact
     A2 = A @ A
     A4 = A2 @ A2
     A6 = A4 @ A2
-    c = _PADE13
-    U = A6 @ (c[13] * A6 + c[11] * A4 + c[9] * A2) + c[7] * A6 + c[5] * A4 + c[3] * A2
-    U = A @ (U + c[1] * eye)
-    V = A6 @ (c[12] * A6 + c[10] * A4 + c[8] * A2) + c[6] * A6 + c[4] * A4 + c[2] * A2
-    V += c[0] * eye
-    X = _solve(V - U, V + U)
-    for j in range(int(s.max(initial=0))):
+    ci, co = _PADE13_INNER, _PADE13_OUTER
+    inner = ci[0] * A6 + ci[1] * A4 + ci[2] * A2  # (2, P, n, n): of U, of V
+    UV = A6 @ inner + (co[0] * A6 + co[1] * A4 + co[2] * A2)
+    diag = UV.reshape(2, A.shape[0], n * n)[:, :, :: n + 1]  # a view of the diagonals
+    diag[0] += _PADE13[1]
+    diag[1] += _PADE13[0]
+    U = A @ UV[0]
+    X = _solve(UV[1] - U, UV[1] + U)
+    for j in range(int(np.maximum.reduce(s, axis=None, initial=0))):
         sq = s > j
-        X[sq] = X[sq] @ X[sq]
-    return X
+        Y = X[sq]
+        X[sq] = Y @ Y
+    return X.reshape(shape)
 
 
-def _coefficients(eta, b, orders):
+# ---- verbatim from pdlsym_derivation.emitted.propagation (derivation/emitted/propagation.py): edit it there ----
+#: (set, radius) pairs per chunk, solved with their parameter sets: the temporaries stay a
+#: few MB (larger stacks were slower per matrix)
+_CHUNK = 1024
+#: log(b1/b) above which the closed form is evaluated instead (b1/b > 4): measured against
+#: 60-digit references, the exponential is <= 4e-14 up to b1/b = 3 and 2e-13 at 5, 1e-8 at
+#: 100 (harmonic 2); the closed form <= 5e-13 from b1/b = 3 and <= 6e-14 from 5
+_THICK = 1.3862943611198906
+#: (eta, b, b1) of a harmless set, solved in place of one without a solution
+_STANDIN = np.array([[0.25], [1.0], [2.0]])
+
+
+def _coefficients(
+    eta: np.ndarray, b: np.ndarray, orders: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The orders' problems as one system dZ/dt = K Z in t = log(r/b) with constant K, shape
-    (P, 4 orders, 4 orders); the scales c^k (r/b)^(q k) that give z_k = c^k (r/b)^(q k) Z_k,
-    shape (P,); and Ot of ``_system`` (2 x 4 nested, entries of shape (P,)).
+    (P, 4 orders, 4 orders); the scale c of Z_k, shape (P,); and O, shape (P, 4, 4), with
+    r (S_rr, S_pp, S_rp, S_zz) = O z (the rows of Ot of ``_system`` and two of the identity),
+    for the P parameter sets (eta, b).
 
     Z_k = (r/b)^(-q k) z_k / c^k for the order k = 0, 1, ..: the forcing r^q G w of
     ``_system`` becomes b^q G / c (W_(k-1) in the sub-diagonal block) and the diagonal block
     M - q k I.  c, a power of two near b^q max|G|, balances the blocks (G ~ 1/eta grows as
     nu -> 1/2): the norm of K, and with it the squarings of exp(K t), stays near one order's
-    (unbalanced, W_1 of two orders lost four digits at nu = 0.49999).
+    (unbalanced, W_1 of two orders lost four digits at nu = 0.49999).  Scaling by c is exact.
     """
-    M, G, Ot = _system(eta)
-    P = eta.shape[0]
-    K = np.zeros((P, 4 * orders, 4 * orders))
-    sub = [[_full(b**_POWER * G[i][j], (P,)) for j in range(2)] for i in range(4)]
-    size = np.max([np.abs(g) for row in sub for g in row], axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        e = np.log2(size)
-    c = np.ldexp(1.0, np.where(np.isfinite(e), np.round(e), 0.0).astype(int))
+    P, n = eta.shape[0], 4 * orders
+    flat = np.empty((P, len(_SYSTEM_CONSTANT)))  # M, G, Ot of each set, row by row
+    flat[:] = _SYSTEM_CONSTANT
+    flat[:, _SYSTEM_VARIABLE] = np.array(_system(eta)).T
+    M = flat[:, :16].reshape(P, 4, 4)
+    O = np.zeros((P, 4, 4))
+    O[:, 0, 2] = O[:, 2, 3] = 1.0  # r S_rr = r T_r, r S_rp = r T_phi
+    O[:, 1::2] = flat[:, 24:].reshape(P, 2, 4)
+    if orders == 1:
+        return M, np.ones(P), O
+    G = (b**_POWER)[:, None] * flat[:, 16:24]
+    frac, e = np.frexp(np.maximum.reduce(np.abs(G), axis=1))
+    c = np.ldexp(1.0, e - (frac < 0.7071067811865476))  # 2^round(log2 max|b^q G|)
+    G = (G / c[:, None]).reshape(P, 4, 2)
+    K = np.zeros((P, n, n))
     for k in range(orders):
-        for i in range(4):
-            for j in range(4):
-                K[:, 4 * k + i, 4 * k + j] = M[i][j] - (_POWER * k if i == j else 0)
-            if k:
-                for j in range(2):
-                    K[:, 4 * k + i, 4 * (k - 1) + j] = sub[i][j] / c
-    return K, c, [[_full(o, (P,)) for o in row] for row in Ot]
+        K[:, 4 * k : 4 * k + 4, 4 * k : 4 * k + 4] = M
+        if k:
+            K[:, 4 * k : 4 * k + 4, 4 * k - 4 : 4 * k - 2] = G
+    K.reshape(P, n * n)[:, :: n + 1] -= np.repeat(_POWER * np.arange(orders), 4)  # - q k I
+    return K, c, O
 
 
-def _root_state(K, L):
-    """Z at r = b for each set, shape (P, 4 orders): the data (U, V) and the tractions for
-    which exp(K L) Z(b) meets the data at r = b1 (a 2 orders x 2 orders solve)."""
-    n = K.shape[1]
-    disp = np.array([4 * k + i for k in range(n // 4) for i in (0, 1)])
-    Phi = _expm(K * L[:, None, None])
-    target = np.zeros((K.shape[0], disp.size))
-    target[:, :2] = _DATA[2:]
-    target -= Phi[:, disp, 0] * _DATA[0] + Phi[:, disp, 1] * _DATA[1]
-    Z = np.zeros((K.shape[0], n))
-    Z[:, :2] = _DATA[:2]
-    Z[:, disp + 2] = _solve(Phi[:, disp][:, :, disp + 2], target[:, :, None])[:, :, 0]
-    return Z
+def _root_state(Phi: np.ndarray) -> np.ndarray:
+    """Z at r = b for each set, shape (P, 4 orders), from Phi = exp(K log(b1/b)): the data
+    (U, V) and the tractions for which Phi Z(b) meets the data at r = b1 (a 2 orders x
+    2 orders solve)."""
+    P, n = Phi.shape[:2]
+    m = n // 4
+    blocks = Phi.reshape(P, m, 4, m, 4)  # [set, order, component, order, component]
+    target = -(blocks[:, :, :2, 0, 0] * _DATA[0] + blocks[:, :, :2, 0, 1] * _DATA[1])
+    target[:, 0] += _DATA[2:]
+    Z = np.zeros((P, m, 4))
+    Z[:, 0, :2] = _DATA[:2]
+    A = blocks[:, :, :2, :, 2:].reshape(P, 2 * m, 2 * m)  # (U, V) of the tractions at b
+    Z[:, :, 2:] = _solve(A, target.reshape(P, 2 * m, 1)).reshape(P, m, 2)
+    return Z.reshape(P, n)
 
 
-def _propagation(r, nu, b, b1, orders):
+def _fields_of_pairs(
+    out: np.ndarray, x: np.ndarray, of: np.ndarray, sets: np.ndarray, orders: int
+) -> None:
+    """Fill ``out`` (pairs, orders, 6) for the radii ``x`` of the parameter sets
+    ``sets[:, of]`` (rows eta, b, b1; every set has a pair).
+
+    One exponential call for the sets' exp(K log(b1/b)) and the pairs' exp(K log(r/b)),
+    then the sets' root states and Z(r) = exp(K log(r/b)) Z(b) per pair (exp(0) = I exactly:
+    Z(b) itself at the root).
+    """
+    eta, b, b1 = sets
+    L = np.log1p((b1 - b) / b)
+    ok = (L > 0) & (L < np.inf) & np.isfinite(eta)
+    eta, b, b1 = np.where(ok, sets, _STANDIN)
+    K, c, O = _coefficients(eta, b, orders)
+    P = K.shape[0]
+    ok &= np.logical_and.reduce(np.isfinite(K).reshape(P, -1), axis=1)  # e.g. nu = 1/2: G
+    K[~ok] = 0.0  # has a pole (which does not enter order 1); no NaN reaches a solve
+    bp = b[of]
+    t = np.log1p((x - bp) / bp)
+    X = _expm(np.concatenate([K * np.where(ok, L, 1.0)[:, None, None], K[of] * t[:, None, None]]))
+    z = (X[P:] @ _root_state(X[:P])[of][:, :, None]).reshape(-1, orders, 4)  # Z(r) per order
+    for k in range(1, orders):  # z_k = c^k (r/b)^(q k) Z_k
+        z[:, k] *= (c[of] ** k * (x / bp) ** (_POWER * k))[:, None]
+    out[:, :, :2] = z[:, :, :2]
+    out[:, :, 2:] = (z @ O[of].transpose(0, 2, 1)) / x[:, None, None]
+    far = (ok & (L > _THICK))[of]
+    if far.any():
+        disp, stress = _closed_form(x[far], 0.5 - eta[of][far], bp[far], b1[of][far])
+        out[far] = np.concatenate([disp[:orders], stress[:orders]], axis=1).transpose(2, 0, 1)
+    for at, data in ((x == bp, _DATA[:2]), (x == b1[of], _DATA[2:])):  # the data, exactly
+        out[at, 0, :2] = data
+        if orders > 1:
+            out[at, 1:, :2] = 0.0
+    out[~ok[of]] = np.nan
+
+
+def _propagation(
+    r: np.ndarray, nu: np.ndarray, b: np.ndarray, b1: np.ndarray, orders: int
+) -> np.ndarray:
     """U, V, S_rr, S_pp, S_rp, S_zz of W_1 .. W_orders at r: shape (orders, 6, *shape).
 
-    Each distinct parameter set (nu, b, b1) is solved once (``_root_state``), each distinct
-    (set, r) pair propagated once, Z(r) = exp(K log(r/b)) Z(b), in chunks that bound the
-    memory.  A thick ligament (b1/b > e^_THICK) takes the closed form instead: shooting across
-    it is conditioned like (b1/b)^(2 (n + 1)), the closed form's basis is not nearly dependent
+    The distinct (set, r) pairs, grouped by parameter set (nu, b, b1), go through
+    ``_fields_of_pairs`` in chunks that bound the memory; each set is solved once per chunk
+    it has pairs in, each pair propagated once: Z(r) = exp(K log(r/b)) Z(b).  A thick
+    ligament (b1/b > e^_THICK) takes the closed form instead: shooting across it is
+    conditioned like (b1/b)^(2 (n + 1)), the closed form's basis is not nearly dependent
     there.  The data hold exactly at r = b and b1.  Sets without a solution (b1 <= b, NaN,
-    coefficients that overflow) give NaN.  Every product and solve treats one small matrix at
-    a time (``_expm``) and the sums over components run in a fixed order: a value does not
-    depend on how many points or sets share the call.
+    coefficients that overflow) give NaN, without warnings.  Every product and solve treats
+    one small matrix at a time (``_expm``): a value does not depend on how many points or
+    sets share the call, nor on the chunk they land in.
     """
-    pset = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (nu, b, b1)))
-    r = np.asarray(r, dtype=float)
-    shape = np.broadcast_shapes(r.shape, pset[0].shape)
-    flat = np.stack([0.5 - pset[0].reshape(-1), pset[1].reshape(-1), pset[2].reshape(-1)], 1)
-    sets, inverse = np.unique(flat, axis=0, return_inverse=True)
-    n = 4 * orders
-    standin = [[0.25, 1.0, 2.0]]  # a harmless set in place of one without a solution
-    with np.errstate(all="ignore"):  # bad sets become NaN, without warnings
-        L = np.log1p((sets[:, 2] - sets[:, 1]) / sets[:, 1])
-        ok = np.isfinite(sets).all(axis=1) & (L > 0) & np.isfinite(L)
-        solved = np.where(ok[:, None], sets, standin)
-        Z0 = np.empty((len(sets), n))
-        for lo in range(0, len(sets), _CHUNK):
-            sel = slice(lo, lo + _CHUNK)
-            K = _coefficients(solved[sel, 0], solved[sel, 1], orders)[0]
-            bad = ~np.isfinite(K).all(axis=(1, 2))  # e.g. nu = 1/2: G has a pole
-            K[bad] = 0.0
-            ok[sel] &= ~bad
-            Z0[sel] = _root_state(K, np.where(ok[sel], L[sel], 1.0))
-    solved = np.where(ok[:, None], sets, standin)
-    thick = ok & (L > _THICK)
-    pidx = np.broadcast_to(inverse.reshape(pset[0].shape), shape).reshape(-1)
-    rb = np.broadcast_to(r, shape).reshape(-1)
-    # distinct (set, r) pairs: a field on a grid broadcast against other axes is solved once
-    order = np.lexsort((rb, pidx))
-    ps, xs = pidx[order], rb[order]
-    first = np.ones(ps.size, dtype=bool)
-    first[1:] = (ps[1:] != ps[:-1]) | (xs[1:] != xs[:-1])
-    back = np.empty(ps.size, dtype=int)
-    back[order] = np.cumsum(first) - 1
-    ps, xs = ps[first], xs[first]
-    out = np.empty((ps.size, orders, 6))
-    for lo in range(0, ps.size, _CHUNK):
-        p, x = ps[lo : lo + _CHUNK], xs[lo : lo + _CHUNK]
-        eta, bp, b1p = solved[p, 0], solved[p, 1], solved[p, 2]
-        with np.errstate(all="ignore"):  # G's pole at nu = 1/2 does not enter order 1
-            K, c, Ot = _coefficients(eta, bp, orders)
-            t = np.log1p((x - bp) / bp)
-            E = _expm(K * t[:, None, None])
-            E[t == 0] = np.eye(n)  # at the root exactly (the Pade quotient is 1 - 2^-53 there)
-            Zp = Z0[p]
-            Z = E[:, :, 0] * Zp[:, :1]
-            for j in range(1, n):
-                Z += E[:, :, j] * Zp[:, j : j + 1]
-            for k in range(orders):
-                z = Z[:, 4 * k : 4 * k + 4] * (c**k * (x / bp) ** (_POWER * k))[:, None]
-                S = [sum(Ot[i][j] * z[:, j] for j in range(4)) / x for i in range(2)]
-                out[lo : lo + _CHUNK, k] = np.stack(
-                    [z[:, 0], z[:, 1], z[:, 2] / x, S[0], z[:, 3] / x, S[1]], axis=1
-                )
-            far = thick[p]
-            if far.any():
-                disp, stress = _closed_form(x[far], 0.5 - eta[far], bp[far], b1p[far])
-                out[lo : lo + _CHUNK][far] = np.concatenate(
-                    [disp[:orders], stress[:orders]], axis=1
-                ).transpose(2, 0, 1)
-        for at, data in ((x == bp, _DATA[:2]), (x == b1p, _DATA[2:])):  # the data, exactly
-            out[lo : lo + _CHUNK, 0, :2][at] = data
-            out[lo : lo + _CHUNK, 1:, :2][at] = 0.0
-        out[lo : lo + _CHUNK][~ok[p]] = np.nan
-    out = out[back]
-    return np.moveaxis(out.reshape(*shape, orders, 6), (-2, -1), (0, 1))
+    with np.errstate(all="ignore"):  # once for the call: bad sets become NaN, silently
+        r, nu, b, b1 = (np.asarray(a, dtype=float) for a in (r, nu, b, b1))
+        shape = np.broadcast_shapes(r.shape, nu.shape, b.shape, b1.shape)
+        keys = np.empty((4, *shape))  # eta, b, b1, r of every point
+        keys[0], keys[1], keys[2], keys[3] = 0.5 - nu, b, b1, r
+        keys = keys.reshape(4, -1)
+        size = keys.shape[1]
+        back = None
+        pair_set = np.zeros(size, dtype=int)
+        if size > 1:  # sorted by set, then r: the distinct sets and pairs, each once
+            order = np.lexsort(keys[::-1])
+            keys = keys[:, order]
+            new = np.ones((2, size), dtype=bool)  # a new set, a new pair
+            step = keys[:, 1:] != keys[:, :-1]
+            new[0, 1:] = np.logical_or.reduce(step[:3], axis=0)
+            new[1, 1:] = new[0, 1:] | step[3]
+            back = np.empty(size, dtype=int)
+            back[order] = np.cumsum(new[1]) - 1
+            pair_set = (np.cumsum(new[0]) - 1)[new[1]]
+            sets, keys = keys[:3, new[0]], keys[:, new[1]]
+        else:
+            sets = keys[:3]
+        x = keys[3]
+        out = np.empty((x.size, orders, 6))
+        for lo in range(0, x.size, _CHUNK):
+            ids = pair_set[lo : lo + _CHUNK]
+            first = ids[0]
+            chunk = slice(lo, lo + _CHUNK)
+            _fields_of_pairs(
+                out[chunk], x[chunk], ids - first, sets[:, first : ids[-1] + 1], orders
+            )
+    if back is not None:
+        out = out[back]
+    nd = len(shape)
+    return out.reshape(*shape, orders, 6).transpose(nd, nd + 1, *range(nd))
 
 
 def fields(r, nu, b, b1):

@@ -28,7 +28,7 @@ import mpmath
 import numpy as np
 import pytest
 import sympy as sp
-from pdlsym_derivation import codegen, rendercache
+from pdlsym_derivation import codegen, emitted, rendercache
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.spec import SPEC_DIR, Spec, builtin_specs
 
@@ -381,6 +381,44 @@ def test_generated_modules_import_only_numpy_and_stdlib(tmp_path):
         and not t.startswith("_")
     )
     assert not foreign, f"generated modules pulled in {foreign}"
+
+
+@pytest.mark.parametrize("name", RIGID)
+def test_generated_modules_carry_the_numerics_verbatim(name):
+    """Each rigid-wall module holds the emitted part of every file of derivation/emitted/ once,
+    byte for byte (the generated module is ruff-formatted as a whole: the sources are already
+    formatted, with the same line length), and that part imports nothing."""
+    text = (GENERATED / f"{name}.py").read_text()
+    for file in emitted.MODEL_NUMERICS:
+        body = emitted.verbatim(file)
+        assert text.count(body) == 1, f"{name}.py lacks the verbatim text of emitted/{file}"
+        tree = ast.parse(body)
+        assert not [n for n in ast.walk(tree) if isinstance(n, ast.Import | ast.ImportFrom)]
+    # the names the numerics call are the module's own (printed from the derivation)
+    g = module(name)
+    for attr in (
+        "_system",
+        "_SYSTEM_CONSTANT",
+        "_SYSTEM_VARIABLE",
+        "_DATA",
+        "_POWER",
+        "_closed_form",
+    ):
+        assert hasattr(g, attr), attr
+    assert len(g._SYSTEM_CONSTANT) == 32 and len(g._system(np.array([0.1]))) == len(
+        g._SYSTEM_VARIABLE
+    )
+
+
+def test_verbatim_needs_the_mark_once(tmp_path, monkeypatch):
+    monkeypatch.setattr(emitted, "HERE", tmp_path)
+    (tmp_path / "none.py").write_text("x = 1\n")
+    (tmp_path / "two.py").write_text(emitted.MARK * 2)
+    (tmp_path / "ok.py").write_text(f"import numpy as np\n\n{emitted.MARK}\n\nx = np.pi\n\n")
+    for bad in ("none.py", "two.py"):
+        with pytest.raises(ValueError, match="exactly once"):
+            emitted.verbatim(bad)
+    assert emitted.verbatim("ok.py") == "x = np.pi\n"
 
 
 @pytest.mark.parametrize("path", sorted(GENERATED.glob("*.py")), ids=lambda p: p.name)

@@ -1,10 +1,13 @@
-"""The generated unit fields as a matrix exponential (``_propagation`` in
-derivation/templates/model.py.jinja): exp(K log(r/b)) of the orders' constant-coefficient
-system, solved per parameter set and propagated per (set, r) pair, in chunks.
+"""The generated unit fields as a matrix exponential (``_propagation``, emitted verbatim from
+derivation/emitted/propagation.py, with ``_expm`` and ``_solve`` from derivation/emitted/expm.py):
+exp(K log(r/b)) of the orders' constant-coefficient system, solved per parameter set and
+propagated per (set, r) pair, in chunks.
 
 A value must not depend on the chunk it lands in, its neighbours or the broadcasting (no
-product mixes sets or points); the exponential must agree with SciPy's; the boundary data must
-hold exactly; and the Euler form the evaluator relies on must be refused when it does not hold.
+product mixes sets or points); the exponential (tested on the source module itself) must agree
+with SciPy's, give exp(0) = I exactly and treat each matrix of a stack on its own; the boundary
+data must hold exactly; and the Euler form the evaluator relies on must be refused when it does
+not hold.  That each generated module carries the source's text verbatim: tests/test_codegen.py.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import pytest
 import scipy.linalg
 import sympy as sp
 from pdlsym_derivation import symbols as S
+from pdlsym_derivation.emitted.expm import _expm, _solve
 from pdlsym_derivation.firstorder import FirstOrderSystem, euler_form
 from pdlsym_generated import paper
 
@@ -61,16 +65,50 @@ def test_matrix_exponential_agrees_with_scipy(size) -> None:
     """Normwise 1e-13 over random 4 x 4 and 8 x 8 (block lower-triangular) matrices; norms up
     to 300 (eight squarings) -- the fields' largest is ~10 (b1/b = 5)."""
     rng = np.random.default_rng(int(size * 1e6) % 2**32)
-    for n in (4, 8):
+    for n in (4, 8, 16):
         A = rng.standard_normal((50, n, n))
         if n == 8:
             A[:, :4, 4:] = 0.0
         A *= size / np.abs(A).sum(axis=-2).max(axis=-1)[:, None, None]
-        got = paper._expm(A)
+        got = _expm(A)
         for a, g in zip(A, got, strict=True):
             ref = scipy.linalg.expm(a)
             err = np.abs(g - ref).max() / np.abs(ref).max()
             assert err <= 1e-13 * max(1.0, size), f"n={n}, |A|={size}: {err:.1e}"
+
+
+def test_matrix_exponential_treats_each_matrix_on_its_own() -> None:
+    """Bitwise: a stack (with norms that need 0 .. 9 squarings, NaN and inf) equals its
+    matrices one at a time and any sub-stack; leading axes are a stack too; exp(0) = I."""
+    rng = np.random.default_rng(11)
+    A = rng.standard_normal((40, 8, 8))
+    A *= (np.geomspace(1e-3, 300.0, 40) / np.abs(A).sum(axis=-2).max(axis=-1))[:, None, None]
+    A[5, 2, 3], A[17, 0, 0] = np.nan, np.inf
+    A[23] = 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with np.errstate(invalid="ignore", over="ignore"):  # the NaN and inf matrices
+            got = _expm(A)
+            for i in range(40):
+                assert np.array_equal(_expm(A[i : i + 1])[0], got[i], equal_nan=True), i
+            assert np.array_equal(_expm(A[7:31]), got[7:31], equal_nan=True)
+            assert np.array_equal(
+                _expm(A.reshape(4, 10, 8, 8)), got.reshape(4, 10, 8, 8), equal_nan=True
+            )
+    assert np.array_equal(got[23], np.eye(8))  # exactly: the normalised Pade denominator
+    assert np.isnan(got[5]).all() and not np.isfinite(got[17]).all()
+    assert np.isfinite(np.delete(got, [5, 17], axis=0)).all()
+
+
+def test_solve_gives_nan_for_a_singular_matrix_only() -> None:
+    """One singular matrix in the stack: NaN for it, the others as np.linalg.solve alone."""
+    rng = np.random.default_rng(5)
+    A, B = rng.standard_normal((6, 4, 4)), rng.standard_normal((6, 4, 2))
+    A[3] = 0.0
+    got = _solve(A, B)
+    assert np.isnan(got[3]).all()
+    for i in (0, 1, 2, 4, 5):
+        assert np.array_equal(got[i], np.linalg.solve(A[i], B[i]))
 
 
 def test_boundary_data_hold_exactly() -> None:
@@ -86,9 +124,10 @@ def test_boundary_data_hold_exactly() -> None:
 @pytest.mark.parametrize("r", [0.21, 1.0, 2.0])  # 1.0, 2.0: b, b1 of the internal stand-in set
 def test_sets_without_a_solution_give_nan_and_leave_the_others_alone(r) -> None:
     """b1 <= b, NaN, nu = 1/2 (a pole of G: W_2 diverges, W_1 is the incompressible limit)
-    and nu = 1e300 (coefficients overflow): NaN for those sets only, without an exception or a
-    warning, also where r is the stand-in's wall."""
-    nu = np.array([0.3, 0.3, 0.3, 0.3, 0.5, 1e300])
+    and nu = 1e308 (coefficients overflow: 2 eta = -inf; at 1e300 they are finite, ~1e300,
+    and so is the exponential): NaN for those sets only, without an exception or a warning,
+    also where r is the stand-in's wall."""
+    nu = np.array([0.3, 0.3, 0.3, 0.3, 0.5, 1e308])
     b = np.array([0.2, 0.2, 0.2, np.nan, 0.2, 0.2])
     b1 = np.array([0.22, 0.2, 0.18, 0.22, 0.22, 0.22])
     with warnings.catch_warnings():

@@ -1,0 +1,173 @@
+"""The unit fields W_k, S_k of a generated model module by a matrix exponential, emitted verbatim.
+
+Everything below the mark is copied into each rigid-wall model module
+(:mod:`pdlsym_derivation.emitted`), after the numerics of :mod:`.expm` and after the
+spec-dependent names it calls, which the module prints from the derivation
+(:mod:`.interface`): ``_system``, ``_SYSTEM_CONSTANT`` and ``_SYSTEM_VARIABLE`` (the Euler
+form of the unit-field problems), ``_DATA`` (the boundary data of W_1), ``_POWER`` (the power
+of r of the forcing) and ``_closed_form`` (the closed form, for thick ligaments).  The method and its measured accuracy: docs/numerics.md,
+"Unit fields".
+"""
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .expm import _expm, _solve
+
+if TYPE_CHECKING:
+    from .interface import _DATA, _POWER, _SYSTEM_CONSTANT, _SYSTEM_VARIABLE, _closed_form, _system
+
+# ---- emitted verbatim into the generated modules below this line ----
+
+#: (set, radius) pairs per chunk, solved with their parameter sets: the temporaries stay a
+#: few MB (larger stacks were slower per matrix)
+_CHUNK = 1024
+#: log(b1/b) above which the closed form is evaluated instead (b1/b > 4): measured against
+#: 60-digit references, the exponential is <= 4e-14 up to b1/b = 3 and 2e-13 at 5, 1e-8 at
+#: 100 (harmonic 2); the closed form <= 5e-13 from b1/b = 3 and <= 6e-14 from 5
+_THICK = 1.3862943611198906
+#: (eta, b, b1) of a harmless set, solved in place of one without a solution
+_STANDIN = np.array([[0.25], [1.0], [2.0]])
+
+
+def _coefficients(
+    eta: np.ndarray, b: np.ndarray, orders: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The orders' problems as one system dZ/dt = K Z in t = log(r/b) with constant K, shape
+    (P, 4 orders, 4 orders); the scale c of Z_k, shape (P,); and O, shape (P, 4, 4), with
+    r (S_rr, S_pp, S_rp, S_zz) = O z (the rows of Ot of ``_system`` and two of the identity),
+    for the P parameter sets (eta, b).
+
+    Z_k = (r/b)^(-q k) z_k / c^k for the order k = 0, 1, ..: the forcing r^q G w of
+    ``_system`` becomes b^q G / c (W_(k-1) in the sub-diagonal block) and the diagonal block
+    M - q k I.  c, a power of two near b^q max|G|, balances the blocks (G ~ 1/eta grows as
+    nu -> 1/2): the norm of K, and with it the squarings of exp(K t), stays near one order's
+    (unbalanced, W_1 of two orders lost four digits at nu = 0.49999).  Scaling by c is exact.
+    """
+    P, n = eta.shape[0], 4 * orders
+    flat = np.empty((P, len(_SYSTEM_CONSTANT)))  # M, G, Ot of each set, row by row
+    flat[:] = _SYSTEM_CONSTANT
+    flat[:, _SYSTEM_VARIABLE] = np.array(_system(eta)).T
+    M = flat[:, :16].reshape(P, 4, 4)
+    O = np.zeros((P, 4, 4))
+    O[:, 0, 2] = O[:, 2, 3] = 1.0  # r S_rr = r T_r, r S_rp = r T_phi
+    O[:, 1::2] = flat[:, 24:].reshape(P, 2, 4)
+    if orders == 1:
+        return M, np.ones(P), O
+    G = (b**_POWER)[:, None] * flat[:, 16:24]
+    frac, e = np.frexp(np.maximum.reduce(np.abs(G), axis=1))
+    c = np.ldexp(1.0, e - (frac < 0.7071067811865476))  # 2^round(log2 max|b^q G|)
+    G = (G / c[:, None]).reshape(P, 4, 2)
+    K = np.zeros((P, n, n))
+    for k in range(orders):
+        K[:, 4 * k : 4 * k + 4, 4 * k : 4 * k + 4] = M
+        if k:
+            K[:, 4 * k : 4 * k + 4, 4 * k - 4 : 4 * k - 2] = G
+    K.reshape(P, n * n)[:, :: n + 1] -= np.repeat(_POWER * np.arange(orders), 4)  # - q k I
+    return K, c, O
+
+
+def _root_state(Phi: np.ndarray) -> np.ndarray:
+    """Z at r = b for each set, shape (P, 4 orders), from Phi = exp(K log(b1/b)): the data
+    (U, V) and the tractions for which Phi Z(b) meets the data at r = b1 (a 2 orders x
+    2 orders solve)."""
+    P, n = Phi.shape[:2]
+    m = n // 4
+    blocks = Phi.reshape(P, m, 4, m, 4)  # [set, order, component, order, component]
+    target = -(blocks[:, :, :2, 0, 0] * _DATA[0] + blocks[:, :, :2, 0, 1] * _DATA[1])
+    target[:, 0] += _DATA[2:]
+    Z = np.zeros((P, m, 4))
+    Z[:, 0, :2] = _DATA[:2]
+    A = blocks[:, :, :2, :, 2:].reshape(P, 2 * m, 2 * m)  # (U, V) of the tractions at b
+    Z[:, :, 2:] = _solve(A, target.reshape(P, 2 * m, 1)).reshape(P, m, 2)
+    return Z.reshape(P, n)
+
+
+def _fields_of_pairs(
+    out: np.ndarray, x: np.ndarray, of: np.ndarray, sets: np.ndarray, orders: int
+) -> None:
+    """Fill ``out`` (pairs, orders, 6) for the radii ``x`` of the parameter sets
+    ``sets[:, of]`` (rows eta, b, b1; every set has a pair).
+
+    One exponential call for the sets' exp(K log(b1/b)) and the pairs' exp(K log(r/b)),
+    then the sets' root states and Z(r) = exp(K log(r/b)) Z(b) per pair (exp(0) = I exactly:
+    Z(b) itself at the root).
+    """
+    eta, b, b1 = sets
+    L = np.log1p((b1 - b) / b)
+    ok = (L > 0) & (L < np.inf) & np.isfinite(eta)
+    eta, b, b1 = np.where(ok, sets, _STANDIN)
+    K, c, O = _coefficients(eta, b, orders)
+    P = K.shape[0]
+    ok &= np.logical_and.reduce(np.isfinite(K).reshape(P, -1), axis=1)  # e.g. nu = 1/2: G
+    K[~ok] = 0.0  # has a pole (which does not enter order 1); no NaN reaches a solve
+    bp = b[of]
+    t = np.log1p((x - bp) / bp)
+    X = _expm(np.concatenate([K * np.where(ok, L, 1.0)[:, None, None], K[of] * t[:, None, None]]))
+    z = (X[P:] @ _root_state(X[:P])[of][:, :, None]).reshape(-1, orders, 4)  # Z(r) per order
+    for k in range(1, orders):  # z_k = c^k (r/b)^(q k) Z_k
+        z[:, k] *= (c[of] ** k * (x / bp) ** (_POWER * k))[:, None]
+    out[:, :, :2] = z[:, :, :2]
+    out[:, :, 2:] = (z @ O[of].transpose(0, 2, 1)) / x[:, None, None]
+    far = (ok & (L > _THICK))[of]
+    if far.any():
+        disp, stress = _closed_form(x[far], 0.5 - eta[of][far], bp[far], b1[of][far])
+        out[far] = np.concatenate([disp[:orders], stress[:orders]], axis=1).transpose(2, 0, 1)
+    for at, data in ((x == bp, _DATA[:2]), (x == b1[of], _DATA[2:])):  # the data, exactly
+        out[at, 0, :2] = data
+        if orders > 1:
+            out[at, 1:, :2] = 0.0
+    out[~ok[of]] = np.nan
+
+
+def _propagation(
+    r: np.ndarray, nu: np.ndarray, b: np.ndarray, b1: np.ndarray, orders: int
+) -> np.ndarray:
+    """U, V, S_rr, S_pp, S_rp, S_zz of W_1 .. W_orders at r: shape (orders, 6, *shape).
+
+    The distinct (set, r) pairs, grouped by parameter set (nu, b, b1), go through
+    ``_fields_of_pairs`` in chunks that bound the memory; each set is solved once per chunk
+    it has pairs in, each pair propagated once: Z(r) = exp(K log(r/b)) Z(b).  A thick
+    ligament (b1/b > e^_THICK) takes the closed form instead: shooting across it is
+    conditioned like (b1/b)^(2 (n + 1)), the closed form's basis is not nearly dependent
+    there.  The data hold exactly at r = b and b1.  Sets without a solution (b1 <= b, NaN,
+    coefficients that overflow) give NaN, without warnings.  Every product and solve treats
+    one small matrix at a time (``_expm``): a value does not depend on how many points or
+    sets share the call, nor on the chunk they land in.
+    """
+    with np.errstate(all="ignore"):  # once for the call: bad sets become NaN, silently
+        r, nu, b, b1 = (np.asarray(a, dtype=float) for a in (r, nu, b, b1))
+        shape = np.broadcast_shapes(r.shape, nu.shape, b.shape, b1.shape)
+        keys = np.empty((4, *shape))  # eta, b, b1, r of every point
+        keys[0], keys[1], keys[2], keys[3] = 0.5 - nu, b, b1, r
+        keys = keys.reshape(4, -1)
+        size = keys.shape[1]
+        back = None
+        pair_set = np.zeros(size, dtype=int)
+        if size > 1:  # sorted by set, then r: the distinct sets and pairs, each once
+            order = np.lexsort(keys[::-1])
+            keys = keys[:, order]
+            new = np.ones((2, size), dtype=bool)  # a new set, a new pair
+            step = keys[:, 1:] != keys[:, :-1]
+            new[0, 1:] = np.logical_or.reduce(step[:3], axis=0)
+            new[1, 1:] = new[0, 1:] | step[3]
+            back = np.empty(size, dtype=int)
+            back[order] = np.cumsum(new[1]) - 1
+            pair_set = (np.cumsum(new[0]) - 1)[new[1]]
+            sets, keys = keys[:3, new[0]], keys[:, new[1]]
+        else:
+            sets = keys[:3]
+        x = keys[3]
+        out = np.empty((x.size, orders, 6))
+        for lo in range(0, x.size, _CHUNK):
+            ids = pair_set[lo : lo + _CHUNK]
+            first = ids[0]
+            chunk = slice(lo, lo + _CHUNK)
+            _fields_of_pairs(
+                out[chunk], x[chunk], ids - first, sets[:, first : ids[-1] + 1], orders
+            )
+    if back is not None:
+        out = out[back]
+    nd = len(shape)
+    return out.reshape(*shape, orders, 6).transpose(nd, nd + 1, *range(nd))
