@@ -3,7 +3,7 @@
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: fb0428df3040b7020d4d3605b7e503f6e056aa08c98edc66abc05a47190350b0
+# inputs-sha256: 2c3e0e1ecd37388e4d8cde2ab314fda7e288c87150d315bebd2987a6e0aef3f8
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -781,6 +781,9 @@ _PADE13_INNER = np.array([_PADE13[13:11:-1], _PADE13[11:9:-1], _PADE13[9:7:-1]])
 )
 _PADE13_OUTER = np.array([_PADE13[7:5:-1], _PADE13[5:3:-1], _PADE13[3:1:-1]]).reshape(3, 2, 1, 1, 1)
 
+#: n -> (b_1 I, b_0 I) of size n, shape (2, 1, n, n)
+_PADE13_EYE: dict[int, np.ndarray] = {}
+
 
 def _solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     """``np.linalg.solve`` per matrix of a stack (P, n, n), (P, n, m); a singular matrix gives
@@ -819,9 +822,10 @@ def _expm(A: np.ndarray) -> np.ndarray:
     ci, co = _PADE13_INNER, _PADE13_OUTER
     inner = ci[0] * A6 + ci[1] * A4 + ci[2] * A2  # (2, P, n, n): of U, of V
     UV = A6 @ inner + (co[0] * A6 + co[1] * A4 + co[2] * A2)
-    diag = UV.reshape(2, A.shape[0], n * n)[:, :, :: n + 1]  # a view of the diagonals
-    diag[0] += _PADE13[1]
-    diag[1] += _PADE13[0]
+    eye = _PADE13_EYE.get(n)
+    if eye is None:  # b_1 I and b_0 I of size n, made once
+        eye = _PADE13_EYE[n] = np.multiply.outer(_PADE13[1::-1], np.eye(n))[:, None]
+    UV += eye
     U = A @ UV[0]
     X = _solve(UV[1] - U, UV[1] + U)
     for j in range(int(np.maximum.reduce(s, axis=None, initial=0))):
@@ -926,9 +930,10 @@ def _fields_of_pairs(
     if far.any():
         disp, stress = _closed_form(x[far], 0.5 - eta[of][far], bp[far], b1[of][far])
         out[far] = np.concatenate([disp[:orders], stress[:orders]], axis=1).transpose(2, 0, 1)
-    for at, data in ((x == bp, _DATA[:2]), (x == b1[of], _DATA[2:])):  # the data, exactly
-        out[at, 0, :2] = data
-        if orders > 1:
+    at_b, at_b1 = x == bp, x == b1[of]
+    if np.logical_or.reduce(at_b | at_b1):  # the data, exactly (thick sets: the closed form
+        for at, data in ((at_b, _DATA[:2]), (at_b1, _DATA[2:])):  # is not exact at the ends)
+            out[at, 0, :2] = data
             out[at, 1:, :2] = 0.0
     out[~ok[of]] = np.nan
 
@@ -949,7 +954,8 @@ def _propagation(
     sets share the call, nor on the chunk they land in.
     """
     with np.errstate(all="ignore"):  # once for the call: bad sets become NaN, silently
-        r, nu, b, b1 = (np.asarray(a, dtype=float) for a in (r, nu, b, b1))
+        r, nu = np.asarray(r, dtype=float), np.asarray(nu, dtype=float)
+        b, b1 = np.asarray(b, dtype=float), np.asarray(b1, dtype=float)
         shape = np.broadcast_shapes(r.shape, nu.shape, b.shape, b1.shape)
         keys = np.empty((4, *shape))  # eta, b, b1, r of every point
         keys[0], keys[1], keys[2], keys[3] = 0.5 - nu, b, b1, r

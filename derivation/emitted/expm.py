@@ -43,6 +43,9 @@ _PADE13_INNER = np.array([_PADE13[13:11:-1], _PADE13[11:9:-1], _PADE13[9:7:-1]])
 )
 _PADE13_OUTER = np.array([_PADE13[7:5:-1], _PADE13[5:3:-1], _PADE13[3:1:-1]]).reshape(3, 2, 1, 1, 1)
 
+#: n -> (b_1 I, b_0 I) of size n, shape (2, 1, n, n)
+_PADE13_EYE: dict[int, np.ndarray] = {}
+
 
 def _solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     """``np.linalg.solve`` per matrix of a stack (P, n, n), (P, n, m); a singular matrix gives
@@ -81,9 +84,10 @@ def _expm(A: np.ndarray) -> np.ndarray:
     ci, co = _PADE13_INNER, _PADE13_OUTER
     inner = ci[0] * A6 + ci[1] * A4 + ci[2] * A2  # (2, P, n, n): of U, of V
     UV = A6 @ inner + (co[0] * A6 + co[1] * A4 + co[2] * A2)
-    diag = UV.reshape(2, A.shape[0], n * n)[:, :, :: n + 1]  # a view of the diagonals
-    diag[0] += _PADE13[1]
-    diag[1] += _PADE13[0]
+    eye = _PADE13_EYE.get(n)
+    if eye is None:  # b_1 I and b_0 I of size n, made once
+        eye = _PADE13_EYE[n] = np.multiply.outer(_PADE13[1::-1], np.eye(n))[:, None]
+    UV += eye
     U = A @ UV[0]
     X = _solve(UV[1] - U, UV[1] + U)
     for j in range(int(np.maximum.reduce(s, axis=None, initial=0))):

@@ -114,9 +114,10 @@ def _fields_of_pairs(
     if far.any():
         disp, stress = _closed_form(x[far], 0.5 - eta[of][far], bp[far], b1[of][far])
         out[far] = np.concatenate([disp[:orders], stress[:orders]], axis=1).transpose(2, 0, 1)
-    for at, data in ((x == bp, _DATA[:2]), (x == b1[of], _DATA[2:])):  # the data, exactly
-        out[at, 0, :2] = data
-        if orders > 1:
+    at_b, at_b1 = x == bp, x == b1[of]
+    if np.logical_or.reduce(at_b | at_b1):  # the data, exactly (thick sets: the closed form
+        for at, data in ((at_b, _DATA[:2]), (at_b1, _DATA[2:])):  # is not exact at the ends)
+            out[at, 0, :2] = data
             out[at, 1:, :2] = 0.0
     out[~ok[of]] = np.nan
 
@@ -137,7 +138,8 @@ def _propagation(
     sets share the call, nor on the chunk they land in.
     """
     with np.errstate(all="ignore"):  # once for the call: bad sets become NaN, silently
-        r, nu, b, b1 = (np.asarray(a, dtype=float) for a in (r, nu, b, b1))
+        r, nu = np.asarray(r, dtype=float), np.asarray(nu, dtype=float)
+        b, b1 = np.asarray(b, dtype=float), np.asarray(b1, dtype=float)
         shape = np.broadcast_shapes(r.shape, nu.shape, b.shape, b1.shape)
         keys = np.empty((4, *shape))  # eta, b, b1, r of every point
         keys[0], keys[1], keys[2], keys[3] = 0.5 - nu, b, b1, r
