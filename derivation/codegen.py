@@ -10,6 +10,9 @@ derive(spec) -> context of plain strings (printer + CSE) -> Jinja2 templates -> 
 * the output goes through the pinned ruff formatter (``RUFF_VERSION``, line length 100), with
   long right-hand sides parenthesised so that ruff can break them at operators.  Without that
   ruff the text is left unformatted, deterministically, and the header says so;
+* the spec-independent numerics (the matrix exponential and the propagation of the unit
+  fields) are not template text but the sources of :mod:`.emitted`, linted and type-checked,
+  whose text the templates include verbatim (context key ``numerics``);
 * the header carries no timestamp but ``inputs-sha256``: a hash of what determines the output
   (spec, template sources, rendered context, SymPy version, formatter).  The render cache (the user
   cache directory, :func:`render_cache_dir`) is keyed by a wider hash that includes the
