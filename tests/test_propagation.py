@@ -77,6 +77,19 @@ def test_matrix_exponential_agrees_with_scipy(size) -> None:
             assert err <= 1e-13 * max(1.0, size), f"n={n}, |A|={size}: {err:.1e}"
 
 
+def test_matrix_exponential_of_complex_matrices() -> None:
+    """Complex stacks too (a module whose coefficients depend on p, e.g. through a complex
+    modulus ratio on a contour, needs them): 1e-13 normwise against SciPy, norms to ~30."""
+    rng = np.random.default_rng(2)
+    A = rng.standard_normal((20, 6, 6)) + 1j * rng.standard_normal((20, 6, 6))
+    A *= (np.geomspace(0.01, 30.0, 20) / np.abs(A).sum(axis=-2).max(axis=-1))[:, None, None]
+    got = _expm(A)
+    assert got.dtype == complex
+    for a, g in zip(A, got, strict=True):
+        ref = scipy.linalg.expm(a)
+        assert np.abs(g - ref).max() <= 3e-13 * np.abs(ref).max()
+
+
 def test_matrix_exponential_treats_each_matrix_on_its_own() -> None:
     """Bitwise: a stack (with norms that need 0 .. 9 squarings, NaN and inf) equals its
     matrices one at a time and any sub-stack; leading axes are a stack too; exp(0) = I."""
