@@ -175,6 +175,7 @@ class Tooth:
             )
         self.model, self.root, self.nodes, self.z_ref = model, root, int(nodes), zr
         self.z, self.weights = self._rule(self.nodes)
+        self._nodes_columns: quantities.Columns | None = None
 
     # ------------------------------------------------------------------ quadrature
     def _rule(self, n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -187,6 +188,21 @@ class Tooth:
         return np.concatenate(zs), np.concatenate(ws)
 
     def _columns(self, z: NDArray[np.float64], amplitude) -> quantities.Columns:
+        """The slices at depths z as parameter columns, the rigid motion's amplitude per slice.
+
+        The columns of the quadrature nodes are built once per Tooth (its geometry does not
+        change), so what the transfer derives from them -- the unit fields and reaction
+        factors per slice -- is computed once and shared by every call."""
+        if z is self.z:
+            if self._nodes_columns is None:
+                self._nodes_columns = self._geometry(z)
+            base = self._nodes_columns
+        else:
+            base = self._geometry(z)
+        amp = np.broadcast_to(np.asarray(amplitude, dtype=float), (z.size,)).copy()
+        return base.scaled(amp)
+
+    def _geometry(self, z: NDArray[np.float64]) -> quantities.Columns:
         m = self.model
         n = z.size
         b = self.root.radius(z)
@@ -200,7 +216,7 @@ class Tooth:
             eps=np.full(n, m.eps),
             kernels=(m.kernel,),
             kernel_index=np.zeros(n, dtype=np.intp),
-            amplitude=np.broadcast_to(np.asarray(amplitude, dtype=float), (n,)).copy(),
+            amplitude=np.ones(n),
             t0=m.t0,
             **transfer.layer_columns(m, b1),
         )

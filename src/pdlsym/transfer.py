@@ -26,8 +26,9 @@ displacement per unit root-surface displacement).
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
@@ -65,10 +66,19 @@ class Columns:
     E_bone: NDArray[np.float64] | None = None
     nu_bone: NDArray[np.float64] | None = None
     b2: NDArray[np.float64] | None = None
+    #: what a transfer derives from the parameters alone (unit fields at the root, reaction
+    #: factors), shared by the columns' :meth:`scaled` copies
+    cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def n(self) -> int:
         return int(self.E0.size)
+
+    def scaled(self, amplitude: NDArray[np.float64]) -> Columns:
+        """The same points with other amplitudes (and the same derived data)."""
+        new = dataclasses.replace(self, amplitude=amplitude)
+        object.__setattr__(new, "cache", self.cache)
+        return new
 
 
 def layer_columns(model: Any, b1: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
@@ -255,8 +265,11 @@ class Separable(Transfer):
         sol = self.solution
         reaction_factor(sol, cols.b, np.zeros((4, 1)), what)  # the motion's check first
         G = self.factors(cols, load, t, "stress", orders, opts)
-        _, S = self.unit_fields(cols, cols.b, G.shape[0])  # (k, C, n)
-        Fk = reaction_factor(sol, cols.b[None, :], np.moveaxis(S, 1, 0), what)  # (k, n)
+        key = ("reaction", what, G.shape[0])
+        Fk = cols.cache.get(key)
+        if Fk is None:  # a property of the points: per unit E0 and G, per order
+            _, S = self.unit_fields(cols, cols.b, G.shape[0])  # (k, C, n)
+            Fk = cols.cache[key] = reaction_factor(sol, cols.b[None, :], np.moveaxis(S, 1, 0), what)
         return _series(Fk[:, :, None], G, cols.E0[:, None], cols.eps)
 
     def root_displacement(self, cols, load, t, opts):
@@ -273,10 +286,14 @@ class Separable(Transfer):
                 f"spec={sol.name!r} has harmonic n = {sol.harmonic}, whose net force is "
                 "zero: force control (a Force load) needs the first harmonic, n = 1"
             )
-        _, S = self.unit_fields(cols, cols.b, 1)
-        react = reaction_factor(sol, cols.b, S[0], conjugate(sol))
-        k = -cols.E0 * react / load_length(sol, cols.h, cols.b)
-        return self._check_restoring(np.asarray(k, dtype=float), restoring)
+        k = cols.cache.get("stiffness")
+        if k is None:
+            _, S = self.unit_fields(cols, cols.b, 1)
+            react = reaction_factor(sol, cols.b, S[0], conjugate(sol))
+            k = cols.cache["stiffness"] = np.asarray(
+                -cols.E0 * react / load_length(sol, cols.h, cols.b), dtype=float
+            )
+        return self._check_restoring(k, restoring)
 
 
 def _series(fields, factors, scale, eps) -> NDArray[Any]:
