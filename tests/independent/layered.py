@@ -12,7 +12,11 @@ B_k(r)`` with the layer's own basis.  Eight conditions, one 8 x 8 mpmath solve:
     E_l S_rr, E_l S_rp (ligament) = E_b S_rr, E_b S_rp (bone) at b1   (traction continuity)
     U(b2) = V(b2) = 0                                     (clamped)
 
-Only the modulus ratio ``E_l/E_b`` enters the displacements.  A second opinion in double
+Only the modulus ratio ``E_l/E_b`` enters the displacements; it may be complex (a
+Laplace-domain ligament modulus E0 (1 - K*(p)) on an inversion contour): every quantity is
+then an mpmath complex number, and :meth:`TwoLayerSolution.state` evaluates the fields
+without the real-only post-processing of :class:`~independent.annulus.AnnulusSolution`.
+A second opinion in double
 precision, :func:`solve_scipy`, integrates the same problem with ``scipy.integrate.solve_bvp``
 (both layers mapped onto [0, 1], the interface conditions coupling the ends).
 """
@@ -49,6 +53,27 @@ class TwoLayerSolution:
         scale = 1 if lay is self.ligament else self.ratio
         return tuple(scale * s for s in lay.amplitudes(r))
 
+    def state(self, r):
+        """(U, V, S_rr, S_pp, S_rp, S_zz) at ``r``, stresses per unit *ligament* modulus E_l
+        (either layer; ``r = b1`` counts as the ligament).  Complex-safe: straight from the
+        constants and the basis, Hooke's law of :mod:`independent.annulus` written out."""
+        lay = self.layer(r)
+        scale = 1 if lay is self.ligament else self.ratio
+        with mpmath.workdps(lay.dps):
+            r = _mpf(r)
+            n, lam, mu = lay.n, lay.lam, lay.mu
+            vals = [f(r) for f in lay.basis]
+            U, V, dU, dV = (
+                mpmath.fsum(c * v[i] for c, v in zip(lay.coef, vals, strict=True)) for i in range(4)
+            )
+            epp = (U + n * V) / r
+            tr = dU + epp
+            Srr = lam * tr + 2 * mu * dU
+            Spp = lam * tr + 2 * mu * epp
+            Srp = mu * (dV - (V + n * U) / r)
+            Szz = lam * tr if lay.plane == "strain" else mpmath.mpf(0)
+            return (U, V) + tuple(scale * x for x in (Srr, Spp, Srp, Szz))
+
     def reaction_force(self):
         """F_x / E_l per unit height on the root, pi b (S_rr(b) - S_rp(b))."""
         Srr, _, Srp, _ = self.amplitudes(self.ligament.b)
@@ -56,12 +81,16 @@ class TwoLayerSolution:
 
 
 def solve_exact(
-    n, nu_l, nu_b, ratio, b, b1, b2, Ua=1, Va=-1, plane="strain", dps=40
+    n, nu_l, nu_b, ratio, b, b1, b2, Ua=1, Va=-1, plane="strain", dps=50
 ) -> TwoLayerSolution:
-    """The eight constants of the two-layer problem; ``ratio = E_b / E_l``."""
+    """The eight constants of the two-layer problem; ``ratio = E_b / E_l`` (real or complex).
+
+    Floats are taken as their exact binary values.  50 digits: across the thinnest accepted
+    ligament (b1/b = 1.001) at nu = 0.4999 the Michell basis cancels by ~1e20, which leaves
+    ~30 digits."""
     n = int(n)
     with mpmath.workdps(dps):
-        b, b1, b2, ratio = _mpf(b), _mpf(b1), _mpf(b2), _mpf(ratio)
+        b, b1, b2, ratio = _mpf(b), _mpf(b1), _mpf(b2), mpmath.mpmathify(ratio)
         lays = []
         for nu in (_mpf(nu_l), _mpf(nu_b)):
             lam, mu = lame_moduli(nu, plane)
