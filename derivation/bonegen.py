@@ -1,131 +1,121 @@
-"""Render context of a spec with ``outer = "bone"`` (template ``bone.py.jinja``).
+"""Code-generation family ``outer = "bone"``: the ligament on compliant alveolar bone.
 
-The two-layer solution of :mod:`.bone` is printed as small reusable blocks: the Cramer
-inverse of the basis matrix (4 x 4, the same expressions for both layers: the bone's is the
-ligament's with nu -> nu_b, (b, b1) -> (b1, b2)), the basis (2.12) and its elastic stresses as
-functions of r and eta = 1/2 - nu, and the interface solve for y = X/beta, symbolic in beta.
-The generated ``fields`` combines them as the derivation does (docs/evaluation.md).
+Prints into the template ``bone.py.jinja`` what its evaluators need from the Euler form of
+the unit-field problem (:func:`.firstorder.euler_form`, the one the rigid-wall modules
+print as ``_system``): in t = log r, for z = (U, V, r T_r, r T_phi), dz/dt = M z and
+r (S_pp, S_zz) = Ot z, which hold in each layer with the layer's own Poisson's ratio (the
+bone's M is the ligament's with nu -> nu_b: one derivation, evaluated twice).  M and the map
+Y from z to the six outputs (U, V, S_rr, S_pp, S_rp, S_zz, times r for the stresses) are
+printed as sum_j f_j(eta) C_j: a few scalar functions f_j of eta = 1/2 - nu (``_functions``,
+rewritten for double precision by :func:`.printing.stable`) and constant matrices C_j
+(``_COEFFS``), so that the module builds every M by one matrix product.
+
+The template's exponential exp(M t) = I + t M + sinh^2(t)/2 M^2 + (sinh 2t - 2t)/8 M^3 is
+the interpolation of e^(lambda t) at the roots of M's characteristic polynomial
+lambda^2 (lambda^2 - 4) (Cayley-Hamilton); :func:`build` checks that polynomial.  The
+two-layer problem itself (two propagators, the clamp, the interface) is solved in the
+template's ``fields`` (docs/numerics.md, "Compliant bone"); :mod:`.bone` keeps its closed
+form as the symbolic reference the tests substitute into.
 """
 
 from __future__ import annotations
 
-from . import symbols as S
-from .bone import KB, T0, TAB, Y, derive_bone
-from .boundary import boundary_data, inverse_matrix
-from .codegen import (
-    ETA,
-    L1,
-    MODEL_TEMPLATES,
-    _basis_desc,
-    _block,
-    _helper,
-    _stable,
-    header_context,
-    output_hash,
-)
+import sympy as sp
+
+from .boundary import boundary_data
+from .pipeline import derive
+from .printing import ETA, Family, PrintSpec, basis_desc, block, euler, helper, stable
 from .spec import Spec
-from .stresses import COMPONENTS, stress_amplitudes
 
 #: the template of a bone module (with the macros of the rigid-wall template)
-BONE_TEMPLATES = ("bone.py.jinja", MODEL_TEMPLATES[1])
+BONE_TEMPLATES = ("bone.py.jinja", "_macros.jinja")
+#: the characteristic polynomial of M whose roots (2, -2, 0, 0) the template's exp interpolates
+LAM = sp.Symbol("lam")
+CHARPOLY = LAM**4 - 4 * LAM**2
 
 
-def context(spec: Spec) -> dict:
-    B = derive_bone(spec)
-    hom = B.homogeneous
-    order = [S.r, ETA, L1, S.b, S.b1, S.beta, *T0, *TAB, *KB]
-    inv = inverse_matrix(hom)
-    inames = [f"M{i + 1}_{j + 1}" for i in range(4) for j in range(4)]
-    inverse = _helper(
-        "_inverse",
-        "Inverse of the basis matrix of (2.12) at the radii b (rows u, v) and b1 (rows u, v).",
+def output_map(Ot: sp.Matrix) -> sp.Matrix:
+    """Y (6 x 4): r-scaled outputs (U, V, r S_rr, r S_pp, r S_rp, r S_zz) = Y z."""
+    e = sp.eye(4)
+    return sp.Matrix.vstack(e[0, :], e[1, :], e[2, :], Ot[0, :], e[3, :], Ot[1, :])
+
+
+def decompose(entries: list[sp.Expr]) -> tuple[list[sp.Expr], list[list[sp.Rational]]]:
+    """``entries`` as sum_j c_ij f_j with f_0 = 1: the distinct non-constant entries up to a
+    rational factor (in order of appearance) and the rational coefficients c (rows j)."""
+    funcs: list[sp.Expr] = [sp.Integer(1)]
+    coeffs: list[dict[int, sp.Rational]] = []
+    for e in entries:
+        e = sp.factor(sp.cancel(e))
+        for j, f in enumerate(funcs):
+            ratio = sp.cancel(e / f) if e != 0 else sp.Integer(0)
+            if ratio.is_Rational:
+                coeffs.append({j: ratio})
+                break
+        else:
+            funcs.append(e)
+            coeffs.append({len(funcs) - 1: sp.Integer(1)})
+    table = [[c.get(j, sp.Integer(0)) for c in coeffs] for j in range(len(funcs))]
+    return funcs, table
+
+
+def _literal(c: sp.Rational) -> str:
+    """A rational as a float literal, exact when it is dyadic (else correctly rounded)."""
+    return repr(float(c))
+
+
+def _nested(values, ncols: int) -> str:
+    """A flat row-major matrix as nested tuple literals, ``ncols`` per row."""
+    rows = [values[i : i + ncols] for i in range(0, len(values), ncols)]
+    return "(" + ", ".join("(" + ", ".join(_literal(c) for c in r) + ")" for r in rows) + ")"
+
+
+def build(spec: Spec, jobs: int = 1) -> PrintSpec:
+    """The print spec of a bone ``spec`` (small blocks: ``jobs`` is not needed)."""
+    d = derive(spec)
+    eu = euler(spec)
+    charpoly = eu.M.charpoly(LAM).as_expr()
+    if sp.expand(charpoly - CHARPOLY) != 0:
+        raise ValueError(
+            f"spec={spec.name!r}: the Euler matrix M has the characteristic polynomial "
+            f"{sp.factor(charpoly)}, not {sp.factor(CHARPOLY)}: the bone template's exp(M t) "
+            "interpolates e^(lambda t) at 2, -2, 0, 0 only"
+        )
+    Y = output_map(eu.Ot)
+    entries = [eu.M[i, j] for i in range(4) for j in range(4)]
+    entries += [Y[i, j] for i in range(6) for j in range(4)]
+    funcs, table = decompose(entries)
+    names = [f"f{j}" for j in range(1, len(funcs))]
+    fblock = block(
         [
-            _block(
-                [
-                    "Cramer's rule (step 7): column j gives the constants of unit data j",
-                    "(u(b), v(b), u(b1), v(b1)); for the bone call with (eta_b, L2, b1, b2)",
-                ],
-                "_m",
-                inames,
-                [_stable(inv[i][j]) for i in range(4) for j in range(4)],
-            )
+            "the non-constant entries of M and Y (Euler form of (2.10): dz/dt = M z, r-scaled",
+            "outputs Y z), up to rational factors; M, Y = sum_j f_j C_j with f_0 = 1 (_COEFFS)",
         ],
-        "(" + ", ".join("(" + ", ".join(inames[4 * i : 4 * i + 4]) + ")" for i in range(4)) + ")",
-        "the 4 x 4 inverse, row i = constant i, column j = unit datum j",
-        order,
+        "_e",
+        names,
+        [stable(f) for f in funcs[1:]],
     )
-    comps = [bf.components() for bf in hom.basis]
-    bnames = [f"phi{k + 1}_{c}" for k in range(4) for c in ("u", "v")]
-    basis = _helper(
-        "_basis",
-        "Basis functions phi_k = (u, v) of the general solution (2.12).",
-        [
-            _block(
-                ["basis of (2.12); the characteristic roots do not depend on nu"],
-                "_b",
-                bnames,
-                [_stable(c) for pair in comps for c in pair],
-            )
-        ],
-        "(" + ", ".join(f"({bnames[2 * k]}, {bnames[2 * k + 1]})" for k in range(4)) + ")",
-        "((phi1_u, phi1_v), ..., (phi4_u, phi4_v))",
-        order,
-    )
-    snames = [f"s{k + 1}_{c}" for k in range(4) for c in COMPONENTS]
-    sexprs = []
-    for u, v in comps:
-        amp = stress_amplitudes(u, v, spec.harmonic, spec.plane)
-        sexprs.extend(_stable(amp[c]) for c in COMPONENTS)
-    bstress = _helper(
-        "_basis_stress",
-        "Elastic stresses per unit modulus of the basis functions: Hooke's law (2.1), (2.2).",
-        [
-            _block(
-                [f"stresses (rr, pp, rp, zz) / E of each phi_k, plane {spec.plane}"],
-                "_s",
-                snames,
-                sexprs,
-            )
-        ],
-        "(" + ", ".join("(" + ", ".join(snames[4 * k : 4 * k + 4]) + ")" for k in range(4)) + ")",
-        "per basis function k the stresses (rr, pp, rp, zz) / E",
-        order,
-    )
-    ynames = [str(s_) for s_ in Y]
-    interface = _helper(
-        "_interface",
-        "Interface displacement over beta at r = b1: (K - beta T) y = t0 (module :mod:`.bone`).",
-        [
-            _block(
-                [
-                    "beta (t0 + T X) = K X, X = beta y: traction continuity at b1 with the bone",
-                    "clamped at b2 (K) and the ligament's tractions t0 (rigid field), T (unit fields)",
-                ],
-                "_y",
-                ynames,
-                list(B.blocks[Y]),
-            )
-        ],
-        ", ".join(ynames),
-        "y1, y2: u(b1)/beta, v(b1)/beta per unit root displacement",
-        order,
+    functions = helper(
+        "_functions",
+        "The scalar functions f_1 .. f_J of M and Y (see ``_COEFFS``).",
+        [fblock],
+        ", ".join(names),
+        "f_1 .. f_J, each of the shape of eta",
+        [ETA],
     )
     ctx = {
-        **header_context(spec, BONE_TEMPLATES[0]),
-        "helpers": [inverse, basis, bstress, interface],
-        "boundary_data": ", ".join(repr(float(x)) for x in boundary_data(spec.boundary)),
-        "basis_desc": _basis_desc(_Basis(hom)),
-        "inverse_args": inverse["args"],
-        "basis_args": basis["args"],
-        "stress_args": bstress["args"],
-        "interface_args": interface["args"],
+        "functions": functions,
+        "m_coeffs": [_nested(row[:16], 4) for row in table],
+        "y_coeffs": [_nested(row[16:], 4) for row in table],
+        "boundary_data": ", ".join(repr(float(x)) for x in boundary_data(spec.boundary)[:2]),
+        "basis_desc": basis_desc(d.homogeneous.basis),
     }
-    ctx["input_hash"] = output_hash(templates=BONE_TEMPLATES, context=ctx)
-    return ctx
+    return PrintSpec(BONE_TEMPLATES[0], BONE_TEMPLATES, ctx)
 
 
-class _Basis:
-    """Adapter: :func:`.codegen._basis_desc` reads ``d.homogeneous.basis``."""
-
-    def __init__(self, hom) -> None:
-        self.homogeneous = hom
+FAMILY = Family(
+    outer="bone",
+    summary="the ligament bonded to an elastic bone layer clamped outside: quasi-static, "
+    "Euler-form propagators of both layers, rational in beta",
+    build=build,
+)

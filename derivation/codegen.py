@@ -1,7 +1,12 @@
 """Render the derivation into NumPy modules under ``generated/`` (SymForce-style pipeline).
 
 derive(spec) -> context of plain strings (printer + CSE) -> Jinja2 templates -> ruff format
--> files.  Templates never see a SymPy object.  Output is byte-stable and reads as a diff:
+-> files.  Templates never see a SymPy object.  What a module contains is its family's
+business: the spec's ``outer`` selects a registered family (:mod:`.families`: the rigid wall,
+:mod:`.rigidgen`; the ligament on bone, :mod:`.bonegen`), whose ``build`` yields a complete
+:class:`.printing.PrintSpec` (template and context); this module adds the header and the
+inputs hash, renders, formats, caches and writes, the same for every family.  Output is
+byte-stable and reads as a diff:
 
 * every logical block (boundary constants gamma_k, each order's constants q_k, each W_k, each
   S_k, ...) has its own CSE counter and prefix, so a model edit in one block leaves the
@@ -27,21 +32,14 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import jinja2
 import sympy as sp
-from sympy.core.mul import _keep_coeff
-from sympy.polys.orderings import lex
-from sympy.polys.rings import PolyRing
 
-from . import symbols as S
-from .boundary import boundary_data
-from .firstorder import euler_form, first_order_system
-from .pipeline import derive, field_constants
-from .printer import cse_block
+from .families import family
+from .printing import die_with_parent
 from .rendercache import (
     DEFAULT_OUT,
     INIT_TEMPLATES,
@@ -63,7 +61,6 @@ from .rendercache import (
 )
 from .rendercache import is_generated as _is_generated
 from .spec import Spec, builtin_specs
-from .stresses import COMPONENTS
 
 __all__ = [  # the cache and comparison helpers are re-exported from .rendercache
     "DEFAULT_OUT",
@@ -85,10 +82,6 @@ __all__ = [  # the cache and comparison helpers are re-exported from .rendercach
 
 HERE = Path(__file__).parent
 TEMPLATES = HERE / "templates"
-
-
-L1 = sp.Symbol("L1")  # log(b1) - log(b), printed as np.log1p((b1 - b)/b)
-ETA = sp.Symbol("eta")  # 1/2 - nu, exact in floating point for 1/4 <= nu < 1/2 (Sterbenz)
 
 
 @functools.lru_cache(maxsize=1)
@@ -154,382 +147,6 @@ def output_hash(*, templates, context: dict) -> str:
     return h.hexdigest()
 
 
-@functools.cache
-def _factor_in_eta(coeffs: tuple[tuple[int, sp.Rational], ...]) -> sp.Expr:
-    """``sp.factor`` of the polynomial sum(c eta^k) over (k, c) in ``coeffs``.
-
-    The expression ``sp.factor`` builds (content times the irreducible factors; SymPy is pinned),
-    from ``Poly.factor_list`` directly: ``factor`` on an expression first re-parses it with
-    ``together`` and a domain search, which was ~4x the factorisation itself.  Cached: the same
-    coefficient recurs across the components of a block."""
-    poly = sp.Poly.from_dict({(k,): c for k, c in coeffs}, ETA, domain=sp.QQ)
-    content, factors = poly.factor_list()
-    return _keep_coeff(sp.sympify(content), sp.Mul(*[f.as_expr() ** k for f, k in factors]))
-
-
-def _factored_coefficients(p: sp.Expr) -> sp.Expr:
-    """Write a polynomial as sum(monomial * factor(coefficient in eta)).
-
-    ``p`` (a numerator or denominator from ``together``, unexpanded) is multiplied out in a
-    sparse polynomial ring over QQ in its symbols, its logarithms and eta -- not by
-    ``sp.expand``, which builds every intermediate product as a SymPy expression and was most
-    of the cost of regeneration at three or more orders."""
-    gens = sorted(p.free_symbols - {ETA}, key=str)
-    gens += sorted((a for a in p.atoms(sp.log)), key=str)
-    if not gens:
-        p = sp.expand(p)
-        return p if p == 0 else sp.factor(p)
-    ring = PolyRing([*gens, ETA], sp.QQ, lex)
-    poly = ring.from_expr(p)
-    if not poly:
-        return sp.Integer(0)
-    coeffs: dict[tuple[int, ...], list[tuple[int, sp.Rational]]] = {}
-    for monom, c in poly.terms():
-        coeffs.setdefault(monom[:-1], []).append(
-            (monom[-1], sp.Rational(c.numerator, c.denominator))
-        )
-    return sp.Add(
-        *[
-            _factor_in_eta(tuple(cs)) * sp.Mul(*[g**k for g, k in zip(gens, m, strict=True)])
-            for m, cs in coeffs.items()
-        ]
-    )
-
-
-def _stable(e: sp.Expr) -> sp.Expr:
-    """Rewrite for accuracy in double precision (thin ligament, near incompressibility).
-
-    * log(b1) -> log(b) + L1 with L1 = log1p((b1 - b)/b), cancelling the log(b) terms: the
-      difference of logs loses ~1.3 digits for b1/b = 1.08;
-    * nu -> 1/2 - eta with eta = 0.5 - nu computed exactly, and every coefficient factored as a
-      polynomial in eta: expanded polynomials in nu such as 16 nu^2 - 24 nu + 9 = (1 + 4 eta)^2
-      cancel near nu = 1/2 (measured: 4e-8 relative error of sigma_rr at nu = 0.4999 before).
-    """
-    e = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
-    num, den = sp.fraction(sp.together(e))
-    return _factored_coefficients(num) / _factored_coefficients(den)
-
-
-def _basis_desc(d) -> str:
-    return repr(tuple((int(bf.exponent), bf.log_power) for bf in d.homogeneous.basis))
-
-
-#: descriptions of the helpers' arguments (dimensionless throughout)
-ARG_DOC = {
-    "r": "radius / h, b <= r <= b1",
-    "eta": "1/2 - nu (exact in floating point for 1/4 <= nu < 1/2)",
-    "L1": "log(b1 / b), computed as log1p((b1 - b) / b)",
-    "b": "inner radius (root surface) / h",
-    "b1": "outer radius (socket wall) / h",
-}
-#: RHS longer than this is parenthesised, so that ruff may break it at its operators
-WRAP = 40
-
-
-def _block(comment: list[str], prefix: str, names: list[str], exprs) -> dict:
-    """One logical block: its own CSE counter ``prefix``, the paper equation it realises."""
-    exprs = list(exprs)
-    lines = [
-        (target, f"({code})" if len(code) > WRAP else code)
-        for target, code in cse_block(names, exprs, prefix)
-    ]
-    free = set().union(*(sp.sympify(e).free_symbols for e in exprs))
-    return {"comment": comment, "lines": lines, "free": free, "names": names}
-
-
-def _helper(name: str, summary: str, blocks: list[dict], returns: str, returns_doc: str, order):
-    """A private function computing ``blocks``; its arguments are the blocks' free symbols."""
-    free = set().union(*(b["free"] for b in blocks))
-    args = [s_ for s_ in order if s_ in free]
-    unknown = free - set(args)
-    if unknown:
-        raise ValueError(f"{name}: unexpected symbols {sorted(map(str, unknown))}")
-    args = [str(s_) for s_ in args]
-    docs = [(a, ARG_DOC[a]) for a in args if a in ARG_DOC]
-    if "gamma1" in args:
-        docs.append(("gamma1 .. gamma4", "boundary constants of W_1 (from ``_gamma``)"))
-    for k in sorted({int(a[1:].split("_")[0]) for a in args if a.startswith("q")}):
-        group = [a for a in args if a.startswith(f"q{k}_")]
-        if group:
-            docs.append((f"{group[0]} .. {group[-1]}", f"constants of W_{k} (``_constants{k}``)"))
-    return {
-        "name": name,
-        "args": args,
-        "summary": summary,
-        "arg_docs": docs,
-        "blocks": [{k: b[k] for k in ("comment", "lines")} for b in blocks],
-        "returns": returns,
-        "returns_doc": returns_doc,
-    }
-
-
-@functools.cache
-def _euler(spec: Spec):
-    """The Euler form (:func:`.firstorder.euler_form`) of the spec's unit-field problems."""
-    d = derive(spec)
-    return euler_form(first_order_system(d.hierarchy.C, d.spec.harmonic, d.spec.plane))
-
-
-@functools.cache
-def _system_entries(spec: Spec) -> tuple[tuple[str, ...], tuple[sp.Expr, ...]]:
-    """Names and entries (before :func:`_stable`) of M, G and Ot of :func:`.firstorder.euler_form`."""
-    eu = _euler(spec)
-    exprs, names = [], []
-    for label, M in (("M", eu.M), ("G", eu.G), ("O", eu.Ot)):
-        for i in range(M.rows):
-            for j in range(M.cols):
-                names.append(f"{label}{i + 1}_{j + 1}")
-                exprs.append(sp.factor(sp.cancel(M[i, j])))
-    return tuple(names), tuple(exprs)
-
-
-def _system_helper(d, order, stable=None) -> dict:
-    """``_system(eta)``: the unit-field problems in Euler form (:func:`.firstorder.euler_form`).
-
-    Returns M (4 x 4), G (4 x 2) and Ot (2 x 4): dz/dt = M z + r^q G w in t = log r for
-    z = (U, V, r T_r, r T_phi), and r (S_pp, S_zz) = Ot z.  ``stable`` is :func:`_stable` or a
-    lookup of its precomputed results.
-    """
-    stable = stable or _stable
-    names_, entries = _system_entries(d.spec)
-    names = list(names_)
-    exprs = [stable(e) for e in entries]
-    block = _block(
-        [
-            "the unit-field problems in t = log r for z = (U, V, r T_r, r T_phi), T = tractions",
-            "S_rr, S_rphi: dz/dt = M z + r^q G w (w = (U, V) of the previous order, C W_k = W_(k-1)",
-            "of (2.11)); r (S_pp, S_zz) = Ot z (Hooke's law (2.1) of the strains (2.2), U', V'",
-            "eliminated); M, G, Ot do not depend on r (equidimensional operators)",
-        ],
-        "_a",
-        names,
-        exprs,
-    )
-    h = _helper(
-        "_system",
-        "Constant coefficients of the unit-field problems in Euler form (see ``fields``).",
-        [block],
-        ", ".join(names),
-        "M (M1_1 .. M4_4), G (G1_1 .. G4_2) and Ot (O1_1 .. O2_4), row by row",
-        order,
-    )
-    rows = []
-    for nr, nc, off in ((4, 4, 0), (4, 2, 16), (2, 4, 24)):
-        rows.append(
-            "("
-            + ", ".join(
-                "(" + ", ".join(names[off + i * nc + j] for j in range(nc)) + ")" for i in range(nr)
-            )
-            + ")"
-        )
-    h["returns"] = ", ".join(rows)
-    return h
-
-
-def _gamma_comment(boundary: str, motion: str = "translation") -> list[str]:
-    if motion == "rotation":
-        return [
-            "boundary constants gamma_k: the root turned by theta about its axis (harmonic 0)",
-            "(unit data u1(b) = 0, v1(b) = 1 per unit b theta, u1(b1) = v1(b1) = 0)",
-        ]
-    if boundary == "rigid":
-        return [
-            "boundary constants gamma_k: conditions (2.14), corrected for a rigid translation",
-            "(unit data u1(b) = 1, v1(b) = -1, u1(b1) = v1(b1) = 0)",
-        ]
-    return [
-        "boundary constants gamma_k: conditions (2.14) as printed, the last one read at r = b1",
-        "(unit data u1(b) = 1, v1(b) = +1, u1(b1) = v1(b1) = 0)",
-    ]
-
-
-def _stable_inputs(spec: Spec) -> list[sp.Expr]:
-    """Every expression :func:`context` rewrites with :func:`_stable`, each once."""
-    d = derive(spec)
-    exprs = list(d.gamma)
-    for fld in d.fields:
-        exprs += [*(fld.constants if fld.order > 1 else ()), fld.u, fld.v]
-        exprs += [fld.stress[c] for c in COMPONENTS]
-    exprs += _system_entries(spec)[1]
-    return list(dict.fromkeys(exprs))
-
-
-def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
-    """{e: _stable(e)} for ``exprs`` (in their order), on ``jobs`` processes.
-
-    The blocks are independent, and :func:`_stable` is a pure function of its argument, so the
-    result does not depend on the number of workers or on the order they finish in.  The last
-    expressions (the highest order's fields and constants) are the largest: submitted first,
-    they do not leave one worker running alone at the end."""
-    if jobs <= 1 or len(exprs) < 2:
-        return {e: _stable(e) for e in exprs}
-    with ProcessPoolExecutor(
-        max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)
-    ) as pool:
-        done = list(pool.map(_stable, exprs[::-1]))
-    return dict(zip(exprs, done[::-1], strict=True))
-
-
-def context(spec: Spec, jobs: int = 1) -> dict:
-    """The template context of ``spec``; ``jobs`` processes run the rewriting :func:`_stable`."""
-    d = derive(spec)
-    rewritten = rewrite_all(_stable_inputs(spec), jobs)
-
-    def stable(e: sp.Expr) -> sp.Expr:
-        return rewritten[e] if e in rewritten else _stable(e)
-
-    n_orders = spec.orders
-    const_symbols = [c for k in range(1, n_orders + 1) for c in field_constants(k)]
-    order = [S.r, ETA, L1, S.b, S.b1, *const_symbols]  # the helpers' argument order
-    consts = [str(c) for c in const_symbols]
-    comps = [bf.components() for bf in d.homogeneous.basis]
-
-    bnames = [(f"phi{k + 1}_u", f"phi{k + 1}_v") for k in range(4)]
-    basis_block = _block(
-        ["basis functions phi_k = (u, v) of the general solution (2.12)"],
-        "_b",
-        [n for pair in bnames for n in pair],
-        [c for pair in comps for c in pair],
-    )
-    dnames = [(f"dphi{k + 1}_u", f"dphi{k + 1}_v") for k in range(4)]
-    basis_dr_block = _block(
-        ["d phi_k / dr of the basis of (2.12)"],
-        "_d",
-        [n for pair in dnames for n in pair],
-        [sp.diff(c, S.r) for pair in comps for c in pair],
-    )
-
-    gnames = consts[:4]
-    helpers = [
-        _helper(
-            "_gamma",
-            "Boundary constants gamma_k of W_1 per unit root displacement: conditions (2.14).",
-            [
-                _block(
-                    _gamma_comment(spec.boundary, spec.motion),
-                    "_g",
-                    gnames,
-                    [stable(g) for g in d.gamma],
-                )
-            ],
-            ", ".join(gnames),
-            "gamma1, ..., gamma4, each of the broadcast shape of the arguments",
-            order,
-        )
-    ]
-    calls = [f"{', '.join(gnames)} = _gamma({', '.join(helpers[0]['args'])})"]
-    order0_calls = list(calls)
-    comp_names = ("rr", "pp", "rp", "zz")
-    for fld in d.fields:
-        k = fld.order
-        q = [str(c) for c in field_constants(k)]
-        if k > 1:
-            h = _helper(
-                f"_constants{k}",
-                f"Constants q{k}_j of the homogeneous part of W_{k}.",
-                [
-                    _block(
-                        [
-                            f"constants of W_{k}: its homogeneous part cancels the particular solution",
-                            "at r = b and r = b1 (the higher orders have zero data, cf. (2.14))",
-                        ],
-                        f"_q{k}_",
-                        q,
-                        [stable(c) for c in fld.constants],
-                    )
-                ],
-                ", ".join(q),
-                f"{q[0]}, ..., {q[-1]}, each of the broadcast shape of the arguments",
-                order,
-            )
-            helpers.append(h)
-            calls.append(f"{', '.join(q)} = _constants{k}({', '.join(h['args'])})")
-        if k == 1:
-            wcomment = ["order-0 unit field W_1 = sum_k gamma_k phi_k: general solution (2.12)"]
-        else:
-            wcomment = [
-                f"particular solution of C W_{k} = W_{k - 1}: (2.11), (2.13), by undetermined",
-                f"coefficients, plus the homogeneous part sum_j q{k}_j phi_j",
-            ]
-        wnames = [f"W{k}_u", f"W{k}_v"]
-        snames = [f"S{k}_{c}" for c in comp_names]
-        h = _helper(
-            f"_field{k}",
-            f"The unit field W_{k}(r) and its elastic stresses S_{k}(r) / E0.",
-            [
-                _block(wcomment, f"_w{k}_", wnames, [stable(e) for e in (fld.u, fld.v)]),
-                _block(
-                    [
-                        f"stresses S_{k} / E0 of W_{k}: Hooke's law (2.1) of the strains (2.2), "
-                        f"plane {spec.plane}"
-                    ],
-                    f"_s{k}_",
-                    snames,
-                    [stable(fld.stress[c]) for c in comp_names],
-                ),
-            ],
-            f"({', '.join(wnames)}), ({', '.join(snames)})",
-            f"(W{k}_u, W{k}_v), (S{k}_rr, S{k}_pp, S{k}_rp, S{k}_zz), each of the broadcast shape",
-            order,
-        )
-        helpers.append(h)
-        call = f"W{k}, S{k} = _field{k}({', '.join(h['args'])})"
-        calls.append(call)
-        if k == 1:
-            order0_calls.append(call)
-
-    system = _system_helper(d, order, stable)
-
-    tnames = [f"T{k + 1}" for k in range(n_orders)]
-    time_block = _block(
-        [
-            "time factors T_k of the eps-series (2.9): T_1 = U0hat, then C W_(k+1) = W_k of (2.11)",
-            "moves -p^2 (with the initial data (2.7) at k = 1) and 1/f(p) to the time side",
-        ],
-        "_t",
-        tnames,
-        list(d.time_factors),
-    )
-
-    basis_latex = [  # one line per component: the docstring stays readable
-        line
-        for k, c in enumerate(comps)
-        for line in (
-            rf"\phi_{k + 1} = \left({sp.latex(c[0])},\;",
-            rf"    {sp.latex(c[1])}\right)",
-        )
-    ]
-    ctx = {
-        **header_context(spec, MODEL_TEMPLATES[0]),
-        "helpers": helpers,
-        "system": system,
-        # the angular factor of (u, v) and the stresses, of n phi (n = 0: cos(0) = 1 for all)
-        "angular": repr(
-            {"u": "cos", "v": "cos" if spec.harmonic == 0 else "sin"}
-            | {c: "cos" if c != "rp" or spec.harmonic == 0 else "sin" for c in comp_names}
-        ),
-        "boundary_data": ", ".join(
-            repr(float(x)) for x in boundary_data(spec.boundary, spec.motion)
-        ),
-        # the forcing of order k + 1 by order k carries r^q (the inertia term of (2.11))
-        "euler_power": _euler(spec).power,
-        "gamma_names": gnames,
-        "gamma_args": helpers[0]["args"],
-        "field_calls": calls,
-        "order0_calls": order0_calls,
-        "basis_block": {k: basis_block[k] for k in ("comment", "lines")},
-        "basis_names": [", ".join(p) for p in bnames],
-        "basis_dr_block": {k: basis_dr_block[k] for k in ("comment", "lines")},
-        "basis_dr_names": [", ".join(p) for p in dnames],
-        "time_block": {k: time_block[k] for k in ("comment", "lines")},
-        "time_names": tnames,
-        "basis_desc": _basis_desc(d),
-        "basis_latex": basis_latex,
-    }
-    ctx["input_hash"] = output_hash(templates=MODEL_TEMPLATES, context=ctx)
-    return ctx
-
-
 def _finish(text: str) -> str:
     return format_source(text) if formatter() is not None else text
 
@@ -537,19 +154,16 @@ def _finish(text: str) -> str:
 def render_spec(spec: Spec, use_cache: bool = True, jobs: int = 1) -> str:
     """The module text of ``spec`` (formatted; from the render cache when ``use_cache``).
 
-    ``jobs``: processes for the rewriting of its blocks (:func:`rewrite_all`); the text is the
-    same for any number."""
+    The spec's family (:func:`.families.family`) yields the print spec; the header keys and
+    the inputs hash are added here.  ``jobs``: processes for the rewriting of its blocks
+    (:func:`.printing.rewrite_all`); the text is the same for any number."""
     cached = spec_entry(spec)
     if use_cache and cached.exists():
         return cached.read_text()
-    if spec.outer == "bone":  # two layers: its own template (pdlsym_derivation.bonegen)
-        from .bonegen import BONE_TEMPLATES
-        from .bonegen import context as bone_context
-
-        template, ctx = BONE_TEMPLATES[0], bone_context(spec)
-    else:
-        template, ctx = MODEL_TEMPLATES[0], context(spec, jobs)
-    text = _finish(environment().get_template(template).render(**ctx))
+    printed = family(spec).build(spec, jobs)
+    ctx = {**header_context(spec, printed.template), **printed.context}
+    ctx["input_hash"] = output_hash(templates=printed.templates, context=ctx)
+    text = _finish(environment().get_template(printed.template).render(**ctx))
     if use_cache:
         _cache_write(cached, text)
     return text
@@ -572,23 +186,6 @@ def render_init(names, use_cache: bool = True) -> str:
     if use_cache:
         _cache_write(cached, text)
     return text
-
-
-def _die_with_parent(parent: int) -> None:
-    """Worker initializer: exit when the parent process is gone (killed `pdlsym generate`).
-
-    A SIGKILLed parent cannot shut its pool down, and a worker in the middle of a SymPy
-    render would run on for minutes; a daemon thread polls the parent pid and ends the worker.
-    """
-    import threading
-
-    def watch() -> None:
-        while True:
-            time.sleep(0.2)
-            if os.getppid() != parent:
-                os._exit(1)
-
-    threading.Thread(target=watch, daemon=True, name="die-with-parent").start()
 
 
 def _render_one(args):
@@ -616,7 +213,7 @@ def render_all(
         raise GenerateError("spec name '__init__' is reserved for the package file")
     if jobs > 1 and len(specs) > 1:
         with ProcessPoolExecutor(
-            max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)
+            max_workers=jobs, initializer=die_with_parent, initargs=(os.getpid(),)
         ) as pool:
             files = dict(pool.map(_render_one, [(s, use_cache, 1) for s in specs]))
     else:  # one spec: its blocks share the workers instead

@@ -27,7 +27,18 @@ from pathlib import Path
 PLANES = ("strain", "stress")
 BOUNDARIES = ("rigid", "as-printed")
 MOTIONS = ("translation", "rotation")
-OUTERS = ("rigid", "bone")
+#: the socket walls (one code-generation family each, :mod:`.families`), with the keys a wall
+#: fixes and why: the bone's inertia eps-terms of (2.11) would need both layers with a
+#: p-dependent interface (the bone's modulus is not scaled by f(p)), which is not derived
+OUTER_LIMITS: dict[str, tuple[dict[str, int], str]] = {
+    "rigid": ({}, ""),
+    "bone": (
+        {"orders": 1, "harmonic": 1},
+        "the quasi-static translation; the inertia eps-terms of a two-layer wall, whose bone "
+        "modulus is not scaled by f(p), are not derived",
+    ),
+}
+OUTERS = tuple(OUTER_LIMITS)
 SPEC_DIR = Path(__file__).parent / "specs"
 
 
@@ -85,15 +96,13 @@ class Spec:
             )
         if self.outer not in OUTERS:
             raise SpecError(f"outer={self.outer!r} is invalid: need one of {', '.join(OUTERS)}")
-        if self.outer == "bone" and (self.orders != 1 or self.harmonic != 1):
-            # the eps-terms of (2.11) would need the inertia of both layers with a p-dependent
-            # interface (the bone's modulus is not scaled by f(p)): not derived
-            bad = "orders" if self.orders != 1 else "harmonic"
-            raise SpecError(
-                f"{bad}={getattr(self, bad)!r} is out of range for outer='bone': need "
-                f"{bad} = 1 (the quasi-static translation; the inertia eps-terms of a two-layer "
-                "wall, whose bone modulus is not scaled by f(p), are not derived)"
-            )
+        fixed, why = OUTER_LIMITS[self.outer]
+        for key, need in fixed.items():
+            if getattr(self, key) != need:
+                raise SpecError(
+                    f"{key}={getattr(self, key)!r} is out of range for outer={self.outer!r}: "
+                    f"need {key} = {need} ({why})"
+                )
 
     def as_dict(self) -> dict:
         """The spec's keys; ``motion`` and ``outer`` only when they are not the defaults (a

@@ -3,7 +3,7 @@
 # spec: name=bone harmonic=1 orders=1 plane=strain boundary=rigid outer=bone
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 4491013132119177b9d73faca1e7adcfa7c29f4320fb3ddf3c2e69900896caf3
+# inputs-sha256: d929b6526418511ba015abc9cd8187e46ffe3aa582c0f439be850590a595a7a3
 """Evaluators for the spec ``bone``: the ligament on compliant alveolar bone
 (harmonic n = 1, quasi-static, plane strain, boundary "rigid", outer "bone").
 
@@ -19,6 +19,11 @@ contour).  The unit field depends on p through beta: there is no separated form
 sum_k T_k(p) W_k(r), and the runtime inverts the whole field.  In the bone S is its stress
 over the ligament's modulus E0 (1 - K*) (its own stress over E_bone is beta S), so the same
 G_1 multiplies both layers.  Radii and displacements are divided by the root height h.
+
+The fields are evaluated like the rigid-wall modules' (docs/numerics.md): in t = log r and
+for z = (U, V, r T_r, r T_phi) each layer obeys dz/dt = M z with the M of ``_system`` and its
+own Poisson's ratio, so both layers are matrix exponentials, computed once per parameter set
+and radius; only a 2 x 2 solve and a contraction depend on beta (see ``fields``).
 
 Every function takes arrays and broadcasts them with NumPy rules (beta may be complex).
 Only numpy is imported: neither SymPy nor Jinja2 is needed to run this module.
@@ -47,212 +52,293 @@ BASIS = ((2, 0), (-2, 0), (0, 1), (0, 0))
 #: arguments of ``fields`` after r: the ligament's, then the ratio beta and the bone's
 FIELD_ARGS = ("nu", "b", "b1", "beta", "nu_b", "b2")
 #: unit data (U(b), V(b)) of the root's translation, cf. (2.14)
-_DATA = (1.0, -1.0, 0.0, 0.0)
+_DATA = (1.0, -1.0)
 
 
-def _inputs(*args):
-    arrs = [np.asarray(a) for a in args]
-    return np.broadcast_arrays(*[a if np.iscomplexobj(a) else a.astype(float) for a in arrs])
-
-
-def _array(nested, shape):
-    """A nested tuple of expressions (some of them constants) as one array (..., *shape)."""
-    return np.array([[np.broadcast_to(x, shape) for x in row] for row in nested])
-
-
-def _stable_inputs(nu, b, b1):
-    """eta = 1/2 - nu and L1 = log(b1 / b) (accurate near incompressibility / for thin layers)."""
-    return 0.5 - nu, np.log1p((b1 - b) / b)
-
-
-def _inverse(eta, L1, b, b1):
-    """Inverse of the basis matrix of (2.12) at the radii b (rows u, v) and b1 (rows u, v).
+def _functions(eta):
+    """The scalar functions f_1 .. f_J of M and Y (see ``_COEFFS``).
 
     Args:
         eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
-        L1: log(b1 / b), computed as log1p((b1 - b) / b).
-        b: inner radius (root surface) / h.
-        b1: outer radius (socket wall) / h.
 
     Returns:
-        the 4 x 4 inverse, row i = constant i, column j = unit datum j.
+        f_1 .. f_J, each of the shape of eta.
     """
-    # Cramer's rule (step 7): column j gives the constants of unit data j
-    # (u(b), v(b), u(b1), v(b1)); for the bone call with (eta_b, L2, b1, b2)
-    _m0 = b * b
-    _m1 = 2 * _m0
-    _m2 = 4 * eta
-    _m3 = _m2 + 1
-    _m4 = L1 * _m3
-    _m5 = _m1 * _m4
-    _m6 = b1 * b1
-    _m7 = -_m0 + _m6
-    _m8 = b * b * b * b
-    _m9 = 4 * _m8
-    _m10 = b1 * b1 * b1 * b1
-    _m11 = _m3 * _m3
-    _m12 = L1 * _m11
-    _m13 = 1 / (4 * L1 * _m10 * _m11 + 8 * _m0 * _m6 - 4 * _m10 - _m12 * _m9 - _m9)
-    _m14 = _m0 - _m6
-    _m15 = 2 * _m6
-    _m16 = _m15 * _m4
-    _m17 = _m2 + 3
-    _m18 = -_m17
-    _m19 = _m0 * _m10
-    _m20 = _m6 * _m8
-    _m21 = _m10 * _m11
-    _m22 = L1 * _m21
-    _m23 = _m1 * _m22
-    _m24 = _m2 - 1
-    _m25 = -_m24
-    _m26 = _m12 * _m15
-    _m27 = -_m26 * _m8
-    _m28 = _m11 * _m6
-    _m29 = _m0 * _m3
-    _m30 = 1 / (-_m1 * _m12 - _m1 - _m26 + 2 * _m6)
-    _m31 = _m0 * _m11
-    _m32 = _m3 * _m6
-    _m33 = 2 * _m8
-    _m34 = 1 / (2 * L1 * _m10 * _m11 + 4 * _m0 * _m6 - 2 * _m10 - _m12 * _m33 - _m33)
-    _m35 = _m0 * _m6
-    _m36 = np.log(b)
-    _m37 = _m21 * _m36
-    _m38 = _m1 * _m32
-    _m39 = _m36 * _m38
-    _m40 = _m4 * _m8
-    _m41 = _m36 * _m8
-    _m42 = _m3 * _m41
-    _m43 = -_m35
-    _m44 = _m11 * _m41
-    _m45 = _m10 * _m3 * _m36
-    _m46 = L1 * _m38 + _m39
-    M1_1 = _m13 * (-_m5 - _m7)
-    M1_2 = _m13 * (-_m14 - _m5)
-    M1_3 = _m13 * (_m16 + _m7)
-    M1_4 = _m13 * (_m14 + _m16)
-    M2_1 = _m13 * (_m17 * _m20 + _m18 * _m19 + _m23)
-    M2_2 = _m13 * (_m19 * _m24 + _m20 * _m25 + _m23)
-    M2_3 = _m13 * (_m17 * _m19 + _m18 * _m20 + _m27)
-    M2_4 = _m13 * (_m19 * _m25 + _m20 * _m24 + _m27)
-    M3_1 = _m30 * (_m17 * _m29 + _m28)
-    M3_2 = _m30 * (-_m24 * _m29 - _m28)
-    M3_3 = _m30 * (-_m17 * _m32 - _m31)
-    M3_4 = _m30 * (_m24 * _m32 + _m31)
-    M4_1 = _m34 * (-_m10 - _m17 * _m40 - _m17 * _m42 + _m22 + _m35 + _m37 + _m39)
-    M4_2 = _m34 * (_m10 - _m22 + _m24 * _m40 + _m24 * _m42 - _m37 + _m39 + _m43)
-    M4_3 = _m34 * (-_m17 * _m45 + _m35 + _m44 + _m46 - _m8)
-    M4_4 = _m34 * (_m24 * _m45 + _m43 - _m44 + _m46 + _m8)
+    # the non-constant entries of M and Y (Euler form of (2.10): dz/dt = M z, r-scaled
+    # outputs Y z), up to rational factors; M, Y = sum_j f_j C_j with f_0 = 1 (_COEFFS)
+    _e0 = 2 * eta
+    _e1 = _e0 - 1
+    _e2 = _e0 + 1
+    _e3 = -1 / _e2
+    _e4 = _e0 - 3
+    _e5 = 1 / (_e2 * _e4)
+    f1 = -_e1 * _e3
+    f2 = _e0 * _e3 * _e4
+    f3 = -_e4
+    f4 = -4 * _e5
+    f5 = 2 * _e1 * _e5
 
-    return (
-        (M1_1, M1_2, M1_3, M1_4),
-        (M2_1, M2_2, M2_3, M2_4),
-        (M3_1, M3_2, M3_3, M3_4),
-        (M4_1, M4_2, M4_3, M4_4),
-    )
+    return f1, f2, f3, f4, f5
 
 
-def _basis(r, eta):
-    """Basis functions phi_k = (u, v) of the general solution (2.12).
+#: M (4 x 4) and Y (6 x 4) of the Euler form as sum_j f_j C_j (f_0 = 1, f_1 .. of
+#: ``_functions``): dz/dt = M z in t = log r for z = (U, V, r T_r, r T_phi), and
+#: (U, V, r S_rr, r S_pp, r S_rp, r S_zz) = Y z (tractions and stresses over the modulus)
+_M_COEFFS = np.array(
+    [
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (1.0, 1.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, -1.0),
+            (0.0, 0.0, 0.0, -1.0),
+        ),  # f_0
+        (
+            (1.0, 1.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, -1.0, 0.0),
+            (0.0, 0.0, -1.0, 0.0),
+        ),  # f_1
+        (
+            (0.0, 0.0, 1.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ),  # f_2
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 1.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ),  # f_3
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (1.0, 1.0, 0.0, 0.0),
+            (1.0, 1.0, 0.0, 0.0),
+        ),  # f_4
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ),  # f_5
+    ]
+)
+_Y_COEFFS = np.array(
+    [
+        (
+            (1.0, 0.0, 0.0, 0.0),
+            (0.0, 1.0, 0.0, 0.0),
+            (0.0, 0.0, 1.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 1.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ),  # f_0
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, -1.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, -1.0, 0.0),
+        ),  # f_1
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ),  # f_2
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ),  # f_3
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (1.0, 1.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ),  # f_4
+        (
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+            (1.0, 1.0, 0.0, 0.0),
+        ),  # f_5
+    ]
+)
+_COEFFS = np.concatenate(
+    [_M_COEFFS.reshape(len(_M_COEFFS), 16), _Y_COEFFS.reshape(len(_Y_COEFFS), 24)], 1
+)
+
+
+def _matrices(eta):
+    """M, M^2, M^3 (P, 4, 4) and Y (P, 6, 4) at each eta (shape (P,)): one product with
+    ``_COEFFS``."""
+    F = np.stack([np.ones_like(eta), *_functions(eta)], axis=-1)
+    X = F @ _COEFFS
+    M = X[:, :16].reshape(-1, 4, 4)
+    M2 = M @ M
+    return M, M2, M2 @ M, X[:, 16:].reshape(-1, 6, 4)
+
+
+#: 1 / ((2k + 1)! 8), k = 9 .. 1: the Taylor coefficients of (sinh u - u) / 8 in u^(2k + 1)
+_A3 = (
+    1.0275794058280412e-18,
+    3.5143215679319007e-16,
+    9.55895466477477e-14,
+    2.0073804796027017e-11,
+    3.131513548180215e-09,
+    3.4446649029982366e-07,
+    2.48015873015873e-05,
+    0.0010416666666666667,
+    0.020833333333333332,
+)
+
+
+def _a3(t):
+    """(sinh(2t) - 2t) / 8 without the cancellation of small t: for |2t| < 1 its Taylor series
+    (Horner's rule in (2t)^2; the first omitted term is below 1e-19 of the sum), else the
+    closed form, which loses at most a factor 6.7 of an ulp there."""
+    u = 2.0 * t
+    u2 = u * u
+    s = _A3[0]
+    for c in _A3[1:]:
+        s = s * u2 + c
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.where(np.abs(u) < 1.0, s * u * u2, (np.sinh(u) - u) / 8.0)
+
+
+def _exp(M, M2, M3, t):
+    r"""exp(M t) for a stack (P, 4, 4) and t of shape (P,), exactly by Cayley-Hamilton.
+
+    M's characteristic polynomial is lambda^2 (lambda^2 - 4) for every nu (its roots are the
+    exponents 2, -2, 0, 0 of the basis (2.12), the 0 with the log companion; checked by the
+    generator), so exp(M t) is the polynomial interpolating e^(lambda t) there with
+    multiplicities:
+
+    .. math:: e^{Mt} = I + t M + \tfrac12 \sinh^2 t\, M^2 + \tfrac18 (\sinh 2t - 2t) M^3.
+
+    No scaling, squaring or solve: for small t the terms fall like t^k (nothing cancels),
+    t = 0 gives the identity exactly, and the powers of M are formed once per Poisson's ratio.
+    """
+    E = t[:, None, None] * M
+    E += (0.5 * np.sinh(t) ** 2)[:, None, None] * M2
+    E += _a3(t)[:, None, None] * M3
+    E += _EYE
+    return E
+
+
+_EYE = np.eye(4)
+
+
+def _adj(a):
+    """The adjugate of each 2 x 2 matrix of a stack (..., 2, 2): linear in a, det(a) a^-1."""
+    return np.swapaxes(a[..., ::-1, ::-1], -1, -2) * _SIGNS
+
+
+_SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
+
+
+def _det(a):
+    return a[..., 0, 0] * a[..., 1, 1] - a[..., 0, 1] * a[..., 1, 0]
+
+
+def _interface(Q, R):
+    r"""The clamp-and-interface problem of each point, with the ligament's propagator
+    Q = exp(M(nu) log(b1/b)) and the bone's from its clamped end R = exp(M(nu_b) log(b1/b2))
+    (stacks (P, 4, 4); blocks d = rows/columns U, V and t = r T_r, r T_phi).
+
+    Unknowns: the root tractions x, z(b) = (D, b x) with the data D = (U(b), V(b)), and
+    sigma2, the bone's clamp traction b2 T(b2) over the ligament's modulus: the bone's own
+    state at b2 is (0, 0, beta sigma2), so at b1 it is R (0, 0, beta sigma2), in ligament
+    units (tractions over beta) (beta R_dt sigma2, R_tt sigma2).  Continuity of the tractions
+    at b1 gives sigma2 = s0 + S1 x with S1 = R_tt^-1 Q_tt, s0 = R_tt^-1 Q_td D; continuity of
+    u, v, with C = R_dt R_tt^-1 (the clamped bone's compliance at b1),
+
+    .. math:: (A + \beta B)\,x = -(c + \beta d), \quad A = Q_{dt},\ B = -C Q_{tt},\
+              c = Q_{dd} D,\ d = -C Q_{td} D.
+
+    adj(A + beta B) = adj A + beta adj B, so x = -(p0 + p1 beta + p2 beta^2) / (q0 + q1 beta +
+    q2 beta^2) (Cramer's rule) with beta-free coefficients.  Returns p (P, 2, 3), q (P, 3),
+    s0 (P, 2, 1) and S1 (P, 2, 2).
+    """
+    Rtt = R[:, 2:, 2:]
+    Rinv = _adj(Rtt) / _det(Rtt)[:, None, None]
+    C = R[:, :2, 2:] @ Rinv
+    DQ = Q[:, :, :2] @ _D  # (Q_dd D, Q_td D), (P, 4, 1)
+    A, B, c = Q[:, :2, 2:], -(C @ Q[:, 2:, 2:]), DQ[:, :2]
+    d = -(C @ DQ[:, 2:])
+    adjA, adjB = _adj(A), _adj(B)
+    q = np.stack([_det(A), np.trace(adjA @ B, axis1=1, axis2=2), _det(B)], -1)
+    p = np.concatenate([adjA @ c, adjA @ d + adjB @ c, adjB @ d], -1)
+    return p, q, Rinv @ DQ[:, 2:], Rinv @ Q[:, 2:, 2:]
+
+
+_D = np.array(_DATA)[:, None]
+
+
+def _coefficients(pts):
+    """Per point (rows of ``pts``: r, nu, b, b1, nu_b, b2), every output k (U, V, S_rr, S_pp,
+    S_rp, S_zz; in the bone U, V over beta) as the rational function of beta
+
+        (n_k0 + n_k1 beta + n_k2 beta^2) / (q0 + q1 beta + q2 beta^2),
+
+    n of shape (P, 6, 3), q of (P, 3).  With E the layer's propagator to r -- in the
+    ligament (r <= b1) exp(M(nu) log(r/b)), z(r) = E (D, b x), so the data hold exactly at
+    r = b; in the bone exp(M(nu_b) log(r/b2)), z(r) = E (0, 0, s0 + S1 x) in ligament units
+    with U, V over beta, so the clamp holds exactly at r = b2 -- the outputs are Y z / (1, 1,
+    r, r, r, r), affine in x of ``_interface``.  A point without a solution (b1 <= b,
+    b2 <= b1, r <= 0, a non-finite value) gives NaN.
+    """
+    ok = np.isfinite(pts).all(axis=1)
+    ok &= (pts[:, 0] > 0) & (pts[:, 2] > 0) & (pts[:, 2] < pts[:, 3]) & (pts[:, 3] < pts[:, 5])
+    if not ok.all():
+        pts = np.where(ok[:, None], pts, [[1.5, 0.3, 1.0, 2.0, 0.3, 3.0]])  # a harmless stand-in
+    r, nu, b, b1, nu_b, b2 = pts.T
+    P = r.size
+    M, M2, M3, Y = _matrices(np.concatenate([0.5 - nu, 0.5 - nu_b]))
+    inside = r <= b1
+    k = np.concatenate([np.arange(2 * P), np.arange(P) + np.where(inside, 0, P)])
+    lo = np.concatenate([b, b2, np.where(inside, b, b2)])
+    E = _exp(M[k], M2[k], M3[k], np.log1p((np.concatenate([b1, b1, r]) - lo) / lo))
+    p, q, s0, S1 = _interface(E[:P], E[P : 2 * P])
+    YE = Y[k[2 * P :]] @ E[2 * P :]
+    YEt = YE[:, :, 2:]
+    o0 = np.where(inside[:, None, None], YE[:, :, :2] @ _D, YEt @ s0)
+    O1 = np.where(inside[:, None, None], YEt, YEt @ S1)
+    n = o0 * q[:, None, :] - O1 @ p
+    n[:, 2:] /= r[:, None, None]
+    n[~ok] = np.nan
+    return n, q
+
+
+def fields(r, nu, b, b1, beta, nu_b, b2):
+    r"""Unit field W(r; beta) and its stresses S(r; beta) in both layers (ORDERS = 1).
+
+    Solves, per unit root displacement, C W = 0 of (2.10) in the ligament b <= r <= b1 (nu)
+    and in the bone b1 < r <= b2 (nu_b) with
+
+    .. math:: u(b) = 1,\ v(b) = -1, \qquad [u], [v] = 0,\ \beta s_L = s_B \ (r = b_1),
+              \qquad u(b_2) = v(b_2) = 0
+
+    by the exponentials of the Euler form in each layer (``_exp``, ``_interface``,
+    ``_coefficients``): the data at b and the clamp at b2 hold exactly, the interface to
+    rounding.  Each distinct point (r, nu, b, b1, nu_b, b2) is solved once, whatever the
+    shape of beta; per beta value the fields are quadratic rational functions of beta with
+    those coefficients (a 2 x 2 solve by Cramer's rule and a contraction).
 
     Args:
-        r: radius / h, b <= r <= b1.
-        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
-
-    Returns:
-        ((phi1_u, phi1_v), ..., (phi4_u, phi4_v)).
-    """
-    # basis of (2.12); the characteristic roots do not depend on nu
-    _b0 = r * r
-    _b1 = 4 * eta
-    _b2 = 1 / _b0
-    _b3 = _b1 + 1
-    _b4 = 2 * _b3 * np.log(r)
-    _b5 = (0.5) / _b3
-    phi1_u = _b0 * (_b1 - 1)
-    phi1_v = _b0 * (_b1 + 3)
-    phi2_u = _b2
-    phi2_v = _b2
-    phi3_u = -_b5 * (1 - _b4)
-    phi3_v = -_b5 * (_b4 + 1)
-    phi4_u = 1
-    phi4_v = -1
-
-    return ((phi1_u, phi1_v), (phi2_u, phi2_v), (phi3_u, phi3_v), (phi4_u, phi4_v))
-
-
-def _basis_stress(r, eta):
-    """Elastic stresses per unit modulus of the basis functions: Hooke's law (2.1), (2.2).
-
-    Args:
-        r: radius / h, b <= r <= b1.
-        eta: 1/2 - nu (exact in floating point for 1/4 <= nu < 1/2).
-
-    Returns:
-        per basis function k the stresses (rr, pp, rp, zz) / E.
-    """
-    # stresses (rr, pp, rp, zz) / E of each phi_k, plane strain
-    _s0 = 2 * eta
-    _s1 = _s0 - 3
-    _s2 = 1 / _s1
-    _s3 = _s2 * r
-    _s4 = -4 / _s1
-    _s5 = _s0 - 1
-    _s6 = _s4 / (r * r * r)
-    _s7 = -_s6
-    _s8 = 4 * eta
-    _s9 = _s2 / (r * (_s8 + 1))
-    _s10 = _s8 * _s9
-    s1_rr = -4 * _s3
-    s1_pp = -12 * _s3
-    s1_rp = _s4 * r
-    s1_zz = 8 * _s3 * _s5
-    s2_rr = _s7
-    s2_pp = _s6
-    s2_rp = _s7
-    s2_zz = 0
-    s3_rr = -4 * _s9 * (eta + 1)
-    s3_pp = _s10
-    s3_rp = _s10
-    s3_zz = 2 * _s5 * _s9
-    s4_rr = 0
-    s4_pp = 0
-    s4_rp = 0
-    s4_zz = 0
-
-    return (
-        (s1_rr, s1_pp, s1_rp, s1_zz),
-        (s2_rr, s2_pp, s2_rp, s2_zz),
-        (s3_rr, s3_pp, s3_rp, s3_zz),
-        (s4_rr, s4_pp, s4_rp, s4_zz),
-    )
-
-
-def _interface(beta, t0_1, t0_2, T11, T12, T21, T22, K11, K12, K21, K22):
-    """Interface displacement over beta at r = b1: (K - beta T) y = t0 (module :mod:`.bone`).
-
-    Args:
-
-    Returns:
-        y1, y2: u(b1)/beta, v(b1)/beta per unit root displacement.
-    """
-    # beta (t0 + T X) = K X, X = beta y: traction continuity at b1 with the bone
-    # clamped at b2 (K) and the ligament's tractions t0 (rigid field), T (unit fields)
-    _y0 = K22 - T22 * beta
-    _y1 = K12 - T12 * beta
-    _y2 = K11 - T11 * beta
-    _y3 = K21 - T21 * beta
-    _y4 = 1 / (_y0 * _y2 - _y1 * _y3)
-    y1 = _y4 * (_y0 * t0_1 - _y1 * t0_2)
-    y2 = _y4 * (_y2 * t0_2 - _y3 * t0_1)
-
-    return y1, y2
-
-
-def order0_constants(nu, b, b1, beta, nu_b, b2):
-    r"""The eight constants per unit root displacement: ligament c_1..c_4 (basis of (2.12) with
-    nu on b <= r <= b1) and bone e_1..e_4 (the basis with nu_b on b1 <= r <= b2).
-
-    Args:
+        r: radius / h, b <= r <= b2.
         nu: Poisson's ratio of the ligament, 1/4 <= nu < 1/2.
         b, b1: inner (root surface) and interface radii / h, b1 > b.
         beta: E0 (1 - K*(p)) / E_bone, complex on a contour (E0 / E_bone when elastic).
@@ -260,65 +346,29 @@ def order0_constants(nu, b, b1, beta, nu_b, b2):
         b2: outer radius of the bone layer / h (clamped), b2 > b1.
 
     Returns:
-        ``(c, e)``, each of shape (4, *broadcast(arguments)).
-    """
-    c, d = _constants(*_inputs(nu, b, b1, beta, nu_b, b2))
-    return c, _inputs(beta)[0] * d
-
-
-def _constants(nu, b, b1, beta, nu_b, b2):
-    """Ligament constants c and bone constants over beta, d (see ``order0_constants``)."""
-    eta, L1 = _stable_inputs(nu, b, b1)
-    eta_b, L2 = _stable_inputs(nu_b, b1, b2)
-    shape = nu.shape
-    IL = _array(_inverse(eta, L1, b, b1), shape)  # ligament: data at b, b1
-    IB = _array(_inverse(eta_b, L2, b1, b2), shape)  # bone: data at b1, b2
-    g0 = IL[:, 0] * _DATA[0] + IL[:, 1] * _DATA[1]  # the rigid-wall constants gamma_k
-    ga, gb, da, db = IL[:, 2], IL[:, 3], IB[:, 0], IB[:, 1]
-    sl = _array(_basis_stress(b1, eta), shape)  # (basis, component, ...) at b1, ligament
-    sb = _array(_basis_stress(b1, eta_b), shape)  # the same with the bone's nu_b
-    rr, rp = STRESS_COMPONENTS.index("rr"), STRESS_COMPONENTS.index("rp")
-
-    def traction(s, g):
-        return [sum(s[k, i] * g[k] for k in range(4)) for i in (rr, rp)]
-
-    (t0_1, t0_2), (T11, T21), (T12, T22) = traction(sl, g0), traction(sl, ga), traction(sl, gb)
-    (K11, K21), (K12, K22) = traction(sb, da), traction(sb, db)
-    y1, y2 = _interface(beta, t0_1, t0_2, T11, T12, T21, T22, K11, K12, K21, K22)
-    return g0 + beta * (y1 * ga + y2 * gb), y1 * da + y2 * db
-
-
-def fields(r, nu, b, b1, beta, nu_b, b2):
-    r"""Unit field W(r; beta) and its stresses S(r; beta) in both layers (ORDERS = 1).
-
-    .. math:: W = \sum_k c_k \phi_k(r; \nu) \ (b \le r \le b_1), \qquad
-              W = \beta \sum_k d_k \phi_k(r; \nu_b) \ (b_1 < r \le b_2)
-
-    with u(b) = 1, v(b) = -1, u and v continuous at b1, beta s_L = s_B at b1 (traction
-    continuity), u(b2) = v(b2) = 0.  Closed form of the derivation (``pdlsym_derivation.bone``).
-
-    Args:
-        r: radius / h, b <= r <= b2.
-        nu, b, b1, beta, nu_b, b2: as for :func:`order0_constants`.
-
-    Returns:
         ``(disp, stress)``: disp of shape (1, 2, *shape) -- W = (u, v) per unit root
         displacement -- and stress of shape (1, 4, *shape) -- (rr, pp, rp, zz) over the
-        ligament's modulus E0 (1 - K*) in both layers; complex when beta is.
+        ligament's modulus E0 (1 - K*) in both layers; shape = broadcast(arguments); complex
+        when beta is.  A point with b1 <= b, b2 <= b1 or a non-finite value gives NaN.
     """
-    r, nu, b, b1, beta, nu_b, b2 = _inputs(r, nu, b, b1, beta, nu_b, b2)
-    c, d = _constants(nu, b, b1, beta, nu_b, b2)
-    eta, eta_b = 0.5 - nu, 0.5 - nu_b
-    inside = r <= b1
-    # each layer's basis at its own radii only (the other layer's r may be far outside)
-    rl, rb = np.where(inside, r, b1), np.where(inside, b1, r)
-    pl, pb = _array(_basis(rl, eta), r.shape), _array(_basis(rb, eta_b), r.shape)
-    sl, sb = _array(_basis_stress(rl, eta), r.shape), _array(_basis_stress(rb, eta_b), r.shape)
-    W = np.where(
-        inside, np.einsum("k...,kc...->c...", c, pl), beta * np.einsum("k...,kc...->c...", d, pb)
-    )
-    S = np.where(inside, np.einsum("k...,kc...->c...", c, sl), np.einsum("k...,kc...->c...", d, sb))
-    return W[None], S[None]
+    geo = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (r, nu, b, b1, nu_b, b2)))
+    beta = np.asarray(beta)
+    beta = beta if np.iscomplexobj(beta) else beta.astype(float)
+    gshape = geo[0].shape
+    pad = (1,) * (len(np.broadcast_shapes(gshape, beta.shape)) - len(gshape)) + gshape
+    with np.errstate(all="ignore"):  # a point without a solution becomes NaN, without warnings
+        pts = np.stack([x.reshape(-1) for x in geo], axis=1)
+        if pts.shape[0] > 1:  # each distinct point once
+            pts, back = np.unique(pts, axis=0, return_inverse=True)
+            n, q = _coefficients(pts)
+            n, q = n[back.reshape(-1)], q[back.reshape(-1)]
+        else:
+            n, q = _coefficients(pts)
+        n = np.moveaxis(n, 0, -1).reshape((6, 3, *pad))
+        q = np.moveaxis(q, 0, -1).reshape((3, *pad))
+        out = (n[:, 0] + beta * (n[:, 1] + beta * n[:, 2])) / (q[0] + beta * (q[1] + beta * q[2]))
+    W = out[:2] * np.where(geo[0] <= geo[3], 1.0, beta)  # the bone's U, V were over beta
+    return W[None], out[2:][None]
 
 
 def order0_fields(r, nu, b, b1, beta, nu_b, b2):
@@ -332,5 +382,5 @@ def time_factors(p, f, U0hat, U0init):
     The p-dependence of the compliant wall lives in ``fields`` (through beta); the stress
     factor is G_1 = -f T_1 with f = -1 + K*(p).
     """
-    p, f, U0hat, U0init = _inputs(p, f, U0hat, U0init)
+    p, f, U0hat, U0init = np.broadcast_arrays(*(np.asarray(x) for x in (p, f, U0hat, U0init)))
     return np.broadcast_to(U0hat, p.shape)[None]

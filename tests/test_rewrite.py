@@ -1,10 +1,10 @@
 """The fast rewriting path of the code generator (issue 19) gives the expressions of the plain one.
 
-* ``_factored_coefficients`` (sparse-ring expansion, ``Poly.factor_list`` per coefficient) is
+* ``printing.factored_coefficients`` (sparse-ring expansion, ``Poly.factor_list`` per coefficient) is
   structurally equal to the definition it replaced -- ``sp.expand``, ``sp.Poly`` in the same
   generators, ``sp.factor`` of each coefficient in eta -- on random polynomials of the shape
   ``together`` produces (unexpanded products of sums in b, b1, L1, log b, gamma_k and eta);
-* ``rewrite_all`` on two workers maps every expression to its own ``_stable`` result;
+* ``rewrite_all`` on two workers maps every expression to its own ``printing.stable`` result;
 * (slow) the paper spec's module is the same text on two workers as on one (the committed file).
 
 Each can fail: a lost or reordered coefficient, a different factor normalisation (content,
@@ -18,14 +18,14 @@ from pathlib import Path
 
 import pytest
 import sympy as sp
-from pdlsym_derivation import codegen
+from pdlsym_derivation import codegen, printing
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.pipeline import GAMMA
 from pdlsym_derivation.spec import Spec
 
 GENERATED = Path(__file__).resolve().parents[1] / "generated"
 
-ETA, L1 = codegen.ETA, codegen.L1
+ETA, L1 = printing.ETA, printing.L1
 ATOMS = (S.b, S.b1, L1, sp.log(S.b), GAMMA[0], GAMMA[2], ETA, ETA, sp.Rational(1, 2) - ETA)
 
 
@@ -63,14 +63,14 @@ def random_polynomial(rng: random.Random) -> sp.Expr:
 @pytest.mark.parametrize("seed", range(12))
 def test_factored_coefficients_equal_the_reference(seed):
     p = random_polynomial(random.Random(seed))
-    got = codegen._factored_coefficients(p)
+    got = printing.factored_coefficients(p)
     want = reference_factored_coefficients(p)
     assert sp.srepr(got) == sp.srepr(want), f"{p}:\n{got}\n!=\n{want}"
 
 
 def test_factored_coefficients_of_constants_and_zero():
     for p in (sp.Integer(0), sp.Integer(6), (1 - 2 * ETA) ** 2 * 4, GAMMA[0] - GAMMA[0]):
-        assert sp.srepr(codegen._factored_coefficients(p)) == sp.srepr(
+        assert sp.srepr(printing.factored_coefficients(p)) == sp.srepr(
             reference_factored_coefficients(p)
         )
 
@@ -83,11 +83,11 @@ def test_rewrite_all_maps_each_expression_to_its_own_result():
         GAMMA[1] * sp.log(S.b1) + nu * GAMMA[3] / (1 - nu),
         S.r * sp.log(S.r) / (3 - 4 * nu),
     ]
-    parallel = codegen.rewrite_all(exprs, jobs=2)
+    parallel = printing.rewrite_all(exprs, jobs=2)
     assert list(parallel) == exprs
     for e in exprs:
-        assert sp.srepr(parallel[e]) == sp.srepr(codegen._stable(e))
-    assert sp.srepr(codegen.rewrite_all(exprs, jobs=1)) == sp.srepr(parallel)
+        assert sp.srepr(parallel[e]) == sp.srepr(printing.stable(e))
+    assert sp.srepr(printing.rewrite_all(exprs, jobs=1)) == sp.srepr(parallel)
 
 
 @pytest.mark.slow

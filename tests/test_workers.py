@@ -13,19 +13,19 @@ import pytest
 
 pytest.importorskip("sympy")
 
-# A parent that starts a pool with codegen's initializer, prints the worker pid and blocks on
+# A parent that starts a pool with the generator's initializer, prints the worker pid and blocks on
 # a long task -- then gets SIGKILLed by the test, as a user would kill `pdlsym generate`.
 PARENT = textwrap.dedent(
     """
     import os, sys, time
     from concurrent.futures import ProcessPoolExecutor
-    from pdlsym_derivation import codegen
+    from pdlsym_derivation import printing
 
     def task(_):
         print(os.getpid(), flush=True)
         time.sleep(60)
 
-    pool = ProcessPoolExecutor(1, initializer=codegen._die_with_parent, initargs=(os.getpid(),))
+    pool = ProcessPoolExecutor(1, initializer=printing.die_with_parent, initargs=(os.getpid(),))
     fut = pool.submit(task, 0)
     fut.result()
     """

@@ -1,0 +1,265 @@
+"""Printing pieces shared by the code-generation families (:mod:`.families`).
+
+A family (the rigid wall, :mod:`.rigidgen`; the ligament on bone, :mod:`.bonegen`) turns a
+derivation into a :class:`PrintSpec`: the template to render and its context of plain
+strings.  The pieces here are what both use: the rewriting for double precision
+(:func:`stable`), logical blocks with their own CSE counters (:func:`block`), private helper
+functions (:func:`helper`), the Euler form of the unit-field problems (:func:`system_helper`)
+and the parallel rewriting (:func:`rewrite_all`).  The framework (:mod:`.codegen`) adds the
+header and the inputs hash and renders; nothing here depends on it.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import time
+from collections.abc import Callable, Mapping
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import sympy as sp
+from sympy.core.mul import _keep_coeff
+from sympy.polys.orderings import lex
+from sympy.polys.rings import PolyRing
+
+from . import symbols as S
+from .firstorder import euler_form, first_order_system
+from .pipeline import derive
+from .printer import cse_block
+from .spec import Spec
+
+L1 = sp.Symbol("L1")  # log(b1) - log(b), printed as np.log1p((b1 - b)/b)
+ETA = sp.Symbol("eta")  # 1/2 - nu, exact in floating point for 1/4 <= nu < 1/2 (Sterbenz)
+
+
+@dataclass(frozen=True)
+class PrintSpec:
+    """What a family hands to the framework: a complete description of one module.
+
+    ``template`` is the module template, ``templates`` every template it reads (hashed into
+    the header's ``inputs-sha256``), ``context`` the template's variables -- plain strings,
+    numbers, lists and dicts of them, never a SymPy object.  The framework adds the header
+    keys (:func:`.codegen.header_context`) and the hash."""
+
+    template: str
+    templates: tuple[str, ...]
+    context: Mapping[str, object]
+
+
+@dataclass(frozen=True)
+class Family:
+    """A registered code-generation family: the specs whose ``outer`` is ``outer``.
+
+    ``build(spec, jobs)`` derives and prints the module (``jobs`` processes may share the
+    rewriting, the text does not depend on their number)."""
+
+    outer: str
+    summary: str
+    build: Callable[[Spec, int], PrintSpec]
+
+
+@functools.cache
+def _factor_in_eta(coeffs: tuple[tuple[int, sp.Rational], ...]) -> sp.Expr:
+    """``sp.factor`` of the polynomial sum(c eta^k) over (k, c) in ``coeffs``.
+
+    The expression ``sp.factor`` builds (content times the irreducible factors; SymPy is pinned),
+    from ``Poly.factor_list`` directly: ``factor`` on an expression first re-parses it with
+    ``together`` and a domain search, which was ~4x the factorisation itself.  Cached: the same
+    coefficient recurs across the components of a block."""
+    poly = sp.Poly.from_dict({(k,): c for k, c in coeffs}, ETA, domain=sp.QQ)
+    content, factors = poly.factor_list()
+    return _keep_coeff(sp.sympify(content), sp.Mul(*[f.as_expr() ** k for f, k in factors]))
+
+
+def factored_coefficients(p: sp.Expr) -> sp.Expr:
+    """Write a polynomial as sum(monomial * factor(coefficient in eta)).
+
+    ``p`` (a numerator or denominator from ``together``, unexpanded) is multiplied out in a
+    sparse polynomial ring over QQ in its symbols, its logarithms and eta -- not by
+    ``sp.expand``, which builds every intermediate product as a SymPy expression and was most
+    of the cost of regeneration at three or more orders."""
+    gens = sorted(p.free_symbols - {ETA}, key=str)
+    gens += sorted((a for a in p.atoms(sp.log)), key=str)
+    if not gens:
+        p = sp.expand(p)
+        return p if p == 0 else sp.factor(p)
+    ring = PolyRing([*gens, ETA], sp.QQ, lex)
+    poly = ring.from_expr(p)
+    if not poly:
+        return sp.Integer(0)
+    coeffs: dict[tuple[int, ...], list[tuple[int, sp.Rational]]] = {}
+    for monom, c in poly.terms():
+        coeffs.setdefault(monom[:-1], []).append(
+            (monom[-1], sp.Rational(c.numerator, c.denominator))
+        )
+    return sp.Add(
+        *[
+            _factor_in_eta(tuple(cs)) * sp.Mul(*[g**k for g, k in zip(gens, m, strict=True)])
+            for m, cs in coeffs.items()
+        ]
+    )
+
+
+def stable(e: sp.Expr) -> sp.Expr:
+    """Rewrite for accuracy in double precision (thin ligament, near incompressibility).
+
+    * log(b1) -> log(b) + L1 with L1 = log1p((b1 - b)/b), cancelling the log(b) terms: the
+      difference of logs loses ~1.3 digits for b1/b = 1.08;
+    * nu -> 1/2 - eta with eta = 0.5 - nu computed exactly, and every coefficient factored as a
+      polynomial in eta: expanded polynomials in nu such as 16 nu^2 - 24 nu + 9 = (1 + 4 eta)^2
+      cancel near nu = 1/2 (measured: 4e-8 relative error of sigma_rr at nu = 0.4999 before).
+    """
+    e = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
+    num, den = sp.fraction(sp.together(e))
+    return factored_coefficients(num) / factored_coefficients(den)
+
+
+def basis_desc(basis) -> str:
+    """The exponents and log powers of the basis of (2.12), as the modules' ``BASIS``."""
+    return repr(tuple((int(bf.exponent), bf.log_power) for bf in basis))
+
+
+#: descriptions of the helpers' arguments (dimensionless throughout)
+ARG_DOC = {
+    "r": "radius / h, b <= r <= b1",
+    "eta": "1/2 - nu (exact in floating point for 1/4 <= nu < 1/2)",
+    "L1": "log(b1 / b), computed as log1p((b1 - b) / b)",
+    "b": "inner radius (root surface) / h",
+    "b1": "outer radius (socket wall) / h",
+}
+#: RHS longer than this is parenthesised, so that ruff may break it at its operators
+WRAP = 40
+
+
+def block(comment: list[str], prefix: str, names: list[str], exprs) -> dict:
+    """One logical block: its own CSE counter ``prefix``, the paper equation it realises."""
+    exprs = list(exprs)
+    lines = [
+        (target, f"({code})" if len(code) > WRAP else code)
+        for target, code in cse_block(names, exprs, prefix)
+    ]
+    free = set().union(*(sp.sympify(e).free_symbols for e in exprs))
+    return {"comment": comment, "lines": lines, "free": free, "names": names}
+
+
+def helper(name: str, summary: str, blocks: list[dict], returns: str, returns_doc: str, order):
+    """A private function computing ``blocks``; its arguments are the blocks' free symbols."""
+    free = set().union(*(b["free"] for b in blocks))
+    args = [s_ for s_ in order if s_ in free]
+    unknown = free - set(args)
+    if unknown:
+        raise ValueError(f"{name}: unexpected symbols {sorted(map(str, unknown))}")
+    args = [str(s_) for s_ in args]
+    docs = [(a, ARG_DOC[a]) for a in args if a in ARG_DOC]
+    if "gamma1" in args:
+        docs.append(("gamma1 .. gamma4", "boundary constants of W_1 (from ``_gamma``)"))
+    for k in sorted({int(a[1:].split("_")[0]) for a in args if a.startswith("q")}):
+        group = [a for a in args if a.startswith(f"q{k}_")]
+        if group:
+            docs.append((f"{group[0]} .. {group[-1]}", f"constants of W_{k} (``_constants{k}``)"))
+    return {
+        "name": name,
+        "args": args,
+        "summary": summary,
+        "arg_docs": docs,
+        "blocks": [{k: b[k] for k in ("comment", "lines")} for b in blocks],
+        "returns": returns,
+        "returns_doc": returns_doc,
+    }
+
+
+@functools.cache
+def euler(spec: Spec):
+    """The Euler form (:func:`.firstorder.euler_form`) of the spec's unit-field problems."""
+    d = derive(spec)
+    return euler_form(first_order_system(d.hierarchy.C, d.spec.harmonic, d.spec.plane))
+
+
+@functools.cache
+def system_entries(spec: Spec) -> tuple[tuple[str, ...], tuple[sp.Expr, ...]]:
+    """Names and entries (before :func:`stable`) of M, G and Ot of :func:`.firstorder.euler_form`."""
+    eu = euler(spec)
+    exprs, names = [], []
+    for label, M in (("M", eu.M), ("G", eu.G), ("O", eu.Ot)):
+        for i in range(M.rows):
+            for j in range(M.cols):
+                names.append(f"{label}{i + 1}_{j + 1}")
+                exprs.append(sp.factor(sp.cancel(M[i, j])))
+    return tuple(names), tuple(exprs)
+
+
+def system_helper(spec: Spec, order, rewrite=None) -> dict:
+    """``_system(eta)``: the unit-field problems in Euler form (:func:`.firstorder.euler_form`).
+
+    Returns M (4 x 4), G (4 x 2) and Ot (2 x 4): dz/dt = M z + r^q G w in t = log r for
+    z = (U, V, r T_r, r T_phi), and r (S_pp, S_zz) = Ot z.  ``rewrite`` is :func:`stable` (the
+    default) or a lookup of its precomputed results.
+    """
+    rewrite = rewrite or stable
+    names_, entries = system_entries(spec)
+    names = list(names_)
+    exprs = [rewrite(e) for e in entries]
+    blk = block(
+        [
+            "the unit-field problems in t = log r for z = (U, V, r T_r, r T_phi), T = tractions",
+            "S_rr, S_rphi: dz/dt = M z + r^q G w (w = (U, V) of the previous order, C W_k = W_(k-1)",
+            "of (2.11)); r (S_pp, S_zz) = Ot z (Hooke's law (2.1) of the strains (2.2), U', V'",
+            "eliminated); M, G, Ot do not depend on r (equidimensional operators)",
+        ],
+        "_a",
+        names,
+        exprs,
+    )
+    h = helper(
+        "_system",
+        "Constant coefficients of the unit-field problems in Euler form (see ``fields``).",
+        [blk],
+        ", ".join(names),
+        "M (M1_1 .. M4_4), G (G1_1 .. G4_2) and Ot (O1_1 .. O2_4), row by row",
+        order,
+    )
+    rows = []
+    for nr, nc, off in ((4, 4, 0), (4, 2, 16), (2, 4, 24)):
+        rows.append(
+            "("
+            + ", ".join(
+                "(" + ", ".join(names[off + i * nc + j] for j in range(nc)) + ")" for i in range(nr)
+            )
+            + ")"
+        )
+    h["returns"] = ", ".join(rows)
+    return h
+
+
+def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
+    """{e: stable(e)} for ``exprs`` (in their order), on ``jobs`` processes.
+
+    The blocks are independent, and :func:`stable` is a pure function of its argument, so the
+    result does not depend on the number of workers or on the order they finish in.  The last
+    expressions (the highest order's fields and constants) are the largest: submitted first,
+    they do not leave one worker running alone at the end."""
+    if jobs <= 1 or len(exprs) < 2:
+        return {e: stable(e) for e in exprs}
+    with ProcessPoolExecutor(
+        max_workers=jobs, initializer=die_with_parent, initargs=(os.getpid(),)
+    ) as pool:
+        done = list(pool.map(stable, exprs[::-1]))
+    return dict(zip(exprs, done[::-1], strict=True))
+
+
+def die_with_parent(parent: int) -> None:
+    """Worker initializer: exit when the parent process is gone (killed `pdlsym generate`).
+
+    A SIGKILLed parent cannot shut its pool down, and a worker in the middle of a SymPy
+    render would run on for minutes; a daemon thread polls the parent pid and ends the worker.
+    """
+    import threading
+
+    def watch() -> None:
+        while True:
+            time.sleep(0.2)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="die-with-parent").start()
