@@ -3,7 +3,7 @@
 # spec: name=bone harmonic=1 orders=1 plane=strain boundary=rigid outer=bone
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: d929b6526418511ba015abc9cd8187e46ffe3aa582c0f439be850590a595a7a3
+# inputs-sha256: 10a2a86670c628698d881ea531bcff71217fbc5ef4043c22b7610b6c5ab1b895
 """Evaluators for the spec ``bone``: the ligament on compliant alveolar bone
 (harmonic n = 1, quasi-static, plane strain, boundary "rigid", outer "bone").
 
@@ -182,19 +182,19 @@ _COEFFS = np.concatenate(
 
 
 def _matrices(eta):
-    """M, M^2, M^3 (P, 4, 4) and Y (P, 6, 4) at each eta (shape (P,)): one product with
-    ``_COEFFS``."""
+    """The powers I, M, M^2, M^3 of M at each eta (shape (P,)), flattened: shape (P, 4, 16);
+    and Y, shape (P, 6, 4).  M and Y by one product with ``_COEFFS``."""
     F = np.stack([np.ones_like(eta), *_functions(eta)], axis=-1)
-    X = F @ _COEFFS
+    X = (F[:, None, :] @ _COEFFS)[:, 0]  # one small product per eta: independent of the batch
     M = X[:, :16].reshape(-1, 4, 4)
     M2 = M @ M
-    return M, M2, M2 @ M, X[:, 16:].reshape(-1, 6, 4)
+    powers = np.stack([np.broadcast_to(_EYE, M.shape), M, M2, M2 @ M], axis=1)
+    return powers.reshape(-1, 4, 16), X[:, 16:].reshape(-1, 6, 4)
 
 
-#: 1 / ((2k + 1)! 8), k = 9 .. 1: the Taylor coefficients of (sinh u - u) / 8 in u^(2k + 1)
+_EYE = np.eye(4)
+#: 1 / ((2k + 1)! 8), k = 7 .. 1: the Taylor coefficients of (sinh u - u) / 8 in u^(2k + 1)
 _A3 = (
-    1.0275794058280412e-18,
-    3.5143215679319007e-16,
     9.55895466477477e-14,
     2.0073804796027017e-11,
     3.131513548180215e-09,
@@ -205,21 +205,9 @@ _A3 = (
 )
 
 
-def _a3(t):
-    """(sinh(2t) - 2t) / 8 without the cancellation of small t: for |2t| < 1 its Taylor series
-    (Horner's rule in (2t)^2; the first omitted term is below 1e-19 of the sum), else the
-    closed form, which loses at most a factor 6.7 of an ulp there."""
-    u = 2.0 * t
-    u2 = u * u
-    s = _A3[0]
-    for c in _A3[1:]:
-        s = s * u2 + c
-    with np.errstate(over="ignore", invalid="ignore"):
-        return np.where(np.abs(u) < 1.0, s * u * u2, (np.sinh(u) - u) / 8.0)
-
-
-def _exp(M, M2, M3, t):
-    r"""exp(M t) for a stack (P, 4, 4) and t of shape (P,), exactly by Cayley-Hamilton.
+def _exp(powers, t):
+    r"""exp(M t) for M given by its ``powers`` (``_matrices``, (P, 4, 16)) and t (P,), exactly
+    by Cayley-Hamilton: shape (P, 4, 4).
 
     M's characteristic polynomial is lambda^2 (lambda^2 - 4) for every nu (its roots are the
     exponents 2, -2, 0, 0 of the basis (2.12), the 0 with the log companion; checked by the
@@ -228,17 +216,27 @@ def _exp(M, M2, M3, t):
 
     .. math:: e^{Mt} = I + t M + \tfrac12 \sinh^2 t\, M^2 + \tfrac18 (\sinh 2t - 2t) M^3.
 
-    No scaling, squaring or solve: for small t the terms fall like t^k (nothing cancels),
-    t = 0 gives the identity exactly, and the powers of M are formed once per Poisson's ratio.
+    No scaling, squaring or solve: for small t the terms fall like t^k (nothing cancels), t = 0
+    gives the identity exactly, and the powers of M are formed once per Poisson's ratio.  The
+    coefficient of M^3 is evaluated without the cancellation of small t: for |2t| < 1/2 by its
+    Taylor series (the first omitted term is below 1e-18 of the sum), else in closed form,
+    which loses at most 24 ulps of it there, ~1e-17 of exp(M t).  The thin, nearly
+    incompressible ligament needs this: the closed form everywhere cost two digits of the
+    fields (1e-13 at b1/b = 1.001, nu = 0.4999).
     """
-    E = t[:, None, None] * M
-    E += (0.5 * np.sinh(t) ** 2)[:, None, None] * M2
-    E += _a3(t)[:, None, None] * M3
-    E += _EYE
-    return E
+    u = 2.0 * t
+    u2 = u * u
+    s = _A3[0]
+    for c in _A3[1:]:
+        s = s * u2 + c
+    with np.errstate(over="ignore", invalid="ignore"):
+        a3 = np.where(np.abs(u) < 0.5, s * u * u2, 0.125 * (np.sinh(u) - u))
+    coef = np.stack([np.ones_like(t), t, 0.5 * np.sinh(t) ** 2, a3], axis=-1)
+    return (coef[:, None, :] @ powers).reshape(-1, 4, 4)
 
 
-_EYE = np.eye(4)
+_SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
+_D = np.array(_DATA)[:, None]
 
 
 def _adj(a):
@@ -246,17 +244,14 @@ def _adj(a):
     return np.swapaxes(a[..., ::-1, ::-1], -1, -2) * _SIGNS
 
 
-_SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
-
-
 def _det(a):
     return a[..., 0, 0] * a[..., 1, 1] - a[..., 0, 1] * a[..., 1, 0]
 
 
 def _interface(Q, R):
-    r"""The clamp-and-interface problem of each point, with the ligament's propagator
+    r"""The clamp-and-interface problem of each set, with the ligament's propagator
     Q = exp(M(nu) log(b1/b)) and the bone's from its clamped end R = exp(M(nu_b) log(b1/b2))
-    (stacks (P, 4, 4); blocks d = rows/columns U, V and t = r T_r, r T_phi).
+    (stacks (S, 4, 4); blocks d = rows/columns U, V and t = r T_r, r T_phi).
 
     Unknowns: the root tractions x, z(b) = (D, b x) with the data D = (U(b), V(b)), and
     sigma2, the bone's clamp traction b2 T(b2) over the ligament's modulus: the bone's own
@@ -269,57 +264,116 @@ def _interface(Q, R):
               c = Q_{dd} D,\ d = -C Q_{td} D.
 
     adj(A + beta B) = adj A + beta adj B, so x = -(p0 + p1 beta + p2 beta^2) / (q0 + q1 beta +
-    q2 beta^2) (Cramer's rule) with beta-free coefficients.  Returns p (P, 2, 3), q (P, 3),
-    s0 (P, 2, 1) and S1 (P, 2, 2).
+    q2 beta^2) (Cramer's rule) with beta-free coefficients.  Returns p (S, 2, 3), q (S, 3),
+    s0 (S, 2, 1) and S1 (S, 2, 2).
     """
     Rtt = R[:, 2:, 2:]
     Rinv = _adj(Rtt) / _det(Rtt)[:, None, None]
-    C = R[:, :2, 2:] @ Rinv
-    DQ = Q[:, :, :2] @ _D  # (Q_dd D, Q_td D), (P, 4, 1)
-    A, B, c = Q[:, :2, 2:], -(C @ Q[:, 2:, 2:]), DQ[:, :2]
-    d = -(C @ DQ[:, 2:])
-    adjA, adjB = _adj(A), _adj(B)
-    q = np.stack([_det(A), np.trace(adjA @ B, axis1=1, axis2=2), _det(B)], -1)
-    p = np.concatenate([adjA @ c, adjA @ d + adjB @ c, adjB @ d], -1)
-    return p, q, Rinv @ DQ[:, 2:], Rinv @ Q[:, 2:, 2:]
+    Qt = Q[:, 2:]  # (Q_td, Q_tt)
+    CQ, RQ = -(R[:, :2, 2:] @ Rinv) @ Qt, Rinv @ Qt  # -C (Q_td, Q_tt), R_tt^-1 (Q_td, Q_tt)
+    A, B = Q[:, :2, 2:], CQ[:, :, 2:]
+    cd = np.concatenate([Q[:, :2, :2] @ _D, CQ[:, :, :2] @ _D], -1)  # (c, d)
+    AB = np.stack([A, B], 1)
+    adj = _adj(AB)  # adj A, adj B
+    dets = _det(AB)
+    mixed = (adj[:, 0] * np.swapaxes(B, 1, 2)).sum(axis=(1, 2))  # tr(adj(A) B)
+    q = np.stack([dets[:, 0], mixed, dets[:, 1]], -1)
+    pc = adj @ cd[:, None]  # (adj A (c, d), adj B (c, d))
+    p = np.stack([pc[:, 0, :, 0], pc[:, 0, :, 1] + pc[:, 1, :, 0], pc[:, 1, :, 1]], -1)
+    return p, q, RQ[:, :, :2] @ _D, RQ[:, :, 2:]
 
 
-_D = np.array(_DATA)[:, None]
-
-
-def _coefficients(pts):
-    """Per point (rows of ``pts``: r, nu, b, b1, nu_b, b2), every output k (U, V, S_rr, S_pp,
-    S_rp, S_zz; in the bone U, V over beta) as the rational function of beta
+def _coefficients(r, sets, iset):
+    """Every output k (U, V, S_rr, S_pp, S_rp, S_zz; in the bone U, V over beta) at the radii
+    r (P,) of the parameter sets ``sets`` (rows nu, b, b1, nu_b, b2; ``iset``: the row of each
+    radius) as the rational function of beta
 
         (n_k0 + n_k1 beta + n_k2 beta^2) / (q0 + q1 beta + q2 beta^2),
 
-    n of shape (P, 6, 3), q of (P, 3).  With E the layer's propagator to r -- in the
-    ligament (r <= b1) exp(M(nu) log(r/b)), z(r) = E (D, b x), so the data hold exactly at
-    r = b; in the bone exp(M(nu_b) log(r/b2)), z(r) = E (0, 0, s0 + S1 x) in ligament units
-    with U, V over beta, so the clamp holds exactly at r = b2 -- the outputs are Y z / (1, 1,
-    r, r, r, r), affine in x of ``_interface``.  A point without a solution (b1 <= b,
-    b2 <= b1, r <= 0, a non-finite value) gives NaN.
+    n of shape (P, 3, 6), q of (P, 3).  Each set's propagators across its layers and its
+    interface (``_interface``) are computed once, then one propagator per radius: in the
+    ligament (r <= b1) E = exp(M(nu) log(r/b)), z(r) = E (D, b x), so the data hold exactly
+    at r = b; in the bone E = exp(M(nu_b) log(r/b2)), z(r) = E (0, 0, s0 + S1 x) in ligament
+    units with U, V over beta, so the clamp holds exactly at r = b2; the outputs are
+    Y z / (1, 1, r, r, r, r).  A point without a solution (b1 <= b, b2 <= b1, r <= 0, a
+    non-finite value) gives NaN.
     """
-    ok = np.isfinite(pts).all(axis=1)
-    ok &= (pts[:, 0] > 0) & (pts[:, 2] > 0) & (pts[:, 2] < pts[:, 3]) & (pts[:, 3] < pts[:, 5])
-    if not ok.all():
-        pts = np.where(ok[:, None], pts, [[1.5, 0.3, 1.0, 2.0, 0.3, 3.0]])  # a harmless stand-in
-    r, nu, b, b1, nu_b, b2 = pts.T
-    P = r.size
-    M, M2, M3, Y = _matrices(np.concatenate([0.5 - nu, 0.5 - nu_b]))
-    inside = r <= b1
-    k = np.concatenate([np.arange(2 * P), np.arange(P) + np.where(inside, 0, P)])
-    lo = np.concatenate([b, b2, np.where(inside, b, b2)])
-    E = _exp(M[k], M2[k], M3[k], np.log1p((np.concatenate([b1, b1, r]) - lo) / lo))
-    p, q, s0, S1 = _interface(E[:P], E[P : 2 * P])
-    YE = Y[k[2 * P :]] @ E[2 * P :]
+    nu, b, b1, nu_b, b2 = sets.T
+    ok = np.isfinite(sets).all(axis=1) & (b > 0) & (b < b1) & (b1 < b2)
+    if not ok.all():  # a harmless stand-in
+        sets = np.where(ok[:, None], sets, [[0.3, 1.0, 2.0, 0.3, 3.0]])
+        nu, b, b1, nu_b, b2 = sets.T
+    S = nu.size
+    powers, Y = _matrices(np.concatenate([0.5 - nu, 0.5 - nu_b]))
+    inside = r <= b1[iset]
+    k = np.concatenate([np.arange(2 * S), iset + S * ~inside])
+    lo = np.concatenate([b, b2, np.where(inside, b[iset], b2[iset])])
+    E = _exp(powers[k], np.log1p((np.concatenate([b1, b1, r]) - lo) / lo))
+    p, q, s0, S1 = _interface(E[:S], E[S : 2 * S])
+    if S > 1:
+        p, q, s0, S1 = p[iset], q[iset], s0[iset], S1[iset]
+    YE = Y[k[2 * S :]] @ E[2 * S :]
     YEt = YE[:, :, 2:]
     o0 = np.where(inside[:, None, None], YE[:, :, :2] @ _D, YEt @ s0)
     O1 = np.where(inside[:, None, None], YEt, YEt @ S1)
     n = o0 * q[:, None, :] - O1 @ p
     n[:, 2:] /= r[:, None, None]
-    n[~ok] = np.nan
-    return n, q
+    n[~(ok[iset] & (r > 0) & np.isfinite(r))] = np.nan
+    return np.swapaxes(n, 1, 2), np.broadcast_to(q, (r.size, 3))
+
+
+def coefficients(r, nu, b, b1, nu_b, b2):
+    """The beta-free part of :func:`fields`: ``(n, q, bone)`` with n of shape (3, 6, *shape),
+    q of (3, *shape) and the mask ``bone`` (r > b1) of shape = broadcast(arguments).
+
+    Each output k (U, V, S_rr, S_pp, S_rp, S_zz) is (n_0k + n_1k beta + n_2k beta^2) /
+    (q_0 + q_1 beta + q_2 beta^2), times beta for U, V in the bone (:func:`evaluate`).  The
+    exponentials depend on the parameter set and the radius only: each element of the
+    broadcast of (nu, b, b1, nu_b, b2) is solved once (``_interface``), each element of the
+    broadcast with r once more (``_coefficients``).  Compute this once per geometry and call
+    :func:`evaluate` for each batch of beta values.  Args as for :func:`fields`.
+    """
+    r, *par = (np.asarray(x, dtype=float) for x in (r, nu, b, b1, nu_b, b2))
+    sshape = np.broadcast_shapes(*(x.shape for x in par))
+    gshape = np.broadcast_shapes(r.shape, sshape)
+    if sshape:  # a parameter set per element of their broadcast
+        sets = np.stack([np.broadcast_to(x, sshape).reshape(-1) for x in par], axis=1)
+        iset = np.broadcast_to(np.arange(len(sets)).reshape(sshape), gshape).reshape(-1)
+    else:
+        sets, iset = np.array([par]), np.zeros(int(np.prod(gshape)), dtype=int)
+    with np.errstate(all="ignore"):  # a point without a solution becomes NaN, without warnings
+        n, q = _coefficients(np.broadcast_to(r, gshape).reshape(-1), sets, iset)
+    if gshape:
+        n, q = (
+            np.moveaxis(n, 0, -1).reshape((3, 6, *gshape)),
+            np.moveaxis(q, 0, -1).reshape((3, *gshape)),
+        )
+    else:
+        n, q = n[0], q[0]
+    return n, q, np.broadcast_to(r, gshape) > np.broadcast_to(par[2], gshape)
+
+
+def evaluate(coeffs, beta):
+    """:func:`fields` from its beta-free ``coeffs`` (:func:`coefficients`) at ``beta``: per
+    value a quadratic rational function (the 2 x 2 interface solve by Cramer's rule) and a
+    contraction.  Shapes broadcast as the arguments of :func:`fields`."""
+    n, q, bone = coeffs
+    beta = np.asarray(beta)
+    beta = beta if np.iscomplexobj(beta) else beta.astype(float)
+    lead = (1,) * max(beta.ndim - bone.ndim, 0)
+    n, q, bone = (
+        n.reshape(n.shape[:2] + lead + bone.shape),
+        q.reshape((3, *lead, *bone.shape)),
+        bone.reshape(lead + bone.shape),
+    )
+    with np.errstate(all="ignore"):  # NaN points stay NaN, without warnings
+        w0 = 1.0 / (q[0] + beta * (q[1] + beta * q[2]))
+        w1 = beta * w0
+        w2 = beta * w1
+        # one fixed order of the three products per element, whatever the batch (no BLAS path)
+        out = np.einsum("jk...,j...->k...", n, np.stack(np.broadcast_arrays(w0, w1, w2)))
+    W = out[:2] * np.where(bone, beta, 1.0)  # the bone's U, V were over beta
+    return W[None], out[2:][None]
 
 
 def fields(r, nu, b, b1, beta, nu_b, b2):
@@ -333,9 +387,9 @@ def fields(r, nu, b, b1, beta, nu_b, b2):
 
     by the exponentials of the Euler form in each layer (``_exp``, ``_interface``,
     ``_coefficients``): the data at b and the clamp at b2 hold exactly, the interface to
-    rounding.  Each distinct point (r, nu, b, b1, nu_b, b2) is solved once, whatever the
-    shape of beta; per beta value the fields are quadratic rational functions of beta with
-    those coefficients (a 2 x 2 solve by Cramer's rule and a contraction).
+    rounding.  The same as ``evaluate(coefficients(r, nu, b, b1, nu_b, b2), beta)``: the
+    exponentials are computed once per parameter set and radius, whatever the shape of
+    beta; per beta value the fields are quadratic rational functions of beta.
 
     Args:
         r: radius / h, b <= r <= b2.
@@ -351,24 +405,7 @@ def fields(r, nu, b, b1, beta, nu_b, b2):
         ligament's modulus E0 (1 - K*) in both layers; shape = broadcast(arguments); complex
         when beta is.  A point with b1 <= b, b2 <= b1 or a non-finite value gives NaN.
     """
-    geo = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (r, nu, b, b1, nu_b, b2)))
-    beta = np.asarray(beta)
-    beta = beta if np.iscomplexobj(beta) else beta.astype(float)
-    gshape = geo[0].shape
-    pad = (1,) * (len(np.broadcast_shapes(gshape, beta.shape)) - len(gshape)) + gshape
-    with np.errstate(all="ignore"):  # a point without a solution becomes NaN, without warnings
-        pts = np.stack([x.reshape(-1) for x in geo], axis=1)
-        if pts.shape[0] > 1:  # each distinct point once
-            pts, back = np.unique(pts, axis=0, return_inverse=True)
-            n, q = _coefficients(pts)
-            n, q = n[back.reshape(-1)], q[back.reshape(-1)]
-        else:
-            n, q = _coefficients(pts)
-        n = np.moveaxis(n, 0, -1).reshape((6, 3, *pad))
-        q = np.moveaxis(q, 0, -1).reshape((3, *pad))
-        out = (n[:, 0] + beta * (n[:, 1] + beta * n[:, 2])) / (q[0] + beta * (q[1] + beta * q[2]))
-    W = out[:2] * np.where(geo[0] <= geo[3], 1.0, beta)  # the bone's U, V were over beta
-    return W[None], out[2:][None]
+    return evaluate(coefficients(r, nu, b, b1, nu_b, b2), beta)
 
 
 def order0_fields(r, nu, b, b1, beta, nu_b, b2):
