@@ -3,7 +3,7 @@
 # spec: name=bone harmonic=1 orders=1 plane=strain boundary=rigid outer=bone
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: 10a2a86670c628698d881ea531bcff71217fbc5ef4043c22b7610b6c5ab1b895
+# inputs-sha256: b641be45f80a4da4158cdac07dacb9369b816df0954c22cec9115aef30c5df7a
 """Evaluators for the spec ``bone``: the ligament on compliant alveolar bone
 (harmonic n = 1, quasi-static, plane strain, boundary "rigid", outer "bone").
 
@@ -284,13 +284,10 @@ def _interface(Q, R):
 
 
 def _coefficients(r, sets, iset):
-    """Every output k (U, V, S_rr, S_pp, S_rp, S_zz; in the bone U, V over beta) at the radii
+    """The outputs (U, V, S_rr, S_pp, S_rp, S_zz; in the bone U, V over beta) at the radii
     r (P,) of the parameter sets ``sets`` (rows nu, b, b1, nu_b, b2; ``iset``: the row of each
-    radius) as the rational function of beta
-
-        (n_k0 + n_k1 beta + n_k2 beta^2) / (q0 + q1 beta + q2 beta^2),
-
-    n of shape (P, 3, 6), q of (P, 3).  Each set's propagators across its layers and its
+    radius) as o0 + O1 x, x = -(p0 + p1 beta + p2 beta^2) / (q0 + q1 beta + q2 beta^2): o0
+    of shape (P, 6), O1 (P, 6, 2), p (P, 2, 3), q (P, 3).  Each set's propagators across its layers and its
     interface (``_interface``) are computed once, then one propagator per radius: in the
     ligament (r <= b1) E = exp(M(nu) log(r/b)), z(r) = E (D, b x), so the data hold exactly
     at r = b; in the bone E = exp(M(nu_b) log(r/b2)), z(r) = E (0, 0, s0 + S1 x) in ligament
@@ -314,20 +311,24 @@ def _coefficients(r, sets, iset):
         p, q, s0, S1 = p[iset], q[iset], s0[iset], S1[iset]
     YE = Y[k[2 * S :]] @ E[2 * S :]
     YEt = YE[:, :, 2:]
-    o0 = np.where(inside[:, None, None], YE[:, :, :2] @ _D, YEt @ s0)
+    o0 = np.where(inside[:, None], (YE[:, :, :2] @ _D)[..., 0], (YEt @ s0)[..., 0])
     O1 = np.where(inside[:, None, None], YEt, YEt @ S1)
-    n = o0 * q[:, None, :] - O1 @ p
-    n[:, 2:] /= r[:, None, None]
-    n[~(ok[iset] & (r > 0) & np.isfinite(r))] = np.nan
-    return np.swapaxes(n, 1, 2), np.broadcast_to(q, (r.size, 3))
+    scale = np.ones((r.size, 6))
+    scale[:, 2:] = 1.0 / r[:, None]
+    o0 *= scale
+    O1 *= scale[..., None]
+    o0[~(ok[iset] & (r > 0) & np.isfinite(r))] = np.nan
+    return o0, O1, np.broadcast_to(p, (r.size, 2, 3)), np.broadcast_to(q, (r.size, 3))
 
 
 def coefficients(r, nu, b, b1, nu_b, b2):
-    """The beta-free part of :func:`fields`: ``(n, q, bone)`` with n of shape (3, 6, *shape),
-    q of (3, *shape) and the mask ``bone`` (r > b1) of shape = broadcast(arguments).
+    """The beta-free part of :func:`fields`: ``(o0, O1, p, q, bone)`` of shapes (6, *shape),
+    (6, 2, *shape), (2, 3, *shape), (3, *shape) and the mask ``bone`` (r > b1), shape =
+    broadcast(arguments).
 
-    Each output k (U, V, S_rr, S_pp, S_rp, S_zz) is (n_0k + n_1k beta + n_2k beta^2) /
-    (q_0 + q_1 beta + q_2 beta^2), times beta for U, V in the bone (:func:`evaluate`).  The
+    The outputs (U, V, S_rr, S_pp, S_rp, S_zz) are o0 + O1 x with the root tractions
+    x = -(p_0 + p_1 beta + p_2 beta^2) / (q_0 + q_1 beta + q_2 beta^2) (Cramer's rule of the
+    2 x 2 interface system), U, V times beta in the bone (:func:`evaluate`).  The
     exponentials depend on the parameter set and the radius only: each element of the
     broadcast of (nu, b, b1, nu_b, b2) is solved once (``_interface``), each element of the
     broadcast with r once more (``_coefficients``).  Compute this once per geometry and call
@@ -342,36 +343,27 @@ def coefficients(r, nu, b, b1, nu_b, b2):
     else:
         sets, iset = np.array([par]), np.zeros(int(np.prod(gshape)), dtype=int)
     with np.errstate(all="ignore"):  # a point without a solution becomes NaN, without warnings
-        n, q = _coefficients(np.broadcast_to(r, gshape).reshape(-1), sets, iset)
-    if gshape:
-        n, q = (
-            np.moveaxis(n, 0, -1).reshape((3, 6, *gshape)),
-            np.moveaxis(q, 0, -1).reshape((3, *gshape)),
-        )
-    else:
-        n, q = n[0], q[0]
-    return n, q, np.broadcast_to(r, gshape) > np.broadcast_to(par[2], gshape)
+        parts = _coefficients(np.broadcast_to(r, gshape).reshape(-1), sets, iset)
+    parts = [np.moveaxis(x, 0, -1).reshape(x.shape[1:] + gshape) for x in parts]
+    return (*parts, np.broadcast_to(r, gshape) > np.broadcast_to(par[2], gshape))
 
 
 def evaluate(coeffs, beta):
     """:func:`fields` from its beta-free ``coeffs`` (:func:`coefficients`) at ``beta``: per
-    value a quadratic rational function (the 2 x 2 interface solve by Cramer's rule) and a
-    contraction.  Shapes broadcast as the arguments of :func:`fields`."""
-    n, q, bone = coeffs
+    value the 2 x 2 interface solve by Cramer's rule and a contraction (o0 + O1 x: the data
+    at b and the clamp at b2, where O1 vanishes, stay exact).  Shapes broadcast as the
+    arguments of :func:`fields`."""
+    o0, O1, p, q, bone = coeffs
     beta = np.asarray(beta)
     beta = beta if np.iscomplexobj(beta) else beta.astype(float)
     lead = (1,) * max(beta.ndim - bone.ndim, 0)
-    n, q, bone = (
-        n.reshape(n.shape[:2] + lead + bone.shape),
-        q.reshape((3, *lead, *bone.shape)),
-        bone.reshape(lead + bone.shape),
+    o0, O1, p, q, bone = (
+        x.reshape(x.shape[: x.ndim - bone.ndim] + lead + bone.shape) for x in (o0, O1, p, q, bone)
     )
     with np.errstate(all="ignore"):  # NaN points stay NaN, without warnings
-        w0 = 1.0 / (q[0] + beta * (q[1] + beta * q[2]))
-        w1 = beta * w0
-        w2 = beta * w1
-        # one fixed order of the three products per element, whatever the batch (no BLAS path)
-        out = np.einsum("jk...,j...->k...", n, np.stack(np.broadcast_arrays(w0, w1, w2)))
+        x = -(p[:, 0] + beta * (p[:, 1] + beta * p[:, 2])) / (q[0] + beta * (q[1] + beta * q[2]))
+        # one fixed order of the products per element, whatever the batch (no BLAS path)
+        out = o0 + np.einsum("kj...,j...->k...", O1, x)
     W = out[:2] * np.where(bone, beta, 1.0)  # the bone's U, V were over beta
     return W[None], out[2:][None]
 
