@@ -1,21 +1,27 @@
-"""Substitution checks of the two-layer derivation (spec ``bone``) and the generated module
-against an mpmath evaluation of the same symbolic solution.  Symbolic, hence slow.
+"""Substitution checks of the two-layer derivation (spec ``bone``), of what the bone family
+prints (the Euler form's M and output map, the exponential by Cayley-Hamilton) and of the
+generated module against an mpmath evaluation of the symbolic solution.  Symbolic, hence slow.
 
 Residuals are exact: the parameters are rationals, and log b, log b1, log b2, log r are
 independent symbols (the derivation never uses a relation between them), so every residual
 is a rational function that must cancel to 0.
 """
 
+from pathlib import Path
+
 import mpmath
 import numpy as np
 import pdlsym_generated.bone as gen
 import pytest
 import sympy as sp
+from pdlsym_derivation import bonegen, families
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.bone import derive_bone
+from pdlsym_derivation.firstorder import EulerSystem
 from pdlsym_derivation.linop import LinOp
 from pdlsym_derivation.pipeline import derive
-from pdlsym_derivation.spec import SPEC_DIR, Spec, SpecError
+from pdlsym_derivation.printing import euler
+from pdlsym_derivation.spec import OUTERS, SPEC_DIR, Spec, SpecError
 from pdlsym_derivation.stresses import stress_amplitudes
 
 SPEC = Spec.from_file(SPEC_DIR / "bone.toml")
@@ -119,10 +125,11 @@ def test_orders_above_one_are_refused_with_the_reason():
 
 
 def test_generated_fields_against_mpmath_of_the_symbolic_solution():
-    """The generated closed form against the derivation's blocks evaluated in mpmath at 40
-    digits, block by block (the nesting of ``BoneSolution.blocks``), over b1/b = 1.001..5,
-    nu up to 0.499, E_bone/E0 = 1..1e9.  Worst relative error, normwise over r (both layers):
-    printed, and asserted with the digits the closed form loses (docs/numerics.md)."""
+    """The generated fields (Euler-form exponentials, not this closed form) against the
+    derivation's closed-form blocks evaluated in mpmath at 40 digits, block by block (the
+    nesting of ``BoneSolution.blocks``), over b1/b = 1.001..5, nu up to 0.499, E_bone/E0 =
+    1..1e9.  Worst relative error, normwise over r (both layers): printed and asserted.  (The
+    closed form in double precision lost up to 8e-4 of the displacement here: issue 24.)"""
     B = derive_bone(SPEC)
     geo = (S.b, S.b1, S.b2, S.nu, S.nu_b, S.beta)
     blocks = []
@@ -183,15 +190,95 @@ def test_generated_fields_against_mpmath_of_the_symbolic_solution():
                     by_ratio[q] = (max(old[0], es), max(old[1], eu))
     for (thin, nu), (es, eu) in worst.items():
         print(f"b1/b = {thin:g}, nu = {nu:g}: stress {es:.1e}, displacement {eu:.1e}")
-    # the closed form of a thin, nearly incompressible ligament cancels (like the rigid-wall
-    # _closed_form, docs/numerics.md): the bounds are the measured losses, with a margin
     for (thin, nu), (es, eu) in worst.items():
-        s_tol, u_tol = (
-            (1e-14, 1e-14) if thin >= 2 else (1e-12, 1e-9) if thin >= 1.08 else (1e-8, 2e-3)
-        )
-        assert es <= s_tol, (thin, nu, es)
-        assert eu <= u_tol, (thin, nu, eu)
-    # no loss at large E_bone/E0 (the constants are rational in beta, exact as beta -> 0)
+        assert es <= 1e-13 and eu <= 1e-13, (thin, nu, es, eu)
     for q, (es, eu) in by_ratio.items():
         print(f"E_bone/E0 = {q:g} (b1/b >= 1.08): stress {es:.1e}, displacement {eu:.1e}")
-        assert es <= 1e-12 and eu <= 1e-9, (q, es, eu)
+
+
+def _printed_matrices(spec):
+    """M and Y rebuilt from what the family prints: sum_j f_j C_j (bonegen.decompose)."""
+    eu = euler(spec)
+    Y = bonegen.output_map(eu.Ot)
+    entries = [eu.M[i, j] for i in range(4) for j in range(4)]
+    entries += [Y[i, j] for i in range(6) for j in range(4)]
+    funcs, table = bonegen.decompose(entries)
+    flat = [sum(table[j][k] * funcs[j] for j in range(len(funcs))) for k in range(len(entries))]
+    return eu, Y, sp.Matrix(4, 4, flat[:16]), sp.Matrix(6, 4, flat[16:])
+
+
+def test_printed_decomposition_is_the_euler_form():
+    """sum_j f_j C_j is M and Y of euler_form exactly (residual 0), the generated module's
+    _functions/_COEFFS evaluate to them, and Y maps z to (U, V, r S_rr, r S_pp, r S_rp, r S_zz)
+    with S_pp, S_zz of Hooke's law (the Ot rows)."""
+    eu, Y, M, Yp = _printed_matrices(SPEC)
+    assert (M - eu.M).applyfunc(sp.cancel) == sp.zeros(4, 4)
+    assert (Yp - Y).applyfunc(sp.cancel) == sp.zeros(6, 4)
+    assert Y[3, :] == eu.Ot[0, :] and Y[5, :] == eu.Ot[1, :]
+    fM, fY = sp.lambdify(S.nu, eu.M, "mpmath"), sp.lambdify(S.nu, Y, "mpmath")
+    for nu in (-0.9, 0.0, 0.3, 0.49, 0.4999):
+        powers, Yg = gen._matrices(np.array([0.5 - nu]))
+        want = np.array(fM(mpmath.mpf(nu)).tolist(), dtype=float)
+        M1 = powers[0].reshape(4, 4, 4)  # (power, row, column)
+        assert np.abs(M1[1] - want).max() <= 4e-15 * np.abs(want).max(), nu
+        assert np.array_equal(M1[0], np.eye(4))
+        assert np.abs(M1[2] - want @ want).max() <= 1e-14 * np.abs(want @ want).max()
+        wantY = np.array(fY(mpmath.mpf(nu)).tolist(), dtype=float)
+        assert np.abs(Yg[0] - wantY).max() <= 4e-15 * np.abs(wantY).max(), nu
+
+
+def test_exponential_by_cayley_hamilton():
+    """The characteristic polynomial of M is lambda^2 (lambda^2 - 4) for every nu, and
+    E(t) = I + t M + sinh(t)^2/2 M^2 + (sinh 2t - 2t)/8 M^3 solves dE/dt = M E, E(0) = I
+    (substituted, residual 0 with M^4 = 4 M^2); the generated _exp agrees with mpmath's
+    40-digit expm to 1e-15 over thin to thick layers (measured <= 5.4e-16; scipy's Pade
+    expm errs by up to 3.6e-14 at |t| = 4.6)."""
+    eu = euler(SPEC)
+    lam, t = sp.symbols("lam t")
+    assert sp.expand(eu.M.charpoly(lam).as_expr() - (lam**4 - 4 * lam**2)) == 0
+    M = eu.M
+    M2 = (M * M).applyfunc(sp.cancel)
+    M3 = (M2 * M).applyfunc(sp.cancel)
+    assert (M3 * M - 4 * M2).applyfunc(sp.cancel) == sp.zeros(4, 4)
+    a = [1, t, sp.sinh(t) ** 2 / 2, (sp.sinh(2 * t) - 2 * t) / 8]
+    E = sp.eye(4) * a[0] + M * a[1] + M2 * a[2] + M3 * a[3]
+    # dE/dt - M E, with M^4 -> 4 M^2: the coefficient of each power must vanish
+    da = [sp.diff(x, t) for x in a]
+    coeffs = {1: da[1] - a[0], 2: da[2] - a[1] - 4 * a[3], 3: da[3] - a[2]}
+    for k, c in coeffs.items():
+        assert sp.simplify(c.rewrite(sp.exp)) == 0, k
+    assert E.subs(t, 0) == sp.eye(4)
+    for nu in (0.3, 0.4999, -0.5):
+        powers, _ = gen._matrices(np.array([0.5 - nu]))
+        Mn = powers[0].reshape(4, 4, 4)[1]
+        ts = np.array([1e-8, 1e-3, 0.1, 0.2499, 0.2501, 0.7, 2.3, -0.5, -4.6])
+        got = gen._exp(np.repeat(powers, ts.size, axis=0), ts)
+        for k, tk in enumerate(ts):
+            with mpmath.workdps(40):
+                want = np.array(mpmath.expm(mpmath.matrix(Mn.tolist()) * tk).tolist(), dtype=float)
+            assert np.abs(got[k] - want).max() <= 1e-15 * np.abs(want).max(), (nu, tk)
+        assert np.array_equal(gen._exp(powers, np.zeros(1))[0], np.eye(4))
+
+
+def test_family_refuses_another_spectrum(monkeypatch):
+    """The template's exponential holds for the roots 2, -2, 0, 0 only: an Euler matrix with
+    another characteristic polynomial is refused with the reason."""
+    eu = euler(SPEC)
+    other = EulerSystem(M=sp.diag(1, 2, 3, 4), G=eu.G, Ot=eu.Ot, power=eu.power)
+    monkeypatch.setattr(bonegen, "euler", lambda spec: other)
+    with pytest.raises(ValueError, match="characteristic polynomial.*2, -2, 0, 0"):
+        bonegen.build(SPEC)
+
+
+def test_one_family_per_wall_and_no_family_branch_in_the_framework():
+    """Every socket wall of the spec has a registered family and vice versa; the framework
+    (codegen, rendercache) and the shared printing pieces never branch on a family nor
+    import one (codegen reaches them through the registry only)."""
+    assert set(families.FAMILIES) == set(OUTERS)
+    assert families.family(SPEC) is bonegen.FAMILY
+    here = Path(families.__file__).parent
+    for name in ("codegen.py", "rendercache.py", "printing.py"):
+        text = (here / name).read_text()
+        assert '"bone"' not in text and '"rigid"' not in text, name
+        assert "import bonegen" not in text and "from .bonegen" not in text, name
+        assert "import rigidgen" not in text and "from .rigidgen" not in text, name
