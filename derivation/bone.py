@@ -20,6 +20,11 @@ ligament's tractions at b1 of those fields).  Each piece is a small symbolic quo
 (:func:`.boundary.inverse_matrix`, Cramer's rule, as for the rigid wall); the constants depend
 on p only through beta, so no separated form sum_k T_k(p) W_k(r) exists: the runtime inverts
 the whole field (docs/evaluation.md, "Compliant alveolar bone").
+
+This closed form is the symbolic reference of the tests (tests/test_bone_derivation.py); the
+generated module evaluates the same problem by the Euler form of each layer
+(:mod:`.bonegen`): in double precision these quotients cancel across a thin, nearly
+incompressible ligament (issue 24).
 """
 
 from __future__ import annotations
