@@ -3,7 +3,7 @@
 # spec: name=bone harmonic=1 orders=1 plane=strain boundary=rigid outer=bone
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: b641be45f80a4da4158cdac07dacb9369b816df0954c22cec9115aef30c5df7a
+# inputs-sha256: 6b04ba9531d6fbe9a406aa7c9c4de257ae28e0b8d41965c99aabef8abb619569
 """Evaluators for the spec ``bone``: the ligament on compliant alveolar bone
 (harmonic n = 1, quasi-static, plane strain, boundary "rigid", outer "bone").
 
@@ -321,6 +321,9 @@ def _coefficients(r, sets, iset):
     return o0, O1, np.broadcast_to(p, (r.size, 2, 3)), np.broadcast_to(q, (r.size, 3))
 
 
+_ONE = np.zeros(1, dtype=int)
+
+
 def coefficients(r, nu, b, b1, nu_b, b2):
     """The beta-free part of :func:`fields`: ``(o0, O1, p, q, bone)`` of shapes (6, *shape),
     (6, 2, *shape), (2, 3, *shape), (3, *shape) and the mask ``bone`` (r > b1), shape =
@@ -334,6 +337,11 @@ def coefficients(r, nu, b, b1, nu_b, b2):
     broadcast with r once more (``_coefficients``).  Compute this once per geometry and call
     :func:`evaluate` for each batch of beta values.  Args as for :func:`fields`.
     """
+    if all(np.ndim(x) == 0 for x in (r, nu, b, b1, nu_b, b2)):  # one point: no shape work
+        sets, rr = np.array([[nu, b, b1, nu_b, b2]], dtype=float), np.array([r], dtype=float)
+        with np.errstate(all="ignore"):
+            parts = _coefficients(rr, sets, _ONE)
+        return (*(x[0] for x in parts), rr[0] > sets[0, 2])
     r, *par = (np.asarray(x, dtype=float) for x in (r, nu, b, b1, nu_b, b2))
     sshape = np.broadcast_shapes(*(x.shape for x in par))
     gshape = np.broadcast_shapes(r.shape, sshape)
@@ -356,6 +364,7 @@ def evaluate(coeffs, beta):
     o0, O1, p, q, bone = coeffs
     beta = np.asarray(beta)
     beta = beta if np.iscomplexobj(beta) else beta.astype(float)
+    bone = np.asarray(bone)
     lead = (1,) * max(beta.ndim - bone.ndim, 0)
     o0, O1, p, q, bone = (
         x.reshape(x.shape[: x.ndim - bone.ndim] + lead + bone.shape) for x in (o0, O1, p, q, bone)
