@@ -32,7 +32,7 @@ PHASES = (0.0, 0.9, -1.5)
 
 def _reference(r, nu, b, b1, beta, nu_b, b2):
     """(U, V, S_rr, S_pp, S_rp, S_zz) at the radii r, shape (len(r), 6), complex."""
-    sol = layered.solve_exact(1, nu, nu_b, 1 / mpmath.mpmathify(complex(beta)), b, b1, b2)
+    sol = layered.solve_exact(1, nu, nu_b, 1 / mpmath.mpmathify(complex(beta)), b, b1, b2, dps=50)
     return np.array([[complex(v) for v in sol.state(x)] for x in r])
 
 
