@@ -154,7 +154,7 @@ def test_source_tree_is_detected():
 
 def test_render_cache_is_in_the_user_cache_directory(tmp_path, monkeypatch):
     """render_spec writes its cache under $PDLSYM_CACHE_DIR/render, never into the sources."""
-    from pdlsym_derivation import codegen
+    from pdlsym_derivation import codegen, printing
     from pdlsym_derivation.spec import Spec
 
     class _Template:
@@ -167,7 +167,9 @@ def test_render_cache_is_in_the_user_cache_directory(tmp_path, monkeypatch):
 
     monkeypatch.setenv("PDLSYM_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setattr(codegen, "environment", lambda: _Env())
-    monkeypatch.setattr(codegen, "context", lambda spec, jobs=1: {})
+    stand_in = printing.PrintSpec("model.py.jinja", ("model.py.jinja",), {})
+    family = printing.Family("rigid", "stand-in", lambda spec, jobs=1: stand_in)
+    monkeypatch.setattr(codegen, "family", lambda spec: family)
     monkeypatch.setattr(codegen, "_finish", lambda text: text)
     spec = Spec()
     text = codegen.render_spec(spec, use_cache=True)
