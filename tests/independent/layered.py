@@ -15,7 +15,8 @@ B_k(r)`` with the layer's own basis.  Eight conditions, one 8 x 8 mpmath solve:
 Only the modulus ratio ``E_l/E_b`` enters the displacements.  ``ratio`` may be complex (an
 mpmath ``mpc`` or a Python complex: the Laplace-domain ratio of a viscoelastic ligament,
 :mod:`independent.layered_time`); :meth:`TwoLayerSolution.reaction_force` and
-:meth:`TwoLayerSolution.root_tractions` are then complex.  A second opinion in double
+:meth:`TwoLayerSolution.root_tractions` are then complex, and :meth:`TwoLayerSolution.state`
+evaluates the fields in mpmath complex arithmetic.  A second opinion in double
 precision, :func:`solve_scipy`, integrates the same problem with ``scipy.integrate.solve_bvp``
 (both layers mapped onto [0, 1], the interface conditions coupling the ends).
 """
@@ -52,6 +53,27 @@ class TwoLayerSolution:
         scale = 1 if lay is self.ligament else self.ratio
         return tuple(scale * s for s in lay.amplitudes(r))
 
+    def state(self, r):
+        """(U, V, S_rr, S_pp, S_rp, S_zz) at ``r``, stresses per unit *ligament* modulus E_l
+        (either layer; ``r = b1`` counts as the ligament).  Complex-safe: straight from the
+        constants and the basis, Hooke's law of :mod:`independent.annulus` written out."""
+        lay = self.layer(r)
+        scale = 1 if lay is self.ligament else self.ratio
+        with mpmath.workdps(lay.dps):
+            r = _mpf(r)
+            n, lam, mu = lay.n, lay.lam, lay.mu
+            vals = [f(r) for f in lay.basis]
+            U, V, dU, dV = (
+                mpmath.fsum(c * v[i] for c, v in zip(lay.coef, vals, strict=True)) for i in range(4)
+            )
+            epp = (U + n * V) / r
+            tr = dU + epp
+            Srr = lam * tr + 2 * mu * dU
+            Spp = lam * tr + 2 * mu * epp
+            Srp = mu * (dV - (V + n * U) / r)
+            Szz = lam * tr if lay.plane == "strain" else mpmath.mpf(0)
+            return (U, V) + tuple(scale * x for x in (Srr, Spp, Srp, Szz))
+
     def root_tractions(self):
         """(S_rr(b), S_rp(b)) per unit ligament modulus, straight from the constants (no
         conversion to real numbers: complex constants of a complex ``ratio`` pass through)."""
@@ -76,7 +98,11 @@ class TwoLayerSolution:
 def solve_exact(
     n, nu_l, nu_b, ratio, b, b1, b2, Ua=1, Va=-1, plane="strain", dps=40
 ) -> TwoLayerSolution:
-    """The eight constants of the two-layer problem; ``ratio = E_b / E_l`` (real or complex)."""
+    """The eight constants of the two-layer problem; ``ratio = E_b / E_l`` (real or complex).
+
+    Floats are taken as their exact binary values.  Across the thinnest accepted ligament
+    (b1/b = 1.001) at nu = 0.4999 the Michell basis cancels by ~1e20: the accuracy map of the
+    bone module (tests/test_bone_accuracy.py) asks for 50 digits, which leave ~30."""
     n = int(n)
     with mpmath.workdps(dps):
         b, b1, b2 = _mpf(b), _mpf(b1), _mpf(b2)
