@@ -14,6 +14,7 @@ from ..forces import Force
 from ..loads import Ramp, Step
 from ..model import Model
 from .units import parse_angles, parse_displacement, parse_list, parse_quantity, unit_kind
+from .wall import add_wall_options, apply_wall
 
 #: the paper's plot times (Fig. 2) and load (1 N), as command-line text
 PAPER_TIMES = ",".join(f"{t / 3600:g}h" for t in published.FIG_TIMES)
@@ -77,19 +78,7 @@ def add_parser(sub) -> None:
         help="the root's rigid motion: translation (default) or rotation (about its long "
         "axis: harmonic 0, torsion; loads are angles or moments)",
     )
-    p.add_argument(
-        "--outer",
-        default=None,
-        choices=("rigid", "bone"),
-        help="socket wall: rigid (the paper, default) or bone (an elastic layer b1..b2)",
-    )
-    p.add_argument(
-        "--E-bone", dest="E_bone", default=None, help="bone modulus with --outer bone (15GPa)"
-    )
-    p.add_argument(
-        "--nu-bone", dest="nu_bone", default=None, help="bone Poisson's ratio (default 0.3)"
-    )
-    p.add_argument("--b2", default=None, help="outer radius of the bone layer (default b1 + 2mm)")
+    add_wall_options(p)
     p.add_argument("--load", default=PAPER_LOAD, help=HELP_LOAD)
     p.add_argument("--format", default="csv", choices=("csv", "json"))
     p.set_defaults(func=run)
@@ -177,10 +166,7 @@ def _moment(h: float):
 
 
 def build_model(args) -> Model:
-    outer = getattr(args, "outer", None)
-    m = Model(
-        spec=args.spec, boundary=args.boundary, motion=getattr(args, "motion", None), outer=outer
-    )
+    m = Model(spec=args.spec, boundary=args.boundary, motion=getattr(args, "motion", None))
     changes: dict = {}
     if args.nu is not None:
         try:
@@ -194,30 +180,7 @@ def build_model(args) -> Model:
         parse_quantity(args.thickness, "length", name="thickness") if args.thickness else m.b1 - m.b
     )
     changes.update(b=b, b1=b + thick)
-    bone = {
-        "E_bone": getattr(args, "E_bone", None),
-        "nu_bone": getattr(args, "nu_bone", None),
-        "b2": getattr(args, "b2", None),
-    }
-    if m.outer != "bone":
-        for name, text in bone.items():
-            if text is not None:
-                flag = "--" + name.replace("_", "-")
-                raise ValueError(
-                    f"{name}={text!r} ({flag}) is invalid without --outer bone: the bone layer "
-                    "exists only with a compliant wall"
-                )
-        return m.replace(**changes)
-    if bone["E_bone"] is not None:
-        changes["E_bone"] = parse_quantity(bone["E_bone"], "pressure", name="E_bone")
-    if bone["nu_bone"] is not None:
-        changes["nu_bone"] = parse_quantity(bone["nu_bone"], "1", name="nu_bone")
-    changes["b2"] = (
-        parse_quantity(bone["b2"], "length", name="b2")
-        if bone["b2"] is not None
-        else changes["b1"] + (m.b2 - m.b1)  # type: ignore[operator]
-    )
-    return m.replace(**changes)
+    return apply_wall(m, args, **changes)
 
 
 def run(args) -> int:
