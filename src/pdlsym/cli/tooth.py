@@ -5,6 +5,7 @@ Example::
 
     pdlsym tooth --root paraboloid --force 1N --t 0.25h,1h,2h,5h
     pdlsym tooth --root my_root.csv --force 0.5N --at=-6mm --format json
+    pdlsym tooth --force 1N --outer bone --E-bone 15GPa --nu-bone 0.3
 """
 
 from __future__ import annotations
@@ -19,10 +20,13 @@ from typing import Any
 import numpy as np
 
 from .. import published
+from ..bone import BONE_THICKNESS
+from ..model import DEFAULT_B
 from ..root import SHAPES, THICKNESS_ALONG, Root
 from ..tooth import DEFAULT_NODES, CrownForce, Tooth
 from .stress import PAPER_TIMES, build_model
 from .units import parse_list, parse_quantity
+from .wall import add_wall_options
 
 _SHAPES = tuple(s for s in SHAPES if s != "table")
 
@@ -76,6 +80,12 @@ def add_parser(sub) -> None:
     p.add_argument("--spec", default=None, help="model: built-in spec, module (.py) or .toml")
     p.add_argument(
         "--boundary", default=None, choices=("rigid", "as-printed"), help="default: rigid"
+    )
+    add_wall_options(
+        p,
+        b2_help="outer radius of the bone layer of the 2-D model (b = "
+        f"{DEFAULT_B * 1e3:.4g}mm, b1 = b + --thickness); every slice keeps its layer "
+        f"thickness b2 - b1 (default {BONE_THICKNESS * 1e3:g}mm)",
     )
     p.add_argument(
         "--nodes", type=int, default=DEFAULT_NODES, help="Gauss-Legendre nodes per panel"
@@ -175,7 +185,8 @@ def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> 
     out = [
         f"root: {r.shape}, length {r.length * 1e3:g} mm, ligament {r.thickness * 1e3:g} mm "
         f"({r.thickness_along}), apex cut-off {info['apex_cutoff_m'] * 1e3:.3g} mm; "
-        f"boundary {tooth.model.boundary}; quadrature error {info['quadrature_error']:.1e}",
+        f"boundary {tooth.model.boundary}; {_wall(tooth.model)}; "
+        f"quadrature error {info['quadrature_error']:.1e}",
         f"centre of resistance: {info['cr_depth_m'] * 1e3:.3f} mm below the crest "
         f"({info['cr_fraction_of_root']:.3f} of the root length)",
         f"force {rows[0]['force_N']:g} N at depth {info['force_depth_m'] * 1e3:g} mm: mobility "
@@ -193,6 +204,15 @@ def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> 
             f"{row['theta_rad'] * 1e3:11.5g} {_mm(row['rotation_centre_depth_m']):>17}"
         )
     return "\n".join(out) + "\n"
+
+
+def _wall(m) -> str:
+    if m.outer != "bone":
+        return f"wall {m.outer}"
+    return (
+        f"wall bone (E_bone {m.E_bone / 1e9:g} GPa, nu_bone {m.nu_bone:g}, layer "
+        f"{(m.b2 - m.b1) * 1e3:g} mm)"
+    )
 
 
 def _finite(x) -> float | None:
