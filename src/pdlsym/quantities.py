@@ -171,12 +171,18 @@ def _q_root(solution, cols, load, t, orders, **opts):
     return transfer.of(solution).root_displacement(cols, load, t, options(opts))
 
 
-def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **opts):
+def check_relax_time(solution) -> None:
+    """Raise the ValueError of ``relax_time`` on a module without separated time factors (a
+    compliant wall); the sweep calls it before it writes anything."""
     if not transfer.of(solution).separable:
         raise ValueError(
             f"quantity='relax_time' is not available for spec={solution.name!r}: its stress "
             "does not relax with one time factor (a compliant wall); use srr_inner_peak over t"
         )
+
+
+def _q_relax(solution, cols, load, t, orders, *, threshold: float = FRACTION, **opts):
+    check_relax_time(solution)
     horizon = float(np.max(t))
     rt = relaxation_time(solution, cols.kernels, load, horizon, threshold, t0=cols.t0, **opts)
     out = rt[cols.kernel_index]

@@ -223,6 +223,7 @@ def build_study(quantity, params, t, load, base, samples, seed, chunk_size, thre
         if amplitude == 0.0:
             raise ValueError(f"u0 cannot scale load={load!r}: its held value is 0")
     if quantity == "relax_time":
+        quantities.check_relax_time(base.solution)  # a compliant wall: before any output
         if not any(
             j != 0.0 for ti, j, _ in (Step(1.0) if load is None else load).pieces() if ti == 0.0
         ):
