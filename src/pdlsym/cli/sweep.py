@@ -6,6 +6,8 @@ Examples::
         --quantity srr_inner_peak --t 0.25h,1h,2h,5h --out study.nc
     pdlsym sweep --samples 100000 --seed 1 --param nu=0.28:0.49 --param E0=10kPa:2MPa:log \\
         --quantity reaction_force --t 1h --out mc.nc --scheduler local
+    pdlsym sweep --param nu=0.3:0.49:20 --quantity reaction_force --t 1h,5h \\
+        --outer bone --E-bone 15GPa --out bone.nc
 
 Bad arguments raise ValueError with a one-line message (``pdlsym`` exits 2).
 """
@@ -19,9 +21,11 @@ import time
 import numpy as np
 
 from .. import published
+from ..bone import BONE_THICKNESS
 from ..relaxation_time import FRACTION
 from ..sweep import DEFAULT_CHUNK_SIZE, PARAMETERS, QUANTITIES
 from .units import parse_displacement, parse_quantity
+from .wall import add_wall_options, apply_wall
 
 #: the unit kind of each sweep parameter's SI unit (sweep.PARAMETERS), in the table of .units
 _KIND = {"Pa": "pressure", "m": "length", "s": "time", "1": "1"}
@@ -151,6 +155,11 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--boundary", choices=("rigid", "as-printed"), default=None, help="default: rigid"
     )
+    add_wall_options(
+        p,
+        b2_help="outer radius of the base model's bone layer (default b1 + "
+        f"{BONE_THICKNESS * 1e3:g}mm); a swept b, b1 or thickness keeps its thickness b2 - b1",
+    )
     p.add_argument("--keep-parts", action="store_true", help="keep FILE.nc.parts/ after assembly")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -167,7 +176,7 @@ def run(args) -> int:
     sampling = args.samples is not None
     if args.seed is not None and not sampling:
         raise ValueError("--seed needs --samples N (a grid is not random)")
-    base = Model(spec=args.spec, plane=args.plane, boundary=args.boundary)
+    base = apply_wall(Model(spec=args.spec, plane=args.plane, boundary=args.boundary), args)
     params: dict = {}
     # u0 last: its "*h" multiplies the root height, fixed (a single value or base's) or swept
     for text in sorted(args.param, key=lambda a: a.partition("=")[0].strip() == "u0"):
