@@ -12,6 +12,7 @@ from ..fit import INTERVALS, KERNELS, KINDS, LOSSES, fit_kernel
 from ..measured import read_curve
 from .stress import HELP_LOAD, parse_load
 from .units import parse_quantity
+from .wall import add_wall_options, apply_wall, given
 
 #: parameter -> quantity kind for --fix values with units
 _FIX_UNITS = {"tau": "time", "E0": "pressure"}
@@ -41,6 +42,7 @@ def add_parser(sub) -> None:
     p.add_argument("--nu", default=None, help=f"force-relaxation: nu (default {published.NU:g})")
     p.add_argument("--b", default=None, help="force-relaxation: inner radius (e.g. 2.76mm)")
     p.add_argument("--thickness", default=None, help="force-relaxation: ligament thickness")
+    add_wall_options(p, prefix="force-relaxation: ")
     p.add_argument("--plot", default=None, help="write data, fit and residuals to this image")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
@@ -80,7 +82,7 @@ def _model(args):
         parse_quantity(args.thickness, "length", name="thickness") if args.thickness else m.b1 - m.b
     )
     ch.update(b=b, b1=b + th)
-    return m.replace(**ch)
+    return apply_wall(m, args, **ch)
 
 
 def run(args) -> int:
@@ -89,6 +91,12 @@ def run(args) -> int:
             "--kind tooth-creep needs a tooth geometry and a crown force: use "
             "pdlsym.fit_kernel(t, y, kind='tooth-creep', tooth=pdlsym.Tooth(...), "
             "force=pdlsym.CrownForce(...)) from Python"
+        )
+    wall = given(args)
+    if wall and args.kind != "force-relaxation":
+        raise ValueError(
+            f"{wall[0]} is invalid for --kind {args.kind}: only --kind force-relaxation fits "
+            "through a model (whose socket wall it sets); a material curve has no wall"
         )
     curve = read_curve(
         args.data,
