@@ -12,8 +12,8 @@ import sympy as sp
 
 from . import symbols as S
 from .boundary import boundary_data
-from .pipeline import derive, field_constants
 from .emitted import MODEL_NUMERICS
+from .pipeline import derive, field_constants
 from .printing import (
     ETA,
     L1,
@@ -23,10 +23,10 @@ from .printing import (
     block,
     euler,
     helper,
+    numerics,
     rewrite_all,
     stable,
     system_entries,
-    numerics,
     system_helper,
 )
 from .rendercache import MODEL_TEMPLATES
