@@ -1162,7 +1162,10 @@ def bench_percall(cfg: Config, ctx: dict) -> dict:
         script = Path(tmp) / "percall.py"
         script.write_text(_PERCALL)
         (Path(tmp) / "prev").mkdir()
-        prev = _previous_tree(ctx.get("previous", "HEAD"), Path(tmp) / "prev")
+        # the previous revision is timed beside this one only in a full run (--quick: a smoke)
+        prev = (
+            None if cfg.quick else _previous_tree(ctx.get("previous", "HEAD"), Path(tmp) / "prev")
+        )
         runs = {"now": [], "previous": []}
         for rep in range(1 if cfg.quick else 2):  # interleaved: now, previous, now, previous
             runs["now"].append(_percall_child(script, budget, samples if rep == 0 else None, None))

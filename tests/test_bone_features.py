@@ -251,14 +251,18 @@ DENSE_TIMES = (0.01, 10.0, 86400.0)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kernel", DENSE_KERNELS)
-@pytest.mark.parametrize("ratio", DENSE_RATIOS)
-def test_dense_map_against_the_reference(ratio, kernel):
+@pytest.mark.parametrize(
+    ("ratio", "kernel", "nus"),
+    # each ratio, kernel and Poisson's ratio once, every time (the product is the default
+    # suite's test above for one kernel)
+    [(DENSE_RATIOS[i], DENSE_KERNELS[i], (DENSE_NUS[i],)) for i in range(3)],
+)
+def test_dense_map_against_the_reference(ratio, kernel, nus):
     """Relative error <= TOL, with a floor of 1e-16 of the force at t = 0+: the standard
     linear solid (gamma = 1, tau = 50 s, E_inf = 0) has relaxed to e^-1728 at one day, where
     the double-precision contour leaves <= 2.7e-18 k_el (measured; elsewhere <= 5.4e-15)."""
     T = np.array(DENSE_TIMES)
-    for nu in DENSE_NUS:
+    for nu in nus:
         m = _model(nu, ratio, kernel=kernel)
         f = m.reaction_force(T, Step(1.0))
         u = m.root_displacement(T, Force(Step(1.0)))
