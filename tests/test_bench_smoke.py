@@ -14,6 +14,10 @@ from pathlib import Path
 
 import pytest
 
+#: the benchmark scripts are timing code, not the package: their smoke test is `make
+#: bench-smoke` (CI runs it after `make test`, which leaves it out: 78 s of a 3-minute suite)
+pytestmark = pytest.mark.bench
+
 ROOT = Path(__file__).resolve().parents[1]
 RUN = ROOT / "bench" / "run.py"
 

@@ -257,7 +257,7 @@ _FIELDS_MEMO, _FIELDS_MEMO_SIZE = 32, 4096
 def _field_key(r, nu, b, b1, orders: int) -> tuple | None:
     """A key for the unit fields of these arguments (their bytes and shapes), or None when
     they are large (a parameter study: the generated module caches its own solves)."""
-    if all(type(a) is float or (type(a) is np.ndarray and a.ndim == 0) for a in (r, nu, b, b1)):
+    if all(isinstance(a, float) or (type(a) is np.ndarray and a.ndim == 0) for a in (r, nu, b, b1)):
         return (orders, float(r), float(nu), float(b), float(b1))  # one point: its values
     arrs = [a if type(a) is np.ndarray else np.asarray(a, dtype=float) for a in (r, nu, b, b1)]
     if sum(a.size for a in arrs) > _FIELDS_MEMO_SIZE:
