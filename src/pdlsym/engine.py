@@ -73,6 +73,7 @@ __all__ = [
     "contract",
     "design",
     "plan",
+    "units",
 ]
 
 #: Hyperbola nodes per window: measured max relative error 6e-15 for the Rabotnov
@@ -455,6 +456,13 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     bound = float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta]
     return Plan(flat.size, units, rows, starts, rows[starts], z, z * (1.0 / t0), log_zt0, Q, Qx,
                 jump0, bool(jump0.any()), bound)  # fmt: skip
+
+
+def units(load: Load | Force) -> tuple[int, ...]:
+    """The units of a load's pieces: 0 if it jumps, 1 if its slope changes (a plan holds those
+    seen from its times, a subset)."""
+    pieces = _pieces(load) if _by_value(load) else load.pieces()
+    return tuple(u for u in (0, 1) if any(p[1 + u] != 0.0 for p in pieces))
 
 
 @functools.lru_cache(maxsize=256)

@@ -197,14 +197,18 @@ def evaluate(
     stress = kind == "stress"
     flat = T.ravel()
     K, n = len(ks), flat.size
-    plan, amplitude = engine.plan(load, flat, t0=t0, N=N, window=window, delta=delta)
-    weight = amplitude / scale
-    exact_T1, live, top = _live(solution, plan.units, stress, force, orders)
+    units = engine.units(load)
+    exact_T1, live_all, top = _live(solution, units, stress, force, orders)
     nk = top if trimmed else orders
     out = np.zeros((nk, 1 if own_times else K, n))
     if exact_T1:
         out[0] = np.asarray(load.value(flat), dtype=float) / scale
-    elif plan.any_jump0:
+        if not any(o < nk for os in live_all for o in os):  # u0(t) itself: nothing to invert
+            return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
+    plan, amplitude = engine.plan(load, flat, t0=t0, N=N, window=window, delta=delta)
+    weight = amplitude / scale
+    live = tuple(live_all[units.index(u)] for u in plan.units)  # the units seen from t
+    if not exact_T1 and plan.any_jump0:
         # initial-value theorem: G_1(0+) = J R(0+), T_1(0+) = J; under force control
         # u0(0+) = J / R(0+) and G_1(0+) = J
         initial = np.array([k.initial for k in ks])
@@ -268,15 +272,7 @@ def live_orders(solution: Solution, load: Load | Force, kind: str, orders: int) 
     """How many leading orders of ``load``'s factors can be nonzero (the rest vanish
     identically, known from the probes): what :func:`evaluate` keeps with ``trimmed``."""
     force, stress = isinstance(load, Force), kind == "stress"
-    exact_T1 = not stress and not force and _is_u0hat(solution)
-    units = {u for _, j, sl in load.pieces() for u, w in ((0, j), (1, sl)) if w != 0.0}
-    live = [
-        o + 1
-        for u in units
-        for o in range(orders)
-        if not _no_regular_part(solution, u == 0, stress, force)[o] and not (o == 0 and exact_T1)
-    ]
-    return max(live, default=1)
+    return _live(solution, engine.units(load), stress, force, orders)[2]
 
 
 def _stiffness(stiffness: float | None) -> float:
