@@ -461,8 +461,14 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
 def units(load: Load | Force) -> tuple[int, ...]:
     """The units of a load's pieces: 0 if it jumps, 1 if its slope changes (a plan holds those
     seen from its times, a subset)."""
-    pieces = _pieces(load) if _by_value(load) else load.pieces()
-    return tuple(u for u in (0, 1) if any(p[1 + u] != 0.0 for p in pieces))
+    if _by_value(load):
+        return _units(load)
+    return tuple(u for u in (0, 1) if any(p[1 + u] != 0.0 for p in load.pieces()))
+
+
+@functools.lru_cache(maxsize=256)
+def _units(load) -> tuple[int, ...]:
+    return tuple(u for u in (0, 1) if any(p[1 + u] != 0.0 for p in _pieces(load)))
 
 
 @functools.lru_cache(maxsize=256)

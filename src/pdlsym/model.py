@@ -378,17 +378,26 @@ class Model:
         return tr
 
     def _columns(self) -> transfer.Columns:
-        """This model as one parameter column (:class:`pdlsym.transfer.Columns`)."""
+        """This model as one parameter column (:class:`pdlsym.transfer.Columns`): the
+        kernel-free column is shared by the ``replace(kernel=...)`` copies (with the data the
+        transfer derives from it), each with its own kernel."""
         key = ("columns", self.kernel)
         cols = self._memo.get(key)
         if cols is None:
-            one = np.ones(1)
-            bone = transfer.layer_columns(self, self.b1 * one)
-            cols = self._memo[key] = transfer.Columns(
-                E0=self.E0 * one, nu=self.nu * one, h=self.h * one, b=self.b * one,
-                b1=self.b1 * one, eps=self.eps * one, kernels=(self.kernel,),
-                kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0, **bone,
-            )  # fmt: skip
+            base = self._memo.get("columns")
+            if base is None:
+                one = np.ones(1)
+                base = self._memo["columns"] = transfer.Columns(
+                    E0=self.E0 * one, nu=self.nu * one, h=self.h * one, b=self.b * one,
+                    b1=self.b1 * one, eps=self.eps * one, kernels=(self.kernel,),
+                    kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0,
+                    **transfer.layer_columns(self, self.b1 * one),
+                )  # fmt: skip
+            cols = base.with_kernels((self.kernel,), base.kernel_index)
+            if len(self._memo) > 256:  # a fit's many kernels: keep the memo small
+                for k in [k for k in self._memo if isinstance(k, tuple) and k[0] == "columns"]:
+                    del self._memo[k]
+            self._memo[key] = cols
         return cols
 
     def _not_separated(self, what: str) -> None:

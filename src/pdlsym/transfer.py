@@ -75,8 +75,17 @@ class Columns:
         return int(self.E0.size)
 
     def scaled(self, amplitude: NDArray[np.float64]) -> Columns:
-        """The same points with other amplitudes (and the same derived data)."""
+        """The same points with other amplitudes (and the same data derived from the
+        parameters; what depends on the amplitudes is derived again)."""
         new = dataclasses.replace(self, amplitude=amplitude)
+        cache = {k: v for k, v in self.cache.items() if k[0] != "weight"}
+        object.__setattr__(new, "cache", cache)
+        return new
+
+    def with_kernels(self, kernels: tuple[Kernel, ...], kernel_index) -> Columns:
+        """The same points with other kernels (and the same data derived from the
+        parameters: nothing in the cache depends on the kernels)."""
+        new = dataclasses.replace(self, kernels=kernels, kernel_index=kernel_index)
         object.__setattr__(new, "cache", self.cache)
         return new
 
@@ -214,15 +223,20 @@ class Separable(Transfer):
         amplitudes (trailing orders that vanish identically dropped).  A Force is inverted
         once per kernel for unit k_el and divided by each column's length k_el."""
         sol = self.solution
-        length = load_length(sol, cols.h, cols.b) * np.ones(cols.n)
-        scale = length * self.stiffness(cols) if isinstance(load, Force) else length
+        weight = cols.cache.get(("weight", isinstance(load, Force)))
+        if weight is None:  # amplitude / (load length [x k_el]) per column: the parameters'
+            length = load_length(sol, cols.h, cols.b) * np.ones(cols.n)
+            scale = length * self.stiffness(cols) if isinstance(load, Force) else length
+            weight = cols.cache[("weight", isinstance(load, Force))] = (cols.amplitude / scale)[
+                None, :, None
+            ]
         X = timefactors.evaluate(
             sol, cols.kernels, load, t, t0=cols.t0, h=1.0, scale=1.0, kind=kind,
             orders=orders, trimmed=True, **opts,
         )  # fmt: skip
-        if cols.kernels.__len__() == 1 and cols.n == 1:
-            return X * (cols.amplitude / scale)[None, :, None]
-        return X[:, cols.kernel_index] * (cols.amplitude / scale)[None, :, None]
+        if len(cols.kernels) == 1 and cols.n == 1:
+            return X * weight
+        return X[:, cols.kernel_index] * weight
 
     def unit_fields(self, cols: Columns, r, orders: int):
         """(W, S) of orders 1..orders at radii r (m, broadcasting with the columns)."""
