@@ -69,6 +69,8 @@ class Columns:
     #: what a transfer derives from the parameters alone (unit fields at the root, reaction
     #: factors), shared by the columns' :meth:`scaled` copies
     cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    #: what is derived from the parameters and the amplitudes (not shared by :meth:`scaled`)
+    weights: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def n(self) -> int:
@@ -78,8 +80,7 @@ class Columns:
         """The same points with other amplitudes (and the same data derived from the
         parameters; what depends on the amplitudes is derived again)."""
         new = dataclasses.replace(self, amplitude=amplitude)
-        cache = {k: v for k, v in self.cache.items() if k[0] != "weight"}
-        object.__setattr__(new, "cache", cache)
+        object.__setattr__(new, "cache", self.cache)
         return new
 
     def with_kernels(self, kernels: tuple[Kernel, ...], kernel_index) -> Columns:
@@ -87,6 +88,7 @@ class Columns:
         parameters: nothing in the cache depends on the kernels)."""
         new = dataclasses.replace(self, kernels=kernels, kernel_index=kernel_index)
         object.__setattr__(new, "cache", self.cache)
+        object.__setattr__(new, "weights", self.weights)
         return new
 
 
@@ -223,11 +225,11 @@ class Separable(Transfer):
         amplitudes (trailing orders that vanish identically dropped).  A Force is inverted
         once per kernel for unit k_el and divided by each column's length k_el."""
         sol = self.solution
-        weight = cols.cache.get(("weight", isinstance(load, Force)))
+        weight = cols.weights.get(isinstance(load, Force))
         if weight is None:  # amplitude / (load length [x k_el]) per column: the parameters'
             length = load_length(sol, cols.h, cols.b) * np.ones(cols.n)
             scale = length * self.stiffness(cols) if isinstance(load, Force) else length
-            weight = cols.cache[("weight", isinstance(load, Force))] = (cols.amplitude / scale)[
+            weight = cols.weights[isinstance(load, Force)] = (cols.amplitude / scale)[
                 None, :, None
             ]
         X = timefactors.evaluate(
