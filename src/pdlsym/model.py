@@ -19,6 +19,7 @@ and the same core evaluates everything (:mod:`pdlsym.forces`, :mod:`pdlsym.timef
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 import types
@@ -455,6 +456,15 @@ class Model:
             if "outer" in changes:
                 changes.setdefault("orders", None)
         only_kernel = changes.keys() <= {"kernel"}
+        if only_kernel and "kernel" in changes:  # a fit's loop: the rest is validated already
+            kernel = changes["kernel"]
+            if not isinstance(kernel, Kernel):
+                raise ValueError(
+                    f"kernel={kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
+                )
+            new = copy.copy(self)  # shares the memos: nothing in them depends on the kernel
+            object.__setattr__(new, "kernel", kernel)
+            return new
         if changes.get("outer", self.outer) != "bone":
             for k in ("E_bone", "nu_bone", "b2"):  # the bone layer goes with the wall
                 changes.setdefault(k, None)
