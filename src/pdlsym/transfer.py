@@ -4,15 +4,21 @@ The engine (:mod:`pdlsym.engine`) inverts any transfer; this module says, per *f
 generated modules, what the transfer of each quantity is, over *parameter columns* (1-D arrays
 of n points; one :class:`pdlsym.Model` is one column, a sweep or the slices of a tooth many):
 
-:class:`Separable` (the rigid wall, one kernel: ``FAMILY = "separable"``)
-    u*(r, p) = h sum_k eps^(k-1) T_k(p) W_k(r), sigma*(r, p) = E0 sum_k eps^(k-1) G_k(p) S_k(r):
-    the engine inverts the time factors T_k, G_k (:mod:`pdlsym.timefactors`) once per kernel,
-    and the unit fields multiply them afterwards.
-:class:`Coupled` (fields that depend on p through the kernel, e.g. the ligament on
-compliant bone: ``FAMILY = "coupled"``)
-    u*(r, p)/h = (u0*/h) W(r; beta(p)), sigma*(r, p)/E0 = (1 - K*)(u0*/h) S(r; beta(p)),
-    beta = E0 (1 - K*(p))/E_bone: the whole field is evaluated on the engine's nodes at every
-    radius and inverted there (:mod:`pdlsym.bone`).
+:class:`Separable` (the rigid wall, one kernel: ``FAMILY = "separable"``)::
+
+    u*(r, p) = h sum_k eps^(k-1) T_k(p) W_k(r),  sigma*(r, p) = E0 sum_k eps^(k-1) G_k(p) S_k(r)
+
+  the engine inverts the time factors T_k, G_k (:mod:`pdlsym.timefactors`) once per kernel,
+  and the unit fields multiply them afterwards.
+
+:class:`Coupled` (fields that depend on p through the kernel, e.g. the ligament on compliant
+bone: ``FAMILY = "coupled"``)::
+
+    u*(r, p)/h = (u0*/h) W(r; beta(p)),  sigma*(r, p)/E0 = (1 - K*)(u0*/h) S(r; beta(p)),
+    beta = E0 (1 - K*(p))/E_bone
+
+  the whole field is evaluated on the engine's nodes at every radius and inverted there
+  (:mod:`pdlsym.bone`).
 
 A generated module names its family in its manifest (``FAMILY``; a module without it is
 separable, one with ``OUTER = "bone"`` coupled); :func:`of` returns the transfer of a bound
@@ -177,7 +183,7 @@ class Transfer:
 
     def grid(self, cols: Columns, R, T, load, kind: str, orders: int, opts) -> NDArray[Any]:
         """:meth:`field` of one column on broadcasting radii ``R`` (m) and times ``T`` (s):
-        shape (C, *broadcast(R, T)) (a field that depends on r and t jointly is evaluated at
+        shape ``(C, *broadcast(R, T))`` (a field that depends on r and t jointly is evaluated at
         the unique radii and times and gathered)."""
         ru, ri = np.unique(R, return_inverse=True)
         tu, ti = np.unique(T, return_inverse=True)
