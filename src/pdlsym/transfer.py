@@ -235,9 +235,7 @@ class Separable(Transfer):
         if weight is None:  # amplitude / (load length [x k_el]) per column: the parameters'
             length = load_length(sol, cols.h, cols.b) * np.ones(cols.n)
             scale = length * self.stiffness(cols) if isinstance(load, Force) else length
-            weight = cols.weights[isinstance(load, Force)] = (cols.amplitude / scale)[
-                None, :, None
-            ]
+            weight = cols.weights[isinstance(load, Force)] = (cols.amplitude / scale)[None, :, None]
         X = timefactors.evaluate(
             sol, cols.kernels, load, t, t0=cols.t0, h=1.0, scale=1.0, kind=kind,
             orders=orders, trimmed=True, **opts,
@@ -330,6 +328,11 @@ def _series(fields, factors, scale, eps) -> NDArray[Any]:
     return out
 
 
+#: geometries (column sets x radii) whose beta-free coefficients a coupled transfer keeps, and
+#: the largest kept (radii x columns)
+_COEFFICIENTS_KEPT, _COEFFICIENTS_SIZE = 16, 1 << 14
+
+
 class Coupled(Transfer):
     """The ligament on an elastic layer: fields W(r; beta(p)), S(r; beta(p)) inverted whole.
 
@@ -362,15 +365,24 @@ class Coupled(Transfer):
             return np.asarray(x)[sel][:, None, None, None]
 
         beta = (cols.E0[sel] / E_bone[sel])[:, None, None] * g
-        W, S = self.solution.module.fields(
-            np.asarray(r)[:, :, None, None] / h,
-            c(cols.nu),
-            c(cols.b) / h,
-            c(cols.b1) / h,
-            beta[:, None],
-            c(nu_b),
-            c(b2) / h,
-        )
+        mod = self.solution.module
+        r = np.asarray(r, dtype=float)
+        args = (r[:, :, None, None] / h, c(cols.nu), c(cols.b) / h, c(cols.b1) / h)
+        if not hasattr(mod, "coefficients"):  # a module without the split: fields at once
+            W, S = mod.fields(*args, beta[:, None], c(nu_b), c(b2) / h)
+            return np.asarray(W)[0], np.asarray(S)[0]
+        # the beta-free part depends on the geometry only: kept with the columns (a few
+        # geometries), so a new time or kernel costs the per-beta part alone
+        key = ("coefficients", sel.tobytes(), r.shape, r.tobytes())
+        coeffs = cols.cache.get(key)
+        if coeffs is None:
+            coeffs = mod.coefficients(*args, c(nu_b), c(b2) / h)
+            kept = [k for k in cols.cache if k[0] == "coefficients"]
+            for k in kept[: max(0, len(kept) - _COEFFICIENTS_KEPT + 1)]:
+                del cols.cache[k]
+            if r.size * sel.size <= _COEFFICIENTS_SIZE:
+                cols.cache[key] = coeffs
+        W, S = mod.evaluate(coeffs, beta[:, None])
         return np.asarray(W)[0], np.asarray(S)[0]
 
     def _k_star(self, cols: Columns, sel, g):
