@@ -128,7 +128,7 @@ def test_generated_fields_against_mpmath_of_the_symbolic_solution():
     """The generated fields (Euler-form exponentials, not this closed form) against the
     derivation's closed-form blocks evaluated in mpmath at 40 digits, block by block (the
     nesting of ``BoneSolution.blocks``), over b1/b = 1.001..5, nu up to 0.499, E_bone/E0 =
-    1..1e9.  Worst relative error, normwise over r (both layers): printed and asserted.  (The
+    1, 1e9.  Worst relative error, normwise over r (both layers): printed and asserted.  (The
     closed form in double precision lost up to 8e-4 of the displacement here: issue 24.)"""
     B = derive_bone(SPEC)
     geo = (S.b, S.b1, S.b2, S.nu, S.nu_b, S.beta)
@@ -173,11 +173,13 @@ def test_generated_fields_against_mpmath_of_the_symbolic_solution():
     worst: dict = {}
     by_ratio: dict = {}
     b = 0.21
-    for thin in (1.001, 1.01, 1.08, 2.0, 5.0):
+    # the corners and the middle of the range (the dense map against the independent
+    # two-layer solution is tests/test_bone_accuracy.py)
+    for thin in (1.001, 1.08, 5.0):
         b1 = b * thin
         b2 = b1 + 0.15
-        for nu in (0.3, 0.45, 0.49, 0.499):
-            for q in (1.0, 1e3, 1e6, 1e9):
+        for nu in (0.3, 0.49, 0.499):
+            for q in (1.0, 1e9):
                 r = np.concatenate([np.linspace(b, b1, 5), np.linspace(b1, b2, 4)[1:]])
                 W, Sg = gen.fields(r, nu, b, b1, 1 / q, 0.3, b2)
                 ref = reference(r, nu, b, b1, 1 / q, 0.3, b2)
