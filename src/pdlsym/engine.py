@@ -411,7 +411,8 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     zu, logzu, wu, ewu, qxu = _unit_contour(n, window, delta)
     at_kink = TAU_MIN * t0
     pieces = _pieces(load) if _by_value(load) else load.pieces()
-    if len(pieces) == 1 and pieces[0][0] == 0.0 and flat.size and flat.min() > at_kink:
+    lo = float(flat.min()) if flat.size else 0.0
+    if len(pieces) == 1 and pieces[0][0] == 0.0 and flat.size and lo > at_kink:
         # one kink at t = 0 seen from every time: one row per time, s = t at the centre of
         # its window 0, so e^{s z} w = e^{zu} w / tau exactly (the unit contour scaled by 1/t)
         _, ji, si = pieces[0]
@@ -431,7 +432,7 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
             Q = np.stack([wi * col * ewu for wi in w])
             Qx = np.concatenate([(wi * col)[:, :, None] * qxu for wi in w], axis=1)
         rows = np.arange(flat.size)
-        bound = _LOGZU_REAL_MAX[n, window, delta] - math.log(float(flat.min()))
+        bound = _LOGZU_REAL_MAX[n, window, delta] - math.log(lo)
         return Plan(flat.size, units, rows, rows, rows, z, zt0, log_zt0, Q, Qx,
                     np.zeros(flat.size), False, bound)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
@@ -557,9 +558,8 @@ def contract(plan: Plan, H: NDArray[np.complex128]) -> NDArray[np.float64]:
         kink's initial value (``plan.jump0``) is not included.
     """
     lead = H.shape[:-3]
-    out = np.zeros((*lead, plan.n))
     if not plan.size:
-        return out
+        return np.zeros((*lead, plan.n))
     # Im(H Q) = Re H Im Q + Im H Re Q: one real dot product per row of H's (re, im) pairs
     # with the plan's (Im Q, Re Q) pairs over units and nodes (np.matmul treats each row on
     # its own: a row's value does not depend on the others in the call)
@@ -568,6 +568,9 @@ def contract(plan: Plan, H: NDArray[np.complex128]) -> NDArray[np.float64]:
     if U > 1:
         Hf = Hf.transpose(0, 2, 1, 3)
     per_row = np.matmul(Hf.reshape(-1, R, 1, U * 2 * N), plan.Qx)[..., 0, 0]  # (B, R)
+    if plan.size == plan.n and plan.starts is plan.rows:  # row i is time i (a kink at 0)
+        return per_row.reshape(*lead, plan.n)
+    out = np.zeros((*lead, plan.n))
     if plan.starts.size == plan.size:  # one row per time
         out.reshape(-1, plan.n)[:, plan.rows] = per_row
     else:

@@ -47,6 +47,8 @@ ROOT_HEIGHT = published.ROOT_HEIGHT
 #: third of the root, whose centre z = h/2 gives b = R / sqrt(2) = 2.7577 mm.  The paper does
 #: not print b; this choice is tested against the paper's quoted numbers in the report.
 DEFAULT_B = CREST_RADIUS / math.sqrt(2.0)
+#: the stress components in the order of :class:`StressField`'s fields
+_COMPONENTS = ("rr", "pp", "rp", "zz")
 
 _finite = _v.real
 _array = _v.array
@@ -689,6 +691,8 @@ class Model:
         C = len(sol.components)
         if val.shape != (C, *shape):
             val = np.broadcast_to(val, (C, *shape)).copy()
+        if sol.components == _COMPONENTS:  # the field's own order: positional
+            return StressField(val[0], val[1], val[2], val[3], R, P, T)
         return StressField(**{key: val[i] for i, key in enumerate(sol.components)}, r=R, phi=P, t=T)
 
     def _angular(self, keys: tuple[str, ...], P: np.ndarray, nd: int) -> np.ndarray:
