@@ -396,7 +396,11 @@ class Model:
                     kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0,
                     **transfer.layer_columns(self, self.b1 * one),
                 )  # fmt: skip
-            cols = base.with_kernels((self.kernel,), base.kernel_index)
+            cols = (
+                base
+                if base.kernels == (self.kernel,)
+                else base.with_kernels((self.kernel,), base.kernel_index)
+            )
             if len(self._memo) > 256:  # a fit's many kernels: keep the memo small
                 for k in [k for k in self._memo if isinstance(k, tuple) and k[0] == "columns"]:
                     del self._memo[k]
