@@ -550,22 +550,6 @@ class Model:
                 f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
             )
 
-    def _factors(
-        self, T: np.ndarray, load: Load | Force, kind: str, orders: int | None = None, **opts: Any
-    ) -> np.ndarray:
-        """Time factors (orders, *T.shape) of validated times ``T`` (separable transfer),
-        trailing orders that vanish identically dropped unless ``orders`` is given."""
-        self._check_load(load)
-        nk = self.orders if orders is None else orders
-        assert nk is not None  # resolved in __post_init__
-        length = self._load_length  # h, or h/b for a rotation (theta in rad)
-        scale = length * self.stiffness if isinstance(load, Force) else length
-        X = timefactors.evaluate(
-            self._solution, (self.kernel,), load, T, t0=self.t0, h=length, scale=scale,
-            kind=kind, orders=nk, trimmed=orders is None, **quantities.options(opts),
-        )[:, 0]  # fmt: skip
-        return X
-
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
         shapes = {a.shape for a in arrays if a.ndim}
@@ -606,7 +590,13 @@ class Model:
         self._not_separated("time_factors")
         if kind not in timefactors.KINDS:  # (the core trusts its caller)
             raise ValueError(f"kind={kind!r} is invalid: need 'stress' or 'displacement'")
-        return self._factors(self._times(t), load, kind, orders=self.orders, **inversion_options)
+        self._check_load(load)
+        T = self._times(t)
+        X = self._transfer.factors(  # type: ignore[attr-defined]  # separable: checked above
+            self._columns(), load, T.ravel(), kind, self._orders,
+            quantities.options(inversion_options), trimmed=False,
+        )[:, 0]  # fmt: skip
+        return X.reshape(X.shape[0], *T.shape)
 
     def stress_time_factor(
         self, t: ArrayLike, load: Load | Force, **inversion_options: Any

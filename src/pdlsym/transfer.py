@@ -43,7 +43,6 @@ from numpy.typing import NDArray
 from . import engine, timefactors
 from .forces import Force
 from .kernels import Kernel, one_minus_K_star_unchecked
-from .loads import Load
 from .solution import Solution
 
 __all__ = ["FAMILIES", "Columns", "Coupled", "Separable", "Transfer", "layer_columns", "of"]
@@ -226,9 +225,11 @@ class Separable(Transfer):
     FAMILY = "separable"
     separable = True
 
-    def factors(self, cols: Columns, load, t, kind: str, orders: int, opts) -> NDArray[Any]:
+    def factors(
+        self, cols: Columns, load, t, kind: str, orders: int, opts, trimmed: bool = True
+    ) -> NDArray[Any]:
         """T_k or G_k per column, (orders', n, T), for the reference load scaled by the
-        amplitudes (trailing orders that vanish identically dropped).  A Force is inverted
+        amplitudes (``trimmed``: trailing orders that vanish identically dropped).  A Force is inverted
         once per kernel for unit k_el and divided by each column's length k_el."""
         sol = self.solution
         weight = cols.weights.get(isinstance(load, Force))
@@ -238,7 +239,7 @@ class Separable(Transfer):
             weight = cols.weights[isinstance(load, Force)] = (cols.amplitude / scale)[None, :, None]
         X = timefactors.evaluate(
             sol, cols.kernels, load, t, t0=cols.t0, h=1.0, scale=1.0, kind=kind,
-            orders=orders, trimmed=True, **opts,
+            orders=orders, trimmed=trimmed, **opts,
         )  # fmt: skip
         if len(cols.kernels) == 1 and cols.n == 1:
             return X * weight
@@ -336,8 +337,9 @@ _COEFFICIENTS_KEPT, _COEFFICIENTS_SIZE = 16, 1 << 14
 class Coupled(Transfer):
     """The ligament on an elastic layer: fields W(r; beta(p)), S(r; beta(p)) inverted whole.
 
-    The generated module's ``fields(r, nu, b, b1, beta, nu_b, b2)`` (``FIELD_ARGS``) gives W and
-    S (stress over the ligament's modulus E0 (1 - K*)) in both layers; beta = E0 (1 - K*)/E_bone.
+    The generated module's ``coefficients(r, nu, b, b1, nu_b, b2)`` (the beta-free part) and
+    ``evaluate(coeffs, beta)`` give W and S (stress over the ligament's modulus E0 (1 - K*)) in
+    both layers; beta = E0 (1 - K*)/E_bone.
     Under a Force the root is in quasi-static equilibrium with the wall, u0* = F*/k*(p),
     k*(p) = -E0 (1 - K*) F_S(b; beta)/h (ligament and bone in series).  Quasi-static: one
     order."""
@@ -368,9 +370,6 @@ class Coupled(Transfer):
         mod = self.solution.module
         r = np.asarray(r, dtype=float)
         args = (r[:, :, None, None] / h, c(cols.nu), c(cols.b) / h, c(cols.b1) / h)
-        if not hasattr(mod, "coefficients"):  # a module without the split: fields at once
-            W, S = mod.fields(*args, beta[:, None], c(nu_b), c(b2) / h)
-            return np.asarray(W)[0], np.asarray(S)[0]
         # the beta-free part depends on the geometry only: kept with the columns (a few
         # geometries), so a new time or kernel costs the per-beta part alone
         key = ("coefficients", sel.tobytes(), r.shape, r.tobytes())
@@ -481,7 +480,3 @@ def of(solution: Solution) -> Transfer:
             f"{', '.join(map(repr, FAMILIES))}"
         )
     return FAMILIES[name](solution)
-
-
-# ---------------------------------------------------------------------- units of the result
-_ = Load  # loads are Load or Force throughout
