@@ -69,9 +69,12 @@ __all__ = [
     "TAU_MAX",
     "TAU_MIN",
     "Plan",
+    "check_method",
+    "check_options",
     "clustered_pieces",
     "contract",
     "design",
+    "options",
     "plan",
     "units",
 ]
@@ -192,6 +195,43 @@ def check_options(N: Any, window: Any, delta: Any) -> tuple[int, float, float]:
     if not (math.isfinite(dl) and 0.0 <= dl < math.pi / 2):
         raise ValueError(f"delta={delta!r} is out of range: need 0 <= delta < pi/2")
     return n, w, dl
+
+
+_DEFAULT_OPTIONS: dict[str, Any] = {
+    "N": DEFAULT_N,
+    "window": DEFAULT_WINDOW,
+    "delta": DEFAULT_DELTA,
+}
+
+
+def options(opts: dict[str, Any]) -> dict[str, Any]:
+    """Validated contour options of the engine (``N``, ``window``, ``delta``; ``method`` may
+    only be "hyperbola"): the dict every quantity passes on."""
+    if not opts:
+        return _DEFAULT_OPTIONS
+    opts = dict(opts)
+    method = opts.pop("method", "hyperbola")
+    check_method(method)
+    n, window, delta = check_options(
+        opts.pop("N", None),
+        opts.pop("window", DEFAULT_WINDOW),
+        opts.pop("delta", DEFAULT_DELTA),
+    )
+    if opts:
+        name = next(iter(opts))
+        raise ValueError(
+            f"{name}={opts[name]!r} is not an inversion option: need N, window or delta"
+        )
+    return {"N": n, "window": window, "delta": delta}
+
+
+def check_method(method: Any) -> None:
+    """The engine inverts on the hyperbola only (ValueError naming ``method`` otherwise)."""
+    if method != "hyperbola":
+        raise ValueError(
+            f"method={method!r} is out of range: the evaluation core inverts on the 'hyperbola' "
+            "contour (pdlsym.inversion.invert offers 'talbot' for single transforms)"
+        )
 
 
 # --------------------------------------------------------------------------- pieces

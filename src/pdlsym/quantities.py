@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import engine, timefactors, transfer
+from .engine import options
 from .forces import Force, check_displacement
 from .kernels import Kernel
 from .loads import Load
@@ -52,38 +53,6 @@ def eps(rho, h, nu, E0, t0):
     with np.errstate(over="ignore", under="ignore"):
         ratio = np.asarray(h, dtype=np.float64) / np.asarray(t0, dtype=np.float64)
         return rho * (1 + nu) * (1 - 2 * nu) * (ratio * ratio / E0)
-
-
-_DEFAULT_OPTIONS: dict[str, Any] = {
-    "N": engine.DEFAULT_N,
-    "window": engine.DEFAULT_WINDOW,
-    "delta": engine.DEFAULT_DELTA,
-}
-
-
-def options(opts: dict[str, Any]) -> dict[str, Any]:
-    """Validated contour options of the engine (``N``, ``window``, ``delta``; ``method`` may
-    only be "hyperbola"): the dict every quantity passes on."""
-    if not opts:
-        return _DEFAULT_OPTIONS
-    opts = dict(opts)
-    method = opts.pop("method", "hyperbola")
-    if method != "hyperbola":
-        raise ValueError(
-            f"method={method!r} is out of range: the evaluation core inverts on the 'hyperbola' "
-            "contour (pdlsym.inversion.invert offers 'talbot' for single transforms)"
-        )
-    n, window, delta = engine.check_options(
-        opts.pop("N", None),
-        opts.pop("window", engine.DEFAULT_WINDOW),
-        opts.pop("delta", engine.DEFAULT_DELTA),
-    )
-    if opts:
-        name = next(iter(opts))
-        raise ValueError(
-            f"{name}={opts[name]!r} is not an inversion option: need N, window or delta"
-        )
-    return {"N": n, "window": window, "delta": delta}
 
 
 def reaction_force_factor(solution: Solution, b, S_at_b: NDArray[Any]) -> NDArray[Any]:

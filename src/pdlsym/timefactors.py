@@ -91,14 +91,6 @@ def _kernels(kernels: Kernel | Sequence[Kernel]) -> tuple[Kernel, ...]:
     return ks
 
 
-def _check_method(method: str) -> None:
-    if method != "hyperbola":
-        raise ValueError(
-            f"method={method!r} is out of range: the evaluation core inverts on the 'hyperbola' "
-            "contour (pdlsym.inversion.invert offers 'talbot' for single transforms)"
-        )
-
-
 def time_factors(
     solution: Solution,
     kernels: Kernel | Sequence[Kernel],
@@ -146,7 +138,7 @@ def time_factors(
     """
     if kind not in KINDS:
         raise ValueError(f"kind={kind!r} is invalid: need 'stress' or 'displacement'")
-    _check_method(method)
+    engine.check_method(method)
     force = isinstance(load, Force)
     if not force and not isinstance(load, Load):
         raise ValueError(
