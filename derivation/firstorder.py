@@ -132,3 +132,25 @@ def euler_form(fo: FirstOrderSystem) -> EulerSystem:
     return EulerSystem(
         M=M.applyfunc(sp.factor), G=G.applyfunc(sp.factor), Ot=Ot.applyfunc(sp.factor), power=int(q)
     )
+
+
+def spectrum(eu: EulerSystem) -> tuple[int, ...]:
+    """The eigenvalues of M with multiplicity, largest first: the exponents of r of the
+    homogeneous solutions in z (for harmonic n, n + 1, n - 1, 1 - n, -1 - n: Michell's
+    solution).  The generated exponential (``_exp``, Cayley-Hamilton) relies on them being
+    the same for every nu and integers; raises ValueError naming the polynomial otherwise."""
+    lam = sp.Symbol("lambda")
+    poly = sp.Poly(sp.expand(eu.M.charpoly(lam).as_expr()), lam)
+    coeffs = [sp.nsimplify(sp.cancel(c)) for c in poly.all_coeffs()]
+    if any(c.free_symbols for c in coeffs):
+        raise ValueError(
+            f"the Euler matrix M has the characteristic polynomial {sp.factor(poly.as_expr())}, "
+            "which depends on nu: the unit-field exponential needs a spectrum that does not"
+        )
+    roots = sp.roots(sp.Poly(coeffs, lam))
+    if sum(roots.values()) != eu.M.shape[0] or not all(x.is_integer for x in roots):
+        raise ValueError(
+            f"the Euler matrix M has the characteristic polynomial {sp.factor(poly.as_expr())}, "
+            "whose roots are not all integers: the unit-field exponential needs integer ones"
+        )
+    return tuple(int(x) for x in sorted(roots, reverse=True) for _ in range(roots[x]))

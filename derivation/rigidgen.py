@@ -13,6 +13,7 @@ import sympy as sp
 from . import symbols as S
 from .boundary import boundary_data
 from .emitted import MODEL_NUMERICS
+from .firstorder import spectrum
 from .pipeline import derive, field_constants
 from .printing import (
     ETA,
@@ -311,6 +312,7 @@ def build(spec: Spec, jobs: int = 1) -> PrintSpec:
         ),
         # the forcing of order k + 1 by order k carries r^q (the inertia term of (2.11))
         "euler_power": euler(spec).power,
+        "spectrum": ", ".join(str(x) for x in spectrum(euler(spec))),
         "gamma_names": gnames,
         "gamma_args": helpers[0]["args"],
         "field_calls": calls,

@@ -3,7 +3,7 @@
 # spec: name=plane_stress harmonic=1 orders=2 plane=stress boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: ea6ccbd1e010d0ab21ad4deb324c403a0c96ebfd4e3ab9b48685282c0f9d984e
+# inputs-sha256: b713a92538d2291ab3c12471b7172191fcbfa2753310d3500bbd6c971ba1b320
 """Evaluators for the spec ``plane_stress``: harmonic n = 1, 2 eps-order(s), plane stress,
 boundary conditions "rigid".
 
@@ -778,43 +778,24 @@ _SYSTEM_VARIABLE = (
 _DATA = (1.0, -1.0, 0.0, 0.0)
 #: q: the forcing of W_(k+1) by W_k carries r^q in the Euler form of ``_system``
 _POWER = 2
+#: the eigenvalues of M with multiplicity, the same for every nu (the exponents of r of the
+#: homogeneous solutions): the characteristic polynomial that ``_exp`` reduces by
+_SPECTRUM = (
+    2,
+    0,
+    0,
+    -2,
+)
 
 
 # ---- verbatim from pdlsym_derivation.emitted.expm (derivation/emitted/expm.py): edit it there ----
-#: coefficients b_0 .. b_13 of the [13/13] Pade approximant of exp (N. J. Higham, SIAM J.
-#: Matrix Anal. Appl. 26 (2005) 1179-1193, Table 2.3 and Algorithm 2.3), divided by b_0: the
-#: quotient is the same, and with b_0 = 1 its denominator at A = 0 is I, so exp(0) = I exactly
-_PADE13 = tuple(
-    b / 64764752532480000.0
-    for b in (
-        64764752532480000.0,
-        32382376266240000.0,
-        7771770303897600.0,
-        1187353796428800.0,
-        129060195264000.0,
-        10559470521600.0,
-        670442572800.0,
-        33522128640.0,
-        1323241920.0,
-        40840800.0,
-        960960.0,
-        16380.0,
-        182.0,
-        1.0,
-    )
-)
-#: the 1-norm up to which the approximant is accurate to double precision (Higham 2005)
-_THETA13 = 5.371920351148152
-#: the coefficients of A^6, A^4, A^2 (axis 0) in the inner and the outer sum of U and of V
-#: (axis 1), shaped to multiply a stack: U = A (A^6 inner_U + outer_U + b_1 I),
-#: V = A^6 inner_V + outer_V + b_0 I
-_PADE13_INNER = np.array([_PADE13[13:11:-1], _PADE13[11:9:-1], _PADE13[9:7:-1]]).reshape(
-    3, 2, 1, 1, 1
-)
-_PADE13_OUTER = np.array([_PADE13[7:5:-1], _PADE13[5:3:-1], _PADE13[3:1:-1]]).reshape(3, 2, 1, 1, 1)
-
-#: n -> (b_1 I, b_0 I) of size n, shape (2, 1, n, n)
-_PADE13_EYE: dict[int, np.ndarray] = {}
+#: the series of c_j(t) (see ``_exp``) is summed to _TERMS terms for rho |t| <= _THETA:
+#: the first term left out is below 3^36 / 36! = 4e-25 of the largest kept; larger rho |t|
+#: are scaled by 2^-s into that range and squared back s times
+_THETA = 3.0
+_TERMS = 36
+#: spectrum -> its table (``_table``), made once per spectrum
+_TABLES: dict[tuple[int, ...], np.ndarray] = {}
 
 
 def _solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -833,39 +814,62 @@ def _solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
         return out
 
 
-def _expm(A: np.ndarray) -> np.ndarray:
-    """exp(A) for a stack of square matrices (..., n, n): scaling and squaring with the [13/13]
-    Pade approximant (Higham 2005, Algorithm 2.3, its degree-13 branch for every matrix), the
-    scaling 2^-s chosen per matrix: s >= 0 is the binary exponent of |A|_1 / theta_13, the
-    least s with |2^-s A|_1 < theta_13 (Higham's ceil(log2(|A|_1 / theta_13)), or one more
-    where the ratio is a power of two), exact, without a warning for a zero or non-finite norm.
+def _table(spectrum: tuple[int, ...]) -> np.ndarray:
+    """table[k, j], shape (_TERMS, n): the coefficient of lambda^j in lambda^k modulo
+    P(lambda) = prod (lambda - root) over ``spectrum`` (n roots, with multiplicity), divided
+    by k!.  Exact integer arithmetic (P is monic with integer coefficients); each entry is
+    rounded once (int / int is correctly rounded)."""
+    hit = _TABLES.get(spectrum)
+    if hit is not None:
+        return hit
+    P = [1]  # coefficients, lowest degree first
+    for root in spectrum:
+        P = [(P[i - 1] if i else 0) - root * (P[i] if i < len(P) else 0) for i in range(len(P) + 1)]
+    n = len(spectrum)
+    rem = [1] + [0] * (n - 1)  # lambda^k mod P
+    rows, fact = [], 1
+    for k in range(_TERMS):
+        fact *= max(k, 1)
+        rows.append([c / fact for c in rem])
+        top = rem[-1]  # lambda rem = top lambda^n + ..., and lambda^n = lambda^n - P
+        rem = [(rem[i - 1] if i else 0) - top * P[i] for i in range(n)]
+    table = _TABLES[spectrum] = np.array(rows)
+    return table
 
-    The two sums of the approximant share their products: the inner and the outer sums of U
-    and V are one elementwise expression over a pair of stacks.  A matrix's exponential does
-    not depend on the others in the stack (see the module docstring).
+
+def _exp(K: np.ndarray, t: np.ndarray, spectrum: tuple[int, ...]) -> np.ndarray:
+    """exp(K t) for a stack of matrices K (P, n, n) whose characteristic polynomial is
+    prod (lambda - root) over ``spectrum`` (the same for every matrix of the stack), and t
+    (P,) real.
+
+    Cayley-Hamilton: P(K) = 0 reduces every power K^k, k >= n, to the powers below n, so
+    exp(K t) = sum_j c_j(t) K^j (j < n) with c_j(t) = sum_k table[k, j] t^k, the series of
+    e^(lambda t) reduced modulo P (``_table``; cf. C. Moler and C. Van Loan, SIAM Rev. 45
+    (2003) 3-49, methods 8 and 9).  The sum over j is Horner's rule in K (n - 1 products).
+    The series is summed where rho |t| <= _THETA (rho the spectral radius); larger rho |t|
+    are scaled by 2^-s (exact) and squared back s times, per matrix.  No solve, and no norm
+    estimate: the spectrum is known.  exp(0) = I exactly (c = (1, 0, .., 0) at t = 0).
     """
-    shape, n = A.shape, A.shape[-1]
-    A = A.reshape(-1, n, n)
-    norm = np.maximum.reduce(np.add.reduce(np.abs(A), axis=-2), axis=-1)  # the 1-norm
-    s = np.maximum(np.frexp(norm / _THETA13)[1], 0)  # norm / theta = frac 2^s, frac < 1
-    A = A * np.ldexp(1.0, -s)[:, None, None]  # by a power of two: exact
-    A2 = A @ A
-    A4 = A2 @ A2
-    A6 = A4 @ A2
-    ci, co = _PADE13_INNER, _PADE13_OUTER
-    inner = ci[0] * A6 + ci[1] * A4 + ci[2] * A2  # (2, P, n, n): of U, of V
-    UV = A6 @ inner + (co[0] * A6 + co[1] * A4 + co[2] * A2)
-    eye = _PADE13_EYE.get(n)
-    if eye is None:  # b_1 I and b_0 I of size n, made once
-        eye = _PADE13_EYE[n] = np.multiply.outer(_PADE13[1::-1], np.eye(n))[:, None]
-    UV += eye
-    U = A @ UV[0]
-    X = _solve(UV[1] - U, UV[1] + U)
+    P, n = K.shape[0], K.shape[-1]
+    rho = max(abs(x) for x in spectrum)
+    s = np.maximum(np.frexp(np.abs(t) * (rho / _THETA))[1], 0)  # rho |t| 2^-s < _THETA
+    ts = t * np.ldexp(1.0, -s)
+    powers = np.empty((P, 1, _TERMS))  # 1, t, t^2, ..: a running product, per matrix
+    powers[:, 0, 0] = 1.0
+    powers[:, 0, 1:] = ts[:, None]
+    np.multiply.accumulate(powers, axis=2, out=powers)
+    c = (powers @ _table(spectrum))[:, 0]  # (P, n): one small product per matrix
+    diag = slice(None, None, n + 1)
+    X = c[:, n - 1, None, None] * K
+    X.reshape(P, n * n)[:, diag] += c[:, n - 2, None]
+    for j in range(n - 3, -1, -1):
+        X = X @ K
+        X.reshape(P, n * n)[:, diag] += c[:, j, None]
     for j in range(int(np.maximum.reduce(s, axis=None, initial=0))):
         sq = s > j
         Y = X[sq]
         X[sq] = Y @ Y
-    return X.reshape(shape)
+    return X
 
 
 # ---- verbatim from pdlsym_derivation.emitted.propagation (derivation/emitted/propagation.py): edit it there ----
@@ -956,8 +960,13 @@ def _fields_of_pairs(
     bp = b[of]
     t = np.log1p((x - bp) / bp)
     moved = t != 0.0  # at r = b, exp(0) = I: only the pairs elsewhere are exponentiated
-    Kt = (K[of] * t[:, None, None])[moved]
-    X = _expm(np.concatenate([K * np.where(ok, L, 1.0)[:, None, None], Kt]))
+    # K's diagonal blocks are M - q k I: its spectrum is M's shifted by -q k per order
+    spectrum = tuple(x - _POWER * k for k in range(orders) for x in _SPECTRUM)
+    X = _exp(
+        np.concatenate([K, K[of][moved]]),
+        np.concatenate([np.where(ok, L, 1.0), t[moved]]),
+        spectrum,
+    )
     z = _root_state(X[:P])[of]  # Z(b), per pair
     z[moved] = (X[P:] @ z[moved][:, :, None])[..., 0]
     z = z.reshape(-1, orders, 4)  # Z(r) per order
@@ -994,7 +1003,7 @@ def _propagation(
     conditioned like (b1/b)^(2 (n + 1)), the closed form's basis is not nearly dependent
     there.  The data hold exactly at r = b and b1.  Sets without a solution (b1 <= b, NaN,
     coefficients that overflow) give NaN, without warnings.  Every product and solve treats
-    one small matrix at a time (``_expm``): a value does not depend on how many points or
+    one small matrix at a time (``_exp``): a value does not depend on how many points or
     sets share the call, nor on the chunk they land in.
     """
     with np.errstate(all="ignore"):  # once for the call: bad sets become NaN, silently

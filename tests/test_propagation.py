@@ -1,26 +1,28 @@
 """The generated unit fields as a matrix exponential (``_propagation``, emitted verbatim from
-derivation/emitted/propagation.py, with ``_expm`` and ``_solve`` from derivation/emitted/expm.py):
+derivation/emitted/propagation.py, with ``_exp`` and ``_solve`` from derivation/emitted/expm.py):
 exp(K log(r/b)) of the orders' constant-coefficient system, solved per parameter set and
 propagated per (set, r) pair, in chunks.
 
 A value must not depend on the chunk it lands in, its neighbours or the broadcasting (no
 product mixes sets or points); the exponential (tested on the source module itself) must agree
-with SciPy's, give exp(0) = I exactly and treat each matrix of a stack on its own; the boundary
+with mpmath's and SciPy's, give exp(0) = I exactly and treat each matrix of a stack on its own; the boundary
 data must hold exactly; and the Euler form the evaluator relies on must be refused when it does
 not hold.  That each generated module carries the source's text verbatim: tests/test_codegen.py.
 """
 
 from __future__ import annotations
 
+import importlib
 import warnings
 
+import mpmath
 import numpy as np
 import pytest
 import scipy.linalg
 import sympy as sp
 from pdlsym_derivation import symbols as S
-from pdlsym_derivation.emitted.expm import _expm, _solve
-from pdlsym_derivation.firstorder import FirstOrderSystem, euler_form
+from pdlsym_derivation.emitted.expm import _exp, _solve
+from pdlsym_derivation.firstorder import EulerSystem, FirstOrderSystem, euler_form, spectrum
 from pdlsym_generated import paper
 
 
@@ -60,57 +62,105 @@ def test_a_broadcast_grid_equals_its_points_one_at_a_time() -> None:
                 assert np.array_equal(stress[..., i, j, k], s1)
 
 
-@pytest.mark.parametrize("size", [1e-6, 1e-2, 0.5, 4.0, 30.0, 300.0])
-def test_matrix_exponential_agrees_with_scipy(size) -> None:
-    """Normwise 1e-13 over random 4 x 4 and 8 x 8 (block lower-triangular) matrices; norms up
-    to 300 (eight squarings) -- the fields' largest is ~10 (b1/b = 5)."""
-    rng = np.random.default_rng(int(size * 1e6) % 2**32)
-    for n in (4, 8, 16):
-        A = rng.standard_normal((50, n, n))
-        if n == 8:
-            A[:, :4, 4:] = 0.0
-        A *= size / np.abs(A).sum(axis=-2).max(axis=-1)[:, None, None]
-        got = _expm(A)
-        for a, g in zip(A, got, strict=True):
-            ref = scipy.linalg.expm(a)
-            err = np.abs(g - ref).max() / np.abs(ref).max()
-            assert err <= 1e-13 * max(1.0, size), f"n={n}, |A|={size}: {err:.1e}"
+#: the generated modules whose unit fields are an exponential: harmonics 0, 1 and 2
+_MODULES = ("paper", "rotation", "harmonic2", "plane_stress")
 
 
-def test_matrix_exponential_of_complex_matrices() -> None:
-    """Complex stacks too (a module whose coefficients depend on p, e.g. through a complex
-    modulus ratio on a contour, needs them): 1e-13 normwise against SciPy, norms to ~30."""
-    rng = np.random.default_rng(2)
-    A = rng.standard_normal((20, 6, 6)) + 1j * rng.standard_normal((20, 6, 6))
-    A *= (np.geomspace(0.01, 30.0, 20) / np.abs(A).sum(axis=-2).max(axis=-1))[:, None, None]
-    got = _expm(A)
-    assert got.dtype == complex
-    for a, g in zip(A, got, strict=True):
-        ref = scipy.linalg.expm(a)
-        assert np.abs(g - ref).max() <= 3e-13 * np.abs(ref).max()
+def _module(name: str):
+    return importlib.import_module(f"pdlsym_generated.{name}")
 
 
-def test_matrix_exponential_treats_each_matrix_on_its_own() -> None:
-    """Bitwise: a stack (with norms that need 0 .. 9 squarings, NaN and inf) equals its
-    matrices one at a time and any sub-stack; leading axes are a stack too; exp(0) = I."""
-    rng = np.random.default_rng(11)
-    A = rng.standard_normal((40, 8, 8))
-    A *= (np.geomspace(1e-3, 300.0, 40) / np.abs(A).sum(axis=-2).max(axis=-1))[:, None, None]
-    A[5, 2, 3], A[17, 0, 0] = np.nan, np.inf
-    A[23] = 0.0
+@pytest.mark.parametrize("name", _MODULES)
+@pytest.mark.parametrize(
+    "orders",
+    [1, 2, pytest.param(4, marks=pytest.mark.long), pytest.param(6, marks=pytest.mark.long)],
+)
+def test_exponential_of_the_unit_field_systems_agrees_with_mpmath(name, orders) -> None:
+    """exp(K t) of the orders' system K of each module at real and complex eta (thin to
+    thick, nu from -0.5 to 0.49999, a p-dependent eta*), t from 1e-8 to log 100 (squarings
+    from rho t > 3): normwise <= 2e-15 (orders 1, 2; measured <= 7.4e-16) and 6e-15 (orders
+    4, 6: up to 9 squarings; measured <= 4.7e-15) against mpmath's 40-digit expm; the Pade exponential it replaced erred by up
+    to 9.1e-16 at orders 1 and 2)."""
+    mod = _module(name)
+    spectrum = tuple(x - mod._POWER * k for k in range(orders) for x in mod._SPECTRUM)
+    etas = np.array([1.0, 0.22, 0.05, 1e-3, 1e-5, 0.01 + 0.005j, 1e-4 + 3e-4j, 0.2 - 0.1j])
+    ts = np.array([1e-8, 1e-3, 0.08, 0.3, 0.7, 1.386, 4.6])
+    if orders > 2:  # mpmath's expm of 16 x 16 and larger is slow: a subset
+        etas, ts = etas[[1, 3, 5]], ts[[1, 3, 5, 6]]
+    K, _, _ = mod._coefficients(etas, np.full(etas.size, 0.276), orders)
+    KK, TT = np.repeat(K, ts.size, axis=0), np.tile(ts, etas.size)
+    got = _exp(KK, TT, spectrum)
+    worst = 0.0
+    for k, t, g in zip(KK, TT, got, strict=True):
+        with mpmath.workdps(40):
+            want = np.array(mpmath.expm(mpmath.matrix(k.tolist()) * t).tolist(), dtype=complex)
+        worst = max(worst, float(np.abs(g - want).max() / np.abs(want).max()))
+    assert worst <= (2e-15 if orders <= 2 else 6e-15), f"{name}, orders {orders}: {worst:.1e}"
+
+
+@pytest.mark.parametrize(
+    "spectrum",
+    [(2, 0, 0, -2), (3, 1, -1, -3), (1, 1, -1, -1), (0, 0, 0, 0), (2, 0, 0, -2, 0, -2, -2, -4)],
+)
+def test_exponential_of_any_matrix_with_the_spectrum(spectrum) -> None:
+    """Cayley-Hamilton holds whatever the Jordan structure: random similarity transforms of
+    a Jordan matrix with the spectrum (one block per repeated root) against SciPy's expm,
+    normwise 3e-13 (conditioned by the transform; measured <= 1.1e-13) for |t| up to 2, both signs (the fields' |t|
+    is at most log 4 where the exponential is used)."""
+    rng = np.random.default_rng(len(spectrum) + sum(spectrum))
+    n = len(spectrum)
+    J = np.diag(np.array(spectrum, dtype=float))
+    for i in range(n - 1):
+        if spectrum[i] == spectrum[i + 1]:
+            J[i, i + 1] = 1.0
+    for t in (-2.0, -0.3, 1e-6, 0.4, 1.0, 2.0):
+        V = rng.standard_normal((n, n)) + 3 * np.eye(n)
+        A = V @ J @ np.linalg.inv(V)
+        got = _exp(A[None], np.array([t]), spectrum)[0]
+        ref = scipy.linalg.expm(A * t)
+        err = np.abs(got - ref).max() / np.abs(ref).max()
+        assert err <= 3e-13, f"{spectrum}, t = {t}: {err:.1e}"
+
+
+def test_exponential_treats_each_matrix_on_its_own() -> None:
+    """Bitwise: a stack (t needing 0 .. 6 squarings, NaN and inf entries) equals its matrices
+    one at a time and any sub-stack; exp(K 0) = I exactly."""
+    mod = _module("paper")
+    spectrum = tuple(x - mod._POWER * k for k in range(2) for x in mod._SPECTRUM)
+    etas = np.geomspace(1e-5, 1.0, 40)
+    K, _, _ = mod._coefficients(etas, np.full(40, 0.276), 2)
+    t = np.geomspace(1e-6, 50.0, 40)
+    t[23] = 0.0
+    K[5, 2, 3], K[17, 0, 0] = np.nan, np.inf
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         with np.errstate(invalid="ignore", over="ignore"):  # the NaN and inf matrices
-            got = _expm(A)
+            got = _exp(K, t, spectrum)
             for i in range(40):
-                assert np.array_equal(_expm(A[i : i + 1])[0], got[i], equal_nan=True), i
-            assert np.array_equal(_expm(A[7:31]), got[7:31], equal_nan=True)
-            assert np.array_equal(
-                _expm(A.reshape(4, 10, 8, 8)), got.reshape(4, 10, 8, 8), equal_nan=True
-            )
-    assert np.array_equal(got[23], np.eye(8))  # exactly: the normalised Pade denominator
+                one = _exp(K[i : i + 1], t[i : i + 1], spectrum)[0]
+                assert np.array_equal(one, got[i], equal_nan=True), i
+            assert np.array_equal(_exp(K[7:31], t[7:31], spectrum), got[7:31], equal_nan=True)
+    assert np.array_equal(got[23], np.eye(8))  # exactly: c = (1, 0, .., 0) at t = 0
     assert np.isnan(got[5]).all() and not np.isfinite(got[17]).all()
     assert np.isfinite(np.delete(got, [5, 17], axis=0)).all()
+
+
+def test_spectrum_is_derived_and_refused_when_it_depends_on_nu() -> None:
+    """The spectrum the template prints is the Euler matrix's, for harmonics 0, 1, 2 (the
+    exponents n + 1, n - 1, 1 - n, -1 - n); a matrix whose eigenvalues depend on nu, or are
+    not integers, is refused by name."""
+    for name, want in (("rotation", (1, 1, -1, -1)), ("paper", (2, 0, 0, -2))):
+        assert _module(name)._SPECTRUM == want
+    assert _module("harmonic2")._SPECTRUM == (3, 1, -1, -3)
+    M = sp.Matrix([[S.nu, 0, 0, 0], [0, 1, 0, 0], [0, 0, -1, 0], [0, 0, 0, 2]])
+    fake = EulerSystem(M=M, G=sp.zeros(4, 2), Ot=sp.zeros(2, 4), power=2)
+    with pytest.raises(ValueError, match="depends on nu"):
+        spectrum(fake)
+    half = EulerSystem(
+        M=sp.diag(sp.Rational(1, 2), 1, -1, 2), G=sp.zeros(4, 2), Ot=sp.zeros(2, 4), power=2
+    )
+    with pytest.raises(ValueError, match="not all integers"):
+        spectrum(half)
 
 
 def test_solve_gives_nan_for_a_singular_matrix_only() -> None:

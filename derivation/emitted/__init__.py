@@ -7,9 +7,9 @@ part of each file below the line :data:`MARK` into the generated modules byte fo
 stay standalone: the emitted part uses only ``np`` (the generated module's
 ``import numpy as np``) and the names defined above it in the generated module.
 
-* :mod:`.expm` -- the matrix exponential (scaling and squaring with the [13/13] Pade
-  approximant, N. J. Higham, SIAM J. Matrix Anal. Appl. 26 (2005) 1179-1193) and a
-  per-matrix linear solve of stacks; needs nothing from the spec.
+* :mod:`.expm` -- the matrix exponential of a stack whose spectrum is known (Cayley-Hamilton
+  with the spectrum the derivation proves, docs/numerics.md "Unit fields") and a per-matrix
+  linear solve of stacks; the spectrum is an argument.
 * :mod:`.propagation` -- the unit fields W_k, S_k as the exponential of the orders'
   constant-coefficient system (docs/numerics.md, "Unit fields"); calls the spec-dependent
   names of :mod:`.interface`, which each generated module prints.

@@ -12,6 +12,9 @@ import numpy as np
 _DATA: tuple[float, float, float, float]
 #: q: the forcing of W_(k+1) by W_k carries r^q in the Euler form of ``_system``
 _POWER: int
+#: the eigenvalues of M with multiplicity (the exponents of r of the homogeneous solutions):
+#: integers, the same for every nu (``pdlsym_derivation.firstorder.spectrum``)
+_SPECTRUM: tuple[int, ...]
 #: the 32 entries of M (4 x 4), G (4 x 2) and Ot (2 x 4), row by row, one matrix after the
 #: other: the constant ones, 0 in place of those that depend on eta
 _SYSTEM_CONSTANT: tuple[float, ...]

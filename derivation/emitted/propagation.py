@@ -13,10 +13,18 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .expm import _expm, _solve
+from .expm import _exp, _solve
 
 if TYPE_CHECKING:
-    from .interface import _DATA, _POWER, _SYSTEM_CONSTANT, _SYSTEM_VARIABLE, _closed_form, _system
+    from .interface import (
+        _DATA,
+        _POWER,
+        _SPECTRUM,
+        _SYSTEM_CONSTANT,
+        _SYSTEM_VARIABLE,
+        _closed_form,
+        _system,
+    )
 
 # ---- emitted verbatim into the generated modules below this line ----
 
@@ -107,8 +115,13 @@ def _fields_of_pairs(
     bp = b[of]
     t = np.log1p((x - bp) / bp)
     moved = t != 0.0  # at r = b, exp(0) = I: only the pairs elsewhere are exponentiated
-    Kt = (K[of] * t[:, None, None])[moved]
-    X = _expm(np.concatenate([K * np.where(ok, L, 1.0)[:, None, None], Kt]))
+    # K's diagonal blocks are M - q k I: its spectrum is M's shifted by -q k per order
+    spectrum = tuple(x - _POWER * k for k in range(orders) for x in _SPECTRUM)
+    X = _exp(
+        np.concatenate([K, K[of][moved]]),
+        np.concatenate([np.where(ok, L, 1.0), t[moved]]),
+        spectrum,
+    )
     z = _root_state(X[:P])[of]  # Z(b), per pair
     z[moved] = (X[P:] @ z[moved][:, :, None])[..., 0]
     z = z.reshape(-1, orders, 4)  # Z(r) per order
@@ -145,7 +158,7 @@ def _propagation(
     conditioned like (b1/b)^(2 (n + 1)), the closed form's basis is not nearly dependent
     there.  The data hold exactly at r = b and b1.  Sets without a solution (b1 <= b, NaN,
     coefficients that overflow) give NaN, without warnings.  Every product and solve treats
-    one small matrix at a time (``_expm``): a value does not depend on how many points or
+    one small matrix at a time (``_exp``): a value does not depend on how many points or
     sets share the call, nor on the chunk they land in.
     """
     with np.errstate(all="ignore"):  # once for the call: bad sets become NaN, silently
