@@ -10,9 +10,9 @@ printed as sum_j f_j(eta) C_j: a few scalar functions f_j of eta = 1/2 - nu (``_
 rewritten for double precision by :func:`.printing.stable`) and constant matrices C_j
 (``_COEFFS``), so that the module builds every M by one matrix product.
 
-The template's exponential exp(M t) = I + t M + sinh^2(t)/2 M^2 + (sinh 2t - 2t)/8 M^3 is
-the interpolation of e^(lambda t) at the roots of M's characteristic polynomial
-lambda^2 (lambda^2 - 4) (Cayley-Hamilton); :func:`build` checks that polynomial.  The
+The exponential exp(M t) is the rigid-wall modules' one (:mod:`.emitted.expm`, emitted
+verbatim: Cayley-Hamilton with the spectrum of M, which :func:`.firstorder.spectrum` derives
+and checks to be the same integers for every nu).  The
 two-layer problem itself (two propagators, the clamp, the interface) is solved in the
 template's ``fields`` (docs/numerics.md, "Compliant bone"); :mod:`.bone` keeps its closed
 form as the symbolic reference the tests substitute into.
@@ -23,6 +23,7 @@ from __future__ import annotations
 import sympy as sp
 
 from .boundary import boundary_data
+from .firstorder import spectrum
 from .pipeline import derive
 from .printing import (
     ETA,
@@ -33,15 +34,13 @@ from .printing import (
     euler,
     helper,
     moduli_block,
+    numerics,
     stable,
 )
 from .spec import Spec
 
 #: the template of a bone module (with the macros of the rigid-wall template)
 BONE_TEMPLATES = ("bone.py.jinja", "_macros.jinja")
-#: the characteristic polynomial of M whose roots (2, -2, 0, 0) the template's exp interpolates
-LAM = sp.Symbol("lam")
-CHARPOLY = LAM**4 - 4 * LAM**2
 
 
 def output_map(Ot: sp.Matrix) -> sp.Matrix:
@@ -84,13 +83,6 @@ def build(spec: Spec, jobs: int = 1) -> PrintSpec:
     """The print spec of a bone ``spec`` (small blocks: ``jobs`` is not needed)."""
     d = derive(spec)
     eu = euler(spec)
-    charpoly = eu.M.charpoly(LAM).as_expr()
-    if sp.expand(charpoly - CHARPOLY) != 0:
-        raise ValueError(
-            f"spec={spec.name!r}: the Euler matrix M has the characteristic polynomial "
-            f"{sp.factor(charpoly)}, not {sp.factor(CHARPOLY)}: the bone template's exp(M t) "
-            "interpolates e^(lambda t) at 2, -2, 0, 0 only"
-        )
     Y = output_map(eu.Ot)
     entries = [eu.M[i, j] for i in range(4) for j in range(4)]
     entries += [Y[i, j] for i in range(6) for j in range(4)]
@@ -120,6 +112,9 @@ def build(spec: Spec, jobs: int = 1) -> PrintSpec:
         "boundary_data": ", ".join(repr(float(x)) for x in boundary_data(spec.boundary)[:2]),
         "basis_desc": basis_desc(d.homogeneous.basis),
         "moduli_block": moduli_block(),
+        "spectrum": ", ".join(str(x) for x in spectrum(eu)),
+        # the exponential, verbatim (pdlsym_derivation.emitted): the rigid-wall modules' one
+        "numerics": numerics(("expm.py",)),
     }
     return PrintSpec(BONE_TEMPLATES[0], BONE_TEMPLATES, ctx)
 

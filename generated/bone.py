@@ -3,7 +3,7 @@
 # spec: name=bone harmonic=1 orders=1 plane=strain boundary=rigid outer=bone
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: a695701458759081b3c907f7c62c6dbdf77a8449c16b46e5fd58f2eca47e45a5
+# inputs-sha256: c4f0b5095abc5319f0f3792ad349ba7b077e5d3d35c4e2e5ef4709d5f2ae064b
 """Evaluators for the spec ``bone``: the ligament on compliant alveolar bone
 (harmonic n = 1, quasi-static, plane strain, boundary "rigid", outer "bone").
 
@@ -182,57 +182,105 @@ _COEFFS = np.concatenate(
 
 
 def _matrices(eta):
-    """The powers I, M, M^2, M^3 of M at each eta (shape (P,)), flattened: shape (P, 4, 16);
-    and Y, shape (P, 6, 4).  M and Y by one product with ``_COEFFS``."""
+    """M at each eta (shape (P,)): shape (P, 4, 4); and Y, shape (P, 6, 4).  Both by one
+    product with ``_COEFFS``."""
     F = np.stack([np.ones_like(eta), *_functions(eta)], axis=-1)
     X = (F[:, None, :] @ _COEFFS)[:, 0]  # one small product per eta: independent of the batch
-    M = X[:, :16].reshape(-1, 4, 4)
-    M2 = M @ M
-    powers = np.stack([np.broadcast_to(_EYE, M.shape), M, M2, M2 @ M], axis=1)
-    return powers.reshape(-1, 4, 16), X[:, 16:].reshape(-1, 6, 4)
+    return X[:, :16].reshape(-1, 4, 4), X[:, 16:].reshape(-1, 6, 4)
 
 
-_EYE = np.eye(4)
-#: 1 / ((2k + 1)! 8), k = 7 .. 1: the Taylor coefficients of (sinh u - u) / 8 in u^(2k + 1)
-_A3 = (
-    9.55895466477477e-14,
-    2.0073804796027017e-11,
-    3.131513548180215e-09,
-    3.4446649029982366e-07,
-    2.48015873015873e-05,
-    0.0010416666666666667,
-    0.020833333333333332,
+#: the eigenvalues of M with multiplicity, the same for every nu (the exponents of the basis
+#: (2.12), the 0 with its log companion): the characteristic polynomial ``_exp`` reduces by
+_SPECTRUM = (
+    2,
+    0,
+    0,
+    -2,
 )
 
 
-def _exp(powers, t):
-    r"""exp(M t) for M given by its ``powers`` (``_matrices``, (P, 4, 16)) and t (P,), exactly
-    by Cayley-Hamilton: shape (P, 4, 4).
+# ---- verbatim from pdlsym_derivation.emitted.expm (derivation/emitted/expm.py): edit it there ----
+#: the series of c_j(t) (see ``_exp``) is summed to _TERMS terms for rho |t| <= _THETA:
+#: the first term left out is below 3^36 / 36! = 4e-25 of the largest kept; larger rho |t|
+#: are scaled by 2^-s into that range and squared back s times
+_THETA = 3.0
+_TERMS = 36
+#: spectrum -> its table (``_table``), made once per spectrum
+_TABLES: dict[tuple[int, ...], np.ndarray] = {}
 
-    M's characteristic polynomial is lambda^2 (lambda^2 - 4) for every nu (its roots are the
-    exponents 2, -2, 0, 0 of the basis (2.12), the 0 with the log companion; checked by the
-    generator), so exp(M t) is the polynomial interpolating e^(lambda t) there with
-    multiplicities:
 
-    .. math:: e^{Mt} = I + t M + \tfrac12 \sinh^2 t\, M^2 + \tfrac18 (\sinh 2t - 2t) M^3.
+def _solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``np.linalg.solve`` per matrix of a stack (P, n, n), (P, n, m); a singular matrix gives
+    NaN for its own set instead of aborting the stack."""
+    try:
+        return np.linalg.solve(A, B)
+    except np.linalg.LinAlgError:
+        shape = np.broadcast_shapes(A.shape[:-2], B.shape[:-2]) + B.shape[-2:]
+        out = np.full(shape, np.nan, dtype=np.result_type(A, B))
+        for i in range(A.shape[0]):
+            try:
+                out[i] = np.linalg.solve(A[i], B[i])
+            except np.linalg.LinAlgError:
+                pass
+        return out
 
-    No scaling, squaring or solve: for small t the terms fall like t^k (nothing cancels), t = 0
-    gives the identity exactly, and the powers of M are formed once per Poisson's ratio.  The
-    coefficient of M^3 is evaluated without the cancellation of small t: for |2t| < 1/2 by its
-    Taylor series (the first omitted term is below 1e-18 of the sum), else in closed form,
-    which loses at most 24 ulps of it there, ~1e-17 of exp(M t).  The thin, nearly
-    incompressible ligament needs this: the closed form everywhere cost two digits of the
-    fields (1e-13 at b1/b = 1.001, nu = 0.4999).
+
+def _table(spectrum: tuple[int, ...]) -> np.ndarray:
+    """table[k, j], shape (_TERMS, n): the coefficient of lambda^j in lambda^k modulo
+    P(lambda) = prod (lambda - root) over ``spectrum`` (n roots, with multiplicity), divided
+    by k!.  Exact integer arithmetic (P is monic with integer coefficients); each entry is
+    rounded once (int / int is correctly rounded)."""
+    hit = _TABLES.get(spectrum)
+    if hit is not None:
+        return hit
+    P = [1]  # coefficients, lowest degree first
+    for root in spectrum:
+        P = [(P[i - 1] if i else 0) - root * (P[i] if i < len(P) else 0) for i in range(len(P) + 1)]
+    n = len(spectrum)
+    rem = [1] + [0] * (n - 1)  # lambda^k mod P
+    rows, fact = [], 1
+    for k in range(_TERMS):
+        fact *= max(k, 1)
+        rows.append([c / fact for c in rem])
+        top = rem[-1]  # lambda rem = top lambda^n + ..., and lambda^n = lambda^n - P
+        rem = [(rem[i - 1] if i else 0) - top * P[i] for i in range(n)]
+    table = _TABLES[spectrum] = np.array(rows)
+    return table
+
+
+def _exp(K: np.ndarray, t: np.ndarray, spectrum: tuple[int, ...]) -> np.ndarray:
+    """exp(K t) for a stack of matrices K (P, n, n) whose characteristic polynomial is
+    prod (lambda - root) over ``spectrum`` (the same for every matrix of the stack), and t
+    (P,) real.
+
+    Cayley-Hamilton: P(K) = 0 reduces every power K^k, k >= n, to the powers below n, so
+    exp(K t) = sum_j c_j(t) K^j (j < n) with c_j(t) = sum_k table[k, j] t^k, the series of
+    e^(lambda t) reduced modulo P (``_table``; cf. C. Moler and C. Van Loan, SIAM Rev. 45
+    (2003) 3-49, methods 8 and 9).  The sum over j is Horner's rule in K (n - 1 products).
+    The series is summed where rho |t| <= _THETA (rho the spectral radius); larger rho |t|
+    are scaled by 2^-s (exact) and squared back s times, per matrix.  No solve, and no norm
+    estimate: the spectrum is known.  exp(0) = I exactly (c = (1, 0, .., 0) at t = 0).
     """
-    u = 2.0 * t
-    u2 = u * u
-    s = _A3[0]
-    for c in _A3[1:]:
-        s = s * u2 + c
-    with np.errstate(over="ignore", invalid="ignore"):
-        a3 = np.where(np.abs(u) < 0.5, s * u * u2, 0.125 * (np.sinh(u) - u))
-    coef = np.stack([np.ones_like(t), t, 0.5 * np.sinh(t) ** 2, a3], axis=-1)
-    return (coef[:, None, :] @ powers).reshape(-1, 4, 4)
+    P, n = K.shape[0], K.shape[-1]
+    rho = max(abs(x) for x in spectrum)
+    s = np.maximum(np.frexp(np.abs(t) * (rho / _THETA))[1], 0)  # rho |t| 2^-s < _THETA
+    ts = t * np.ldexp(1.0, -s)
+    powers = np.empty((P, 1, _TERMS))  # 1, t, t^2, ..: a running product, per matrix
+    powers[:, 0, 0] = 1.0
+    powers[:, 0, 1:] = ts[:, None]
+    np.multiply.accumulate(powers, axis=2, out=powers)
+    c = (powers @ _table(spectrum))[:, 0]  # (P, n): one small product per matrix
+    diag = slice(None, None, n + 1)
+    X = c[:, n - 1, None, None] * K
+    X.reshape(P, n * n)[:, diag] += c[:, n - 2, None]
+    for j in range(n - 3, -1, -1):
+        X = X @ K
+        X.reshape(P, n * n)[:, diag] += c[:, j, None]
+    for j in range(int(np.maximum.reduce(s, axis=None, initial=0))):
+        sq = s > j
+        Y = X[sq]
+        X[sq] = Y @ Y
+    return X
 
 
 _SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
@@ -303,11 +351,11 @@ def _coefficients(r, sets, iset):
         eta, b, b1, nu_b, b2 = sets.T
         b, b1, nu_b, b2 = b.real, b1.real, nu_b.real, b2.real
     S = eta.size
-    powers, Y = _matrices(np.concatenate([eta, 0.5 - nu_b]))
+    M, Y = _matrices(np.concatenate([eta, 0.5 - nu_b]))
     inside = r <= b1[iset]
     k = np.concatenate([np.arange(2 * S), iset + S * ~inside])
     lo = np.concatenate([b, b2, np.where(inside, b[iset], b2[iset])])
-    E = _exp(powers[k], np.log1p((np.concatenate([b1, b1, r]) - lo) / lo))
+    E = _exp(M[k], np.log1p((np.concatenate([b1, b1, r]) - lo) / lo), _SPECTRUM)
     p, q, s0, S1 = _interface(E[:S], E[S : 2 * S])
     if S > 1:
         p, q, s0, S1 = p[iset], q[iset], s0[iset], S1[iset]

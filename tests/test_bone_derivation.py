@@ -17,7 +17,8 @@ import sympy as sp
 from pdlsym_derivation import bonegen, families
 from pdlsym_derivation import symbols as S
 from pdlsym_derivation.bone import derive_bone
-from pdlsym_derivation.firstorder import EulerSystem
+from pdlsym_derivation.emitted import verbatim
+from pdlsym_derivation.firstorder import EulerSystem, spectrum
 from pdlsym_derivation.linop import LinOp
 from pdlsym_derivation.pipeline import derive
 from pdlsym_derivation.printing import euler
@@ -219,56 +220,45 @@ def test_printed_decomposition_is_the_euler_form():
     assert Y[3, :] == eu.Ot[0, :] and Y[5, :] == eu.Ot[1, :]
     fM, fY = sp.lambdify(S.nu, eu.M, "mpmath"), sp.lambdify(S.nu, Y, "mpmath")
     for nu in (-0.9, 0.0, 0.3, 0.49, 0.4999):
-        powers, Yg = gen._matrices(np.array([0.5 - nu]))
+        Mg, Yg = gen._matrices(np.array([0.5 - nu]))
         want = np.array(fM(mpmath.mpf(nu)).tolist(), dtype=float)
-        M1 = powers[0].reshape(4, 4, 4)  # (power, row, column)
-        assert np.abs(M1[1] - want).max() <= 4e-15 * np.abs(want).max(), nu
-        assert np.array_equal(M1[0], np.eye(4))
-        assert np.abs(M1[2] - want @ want).max() <= 1e-14 * np.abs(want @ want).max()
+        assert np.abs(Mg[0] - want).max() <= 4e-15 * np.abs(want).max(), nu
         wantY = np.array(fY(mpmath.mpf(nu)).tolist(), dtype=float)
         assert np.abs(Yg[0] - wantY).max() <= 4e-15 * np.abs(wantY).max(), nu
 
 
-def test_exponential_by_cayley_hamilton():
-    """The characteristic polynomial of M is lambda^2 (lambda^2 - 4) for every nu, and
-    E(t) = I + t M + sinh(t)^2/2 M^2 + (sinh 2t - 2t)/8 M^3 solves dE/dt = M E, E(0) = I
-    (substituted, residual 0 with M^4 = 4 M^2); the generated _exp agrees with mpmath's
-    40-digit expm to 1e-15 over thin to thick layers (measured <= 5.4e-16; scipy's Pade
-    expm errs by up to 3.6e-14 at |t| = 4.6)."""
+def test_exponential_is_the_rigid_modules_one_with_the_derived_spectrum():
+    """The bone module carries the emitted exponential (one implementation with the rigid-wall
+    modules) and M's spectrum 2, 0, 0, -2 for every nu; exp(M t) agrees with mpmath's
+    40-digit expm to 1e-15 over thin to thick layers and both signs of t (the clamp side
+    propagates inward), exp(0) = I exactly."""
     eu = euler(SPEC)
-    lam, t = sp.symbols("lam t")
+    lam = sp.symbols("lam")
     assert sp.expand(eu.M.charpoly(lam).as_expr() - (lam**4 - 4 * lam**2)) == 0
-    M = eu.M
-    M2 = (M * M).applyfunc(sp.cancel)
-    M3 = (M2 * M).applyfunc(sp.cancel)
-    assert (M3 * M - 4 * M2).applyfunc(sp.cancel) == sp.zeros(4, 4)
-    a = [1, t, sp.sinh(t) ** 2 / 2, (sp.sinh(2 * t) - 2 * t) / 8]
-    E = sp.eye(4) * a[0] + M * a[1] + M2 * a[2] + M3 * a[3]
-    # dE/dt - M E, with M^4 -> 4 M^2: the coefficient of each power must vanish
-    da = [sp.diff(x, t) for x in a]
-    coeffs = {1: da[1] - a[0], 2: da[2] - a[1] - 4 * a[3], 3: da[3] - a[2]}
-    for k, c in coeffs.items():
-        assert sp.simplify(c.rewrite(sp.exp)) == 0, k
-    assert E.subs(t, 0) == sp.eye(4)
+    assert gen._SPECTRUM == spectrum(eu) == (2, 0, 0, -2)
+    assert (
+        "def _exp(" in verbatim("expm.py") and verbatim("expm.py") in Path(gen.__file__).read_text()
+    )
     for nu in (0.3, 0.4999, -0.5):
-        powers, _ = gen._matrices(np.array([0.5 - nu]))
-        Mn = powers[0].reshape(4, 4, 4)[1]
+        M, _ = gen._matrices(np.array([0.5 - nu]))
         ts = np.array([1e-8, 1e-3, 0.1, 0.2499, 0.2501, 0.7, 2.3, -0.5, -4.6])
-        got = gen._exp(np.repeat(powers, ts.size, axis=0), ts)
+        got = gen._exp(np.repeat(M, ts.size, axis=0), ts, gen._SPECTRUM)
         for k, tk in enumerate(ts):
             with mpmath.workdps(40):
-                want = np.array(mpmath.expm(mpmath.matrix(Mn.tolist()) * tk).tolist(), dtype=float)
+                want = np.array(
+                    mpmath.expm(mpmath.matrix(M[0].tolist()) * tk).tolist(), dtype=float
+                )
             assert np.abs(got[k] - want).max() <= 1e-15 * np.abs(want).max(), (nu, tk)
-        assert np.array_equal(gen._exp(powers, np.zeros(1))[0], np.eye(4))
+        assert np.array_equal(gen._exp(M, np.zeros(1), gen._SPECTRUM)[0], np.eye(4))
 
 
-def test_family_refuses_another_spectrum(monkeypatch):
-    """The template's exponential holds for the roots 2, -2, 0, 0 only: an Euler matrix with
-    another characteristic polynomial is refused with the reason."""
+def test_family_refuses_a_spectrum_that_depends_on_nu(monkeypatch):
+    """The exponential needs M's eigenvalues to be integers independent of nu: an Euler matrix
+    whose characteristic polynomial depends on nu is refused with the reason."""
     eu = euler(SPEC)
-    other = EulerSystem(M=sp.diag(1, 2, 3, 4), G=eu.G, Ot=eu.Ot, power=eu.power)
+    other = EulerSystem(M=sp.diag(S.nu, 2, 3, 4), G=eu.G, Ot=eu.Ot, power=eu.power)
     monkeypatch.setattr(bonegen, "euler", lambda spec: other)
-    with pytest.raises(ValueError, match="characteristic polynomial.*2, -2, 0, 0"):
+    with pytest.raises(ValueError, match="characteristic polynomial.*depends on nu"):
         bonegen.build(SPEC)
 
 
