@@ -70,11 +70,16 @@ def _module(name: str):
     return importlib.import_module(f"pdlsym_generated.{name}")
 
 
-@pytest.mark.parametrize("name", _MODULES)
-@pytest.mark.parametrize(
-    "orders",
-    [1, 2, pytest.param(4, marks=pytest.mark.long), pytest.param(6, marks=pytest.mark.long)],
-)
+def _cases():
+    """Orders 1 of every module and 2 of the paper's in the fast suite, the rest long (mpmath's
+    expm of 8 x 8 and larger takes seconds)."""
+    for orders in (1, 2, 4, 6):
+        for name in _MODULES if orders < 6 else ("paper", "harmonic2"):
+            fast = orders == 1 or (orders == 2 and name == "paper")
+            yield pytest.param(name, orders, marks=() if fast else pytest.mark.long)
+
+
+@pytest.mark.parametrize(("name", "orders"), list(_cases()))
 def test_exponential_of_the_unit_field_systems_agrees_with_mpmath(name, orders) -> None:
     """exp(K t) of the orders' system K of each module at real and complex eta (thin to
     thick, nu from -0.5 to 0.49999, a p-dependent eta*), t from 1e-8 to log 100 (squarings
@@ -85,8 +90,10 @@ def test_exponential_of_the_unit_field_systems_agrees_with_mpmath(name, orders) 
     spectrum = tuple(x - mod._POWER * k for k in range(orders) for x in mod._SPECTRUM)
     etas = np.array([1.0, 0.22, 0.05, 1e-3, 1e-5, 0.01 + 0.005j, 1e-4 + 3e-4j, 0.2 - 0.1j])
     ts = np.array([1e-8, 1e-3, 0.08, 0.3, 0.7, 1.386, 4.6])
-    if orders > 2:  # mpmath's expm of 16 x 16 and larger is slow: a subset
-        etas, ts = etas[[1, 3, 5]], ts[[1, 3, 5, 6]]
+    if orders > 1:  # mpmath's expm of 8 x 8 and larger is slow: a subset
+        etas = etas[[1, 3, 5, 6]]
+    if orders > 2:
+        etas, ts = etas[:3], ts[[1, 3, 5, 6]]
     K, _, _ = mod._coefficients(etas, np.full(etas.size, 0.276), orders)
     KK, TT = np.repeat(K, ts.size, axis=0), np.tile(ts, etas.size)
     got = _exp(KK, TT, spectrum)
