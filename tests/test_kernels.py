@@ -339,3 +339,26 @@ def test_base_class_defaults() -> None:
     np.testing.assert_allclose(k.relaxation_transform(p), 1 / (p + 1 / 7.0), rtol=1e-14)
     with pytest.raises(NotImplementedError):
         _NoClosedForm().relaxation(1.0)
+
+
+def test_many_kernels_equal_the_constructor_and_refuse_the_first_bad_value() -> None:
+    """Rabotnov.many (a sweep's 1e5 kernels, checked once): each kernel equals (and hashes as)
+    the one the constructor makes from the same floats; a value out of range anywhere raises
+    the constructor's own message for the first such element."""
+    rng = np.random.default_rng(3)
+    g, tau, r = rng.uniform(0.05, 1.0, 50), 10 ** rng.uniform(-3, 4, 50), rng.uniform(0, 0.99, 50)
+    g[7] = 1.0
+    many = Rabotnov.many(g, tau, r)
+    for k, args in zip(many, zip(g, tau, r, strict=True), strict=True):
+        one = Rabotnov(*map(float, args))
+        assert k == one and hash(k) == hash(one) and type(k.gamma) is float
+        assert k.relaxation(3.0) == one.relaxation(3.0)
+    assert Rabotnov.many(0.5, [1.0, 2.0], 0.0) == (Rabotnov(0.5, 1.0), Rabotnov(0.5, 2.0))
+    for bad, match in (
+        ((g, tau, np.r_[r[:-1], 1.0]), "relaxed_ratio=1.0 is out of range"),
+        ((np.r_[g[:3], 0.0, g[4:]], tau, r), "gamma=0.0 is out of range"),
+        ((g, np.r_[tau[:5], np.nan, tau[6:]], r), "tau=nan"),
+        ((g, np.r_[tau[:5], np.inf, tau[6:]], r), "tau=inf"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            Rabotnov.many(*bad)

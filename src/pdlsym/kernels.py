@@ -164,6 +164,14 @@ class Kernel(ABC):
 # --------------------------------------------------------------------------- Rabotnov
 
 
+def _rabotnov_in_range(gamma: Any, tau: Any, relaxed_ratio: Any) -> Any:
+    """0 < gamma <= 1, 0 < tau < inf, 0 <= relaxed_ratio < 1 (floats or arrays; False for NaN)."""
+    return (
+        (0.0 < gamma) & (gamma <= 1.0) & (0.0 < tau) & (tau < math.inf)
+        & (0.0 <= relaxed_ratio) & (relaxed_ratio < 1.0)
+    )  # fmt: skip
+
+
 @dataclass(frozen=True)
 class Rabotnov(Kernel):
     """Rabotnov fractional-exponential kernel.
@@ -195,16 +203,51 @@ class Rabotnov(Kernel):
         g = _real("gamma", self.gamma)
         tau = _real("tau", self.tau)
         r = _real("relaxed_ratio", self.relaxed_ratio)
+        if _rabotnov_in_range(g, tau, r):  # the one range test (also of :meth:`many`)
+            object.__setattr__(self, "gamma", g)
+            object.__setattr__(self, "tau", tau)
+            object.__setattr__(self, "relaxed_ratio", r)
+            return
         if not 0.0 < g <= 1.0:
             raise ValueError(f"gamma={g!r} is out of range: need 0 < gamma <= 1")
         if not tau > 0.0:
             raise ValueError(f"tau={tau!r} is out of range: need 0 < tau < inf")
         if not 0.0 <= r < 1.0:
             raise ValueError(f"relaxed_ratio={r!r} is out of range: need 0 <= relaxed_ratio < 1")
-        # Store plain floats so equal kernels hash equal whatever was passed in.
-        object.__setattr__(self, "gamma", g)
-        object.__setattr__(self, "tau", tau)
-        object.__setattr__(self, "relaxed_ratio", r)
+        raise ValueError(f"tau={tau!r} is out of range: need 0 < tau < inf")
+
+    @classmethod
+    def many(
+        cls, gamma: ArrayLike, tau: ArrayLike, relaxed_ratio: ArrayLike
+    ) -> tuple[Rabotnov, ...]:
+        """One kernel per element of the parameter arrays (broadcast), the ranges checked once
+        for all of them: what a sweep of 1e5 kernels needs (one by one, the checks cost more
+        than the evaluation).  The first element out of range raises the constructor's error.
+
+        Examples
+        --------
+        >>> from pdlsym import Rabotnov
+        >>> Rabotnov.many([0.3, 0.5], 20.0, 0.0)[1] == Rabotnov(0.5, 20.0)
+        True
+        """
+        g, t, r = np.broadcast_arrays(
+            *(np.asarray(x, dtype=float) for x in (gamma, tau, relaxed_ratio))
+        )
+        ok = _rabotnov_in_range(g, t, r)
+        if not np.all(ok):
+            i = int(np.flatnonzero(~np.ravel(ok))[0])
+            cls(float(g.flat[i]), float(t.flat[i]), float(r.flat[i]))  # raises, naming it
+        out = []
+        new, put = object.__new__, object.__setattr__
+        for gi, ti, ri in zip(
+            g.ravel().tolist(), t.ravel().tolist(), r.ravel().tolist(), strict=True
+        ):
+            k = new(cls)  # plain floats, in range: what __post_init__ would store
+            put(k, "gamma", gi)
+            put(k, "tau", ti)
+            put(k, "relaxed_ratio", ri)
+            out.append(k)
+        return tuple(out)
 
     def _x(self, p: NDArray[np.complex128]) -> NDArray[np.complex128]:
         # Principal branch of (tau p)^gamma; never rewrite as (p*p)**(g/2) etc. (moves the cut).

@@ -419,9 +419,7 @@ def evaluate_chunk(study: Study, P: Mapping[str, np.ndarray], n: int) -> np.ndar
             ]
         )
         uniq, inv = np.unique(kp, axis=0, return_inverse=True)
-        kernels: tuple[Kernel, ...] = tuple(
-            Rabotnov(*row) for row in uniq.tolist()
-        )  # floats: fast checks
+        kernels: tuple[Kernel, ...] = Rabotnov.many(uniq[:, 0], uniq[:, 1], uniq[:, 2])
         index = inv.ravel()
     else:
         kernels, index = (kernel,), np.zeros(n, dtype=np.intp)
