@@ -1,0 +1,635 @@
+"""The whole tooth in 3-D: a rigid root of revolution in a ligament layer solved as a body of
+revolution (Fourier-reduced mixed finite elements in the meridional plane).
+
+:class:`pdlsym.Tooth` stacks plane-strain slices: no shear between slices, no axial flow of the
+nearly incompressible ligament, no resistance to the vertical displacement of a tipped
+section.  :class:`Tooth3D` solves the ligament between the rigid root r = b(z) and the rigid
+socket r = b1(z) (the same :class:`pdlsym.Root`, the same layer b1 - b as the slices) as a 3-D
+elastic body, with a traction-free crest z = 0 and a traction-free cut end at z = end (the
+root's ``apex_cutoff``; ``end="sliding"`` and ``crest="sliding"`` instead hold u_z = 0 with no
+shear, where the slices are exact on a cylinder).  docs/tooth3d.md states method, assumptions
+and measured accuracy.
+
+Method
+------
+* **Fourier reduction** (Zienkiewicz & Taylor, *The Finite Element Method*, Vol. 1, 6th ed.
+  2005, Sec. 9.3): the rigid translation u along x and the tipping theta about the y axis at
+  depth z_ref are the first harmonic, u_r = U(r, z) cos(phi), u_phi = V sin(phi),
+  u_z = W cos(phi), with U = V = W = 0 on the socket and U = u + theta (z - z_ref),
+  V = -U, W = -theta r on the root.  The strains of one harmonic are the operator
+  ``derivation/meridional.py`` derives and checks by substitution (:func:`strain_operator`);
+  the angular integrals (pi for n = 1) make the meridional energy the 3-D energy.
+* **Mixed (displacement--pressure) elements** (Brezzi & Fortin, *Mixed and Hybrid Finite
+  Element Methods*, 1991, Ch. VI; Taylor & Hood 1973): biquadratic displacements, bilinear
+  continuous pressure pi = K div u on a structured isoparametric mesh of the thin layer
+  (``thickness`` elements through it, graded along the root toward the crest and the end);
+  the pair is inf-sup stable, so the solution does not lock as nu -> 1/2 (nu = 0.4999 is
+  measured in the tests).  Sparse assembly and LU with scipy.sparse.
+* **The moduli enter as mu and c = mu/K only.**  With the shear energy mu A and the pressure
+  pi = mu pihat the discrete system is mu [[A, B^T], [B, -c M]]; eliminating the
+  displacements once, S = B A^-1 B^T, and diagonalising S phi = lambda M phi gives the
+  stiffness of the generalized coordinates q = [u, theta] for *every* c exactly::
+
+      K(mu, K) = mu (K_A + sum_i h_i h_i^T / (lambda_i + c)),   c = mu / K,
+
+  (the Schur complement in its spectral form; lambda_i > 0).  One factorisation and one
+  eigen-decomposition serve every modulus ratio, real or complex.
+
+Time
+----
+The viscoelastic ligament is quasi-static (the order eps^0 of (2.9)); in the Laplace domain
+mu*(p) = mu0 g_s(p), K*(p) = K0 g_b(p) (g = 1 - K*(p) of the shear and bulk kernels;
+one kernel: g_b = g_s, the paper's (2.1) at constant nu), so K*(p) = mu0 g_s Khat(c0 g_s/g_b)
+is evaluated at the engine's nodes (:meth:`Tooth3D._k_star`) and inverted by the engine's one
+contraction (:func:`pdlsym.engine.invert_nodes`) -- the path :class:`pdlsym.Tooth` uses for
+creep.  With one kernel c is constant and K*(p) = K_el g(p): the correspondence principle
+(forces relax with R(t), the root creeps with J(t)).  Everything of :class:`pdlsym.Tooth` that
+is defined by K*(p) -- creep under a :class:`~pdlsym.tooth.CrownForce`, mobility, centre of
+resistance, M/F, the complex stiffness -- is inherited unchanged.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _validate as _v
+from . import engine, quantities
+from .kernels import one_minus_K_star_unchecked
+from .loads import Load, Step
+from .model import Model
+from .root import Root
+from .tooth import CrownForce, Tooth
+
+__all__ = ["ENDS", "Mesh", "Tooth3D", "strain_operator"]
+
+#: conditions of the crest z = 0 and of the cut end: traction-free, or u_z = 0 without shear
+ENDS = ("free", "sliding")
+#: default elements through the layer and the grading along the root (measured: the mesh
+#: convergence in docs/tooth3d.md)
+DEFAULT_THICKNESS = 4
+DEFAULT_REFINE = 1.0
+
+_GAUSS = np.polynomial.legendre.leggauss(4)
+
+
+def strain_operator(
+    N: NDArray[np.float64], dNr: NDArray[np.float64], dNz: NDArray[np.float64], r, n: int
+) -> NDArray[np.float64]:
+    """The harmonic-n strain amplitudes (rr, tt, zz, rz, rt, tz; engineering shears) per nodal
+    (U, V, W) of parity +1 (u_r = U cos(n phi), u_phi = V sin(n phi), u_z = W cos(n phi)):
+    shape ``(..., 6, 3 k)`` for k shape functions ``N`` and their derivatives (``...``, k) at
+    radii ``r`` (``...``).  The operator of ``derivation/meridional.py``::
+
+        e_rr = U_r, e_tt = (U + n V)/r, e_zz = W_z, g_rz = U_z + W_r,
+        g_rt = V_r - V/r - n U/r, g_tz = V_z - n W/r
+    """
+    k = N.shape[-1]
+    B = np.zeros((*N.shape[:-1], 6, 3, k))
+    Nr = N / np.asarray(r)[..., None]
+    B[..., 0, 0, :] = dNr
+    B[..., 1, 0, :] = Nr
+    B[..., 1, 1, :] = n * Nr
+    B[..., 2, 2, :] = dNz
+    B[..., 3, 0, :] = dNz
+    B[..., 3, 2, :] = dNr
+    B[..., 4, 0, :] = -n * Nr
+    B[..., 4, 1, :] = dNr - Nr
+    B[..., 5, 1, :] = dNz
+    B[..., 5, 2, :] = -n * Nr
+    # (..., 6, 3, k) -> (..., 6, 3k) with the nodal dofs node-major: (U, V, W) of node 0, ...
+    return B.transpose(*range(B.ndim - 3), -3, -1, -2).reshape(*N.shape[:-1], 6, 3 * k)
+
+
+def _quad1(x):
+    """Quadratic Lagrange functions on (-1, 0, 1) and their derivatives at x."""
+    x = np.asarray(x, dtype=float)
+    L = np.stack([x * (x - 1) / 2, 1 - x * x, x * (x + 1) / 2], -1)
+    dL = np.stack([x - 0.5, -2 * x, x + 0.5], -1)
+    return L, dL
+
+
+def _q2(zeta, eta):
+    """Biquadratic shape functions (9, node (a, b) = 3 a + b, a along zeta) and derivatives."""
+    Lz, dLz = _quad1(zeta)
+    Le, dLe = _quad1(eta)
+    N = (Lz[..., :, None] * Le[..., None, :]).reshape(*np.shape(zeta), 9)
+    Nz = (dLz[..., :, None] * Le[..., None, :]).reshape(*np.shape(zeta), 9)
+    Ne = (Lz[..., :, None] * dLe[..., None, :]).reshape(*np.shape(zeta), 9)
+    return N, Nz, Ne
+
+
+def _q1(zeta, eta):
+    """Bilinear shape functions (4, vertex (a, b) = 2 a + b)."""
+    lz = np.stack([(1 - np.asarray(zeta)) / 2, (1 + np.asarray(zeta)) / 2], -1)
+    le = np.stack([(1 - np.asarray(eta)) / 2, (1 + np.asarray(eta)) / 2], -1)
+    return (lz[..., :, None] * le[..., None, :]).reshape(*np.shape(zeta), 4)
+
+
+def _edges(root: Root, h_min: float, h_max: float, growth: float) -> NDArray[np.float64]:
+    """Element edges along the root: graded geometrically (``growth``) from ``h_min`` at the
+    crest, at the end and at a table's kinks, up to ``h_max``."""
+    pts = [0.0, *(z for z in root.breakpoints()[1:-1] if root.shape == "table"), root.end]
+    out = [0.0]
+    for a, c in zip(pts[:-1], pts[1:], strict=True):
+        span = c - a
+        steps, h = [], h_min
+        while sum(steps) * 2 + h < span and h < h_max:
+            steps.append(h)
+            h *= growth
+        mid = span - 2 * sum(steps)
+        k = max(1, math.ceil(mid / h_max - 1e-9))
+        inner = [mid / k] * k
+        widths = np.array([*steps, *inner, *steps[::-1]])
+        out.extend((a + np.cumsum(widths) * (span / widths.sum()))[:].tolist())
+    e = np.array(out)
+    e[-1] = root.end
+    return e
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """A structured mesh of the layer b(z) <= r <= b1(z), 0 <= z <= end: ``edges`` along the
+    root (m), ``thickness`` elements through the layer, biquadratic geometry (the exact
+    radii at the nodes)."""
+
+    edges: NDArray[np.float64]
+    thickness: int
+    r: NDArray[np.float64]  # (nz, nx) node radii
+    z: NDArray[np.float64]  # (nz, nx) node depths
+
+    @classmethod
+    def of(cls, root: Root, thickness: int, refine: float) -> Mesh:
+        w0 = float(np.max(root.width(np.linspace(0.0, root.end, 64))))
+        edges = _edges(root, w0 / (4.0 * refine), root.length / (24.0 * refine), 1.25)
+        zn = np.empty(2 * edges.size - 1)
+        zn[0::2] = edges
+        zn[1::2] = 0.5 * (edges[:-1] + edges[1:])
+        xi = np.linspace(0.0, 1.0, 2 * thickness + 1)
+        b, w = root.radius(zn), root.width(zn)
+        r = b[:, None] + xi[None, :] * w[:, None]
+        return cls(edges, thickness, r, np.broadcast_to(zn[:, None], r.shape).copy())
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.r.shape  # type: ignore[return-value]
+
+    def elements(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """Node ids (E, 9) and pressure-vertex ids (E, 4) of every element."""
+        nz, nx = self.shape
+        ez, ex = (nz - 1) // 2, (nx - 1) // 2
+        jz, jx = np.meshgrid(np.arange(ez), np.arange(ex), indexing="ij")
+        jz, jx = jz.ravel(), jx.ravel()
+        a = np.arange(3)
+        nodes = ((2 * jz[:, None, None] + a[None, :, None]) * nx
+                 + 2 * jx[:, None, None] + a[None, None, :]).reshape(-1, 9)  # fmt: skip
+        v = np.arange(2)
+        verts = ((jz[:, None, None] + v[None, :, None]) * (ex + 1)
+                 + jx[:, None, None] + v[None, None, :]).reshape(-1, 4)  # fmt: skip
+        return nodes, verts
+
+
+class _Spectral:
+    """The elastic operator of one mesh and harmonic, for every modulus ratio c = mu/K:
+    Khat(c) = K_A + sum_i h_i h_i^T/(lambda_i + c) (module docstring), and the stresses on the
+    root and the socket the same way."""
+
+    def __init__(self, mesh: Mesh, modes, crest: str, end: str) -> None:
+        import scipy.linalg as sla
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spla
+
+        nz, nx = mesh.shape
+        nodes, verts = mesh.elements()
+        E = nodes.shape[0]
+        x, wq = _GAUSS
+        zq, eq = np.meshgrid(x, x, indexing="ij")
+        zq, eq, wq2 = zq.ravel(), eq.ravel(), (wq[:, None] * wq[None, :]).ravel()
+        N, Nz, Ne = _q2(zq, eq)  # (Q, 9)
+        P = _q1(zq, eq)  # (Q, 4)
+        R, Z = mesh.r.ravel()[nodes], mesh.z.ravel()[nodes]  # (E, 9)
+        rq = R @ N.T  # (E, Q)
+        drz, dre = R @ Nz.T, R @ Ne.T
+        dzz, dze = Z @ Nz.T, Z @ Ne.T
+        det = drz * dze - dre * dzz
+        if not np.all(det > 0) and not np.all(det < 0):
+            raise ValueError("the layer's mesh folds over: need b1(z) > b(z) along the root")
+        # d/dr = (dze d/dzeta - dzz d/deta)/det, d/dz = (-dre d/dzeta + drz d/deta)/det
+        dNr = (dze[..., None] * Nz - dzz[..., None] * Ne) / det[..., None]
+        dNz = (-dre[..., None] * Nz + drz[..., None] * Ne) / det[..., None]
+        dV = np.abs(det) * rq * wq2  # r dr dz at the Gauss points
+        B = strain_operator(np.broadcast_to(N, dNr.shape), dNr, dNz, rq, 1)  # (E, Q, 6, 27)
+        # deviatoric energy, mu = 1, angular integrals pi (n = 1): 2 dev e : dev e
+        D = np.zeros((6, 6))
+        D[:3, :3] = 2.0 * (np.eye(3) - 1.0 / 3.0)
+        D[3, 3] = D[4, 4] = D[5, 5] = 1.0
+        ang = math.pi
+        Ke = ang * np.einsum("eq,eqia,ij,eqjb->eab", dV, B, D, B, optimize=True)
+        div = B[..., 0, :] + B[..., 1, :] + B[..., 2, :]  # (E, Q, 27)
+        Be = ang * np.einsum("eq,qp,eqa->epa", dV, P, div, optimize=True)  # (E, 4, 27)
+        Me = ang * np.einsum("eq,qp,qs->eps", dV, P, P, optimize=True)
+        dofs = (3 * nodes[:, :, None] + np.arange(3)).reshape(E, 27)
+        nu_ = 3 * nz * nx
+        npr = ((nz - 1) // 2 + 1) * ((nx - 1) // 2 + 1)
+        A = sp.csr_matrix(
+            (Ke.ravel(), (np.repeat(dofs, 27, 1).ravel(), np.tile(dofs, (1, 27)).ravel())),
+            shape=(nu_, nu_),
+        )
+        Bm = sp.csr_matrix(
+            (Be.ravel(), (np.repeat(verts, 27, 1).ravel(), np.tile(dofs, (1, 4)).ravel())),
+            shape=(npr, nu_),
+        )
+        M = sp.csr_matrix(
+            (Me.ravel(), (np.repeat(verts, 4, 1).ravel(), np.tile(verts, (1, 4)).ravel())),
+            shape=(npr, npr),
+        ).toarray()
+        # boundary dofs: the root (xi = 0) moves with the rigid modes, the socket is fixed,
+        # a sliding face holds W = 0
+        grid = np.arange(nz * nx).reshape(nz, nx)
+        root_nodes = grid[:, 0]
+        fixed = np.zeros(nu_, dtype=bool)
+        fixed[3 * grid[:, -1, None] + np.arange(3)] = True
+        for face, cond in ((grid[0, 1:-1], crest), (grid[-1, 1:-1], end)):
+            if cond == "sliding":
+                fixed[3 * face + 2] = True
+        bdofs = (3 * root_nodes[:, None] + np.arange(3)).ravel()
+        fixed[bdofs] = True
+        inner = np.flatnonzero(~fixed)
+        rr, zz = mesh.r[:, 0], mesh.z[:, 0]
+        Phi = modes(rr, zz)  # (nz, 3, m): per root node (U, V, W) per generalized coordinate
+        Phi = Phi.reshape(-1, Phi.shape[-1])
+        Aii = A[inner][:, inner].tocsc()
+        Aib = A[inner][:, bdofs]
+        Abb = A[bdofs][:, bdofs]
+        Bi = Bm[:, inner]
+        Bb = Bm[:, bdofs]
+        lu = spla.splu(Aii)
+        rhs = np.hstack([Bi.T.toarray(), Aib @ Phi])
+        X = lu.solve(rhs)
+        npr_ = Bi.shape[0]
+        Xp, Xq = X[:, :npr_], X[:, npr_:]
+        S = Bi @ Xp
+        S = 0.5 * (S + S.T)
+        G = Bb @ Phi - Bi @ Xq  # (npr, m)
+        KA = Phi.T @ (Abb @ Phi) - (Aib @ Phi).T @ Xq
+        KA = 0.5 * (KA + KA.T)
+        lam, vec = sla.eigh(S, M)
+        if not lam.min() > 0:
+            raise ValueError(
+                f"the pressure operator is singular (lambda_min={lam.min()!r}): a layer closed "
+                "on every side has a free pressure mode; need a free crest or end"
+            )
+        self.mesh, self.lam, self.KA = mesh, lam, KA
+        self.h = vec.T @ G  # (npr, m)
+        self.vec, self.Xp, self.Xq, self.Phi = vec, Xp, Xq, Phi
+        self.inner, self.bdofs, self.nu_, self.npr = inner, bdofs, nu_, npr_
+        self.D = D
+
+    def stiffness(self, c: ArrayLike) -> NDArray[Any]:
+        """Khat(c), shape (*c.shape, m, m) (per unit mu)."""
+        cc = np.asarray(c)
+        w = 1.0 / (self.lam + cc[..., None])  # (..., npr)
+        return self.KA + np.einsum("...i,ia,ib->...ab", w, self.h, self.h, optimize=True)
+
+    def readout(self, z: NDArray[np.float64], side: str):
+        """Stress amplitudes (rr, tt, zz, rz, rt, tz per unit mu; the angular factors cos,
+        cos, cos, cos, sin, sin) at the root (``side="root"``) or the socket surface at
+        depths z as (S_A, T): sigma(c) = S_A q + T diag(1/(lambda + c)) h q, S_A (nz, 6, m),
+        T (nz, 6, npr)."""
+        mesh = self.mesh
+        edges = mesh.edges
+        k = np.clip(np.searchsorted(edges, z, side="right") - 1, 0, edges.size - 2)
+        zeta = 2.0 * (z - edges[k]) / (edges[k + 1] - edges[k]) - 1.0
+        ex = mesh.thickness
+        jx = 0 if side == "root" else ex - 1
+        eta = np.full(z.shape, -1.0 if side == "root" else 1.0)
+        nodes, verts = mesh.elements()
+        el = k * ex + jx
+        N, Nz, Ne = _q2(zeta, eta)  # (nz, 9)
+        P = _q1(zeta, eta)
+        R, Z = mesh.r.ravel()[nodes[el]], mesh.z.ravel()[nodes[el]]
+        rq = np.sum(R * N, -1)
+        drz, dre = np.sum(R * Nz, -1), np.sum(R * Ne, -1)
+        dzz, dze = np.sum(Z * Nz, -1), np.sum(Z * Ne, -1)
+        det = drz * dze - dre * dzz
+        dNr = (dze[:, None] * Nz - dzz[:, None] * Ne) / det[:, None]
+        dNz = (-dre[:, None] * Nz + drz[:, None] * Ne) / det[:, None]
+        Bp = strain_operator(N, dNr, dNz, rq, 1)  # (nz, 6, 27)
+        dofs = (3 * nodes[el][:, :, None] + np.arange(3)).reshape(-1, 27)
+        # the full displacement vector of the unit responses: u = U_q q + U_p pihat
+        Uq = np.zeros((self.nu_, self.Phi.shape[1]))
+        Uq[self.bdofs] = self.Phi
+        Uq[self.inner] = -self.Xq
+        Up = np.zeros((self.nu_, self.npr))
+        Up[self.inner] = -self.Xp
+        sig_q = np.einsum("ij,pja,pam->pim", self.D, Bp, Uq[dofs], optimize=True)
+        sig_p = np.einsum("ij,pja,pak->pik", self.D, Bp, Up[dofs], optimize=True)
+        pv = np.zeros((z.size, self.npr))
+        np.add.at(pv, (np.arange(z.size)[:, None], verts[el]), P)
+        sig_p[:, :3, :] += pv[:, None, :]
+        return sig_q, sig_p @ self.vec
+
+
+def _translation_tipping(z_ref: float):
+    def modes(r, z):
+        out = np.zeros((r.size, 3, 2))
+        out[:, 0, 0], out[:, 1, 0] = 1.0, -1.0
+        d = z - z_ref
+        out[:, 0, 1], out[:, 1, 1], out[:, 2, 1] = d, -d, -r
+        return out
+
+    return modes
+
+
+class Tooth3D(Tooth):
+    """A rigid root of revolution in a 3-D ligament layer (module docstring): the methods of
+    :class:`pdlsym.Tooth` -- force, moment, stiffness(t), centre_of_resistance(t),
+    moment_to_force_ratio, mobility(at, t), motion under a CrownForce, surface_stress,
+    complex_stiffness -- from a Fourier-reduced mixed finite-element solution instead of the
+    slice stack.
+
+    Parameters
+    ----------
+    model : Model
+        The material: E0, nu (the instantaneous values), kernel, bulk_kernel, t0.  Its b, b1
+        and h are not used; a compliant bone wall (``outer="bone"``) and the as-printed
+        boundary conditions are refused.
+    root : Root
+        The shape and the layer (b1(z) = b(z) + ``root.width(z)``, as for the slices); the
+        layer ends ``apex_cutoff`` above the apex.
+    z_ref : float
+        Reference depth (m below the crest) of the translation u and of the moment.
+    thickness : int
+        Biquadratic elements through the layer, >= 1 (default 4).
+    refine : float
+        Mesh density along the root, > 0 (1: elements from a quarter of the layer's width at
+        the crest and the end, graded by 1.25 up to L/24; 2 halves them).
+    crest, end : {"free", "sliding"}
+        The crest z = 0 and the cut end: traction-free (default) or u_z = 0 without shear.
+
+    Raises
+    ------
+    ValueError
+        A parameter out of range, named with its value.
+    """
+
+    def __init__(
+        self,
+        model: Model,
+        root: Root,
+        *,
+        z_ref: float = 0.0,
+        thickness: int = DEFAULT_THICKNESS,
+        refine: float = DEFAULT_REFINE,
+        crest: str = "free",
+        end: str = "free",
+    ) -> None:
+        super().__init__(model, root, nodes=2, z_ref=z_ref)
+        if getattr(model, "outer", "rigid") not in (None, "rigid"):
+            raise ValueError(
+                f"outer={model.outer!r} is out of range: Tooth3D has a rigid socket; use "
+                "Tooth (the slice stack) for a compliant bone wall"
+            )
+        if model.boundary != "rigid":
+            raise ValueError(
+                f"boundary={model.boundary!r} is out of range: Tooth3D moves the root rigidly "
+                "(boundary='rigid')"
+            )
+        if isinstance(thickness, bool) or not isinstance(thickness, int | np.integer):
+            raise ValueError(f"thickness={thickness!r} is invalid: need an integer >= 1")
+        if not 1 <= thickness <= 64:
+            raise ValueError(f"thickness={thickness!r} is out of range: need 1 <= thickness <= 64")
+        ref = _v.real("refine", refine)
+        if not 0.05 <= ref <= 20.0:
+            raise ValueError(f"refine={ref!r} is out of range: need 0.05 <= refine <= 20")
+        for name, cond in (("crest", crest), ("end", end)):
+            if cond not in ENDS:
+                raise ValueError(f"{name}={cond!r} is invalid: need 'free' or 'sliding'")
+        self.thickness, self.refine, self.crest, self.end = int(thickness), ref, crest, end
+        self._op: _Spectral | None = None
+
+    # ------------------------------------------------------------------ the operator
+    @property
+    def operator(self) -> _Spectral:
+        if self._op is None:
+            mesh = Mesh.of(self.root, self.thickness, self.refine)
+            self._op = _Spectral(mesh, _translation_tipping(self.z_ref), self.crest, self.end)
+        return self._op
+
+    @property
+    def mesh(self) -> Mesh:
+        """The mesh of the layer (:class:`Mesh`)."""
+        return self.operator.mesh
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {**super().__getstate__(), "_op": None}
+
+    def with_kernel(self, kernel: Any) -> Tooth3D:
+        new = copy.copy(self)
+        new.model = self.model.replace(kernel=kernel)
+        return new
+
+    def _moduli(self) -> tuple[float, float]:
+        """(mu0, c0 = mu0/K0) of the instantaneous moduli."""
+        E, nu = self.model.E0, self.model.nu
+        mu0 = E / (2.0 * (1.0 + nu))
+        return mu0, 3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu))
+
+    def _g(self, nodes: engine.Nodes | None):
+        """(g_s, g_b) = 1 - K* of the shear and bulk kernels at the nodes ((R, N)), or their
+        R(0+) for None; g_b is g_s itself for one kernel."""
+        m = self.model
+        ks = (m.kernel,) if m.bulk_kernel is None else (m.kernel, m.bulk_kernel)
+        if nodes is None:
+            g = np.array([complex(k.initial) for k in ks])
+        else:
+            g = one_minus_K_star_unchecked(ks, nodes.zt0, nodes.log_zt0)
+        return g[0], g[-1]
+
+    def _k_star(self, nodes: engine.Nodes | None) -> NDArray[Any]:
+        """K*(p) = mu0 g_s Khat(c0 g_s/g_b) (N/m, N, N m) at the nodes, (R, N, 2, 2), or at
+        R(0+) for None, (2, 2)."""
+        mu0, c0 = self._moduli()
+        gs, gb = self._g(nodes)
+        op = self.operator
+        if self.model.bulk_kernel is None:  # one kernel: c = c0 at every node
+            K = mu0 * op.stiffness(c0) * np.asarray(gs)[..., None, None]
+        else:
+            K = mu0 * np.asarray(gs)[..., None, None] * op.stiffness(c0 * gs / gb)
+        return np.real(K) if nodes is None else K
+
+    # ------------------------------------------------------------------ prescribed motion
+    def _generalized(self, t, load: Load | None, tipping: Load | None, **opts: Any):
+        """[F, M](t) (2, T) applied to the tooth for the prescribed motion: L^-1[K*(p) q*(p)]
+        through the engine."""
+        T = _v.times(t).ravel()
+        out = np.zeros((2, T.size))
+        for ld, j in ((load, 0), (tipping, 1)):
+            if ld is None:
+                continue
+            if not isinstance(ld, Load):
+                raise ValueError(f"load={ld!r} is invalid: need a pdlsym load (Step, Ramp, ...)")
+            plan, amp = engine.plan(ld, T, t0=self.model.t0, **quantities.options(opts))
+            phi = np.moveaxis(self._k_star(plan)[..., j], -1, 0) if plan.size else None
+            out += engine.invert_nodes(plan, amp, phi, self._k_star(None)[:, j])
+        return out
+
+    def force(self, t, load, tipping=None, **opts):
+        return self._generalized(t, load, tipping, **opts)[0].reshape(np.shape(t))
+
+    def moment(self, t, load, tipping=None, **opts):
+        return self._generalized(t, load, tipping, **opts)[1].reshape(np.shape(t))
+
+    def stiffness(self, t: ArrayLike = 0.0, **opts: Any) -> NDArray[np.float64]:
+        shape = np.shape(t)
+        F = self._generalized(t, Step(1.0), None, **opts)
+        Mt = self._generalized(t, None, Step(1.0), **opts)
+        K = np.stack([F, Mt], axis=-1)  # (2, T, 2): [F, M] per unit u / theta
+        return np.moveaxis(K, 0, -2).reshape(*shape, 2, 2)
+
+    def slice_stiffness(self, z=None):
+        raise ValueError(
+            "slice_stiffness is a property of the slice stack: Tooth3D has no slices; use "
+            "Tooth(model, root).slice_stiffness"
+        )
+
+    # ------------------------------------------------------------------ fields
+    def surface_stress(
+        self,
+        z: ArrayLike,
+        phi: ArrayLike,
+        t: ArrayLike,
+        load: Load | None = None,
+        tipping: Load | None = None,
+        *,
+        force: CrownForce | None = None,
+        side: str = "root",
+        component: str = "rr",
+        **opts: Any,
+    ) -> NDArray[np.float64]:
+        """Stress (Pa) on the root surface (``side="root"``) or the socket wall (``"bone"``)
+        at depths z, polar angles phi and times t: shape (len(z), len(phi), len(t)).
+
+        ``component``: ``"rr"`` (sigma_rr, as :meth:`pdlsym.Tooth.surface_stress`), ``"nn"``
+        (the normal stress on the inclined surface), ``"zz"``, ``"rz"``, ``"tt"``, ``"rt"``,
+        ``"tz"`` (cylindrical components).  Prescribed motion (``load``, ``tipping``) or
+        ``force``, as for the slices.
+
+        Parameters
+        ----------
+        z, phi : array_like of float
+            Depths below the crest (m, 0 <= z <= end) and polar angles (rad), 1-D.
+        t : array_like of float
+            Times, s.
+        load : Load or None
+            Translation of the section at ``z_ref`` (m).
+        tipping : Load or None
+            Tipping (a load whose values are radians).
+        force : CrownForce, optional
+            A prescribed force instead of ``load`` and ``tipping``.
+        side : {"root", "bone"}
+            The root surface or the socket wall.
+        component : str
+            The stress component (above).
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray, shape (len(z), len(phi), len(t))
+        """
+        comps = ("rr", "tt", "zz", "rz", "rt", "tz", "nn")
+        if component not in comps:
+            raise ValueError(f"component={component!r} is invalid: need one of {', '.join(comps)}")
+        if side not in ("root", "bone"):
+            raise ValueError(f"side={side!r} is invalid: need 'root' or 'bone'")
+        zz = np.atleast_1d(np.asarray(z, dtype=float))
+        self.root.radius(zz)
+        if np.any(zz > self.root.end * (1 + 1e-12)):
+            raise ValueError(
+                f"z={float(zz.max())!r} m is out of range: need 0 <= z <= end = "
+                f"{self.root.end!r} m (the layer ends apex_cutoff above the apex)"
+            )
+        P = np.atleast_1d(_v.array("phi", phi))
+        T = np.atleast_1d(_v.times(t)).ravel()
+        op = self.operator
+        SA, TT = op.readout(np.clip(zz, 0.0, self.root.end), side)
+        if component == "nn":  # normal (r, z) of the surface: (1, -b')/sqrt(1 + b'^2)
+            sl = self.root.slope(zz) if side == "root" else self._outer_slope(zz)
+            nr, nzc = 1.0 / np.hypot(1.0, sl), -sl / np.hypot(1.0, sl)
+            w = np.stack([nr**2, 0 * nr, nzc**2, 2 * nr * nzc, 0 * nr, 0 * nr], -1)
+            SA = np.einsum("zi,zim->zm", w, SA)[:, None]
+            TT = np.einsum("zi,zik->zk", w, TT)[:, None]
+            ang = np.cos(P)
+        else:
+            i = comps.index(component)
+            SA, TT = SA[:, i : i + 1], TT[:, i : i + 1]
+            ang = np.cos(P) if i < 4 else np.sin(P)
+        SA, TT = SA[:, 0], TT[:, 0]  # (nz, m), (nz, npr)
+        mu0, c0 = self._moduli()
+        lam, h = op.lam, op.h
+
+        def sigma(nodes):  # per unit q: (nz, m, R, N) at the nodes, (nz, m) at R(0+)
+            gs, gb = (np.asarray(g) for g in self._g(nodes))
+            c = c0 * gs / gb if self.model.bulk_kernel is not None else np.full(gs.shape, c0)
+            w = 1.0 / (lam + c[..., None])  # (..., npr)
+            s = SA.reshape(SA.shape + (1,) * gs.ndim) + np.einsum("zk,...k,km->zm...", TT, w, h)
+            s = mu0 * s * gs
+            return np.real(s) if nodes is None else s
+
+        if force is not None:
+            if load is not None or tipping is not None:
+                raise ValueError("force= and load/tipping are exclusive: prescribe one of them")
+            if not isinstance(force, CrownForce):
+                raise ValueError(f"force={force!r} is invalid: need a pdlsym.CrownForce")
+
+            def readout(plan):  # (nz, 2, ...)
+                return sigma(plan)
+
+            v = np.array([1.0, force.at - self.z_ref])
+            s = self._creep(T, force.history, v, readout, **opts)
+            if force.couple is not None:
+                s = s + self._creep(T, force.couple, np.array([0.0, 1.0]), readout, **opts)
+        else:
+            s = np.zeros((zz.size, T.size))
+            for ld, j in ((load, 0), (tipping, 1)):
+                if ld is None:
+                    continue
+                if not isinstance(ld, Load):
+                    raise ValueError(f"load={ld!r} is invalid: need a pdlsym load")
+                plan, amp = engine.plan(ld, T, t0=self.model.t0, **quantities.options(opts))
+                phi_ = sigma(plan)[:, j] if plan.size else None
+                s += engine.invert_nodes(plan, amp, phi_, sigma(None)[:, j])
+        return s[:, None, :] * ang[None, :, None]
+
+    def _outer_slope(self, z):
+        zz = np.asarray(z, dtype=float)
+        d = 1e-7 * self.root.length
+        lo, hi = np.clip(zz - d, 0.0, self.root.length), np.clip(zz + d, 0.0, self.root.length)
+        b1 = lambda x: self.root.radius(x) + self.root.width(x)  # noqa: E731
+        return (b1(hi) - b1(lo)) / (hi - lo)
+
+    # ------------------------------------------------------------------ accuracy
+    def quadrature_error(self) -> float:
+        """``max_ij abs(K_ij - K_ij(fine)) / max abs(K_ij(fine))`` of the elastic stiffness
+        against a mesh with twice the elements along and through the layer: the error of the
+        mesh in use, estimated."""
+        fine = Tooth3D(
+            self.model, self.root, z_ref=self.z_ref, thickness=2 * self.thickness,
+            refine=2 * self.refine, crest=self.crest, end=self.end,
+        )  # fmt: skip
+        K, Kf = self._k_star(None), fine._k_star(None)
+        return float(np.max(np.abs(K - Kf)) / np.max(np.abs(Kf)))
+
+    mesh_error = quadrature_error
+
+    def __repr__(self) -> str:
+        return (
+            f"Tooth3D({self.root!r}, thickness={self.thickness}, refine={self.refine!r}, "
+            f"crest={self.crest!r}, end={self.end!r}, z_ref={self.z_ref!r})"
+        )
