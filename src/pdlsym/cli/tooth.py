@@ -1,9 +1,11 @@
 """``pdlsym tooth``: the whole tooth under a crown force -- displacement, tipping, centre of
-resistance and mobility from the stack of plane-strain slices (:mod:`pdlsym.tooth`).
+resistance and mobility from the stack of plane-strain slices (:mod:`pdlsym.tooth`, the fast
+approximation, default) or the 3-D layer (``--model 3d``, :mod:`pdlsym.tooth3d`).
 
 Example::
 
     pdlsym tooth --root paraboloid --force 1N --t 0.25h,1h,2h,5h
+    pdlsym tooth --model 3d --nu 0.4999 --force 1N
     pdlsym tooth --root my_root.csv --force 0.5N --at=-6mm --format json
     pdlsym tooth --force 1N --outer bone --E-bone 15GPa --nu-bone 0.3
 """
@@ -21,6 +23,7 @@ from ..bone import BONE_THICKNESS
 from ..model import DEFAULT_B
 from ..root import SHAPES, THICKNESS_ALONG, Root
 from ..tooth import DEFAULT_NODES, CrownForce, Tooth
+from ..tooth3d import DEFAULT_THICKNESS, Tooth3D
 from . import jsonout
 from .stress import PAPER_TIMES, build_model
 from .units import parse_list, parse_quantity
@@ -49,6 +52,21 @@ def add_parser(sub) -> None:
         help="angular frequencies instead of times, e.g. 1,10,100 (rad/s) or 1Hz,1kHz: the "
         "complex stiffness K11*, its loss factor and the dynamic mobility at --at of the "
         "tooth with its mass (pdlsym.dynamics)",
+    )
+    p.add_argument(
+        "--model",
+        default="slices",
+        choices=("slices", "3d"),
+        help="slices: the stack of plane-strain slices (fast; percent to tens of percent off "
+        "near incompressibility, docs/tooth3d.md); 3d: the 3-D layer (Fourier-reduced mixed "
+        "finite elements)",
+    )
+    p.add_argument(
+        "--elements",
+        type=int,
+        default=DEFAULT_THICKNESS,
+        help=f"--model 3d: elements through the layer (default {DEFAULT_THICKNESS}; the mesh "
+        "along the root is graded in proportion)",
     )
     p.add_argument("--format", default="table", choices=("table", "csv", "json"))
     p.set_defaults(func=run, b=None)
@@ -141,6 +159,7 @@ def summary(tooth: Tooth, at: float) -> dict[str, float]:
         "translation_mobility_um_per_N": 1e6 / float(tooth.stiffness(0.0)[0, 0]),
         "bodily_moment_to_force_m": tooth.moment_to_force_ratio(at),
         "quadrature_error": tooth.quadrature_error(),
+        "model": "3d" if isinstance(tooth, Tooth3D) else "slices",
     }
 
 
@@ -157,7 +176,13 @@ def depth(tooth: Tooth, text: str) -> float:
 def run(args) -> int:
     model = build_model(args)
     root = build_root(args)
-    tooth = Tooth(model, root, nodes=args.nodes)
+    tooth: Tooth
+    if args.model == "3d":
+        if args.elements < 1:
+            raise ValueError(f"elements={args.elements!r} is out of range: need elements >= 1")
+        tooth = Tooth3D(model, root, thickness=args.elements, refine=args.elements / 4.0)
+    else:
+        tooth = Tooth(model, root, nodes=args.nodes)
     at = depth(tooth, args.at)
     if args.omega is not None:
         return _frequency(tooth, at, parse_list(args.omega, "frequency", name="omega"), args)
@@ -247,7 +272,9 @@ def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> 
         f"root: {r.shape}, length {r.length * 1e3:g} mm, ligament {r.thickness * 1e3:g} mm "
         f"({r.thickness_along}), apex cut-off {info['apex_cutoff_m'] * 1e3:.3g} mm; "
         f"boundary {tooth.model.boundary}; {_wall(tooth.model)}; "
-        f"quadrature error {info['quadrature_error']:.1e}",
+        f"{'mesh' if info['model'] == '3d' else 'quadrature'} error "
+        f"{info['quadrature_error']:.1e}",
+        _model_note(tooth),
         f"centre of resistance: {info['cr_depth_m'] * 1e3:.3f} mm below the crest at t = 0+ "
         f"({info['cr_fraction_of_root']:.3f} of the root length; column CR: at each t)",
         f"force {rows[0]['force_N']:g} N at depth {info['force_depth_m'] * 1e3:g} mm: mobility "
@@ -266,6 +293,20 @@ def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> 
             f"{row['cr_depth_m'] * 1e3:8.4f}"
         )
     return "\n".join(out) + "\n"
+
+
+def _model_note(tooth: Tooth) -> str:
+    if isinstance(tooth, Tooth3D):
+        return (
+            f"model: 3-D layer (Fourier-reduced Taylor-Hood elements, {tooth.thickness} through "
+            f"the layer, {tooth.mesh.edges.size - 1} along it; free crest, cut end "
+            f"{tooth.end}; docs/tooth3d.md)"
+        )
+    return (
+        "model: stack of plane-strain slices, the fast approximation (no shear between "
+        "slices, no axial flow: percent errors at nu = 0.49, tens of percent at 0.499); "
+        "--model 3d solves the 3-D layer (docs/tooth3d.md)"
+    )
 
 
 def _wall(m) -> str:
