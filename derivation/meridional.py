@@ -137,8 +137,12 @@ def check(parity: int = 1) -> dict[str, sp.Expr]:
         "tz": 2 * e[1, 2],
     }
     amp = derive(parity)
+    # cos(theta), sin(theta) as symbols C, S: the residual is a polynomial in them, reduced
+    # modulo C^2 + S^2 - 1 (cos(n theta), sin(n theta) stay as they are)
+    C, S_ = sp.symbols("C S")
     res = {}
     for comp in COMPONENTS:
         factor = a if comp in ("rr", "tt", "zz", "rz") else b
-        res[comp] = sp.simplify(sp.expand_trig(cart[comp] - amp[comp] * factor))
+        poly = sp.expand((cart[comp] - amp[comp] * factor).subs({c: C, s: S_}))
+        res[comp] = sp.reduced(poly, [C**2 + S_**2 - 1], C, S_)[1] if poly != 0 else poly
     return res
