@@ -21,6 +21,7 @@ MODULES = [
     "pdlsym.inversion",
     "pdlsym.solution",
     "pdlsym.tooth",
+    "pdlsym.tooth3d",
     "pdlsym.root",
     "pdlsym.fit",
     "pdlsym.netcdf",

@@ -17,6 +17,7 @@ from .loads import History, Load, Ramp, Step, Superposition
 from .model import DEFAULT_B, DisplacementField, Model, StressField
 from .root import Root
 from .tooth import CrownForce, Tooth
+from .tooth3d import Tooth3D
 from .validity import ExpansionWarning
 
 __all__ = [
@@ -40,6 +41,7 @@ __all__ = [
     "StressField",
     "Superposition",
     "Tooth",
+    "Tooth3D",
     "ToothBody",
     "fit_curves",
     "fit_kernel",

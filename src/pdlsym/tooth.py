@@ -1,6 +1,14 @@
 """The whole tooth: a rigid root in a ligament of slices -- forces, moments, tipping, centre of
 resistance and mobility from the 2-D model.
 
+The slice stack is the *fast approximation*: it has no shear between slices, no axial flow of
+the nearly incompressible ligament and no pressure release at the free crest.  Against the 3-D
+layer (:class:`pdlsym.tooth3d.Tooth3D`, docs/tooth3d.md; measured on the paper's paraboloid)
+its translation stiffness is off by -2 % at nu = 0.3, +5 % at 0.49, +21 % at 0.499 and
++66 % at 0.4999, its crest mobility by +25 %, 0 %, -35 % and -68 %, its centre of resistance
+by +0.02 L, +0.03 L, -0.006 L and -0.06 L; with shear-only relaxation the effective nu drifts
+toward 1/2 in time.  Use ``Tooth3D`` (``pdlsym tooth --model 3d``) where that matters.
+
 Each horizontal slice at depth z below the alveolar crest is the paper's plane-strain annulus
 b(z) <= r <= b1(z) (:class:`pdlsym.root.Root` says which width) around a rigid section that
 translates by the slice displacement.  The root moves rigidly in the x-z plane: a translation
@@ -144,7 +152,8 @@ class Motion:
 
 
 class Tooth:
-    """A rigid root in a ligament of plane-strain slices (module docstring).
+    """A rigid root in a ligament of plane-strain slices (module docstring): the fast
+    approximation; :class:`pdlsym.tooth3d.Tooth3D` solves the 3-D layer with the same methods.
 
     Parameters
     ----------

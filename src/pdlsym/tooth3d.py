@@ -82,12 +82,26 @@ def strain_operator(
     N: NDArray[np.float64], dNr: NDArray[np.float64], dNz: NDArray[np.float64], r, n: int
 ) -> NDArray[np.float64]:
     """The harmonic-n strain amplitudes (rr, tt, zz, rz, rt, tz; engineering shears) per nodal
-    (U, V, W) of parity +1 (u_r = U cos(n phi), u_phi = V sin(n phi), u_z = W cos(n phi)):
-    shape ``(..., 6, 3 k)`` for k shape functions ``N`` and their derivatives (``...``, k) at
-    radii ``r`` (``...``).  The operator of ``derivation/meridional.py``::
+    (U, V, W) of parity +1 (u_r = U cos(n phi), u_phi = V sin(n phi), u_z = W cos(n phi)).
+
+    The operator of ``derivation/meridional.py`` (checked there by substitution)::
 
         e_rr = U_r, e_tt = (U + n V)/r, e_zz = W_z, g_rz = U_z + W_r,
         g_rt = V_r - V/r - n U/r, g_tz = V_z - n W/r
+
+    Parameters
+    ----------
+    N, dNr, dNz : ndarray, shape (..., k)
+        k shape functions and their r- and z-derivatives (1/m) at the points.
+    r : array_like, shape (...)
+        Radii of the points, m (> 0).
+    n : int
+        The harmonic.
+
+    Returns
+    -------
+    ndarray, shape (..., 6, 3 k)
+        Columns node-major: (U, V, W) of node 0, then node 1, ...
     """
     k = N.shape[-1]
     B = np.zeros((*N.shape[:-1], 6, 3, k))
@@ -154,9 +168,18 @@ def _edges(root: Root, h_min: float, h_max: float, growth: float) -> NDArray[np.
 
 @dataclass(frozen=True)
 class Mesh:
-    """A structured mesh of the layer b(z) <= r <= b1(z), 0 <= z <= end: ``edges`` along the
-    root (m), ``thickness`` elements through the layer, biquadratic geometry (the exact
-    radii at the nodes)."""
+    """A structured mesh of the layer b(z) <= r <= b1(z), 0 <= z <= end, biquadratic geometry
+    (the exact radii at the nodes).
+
+    Attributes
+    ----------
+    edges : ndarray
+        Element edges along the root (depths, m), crest to end.
+    thickness : int
+        Elements through the layer.
+    r, z : ndarray, shape (nz, nx)
+        Node radii and depths (m); column 0 on the root, column -1 on the socket.
+    """
 
     edges: NDArray[np.float64]
     thickness: int
@@ -165,6 +188,21 @@ class Mesh:
 
     @classmethod
     def of(cls, root: Root, thickness: int, refine: float) -> Mesh:
+        """The mesh of ``root``'s layer (see :class:`Tooth3D` for the grading).
+
+        Parameters
+        ----------
+        root : Root
+            Shape and layer.
+        thickness : int
+            Elements through the layer.
+        refine : float
+            Density along the root (1: the default grading).
+
+        Returns
+        -------
+        Mesh
+        """
         w0 = float(np.max(root.width(np.linspace(0.0, root.end, 64))))
         edges = _edges(root, w0 / (4.0 * refine), root.length / (24.0 * refine), 1.25)
         zn = np.empty(2 * edges.size - 1)
