@@ -55,6 +55,37 @@ def test_free_crest_softens_a_nearly_incompressible_cylinder() -> None:
     assert ratios[2] < 0.9
 
 
+@pytest.mark.parametrize("nu", [0.3, 0.4999])
+def test_torsion_of_a_cylinder_is_the_closed_form(nu) -> None:
+    # rotation about the axis: u_phi = omega r, div u = 0; the annulus' 4 pi mu b^2 b1^2 /
+    # (b1^2 - b^2) per unit height (docs/rotation.md), exact for any end condition
+    m = Model(nu=nu, kernel=Elastic())
+    b1 = R_CYL + DELTA
+    k = 4 * math.pi * m.E0 / (2 * (1 + nu)) * R_CYL**2 * b1**2 / (b1**2 - R_CYL**2)
+    tooth = Tooth3D(m, Root.cylinder(R_CYL, L, DELTA), **COARSE)
+    assert abs(tooth.rigid_stiffness(0.0)[3, 3] / (k * L) - 1.0) <= 1e-6
+
+
+def test_rigid_stiffness_blocks_and_axial_creep() -> None:
+    kernel = Rabotnov(gamma=0.3, tau=550.0)
+    tooth = Tooth3D(Model(kernel=kernel), Root.paraboloid(), **COARSE)
+    t = np.array([0.0, 60.0, 3600.0])
+    K = tooth.rigid_stiffness(t)
+    assert K.shape == (3, 4, 4)
+    assert np.array_equal(K[:, :2, :2], tooth.stiffness(t))
+    assert np.all(K[:, :2, 2:] == 0) and K[0, 2, 3] == 0 and np.all(K[:, [2, 3], [2, 3]] > 0)
+    # one kernel: held intrusion and rotation relax with R, held force and moment creep with J
+    R = kernel.relaxation(t[1:])
+    assert np.max(np.abs(tooth.axial_force(t, Step(1e-6))[1:] / (K[0, 2, 2] * 1e-6) - R)) <= 1e-12
+    assert np.max(np.abs(tooth.torque(t, Step(1e-3))[1:] / (K[0, 3, 3] * 1e-3) - R)) <= 1e-12
+    J = 1.0 + (t[1:] / 550.0) ** 0.3 / math.gamma(1.3)
+    w = tooth.intrusion(t, 1.0)
+    assert abs(w[0] * K[0, 2, 2] - 1.0) <= 1e-12
+    assert np.max(np.abs(w[1:] / w[0] - J)) <= 1e-11
+    om = tooth.twist(t, 1e-3)
+    assert np.max(np.abs(om[1:] / om[0] - J)) <= 1e-11
+
+
 @pytest.mark.long
 def test_mesh_convergence() -> None:
     m, root = Model(nu=0.49, kernel=Elastic()), Root.paraboloid()
@@ -157,6 +188,8 @@ def test_centre_of_resistance_translates() -> None:
         (lambda: Tooth3D(Model(), Root.paraboloid(), end="closed"), "end='closed'"),
         (lambda: Tooth3D(Model(), Root.paraboloid(), z_ref=1.0), "z_ref=1.0"),
         (lambda: Tooth3D(Model(), Root.paraboloid()).slice_stiffness(), "slice_stiffness"),
+        (lambda: Tooth3D(Model(), Root.paraboloid(), **COARSE).intrusion(0.0, "1N"), "force="),
+        (lambda: Tooth3D(Model(), Root.paraboloid(), **COARSE).torque(0.0, 1.0), "load=1.0"),
     ],
 )
 def test_bad_input_names_the_parameter(make, fragment) -> None:

@@ -1,6 +1,6 @@
 """Tooth3D against the independent 3-D reference (tests/independent/tooth3d.py: scikit-fem
 Taylor-Hood triangles, nothing of pdlsym) on the same layer b(z) <= r <= b(z) + width(z) with a
-free crest and a free cut end: force (K11), crest mobility <= 0.5 %, centre of resistance
+free crest and a free cut end: force (K11), intrusion and torsion stiffness, crest mobility <= 0.5 %, centre of resistance
 <= 0.002 L, sigma_rr on the root versus depth <= 1 % outside the corners (1 mm from the crest
 and from the cut end), over nu in {0.3, 0.45, 0.49, 0.499, 0.4999}, two ligament thicknesses
 and two root shapes (the map: ``long``); the shear-only tooth in the Laplace domain at three
@@ -29,14 +29,16 @@ def _root(shape: str, delta: float) -> Root:
 
 def _compare(root: Root, E: float, nu: float, tooth: Tooth3D) -> dict[str, float]:
     lay = ref.slice_layer(root.radius, root.width, root.end, across=4)
-    out = ref.tooth(lay, E, nu)
-    K = tooth.stiffness(0.0) if tooth.model.bulk_kernel is None else None
+    out = ref.tooth(lay, E, nu, axial=True)
+    K4 = tooth.rigid_stiffness(0.0)
+    K = K4[:2, :2]
     z = np.linspace(1e-3, root.end - 1e-3, 9)
     s_ref = out["solution"].root_stress("translation", z)["rr"]
     s = tooth.surface_stress(z, [0.0], [0.0], Step(1.0))[:, 0, 0]
-    assert K is not None
     return {
         "force": abs(K[0, 0] / out["K"][0, 0] - 1.0),
+        "axial": abs(K4[2, 2] / out["axial"] - 1.0),
+        "torsion": abs(K4[3, 3] / out["torsion"] - 1.0),
         "mobility": abs(tooth.mobility(0.0) / out["mobility"] - 1.0),
         "cr": abs(tooth.centre_of_resistance() - out["cr"]) / root.length,
         "stress": float(np.max(np.abs(s / s_ref - 1.0))),
@@ -45,6 +47,8 @@ def _compare(root: Root, E: float, nu: float, tooth: Tooth3D) -> dict[str, float
 
 def _check(err: dict[str, float]) -> None:
     assert err["force"] <= 5e-3
+    assert err["axial"] <= 5e-3
+    assert err["torsion"] <= 5e-3
     assert err["mobility"] <= 5e-3
     assert err["cr"] <= 2e-3
     assert err["stress"] <= 1e-2

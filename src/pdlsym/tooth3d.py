@@ -60,11 +60,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as _v
 from . import engine, quantities
+from .forces import Force
 from .kernels import one_minus_K_star_unchecked
 from .loads import Load, Step
 from .model import Model
 from .root import Root
-from .tooth import CrownForce, Tooth
+from .tooth import CrownForce, Tooth, _history
 
 __all__ = ["ENDS", "Mesh", "Tooth3D", "strain_operator"]
 
@@ -152,7 +153,8 @@ def _edges(root: Root, h_min: float, h_max: float, growth: float) -> NDArray[np.
     out = [0.0]
     for a, c in zip(pts[:-1], pts[1:], strict=True):
         span = c - a
-        steps, h = [], h_min
+        steps: list[float] = []
+        h = h_min
         while sum(steps) * 2 + h < span and h < h_max:
             steps.append(h)
             h *= growth
@@ -215,14 +217,15 @@ class Mesh:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.r.shape  # type: ignore[return-value]
+        nz, nx = self.r.shape
+        return int(nz), int(nx)
 
     def elements(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """Node ids (E, 9) and pressure-vertex ids (E, 4) of every element."""
         nz, nx = self.shape
         ez, ex = (nz - 1) // 2, (nx - 1) // 2
-        jz, jx = np.meshgrid(np.arange(ez), np.arange(ex), indexing="ij")
-        jz, jx = jz.ravel(), jx.ravel()
+        gz, gx = np.meshgrid(np.arange(ez), np.arange(ex), indexing="ij")
+        jz, jx = gz.ravel(), gx.ravel()
         a = np.arange(3)
         nodes = ((2 * jz[:, None, None] + a[None, :, None]) * nx
                  + 2 * jx[:, None, None] + a[None, None, :]).reshape(-1, 9)  # fmt: skip
@@ -237,7 +240,7 @@ class _Spectral:
     Khat(c) = K_A + sum_i h_i h_i^T/(lambda_i + c) (module docstring), and the stresses on the
     root and the socket the same way."""
 
-    def __init__(self, mesh: Mesh, modes, crest: str, end: str) -> None:
+    def __init__(self, mesh: Mesh, modes, crest: str, end: str, family: str = "lateral") -> None:
         import scipy.linalg as sla
         import scipy.sparse as sp
         import scipy.sparse.linalg as spla
@@ -246,8 +249,8 @@ class _Spectral:
         nodes, verts = mesh.elements()
         E = nodes.shape[0]
         x, wq = _GAUSS
-        zq, eq = np.meshgrid(x, x, indexing="ij")
-        zq, eq, wq2 = zq.ravel(), eq.ravel(), (wq[:, None] * wq[None, :]).ravel()
+        gz, ge = np.meshgrid(x, x, indexing="ij")
+        zq, eq, wq2 = gz.ravel(), ge.ravel(), (wq[:, None] * wq[None, :]).ravel()
         N, Nz, Ne = _q2(zq, eq)  # (Q, 9)
         P = _q1(zq, eq)  # (Q, 4)
         R, Z = mesh.r.ravel()[nodes], mesh.z.ravel()[nodes]  # (E, 9)
@@ -261,16 +264,18 @@ class _Spectral:
         dNr = (dze[..., None] * Nz - dzz[..., None] * Ne) / det[..., None]
         dNz = (-dre[..., None] * Nz + drz[..., None] * Ne) / det[..., None]
         dV = np.abs(det) * rq * wq2  # r dr dz at the Gauss points
-        B = strain_operator(np.broadcast_to(N, dNr.shape), dNr, dNz, rq, 1)  # (E, Q, 6, 27)
-        # deviatoric energy, mu = 1, angular integrals pi (n = 1): 2 dev e : dev e
+        n, (wa, wb), unused, pressure = _FAMILIES[family]
+        B = strain_operator(np.broadcast_to(N, dNr.shape), dNr, dNz, rq, n)  # (E, Q, 6, 27)
+        # deviatoric energy, mu = 1: 2 dev e : dev e, times the angular integrals of the
+        # components (wa: rr, tt, zz, rz and the pressure; wb: rt, tz)
         D = np.zeros((6, 6))
         D[:3, :3] = 2.0 * (np.eye(3) - 1.0 / 3.0)
         D[3, 3] = D[4, 4] = D[5, 5] = 1.0
-        ang = math.pi
-        Ke = ang * np.einsum("eq,eqia,ij,eqjb->eab", dV, B, D, B, optimize=True)
+        Dw = D * np.array([wa, wa, wa, wa, wb, wb])[:, None]
+        Ke = np.einsum("eq,eqia,ij,eqjb->eab", dV, B, Dw, B, optimize=True)
         div = B[..., 0, :] + B[..., 1, :] + B[..., 2, :]  # (E, Q, 27)
-        Be = ang * np.einsum("eq,qp,eqa->epa", dV, P, div, optimize=True)  # (E, 4, 27)
-        Me = ang * np.einsum("eq,qp,qs->eps", dV, P, P, optimize=True)
+        Be = wa * np.einsum("eq,qp,eqa->epa", dV, P, div, optimize=True)  # (E, 4, 27)
+        Me = wa * np.einsum("eq,qp,qs->eps", dV, P, P, optimize=True)
         dofs = (3 * nodes[:, :, None] + np.arange(3)).reshape(E, 27)
         nu_ = 3 * nz * nx
         npr = ((nz - 1) // 2 + 1) * ((nx - 1) // 2 + 1)
@@ -292,32 +297,38 @@ class _Spectral:
         root_nodes = grid[:, 0]
         fixed = np.zeros(nu_, dtype=bool)
         fixed[3 * grid[:, -1, None] + np.arange(3)] = True
+        for comp in unused:  # a field the family does not have
+            fixed[comp::3] = True
         for face, cond in ((grid[0, 1:-1], crest), (grid[-1, 1:-1], end)):
             if cond == "sliding":
                 fixed[3 * face + 2] = True
-        bdofs = (3 * root_nodes[:, None] + np.arange(3)).ravel()
-        fixed[bdofs] = True
+        used = [c for c in range(3) if c not in unused]
+        bdofs = (3 * root_nodes[:, None] + np.array(used)).ravel()
+        fixed[3 * root_nodes[:, None] + np.arange(3)] = True
         inner = np.flatnonzero(~fixed)
         rr, zz = mesh.r[:, 0], mesh.z[:, 0]
         Phi = modes(rr, zz)  # (nz, 3, m): per root node (U, V, W) per generalized coordinate
-        Phi = Phi.reshape(-1, Phi.shape[-1])
+        Phi = Phi[:, used].reshape(-1, Phi.shape[-1])
         Aii = A[inner][:, inner].tocsc()
         Aib = A[inner][:, bdofs]
         Abb = A[bdofs][:, bdofs]
         Bi = Bm[:, inner]
         Bb = Bm[:, bdofs]
         lu = spla.splu(Aii)
-        rhs = np.hstack([Bi.T.toarray(), Aib @ Phi])
+        npr_ = Bi.shape[0] if pressure else 0
+        rhs = np.hstack([Bi.T.toarray(), Aib @ Phi]) if pressure else Aib @ Phi
         X = lu.solve(rhs)
-        npr_ = Bi.shape[0]
         Xp, Xq = X[:, :npr_], X[:, npr_:]
-        S = Bi @ Xp
-        S = 0.5 * (S + S.T)
-        G = Bb @ Phi - Bi @ Xq  # (npr, m)
         KA = Phi.T @ (Abb @ Phi) - (Aib @ Phi).T @ Xq
         KA = 0.5 * (KA + KA.T)
-        lam, vec = sla.eigh(S, M)
-        if not lam.min() > 0:
+        if pressure:
+            S = Bi @ Xp
+            S = 0.5 * (S + S.T)
+            G = Bb @ Phi - Bi @ Xq  # (npr, m)
+            lam, vec = sla.eigh(S, M)
+        else:  # torsion: div u = 0, no pressure
+            G, lam, vec = np.zeros((npr, Phi.shape[1])), np.zeros(0), np.zeros((npr, 0))
+        if lam.size and not lam.min() > 0:
             raise ValueError(
                 f"the pressure operator is singular (lambda_min={lam.min()!r}): a layer closed "
                 "on every side has a free pressure mode; need a free crest or end"
@@ -371,6 +382,28 @@ class _Spectral:
         np.add.at(pv, (np.arange(z.size)[:, None], verts[el]), P)
         sig_p[:, :3, :] += pv[:, None, :]
         return sig_q, sig_p @ self.vec
+
+
+#: the harmonic families of the rigid motions: harmonic n, angular integrals (of the
+#: components rr, tt, zz, rz and the pressure; of rt, tz), the fields it lacks (0 U, 1 V,
+#: 2 W) and whether it has a pressure (torsion: div u = 0)
+_FAMILIES = {
+    "lateral": (1, (math.pi, math.pi), (), True),  # translation along x, tipping about y
+    "axial": (0, (2 * math.pi, 0.0), (1,), True),  # intrusion along the axis
+    "torsion": (0, (0.0, 2 * math.pi), (0, 2), False),  # rotation about the axis
+}
+
+
+def _axial(r, z):
+    out = np.zeros((r.size, 3, 1))
+    out[:, 2, 0] = 1.0  # u_z = w
+    return out
+
+
+def _torsion(r, z):
+    out = np.zeros((r.size, 3, 1))
+    out[:, 1, 0] = r  # u_phi = omega r
+    return out
 
 
 def _translation_tipping(z_ref: float):
@@ -449,15 +482,24 @@ class Tooth3D(Tooth):
             if cond not in ENDS:
                 raise ValueError(f"{name}={cond!r} is invalid: need 'free' or 'sliding'")
         self.thickness, self.refine, self.crest, self.end = int(thickness), ref, crest, end
-        self._op: _Spectral | None = None
+        self._ops: dict[str, _Spectral] = {}
 
     # ------------------------------------------------------------------ the operator
     @property
     def operator(self) -> _Spectral:
-        if self._op is None:
-            mesh = Mesh.of(self.root, self.thickness, self.refine)
-            self._op = _Spectral(mesh, _translation_tipping(self.z_ref), self.crest, self.end)
-        return self._op
+        """The lateral (harmonic-1: translation and tipping) operator, built on first use."""
+        return self._family("lateral")
+
+    def _family(self, family: str) -> _Spectral:
+        ops = self._ops
+        if family not in ops:
+            mesh = ops["lateral"].mesh if "lateral" in ops else None
+            if mesh is None:
+                mesh = Mesh.of(self.root, self.thickness, self.refine)
+            modes = {"lateral": _translation_tipping(self.z_ref), "axial": _axial,
+                     "torsion": _torsion}[family]  # fmt: skip
+            ops[family] = _Spectral(mesh, modes, self.crest, self.end, family)
+        return ops[family]
 
     @property
     def mesh(self) -> Mesh:
@@ -465,7 +507,7 @@ class Tooth3D(Tooth):
         return self.operator.mesh
 
     def __getstate__(self) -> dict[str, Any]:
-        return {**super().__getstate__(), "_op": None}
+        return {**super().__getstate__(), "_ops": {}}
 
     def with_kernel(self, kernel: Any) -> Tooth3D:
         new = copy.copy(self)
@@ -489,12 +531,12 @@ class Tooth3D(Tooth):
             g = one_minus_K_star_unchecked(ks, nodes.zt0, nodes.log_zt0)
         return g[0], g[-1]
 
-    def _k_star(self, nodes: engine.Nodes | None) -> NDArray[Any]:
+    def _k_star(self, nodes: engine.Nodes | None, family: str = "lateral") -> NDArray[Any]:
         """K*(p) = mu0 g_s Khat(c0 g_s/g_b) (N/m, N, N m) at the nodes, (R, N, 2, 2), or at
-        R(0+) for None, (2, 2)."""
+        R(0+) for None, (2, 2); (..., 1, 1) for the axial and torsion families."""
         mu0, c0 = self._moduli()
         gs, gb = self._g(nodes)
-        op = self.operator
+        op = self._family(family)
         if self.model.bulk_kernel is None:  # one kernel: c = c0 at every node
             K = mu0 * op.stiffness(c0) * np.asarray(gs)[..., None, None]
         else:
@@ -502,19 +544,140 @@ class Tooth3D(Tooth):
         return np.real(K) if nodes is None else K
 
     # ------------------------------------------------------------------ prescribed motion
-    def _generalized(self, t, load: Load | None, tipping: Load | None, **opts: Any):
+    def _generalized(
+        self, t, load: Load | None, tipping: Load | None, family: str = "lateral", **opts: Any
+    ):
         """[F, M](t) (2, T) applied to the tooth for the prescribed motion: L^-1[K*(p) q*(p)]
-        through the engine."""
+        through the engine ((1, T) for the axial and torsion families, ``load`` their motion)."""
         T = _v.times(t).ravel()
-        out = np.zeros((2, T.size))
+        m = 2 if family == "lateral" else 1
+        out = np.zeros((m, T.size))
         for ld, j in ((load, 0), (tipping, 1)):
             if ld is None:
                 continue
             if not isinstance(ld, Load):
                 raise ValueError(f"load={ld!r} is invalid: need a pdlsym load (Step, Ramp, ...)")
             plan, amp = engine.plan(ld, T, t0=self.model.t0, **quantities.options(opts))
-            phi = np.moveaxis(self._k_star(plan)[..., j], -1, 0) if plan.size else None
-            out += engine.invert_nodes(plan, amp, phi, self._k_star(None)[:, j])
+            K0 = self._k_star(None, family)
+            phi = np.moveaxis(self._k_star(plan, family)[..., j], -1, 0) if plan.size else None
+            out += engine.invert_nodes(plan, amp, phi, K0[:, j])
+        return out
+
+    def _held(self, t, history: Load, family: str, **opts: Any) -> NDArray[np.float64]:
+        """The motion (T,) under a held generalized force of a one-coordinate family:
+        L^-1[F*(p) / k*(p)] through the engine (force control, as :meth:`Tooth.motion`)."""
+        if not isinstance(history, Load):
+            raise ValueError(f"force={history!r} is invalid: need a pdlsym load (Step, Ramp, ...)")
+        T = _v.times(t).ravel()
+        plan, amp = engine.plan(Force(history), T, t0=self.model.t0, **quantities.options(opts))
+        phi = (1.0 + 0j) / self._k_star(plan, family)[..., 0, 0] if plan.size else None
+        return engine.invert_nodes(plan, amp, phi, 1.0 / self._k_star(None, family)[..., 0, 0])
+
+    # ------------------------------------------------------------------ along and about the axis
+    def axial_force(self, t: ArrayLike, load: Load, **opts: Any) -> NDArray[np.float64]:
+        """Force (N) along the axis applied to the tooth for the intrusion ``load`` (m, positive
+        toward the apex; harmonic 0): the shape of t.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        load : Load
+            The root's displacement along its axis, m.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray
+        """
+        return self._generalized(t, load, None, "axial", **opts)[0].reshape(np.shape(t))
+
+    def torque(self, t: ArrayLike, load: Load, **opts: Any) -> NDArray[np.float64]:
+        """Moment (N m) about the long axis applied to the tooth for the rotation ``load``
+        (a load whose values are radians; harmonic 0, torsion): the shape of t.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        load : Load
+            The root's rotation about its axis, rad.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray
+        """
+        return self._generalized(t, load, None, "torsion", **opts)[0].reshape(np.shape(t))
+
+    def intrusion(self, t: ArrayLike, force: Any, **opts: Any) -> NDArray[np.float64]:
+        """The root's creeping displacement along its axis (m, toward the apex) under an axial
+        force history (N; a number: held from t = 0): the shape of t.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        force : Load or float
+            Axial force on the tooth, N.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray
+        """
+        h = _history("force", force)
+        if h is None:
+            raise ValueError("force=None is invalid: need a number (N) or a pdlsym load")
+        return self._held(t, h, "axial", **opts).reshape(np.shape(t))
+
+    def twist(self, t: ArrayLike, moment: Any, **opts: Any) -> NDArray[np.float64]:
+        """The root's creeping rotation about its axis (rad) under a moment history (N m; a
+        number: held from t = 0): the shape of t.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times, s.
+        moment : Load or float
+            Moment about the long axis, N m.
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray
+        """
+        h = _history("moment", moment)
+        if h is None:
+            raise ValueError("moment=None is invalid: need a number (N m) or a pdlsym load")
+        return self._held(t, h, "torsion", **opts).reshape(np.shape(t))
+
+    def rigid_stiffness(self, t: ArrayLike = 0.0, **opts: Any) -> NDArray[np.float64]:
+        """The 4x4 stiffness of the rigid root for a step motion at times t, shape
+        ``(*t.shape, 4, 4)``: [F_x, M_y, F_z, M_z] = K [u, theta, w, omega] (translation and
+        tipping about z_ref, intrusion along and rotation about the long axis; N/m, N, N m,
+        N m/rad).  Block-diagonal: the harmonics of a body of revolution do not couple.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times after the step, s (default t = 0+).
+        **opts
+            Contour options (:func:`pdlsym.inversion.invert`).
+
+        Returns
+        -------
+        ndarray, shape ``(*t.shape, 4, 4)``
+        """
+        shape = np.shape(t)
+        out = np.zeros((*shape, 4, 4))
+        out[..., :2, :2] = self.stiffness(t, **opts)
+        out[..., 2, 2] = self._generalized(t, Step(1.0), None, "axial", **opts)[0].reshape(shape)
+        out[..., 3, 3] = self._generalized(t, Step(1.0), None, "torsion", **opts)[0].reshape(shape)
         return out
 
     def force(self, t, load, tipping=None, **opts):
