@@ -159,6 +159,17 @@ def test_shear_only_relaxation_tends_to_the_elastic_solution_of_the_relaxed_shea
     assert abs(Kt[0, 0] / K1[0, 0] - 1.0) > 0.05
 
 
+def test_copies_and_pickles_keep_the_operator() -> None:
+    import copy
+    import pickle
+
+    tooth = Tooth3D(Model(), Root.paraboloid(), **COARSE)
+    K = tooth.stiffness(0.0)
+    for other in (copy.copy(tooth), copy.deepcopy(tooth), pickle.loads(pickle.dumps(tooth))):
+        assert other._ops and np.array_equal(other.stiffness(0.0), K)
+    assert tooth.with_kernel(Elastic())._ops is tooth._ops
+
+
 def test_complex_stiffness_is_k_star_at_i_omega() -> None:
     tooth = Tooth3D(Model(bulk_kernel=Elastic()), Root.paraboloid(), **COARSE)
     w = np.array([1e-3, 1.0])
@@ -220,3 +231,20 @@ def test_cli_tooth_model_3d(capsys) -> None:
     assert main(["tooth", "--model", "3d", "--outer", "bone"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "outer='bone'" in err
+
+
+@pytest.mark.long  # ~3 s: a fit of four parameters with three starts
+def test_tooth_creep_fit_through_the_3d_model() -> None:
+    # fit_kernel(kind="tooth-creep") takes a Tooth3D (its with_kernel shares the operator):
+    # a crest creep curve made by the 3-D model with the true kernel, fitted from the paper's
+    from pdlsym import fit_kernel
+
+    true = Rabotnov(0.5, 200.0, 0.3)
+    force = CrownForce(Step(1.0), at=-2e-3)
+    t = np.geomspace(1.0, 5 * 3600.0, 40)
+    root = Root.paraboloid()
+    y = Tooth3D(Model(kernel=true, E0=5e5), root, **COARSE).motion(t, force).displacement(0.0)
+    base = Tooth3D(Model(), root, **COARSE)
+    r = fit_kernel(t, y * 1e6, kind="tooth-creep", unit="um", tooth=base, force=force, warn=False)
+    for k, v in {"gamma": 0.5, "tau": 200.0, "relaxed_ratio": 0.3, "E0": 5e5}.items():
+        assert r.params[k] == pytest.approx(v, rel=1e-6), k

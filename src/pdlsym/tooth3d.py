@@ -507,7 +507,9 @@ class Tooth3D(Tooth):
         return self.operator.mesh
 
     def __getstate__(self) -> dict[str, Any]:
-        return {**super().__getstate__(), "_ops": {}}
+        # the operators are kept (copies, pickles): they are the expensive part, and a fit's
+        # with_kernel copies share them
+        return {**super().__getstate__(), "_ops": self._ops}
 
     def with_kernel(self, kernel: Any) -> Tooth3D:
         new = copy.copy(self)
