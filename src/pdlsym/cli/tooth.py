@@ -146,10 +146,10 @@ def build_root(args) -> Root:
     raise ValueError(f"root={args.root!r} is invalid: need one of {', '.join(_SHAPES)} or a .csv")
 
 
-def summary(tooth: Tooth, at: float) -> dict[str, float]:
+def summary(tooth: Tooth, at: float) -> dict[str, Any]:
     """Time-independent numbers of the tooth (SI units)."""
     zc = tooth.centre_of_resistance()
-    return {
+    info: dict[str, Any] = {
         "root_length_m": tooth.root.length,
         "apex_cutoff_m": tooth.root.cutoff,
         "cr_depth_m": zc,
@@ -161,6 +161,11 @@ def summary(tooth: Tooth, at: float) -> dict[str, float]:
         "quadrature_error": tooth.quadrature_error(),
         "model": "3d" if isinstance(tooth, Tooth3D) else "slices",
     }
+    if isinstance(tooth, Tooth3D):  # harmonic 0: along and about the long axis
+        K = tooth.rigid_stiffness(0.0)
+        info["axial_stiffness_N_per_m"] = float(K[2, 2])
+        info["torsional_stiffness_Nm_per_rad"] = float(K[3, 3])
+    return info
 
 
 def depth(tooth: Tooth, text: str) -> float:
@@ -266,7 +271,7 @@ def _frequency(tooth: Tooth, at: float, omega: list[float], args) -> int:
     return 0
 
 
-def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> str:
+def _table(tooth: Tooth, info: dict[str, Any], rows: list[dict[str, Any]]) -> str:
     r = tooth.root
     out = [
         f"root: {r.shape}, length {r.length * 1e3:g} mm, ligament {r.thickness * 1e3:g} mm "
@@ -281,6 +286,15 @@ def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> 
         f"{info['mobility_at_force_um_per_N']:.4g} um/N at t = 0+ (translation: "
         f"{info['translation_mobility_um_per_N']:.4g} um/N); bodily movement needs "
         f"M/F = {info['bodily_moment_to_force_m'] * 1e3:.3f} mm",
+        *(
+            [
+                f"along the axis: intrusion {1e6 / info['axial_stiffness_N_per_m']:.4g} um/N, "
+                f"rotation {1.0 / info['torsional_stiffness_Nm_per_rad']:.4g} mrad/(N mm) "
+                "at t = 0+"
+            ]
+            if "axial_stiffness_N_per_m" in info
+            else []
+        ),
         "",
         f"{'t (h)':>8} {'u crest (um)':>13} {'u force (um)':>13} {'u apex (um)':>12} "
         f"{'tip (mrad)':>11} {'rot. centre (mm)':>17} {'CR (mm)':>8}",
