@@ -197,6 +197,16 @@ def test_centre_of_resistance_translates() -> None:
         (lambda: Tooth3D(Model(), Root.paraboloid(), refine=0.0), "refine=0.0"),
         (lambda: Tooth3D(Model(), Root.paraboloid(), crest="glued"), "crest='glued'"),
         (lambda: Tooth3D(Model(), Root.paraboloid(), end="closed"), "end='closed'"),
+        (lambda: Tooth3D(Model(), Root.paraboloid(), apex="open"), "apex='open'"),
+        (lambda: Tooth3D(Model(), Root.cone(3e-3, 13e-3, 2e-4), apex="closed"), "cone root"),
+        (
+            lambda: Tooth3D(Model(), Root.paraboloid(thickness_along="horizontal"), apex="closed"),
+            "along the horizontal",
+        ),
+        (
+            lambda: Tooth3D(Model(), Root.paraboloid(), apex="closed", end="sliding"),
+            "end='sliding'",
+        ),
         (lambda: Tooth3D(Model(), Root.paraboloid(), z_ref=1.0), "z_ref=1.0"),
         (lambda: Tooth3D(Model(), Root.paraboloid()).slice_stiffness(), "slice_stiffness"),
         (lambda: Tooth3D(Model(), Root.paraboloid(), **COARSE).intrusion(0.0, "1N"), "force="),

@@ -5,7 +5,8 @@ free crest and a free cut end: force (K11), intrusion and torsion stiffness, cre
 and from the cut end), over nu in {0.3, 0.45, 0.49, 0.499, 0.4999}, two ligament thicknesses
 and two root shapes (the map: ``long``); the shear-only tooth in the Laplace domain at three
 real p against the reference's elastic solution at mu*(p), K*(p) (the correspondence
-principle), which is what the engine inverts."""
+principle), which is what the engine inverts; the closed apex (the layer wrapping a
+paraboloid's apex down to the axis) over the same nu and thicknesses (long)."""
 
 from __future__ import annotations
 
@@ -28,20 +29,26 @@ def _root(shape: str, delta: float) -> Root:
 
 
 def _compare(root: Root, E: float, nu: float, tooth: Tooth3D) -> dict[str, float]:
-    lay = ref.slice_layer(root.radius, root.width, root.end, across=4)
+    if tooth.apex == "closed":  # the reference refined: its apex converges more slowly
+        d = root.thickness
+        lay = ref.paraboloid_layer(root.crest_radius, root.length, d, across=8, h=d / 2)
+    else:
+        lay = ref.slice_layer(root.radius, root.width, root.end, across=4)
     out = ref.tooth(lay, E, nu, axial=True)
     K4 = tooth.rigid_stiffness(0.0)
     K = K4[:2, :2]
-    z = np.linspace(1e-3, root.end - 1e-3, 9)
-    s_ref = out["solution"].root_stress("translation", z)["rr"]
+    z = np.linspace(1e-3, (root.length if tooth.apex == "closed" else root.end) - 1e-3, 9)
+    s_ref = out["solution"].root_stress("translation", z)
     s = tooth.surface_stress(z, [0.0], [0.0], Step(1.0))[:, 0, 0]
+    s_nn = tooth.surface_stress(z, [0.0], [0.0], Step(1.0), component="nn")[:, 0, 0]
     return {
         "force": abs(K[0, 0] / out["K"][0, 0] - 1.0),
         "axial": abs(K4[2, 2] / out["axial"] - 1.0),
         "torsion": abs(K4[3, 3] / out["torsion"] - 1.0),
         "mobility": abs(tooth.mobility(0.0) / out["mobility"] - 1.0),
         "cr": abs(tooth.centre_of_resistance() - out["cr"]) / root.length,
-        "stress": float(np.max(np.abs(s / s_ref - 1.0))),
+        "stress": float(np.max(np.abs(s / s_ref["rr"] - 1.0))),
+        "normal stress": float(np.max(np.abs(s_nn / s_ref["nn"] - 1.0))),
     }
 
 
@@ -52,6 +59,7 @@ def _check(err: dict[str, float]) -> None:
     assert err["mobility"] <= 5e-3
     assert err["cr"] <= 2e-3
     assert err["stress"] <= 1e-2
+    assert err["normal stress"] <= 1e-2
 
 
 def test_paraboloid_against_the_reference() -> None:
@@ -67,6 +75,16 @@ def test_paraboloid_against_the_reference() -> None:
 def test_map_against_the_reference(shape, delta, nu) -> None:
     root = _root(shape, delta)
     _check(_compare(root, E0, nu, Tooth3D(Model(E0=E0, nu=nu, kernel=Elastic()), root)))
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("delta", [0.229e-3, 0.4e-3])
+@pytest.mark.parametrize("nu", [0.3, 0.45, 0.49, 0.499, 0.4999])
+def test_closed_apex_against_the_reference(delta, nu) -> None:
+    # the layer of constant thickness along the normal wrapping the paraboloid's apex
+    root = _root("paraboloid", delta)
+    tooth = Tooth3D(Model(E0=E0, nu=nu, kernel=Elastic()), root, apex="closed")
+    _check(_compare(root, E0, nu, tooth))
 
 
 @pytest.mark.long

@@ -67,10 +67,12 @@ from .model import Model
 from .root import Root
 from .tooth import CrownForce, Tooth, _history
 
-__all__ = ["ENDS", "Mesh", "Tooth3D", "strain_operator"]
+__all__ = ["APEX", "ENDS", "Mesh", "Tooth3D", "strain_operator"]
 
 #: conditions of the crest z = 0 and of the cut end: traction-free, or u_z = 0 without shear
 ENDS = ("free", "sliding")
+#: the apex: the layer ends at the root's apex_cutoff, or wraps the apex down to the axis
+APEX = ("cut", "closed")
 #: default elements through the layer and the grading along the root (measured: the mesh
 #: convergence in docs/tooth3d.md)
 DEFAULT_THICKNESS = 4
@@ -146,10 +148,10 @@ def _q1(zeta, eta):
     return (lz[..., :, None] * le[..., None, :]).reshape(*np.shape(zeta), 4)
 
 
-def _edges(root: Root, h_min: float, h_max: float, growth: float) -> NDArray[np.float64]:
-    """Element edges along the root: graded geometrically (``growth``) from ``h_min`` at the
-    crest, at the end and at a table's kinks, up to ``h_max``."""
-    pts = [0.0, *(z for z in root.breakpoints()[1:-1] if root.shape == "table"), root.end]
+def _edges(pts, h_min: float, h_max: float, growth: float) -> NDArray[np.float64]:
+    """Element edges on [pts[0], pts[-1]]: graded geometrically (``growth``) from ``h_min`` at
+    every point of ``pts`` (the crest, a table's kinks, the end), up to ``h_max``."""
+    pts = [float(x) for x in pts]
     out = [0.0]
     for a, c in zip(pts[:-1], pts[1:], strict=True):
         span = c - a
@@ -164,8 +166,49 @@ def _edges(root: Root, h_min: float, h_max: float, growth: float) -> NDArray[np.
         widths = np.array([*steps, *inner, *steps[::-1]])
         out.extend((a + np.cumsum(widths) * (span / widths.sum()))[:].tolist())
     e = np.array(out)
-    e[-1] = root.end
+    e[-1] = pts[-1]
     return e
+
+
+def _closed_paraboloid(root: Root, thickness: int, refine: float):
+    """Node radii and depths (nz, nx) of the layer of constant thickness delta along the normal
+    that wraps the apex of a paraboloid down to the axis: the root meridian
+    (rho, L (1 - rho^2/R^2)) and its normal offset, the crest on the plane z = 0; nodes at
+    the same fractions of the arclength of both curves, graded toward the crest and the apex,
+    straight lines across."""
+    from scipy.optimize import brentq
+
+    R, L, d = root.crest_radius, root.length, root.thickness
+    a = 2.0 * L / R**2
+
+    def root_pt(rho):
+        return np.stack([rho, L * (1.0 - rho * rho / R**2)], -1)
+
+    def bone_pt(rho):
+        g = np.stack([a * rho, np.ones_like(rho)], -1)
+        return root_pt(rho) + d * g / np.linalg.norm(g, axis=-1, keepdims=True)
+
+    top = brentq(lambda x: float(bone_pt(np.array(x))[1]), R, R + 2.0 * d)
+
+    def by_arclength(curve, rho_top):
+        rho = rho_top * (1.0 - np.linspace(0.0, 1.0, 40001))
+        P = curve(rho)
+        s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(P, axis=0).T))])
+        return rho, s  # from the crest (s = 0) to the apex
+
+    rho0, s0 = by_arclength(root_pt, R)
+    rho1, s1 = by_arclength(bone_pt, top)
+    edges = _edges([0.0, s0[-1]], d / (4.0 * refine), L / (24.0 * refine), 1.25)
+    sn = np.empty(2 * edges.size - 1)
+    sn[0::2], sn[1::2] = edges, 0.5 * (edges[:-1] + edges[1:])
+    frac = sn / s0[-1]
+    P = root_pt(np.interp(frac * s0[-1], s0, rho0))
+    Q = bone_pt(np.interp(frac * s1[-1], s1, rho1))
+    P[0], Q[0, 1] = (R, 0.0), 0.0
+    P[-1, 0] = Q[-1, 0] = 0.0
+    t = np.linspace(0.0, 1.0, 2 * thickness + 1)
+    X = P[:, None, :] + t[None, :, None] * (Q - P)[:, None, :]
+    return X[..., 0], X[..., 1]
 
 
 @dataclass(frozen=True)
@@ -187,9 +230,11 @@ class Mesh:
     thickness: int
     r: NDArray[np.float64]  # (nz, nx) node radii
     z: NDArray[np.float64]  # (nz, nx) node depths
+    #: the last line lies on the axis (the layer wraps the apex)
+    closed: bool = False
 
     @classmethod
-    def of(cls, root: Root, thickness: int, refine: float) -> Mesh:
+    def of(cls, root: Root, thickness: int, refine: float, apex: str = "cut") -> Mesh:
         """The mesh of ``root``'s layer (see :class:`Tooth3D` for the grading).
 
         Parameters
@@ -200,13 +245,20 @@ class Mesh:
             Elements through the layer.
         refine : float
             Density along the root (1: the default grading).
+        apex : {"cut", "closed"}
+            The layer ends at the root's cut-off, or wraps the apex (a paraboloid).
 
         Returns
         -------
         Mesh
         """
+        if apex == "closed":
+            r, z = _closed_paraboloid(root, thickness, refine)
+            return cls(z[0::2, 0].copy(), thickness, r, z, True)
         w0 = float(np.max(root.width(np.linspace(0.0, root.end, 64))))
-        edges = _edges(root, w0 / (4.0 * refine), root.length / (24.0 * refine), 1.25)
+        kinks = [z for z in root.breakpoints()[1:-1] if root.shape == "table"]
+        pts = [0.0, *kinks, root.end]
+        edges = _edges(pts, w0 / (4.0 * refine), root.length / (24.0 * refine), 1.25)
         zn = np.empty(2 * edges.size - 1)
         zn[0::2] = edges
         zn[1::2] = 0.5 * (edges[:-1] + edges[1:])
@@ -299,9 +351,25 @@ class _Spectral:
         fixed[3 * grid[:, -1, None] + np.arange(3)] = True
         for comp in unused:  # a field the family does not have
             fixed[comp::3] = True
-        for face, cond in ((grid[0, 1:-1], crest), (grid[-1, 1:-1], end)):
+        last = "free" if mesh.closed else end  # a closed layer's last line is the axis
+        for face, cond in ((grid[0, 1:-1], crest), (grid[-1, 1:-1], last)):
             if cond == "sliding":
                 fixed[3 * face + 2] = True
+        T = None
+        if mesh.closed:  # single-valued on the axis (the last line, r = 0)
+            axis = grid[-1, 1:-1]
+            if family == "lateral":  # u_x independent of phi: V = -U; u_z = W cos(phi): W = 0
+                T = sp.identity(nu_, format="lil")
+                for k in axis:
+                    T[3 * k + 1, 3 * k + 1] = 0.0
+                    T[3 * k + 1, 3 * k] = -1.0
+                T = T.tocsr()
+                A = (T.T @ A @ T).tocsr()
+                Bm = (Bm @ T).tocsr()
+                fixed[3 * axis + 1] = True
+                fixed[3 * axis + 2] = True
+            else:  # axial: u_r = 0; torsion: u_phi = 0
+                fixed[3 * axis + (0 if family == "axial" else 1)] = True
         used = [c for c in range(3) if c not in unused]
         bdofs = (3 * root_nodes[:, None] + np.array(used)).ravel()
         fixed[3 * root_nodes[:, None] + np.arange(3)] = True
@@ -337,7 +405,7 @@ class _Spectral:
         self.h = vec.T @ G  # (npr, m)
         self.vec, self.Xp, self.Xq, self.Phi = vec, Xp, Xq, Phi
         self.inner, self.bdofs, self.nu_, self.npr = inner, bdofs, nu_, npr_
-        self.D = D
+        self.D, self.T = D, T
 
     def stiffness(self, c: ArrayLike) -> NDArray[Any]:
         """Khat(c), shape (*c.shape, m, m) (per unit mu)."""
@@ -351,9 +419,14 @@ class _Spectral:
         depths z as (S_A, T): sigma(c) = S_A q + T diag(1/(lambda + c)) h q, S_A (nz, 6, m),
         T (nz, 6, npr)."""
         mesh = self.mesh
-        edges = mesh.edges
+        zc = mesh.z[:, 0 if side == "root" else -1]  # depths of the surface's nodes
+        edges = zc[0::2]
         k = np.clip(np.searchsorted(edges, z, side="right") - 1, 0, edges.size - 2)
         zeta = 2.0 * (z - edges[k]) / (edges[k + 1] - edges[k]) - 1.0
+        z3 = np.stack([zc[2 * k], zc[2 * k + 1], zc[2 * k + 2]], -1)
+        for _ in range(8):  # Newton on the edge's quadratic z(zeta) (linear on a cut layer)
+            L_, dL = _quad1(zeta)
+            zeta = np.clip(zeta - (np.sum(L_ * z3, -1) - z) / np.sum(dL * z3, -1), -1.0, 1.0)
         ex = mesh.thickness
         jx = 0 if side == "root" else ex - 1
         eta = np.full(z.shape, -1.0 if side == "root" else 1.0)
@@ -376,12 +449,16 @@ class _Spectral:
         Uq[self.inner] = -self.Xq
         Up = np.zeros((self.nu_, self.npr))
         Up[self.inner] = -self.Xp
+        if self.T is not None:  # the dependent dofs on the axis
+            Uq, Up = self.T @ Uq, self.T @ Up
         sig_q = np.einsum("ij,pja,pam->pim", self.D, Bp, Uq[dofs], optimize=True)
         sig_p = np.einsum("ij,pja,pak->pik", self.D, Bp, Up[dofs], optimize=True)
         pv = np.zeros((z.size, self.npr))
         np.add.at(pv, (np.arange(z.size)[:, None], verts[el]), P)
         sig_p[:, :3, :] += pv[:, None, :]
-        return sig_q, sig_p @ self.vec
+        tangent = np.stack([drz, dzz], -1)  # d(r, z)/dzeta along the surface
+        normal = np.stack([dzz, -drz], -1) / np.linalg.norm(tangent, axis=-1, keepdims=True)
+        return sig_q, sig_p @ self.vec, normal
 
 
 #: the harmonic families of the rigid motions: harmonic n, angular integrals (of the
@@ -442,6 +519,10 @@ class Tooth3D(Tooth):
         the crest and the end, graded by 1.25 up to L/24; 2 halves them).
     crest, end : {"free", "sliding"}
         The crest z = 0 and the cut end: traction-free (default) or u_z = 0 without shear.
+    apex : {"cut", "closed"}
+        ``"cut"`` (default): the layer ends ``apex_cutoff`` above the apex (a horizontal face,
+        ``end``).  ``"closed"``: a paraboloid's layer of constant thickness along the normal
+        wraps the apex down to the axis (the root's apex_cutoff is not used).
 
     Raises
     ------
@@ -459,8 +540,22 @@ class Tooth3D(Tooth):
         refine: float = DEFAULT_REFINE,
         crest: str = "free",
         end: str = "free",
+        apex: str = "cut",
     ) -> None:
         super().__init__(model, root, nodes=2, z_ref=z_ref)
+        if apex not in APEX:
+            raise ValueError(f"apex={apex!r} is invalid: need 'cut' or 'closed'")
+        if apex == "closed":
+            if root.shape != "paraboloid" or root.thickness_along != "normal":
+                raise ValueError(
+                    f"apex='closed' is out of range for a {root.shape} root with thickness "
+                    f"along the {root.thickness_along}: the closed layer wraps the smooth apex "
+                    "of a paraboloid at a thickness along the normal"
+                )
+            if end != "free":
+                raise ValueError(
+                    f"end={end!r} is out of range with apex='closed': the layer has no cut end"
+                )
         if getattr(model, "outer", "rigid") not in (None, "rigid"):
             raise ValueError(
                 f"outer={model.outer!r} is out of range: Tooth3D has a rigid socket; use "
@@ -482,6 +577,7 @@ class Tooth3D(Tooth):
             if cond not in ENDS:
                 raise ValueError(f"{name}={cond!r} is invalid: need 'free' or 'sliding'")
         self.thickness, self.refine, self.crest, self.end = int(thickness), ref, crest, end
+        self.apex = apex
         self._ops: dict[str, _Spectral] = {}
 
     # ------------------------------------------------------------------ the operator
@@ -495,7 +591,7 @@ class Tooth3D(Tooth):
         if family not in ops:
             mesh = ops["lateral"].mesh if "lateral" in ops else None
             if mesh is None:
-                mesh = Mesh.of(self.root, self.thickness, self.refine)
+                mesh = Mesh.of(self.root, self.thickness, self.refine, self.apex)
             modes = {"lateral": _translation_tipping(self.z_ref), "axial": _axial,
                      "torsion": _torsion}[family]  # fmt: skip
             ops[family] = _Spectral(mesh, modes, self.crest, self.end, family)
@@ -751,20 +847,20 @@ class Tooth3D(Tooth):
             raise ValueError(f"component={component!r} is invalid: need one of {', '.join(comps)}")
         if side not in ("root", "bone"):
             raise ValueError(f"side={side!r} is invalid: need 'root' or 'bone'")
-        zz = np.atleast_1d(np.asarray(z, dtype=float))
-        self.root.radius(zz)
-        if np.any(zz > self.root.end * (1 + 1e-12)):
+        zz = np.atleast_1d(_v.array("z", z, lower=0.0, unit=" m"))
+        op = self.operator
+        deepest = float(op.mesh.z[-1, 0 if side == "root" else -1])
+        if np.any(zz > deepest * (1 + 1e-12)):
+            where = "the apex" if self.apex == "closed" else "the cut end (apex_cutoff)"
             raise ValueError(
-                f"z={float(zz.max())!r} m is out of range: need 0 <= z <= end = "
-                f"{self.root.end!r} m (the layer ends apex_cutoff above the apex)"
+                f"z={float(zz.max())!r} m is out of range: need 0 <= z <= {deepest!r} m "
+                f"({where} on the {side} side)"
             )
         P = np.atleast_1d(_v.array("phi", phi))
         T = np.atleast_1d(_v.times(t)).ravel()
-        op = self.operator
-        SA, TT = op.readout(np.clip(zz, 0.0, self.root.end), side)
-        if component == "nn":  # normal (r, z) of the surface: (1, -b')/sqrt(1 + b'^2)
-            sl = self.root.slope(zz) if side == "root" else self._outer_slope(zz)
-            nr, nzc = 1.0 / np.hypot(1.0, sl), -sl / np.hypot(1.0, sl)
+        SA, TT, normal = op.readout(np.clip(zz, 0.0, deepest), side)
+        if component == "nn":  # the normal (r, z) of the surface in the meridional plane
+            nr, nzc = normal[:, 0], normal[:, 1]
             w = np.stack([nr**2, 0 * nr, nzc**2, 2 * nr * nzc, 0 * nr, 0 * nr], -1)
             SA = np.einsum("zi,zim->zm", w, SA)[:, None]
             TT = np.einsum("zi,zik->zk", w, TT)[:, None]
@@ -810,13 +906,6 @@ class Tooth3D(Tooth):
                 s += engine.invert_nodes(plan, amp, phi_, sigma(None)[:, j])
         return s[:, None, :] * ang[None, :, None]
 
-    def _outer_slope(self, z):
-        zz = np.asarray(z, dtype=float)
-        d = 1e-7 * self.root.length
-        lo, hi = np.clip(zz - d, 0.0, self.root.length), np.clip(zz + d, 0.0, self.root.length)
-        b1 = lambda x: self.root.radius(x) + self.root.width(x)  # noqa: E731
-        return (b1(hi) - b1(lo)) / (hi - lo)
-
     # ------------------------------------------------------------------ accuracy
     def quadrature_error(self) -> float:
         """``max_ij abs(K_ij - K_ij(fine)) / max abs(K_ij(fine))`` of the elastic stiffness
@@ -824,7 +913,7 @@ class Tooth3D(Tooth):
         mesh in use, estimated."""
         fine = Tooth3D(
             self.model, self.root, z_ref=self.z_ref, thickness=2 * self.thickness,
-            refine=2 * self.refine, crest=self.crest, end=self.end,
+            refine=2 * self.refine, crest=self.crest, end=self.end, apex=self.apex,
         )  # fmt: skip
         K, Kf = self._k_star(None), fine._k_star(None)
         return float(np.max(np.abs(K - Kf)) / np.max(np.abs(Kf)))
@@ -834,5 +923,5 @@ class Tooth3D(Tooth):
     def __repr__(self) -> str:
         return (
             f"Tooth3D({self.root!r}, thickness={self.thickness}, refine={self.refine!r}, "
-            f"crest={self.crest!r}, end={self.end!r}, z_ref={self.z_ref!r})"
+            f"crest={self.crest!r}, end={self.end!r}, apex={self.apex!r}, z_ref={self.z_ref!r})"
         )
