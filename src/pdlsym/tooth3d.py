@@ -355,15 +355,22 @@ class _Spectral:
         for face, cond in ((grid[0, 1:-1], crest), (grid[-1, 1:-1], last)):
             if cond == "sliding":
                 fixed[3 * face + 2] = True
-        T = None
+        T: Any = None
         if mesh.closed:  # single-valued on the axis (the last line, r = 0)
             axis = grid[-1, 1:-1]
             if family == "lateral":  # u_x independent of phi: V = -U; u_z = W cos(phi): W = 0
-                T = sp.identity(nu_, format="lil")
-                for k in axis:
-                    T[3 * k + 1, 3 * k + 1] = 0.0
-                    T[3 * k + 1, 3 * k] = -1.0
-                T = T.tocsr()
+                diag = np.ones(nu_)
+                diag[3 * axis + 1] = 0.0
+                T = sp.csr_matrix(
+                    (
+                        np.concatenate([diag, -np.ones(axis.size)]),
+                        (
+                            np.concatenate([np.arange(nu_), 3 * axis + 1]),
+                            np.concatenate([np.arange(nu_), 3 * axis]),
+                        ),
+                    ),
+                    shape=(nu_, nu_),
+                )
                 A = (T.T @ A @ T).tocsr()
                 Bm = (Bm @ T).tocsr()
                 fixed[3 * axis + 1] = True
@@ -450,7 +457,7 @@ class _Spectral:
         Up = np.zeros((self.nu_, self.npr))
         Up[self.inner] = -self.Xp
         if self.T is not None:  # the dependent dofs on the axis
-            Uq, Up = self.T @ Uq, self.T @ Up
+            Uq, Up = np.asarray(self.T @ Uq), np.asarray(self.T @ Up)
         sig_q = np.einsum("ij,pja,pam->pim", self.D, Bp, Uq[dofs], optimize=True)
         sig_p = np.einsum("ij,pja,pak->pik", self.D, Bp, Up[dofs], optimize=True)
         pv = np.zeros((z.size, self.npr))
