@@ -241,6 +241,9 @@ def test_cli_tooth_model_3d(capsys) -> None:
     assert main(["tooth", "--model", "3d", "--outer", "bone"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "outer='bone'" in err
+    assert main(["tooth", "--apex", "closed"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "apex='closed'" in err
 
 
 @pytest.mark.long  # ~3 s: a fit of four parameters with three starts

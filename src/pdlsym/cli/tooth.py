@@ -68,6 +68,13 @@ def add_parser(sub) -> None:
         help=f"--model 3d: elements through the layer (default {DEFAULT_THICKNESS}; the mesh "
         "along the root is graded in proportion)",
     )
+    p.add_argument(
+        "--apex",
+        default="cut",
+        choices=("cut", "closed"),
+        help="--model 3d: the layer ends at --apex-cutoff (cut, default) or wraps the apex of a "
+        "paraboloid down to the axis (closed)",
+    )
     p.add_argument("--format", default="table", choices=("table", "csv", "json"))
     p.set_defaults(func=run, b=None)
 
@@ -185,8 +192,15 @@ def run(args) -> int:
     if args.model == "3d":
         if args.elements < 1:
             raise ValueError(f"elements={args.elements!r} is out of range: need elements >= 1")
-        tooth = Tooth3D(model, root, thickness=args.elements, refine=args.elements / 4.0)
+        tooth = Tooth3D(
+            model, root, thickness=args.elements, refine=args.elements / 4.0, apex=args.apex
+        )
     else:
+        if args.apex != "cut":
+            raise ValueError(
+                f"apex={args.apex!r} is out of range for --model slices: the slice stack ends "
+                "at --apex-cutoff; use --model 3d"
+            )
         tooth = Tooth(model, root, nodes=args.nodes)
     at = depth(tooth, args.at)
     if args.omega is not None:
@@ -275,8 +289,13 @@ def _table(tooth: Tooth, info: dict[str, Any], rows: list[dict[str, Any]]) -> st
     r = tooth.root
     out = [
         f"root: {r.shape}, length {r.length * 1e3:g} mm, ligament {r.thickness * 1e3:g} mm "
-        f"({r.thickness_along}), apex cut-off {info['apex_cutoff_m'] * 1e3:.3g} mm; "
-        f"boundary {tooth.model.boundary}; {_wall(tooth.model)}; "
+        f"({r.thickness_along}), "
+        + (
+            "apex closed (the layer wraps it); "
+            if getattr(tooth, "apex", "cut") == "closed"
+            else f"apex cut-off {info['apex_cutoff_m'] * 1e3:.3g} mm; "
+        )
+        + f"boundary {tooth.model.boundary}; {_wall(tooth.model)}; "
         f"{'mesh' if info['model'] == '3d' else 'quadrature'} error "
         f"{info['quadrature_error']:.1e}",
         _model_note(tooth),
@@ -313,8 +332,9 @@ def _model_note(tooth: Tooth) -> str:
     if isinstance(tooth, Tooth3D):
         return (
             f"model: 3-D layer (Fourier-reduced Taylor-Hood elements, {tooth.thickness} through "
-            f"the layer, {tooth.mesh.edges.size - 1} along it; free crest, cut end "
-            f"{tooth.end}; docs/tooth3d.md)"
+            f"the layer, {tooth.mesh.edges.size - 1} along it; free crest, "
+            + ("closed apex" if tooth.apex == "closed" else f"cut end {tooth.end}")
+            + "; docs/tooth3d.md)"
         )
     return (
         "model: stack of plane-strain slices, the fast approximation (no shear between "
