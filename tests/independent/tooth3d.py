@@ -70,7 +70,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.optimize import brentq
 
@@ -80,6 +79,7 @@ __all__ = [
     "annulus_force_closed",
     "cartesian_check",
     "graded",
+    "layer",
     "lame",
     "manufactured",
     "paraboloid_layer",
@@ -111,22 +111,35 @@ def graded(length: float, h: float, h_start: float, h_end: float, ratio: float =
     """Node positions on [0, length]: sizes growing geometrically (``ratio``) from ``h_start``
     at 0 and from ``h_end`` at ``length`` up to ``h``, uniform in between."""
 
-    def run(h0):
+    def run(h0, hmax):
         s, x, out = h0, 0.0, [0.0]
-        while s < h:
+        while s < hmax:
             x += s
             out.append(x)
             s *= ratio
         return np.array(out)
 
-    a, c = run(h_start), run(h_end)
-    if a[-1] + c[-1] >= length:  # too short for both runs: uniform with the smaller size
+    h = min(h, length)
+    while True:  # lower the plateau size until the two geometric runs fit
+        a, c = run(h_start, h), run(h_end, h)
+        if a[-1] + c[-1] <= length - 0.5 * h or h <= max(h_start, h_end):
+            break
+        h /= 1.1
+    if a[-1] + c[-1] >= length:
         n = max(2, math.ceil(length / min(h_start, h_end, h)))
         return np.linspace(0.0, length, n + 1)
     mid = length - a[-1] - c[-1]
     m = max(1, math.ceil(mid / h))
     middle = a[-1] + np.linspace(0.0, mid, m + 1)
     return np.concatenate([a[:-1], middle, length - c[::-1][1:]])
+
+
+def _across(across: int, wall: float | None):
+    """Fractions of the width across the layer: ``across`` equal elements, or (``wall``) sizes
+    graded from ``wall`` (a fraction of the width) at both walls up to 1/across."""
+    if wall is None:
+        return np.linspace(0.0, 1.0, across + 1)
+    return graded(1.0, 1.0 / across, wall, wall)
 
 
 @dataclass
@@ -138,9 +151,12 @@ class Layer:
     X: np.ndarray  # (ni, nj, 2)
     closed: bool
     info: dict[str, Any] = field(default_factory=dict)
+    #: the curved walls: "root"/"bone" -> (parameter of each node i, curve(parameter) -> (..., 2));
+    #: with them the mesh has quadratic (isoparametric) geometry, the edge midpoints on the curves
+    curves: dict[str, Any] = field(default_factory=dict)
 
     def mesh(self):
-        from skfem import MeshTri
+        from skfem import MeshTri, MeshTri2
 
         ni, nj, _ = self.X.shape
         idx = np.arange(ni * nj).reshape(ni, nj)
@@ -156,7 +172,24 @@ class Layer:
         x0, x1, x2 = p[:, t[0]], p[:, t[1]], p[:, t[2]]
         det = (x1[0] - x0[0]) * (x2[1] - x0[1]) - (x1[1] - x0[1]) * (x2[0] - x0[0])
         t[[1, 2]] = np.where(det < 0, t[[2, 1]], t[[1, 2]])
-        return MeshTri(np.ascontiguousarray(p), np.ascontiguousarray(t)), idx
+        mesh = MeshTri(np.ascontiguousarray(p), np.ascontiguousarray(t))
+        if not self.curves:
+            return mesh, idx
+        m2 = MeshTri2.from_mesh(mesh)
+        doflocs = m2.doflocs.copy()
+        nv = mesh.p.shape[1]
+        for wall, j in (("root", 0), ("bone", nj - 1)):
+            if wall not in self.curves:
+                continue
+            param, curve = self.curves[wall]
+            line = np.full(nv, -1)
+            line[idx[:, j]] = np.arange(ni)
+            f = mesh.boundary_facets()
+            i0, i1 = line[mesh.facets[0, f]], line[mesh.facets[1, f]]
+            on = (i0 >= 0) & (i1 >= 0)
+            mid = 0.5 * (np.asarray(param)[i0[on]] + np.asarray(param)[i1[on]])
+            doflocs[:, nv + f[on]] = np.asarray(curve(mid)).T
+        return MeshTri2(doflocs, mesh.t), idx
 
 
 def slice_layer(
@@ -168,6 +201,7 @@ def slice_layer(
     h: float | None = None,
     h_crest: float | None = None,
     h_end: float | None = None,
+    wall: float | None = None,
 ) -> Layer:
     """The horizontal-slice geometry: b(z) <= r <= b(z) + width(z), 0 <= z <= end (a cut
     apex), ``radius``/``width`` callables of z (m).  Element sizes along z: ``h`` (default the
@@ -175,12 +209,19 @@ def slice_layer(
     w0 = float(width(0.0))
     h = w0 if h is None else h
     z = graded(end, h, h_crest or h / 4, h_end or h / 4)
-    t = np.linspace(0.0, 1.0, across + 1)
+    t = _across(across, wall)
     b, w = np.asarray(radius(z), float), np.asarray(width(z), float)
     X = np.empty((z.size, t.size, 2))
     X[..., 0] = b[:, None] + t[None, :] * w[:, None]
     X[..., 1] = z[:, None]
-    return Layer(X, closed=False, info={"shape": "slices", "end": end})
+    curves = {
+        "root": (z, lambda q: np.stack([np.asarray(radius(q), float), q], -1)),
+        "bone": (
+            z,
+            lambda q: np.stack([np.asarray(radius(q), float) + np.asarray(width(q), float), q], -1),
+        ),
+    }
+    return Layer(X, closed=False, info={"shape": "slices", "end": end}, curves=curves)
 
 
 def paraboloid_layer(
@@ -192,6 +233,7 @@ def paraboloid_layer(
     h: float | None = None,
     h_crest: float | None = None,
     h_apex: float | None = None,
+    wall: float | None = None,
 ) -> Layer:
     """The paraboloid root b(z) = R sqrt(1 - z/L) in a layer of constant thickness ``delta``
     along the normal that wraps the apex (closed): the bone surface is the normal offset
@@ -227,9 +269,13 @@ def paraboloid_layer(
     P[0] = (R, 0.0)
     Q[0, 1] = 0.0
     P[-1, 0] = Q[-1, 0] = 0.0
-    t = np.linspace(0.0, 1.0, across + 1)
+    t = _across(across, wall)
     X = P[:, None, :] + t[None, :, None] * (Q - P)[:, None, :]
-    return Layer(X, closed=True, info={"shape": "paraboloid", "R": R, "L": L, "delta": delta})
+    r_bone[0] = r_star
+    curves = {"root": (r_root, root), "bone": (r_bone, bone)}
+    return Layer(
+        X, closed=True, info={"shape": "paraboloid", "R": R, "L": L, "delta": delta}, curves=curves
+    )
 
 
 # ---------------------------------------------------------------------------- the solver
@@ -255,26 +301,39 @@ class Solution:
         return self._stress(motion, np.atleast_1d(np.asarray(z, float)))
 
 
+def _val(f):
+    """The values of a field at the quadrature points (a skfem DiscreteField is an ndarray)."""
+    return np.asarray(f) if isinstance(f, np.ndarray) else f.value
+
+
 def _strains(n, torsion, c1, c2, c3, r):
     """Strain amplitudes (e_rr, e_pp, e_zz, g_rz | g_rp, g_pz) and div of the unknowns."""
     if torsion:
         V = c2
-        zero = 0.0 * V.value
+        zero = 0.0 * _val(V)
         cos_part = (zero, zero, zero, zero)
-        sin_part = (V.grad[0] - V.value / r, V.grad[1])
+        sin_part = (V.grad[0] - _val(V) / r, V.grad[1])
         return cos_part, sin_part, zero
     if n == 0:
         U, W = c1, c3
-        Uv, Ur, Uz, Vv, Vr, Vz = U.value, U.grad[0], U.grad[1], 0.0, 0.0, 0.0
+        Uv, Ur, Uz, Vv, Vr, Vz = _val(U), U.grad[0], U.grad[1], 0.0, 0.0, 0.0
     else:  # unknowns S = U + V, D = U - V
         S, D = c1, c2
-        Uv, Ur, Uz = 0.5 * (S.value + D.value), 0.5 * (S.grad[0] + D.grad[0]), 0.5 * (S.grad[1] + D.grad[1])
-        Vv, Vr, Vz = 0.5 * (S.value - D.value), 0.5 * (S.grad[0] - D.grad[0]), 0.5 * (S.grad[1] - D.grad[1])
+        Uv, Ur, Uz = (
+            0.5 * (_val(S) + _val(D)),
+            0.5 * (S.grad[0] + D.grad[0]),
+            0.5 * (S.grad[1] + D.grad[1]),
+        )
+        Vv, Vr, Vz = (
+            0.5 * (_val(S) - _val(D)),
+            0.5 * (S.grad[0] - D.grad[0]),
+            0.5 * (S.grad[1] - D.grad[1]),
+        )
         W = c3
     err, epp, ezz = Ur, (Uv + n * Vv) / r, W.grad[1]
     grz = Uz + W.grad[0]
     grp = Vr - (Vv + n * Uv) / r
-    gpz = Vz - n * W.value / r
+    gpz = Vz - n * _val(W) / r
     return (err, epp, ezz, grz), (grp, gpz), err + epp + ezz
 
 
@@ -286,7 +345,7 @@ def _weights(n, torsion):
 
 
 def _problem(mesh, E, nu, n, torsion, intorder=4):
-    from skfem import BilinearForm, Basis, ElementComposite, ElementTriP1, ElementTriP2, asm
+    from skfem import Basis, BilinearForm, ElementComposite, ElementTriP1, ElementTriP2, asm
 
     lam, mu = lame(E, nu)
     wc, ws = _weights(n, torsion)
@@ -376,9 +435,9 @@ def solve(
     fixed: dict[int, float] = {}
     lifts: list[dict[int, float]] = [dict() for _ in motions]
 
-    def fix(comp, facets, values=None, lift_fn=None):
+    def fix(comp, facets, values=None):
         g, x = dofs(comp, facets)
-        for k, gd in enumerate(g):
+        for gd in g:
             fixed.setdefault(int(gd), 0.0)
         if values is not None:
             for k, gd in enumerate(g):
@@ -450,7 +509,9 @@ def solve(
             def load(v1, v2, v3, q, w):
                 f1, f2, f3, g = body(w.x)
                 wc, ws = _weights(n, torsion)
-                return ((ws if torsion else wc) * (f1 * v1 + f2 * v2 + f3 * v3) - wc * g * q) * w.x[0]
+                return ((ws if torsion else wc) * (f1 * v1 + f2 * v2 + f3 * v3) - wc * g * q) * w.x[
+                    0
+                ]
 
             rhs = rhs + asm(load, basis)[free]
         x[free] = lsolve(rhs)
@@ -470,15 +531,24 @@ def solve(
             for d, v in lifts[j].items():
                 gj[d] = v
             K[j, i] = gj @ Ax
+    asym = float(np.max(np.abs(K - K.T)) / max(np.max(np.abs(K)), 1e-300))
     if exact is None:
-        K = 0.5 * (K + K.T)
+        K = 0.5 * (K + K.T)  # reciprocity: the raw asymmetry is kept in fields["asymmetry"]
     cpu = time.process_time() - cpu0
     sol = Solution(
         K,
         tuple(motions),
         int(N),
         cpu,
-        {"basis": basis, "x": cases, "mesh": mesh, "idx": idx, "n": n, "torsion": torsion},
+        {
+            "basis": basis,
+            "x": cases,
+            "mesh": mesh,
+            "idx": idx,
+            "n": n,
+            "torsion": torsion,
+            "asymmetry": asym,
+        },
     )
     sol._stress = _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer)
     return sol
@@ -491,15 +561,9 @@ def _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer):
     b2 = subs[0]
     M = asm(BilinearForm(lambda u, v, w: u * v), b2).tocsc()
     Mlu = spla.splu(M)
-    root_dofs = b2.get_dofs(facets=_root_facets(sol.fields["mesh"], idx)).all()
-    xr = b2.doflocs[:, root_dofs]
-    # the root-surface normal at a dof: from the layer's lines across (root -> bone direction)
     P = layer.X[:, 0, :]  # the root meridian, crest to apex: normal = tangent turned into the layer
     tg = np.gradient(P, axis=0)
     nrm = np.stack([tg[:, 1], -tg[:, 0]], -1) / np.linalg.norm(tg, axis=1, keepdims=True)
-    zline = P[:, 1]
-    order = np.argsort(xr[1])
-    xr, root_dofs = xr[:, order], root_dofs[order]
     cache: dict[str, Any] = {}
 
     def project(motion):
@@ -508,26 +572,29 @@ def _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer):
         x = sol.fields["x"][sol.motions.index(motion)]
         parts = basis.split(x)
         fields = [subs[k].interpolate(parts[k][0]) for k in range(4)]
-        r = b2.global_coordinates().value[0]
+        r = np.asarray(b2.global_coordinates())[0]
         c, s, d = _strains(n, torsion, fields[0], fields[1], fields[2], r)
-        P = fields[3].value
-        srr = 2 * mu * c[0] - P
-        szz = 2 * mu * c[2] - P
-        srz = mu * c[3]
+        p = np.asarray(fields[3])
         out = {}
-        for name, val in (("rr", srr), ("zz", szz), ("rz", srz)):
-            rhs = asm(LinearForm(lambda v, w: w["f"] * v), b2, f=val)
-            out[name] = Mlu.solve(rhs)[root_dofs]
+        for name, val in (("rr", 2 * mu * c[0] - p), ("zz", 2 * mu * c[2] - p), ("rz", mu * c[3])):
+            out[name] = Mlu.solve(asm(LinearForm(lambda v, w: w["f"] * v), b2, f=val))
         cache[motion] = out
         return out
 
+    root_dofs = b2.get_dofs(facets=_root_facets(sol.fields["mesh"], idx)).all()
+    xr = b2.doflocs[:, root_dofs]
+    order = np.argsort(xr[1], kind="stable")
+    xr, root_dofs = xr[:, order], root_dofs[order]
+
     def read(motion, z):
+        """Linear interpolation in depth between the root-surface dofs (vertices and edge
+        midpoints, on the curved wall) of the projected field."""
         s = project(motion)
         zz = xr[1]
-        nr = np.interp(zz, zline, nrm[:, 0])
-        nz = np.interp(zz, zline, nrm[:, 1])
-        snn = nr * nr * s["rr"] + 2 * nr * nz * s["rz"] + nz * nz * s["zz"]
-        return {"rr": np.interp(z, zz, s["rr"]), "nn": np.interp(z, zz, snn)}
+        nr, nz = np.interp(zz, P[:, 1], nrm[:, 0]), np.interp(zz, P[:, 1], nrm[:, 1])
+        v = {k: s[k][root_dofs] for k in s}
+        snn = nr * nr * v["rr"] + 2 * nr * nz * v["rz"] + nz * nz * v["zz"]
+        return {"rr": np.interp(z, zz, v["rr"]), "nn": np.interp(z, zz, snn)}
 
     return read
 
@@ -540,6 +607,53 @@ def _root_facets(mesh, idx):
 
 
 # ---------------------------------------------------------------------------- tooth results
+
+#: mesh presets (fractions of the ligament thickness delta): level 0 and its refinement
+#: level 1 (every size halved, the corner grading one step further); their difference is the
+#: reference's error estimate in docs/tooth3d_accuracy.md
+LEVELS = {
+    0: {"across": 2, "h": 1.0, "h_crest": 1 / 32, "wall": 1 / 8},
+    1: {"across": 4, "h": 0.5, "h_crest": 1 / 64, "wall": 1 / 16},
+    2: {"across": 8, "h": 0.25, "h_crest": 1 / 128, "wall": 1 / 32},
+    3: {"across": 16, "h": 0.125, "h_crest": 1 / 256, "wall": 1 / 64},
+}
+
+
+def layer(
+    shape: str,
+    R: float,
+    L: float,
+    delta: float,
+    level: int = 1,
+    *,
+    radius=None,
+    width=None,
+    end=None,
+) -> Layer:
+    """The layer of a preset ``level``: ``"paraboloid-closed"`` (R, L, delta),
+    ``"cylinder"`` (radius R, free end at L) or ``"slices"`` (callables ``radius``, ``width``
+    of z and the cut depth ``end``: the slice stack's own geometry)."""
+    p = LEVELS[level]
+    h, hc, across, wall = p["h"] * delta, p["h_crest"] * delta, p["across"], p["wall"]
+    if shape == "paraboloid-closed":
+        return paraboloid_layer(
+            R, L, delta, across=across, h=h, h_crest=hc, h_apex=h / 2, wall=wall
+        )
+    if shape == "cylinder":
+        radius, width, end = (lambda z: R + 0 * z), (lambda z: delta + 0 * z), L
+    elif shape != "slices":
+        raise ValueError(f"shape={shape!r} is invalid")
+    w0 = float(width(0.0))
+    return slice_layer(
+        radius,
+        width,
+        end,
+        across=across,
+        h=p["h"] * w0,
+        h_crest=p["h_crest"] * w0,
+        h_end=p["h_crest"] * w0,
+        wall=wall,
+    )
 
 
 def tooth(layer: Layer, E: float, nu: float, *, z_ref: float = 0.0, axial: bool = False, **kw):
@@ -601,7 +715,9 @@ def cartesian_check(n, torsion=False, seed=0):
     c = rng.normal(size=(3, 4))
 
     def amp(r, z):
-        base = [np.sin(c[k, 0] * r + c[k, 1] * z) + c[k, 2] * r * z + c[k, 3] * r**2 for k in range(3)]
+        base = [
+            np.sin(c[k, 0] * r + c[k, 1] * z) + c[k, 2] * r * z + c[k, 3] * r**2 for k in range(3)
+        ]
         return base
 
     N = 50
@@ -618,14 +734,24 @@ def cartesian_check(n, torsion=False, seed=0):
     def comp(a, b):
         return np.einsum("i...,ij...,j...->...", a, eps, b)
 
-    cart = [comp(er, er), comp(ep, ep), comp(ez, ez), 2 * comp(er, ez), 2 * comp(er, ep), 2 * comp(ep, ez)]
+    cart = [
+        comp(er, er),
+        comp(ep, ep),
+        comp(ez, ez),
+        2 * comp(er, ez),
+        2 * comp(er, ep),
+        2 * comp(ep, ez),
+    ]
 
     class F:  # a DiscreteField-like value/grad of an amplitude (central differences)
         def __init__(self, k):
             f = lambda rr, zz: amp(rr, zz)[k]  # noqa: E731
             hh = 1e-6
             self.value = f(r, z)
-            self.grad = ((f(r + hh, z) - f(r - hh, z)) / (2 * hh), (f(r, z + hh) - f(r, z - hh)) / (2 * hh))
+            self.grad = (
+                (f(r + hh, z) - f(r - hh, z)) / (2 * hh),
+                (f(r, z + hh) - f(r, z - hh)) / (2 * hh),
+            )
 
     Uf, Vf, Wf = F(0), F(1), F(2)
     if torsion:
@@ -646,7 +772,10 @@ def cartesian_check(n, torsion=False, seed=0):
         cosf, sinf = 0 * phi, 1 + 0 * phi
     ours = [cs[0] * cosf, cs[1] * cosf, cs[2] * cosf, cs[3] * cosf, ss[0] * sinf, ss[1] * sinf]
     scale = max(np.max(np.abs(v)) for v in cart)
-    return max(float(np.max(np.abs(np.asarray(a) - b))) for a, b in zip(ours, cart, strict=True)) / scale
+    return (
+        max(float(np.max(np.abs(np.asarray(a) - b))) for a, b in zip(ours, cart, strict=True))
+        / scale
+    )
 
 
 def manufactured(n, nu, levels=(2, 4, 8), E=1.0, torsion=False):
@@ -737,3 +866,112 @@ def manufactured(n, nu, levels=(2, 4, 8), E=1.0, torsion=False):
             errs.append(np.max(np.abs(x[gi] - ex)) / np.max(np.abs(ex)))
         res.append((1.0 / m, max(errs)))
     return res
+
+
+# ---------------------------------------------------------------------------- full 3-D solve
+
+
+def solve_3d(
+    radius,
+    width,
+    end: float,
+    E: float,
+    nu: float,
+    *,
+    across: int = 2,
+    around: int = 24,
+    along: int = 12,
+    z_ref: float = 0.0,
+) -> Solution:
+    """A full 3-D Taylor-Hood solve (27-node Q2 hexahedra with quadratic geometry, Q1
+    pressure; Brezzi & Fortin) of the slice-geometry layer b(z) <= r <= b(z) + width(z),
+    0 <= z <= end (crest and end faces free), the root translated by a unit x displacement
+    and tipped by a unit angle about the y-axis through z_ref (u = (z - z_ref, 0, -x)).
+    Half the layer (y >= 0) with the symmetry u_y = 0, tangential traction free, on y = 0;
+    ``K`` is that of the whole layer.  ``across``, ``around`` (over pi) and ``along`` are
+    element counts; the elements are uniform in each direction."""
+    from skfem import (
+        Basis,
+        BilinearForm,
+        ElementHex1,
+        ElementHex2,
+        ElementVector,
+        MeshHex,
+        MeshHex2,
+        asm,
+    )
+    from skfem.helpers import ddot, div, sym_grad
+
+    cpu0 = time.process_time()
+    lam, mu = lame(E, nu)
+    ref = MeshHex2.from_mesh(
+        MeshHex.init_tensor(
+            np.linspace(0.0, 1.0, across + 1),
+            np.linspace(0.0, math.pi, around + 1),
+            np.linspace(0.0, end, along + 1),
+        )
+    )
+    tol = 1e-9
+    faces = {
+        "root": ref.facets_satisfying(lambda x: x[0] < tol),
+        "bone": ref.facets_satisfying(lambda x: x[0] > 1 - tol),
+        "sym": ref.facets_satisfying(lambda x: (x[1] < tol) | (x[1] > math.pi - tol)),
+    }
+    xi, ph, z = ref.doflocs
+    r = np.asarray(radius(z), float) + xi * np.asarray(width(z), float)
+    mesh = MeshHex2(np.array([r * np.cos(ph), r * np.sin(ph), z]), ref.t)
+    basis = Basis(mesh, ElementVector(ElementHex2()) * ElementHex1(), intorder=5)
+
+    @BilinearForm
+    def form(u, p, v, q, w):
+        return 2 * mu * ddot(sym_grad(u), sym_grad(v)) - p * div(v) - q * div(u) - p * q / lam
+
+    A = asm(form, basis).tocsr()
+    bu, _ = basis.split_bases()
+    gu = basis.split_indices()[0]
+    N = A.shape[0]
+    fixed, lifts = {}, [{}, {}]
+    for name in ("root", "bone", "sym"):
+        comps = ("u^2",) if name == "sym" else ("u^1", "u^2", "u^3")
+        dv = bu.get_dofs(faces[name])
+        for c, cname in enumerate(("u^1", "u^2", "u^3")):
+            if cname not in comps:
+                continue
+            loc = dv.all(cname)
+            for k, gd in zip(loc, gu[loc], strict=True):
+                fixed.setdefault(int(gd), 0.0)
+                if name == "root":
+                    x, y, zz = bu.doflocs[:, k]
+                    tr = (1.0, 0.0, 0.0)[c]
+                    tip = (zz - z_ref, 0.0, -x)[c]
+                    lifts[0][int(gd)], lifts[1][int(gd)] = tr, tip
+    # the symmetry plane's u_y = 0 also on the root and bone: already zero in both motions
+    D = np.array(sorted(fixed), dtype=np.int64)
+    free = np.setdiff1d(np.arange(N), D)
+    AII = A[free][:, free].tocsc()
+    AID = A[free][:, D]
+    lu = spla.splu(AII)
+    cases = []
+    for m in range(2):
+        x = np.zeros(N)
+        for d, v in lifts[m].items():
+            x[d] = v
+        b = -AID @ x[D]
+        y = lu.solve(b)
+        for _ in range(2):
+            y = y + lu.solve(b - AII @ y)
+        x[free] = y
+        cases.append(x)
+    K = np.zeros((2, 2))
+    for i in range(2):
+        Ax = A @ cases[i]
+        for j in range(2):
+            g = np.zeros(N)
+            for d, v in lifts[j].items():
+                g[d] = v
+            K[j, i] = 2.0 * (g @ Ax)  # the half layer
+    asym = float(np.max(np.abs(K - K.T)) / np.max(np.abs(K)))
+    K = 0.5 * (K + K.T)
+    return Solution(
+        K, ("translation", "tipping"), int(N), time.process_time() - cpu0, {"asymmetry": asym}
+    )
