@@ -7,8 +7,9 @@ section.  :class:`Tooth3D` solves the ligament between the rigid root r = b(z) a
 socket r = b1(z) (the same :class:`pdlsym.Root`, the same layer b1 - b as the slices) as a 3-D
 elastic body, with a traction-free crest z = 0 and a traction-free cut end at z = end (the
 root's ``apex_cutoff``; ``end="sliding"`` and ``crest="sliding"`` instead hold u_z = 0 with no
-shear, where the slices are exact on a cylinder).  docs/tooth3d.md states method, assumptions
-and measured accuracy.
+shear, where the slices are exact on a cylinder), or (``apex="closed"``, a paraboloid) with
+the layer of constant thickness along the normal wrapping the apex down to the axis.
+docs/tooth3d.md states method, assumptions and measured accuracy.
 
 Method
 ------
@@ -18,7 +19,9 @@ Method
   u_z = W cos(phi), with U = V = W = 0 on the socket and U = u + theta (z - z_ref),
   V = -U, W = -theta r on the root.  The strains of one harmonic are the operator
   ``derivation/meridional.py`` derives and checks by substitution (:func:`strain_operator`);
-  the angular integrals (pi for n = 1) make the meridional energy the 3-D energy.
+  the angular integrals (pi for n = 1) make the meridional energy the 3-D energy.  Harmonic 0
+  holds the intrusion along the axis (U, W and the pressure) and the rotation about it
+  (V = omega r on the root, div u = 0: no pressure): :meth:`Tooth3D.rigid_stiffness`.
 * **Mixed (displacement--pressure) elements** (Brezzi & Fortin, *Mixed and Hybrid Finite
   Element Methods*, 1991, Ch. VI; Taylor & Hood 1973): biquadratic displacements, bilinear
   continuous pressure pi = K div u on a structured isoparametric mesh of the thin layer
@@ -829,7 +832,8 @@ class Tooth3D(Tooth):
         Parameters
         ----------
         z, phi : array_like of float
-            Depths below the crest (m, 0 <= z <= end) and polar angles (rad), 1-D.
+            Depths below the crest (m; to the cut end, or to the apex of a closed layer: L on
+            the root, L + thickness on the socket) and polar angles (rad), 1-D.
         t : array_like of float
             Times, s.
         load : Load or None
