@@ -227,6 +227,8 @@ class Mesh:
         Elements through the layer.
     r, z : ndarray, shape (nz, nx)
         Node radii and depths (m); column 0 on the root, column -1 on the socket.
+    closed : bool
+        The last line lies on the axis (the layer wraps the apex).
     """
 
     edges: NDArray[np.float64]
