@@ -1,9 +1,11 @@
 """``pdlsym tooth``: the whole tooth under a crown force -- displacement, tipping, centre of
-resistance and mobility from the stack of plane-strain slices (:mod:`pdlsym.tooth`).
+resistance and mobility from the stack of plane-strain slices (:mod:`pdlsym.tooth`, the fast
+approximation, default) or the 3-D layer (``--model 3d``, :mod:`pdlsym.tooth3d`).
 
 Example::
 
     pdlsym tooth --root paraboloid --force 1N --t 0.25h,1h,2h,5h
+    pdlsym tooth --model 3d --nu 0.4999 --force 1N
     pdlsym tooth --root my_root.csv --force 0.5N --at=-6mm --format json
     pdlsym tooth --force 1N --outer bone --E-bone 15GPa --nu-bone 0.3
 """
@@ -21,6 +23,7 @@ from ..bone import BONE_THICKNESS
 from ..model import DEFAULT_B
 from ..root import SHAPES, THICKNESS_ALONG, Root
 from ..tooth import DEFAULT_NODES, CrownForce, Tooth
+from ..tooth3d import DEFAULT_THICKNESS, Tooth3D
 from . import jsonout
 from .stress import PAPER_TIMES, build_model
 from .units import parse_list, parse_quantity
@@ -49,6 +52,28 @@ def add_parser(sub) -> None:
         help="angular frequencies instead of times, e.g. 1,10,100 (rad/s) or 1Hz,1kHz: the "
         "complex stiffness K11*, its loss factor and the dynamic mobility at --at of the "
         "tooth with its mass (pdlsym.dynamics)",
+    )
+    p.add_argument(
+        "--model",
+        default="slices",
+        choices=("slices", "3d"),
+        help="slices: the stack of plane-strain slices (fast; percent to tens of percent off "
+        "near incompressibility, docs/tooth3d.md); 3d: the 3-D layer (Fourier-reduced mixed "
+        "finite elements)",
+    )
+    p.add_argument(
+        "--elements",
+        type=int,
+        default=DEFAULT_THICKNESS,
+        help=f"--model 3d: elements through the layer (default {DEFAULT_THICKNESS}; the mesh "
+        "along the root is graded in proportion)",
+    )
+    p.add_argument(
+        "--apex",
+        default="cut",
+        choices=("cut", "closed"),
+        help="--model 3d: the layer ends at --apex-cutoff (cut, default) or wraps the apex of a "
+        "paraboloid down to the axis (closed)",
     )
     p.add_argument("--format", default="table", choices=("table", "csv", "json"))
     p.set_defaults(func=run, b=None)
@@ -128,10 +153,10 @@ def build_root(args) -> Root:
     raise ValueError(f"root={args.root!r} is invalid: need one of {', '.join(_SHAPES)} or a .csv")
 
 
-def summary(tooth: Tooth, at: float) -> dict[str, float]:
+def summary(tooth: Tooth, at: float) -> dict[str, Any]:
     """Time-independent numbers of the tooth (SI units)."""
     zc = tooth.centre_of_resistance()
-    return {
+    info: dict[str, Any] = {
         "root_length_m": tooth.root.length,
         "apex_cutoff_m": tooth.root.cutoff,
         "cr_depth_m": zc,
@@ -141,7 +166,13 @@ def summary(tooth: Tooth, at: float) -> dict[str, float]:
         "translation_mobility_um_per_N": 1e6 / float(tooth.stiffness(0.0)[0, 0]),
         "bodily_moment_to_force_m": tooth.moment_to_force_ratio(at),
         "quadrature_error": tooth.quadrature_error(),
+        "model": "3d" if isinstance(tooth, Tooth3D) else "slices",
     }
+    if isinstance(tooth, Tooth3D):  # harmonic 0: along and about the long axis
+        K = tooth.rigid_stiffness(0.0)
+        info["axial_stiffness_N_per_m"] = float(K[2, 2])
+        info["torsional_stiffness_Nm_per_rad"] = float(K[3, 3])
+    return info
 
 
 def depth(tooth: Tooth, text: str) -> float:
@@ -157,7 +188,20 @@ def depth(tooth: Tooth, text: str) -> float:
 def run(args) -> int:
     model = build_model(args)
     root = build_root(args)
-    tooth = Tooth(model, root, nodes=args.nodes)
+    tooth: Tooth
+    if args.model == "3d":
+        if args.elements < 1:
+            raise ValueError(f"elements={args.elements!r} is out of range: need elements >= 1")
+        tooth = Tooth3D(
+            model, root, thickness=args.elements, refine=args.elements / 4.0, apex=args.apex
+        )
+    else:
+        if args.apex != "cut":
+            raise ValueError(
+                f"apex={args.apex!r} is out of range for --model slices: the slice stack ends "
+                "at --apex-cutoff; use --model 3d"
+            )
+        tooth = Tooth(model, root, nodes=args.nodes)
     at = depth(tooth, args.at)
     if args.omega is not None:
         return _frequency(tooth, at, parse_list(args.omega, "frequency", name="omega"), args)
@@ -241,19 +285,35 @@ def _frequency(tooth: Tooth, at: float, omega: list[float], args) -> int:
     return 0
 
 
-def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> str:
+def _table(tooth: Tooth, info: dict[str, Any], rows: list[dict[str, Any]]) -> str:
     r = tooth.root
     out = [
         f"root: {r.shape}, length {r.length * 1e3:g} mm, ligament {r.thickness * 1e3:g} mm "
-        f"({r.thickness_along}), apex cut-off {info['apex_cutoff_m'] * 1e3:.3g} mm; "
-        f"boundary {tooth.model.boundary}; {_wall(tooth.model)}; "
-        f"quadrature error {info['quadrature_error']:.1e}",
+        f"({r.thickness_along}), "
+        + (
+            "apex closed (the layer wraps it); "
+            if getattr(tooth, "apex", "cut") == "closed"
+            else f"apex cut-off {info['apex_cutoff_m'] * 1e3:.3g} mm; "
+        )
+        + f"boundary {tooth.model.boundary}; {_wall(tooth.model)}; "
+        f"{'mesh' if info['model'] == '3d' else 'quadrature'} error "
+        f"{info['quadrature_error']:.1e}",
+        _model_note(tooth),
         f"centre of resistance: {info['cr_depth_m'] * 1e3:.3f} mm below the crest at t = 0+ "
         f"({info['cr_fraction_of_root']:.3f} of the root length; column CR: at each t)",
         f"force {rows[0]['force_N']:g} N at depth {info['force_depth_m'] * 1e3:g} mm: mobility "
         f"{info['mobility_at_force_um_per_N']:.4g} um/N at t = 0+ (translation: "
         f"{info['translation_mobility_um_per_N']:.4g} um/N); bodily movement needs "
         f"M/F = {info['bodily_moment_to_force_m'] * 1e3:.3f} mm",
+        *(
+            [
+                f"along the axis: intrusion {1e6 / info['axial_stiffness_N_per_m']:.4g} um/N, "
+                f"rotation {1.0 / info['torsional_stiffness_Nm_per_rad']:.4g} mrad/(N mm) "
+                "at t = 0+"
+            ]
+            if "axial_stiffness_N_per_m" in info
+            else []
+        ),
         "",
         f"{'t (h)':>8} {'u crest (um)':>13} {'u force (um)':>13} {'u apex (um)':>12} "
         f"{'tip (mrad)':>11} {'rot. centre (mm)':>17} {'CR (mm)':>8}",
@@ -266,6 +326,21 @@ def _table(tooth: Tooth, info: dict[str, float], rows: list[dict[str, Any]]) -> 
             f"{row['cr_depth_m'] * 1e3:8.4f}"
         )
     return "\n".join(out) + "\n"
+
+
+def _model_note(tooth: Tooth) -> str:
+    if isinstance(tooth, Tooth3D):
+        return (
+            f"model: 3-D layer (Fourier-reduced Taylor-Hood elements, {tooth.thickness} through "
+            f"the layer, {tooth.mesh.edges.size - 1} along it; free crest, "
+            + ("closed apex" if tooth.apex == "closed" else f"cut end {tooth.end}")
+            + "; docs/tooth3d.md)"
+        )
+    return (
+        "model: stack of plane-strain slices, the fast approximation (no shear between "
+        "slices, no axial flow: percent errors at nu = 0.49, tens of percent at 0.499); "
+        "--model 3d solves the 3-D layer (docs/tooth3d.md)"
+    )
 
 
 def _wall(m) -> str:
