@@ -224,6 +224,16 @@ class Rabotnov(Kernel):
         for all of them: what a sweep of 1e5 kernels needs (one by one, the checks cost more
         than the evaluation).  The first element out of range raises the constructor's error.
 
+        Parameters
+        ----------
+        gamma, tau, relaxed_ratio : array_like of float
+            As for the constructor, broadcast against each other.
+
+        Returns
+        -------
+        tuple of Rabotnov
+            One kernel per element, in C order.
+
         Examples
         --------
         >>> from pdlsym import Rabotnov
