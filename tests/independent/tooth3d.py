@@ -1,0 +1,733 @@
+r"""Independent 3-D reference for the whole tooth: a Fourier-reduced (harmonic n) mixed finite-
+element solution of the ligament layer of revolution between a rigid root and rigid bone.
+
+Nothing is imported from ``pdlsym`` or ``pdlsym_derivation`` (numpy, scipy, scikit-fem).
+
+Coordinates and unknowns
+------------------------
+Cylindrical (r, phi, z), z the depth below the alveolar crest (positive toward the apex), the
+tooth axis at r = 0.  One angular harmonic n of the symmetric family::
+
+    u_r = U(r, z) cos(n phi),   u_phi = V(r, z) sin(n phi),   u_z = W(r, z) cos(n phi),
+    p   = P(r, z) cos(n phi)                                    (the mixed pressure)
+
+and, for n = 0, the torsional family u_phi = V(r, z) (u_r = u_z = 0).
+
+Strains (small strain in cylindrical coordinates; engineering shears g = 2 e_ij), amplitudes::
+
+    e_rr = U_r                    e_pp = (U + n V)/r            e_zz = W_z
+    g_rz = U_z + W_r              g_rp = V_r - (V + n U)/r      g_pz = V_z - n W/r
+
+(cos(n phi) for rr, pp, zz, rz and the pressure; sin(n phi) for rp, pz).  These follow from
+e_rr = d_r u_r, e_pp = (u_r + d_phi u_phi)/r, g_rp = d_phi u_r / r + d_r u_phi - u_phi/r,
+g_pz = d_z u_phi + d_phi u_z / r (e.g. Timoshenko & Goodier, *Theory of Elasticity*, 3rd ed.,
+1970, sec. 84), and are checked here against the Cartesian strain of the 3-D field
+(:func:`cartesian_check`) and by a manufactured solution whose body force is -div sigma
+computed in Cartesian coordinates (:func:`manufactured`).
+
+Mixed formulation (locking-free up to nu -> 1/2)
+-----------------------------------------------
+sigma = 2 mu e(u) - p I with p = -lam div u kept as an unknown (Herrmann's formulation):
+find (u, p) with, for all (v, q),
+
+    int 2 mu e(u):e(v) dV - int p div v dV                 = 0,
+    - int q div u dV - int p q / lam dV                    = 0,
+
+dV = r dr dphi dz; the phi integral gives pi (n >= 1) per squared cos or sin, 2 pi for n = 0.
+Taylor-Hood triangles (P2 displacement, continuous P1 pressure) satisfy the inf-sup condition
+uniformly in lam (Brezzi & Fortin, *Mixed and Hybrid Finite Element Methods*, 1991), so the
+solution does not lock at nu = 0.4999.  The Fourier reduction of a body of revolution is that of
+Zienkiewicz & Taylor, *The Finite Element Method*, vol. 1, ch. "axisymmetric solids with
+non-symmetric load".  For n = 1 the unknowns are S = U + V, D = U - V, W: single-valuedness of
+the vector field on the axis is S = 0, W = 0 at r = 0 (n = 0: U = 0; torsion: V = 0).
+
+Boundaries
+----------
+* root surface: rigid motion (Dirichlet).  Translation u0 in x: U = u0, V = -u0, W = 0 (n = 1);
+  tipping by theta about the horizontal y-axis through depth z_ref, u_x = theta (z - z_ref),
+  u_z = -theta x: U = theta (z - z_ref), V = -U, W = -theta r (n = 1); intrusion u_z = w0:
+  W = w0 (n = 0); rotation omega about the long axis: V = omega r (torsion family);
+* bone surface: fixed;
+* crest (z = 0): traction free (or "sliding": u_z = 0, tangential traction free);
+* apex: ``closed`` (the layer wraps the apex of a paraboloid down to the axis) or ``cut``
+  (the layer ends at a horizontal face z = end, traction free or sliding).
+
+Reactions
+---------
+The generalized force conjugate to a unit root motion g is F = a(u_h, g_h) with g_h the
+discrete lift of g (the residual at the root's Dirichlet dofs; equal to the energy 2 W / u0
+and superconvergent, error ~ h^4 for smooth solutions).  Force in N, moment in N m, K in N/m,
+N, N m (3-D: the full circumference).  The root-surface stress (sigma_rr and the normal
+stress sigma_nn, Pa, at phi = 0) is the L2 projection onto continuous P2 of
+2 mu e - p I evaluated element by element.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.optimize import brentq
+
+__all__ = [
+    "Layer",
+    "Solution",
+    "annulus_force_closed",
+    "cartesian_check",
+    "graded",
+    "lame",
+    "manufactured",
+    "paraboloid_layer",
+    "slice_layer",
+    "solve",
+    "tooth",
+]
+
+
+def lame(E: float, nu: float) -> tuple[float, float]:
+    """(lam, mu) of Young's modulus E and Poisson's ratio nu."""
+    return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+
+
+def annulus_force_closed(E: float, nu: float, b: float, b1: float) -> float:
+    """Plane-strain force per unit height per unit translation (N/m^2) of a rigid disc b in an
+    annulus fixed at b1 (classical harmonic-1 solution, Michell/Lame type):
+    8 pi mu (1-nu)(3-4nu)(b^2+b1^2) / [(3-4nu)^2 (b^2+b1^2) ln(b1/b) - (b1^2-b^2)]."""
+    mu = E / (2 * (1 + nu))
+    k = 3 - 4 * nu
+    s = b * b + b1 * b1
+    return 8 * math.pi * mu * (1 - nu) * k * s / (k * k * s * math.log(b1 / b) - (b1 * b1 - b * b))
+
+
+# ---------------------------------------------------------------------------- meshes
+
+
+def graded(length: float, h: float, h_start: float, h_end: float, ratio: float = 1.25):
+    """Node positions on [0, length]: sizes growing geometrically (``ratio``) from ``h_start``
+    at 0 and from ``h_end`` at ``length`` up to ``h``, uniform in between."""
+
+    def run(h0):
+        s, x, out = h0, 0.0, [0.0]
+        while s < h:
+            x += s
+            out.append(x)
+            s *= ratio
+        return np.array(out)
+
+    a, c = run(h_start), run(h_end)
+    if a[-1] + c[-1] >= length:  # too short for both runs: uniform with the smaller size
+        n = max(2, math.ceil(length / min(h_start, h_end, h)))
+        return np.linspace(0.0, length, n + 1)
+    mid = length - a[-1] - c[-1]
+    m = max(1, math.ceil(mid / h))
+    middle = a[-1] + np.linspace(0.0, mid, m + 1)
+    return np.concatenate([a[:-1], middle, length - c[::-1][1:]])
+
+
+@dataclass
+class Layer:
+    """A structured meridional mesh of the ligament: nodes ``X[i, j] = (r, z)`` (m), ``i``
+    along the root from the crest (i = 0) to the apex or cut end, ``j`` across from the root
+    (j = 0) to the bone (j = -1).  ``closed``: the last line i = -1 lies on the axis."""
+
+    X: np.ndarray  # (ni, nj, 2)
+    closed: bool
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def mesh(self):
+        from skfem import MeshTri
+
+        ni, nj, _ = self.X.shape
+        idx = np.arange(ni * nj).reshape(ni, nj)
+        a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
+        c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+        # split each quad along alternating diagonals (no direction preferred on average)
+        flip = ((np.arange(ni - 1)[:, None] + np.arange(nj - 1)[None, :]) % 2).ravel() == 1
+        t1 = np.where(flip, [a, b, d], [a, b, c])
+        t2 = np.where(flip, [b, c, d], [a, c, d])
+        t = np.concatenate([t1, t2], axis=1)
+        p = self.X.reshape(-1, 2).T
+        # counter-clockwise orientation
+        x0, x1, x2 = p[:, t[0]], p[:, t[1]], p[:, t[2]]
+        det = (x1[0] - x0[0]) * (x2[1] - x0[1]) - (x1[1] - x0[1]) * (x2[0] - x0[0])
+        t[[1, 2]] = np.where(det < 0, t[[2, 1]], t[[1, 2]])
+        return MeshTri(np.ascontiguousarray(p), np.ascontiguousarray(t)), idx
+
+
+def slice_layer(
+    radius,
+    width,
+    end: float,
+    *,
+    across: int = 4,
+    h: float | None = None,
+    h_crest: float | None = None,
+    h_end: float | None = None,
+) -> Layer:
+    """The horizontal-slice geometry: b(z) <= r <= b(z) + width(z), 0 <= z <= end (a cut
+    apex), ``radius``/``width`` callables of z (m).  Element sizes along z: ``h`` (default the
+    crest width), graded to ``h_crest`` at the crest and ``h_end`` at the end."""
+    w0 = float(width(0.0))
+    h = w0 if h is None else h
+    z = graded(end, h, h_crest or h / 4, h_end or h / 4)
+    t = np.linspace(0.0, 1.0, across + 1)
+    b, w = np.asarray(radius(z), float), np.asarray(width(z), float)
+    X = np.empty((z.size, t.size, 2))
+    X[..., 0] = b[:, None] + t[None, :] * w[:, None]
+    X[..., 1] = z[:, None]
+    return Layer(X, closed=False, info={"shape": "slices", "end": end})
+
+
+def paraboloid_layer(
+    R: float,
+    L: float,
+    delta: float,
+    *,
+    across: int = 4,
+    h: float | None = None,
+    h_crest: float | None = None,
+    h_apex: float | None = None,
+) -> Layer:
+    """The paraboloid root b(z) = R sqrt(1 - z/L) in a layer of constant thickness ``delta``
+    along the normal that wraps the apex (closed): the bone surface is the normal offset
+    (r, z) + delta n of the root meridian; the crest is the plane z = 0.  Along the root the
+    nodes are graded by arclength (sizes ``h`` -> ``h_crest`` at the crest, ``h_apex`` at
+    the apex); the bone nodes sit at the same fractions of the bone's arclength."""
+    h = delta if h is None else h
+    a = 2.0 * L / R**2
+
+    def root(r):  # meridian point of the paraboloid as a function of r (smooth at the axis)
+        return np.stack([r, L * (1.0 - r * r / R**2)], -1)
+
+    def bone(r):
+        g = np.stack([a * r, np.ones_like(r)], -1)
+        return root(r) + delta * g / np.linalg.norm(g, axis=-1, keepdims=True)
+
+    r_star = brentq(lambda r: float(bone(np.array(r))[1]), R, R + 2 * delta + R)
+
+    def arclength(curve, r_top, n=40001):
+        rr = r_top * np.linspace(0.0, 1.0, n) ** 1  # from the axis up to the crest
+        P = curve(rr)
+        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))])
+        return rr, s
+
+    rr0, s0 = arclength(root, R)
+    rr1, s1 = arclength(bone, r_star)
+    S0 = s0[-1]
+    frac = graded(S0, h, h_crest or h / 4, h_apex or h / 2) / S0  # from the crest
+    # distance from the apex along each curve: (1 - frac) of its length
+    r_root = np.interp((1.0 - frac) * S0, s0, rr0)
+    r_bone = np.interp((1.0 - frac) * s1[-1], s1, rr1)
+    P, Q = root(r_root), bone(r_bone)
+    P[0] = (R, 0.0)
+    Q[0, 1] = 0.0
+    P[-1, 0] = Q[-1, 0] = 0.0
+    t = np.linspace(0.0, 1.0, across + 1)
+    X = P[:, None, :] + t[None, :, None] * (Q - P)[:, None, :]
+    return Layer(X, closed=True, info={"shape": "paraboloid", "R": R, "L": L, "delta": delta})
+
+
+# ---------------------------------------------------------------------------- the solver
+
+
+@dataclass
+class Solution:
+    """Result of :func:`solve`: ``K[i, j]`` the generalized force of motion j on motion i
+    (N/m, N, N m, per unit motion), ``motions`` their names, ``dofs`` the unknowns,
+    ``cpu`` the process CPU seconds of assembly and solve."""
+
+    K: np.ndarray
+    motions: tuple[str, ...]
+    dofs: int
+    cpu: float
+    fields: dict[str, Any]
+    _stress: Any = None
+
+    def root_stress(self, motion: str, z) -> dict[str, np.ndarray]:
+        """sigma_rr and sigma_nn (Pa, at phi = 0; the cos amplitude) on the root surface at
+        depths z (m) per unit ``motion`` (linear interpolation between the surface nodes of
+        the projected P2 field)."""
+        return self._stress(motion, np.atleast_1d(np.asarray(z, float)))
+
+
+def _strains(n, torsion, c1, c2, c3, r):
+    """Strain amplitudes (e_rr, e_pp, e_zz, g_rz | g_rp, g_pz) and div of the unknowns."""
+    if torsion:
+        V = c2
+        zero = 0.0 * V.value
+        cos_part = (zero, zero, zero, zero)
+        sin_part = (V.grad[0] - V.value / r, V.grad[1])
+        return cos_part, sin_part, zero
+    if n == 0:
+        U, W = c1, c3
+        Uv, Ur, Uz, Vv, Vr, Vz = U.value, U.grad[0], U.grad[1], 0.0, 0.0, 0.0
+    else:  # unknowns S = U + V, D = U - V
+        S, D = c1, c2
+        Uv, Ur, Uz = 0.5 * (S.value + D.value), 0.5 * (S.grad[0] + D.grad[0]), 0.5 * (S.grad[1] + D.grad[1])
+        Vv, Vr, Vz = 0.5 * (S.value - D.value), 0.5 * (S.grad[0] - D.grad[0]), 0.5 * (S.grad[1] - D.grad[1])
+        W = c3
+    err, epp, ezz = Ur, (Uv + n * Vv) / r, W.grad[1]
+    grz = Uz + W.grad[0]
+    grp = Vr - (Vv + n * Uv) / r
+    gpz = Vz - n * W.value / r
+    return (err, epp, ezz, grz), (grp, gpz), err + epp + ezz
+
+
+def _weights(n, torsion):
+    """phi integrals of the squared angular factors: (cos-type, sin-type)."""
+    if torsion:
+        return 0.0, 2 * math.pi
+    return (2 * math.pi, 0.0) if n == 0 else (math.pi, math.pi)
+
+
+def _problem(mesh, E, nu, n, torsion, intorder=4):
+    from skfem import BilinearForm, Basis, ElementComposite, ElementTriP1, ElementTriP2, asm
+
+    lam, mu = lame(E, nu)
+    wc, ws = _weights(n, torsion)
+    elem = ElementComposite(ElementTriP2(), ElementTriP2(), ElementTriP2(), ElementTriP1())
+    basis = Basis(mesh, elem, intorder=intorder)
+
+    @BilinearForm
+    def form(u1, u2, u3, p, v1, v2, v3, q, w):
+        r = w.x[0]
+        cu, su, du = _strains(n, torsion, u1, u2, u3, r)
+        cv, sv, dv = _strains(n, torsion, v1, v2, v3, r)
+        e = 2 * mu * (cu[0] * cv[0] + cu[1] * cv[1] + cu[2] * cv[2]) + mu * cu[3] * cv[3]
+        e = wc * (e - p * dv - q * du - p * q / lam) + ws * mu * (su[0] * sv[0] + su[1] * sv[1])
+        if torsion:  # the pressure is absent: keep its block nonsingular (p = 0)
+            e = e - 2 * math.pi * p * q / lam
+        return e * r
+
+    A = asm(form, basis)
+    return basis, A, (lam, mu)
+
+
+def _motion_data(n, torsion, motion, x, z_ref):
+    """Dirichlet values (c1, c2, c3) of a unit rigid motion of the root at points x (2, N)."""
+    r, z = x
+    zero = np.zeros_like(r)
+    if motion == "translation" and n == 1 and not torsion:
+        return zero, 2.0 + zero, zero  # S = 0, D = 2 (U = 1, V = -1)
+    if motion == "tipping" and n == 1 and not torsion:
+        d = z - z_ref
+        return zero, 2.0 * d, -r  # U = d, V = -d, W = -r
+    if motion == "intrusion" and n == 0 and not torsion:
+        return zero, zero, 1.0 + zero
+    if motion == "torsion" and torsion:
+        return zero, r, zero
+    raise ValueError(f"motion={motion!r} is invalid for harmonic {n} (torsion={torsion})")
+
+
+def solve(
+    layer: Layer,
+    E: float,
+    nu: float,
+    motions=("translation", "tipping"),
+    *,
+    harmonic: int = 1,
+    torsion: bool = False,
+    crest: str = "free",
+    end: str = "free",
+    z_ref: float = 0.0,
+    body=None,
+    exact=None,
+    intorder: int = 4,
+) -> Solution:
+    """Solve the harmonic-``harmonic`` layer for each rigid root motion in ``motions``.
+
+    ``crest``/``end`` (the faces i = 0 and i = -1 of a cut layer): ``"free"``, ``"sliding"``
+    (u_z = 0) or ``"radial"`` (u_r = 0, n = 0 only).  ``body``/``exact`` (manufactured
+    solutions): a body-force amplitude function x -> (f1, f2, f3) per unit volume in the
+    unknowns' components and exact Dirichlet values x -> (c1, c2, c3) on the whole boundary.
+    """
+    from skfem import LinearForm, asm
+
+    cpu0 = time.process_time()
+    n = int(harmonic)
+    if torsion and n != 0:
+        raise ValueError("torsion is the n = 0 family")
+    mesh, idx = layer.mesh()
+    basis, A, (lam, mu) = _problem(mesh, E, nu, n, torsion, intorder)
+    subs = basis.split_bases()
+    gidx = basis.split_indices()
+    N = A.shape[0]
+
+    def facets_of(nodes):
+        on = np.zeros(mesh.p.shape[1], bool)
+        on[np.asarray(nodes).ravel()] = True
+        f = mesh.boundary_facets()
+        return f[on[mesh.facets[0, f]] & on[mesh.facets[1, f]]]
+
+    root_f = facets_of(idx[:, 0])
+    bone_f = facets_of(idx[:, -1])
+    crest_f = facets_of(idx[0, :])
+    end_f = facets_of(idx[-1, :])
+
+    def dofs(comp, facets):  # global dof numbers of component comp on facets
+        loc = subs[comp].get_dofs(facets=facets).all()
+        return gidx[comp][loc], subs[comp].doflocs[:, loc]
+
+    fixed: dict[int, float] = {}
+    lifts: list[dict[int, float]] = [dict() for _ in motions]
+
+    def fix(comp, facets, values=None, lift_fn=None):
+        g, x = dofs(comp, facets)
+        for k, gd in enumerate(g):
+            fixed.setdefault(int(gd), 0.0)
+        if values is not None:
+            for k, gd in enumerate(g):
+                fixed[int(gd)] = float(values[k])
+        return g, x
+
+    comps = (0, 1, 2)
+    if exact is not None:
+        allf = mesh.boundary_facets()
+        for c in comps:
+            g, x = dofs(c, allf)
+            vals = exact(x)[c]
+            for k, gd in enumerate(g):
+                fixed[int(gd)] = float(vals[k])
+    else:
+        for c in comps:
+            fix(c, bone_f)
+        for c in comps:
+            g, x = fix(c, root_f)
+            for m, name in enumerate(motions):
+                vals = _motion_data(n, torsion, name, x, z_ref)[c]
+                for k, gd in enumerate(g):
+                    lifts[m][int(gd)] = float(vals[k])
+        if layer.closed:
+            axis_f = facets_of(idx[-1, :])
+            on_axis = {1: (0, 2), 0: (0,)}.get(n, (0, 1, 2))
+            if torsion:
+                on_axis = (1,)
+            for c in on_axis:
+                fix(c, axis_f)
+        for face, kind in (("crest", crest), ("end", end)):
+            if face == "end" and layer.closed:
+                continue
+            fac = crest_f if face == "crest" else end_f
+            if kind == "sliding":
+                fix(2, fac)
+            elif kind == "radial":
+                if n != 0:
+                    raise ValueError("radial ends are an n = 0 condition")
+                fix(0, fac)
+            elif kind != "free":
+                raise ValueError(f"{face}={kind!r} is invalid: need 'free', 'sliding' or 'radial'")
+    # components absent from the family: pinned to zero
+    absent = (0, 2) if torsion else ((1,) if n == 0 else ())
+    for c in absent:
+        for gd in gidx[c]:
+            fixed[int(gd)] = 0.0
+    D = np.array(sorted(fixed), dtype=np.int64)
+    free = np.setdiff1d(np.arange(N), D)
+    A = A.tocsr()
+    AII = A[free][:, free].tocsc()
+    AID = A[free][:, D]
+    lu = spla.splu(AII)
+
+    cases = []
+    if exact is not None:
+        x = np.zeros(N)
+        x[D] = [fixed[int(d)] for d in D]
+        rhs = -AID @ x[D]
+        if body is not None:
+
+            @LinearForm
+            def load(v1, v2, v3, q, w):
+                f1, f2, f3, g = body(w.x)
+                wc, ws = _weights(n, torsion)
+                return ((ws if torsion else wc) * (f1 * v1 + f2 * v2 + f3 * v3) - wc * g * q) * w.x[0]
+
+            rhs = rhs + asm(load, basis)[free]
+        x[free] = lu.solve(rhs)
+        cases.append(x)
+    else:
+        for m in range(len(motions)):
+            x = np.zeros(N)
+            for d, v in lifts[m].items():
+                x[d] = v
+            x[free] = lu.solve(-AID @ x[D])
+            cases.append(x)
+    K = np.zeros((len(motions), len(motions)))
+    for i, xi in enumerate(cases if exact is None else []):
+        Ax = A @ xi
+        for j in range(len(motions)):
+            gj = np.zeros(N)
+            for d, v in lifts[j].items():
+                gj[d] = v
+            K[j, i] = gj @ Ax
+    if exact is None:
+        K = 0.5 * (K + K.T)
+    cpu = time.process_time() - cpu0
+    sol = Solution(
+        K,
+        tuple(motions),
+        int(N),
+        cpu,
+        {"basis": basis, "x": cases, "mesh": mesh, "idx": idx, "n": n, "torsion": torsion},
+    )
+    sol._stress = _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer)
+    return sol
+
+
+def _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer):
+    from skfem import BilinearForm, LinearForm, asm
+
+    subs = basis.split_bases()
+    b2 = subs[0]
+    M = asm(BilinearForm(lambda u, v, w: u * v), b2).tocsc()
+    Mlu = spla.splu(M)
+    root_dofs = b2.get_dofs(facets=_root_facets(sol.fields["mesh"], idx)).all()
+    xr = b2.doflocs[:, root_dofs]
+    # the root-surface normal at a dof: from the layer's lines across (root -> bone direction)
+    P = layer.X[:, 0, :]  # the root meridian, crest to apex: normal = tangent turned into the layer
+    tg = np.gradient(P, axis=0)
+    nrm = np.stack([tg[:, 1], -tg[:, 0]], -1) / np.linalg.norm(tg, axis=1, keepdims=True)
+    zline = P[:, 1]
+    order = np.argsort(xr[1])
+    xr, root_dofs = xr[:, order], root_dofs[order]
+    cache: dict[str, Any] = {}
+
+    def project(motion):
+        if motion in cache:
+            return cache[motion]
+        x = sol.fields["x"][sol.motions.index(motion)]
+        parts = basis.split(x)
+        fields = [subs[k].interpolate(parts[k][0]) for k in range(4)]
+        r = b2.global_coordinates().value[0]
+        c, s, d = _strains(n, torsion, fields[0], fields[1], fields[2], r)
+        P = fields[3].value
+        srr = 2 * mu * c[0] - P
+        szz = 2 * mu * c[2] - P
+        srz = mu * c[3]
+        out = {}
+        for name, val in (("rr", srr), ("zz", szz), ("rz", srz)):
+            rhs = asm(LinearForm(lambda v, w: w["f"] * v), b2, f=val)
+            out[name] = Mlu.solve(rhs)[root_dofs]
+        cache[motion] = out
+        return out
+
+    def read(motion, z):
+        s = project(motion)
+        zz = xr[1]
+        nr = np.interp(zz, zline, nrm[:, 0])
+        nz = np.interp(zz, zline, nrm[:, 1])
+        snn = nr * nr * s["rr"] + 2 * nr * nz * s["rz"] + nz * nz * s["zz"]
+        return {"rr": np.interp(z, zz, s["rr"]), "nn": np.interp(z, zz, snn)}
+
+    return read
+
+
+def _root_facets(mesh, idx):
+    on = np.zeros(mesh.p.shape[1], bool)
+    on[idx[:, 0]] = True
+    f = mesh.boundary_facets()
+    return f[on[mesh.facets[0, f]] & on[mesh.facets[1, f]]]
+
+
+# ---------------------------------------------------------------------------- tooth results
+
+
+def tooth(layer: Layer, E: float, nu: float, *, z_ref: float = 0.0, axial: bool = False, **kw):
+    """The whole-tooth quantities of a layer: ``K`` (2x2, [F, M] = K [u, theta] about
+    z_ref; N/m, N, N m), ``cr`` (centre of resistance, depth below the crest, m),
+    ``mobility`` (crest, m/N: displacement at z = 0 per newton applied there), ``solution``
+    (for root stresses), and with ``axial`` the intrusion (N/m) and torsion (N m/rad)
+    stiffnesses."""
+    sol = solve(layer, E, nu, ("translation", "tipping"), z_ref=z_ref, **kw)
+    K = sol.K
+    v = np.array([1.0, 0.0 - z_ref])
+    out = {
+        "K": K,
+        "cr": z_ref + K[0, 1] / K[0, 0],
+        "mobility": float(v @ np.linalg.solve(K, v)),
+        "solution": sol,
+        "dofs": sol.dofs,
+        "cpu": sol.cpu,
+    }
+    if axial:
+        a = solve(layer, E, nu, ("intrusion",), harmonic=0, **kw)
+        t = solve(layer, E, nu, ("torsion",), harmonic=0, torsion=True, **kw)
+        out["axial"] = float(a.K[0, 0])
+        out["torsion"] = float(t.K[0, 0])
+    return out
+
+
+# ---------------------------------------------------------------------------- checks
+
+
+def _cartesian_field(n, torsion, amp, X):
+    """u (3, ...) in Cartesian x, y, z of the harmonic field with amplitudes amp(r, z) ->
+    (U, V, W) at Cartesian points X (3, ...)."""
+    x, y, z = X
+    r = np.hypot(x, y)
+    phi = np.arctan2(y, x)
+    U, V, W = amp(r, z)
+    if torsion:
+        ur, up, uz = 0 * V, V, 0 * V
+    else:
+        ur, up, uz = U * np.cos(n * phi), V * np.sin(n * phi), W * np.cos(n * phi)
+    return np.stack([ur * np.cos(phi) - up * np.sin(phi), ur * np.sin(phi) + up * np.cos(phi), uz])
+
+
+def _grad_fd(f, X, h):
+    """Central-difference gradient of a vector field f (k, ...) at X (3, ...): (k, 3, ...)."""
+    cols = []
+    for a in range(3):
+        e = np.zeros((3,) + (1,) * (X.ndim - 1))
+        e[a] = h
+        cols.append((f(X + e) - f(X - e)) / (2 * h))
+    return np.stack(cols, axis=1)
+
+
+def cartesian_check(n, torsion=False, seed=0):
+    """Max difference between the harmonic strain operator and the Cartesian strain of the
+    3-D field (central differences, rotated to (r, phi, z)), relative to the strain size."""
+    rng = np.random.default_rng(seed)
+    c = rng.normal(size=(3, 4))
+
+    def amp(r, z):
+        base = [np.sin(c[k, 0] * r + c[k, 1] * z) + c[k, 2] * r * z + c[k, 3] * r**2 for k in range(3)]
+        return base
+
+    N = 50
+    r = rng.uniform(0.5, 2.0, N)
+    z = rng.uniform(-1.0, 1.0, N)
+    phi = rng.uniform(0, 2 * np.pi, N)
+    X = np.stack([r * np.cos(phi), r * np.sin(phi), z])
+    G = _grad_fd(lambda Y: _cartesian_field(n, torsion, amp, Y), X, 1e-5)
+    eps = 0.5 * (G + np.swapaxes(G, 0, 1))
+    er = np.stack([np.cos(phi), np.sin(phi), 0 * phi])
+    ep = np.stack([-np.sin(phi), np.cos(phi), 0 * phi])
+    ez = np.stack([0 * phi, 0 * phi, 1 + 0 * phi])
+
+    def comp(a, b):
+        return np.einsum("i...,ij...,j...->...", a, eps, b)
+
+    cart = [comp(er, er), comp(ep, ep), comp(ez, ez), 2 * comp(er, ez), 2 * comp(er, ep), 2 * comp(ep, ez)]
+
+    class F:  # a DiscreteField-like value/grad of an amplitude (central differences)
+        def __init__(self, k):
+            f = lambda rr, zz: amp(rr, zz)[k]  # noqa: E731
+            hh = 1e-6
+            self.value = f(r, z)
+            self.grad = ((f(r + hh, z) - f(r - hh, z)) / (2 * hh), (f(r, z + hh) - f(r, z - hh)) / (2 * hh))
+
+    Uf, Vf, Wf = F(0), F(1), F(2)
+    if torsion:
+        c1, c2, c3 = None, Vf, None
+    elif n == 0:
+        c1, c2, c3 = Uf, None, Wf
+    else:  # S = U + V, D = U - V
+
+        class Lin:
+            def __init__(self, a, b, s):
+                self.value = a.value + s * b.value
+                self.grad = (a.grad[0] + s * b.grad[0], a.grad[1] + s * b.grad[1])
+
+        c1, c2, c3 = Lin(Uf, Vf, 1.0), Lin(Uf, Vf, -1.0), Wf
+    cs, ss, _ = _strains(n, torsion, c1, c2, c3, r)
+    cosf, sinf = np.cos(n * phi), np.sin(n * phi)
+    if torsion:
+        cosf, sinf = 0 * phi, 1 + 0 * phi
+    ours = [cs[0] * cosf, cs[1] * cosf, cs[2] * cosf, cs[3] * cosf, ss[0] * sinf, ss[1] * sinf]
+    scale = max(np.max(np.abs(v)) for v in cart)
+    return max(float(np.max(np.abs(np.asarray(a) - b))) for a, b in zip(ours, cart, strict=True)) / scale
+
+
+def manufactured(n, nu, levels=(2, 4, 8), E=1.0, torsion=False):
+    """Manufactured-solution errors: smooth amplitudes U, V, W and an independent pressure P
+    (of the size of mu, so that the exact solution stays bounded as nu -> 1/2) on
+    r in [0.5, 1], z in [0, 0.5]; the body force -div(2 mu e(u) - p I) and the source
+    g = div u + p/lam of the constraint are computed in Cartesian coordinates by central
+    differences of the 3-D fields; all boundaries Dirichlet.  Returns
+    [(h, max nodal displacement error / max displacement)] for the meshes with ``levels``
+    elements per unit length."""
+    lam, mu = lame(E, nu)
+
+    def amp(r, z):
+        return (
+            np.sin(2 * r + z) * np.cos(z),
+            0.5 + np.cos(r - 2 * z) * r,
+            np.sin(3 * z) * r * r,
+        )
+
+    def pressure(r, z):
+        return mu * np.cos(r + z) * r
+
+    def cart_p(X):
+        r, phi = np.hypot(X[0], X[1]), np.arctan2(X[1], X[0])
+        return 0 * r if torsion else pressure(r, X[2]) * np.cos(n * phi)
+
+    def strain(X):
+        G = _grad_fd(lambda Y: _cartesian_field(n, torsion, amp, Y), X, 1e-4)
+        return 0.5 * (G + np.swapaxes(G, 0, 1))
+
+    def stress(X):
+        s = 2 * mu * strain(X)
+        p = cart_p(X)
+        for a in range(3):
+            s[a, a] = s[a, a] - p
+        return s
+
+    def body(x):  # amplitudes of -div sigma in (r, phi, z) mapped to the unknowns, and g
+        r, z = x
+        out = []
+        for phi0 in (0.0, (math.pi / (2 * n) if n else 0.0)):
+            X = np.stack([r * math.cos(phi0), r * math.sin(phi0), z])
+            cols = []
+            for a in range(3):
+                e = np.zeros((3,) + (1,) * (X.ndim - 1))
+                e[a] = 1e-3
+                cols.append((stress(X + e)[:, a] - stress(X - e)[:, a]) / 2e-3)
+            b = -sum(cols)  # -d_j sigma_ij
+            er = np.array([math.cos(phi0), math.sin(phi0), 0.0])
+            ep = np.array([-math.sin(phi0), math.cos(phi0), 0.0])
+            out.append((np.einsum("i,i...->...", er, b), np.einsum("i,i...->...", ep, b), b[2]))
+        (fr, _, fz), (_, fp, _) = out
+        X0 = np.stack([r, 0 * r, z])
+        eps = strain(X0)
+        g = eps[0, 0] + eps[1, 1] + eps[2, 2] + cart_p(X0) / lam
+        if torsion:
+            return 0 * fp, out[0][1], 0 * fp, 0 * g
+        if n == 0:
+            return fr, 0 * fr, fz, g
+        # test functions of S, D: v_U = (vS + vD)/2, v_V = (vS - vD)/2
+        return 0.5 * (fr + fp), 0.5 * (fr - fp), fz, g
+
+    def exact(x):
+        U, V, W = amp(x[0], x[1])
+        if torsion:
+            return 0 * V, V, 0 * V
+        if n == 0:
+            return U, 0 * U, W
+        return U + V, U - V, W
+
+    res = []
+    for m in levels:
+        rr = np.linspace(0.5, 1.0, m + 1)
+        zz = np.linspace(0.0, 0.5, m + 1)
+        X = np.empty((zz.size, rr.size, 2))
+        X[..., 0] = rr[None, :]
+        X[..., 1] = zz[:, None]
+        layer = Layer(X, closed=False)
+        sol = solve(layer, E, nu, ("mms",), harmonic=n, torsion=torsion, body=body, exact=exact)
+        basis = sol.fields["basis"]
+        x = sol.fields["x"][0]
+        errs = []
+        for k, sb in enumerate(basis.split_bases()[:3]):
+            gi = basis.split_indices()[k]
+            ex = exact(sb.doflocs)[k]
+            if np.max(np.abs(ex)) == 0:
+                continue
+            errs.append(np.max(np.abs(x[gi] - ex)) / np.max(np.abs(ex)))
+        res.append((1.0 / m, max(errs)))
+    return res
