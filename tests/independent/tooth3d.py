@@ -433,6 +433,12 @@ def solve(
     AID = A[free][:, D]
     lu = spla.splu(AII)
 
+    def lsolve(b):  # LU with two steps of iterative refinement (the saddle point at lam >> mu)
+        y = lu.solve(b)
+        for _ in range(2):
+            y = y + lu.solve(b - AII @ y)
+        return y
+
     cases = []
     if exact is not None:
         x = np.zeros(N)
@@ -447,14 +453,14 @@ def solve(
                 return ((ws if torsion else wc) * (f1 * v1 + f2 * v2 + f3 * v3) - wc * g * q) * w.x[0]
 
             rhs = rhs + asm(load, basis)[free]
-        x[free] = lu.solve(rhs)
+        x[free] = lsolve(rhs)
         cases.append(x)
     else:
         for m in range(len(motions)):
             x = np.zeros(N)
             for d, v in lifts[m].items():
                 x[d] = v
-            x[free] = lu.solve(-AID @ x[D])
+            x[free] = lsolve(-AID @ x[D])
             cases.append(x)
     K = np.zeros((len(motions), len(motions)))
     for i, xi in enumerate(cases if exact is None else []):
