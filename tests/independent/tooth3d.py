@@ -80,6 +80,7 @@ __all__ = [
     "annulus_force_closed",
     "cartesian_check",
     "graded",
+    "layer",
     "lame",
     "manufactured",
     "paraboloid_layer",
@@ -129,6 +130,14 @@ def graded(length: float, h: float, h_start: float, h_end: float, ratio: float =
     return np.concatenate([a[:-1], middle, length - c[::-1][1:]])
 
 
+def _across(across: int, wall: float | None):
+    """Fractions of the width across the layer: ``across`` equal elements, or (``wall``) sizes
+    graded from ``wall`` (a fraction of the width) at both walls up to 1/across."""
+    if wall is None:
+        return np.linspace(0.0, 1.0, across + 1)
+    return graded(1.0, 1.0 / across, wall, wall)
+
+
 @dataclass
 class Layer:
     """A structured meridional mesh of the ligament: nodes ``X[i, j] = (r, z)`` (m), ``i``
@@ -168,6 +177,7 @@ def slice_layer(
     h: float | None = None,
     h_crest: float | None = None,
     h_end: float | None = None,
+    wall: float | None = None,
 ) -> Layer:
     """The horizontal-slice geometry: b(z) <= r <= b(z) + width(z), 0 <= z <= end (a cut
     apex), ``radius``/``width`` callables of z (m).  Element sizes along z: ``h`` (default the
@@ -175,7 +185,7 @@ def slice_layer(
     w0 = float(width(0.0))
     h = w0 if h is None else h
     z = graded(end, h, h_crest or h / 4, h_end or h / 4)
-    t = np.linspace(0.0, 1.0, across + 1)
+    t = _across(across, wall)
     b, w = np.asarray(radius(z), float), np.asarray(width(z), float)
     X = np.empty((z.size, t.size, 2))
     X[..., 0] = b[:, None] + t[None, :] * w[:, None]
@@ -192,6 +202,7 @@ def paraboloid_layer(
     h: float | None = None,
     h_crest: float | None = None,
     h_apex: float | None = None,
+    wall: float | None = None,
 ) -> Layer:
     """The paraboloid root b(z) = R sqrt(1 - z/L) in a layer of constant thickness ``delta``
     along the normal that wraps the apex (closed): the bone surface is the normal offset
@@ -227,7 +238,7 @@ def paraboloid_layer(
     P[0] = (R, 0.0)
     Q[0, 1] = 0.0
     P[-1, 0] = Q[-1, 0] = 0.0
-    t = np.linspace(0.0, 1.0, across + 1)
+    t = _across(across, wall)
     X = P[:, None, :] + t[None, :, None] * (Q - P)[:, None, :]
     return Layer(X, closed=True, info={"shape": "paraboloid", "R": R, "L": L, "delta": delta})
 
@@ -540,6 +551,35 @@ def _root_facets(mesh, idx):
 
 
 # ---------------------------------------------------------------------------- tooth results
+
+#: mesh presets (fractions of the ligament thickness delta): level 0 and its refinement
+#: level 1 (every size halved, the corner grading one step further); their difference is the
+#: reference's error estimate in docs/tooth3d_accuracy.md
+LEVELS = {
+    0: {"across": 2, "h": 1.0, "h_crest": 1 / 64, "wall": 1 / 16},
+    1: {"across": 4, "h": 0.5, "h_crest": 1 / 128, "wall": 1 / 32},
+    2: {"across": 8, "h": 0.25, "h_crest": 1 / 256, "wall": 1 / 64},
+}
+
+
+def layer(shape: str, R: float, L: float, delta: float, level: int = 1, *, radius=None,
+          width=None, end=None) -> Layer:
+    """The layer of a preset ``level``: ``"paraboloid-closed"`` (R, L, delta),
+    ``"cylinder"`` (radius R, free end at L) or ``"slices"`` (callables ``radius``, ``width``
+    of z and the cut depth ``end``: the slice stack's own geometry)."""
+    p = LEVELS[level]
+    h, hc, across, wall = p["h"] * delta, p["h_crest"] * delta, p["across"], p["wall"]
+    if shape == "paraboloid-closed":
+        return paraboloid_layer(R, L, delta, across=across, h=h, h_crest=hc, h_apex=h / 2,
+                                wall=wall)
+    if shape == "cylinder":
+        radius, width, end = (lambda z: R + 0 * z), (lambda z: delta + 0 * z), L
+    elif shape != "slices":
+        raise ValueError(f"shape={shape!r} is invalid")
+    w0 = float(width(0.0))
+    return slice_layer(radius, width, end, across=across, h=p["h"] * w0,
+                       h_crest=p["h_crest"] * w0, h_end=p["h_crest"] * w0, wall=wall)
+
 
 
 def tooth(layer: Layer, E: float, nu: float, *, z_ref: float = 0.0, axial: bool = False, **kw):
