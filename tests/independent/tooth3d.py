@@ -112,16 +112,21 @@ def graded(length: float, h: float, h_start: float, h_end: float, ratio: float =
     """Node positions on [0, length]: sizes growing geometrically (``ratio``) from ``h_start``
     at 0 and from ``h_end`` at ``length`` up to ``h``, uniform in between."""
 
-    def run(h0):
+    def run(h0, hmax):
         s, x, out = h0, 0.0, [0.0]
-        while s < h:
+        while s < hmax:
             x += s
             out.append(x)
             s *= ratio
         return np.array(out)
 
-    a, c = run(h_start), run(h_end)
-    if a[-1] + c[-1] >= length:  # too short for both runs: uniform with the smaller size
+    h = min(h, length)
+    while True:  # lower the plateau size until the two geometric runs fit
+        a, c = run(h_start, h), run(h_end, h)
+        if a[-1] + c[-1] <= length - 0.5 * h or h <= max(h_start, h_end):
+            break
+        h /= 1.1
+    if a[-1] + c[-1] >= length:
         n = max(2, math.ceil(length / min(h_start, h_end, h)))
         return np.linspace(0.0, length, n + 1)
     mid = length - a[-1] - c[-1]
@@ -502,15 +507,9 @@ def _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer):
     b2 = subs[0]
     M = asm(BilinearForm(lambda u, v, w: u * v), b2).tocsc()
     Mlu = spla.splu(M)
-    root_dofs = b2.get_dofs(facets=_root_facets(sol.fields["mesh"], idx)).all()
-    xr = b2.doflocs[:, root_dofs]
-    # the root-surface normal at a dof: from the layer's lines across (root -> bone direction)
     P = layer.X[:, 0, :]  # the root meridian, crest to apex: normal = tangent turned into the layer
     tg = np.gradient(P, axis=0)
     nrm = np.stack([tg[:, 1], -tg[:, 0]], -1) / np.linalg.norm(tg, axis=1, keepdims=True)
-    zline = P[:, 1]
-    order = np.argsort(xr[1])
-    xr, root_dofs = xr[:, order], root_dofs[order]
     cache: dict[str, Any] = {}
 
     def project(motion):
@@ -521,24 +520,23 @@ def _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer):
         fields = [subs[k].interpolate(parts[k][0]) for k in range(4)]
         r = b2.global_coordinates().value[0]
         c, s, d = _strains(n, torsion, fields[0], fields[1], fields[2], r)
-        P = fields[3].value
-        srr = 2 * mu * c[0] - P
-        szz = 2 * mu * c[2] - P
-        srz = mu * c[3]
+        p = fields[3].value
         out = {}
-        for name, val in (("rr", srr), ("zz", szz), ("rz", srz)):
-            rhs = asm(LinearForm(lambda v, w: w["f"] * v), b2, f=val)
-            out[name] = Mlu.solve(rhs)[root_dofs]
+        for name, val in (("rr", 2 * mu * c[0] - p), ("zz", 2 * mu * c[2] - p), ("rz", mu * c[3])):
+            out[name] = Mlu.solve(asm(LinearForm(lambda v, w: w["f"] * v), b2, f=val))
         cache[motion] = out
         return out
 
     def read(motion, z):
         s = project(motion)
-        zz = xr[1]
-        nr = np.interp(zz, zline, nrm[:, 0])
-        nz = np.interp(zz, zline, nrm[:, 1])
-        snn = nr * nr * s["rr"] + 2 * nr * nz * s["rz"] + nz * nz * s["zz"]
-        return {"rr": np.interp(z, zz, s["rr"]), "nn": np.interp(z, zz, snn)}
+        # the point of the discrete root surface (its polyline) at depth z, nudged into the layer
+        r = np.interp(z, P[:, 1], P[:, 0])
+        nr, nz = np.interp(z, P[:, 1], nrm[:, 0]), np.interp(z, P[:, 1], nrm[:, 1])
+        eps = 1e-7 * float(np.min(np.linalg.norm(layer.X[:, -1] - layer.X[:, 0], axis=1)))
+        probe = b2.probes(np.stack([r + eps * nr, z + eps * nz]))
+        v = {k: probe @ s[k] for k in s}
+        snn = nr * nr * v["rr"] + 2 * nr * nz * v["rz"] + nz * nz * v["zz"]
+        return {"rr": v["rr"], "nn": snn}
 
     return read
 
@@ -556,9 +554,9 @@ def _root_facets(mesh, idx):
 #: level 1 (every size halved, the corner grading one step further); their difference is the
 #: reference's error estimate in docs/tooth3d_accuracy.md
 LEVELS = {
-    0: {"across": 2, "h": 1.0, "h_crest": 1 / 64, "wall": 1 / 16},
-    1: {"across": 4, "h": 0.5, "h_crest": 1 / 128, "wall": 1 / 32},
-    2: {"across": 8, "h": 0.25, "h_crest": 1 / 256, "wall": 1 / 64},
+    0: {"across": 2, "h": 1.0, "h_crest": 1 / 32, "wall": 1 / 8},
+    1: {"across": 4, "h": 0.5, "h_crest": 1 / 64, "wall": 1 / 16},
+    2: {"across": 8, "h": 0.25, "h_crest": 1 / 128, "wall": 1 / 32},
 }
 
 
@@ -777,3 +775,109 @@ def manufactured(n, nu, levels=(2, 4, 8), E=1.0, torsion=False):
             errs.append(np.max(np.abs(x[gi] - ex)) / np.max(np.abs(ex)))
         res.append((1.0 / m, max(errs)))
     return res
+
+
+# ---------------------------------------------------------------------------- full 3-D solve
+
+
+def solve_3d(
+    radius,
+    width,
+    end: float,
+    E: float,
+    nu: float,
+    *,
+    across: int = 2,
+    around: int = 24,
+    along: int = 12,
+    z_ref: float = 0.0,
+) -> Solution:
+    """A full 3-D Taylor-Hood solve (27-node Q2 hexahedra with quadratic geometry, Q1
+    pressure; Brezzi & Fortin) of the slice-geometry layer b(z) <= r <= b(z) + width(z),
+    0 <= z <= end (crest and end faces free), the root translated by a unit x displacement
+    and tipped by a unit angle about the y-axis through z_ref (u = (z - z_ref, 0, -x)).
+    Half the layer (y >= 0) with the symmetry u_y = 0, tangential traction free, on y = 0;
+    ``K`` is that of the whole layer.  ``across``, ``around`` (over pi) and ``along`` are
+    element counts; the elements are uniform in each direction."""
+    from skfem import (
+        Basis,
+        BilinearForm,
+        ElementHex1,
+        ElementHex2,
+        ElementVector,
+        MeshHex,
+        MeshHex2,
+        asm,
+    )
+    from skfem.helpers import ddot, div, sym_grad
+
+    cpu0 = time.process_time()
+    lam, mu = lame(E, nu)
+    ref = MeshHex2.from_mesh(
+        MeshHex.init_tensor(
+            np.linspace(0.0, 1.0, across + 1),
+            np.linspace(0.0, math.pi, around + 1),
+            np.linspace(0.0, end, along + 1),
+        )
+    )
+    tol = 1e-9
+    faces = {
+        "root": ref.facets_satisfying(lambda x: x[0] < tol),
+        "bone": ref.facets_satisfying(lambda x: x[0] > 1 - tol),
+        "sym": ref.facets_satisfying(lambda x: (x[1] < tol) | (x[1] > math.pi - tol)),
+    }
+    xi, ph, z = ref.doflocs
+    r = np.asarray(radius(z), float) + xi * np.asarray(width(z), float)
+    mesh = MeshHex2(np.array([r * np.cos(ph), r * np.sin(ph), z]), ref.t)
+    basis = Basis(mesh, ElementVector(ElementHex2()) * ElementHex1(), intorder=5)
+
+    @BilinearForm
+    def form(u, p, v, q, w):
+        return 2 * mu * ddot(sym_grad(u), sym_grad(v)) - p * div(v) - q * div(u) - p * q / lam
+
+    A = asm(form, basis).tocsr()
+    bu, _ = basis.split_bases()
+    gu = basis.split_indices()[0]
+    N = A.shape[0]
+    fixed, lifts = {}, [{}, {}]
+    for name in ("root", "bone", "sym"):
+        comps = ("u^2",) if name == "sym" else ("u^1", "u^2", "u^3")
+        dv = bu.get_dofs(faces[name])
+        for c, cname in enumerate(("u^1", "u^2", "u^3")):
+            if cname not in comps:
+                continue
+            loc = dv.all(cname)
+            for k, gd in zip(loc, gu[loc], strict=True):
+                fixed.setdefault(int(gd), 0.0)
+                if name == "root":
+                    x, y, zz = bu.doflocs[:, k]
+                    tr = (1.0, 0.0, 0.0)[c]
+                    tip = (zz - z_ref, 0.0, -x)[c]
+                    lifts[0][int(gd)], lifts[1][int(gd)] = tr, tip
+    # the symmetry plane's u_y = 0 also on the root and bone: already zero in both motions
+    D = np.array(sorted(fixed), dtype=np.int64)
+    free = np.setdiff1d(np.arange(N), D)
+    AII = A[free][:, free].tocsc()
+    AID = A[free][:, D]
+    lu = spla.splu(AII)
+    cases = []
+    for m in range(2):
+        x = np.zeros(N)
+        for d, v in lifts[m].items():
+            x[d] = v
+        b = -AID @ x[D]
+        y = lu.solve(b)
+        for _ in range(2):
+            y = y + lu.solve(b - AII @ y)
+        x[free] = y
+        cases.append(x)
+    K = np.zeros((2, 2))
+    for i in range(2):
+        Ax = A @ cases[i]
+        for j in range(2):
+            g = np.zeros(N)
+            for d, v in lifts[j].items():
+                g[d] = v
+            K[j, i] = 2.0 * (g @ Ax)  # the half layer
+    K = 0.5 * (K + K.T)
+    return Solution(K, ("translation", "tipping"), int(N), time.process_time() - cpu0, {})
