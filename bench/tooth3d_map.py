@@ -11,8 +11,8 @@ free crest and a free end face at z = L (the slices' domain exactly).
 
 Quantities: K11 (force per unit bodily translation, N/mm), crest mobility (um/N), centre of
 resistance (depth / L), sigma_rr on the root at phi = 0 per unit translation at a few depths
-(slices / reference).  Each reference is solved on mesh levels 0 and 1; ``ref err`` is their
-difference (the reference's error estimate, at level 1 it is smaller still).
+(slices / reference).  Each reference is solved on mesh levels 1 and 2 (``tooth3d.LEVELS``); the table gives level 2
+and, as ``ref err``, the level-1/level-2 difference (an upper estimate of level 2's error).
 
 Run: ``.venv/bin/python bench/tooth3d_map.py [--quick] [--out FILE.md]`` (~5 min loaded;
 --quick: nu = 0.49 only).
@@ -85,8 +85,8 @@ def main(argv=None) -> int:
         for delta in THICKNESSES:
             for nu in nus:
                 root, sl = slices(shape, nu, delta)
-                r0 = reference(shape, nu, delta, root, 0)
-                r1 = reference(shape, nu, delta, root, 1)
+                r0 = reference(shape, nu, delta, root, 1)
+                r1 = reference(shape, nu, delta, root, 2)
                 cost.append((shape, delta, nu, r1["dofs"], r1["cpu"], r0["dofs"], r0["cpu"]))
                 rel = lambda k: sl[k] / r1[k] - 1  # noqa: E731
                 err = lambda k: abs(r0[k] / r1[k] - 1)  # noqa: E731
@@ -108,7 +108,7 @@ def main(argv=None) -> int:
     )
     table = head + "\n".join(rows) + "\n"
     costs = "\n".join(
-        f"- {s}, delta {d * 1e3:.3f} mm, nu {nu}: level 1 {n1} dofs {c1:.2f} s CPU; level 0 {n0} dofs {c0:.2f} s"
+        f"- {s}, delta {d * 1e3:.3f} mm, nu {nu}: level 2 {n1} dofs {c1:.2f} s CPU; level 1 {n0} dofs {c0:.2f} s"
         for s, d, nu, n1, c1, n0, c0 in cost
     )
     text = table + "\nReference cost (two rigid motions per solve, CPU, loaded):\n\n" + costs + "\n"

@@ -271,26 +271,31 @@ class Solution:
         return self._stress(motion, np.atleast_1d(np.asarray(z, float)))
 
 
+def _val(f):
+    """The values of a field at the quadrature points (a skfem DiscreteField is an ndarray)."""
+    return np.asarray(f) if isinstance(f, np.ndarray) else f.value
+
+
 def _strains(n, torsion, c1, c2, c3, r):
     """Strain amplitudes (e_rr, e_pp, e_zz, g_rz | g_rp, g_pz) and div of the unknowns."""
     if torsion:
         V = c2
-        zero = 0.0 * V.value
+        zero = 0.0 * _val(V)
         cos_part = (zero, zero, zero, zero)
-        sin_part = (V.grad[0] - V.value / r, V.grad[1])
+        sin_part = (V.grad[0] - _val(V) / r, V.grad[1])
         return cos_part, sin_part, zero
     if n == 0:
         U, W = c1, c3
-        Uv, Ur, Uz, Vv, Vr, Vz = U.value, U.grad[0], U.grad[1], 0.0, 0.0, 0.0
+        Uv, Ur, Uz, Vv, Vr, Vz = _val(U), U.grad[0], U.grad[1], 0.0, 0.0, 0.0
     else:  # unknowns S = U + V, D = U - V
         S, D = c1, c2
-        Uv, Ur, Uz = 0.5 * (S.value + D.value), 0.5 * (S.grad[0] + D.grad[0]), 0.5 * (S.grad[1] + D.grad[1])
-        Vv, Vr, Vz = 0.5 * (S.value - D.value), 0.5 * (S.grad[0] - D.grad[0]), 0.5 * (S.grad[1] - D.grad[1])
+        Uv, Ur, Uz = 0.5 * (_val(S) + _val(D)), 0.5 * (S.grad[0] + D.grad[0]), 0.5 * (S.grad[1] + D.grad[1])
+        Vv, Vr, Vz = 0.5 * (_val(S) - _val(D)), 0.5 * (S.grad[0] - D.grad[0]), 0.5 * (S.grad[1] - D.grad[1])
         W = c3
     err, epp, ezz = Ur, (Uv + n * Vv) / r, W.grad[1]
     grz = Uz + W.grad[0]
     grp = Vr - (Vv + n * Uv) / r
-    gpz = Vz - n * W.value / r
+    gpz = Vz - n * _val(W) / r
     return (err, epp, ezz, grz), (grp, gpz), err + epp + ezz
 
 
@@ -486,15 +491,17 @@ def solve(
             for d, v in lifts[j].items():
                 gj[d] = v
             K[j, i] = gj @ Ax
+    asym = float(np.max(np.abs(K - K.T)) / max(np.max(np.abs(K)), 1e-300))
     if exact is None:
-        K = 0.5 * (K + K.T)
+        K = 0.5 * (K + K.T)  # reciprocity: the raw asymmetry is kept in fields["asymmetry"]
     cpu = time.process_time() - cpu0
     sol = Solution(
         K,
         tuple(motions),
         int(N),
         cpu,
-        {"basis": basis, "x": cases, "mesh": mesh, "idx": idx, "n": n, "torsion": torsion},
+        {"basis": basis, "x": cases, "mesh": mesh, "idx": idx, "n": n, "torsion": torsion,
+         "asymmetry": asym},
     )
     sol._stress = _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer)
     return sol
@@ -518,9 +525,9 @@ def _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer):
         x = sol.fields["x"][sol.motions.index(motion)]
         parts = basis.split(x)
         fields = [subs[k].interpolate(parts[k][0]) for k in range(4)]
-        r = b2.global_coordinates().value[0]
+        r = np.asarray(b2.global_coordinates())[0]
         c, s, d = _strains(n, torsion, fields[0], fields[1], fields[2], r)
-        p = fields[3].value
+        p = np.asarray(fields[3])
         out = {}
         for name, val in (("rr", 2 * mu * c[0] - p), ("zz", 2 * mu * c[2] - p), ("rz", mu * c[3])):
             out[name] = Mlu.solve(asm(LinearForm(lambda v, w: w["f"] * v), b2, f=val))
@@ -879,5 +886,8 @@ def solve_3d(
             for d, v in lifts[j].items():
                 g[d] = v
             K[j, i] = 2.0 * (g @ Ax)  # the half layer
+    asym = float(np.max(np.abs(K - K.T)) / np.max(np.abs(K)))
     K = 0.5 * (K + K.T)
-    return Solution(K, ("translation", "tipping"), int(N), time.process_time() - cpu0, {})
+    return Solution(
+        K, ("translation", "tipping"), int(N), time.process_time() - cpu0, {"asymmetry": asym}
+    )
