@@ -21,6 +21,7 @@ Run: ``.venv/bin/python bench/tooth3d_map.py [--quick] [--out FILE.md]`` (~5 min
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -43,7 +44,11 @@ DEPTHS = (0.1e-3, 0.5e-3, 1e-3, 6.5e-3, 12e-3)
 
 
 def slices(shape, nu, delta):
-    root = Root.paraboloid(R, L, delta) if shape.startswith("paraboloid") else Root.cylinder(R, L, delta)
+    root = (
+        Root.paraboloid(R, L, delta)
+        if shape.startswith("paraboloid")
+        else Root.cylinder(R, L, delta)
+    )
     tooth = Tooth(Model(nu=nu, kernel=Elastic()), root)
     K = tooth.stiffness(0.0)
     s = tooth.surface_stress(np.array(DEPTHS), [0.0], [0.0], load=Step(1.0))[:, 0, 0]
@@ -59,7 +64,9 @@ def reference(shape, nu, delta, root, level):
     if shape == "paraboloid":
         lay = ref.layer("paraboloid-closed", R, L, delta, level)
     elif shape == "paraboloid-cut":
-        lay = ref.layer("slices", R, L, delta, level, radius=root.radius, width=root.width, end=root.end)
+        lay = ref.layer(
+            "slices", R, L, delta, level, radius=root.radius, width=root.width, end=root.end
+        )
     else:
         lay = ref.layer("cylinder", R, L, delta, level)
     out = ref.tooth(lay, E0, nu)
@@ -74,13 +81,17 @@ def reference(shape, nu, delta, root, level):
     }
 
 
+def _plain(x):
+    return x.tolist() if isinstance(x, np.ndarray) else float(x)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="nu = 0.49 only")
     ap.add_argument("--out", type=Path, help="write the Markdown table here")
     args = ap.parse_args(argv)
     nus = (0.49,) if args.quick else NUS
-    rows, cost = [], []
+    rows, cost, records = [], [], []
     for shape in ("paraboloid", "paraboloid-cut", "cylinder"):
         for delta in THICKNESSES:
             for nu in nus:
@@ -88,22 +99,27 @@ def main(argv=None) -> int:
                 r0 = reference(shape, nu, delta, root, 1)
                 r1 = reference(shape, nu, delta, root, 2)
                 cost.append((shape, delta, nu, r1["dofs"], r1["cpu"], r0["dofs"], r0["cpu"]))
-                rel = lambda k: sl[k] / r1[k] - 1  # noqa: E731
-                err = lambda k: abs(r0[k] / r1[k] - 1)  # noqa: E731
+                rel = {k: sl[k] / r1[k] - 1 for k in ("K11", "mob")}
+                err = {k: abs(r0[k] / r1[k] - 1) for k in ("K11", "mob")}
                 ratio = sl["s"] / r1["s"]
                 serr = np.abs(r0["s"] / r1["s"] - 1)
+                records.append(
+                    {"shape": shape, "delta": delta, "nu": nu, "slices": sl, "ref": r1, "ref1": r0}
+                )
                 rows.append(
                     f"| {shape} | {delta * 1e3:.3f} | {nu} "
-                    f"| {r1['K11'] * 1e-3:.4g} | {100 * rel('K11'):+.2f} % ({err('K11'):.0e}) "
-                    f"| {r1['mob'] * 1e6:.4g} | {100 * rel('mob'):+.2f} % ({err('mob'):.0e}) "
+                    f"| {r1['K11'] * 1e-3:.4g} | {100 * rel['K11']:+.2f} % ({err['K11']:.0e}) "
+                    f"| {r1['mob'] * 1e6:.4g} | {100 * rel['mob']:+.2f} % ({err['mob']:.0e}) "
                     f"| {r1['cr']:.4f} | {sl['cr'] - r1['cr']:+.4f} ({abs(r0['cr'] - r1['cr']):.0e}) "
-                    f"| {' / '.join(f'{x:.3g}' for x in ratio)} ({serr.max():.0e}) |"
+                    f"| {' / '.join(f'{x:.3g}' for x in ratio)} ({serr[0]:.0e}; {serr[1:].max():.0e}) |"
                 )
                 print(rows[-1], flush=True)
     head = (
         "| root | delta (mm) | nu | K11 ref (N/mm) | K11 slices - ref (ref err) "
         "| crest mobility ref (um/N) | slices - ref (ref err) | CR ref (z/L) | slices - ref (ref err) "
-        "| sigma_rr slices/ref at z = " + ", ".join(f"{z * 1e3:g}" for z in DEPTHS) + " mm (ref err) |\n"
+        "| sigma_rr slices/ref at z = "
+        + ", ".join(f"{z * 1e3:g}" for z in DEPTHS)
+        + " mm (ref err at 0.1 mm; below) |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n"
     )
     table = head + "\n".join(rows) + "\n"
@@ -114,6 +130,7 @@ def main(argv=None) -> int:
     text = table + "\nReference cost (two rigid motions per solve, CPU, loaded):\n\n" + costs + "\n"
     if args.out:
         write_text(args.out, text)
+        write_text(args.out.with_suffix(".json"), json.dumps(records, default=_plain, indent=1))
     print(text)
     return 0
 

@@ -20,7 +20,6 @@ import math
 
 import numpy as np
 import pytest
-
 from independent import annulus
 from independent import tooth3d as ref
 
@@ -103,7 +102,9 @@ def test_axial_and_torsional_cylinder_against_closed_forms(nu) -> None:
     a = ref.solve(lay, E, nu, ("intrusion",), harmonic=0, crest="radial", end="radial")
     t = ref.solve(lay, E, nu, ("torsion",), harmonic=0, torsion=True)
     assert abs(a.K[0, 0] / DELTA / (2 * math.pi * mu / math.log(b1 / b)) - 1) < 1e-8
-    assert abs(t.K[0, 0] / DELTA / (4 * math.pi * mu * b * b * b1 * b1 / (b1 * b1 - b * b)) - 1) < 1e-8
+    assert (
+        abs(t.K[0, 0] / DELTA / (4 * math.pi * mu * b * b * b1 * b1 / (b1 * b1 - b * b)) - 1) < 1e-8
+    )
 
 
 def test_sliding_ends_matter() -> None:
@@ -178,7 +179,9 @@ def test_full_3d_hexahedral_solve_agrees() -> None:
         v = np.array([1.0, 0.0])
         return np.array([K[0, 0], v @ np.linalg.solve(K, v), K[0, 1] / K[0, 0] / end])
 
-    axi = q(ref.solve(ref.layer("slices", 0, 0, 0, 2, radius=radius, width=width, end=end), E, nu).K)
+    axi = q(
+        ref.solve(ref.layer("slices", 0, 0, 0, 3, radius=radius, width=width, end=end), E, nu).K
+    )
     coarse = q(ref.solve_3d(radius, width, end, E, nu, across=2, around=24, along=12).K)
     fine = q(ref.solve_3d(radius, width, end, E, nu, across=3, around=36, along=18).K)
     assert np.all(np.abs(fine - axi) < np.abs(coarse - axi))  # the 3-D solve converges to it

@@ -70,7 +70,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.optimize import brentq
 
@@ -289,8 +288,16 @@ def _strains(n, torsion, c1, c2, c3, r):
         Uv, Ur, Uz, Vv, Vr, Vz = _val(U), U.grad[0], U.grad[1], 0.0, 0.0, 0.0
     else:  # unknowns S = U + V, D = U - V
         S, D = c1, c2
-        Uv, Ur, Uz = 0.5 * (_val(S) + _val(D)), 0.5 * (S.grad[0] + D.grad[0]), 0.5 * (S.grad[1] + D.grad[1])
-        Vv, Vr, Vz = 0.5 * (_val(S) - _val(D)), 0.5 * (S.grad[0] - D.grad[0]), 0.5 * (S.grad[1] - D.grad[1])
+        Uv, Ur, Uz = (
+            0.5 * (_val(S) + _val(D)),
+            0.5 * (S.grad[0] + D.grad[0]),
+            0.5 * (S.grad[1] + D.grad[1]),
+        )
+        Vv, Vr, Vz = (
+            0.5 * (_val(S) - _val(D)),
+            0.5 * (S.grad[0] - D.grad[0]),
+            0.5 * (S.grad[1] - D.grad[1]),
+        )
         W = c3
     err, epp, ezz = Ur, (Uv + n * Vv) / r, W.grad[1]
     grz = Uz + W.grad[0]
@@ -307,7 +314,7 @@ def _weights(n, torsion):
 
 
 def _problem(mesh, E, nu, n, torsion, intorder=4):
-    from skfem import BilinearForm, Basis, ElementComposite, ElementTriP1, ElementTriP2, asm
+    from skfem import Basis, BilinearForm, ElementComposite, ElementTriP1, ElementTriP2, asm
 
     lam, mu = lame(E, nu)
     wc, ws = _weights(n, torsion)
@@ -397,9 +404,9 @@ def solve(
     fixed: dict[int, float] = {}
     lifts: list[dict[int, float]] = [dict() for _ in motions]
 
-    def fix(comp, facets, values=None, lift_fn=None):
+    def fix(comp, facets, values=None):
         g, x = dofs(comp, facets)
-        for k, gd in enumerate(g):
+        for gd in g:
             fixed.setdefault(int(gd), 0.0)
         if values is not None:
             for k, gd in enumerate(g):
@@ -471,7 +478,9 @@ def solve(
             def load(v1, v2, v3, q, w):
                 f1, f2, f3, g = body(w.x)
                 wc, ws = _weights(n, torsion)
-                return ((ws if torsion else wc) * (f1 * v1 + f2 * v2 + f3 * v3) - wc * g * q) * w.x[0]
+                return ((ws if torsion else wc) * (f1 * v1 + f2 * v2 + f3 * v3) - wc * g * q) * w.x[
+                    0
+                ]
 
             rhs = rhs + asm(load, basis)[free]
         x[free] = lsolve(rhs)
@@ -500,8 +509,15 @@ def solve(
         tuple(motions),
         int(N),
         cpu,
-        {"basis": basis, "x": cases, "mesh": mesh, "idx": idx, "n": n, "torsion": torsion,
-         "asymmetry": asym},
+        {
+            "basis": basis,
+            "x": cases,
+            "mesh": mesh,
+            "idx": idx,
+            "n": n,
+            "torsion": torsion,
+            "asymmetry": asym,
+        },
     )
     sol._stress = _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer)
     return sol
@@ -564,27 +580,45 @@ LEVELS = {
     0: {"across": 2, "h": 1.0, "h_crest": 1 / 32, "wall": 1 / 8},
     1: {"across": 4, "h": 0.5, "h_crest": 1 / 64, "wall": 1 / 16},
     2: {"across": 8, "h": 0.25, "h_crest": 1 / 128, "wall": 1 / 32},
+    3: {"across": 16, "h": 0.125, "h_crest": 1 / 256, "wall": 1 / 64},
 }
 
 
-def layer(shape: str, R: float, L: float, delta: float, level: int = 1, *, radius=None,
-          width=None, end=None) -> Layer:
+def layer(
+    shape: str,
+    R: float,
+    L: float,
+    delta: float,
+    level: int = 1,
+    *,
+    radius=None,
+    width=None,
+    end=None,
+) -> Layer:
     """The layer of a preset ``level``: ``"paraboloid-closed"`` (R, L, delta),
     ``"cylinder"`` (radius R, free end at L) or ``"slices"`` (callables ``radius``, ``width``
     of z and the cut depth ``end``: the slice stack's own geometry)."""
     p = LEVELS[level]
     h, hc, across, wall = p["h"] * delta, p["h_crest"] * delta, p["across"], p["wall"]
     if shape == "paraboloid-closed":
-        return paraboloid_layer(R, L, delta, across=across, h=h, h_crest=hc, h_apex=h / 2,
-                                wall=wall)
+        return paraboloid_layer(
+            R, L, delta, across=across, h=h, h_crest=hc, h_apex=h / 2, wall=wall
+        )
     if shape == "cylinder":
         radius, width, end = (lambda z: R + 0 * z), (lambda z: delta + 0 * z), L
     elif shape != "slices":
         raise ValueError(f"shape={shape!r} is invalid")
     w0 = float(width(0.0))
-    return slice_layer(radius, width, end, across=across, h=p["h"] * w0,
-                       h_crest=p["h_crest"] * w0, h_end=p["h_crest"] * w0, wall=wall)
-
+    return slice_layer(
+        radius,
+        width,
+        end,
+        across=across,
+        h=p["h"] * w0,
+        h_crest=p["h_crest"] * w0,
+        h_end=p["h_crest"] * w0,
+        wall=wall,
+    )
 
 
 def tooth(layer: Layer, E: float, nu: float, *, z_ref: float = 0.0, axial: bool = False, **kw):
@@ -646,7 +680,9 @@ def cartesian_check(n, torsion=False, seed=0):
     c = rng.normal(size=(3, 4))
 
     def amp(r, z):
-        base = [np.sin(c[k, 0] * r + c[k, 1] * z) + c[k, 2] * r * z + c[k, 3] * r**2 for k in range(3)]
+        base = [
+            np.sin(c[k, 0] * r + c[k, 1] * z) + c[k, 2] * r * z + c[k, 3] * r**2 for k in range(3)
+        ]
         return base
 
     N = 50
@@ -663,14 +699,24 @@ def cartesian_check(n, torsion=False, seed=0):
     def comp(a, b):
         return np.einsum("i...,ij...,j...->...", a, eps, b)
 
-    cart = [comp(er, er), comp(ep, ep), comp(ez, ez), 2 * comp(er, ez), 2 * comp(er, ep), 2 * comp(ep, ez)]
+    cart = [
+        comp(er, er),
+        comp(ep, ep),
+        comp(ez, ez),
+        2 * comp(er, ez),
+        2 * comp(er, ep),
+        2 * comp(ep, ez),
+    ]
 
     class F:  # a DiscreteField-like value/grad of an amplitude (central differences)
         def __init__(self, k):
             f = lambda rr, zz: amp(rr, zz)[k]  # noqa: E731
             hh = 1e-6
             self.value = f(r, z)
-            self.grad = ((f(r + hh, z) - f(r - hh, z)) / (2 * hh), (f(r, z + hh) - f(r, z - hh)) / (2 * hh))
+            self.grad = (
+                (f(r + hh, z) - f(r - hh, z)) / (2 * hh),
+                (f(r, z + hh) - f(r, z - hh)) / (2 * hh),
+            )
 
     Uf, Vf, Wf = F(0), F(1), F(2)
     if torsion:
@@ -691,7 +737,10 @@ def cartesian_check(n, torsion=False, seed=0):
         cosf, sinf = 0 * phi, 1 + 0 * phi
     ours = [cs[0] * cosf, cs[1] * cosf, cs[2] * cosf, cs[3] * cosf, ss[0] * sinf, ss[1] * sinf]
     scale = max(np.max(np.abs(v)) for v in cart)
-    return max(float(np.max(np.abs(np.asarray(a) - b))) for a, b in zip(ours, cart, strict=True)) / scale
+    return (
+        max(float(np.max(np.abs(np.asarray(a) - b))) for a, b in zip(ours, cart, strict=True))
+        / scale
+    )
 
 
 def manufactured(n, nu, levels=(2, 4, 8), E=1.0, torsion=False):
