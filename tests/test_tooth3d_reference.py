@@ -164,7 +164,7 @@ def test_mesh_convergence_map(shape, delta, nu) -> None:
 def test_full_3d_hexahedral_solve_agrees() -> None:
     """A cone-frustum layer (b = 2 -> 1.6 mm over 3 mm, horizontal width 0.5 mm, free crest
     and end, nu = 0.45) solved in 3-D (27-node hexahedra, Q2/Q1, half the layer) and by the
-    Fourier reduction.  The uniform 3-D meshes converge like h^1.5-1.6 (the root-crest corner
+    Fourier reduction.  The uniform 3-D meshes converge like h^1.2-1.5 (the root-crest corner
     singularity); their Richardson value with order 1.5 agrees with the Fourier reduction in
     K11, crest mobility and centre of resistance (docs/tooth3d_accuracy.md)."""
     end, nu = 3e-3, 0.45
