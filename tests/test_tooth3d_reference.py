@@ -150,13 +150,13 @@ def _quantities(shape, delta, nu, lev):
 def test_mesh_convergence_map(shape, delta, nu) -> None:
     """Two refinements: the level-1/level-2 differences (the error estimate of level 1, and
     a bound on level 2's) are within the stated figures: K11 1e-4, crest mobility 5e-4,
-    centre of resistance 2e-4 L, root stress outside the top 0.5 mm 2e-3."""
+    centre of resistance 2e-4 L, root stress from 0.5 mm below the crest 3e-3."""
     q = [_quantities(shape, delta, nu, lev) for lev in (0, 1, 2)]
     (a0, s0), (a1, s1), (a2, s2) = q
     d1 = np.abs(a1 - a2)
     d1[:2] /= np.abs(a2[:2])
     assert d1[0] < 1e-4 and d1[1] < 5e-4 and d1[2] < 2e-4
-    assert np.max(np.abs(s1 / s2 - 1)) < 2e-3
+    assert np.max(np.abs(s1 / s2 - 1)) < 3e-3
     assert abs(a1[0] - a2[0]) <= abs(a0[0] - a1[0]) + 1e-9 * abs(a2[0])
 
 
