@@ -151,9 +151,12 @@ class Layer:
     X: np.ndarray  # (ni, nj, 2)
     closed: bool
     info: dict[str, Any] = field(default_factory=dict)
+    #: the curved walls: "root"/"bone" -> (parameter of each node i, curve(parameter) -> (..., 2));
+    #: with them the mesh has quadratic (isoparametric) geometry, the edge midpoints on the curves
+    curves: dict[str, Any] = field(default_factory=dict)
 
     def mesh(self):
-        from skfem import MeshTri
+        from skfem import MeshTri, MeshTri2
 
         ni, nj, _ = self.X.shape
         idx = np.arange(ni * nj).reshape(ni, nj)
@@ -169,7 +172,24 @@ class Layer:
         x0, x1, x2 = p[:, t[0]], p[:, t[1]], p[:, t[2]]
         det = (x1[0] - x0[0]) * (x2[1] - x0[1]) - (x1[1] - x0[1]) * (x2[0] - x0[0])
         t[[1, 2]] = np.where(det < 0, t[[2, 1]], t[[1, 2]])
-        return MeshTri(np.ascontiguousarray(p), np.ascontiguousarray(t)), idx
+        mesh = MeshTri(np.ascontiguousarray(p), np.ascontiguousarray(t))
+        if not self.curves:
+            return mesh, idx
+        m2 = MeshTri2.from_mesh(mesh)
+        doflocs = m2.doflocs.copy()
+        nv = mesh.p.shape[1]
+        for wall, j in (("root", 0), ("bone", nj - 1)):
+            if wall not in self.curves:
+                continue
+            param, curve = self.curves[wall]
+            line = np.full(nv, -1)
+            line[idx[:, j]] = np.arange(ni)
+            f = mesh.boundary_facets()
+            i0, i1 = line[mesh.facets[0, f]], line[mesh.facets[1, f]]
+            on = (i0 >= 0) & (i1 >= 0)
+            mid = 0.5 * (np.asarray(param)[i0[on]] + np.asarray(param)[i1[on]])
+            doflocs[:, nv + f[on]] = np.asarray(curve(mid)).T
+        return MeshTri2(doflocs, mesh.t), idx
 
 
 def slice_layer(
@@ -194,7 +214,14 @@ def slice_layer(
     X = np.empty((z.size, t.size, 2))
     X[..., 0] = b[:, None] + t[None, :] * w[:, None]
     X[..., 1] = z[:, None]
-    return Layer(X, closed=False, info={"shape": "slices", "end": end})
+    curves = {
+        "root": (z, lambda q: np.stack([np.asarray(radius(q), float), q], -1)),
+        "bone": (
+            z,
+            lambda q: np.stack([np.asarray(radius(q), float) + np.asarray(width(q), float), q], -1),
+        ),
+    }
+    return Layer(X, closed=False, info={"shape": "slices", "end": end}, curves=curves)
 
 
 def paraboloid_layer(
@@ -244,7 +271,11 @@ def paraboloid_layer(
     P[-1, 0] = Q[-1, 0] = 0.0
     t = _across(across, wall)
     X = P[:, None, :] + t[None, :, None] * (Q - P)[:, None, :]
-    return Layer(X, closed=True, info={"shape": "paraboloid", "R": R, "L": L, "delta": delta})
+    r_bone[0] = r_star
+    curves = {"root": (r_root, root), "bone": (r_bone, bone)}
+    return Layer(
+        X, closed=True, info={"shape": "paraboloid", "R": R, "L": L, "delta": delta}, curves=curves
+    )
 
 
 # ---------------------------------------------------------------------------- the solver
@@ -550,16 +581,20 @@ def _stress_reader(sol, basis, n, torsion, lam, mu, idx, motions, layer):
         cache[motion] = out
         return out
 
+    root_dofs = b2.get_dofs(facets=_root_facets(sol.fields["mesh"], idx)).all()
+    xr = b2.doflocs[:, root_dofs]
+    order = np.argsort(xr[1], kind="stable")
+    xr, root_dofs = xr[:, order], root_dofs[order]
+
     def read(motion, z):
+        """Linear interpolation in depth between the root-surface dofs (vertices and edge
+        midpoints, on the curved wall) of the projected field."""
         s = project(motion)
-        # the point of the discrete root surface (its polyline) at depth z, nudged into the layer
-        r = np.interp(z, P[:, 1], P[:, 0])
-        nr, nz = np.interp(z, P[:, 1], nrm[:, 0]), np.interp(z, P[:, 1], nrm[:, 1])
-        eps = 1e-7 * float(np.min(np.linalg.norm(layer.X[:, -1] - layer.X[:, 0], axis=1)))
-        probe = b2.probes(np.stack([r + eps * nr, z + eps * nz]))
-        v = {k: probe @ s[k] for k in s}
+        zz = xr[1]
+        nr, nz = np.interp(zz, P[:, 1], nrm[:, 0]), np.interp(zz, P[:, 1], nrm[:, 1])
+        v = {k: s[k][root_dofs] for k in s}
         snn = nr * nr * v["rr"] + 2 * nr * nz * v["rz"] + nz * nz * v["zz"]
-        return {"rr": v["rr"], "nn": snn}
+        return {"rr": np.interp(z, zz, v["rr"]), "nn": np.interp(z, zz, snn)}
 
     return read
 
