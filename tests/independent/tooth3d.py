@@ -60,6 +60,16 @@ and superconvergent, error ~ h^4 for smooth solutions).  Force in N, moment in N
 N, N m (3-D: the full circumference).  The root-surface stress (sigma_rr and the normal
 stress sigma_nn, Pa, at phi = 0) is the L2 projection onto continuous P2 of
 2 mu e - p I evaluated element by element.
+
+Use
+---
+``tooth(layer("paraboloid-closed", R, L, delta, level=2), E, nu)`` -> dict with ``K`` (2x2
+about z_ref = 0), ``cr`` (m), ``mobility`` (m/N at the crest), ``solution.root_stress(
+"translation", z)`` (Pa per m, sigma_rr and sigma_nn at phi = 0); ``axial=True`` adds the
+intrusion (N/m) and torsion (N m/rad) stiffnesses.  ``layer("slices", ..., radius=root.radius,
+width=root.width, end=root.end)`` is a slice stack's own domain, ``layer("cylinder", R, L,
+delta)`` a cylinder with a free end face.  :func:`solve` is the general entry (any motion,
+harmonic, end conditions); :func:`solve_3d` the full 3-D check.
 """
 
 from __future__ import annotations
