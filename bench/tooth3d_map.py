@@ -14,7 +14,7 @@ resistance (depth / L), sigma_rr on the root at phi = 0 per unit translation at 
 (slices / reference).  Each reference is solved on mesh levels 1 and 2 (``tooth3d.LEVELS``); the table gives level 2
 and, as ``ref err``, the level-1/level-2 difference (an upper estimate of level 2's error).
 
-Run: ``.venv/bin/python bench/tooth3d_map.py [--quick] [--out FILE.md]`` (~5 min loaded;
+Run: ``.venv/bin/python bench/tooth3d_map.py [--quick] [--out FILE.md]`` (113 s CPU;
 --quick: nu = 0.49 only).
 """
 
