@@ -21,7 +21,7 @@ Strains (small strain in cylindrical coordinates; engineering shears g = 2 e_ij)
 (cos(n phi) for rr, pp, zz, rz and the pressure; sin(n phi) for rp, pz).  These follow from
 e_rr = d_r u_r, e_pp = (u_r + d_phi u_phi)/r, g_rp = d_phi u_r / r + d_r u_phi - u_phi/r,
 g_pz = d_z u_phi + d_phi u_z / r (e.g. Timoshenko & Goodier, *Theory of Elasticity*, 3rd ed.,
-1970, sec. 84), and are checked here against the Cartesian strain of the 3-D field
+1970), and are checked here against the Cartesian strain of the 3-D field
 (:func:`cartesian_check`) and by a manufactured solution whose body force is -div sigma
 computed in Cartesian coordinates (:func:`manufactured`).
 
