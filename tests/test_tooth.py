@@ -270,3 +270,12 @@ def test_report_section_states_the_whole_root_numbers() -> None:
         u1 = published.U0_PER_H_1N / F
         v = verdict(rounds_to_printed(u1, published.U0_PER_H_1N))
         assert f"| {mode} | {F:.4f} | {u1:.4g} — **{v}** |" in md
+    # the 3-D rows: the same root in Tooth3D, and the slices' difference from the closed apex
+    from pdlsym import Tooth3D
+
+    m = models["rigid"]
+    closed = Tooth3D(m, Root.paraboloid(), apex="closed")
+    F3 = float(closed.force(0.0, Step(U0)))
+    assert f"| 3-D, closed apex | {F3:.4f} |" in md
+    F = float(Tooth(m, Root.paraboloid()).force(0.0, Step(U0)))
+    assert f"force {(F / F3 - 1) * 100:+.1f} %" in md

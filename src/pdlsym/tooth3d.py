@@ -60,6 +60,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from threadpoolctl import threadpool_limits
 
 from . import _validate as _v
 from . import engine, quantities
@@ -297,6 +298,10 @@ class _Spectral:
     Khat(c) = K_A + sum_i h_i h_i^T/(lambda_i + c) (module docstring), and the stresses on the
     root and the socket the same way."""
 
+    # the eliminations and the eigen-decomposition on one BLAS thread: OpenBLAS's threads spin
+    # on a loaded machine (measured: scipy.linalg.eigh of 1200 x 1200 took 12.7 s CPU with the
+    # default threads on 2 busy cores, 0.49 s with one; a Tooth3D 2.7-3.0 s against 0.3-0.4 s)
+    @threadpool_limits.wrap(limits=1, user_api="blas")
     def __init__(self, mesh: Mesh, modes, crest: str, end: str, family: str = "lateral") -> None:
         import scipy.linalg as sla
         import scipy.sparse as sp

@@ -74,13 +74,51 @@ def numbers(model: Model, mode: str, root: Root | None = None) -> ToothNumbers:
     )
 
 
+def three_d(model: Model, root: Root) -> list[str]:
+    """Markdown rows: the slice stack against the 3-D tooth (:class:`pdlsym.Tooth3D`, the same
+    root and layer, cut and closed apex) at t = 0+, and the difference."""
+    from ..tooth3d import Tooth3D
+
+    u0 = published.U0_PER_H_1N * model.h
+    cases = [("slices", Tooth(model, root))]
+    cases += [(f"3-D, {a} apex", Tooth3D(model, root, apex=a)) for a in ("cut", "closed")]
+    rows = []
+    for name, tooth in cases:
+        rows.append(
+            (
+                name,
+                float(tooth.force(0.0, Step(u0))),
+                tooth.centre_of_resistance() / root.length,
+                tooth.mobility(0.0) * 1e6,
+                tooth.moment_to_force_ratio(0.0) * 1e3,
+            )
+        )
+    ref = rows[2]  # the closed apex: the ligament wraps the apex, as around a real root
+    lines = [
+        "| model | force for u0/h = "
+        f"{published.U0_PER_H_1N:g} (N) | CR / L | mobility at crest (µm/N) | M/F (mm) |",
+        "|---|---|---|---|---|",
+    ]
+    for name, F, cr, mob, mf in rows:
+        lines.append(f"| {name} | {F:.4f} | {cr:.4f} | {mob:.4f} | {mf:.3f} |")
+    sl = rows[0]
+    lines += [
+        "",
+        f"Slices against the 3-D tooth with the closed apex: force {(sl[1] / ref[1] - 1) * 100:+.1f} %, "
+        f"CR {sl[2] - ref[2]:+.4f} L, crest mobility {(sl[3] / ref[3] - 1) * 100:+.1f} %, "
+        f"M/F {(sl[4] / ref[4] - 1) * 100:+.1f} % (ν = {model.nu}; docs/tooth3d.md maps the "
+        "difference over ν, layer thickness and root shape: it grows steeply toward ν = ½).",
+    ]
+    return lines
+
+
 def section(models: dict[str, Model]) -> str:
     """Markdown section 'The whole tooth' for the report."""
     root = Root.paraboloid()
     rows = [numbers(models[k], k, root) for k in MODES if k in models]
     m = models["rigid"]
     lines = [
-        "## The whole tooth: the paraboloid root as a stack of slices",
+        "## The whole tooth: the paraboloid root as a stack of slices and in 3-D",
         "",
         f"The root is the paper's paraboloid b(z) = R √(1 − z/L), R = {root.crest_radius * 1e3:g} mm "
         f"at the crest, L = {root.length * 1e3:g} mm (z: depth below the alveolar crest), with a "
@@ -139,6 +177,11 @@ def section(models: dict[str, Model]) -> str:
         "",
         f"Thickness taken horizontally (b1 − b = δ in every slice) instead of along the normal: "
         f"{rig.horizontal_force:.4f} N ({(rig.horizontal_force / base - 1) * 100:+.2f} %).",
+        "",
+        "The same root in 3-D (pdlsym.Tooth3D: the ligament as a body of revolution, "
+        "Fourier-reduced mixed finite elements, free crest; no slice assumptions), rigid, t = 0+:",
+        "",
+        *three_d(m, root),
         "",
         "![whole tooth](tooth.png)",
         "",
