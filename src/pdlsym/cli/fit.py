@@ -9,8 +9,10 @@ from typing import Any
 from .. import published
 from ..fit import INTERVALS, KERNELS, KINDS, LOSSES, fit_kernel
 from ..measured import read_curve
+from ..tooth3d import DEFAULT_THICKNESS
 from . import jsonout
 from .stress import HELP_LOAD, parse_load
+from .tooth import add_model_options
 from .units import parse_quantity
 from .wall import add_wall_options, apply_wall, bulk_kernel, given
 
@@ -18,7 +20,8 @@ from .wall import add_wall_options, apply_wall, bulk_kernel, given
 _TOOTH_DEFAULTS = {
     "root": "paraboloid", "crest_radius": None, "height": None, "apex_radius": "0mm",
     "thickness_along": "normal", "apex_cutoff": None, "nodes": None, "force": "1N",
-    "at": "crest", "depth": "crest",
+    "at": "crest", "depth": "crest", "model": "slices", "elements": DEFAULT_THICKNESS,
+    "apex": "cut",
 }  # fmt: skip
 #: parameter -> quantity kind for --fix values with units
 _FIX_UNITS = {"tau": "time", "E0": "pressure"}
@@ -73,6 +76,7 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--depth", default="crest", help=f"{t}where the displacement was measured (crest)"
     )
+    add_model_options(p, prefix=t)
     p.add_argument("--plot", default=None, help="write data, fit and residuals to this image")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument(
@@ -126,8 +130,8 @@ def _tooth(args) -> dict[str, Any]:
     import argparse
 
     from .. import published
-    from ..tooth import DEFAULT_NODES, CrownForce, Tooth
-    from .tooth import build_root, depth
+    from ..tooth import DEFAULT_NODES, CrownForce
+    from .tooth import build_root, build_tooth, depth
 
     geo = argparse.Namespace(**vars(args))
     for name, default in (
@@ -139,7 +143,7 @@ def _tooth(args) -> dict[str, Any]:
             setattr(geo, name, default)
     if args.b is not None:
         raise ValueError("--b is invalid for --kind tooth-creep: the root's shape sets b per slice")
-    tooth = Tooth(_model(args), build_root(geo), nodes=args.nodes or DEFAULT_NODES)
+    tooth = build_tooth(args, _model(args), build_root(geo), nodes=args.nodes or DEFAULT_NODES)
     F = parse_quantity(args.force, "force", name="force")
     force = CrownForce(F, at=depth(tooth, args.at))
     return {"tooth": tooth, "force": force, "depth": depth(tooth, args.depth)}

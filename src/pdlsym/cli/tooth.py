@@ -53,28 +53,7 @@ def add_parser(sub) -> None:
         "complex stiffness K11*, its loss factor and the dynamic mobility at --at of the "
         "tooth with its mass (pdlsym.dynamics)",
     )
-    p.add_argument(
-        "--model",
-        default="slices",
-        choices=("slices", "3d"),
-        help="slices: the stack of plane-strain slices (fast; percent to tens of percent off "
-        "near incompressibility, docs/tooth3d.md); 3d: the 3-D layer (Fourier-reduced mixed "
-        "finite elements)",
-    )
-    p.add_argument(
-        "--elements",
-        type=int,
-        default=DEFAULT_THICKNESS,
-        help=f"--model 3d: elements through the layer (default {DEFAULT_THICKNESS}; the mesh "
-        "along the root is graded in proportion)",
-    )
-    p.add_argument(
-        "--apex",
-        default="cut",
-        choices=("cut", "closed"),
-        help="--model 3d: the layer ends at --apex-cutoff (cut, default) or wraps the apex of a "
-        "paraboloid down to the axis (closed)",
-    )
+    add_model_options(p)
     p.add_argument("--format", default="table", choices=("table", "csv", "json"))
     p.set_defaults(func=run, b=None)
 
@@ -185,23 +164,53 @@ def depth(tooth: Tooth, text: str) -> float:
     return parse_quantity(text, "length", name="at")
 
 
-def run(args) -> int:
-    model = build_model(args)
-    root = build_root(args)
-    tooth: Tooth
+def add_model_options(p, prefix: str = "") -> None:
+    """--model slices|3d and the 3-D mesh options (``pdlsym tooth``, ``pdlsym fit --kind
+    tooth-creep``); ``prefix`` starts each help text."""
+    p.add_argument(
+        "--model",
+        default="slices",
+        choices=("slices", "3d"),
+        help=f"{prefix}slices: the stack of plane-strain slices (fast; percent to tens of percent "
+        "off near incompressibility, docs/tooth3d.md); 3d: the 3-D layer (Fourier-reduced mixed "
+        "finite elements)",
+    )
+    p.add_argument(
+        "--elements",
+        type=int,
+        default=DEFAULT_THICKNESS,
+        help=f"{prefix}--model 3d: elements through the layer (default {DEFAULT_THICKNESS}; the "
+        "mesh along the root is graded in proportion)",
+    )
+    p.add_argument(
+        "--apex",
+        default="cut",
+        choices=("cut", "closed"),
+        help=f"{prefix}--model 3d: the layer ends at --apex-cutoff (cut, default) or wraps the "
+        "apex of a paraboloid down to the axis (closed)",
+    )
+
+
+def build_tooth(args, model, root, nodes=None) -> Tooth:
+    """The tooth of --model (slices or 3d) with its mesh options."""
     if args.model == "3d":
         if args.elements < 1:
             raise ValueError(f"elements={args.elements!r} is out of range: need elements >= 1")
-        tooth = Tooth3D(
+        return Tooth3D(
             model, root, thickness=args.elements, refine=args.elements / 4.0, apex=args.apex
         )
-    else:
-        if args.apex != "cut":
-            raise ValueError(
-                f"apex={args.apex!r} is out of range for --model slices: the slice stack ends "
-                "at --apex-cutoff; use --model 3d"
-            )
-        tooth = Tooth(model, root, nodes=args.nodes)
+    if args.apex != "cut":
+        raise ValueError(
+            f"apex={args.apex!r} is out of range for --model slices: the slice stack ends "
+            "at --apex-cutoff; use --model 3d"
+        )
+    return Tooth(model, root, nodes=nodes)
+
+
+def run(args) -> int:
+    model = build_model(args)
+    root = build_root(args)
+    tooth = build_tooth(args, model, root, nodes=args.nodes)
     at = depth(tooth, args.at)
     if args.omega is not None:
         return _frequency(tooth, at, parse_list(args.omega, "frequency", name="omega"), args)
