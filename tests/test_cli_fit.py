@@ -110,6 +110,29 @@ def test_tooth_creep_from_the_cli_with_the_tooth_options(tmp_path, capsys):
     assert rc == 2 and "--at=-2mm is invalid for --kind relaxation" in err
 
 
+def test_tooth_creep_through_the_3d_tooth(tmp_path, capsys):
+    """The same fit through the 3-D tooth (--model 3d): the curve made by Tooth3D's creep is
+    recovered; the 3-D options are refused for another kind and --apex closed for slices."""
+    from pdlsym import CrownForce, Root, Tooth3D
+
+    t = np.geomspace(1.0, 3600.0, 8)
+    true = Tooth3D(
+        Model(kernel=Rabotnov(0.5, 200.0, 0.3), E0=5e5), Root.paraboloid(), apex="closed"
+    )
+    u = true.motion(t, CrownForce(Step(1.0))).displacement(0.0) * 1e6
+    f = write(tmp_path / "c.csv", "t [s],u [\u00b5m]", t, u)
+    argv = ["fit", f, "--kind", "tooth-creep", "--model", "3d", "--apex", "closed", "--json"]
+    rc, out, err = run(argv, capsys)
+    assert rc == 0, err
+    d = json.loads(out)
+    for k, v in {"gamma": 0.5, "tau": 200.0, "relaxed_ratio": 0.3, "E0": 5e5}.items():
+        assert d["params"][k] == pytest.approx(v, rel=1e-5), k
+    rc, _, err = run(["fit", f, "--model", "3d"], capsys)
+    assert rc == 2 and "--model=3d is invalid for --kind relaxation" in err
+    rc, _, err = run(["fit", f, "--kind", "tooth-creep", "--apex", "closed"], capsys)
+    assert rc == 2 and "apex='closed' is out of range for --model slices" in err
+
+
 def test_prony_cli_formats_parse(tmp_path, capsys):
     rc, out, err = run(["prony", "--terms", "6", "--range", "1s:5h", "--format", "abaqus"], capsys)
     assert rc == 0 and "max |R - R_Prony|" in err
