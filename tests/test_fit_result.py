@@ -155,3 +155,38 @@ def test_an_E0_extrapolated_before_the_first_time_is_warned() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error", IdentifiabilityWarning)
         fit_kernel(early, 680e3 * k.relaxation(early), unit="Pa", relaxed_ratio=0.0)
+
+
+def _howto_fit():
+    """docs/fitting.md's curve: the paper's kernel from 60 s, 1 % noise, relaxed_ratio 0."""
+    t = np.geomspace(60.0, 5 * 3600.0, 30)
+    E = 680.0 * Rabotnov(0.3, 550.0).relaxation(t)
+    E = E * (1 + 0.01 * np.random.default_rng(1).standard_normal(t.size))
+    return fit_kernel(t, E, kind="relaxation", unit="kPa", relaxed_ratio=0.0, warn=False)
+
+
+def test_the_exported_series_predicts_the_fits_creep() -> None:
+    """The export gap of issue 27: fitted to R alone on 60 s .. 5 h, a 6-term series leaves
+    how it falls from 1 to R(60 s) free and mispredicts the creep (1.4e-2); with the ramp
+    integral in its minimax the creep follows.  The creep and the ramp integral are checked
+    against mpmath (tests/independent/prony_creep.py)."""
+    from pdlsym.prony_export import prony
+    from tests.independent import prony_creep as ref
+
+    res = _howto_fit()
+    series = res.prony(6)
+    chk = res.check_prony(series)
+    alone = res.check_prony(prony(res.kernel, 6, res.time_range(), ramp_weight=0.0))
+    assert chk["creep"] < 1e-3 < 1e-2 < alone["creep"]
+    assert chk["relaxation"] < 2 * alone["relaxation"] < 1e-3
+    # the check's creep and the series' ramp error against the independent inverses
+    p = res.params
+    fitted = ref.rabotnov_carson(p["gamma"], p["tau"], 0.0)
+    exported = ref.prony_carson(series.moduli, series.times)
+    ts = np.geomspace(60.0, 5 * 3600.0, 9)
+    e_creep = [ref.creep(exported, x) / ref.creep(fitted, x) - 1 for x in ts]
+    e_ramp = [ref.ramp(exported, x) / ref.ramp(fitted, x) - 1 for x in ts]
+    assert max(map(abs, e_creep)) <= chk["creep"] * (1 + 1e-6)
+    assert max(map(abs, e_creep)) > 0.5 * chk["creep"]  # 9 of the check's 400 times
+    assert max(map(abs, e_ramp)) <= series.ramp_error * (1 + 1e-6)
+    assert max(map(abs, e_ramp)) > 0.5 * series.ramp_error

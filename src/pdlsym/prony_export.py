@@ -11,8 +11,16 @@ relaxation function R(t) of any pdlsym kernel on a time range by
 optimised by variable projection (the moduli are a non-negative linear least-squares problem
 for given times, :func:`scipy.optimize.nnls`, the times a smooth least-squares problem,
 :func:`scipy.optimize.least_squares`); the moduli are then the exact minimax solution for
-those times, a linear programme (:func:`scipy.optimize.linprog`), so ``max_error`` is the
-smallest ``max abs(R - R_P)`` on the sampled range that these times allow.
+those times, a linear programme (:func:`scipy.optimize.linprog`).
+
+Besides R on the range, the series matches the ramp integral I(t) = int_0^t R(s) ds there
+(the stress of a strain ramp from t = 0, over E0 times the strain rate), as the relative
+error weighted by ``ramp_weight``: the relaxation samples see R on the range only, but an FE
+model starts at t = 0, and its creep under a held force depends on R before the range too
+(through the Volterra inverse of R).  A series fitted to R alone on 60 s .. 5 h matched the
+relaxation to 7e-5 and mispredicted the creep by 1.4e-2, because how it fell from 1 to
+R(60 s) was left free; with the ramp rows (weight 0.1) 1.1e-4 and 4.0e-4 (docs/fitting.md).
+``max_error`` is the relaxation error, ``ramp_error`` the largest relative error of I.
 
 Shear and bulk.  E0 and nu are the instantaneous (t = 0+) Young's modulus and Poisson's
 ratio, ``mu0 = E0/(2(1+nu))`` and ``K0 = E0/(3(1-2nu))``; the shear modulus relaxes as
@@ -109,6 +117,10 @@ BULK_CHOICES = ("same", "elastic")
 EQUILIBRIUM_MIN = 1e-3
 #: default range: 1 s to 5 h (the duration of the longest PDL creep curves)
 DEFAULT_RANGE = (1.0, 5 * 3600.0)
+#: weight of the ramp integral's relative error against the relaxation error in the minimax
+#: (0: the relaxation alone); 0.1 keeps the relaxation error within 1.4x of its optimum on
+#: the cases of docs/fitting.md and brings the predicted creep to ~3x the relaxation error
+RAMP_WEIGHT = 0.1
 _NU_RANGE = "-1 < nu < 0.5"
 
 
@@ -344,6 +356,8 @@ class PronySeries(PronyTerms):
         g_inf = 1 - sum g_i.
     max_error : float
         ``max abs(R - R_P)`` over the sampled range (R(0+) = 1, so also relative to E0).
+    ramp_error : float
+        ``max abs(I_P/I - 1)`` of the ramp integrals I(t) = int_0^t R over the same times.
     t_range : (float, float)
         The range in s.
     source : str
@@ -357,6 +371,7 @@ class PronySeries(PronyTerms):
     source: str
     t_check: NDArray[np.float64]
     error: NDArray[np.float64]
+    ramp_error: float = math.nan
 
     # ------------------------------------------------------------------ writers
     def _prepare(
@@ -723,6 +738,7 @@ def prony(
     t_range: tuple[float, float] = DEFAULT_RANGE,
     *,
     points: int = 400,
+    ramp_weight: float = RAMP_WEIGHT,
 ) -> PronySeries:
     """Non-negative Prony series of ``kernel``'s relaxation function on ``t_range`` (s).
 
@@ -736,6 +752,10 @@ def prony(
         Range in s, 0 < t_min < t_max; the error is measured on ``points`` log-spaced times.
     points : int
         Number of those times (default 400).
+    ramp_weight : float
+        Weight w >= 0 of the ramp integral's relative error: the moduli minimise
+        max(max abs(R - R_P), w max abs(I_P/I - 1)) with I(t) = int_0^t R (module
+        docstring); 0 fits the relaxation alone.
 
     Returns
     -------
@@ -755,12 +775,25 @@ def prony(
         raise ValueError(f"t_range={t_range!r} is out of range: need 0 < t_min < t_max < inf")
     if isinstance(points, bool) or not isinstance(points, int | np.integer) or points < 4 * terms:
         raise ValueError(f"points={points!r} is out of range: need an integer >= 4*terms")
+    w = _v.real("ramp_weight", ramp_weight)
+    if not 0.0 <= w < math.inf:
+        raise ValueError(
+            f"ramp_weight={ramp_weight!r} is out of range: need 0 <= ramp_weight < inf"
+        )
     t = np.geomspace(a, b, int(points))
     R = _relaxation(kernel, t)
+    # I(t) = int_0^t R = L^-1[R^(p)/p]; I_P - t = sum g_i (tau_i (1 - exp(-t/tau_i)) - t)
+    I = np.real(invert(lambda p: kernel.relaxation_transform(p) / p, t))
     target = R - 1.0  # R_P - 1 = sum g_i (exp(-t/tau_i) - 1)
+    if w:
+        target = np.concatenate([target, w * (I - t) / I])
 
     def design(logtau):
-        return np.expm1(-t[:, None] / np.exp(logtau)[None, :])
+        tau = np.exp(logtau)[None, :]
+        x = -t[:, None] / tau
+        if not w:
+            return np.expm1(x)
+        return np.vstack([np.expm1(x), w * (-tau * np.expm1(x) - t[:, None]) / I[:, None]])
 
     def varpro(logtau):
         A = design(logtau)
@@ -782,6 +815,8 @@ def prony(
     eq = max(0.0, 1.0 - math.fsum(moduli))
     Rp = eq + sum(gi * np.exp(-t / ti) for gi, ti in zip(moduli, times, strict=True))
     e = R - Rp
+    Ip = eq * t + sum(gi * ti * -np.expm1(-t / ti) for gi, ti in zip(moduli, times, strict=True))
+    ramp = float(np.max(np.abs(Ip / I - 1.0)))
     return PronySeries(
         moduli=moduli,
         times=times,
@@ -791,6 +826,7 @@ def prony(
         source=repr(kernel),
         t_check=t,
         error=e,
+        ramp_error=ramp,
     )
 
 
