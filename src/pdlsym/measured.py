@@ -9,6 +9,10 @@ comma (``1,5``, as spreadsheets write in many locales) is read as a decimal poin
 
 Errors name the column and the row: non-monotone time, NaN or empty cells, too few points,
 a unit that does not fit the kind of curve.
+
+Sample files for the how-tos (:func:`sample`, :data:`SAMPLES`) ship with the package; they
+are synthetic, made by :func:`make_sample` (``tests/test_howto_docs.py`` remakes them and
+compares), not measurements.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import csv
 import math
 import re
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +29,7 @@ import numpy as np
 from .cli.units import UNITS as _TABLE
 from .fit import FREQUENCY_KINDS, UNITS
 
-__all__ = ["Curve", "read_curve"]
+__all__ = ["SAMPLES", "Curve", "make_sample", "read_curve", "sample"]
 
 #: the first column of a time curve: the time units of the one table (s, ms, min, h, d)
 TIME_UNITS = _TABLE["time"]
@@ -173,3 +178,65 @@ def read_curve(
     if vu == "%":
         y, unit = y * 0.01, "1"
     return Curve(t=t, y=y, unit=unit, time_column=header[it], value_column=header[iv])
+
+
+#: the sample files shipped in pdlsym/data: name -> what it holds (all synthetic)
+SAMPLES = {
+    "relaxation_kpa.csv": (
+        "a stress-relaxation curve as a spreadsheet in a decimal-comma locale writes it "
+        "(semicolons, decimal commas, minutes, kPa): the paper's kernel (gamma 0.3, tau 550 s, "
+        "E0 680 kPa) at 30 log-spaced times on 1 min .. 5 h with 1 % Gaussian noise (seed 1)"
+    ),
+    "root_profile.csv": (
+        "a root outline (z_m, b_m: depth below the crest, radius, in m): 13 mm long, radius "
+        "3.2 mm at the crest narrowing to 0.3 mm at the apex, an illustrative tapered root, "
+        "not a measured tooth"
+    ),
+}
+
+
+def sample(name: str) -> Path:
+    """The path of a sample file shipped with pdlsym (:data:`SAMPLES`).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SAMPLES`.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    if name not in SAMPLES:
+        raise ValueError(f"sample={name!r} is unknown: need one of {', '.join(SAMPLES)}")
+    return Path(str(resources.files(__package__).joinpath("data", name)))
+
+
+def make_sample(name: str) -> str:
+    """The text of sample ``name``, made from its recipe (:data:`SAMPLES`).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SAMPLES`.
+
+    Returns
+    -------
+    str
+    """
+    if name == "relaxation_kpa.csv":
+        from .kernels import Rabotnov
+
+        t = np.geomspace(60.0, 5 * 3600.0, 30)
+        E = 680.0 * np.asarray(Rabotnov(0.3, 550.0).relaxation(t))  # kPa
+        E = E * (1 + 0.01 * np.random.default_rng(1).standard_normal(t.size))
+        rows = "".join(
+            f"{a / 60:.4f};{b:.3f}\n".replace(".", ",") for a, b in zip(t, E, strict=True)
+        )
+        return "time (min);E [kPa]\n" + rows
+    if name == "root_profile.csv":
+        z = np.linspace(0.0, 13e-3, 14)
+        # a taper steeper towards the apex: b = b_crest (1 - (z/L)^2)^0.8, b(L) = 0.3 mm
+        b = 0.3e-3 + (3.2e-3 - 0.3e-3) * (1 - (z / z[-1]) ** 2) ** 0.8
+        return "z_m,b_m\n" + "".join(f"{a:.4e},{c:.4e}\n" for a, c in zip(z, b, strict=True))
+    raise ValueError(f"sample={name!r} is unknown: need one of {', '.join(SAMPLES)}")
