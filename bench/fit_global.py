@@ -56,8 +56,23 @@ def curves(model: str, noise: float, seed: int) -> list[dict]:
     return out
 
 
+def _wald(g, name: str, level: float = 0.95) -> tuple[float, float]:
+    """The Wald interval of ``name`` (in log for tau, E0) from the fit's standard error: the
+    default method's interval beside a profile one of the same fit."""
+    from scipy import stats
+
+    q = float(stats.t.ppf(0.5 + level / 2, g.dof))
+    x, se = g.params[name], g.stderr[name]
+    if name in ("tau", "E0"):
+        return x * np.exp(-q * se / x), x * np.exp(q * se / x)
+    return x - q * se, x + q * se
+
+
 def study(model: str, noise: float, repeats: int, interval: str = "wald") -> dict:
     hits = {k: 0 for k in TRUE}
+    wald_hits = {k: 0 for k in TRUE}
+    est: dict[str, list[float]] = {k: [] for k in TRUE}
+    ses: dict[str, list[float]] = {k: [] for k in TRUE}
     joint = rejected = fails = 0
     times, ps = [], []
     for seed in range(repeats):
@@ -77,6 +92,10 @@ def study(model: str, noise: float, repeats: int, interval: str = "wald") -> dic
             inside = lo <= v <= hi
             hits[k] += inside
             ok &= inside
+            a, b = _wald(g, k)
+            wald_hits[k] += a <= v <= b
+            est[k].append(g.params[k])
+            ses[k].append(g.stderr[k])
         joint += ok
         assert g.linearity is not None
         rejected += g.linearity.rejected
@@ -96,6 +115,12 @@ def study(model: str, noise: float, repeats: int, interval: str = "wald") -> dic
     if model == "linear":
         out["coverage"] = {k: h / n for k, h in hits.items()}
         out["joint_coverage"] = joint / n
+        if interval != "wald":  # the same fits' Wald intervals, paired
+            out["wald_coverage"] = {k: h / n for k, h in wald_hits.items()}
+        # why a Wald interval misses: the estimates' spread over the repeats against the
+        # mean standard error the fits report (1: calibrated), and their bias in sds
+        out["sd_over_mean_se"] = {k: float(np.std(est[k]) / np.mean(ses[k])) for k in TRUE}
+        out["bias_in_sd"] = {k: float((np.mean(est[k]) - TRUE[k]) / np.std(est[k])) for k in TRUE}
     return out
 
 
@@ -108,16 +133,18 @@ def main(argv: list[str] | None = None) -> int:
         type=int,
         default=0,
         metavar="REPEATS",
-        help="instead: profile-likelihood coverage on linear data, 5 %% noise, REPEATS repeats",
+        help="instead: profile-likelihood coverage on linear data, REPEATS repeats (and the "
+        "same fits' Wald coverage)",
     )
+    ap.add_argument("--noise", default="0.01,0.05", help="noise levels, comma-separated")
+    ap.add_argument("--models", default="linear,mild,strong", help="data models to run")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     rows = []
-    plan = [
-        (m, n, args.repeats, "wald") for m in ("linear", "mild", "strong") for n in (0.01, 0.05)
-    ]
+    noises = [float(x) for x in args.noise.split(",")]
+    plan = [(m, n, args.repeats, "wald") for m in args.models.split(",") for n in noises]
     if args.profile:
-        plan = [("linear", 0.05, args.profile, "profile")]
+        plan = [("linear", n, args.profile, "profile") for n in noises]
     for model, noise, repeats, interval in plan:
         row = study(model, noise, repeats, interval)
         rows.append(row)
