@@ -176,7 +176,8 @@ def test_the_exported_series_predicts_the_fits_creep() -> None:
     res = _howto_fit()
     series = res.prony(6)
     chk = res.check_prony(series)
-    alone = res.check_prony(prony(res.kernel, 6, res.time_range(), ramp_weight=0.0))
+    alone = res.check_prony(res.prony(6, ramp_weight=0.0))
+    assert alone == res.check_prony(prony(res.kernel, 6, res.time_range(), ramp_weight=0.0))
     assert chk["creep"] < 1e-3 < 1e-2 < alone["creep"]
     assert chk["relaxation"] < 2 * alone["relaxation"] < 1e-3
     # the check's creep and the series' ramp error against the independent inverses

@@ -567,12 +567,19 @@ class FitResult:
         return float(self.t[self.t > 0].min()), float(self.t.max())
 
     def prony(
-        self, terms: int = 6, t_range: tuple[float, float] | None = None, *, points: int = 400
+        self,
+        terms: int = 6,
+        t_range: tuple[float, float] | None = None,
+        *,
+        points: int = 400,
+        ramp_weight: float | None = None,
     ) -> Any:
         """A Prony series of the fitted kernel for FE codes (:func:`pdlsym.prony`), on the
         data's time range unless given; write it with the fitted E0, e.g.
         ``res.prony(6).to_febio(E0=res.E0, nu=0.45)``, and compare it with the fit by
-        :meth:`check_prony`.
+        :meth:`check_prony`.  The series matches the relaxation and its ramp integral on
+        the range, so the creep it predicts follows the fit's even when the data start
+        after much of the relaxation (docs/fitting.md, "The export's check").
 
         Parameters
         ----------
@@ -582,17 +589,21 @@ class FitResult:
             Range in s (default :meth:`time_range`).
         points : int
             Times on which the series' error is measured.
+        ramp_weight : float, optional
+            Weight of the ramp integral's relative error
+            (default :data:`pdlsym.prony_export.RAMP_WEIGHT`; 0: the relaxation alone).
 
         Returns
         -------
         pdlsym.prony_export.PronySeries
         """
-        from .prony_export import prony
+        from .prony_export import RAMP_WEIGHT, prony
 
         if self.kernel is None:
             raise ValueError("this FitResult has no kernel: nothing to export")
+        w = RAMP_WEIGHT if ramp_weight is None else ramp_weight
         return prony(self.kernel, terms, self.time_range() if t_range is None else t_range,
-                     points=points)  # fmt: skip
+                     points=points, ramp_weight=w)  # fmt: skip
 
     def check_prony(self, series: Any) -> dict[str, float]:
         """How far an exported Prony series is from the fitted kernel, on the series' check

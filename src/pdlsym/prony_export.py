@@ -94,6 +94,7 @@ __all__ = [
     "EQUILIBRIUM_MIN",
     "FEBIO_MAX_TERMS",
     "FORMATS",
+    "RAMP_WEIGHT",
     "EquilibriumWarning",
     "FEMaterial",
     "PronySeries",
