@@ -158,11 +158,12 @@ def test_an_E0_extrapolated_before_the_first_time_is_warned() -> None:
 
 
 def _howto_fit():
-    """docs/fitting.md's curve: the paper's kernel from 60 s, 1 % noise, relaxed_ratio 0."""
-    t = np.geomspace(60.0, 5 * 3600.0, 30)
-    E = 680.0 * Rabotnov(0.3, 550.0).relaxation(t)
-    E = E * (1 + 0.01 * np.random.default_rng(1).standard_normal(t.size))
-    return fit_kernel(t, E, kind="relaxation", unit="kPa", relaxed_ratio=0.0, warn=False)
+    """The how-to's fit (docs/howto/fit_to_febio.md): the shipped sample curve, the paper's
+    kernel from 60 s with 1 % noise, relaxed_ratio held at 0."""
+    from pdlsym.measured import read_curve, sample
+
+    c = read_curve(sample("relaxation_kpa.csv"), "relaxation")
+    return fit_kernel(c.t, c.y, kind="relaxation", unit=c.unit, relaxed_ratio=0.0, warn=False)
 
 
 def test_the_exported_series_predicts_the_fits_creep() -> None:
