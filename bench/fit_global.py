@@ -14,9 +14,13 @@ Gaussian noise of 1 % or 5 % of E0 (the stress noise of each level divided by it
   "strong" 0.20 -> 0.40 and "mild" 0.27 -> 0.33 from 35 to 95 um.
 
 Each repeat fits the four curves alone and jointly (fit_curves, 3 starts); the time of one
-repeat is recorded.  ``--profile N``: instead, profile-likelihood intervals of the shared
-parameters on N repeats of the linear data at 5 % noise.  Results go to
-bench/fit_global_results.json (atomically; ``--out`` elsewhere).
+repeat is recorded, and for the linear data the estimates' standard deviation over the
+repeats against the mean standard error the fits report (``sd_over_mean_se``: above 1 the
+Wald intervals are too short) and the estimates' bias in standard deviations.  Seeds are
+0 .. repeats-1, so a larger ``--repeats`` extends a smaller study.  ``--profile N``:
+instead, profile-likelihood intervals of the shared parameters on N repeats of the linear
+data (and the same fits' Wald intervals, paired).  ``--noise`` and ``--models`` select
+rows.  Results go to bench/fit_global_results.json (atomically; ``--out`` elsewhere).
 """
 
 from __future__ import annotations
