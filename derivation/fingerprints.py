@@ -24,6 +24,7 @@ import hashlib
 import json
 import os
 import random
+import re
 import sys
 import tempfile
 from collections.abc import Iterable
@@ -115,10 +116,36 @@ class Quantity:
     nested: bool = False
 
 
-def _functions_to_tests(expr: sp.Expr, funcs: Iterable) -> sp.Expr:
-    """Replace unknown functions of r by the fixed test functions (then evaluate derivatives)."""
+def probe_index(fn) -> int:
+    """The fixed index of an unknown function's test function, read from its *name*.
+
+    u0k, v0k (the unknowns of the eps-order k) get 2k - 2, 2k - 1 for k = 1, 2 and 2k, 2k + 1
+    from k = 3 on; the initial displacements u2, v2 get 4, 5.  The index of a function never
+    depends on which other functions are present, so adding an eps-order leaves the
+    fingerprints of the existing orders alone (an index by position shifted u2, v2 onto other
+    test functions and reported the unchanged hierarchy eps^1 as changed).  For orders <= 2
+    the indices are those of the earlier positional scheme, so the committed values hold.
+    """
+    name = fn.__name__
+    if name in ("u2", "v2"):
+        return 4 + (name == "v2")
+    m = re.fullmatch(r"([uv])0(\d+)", name)
+    if m is None:
+        raise ValueError(f"no test function for the unknown {name!r}")
+    k, comp = int(m.group(2)), int(m.group(1) == "v")
+    return 2 * k - 2 + comp if k <= 2 else 2 * k + comp
+
+
+#: the test functions of u2, v2 in the Laplace coefficients B_ij (step 3), fixed by name
+_B_INDEX = {S.u2: 0, S.v2: 1}
+
+
+def _functions_to_tests(expr: sp.Expr, funcs: Iterable, index=None) -> sp.Expr:
+    """Replace unknown functions of r by the fixed test functions (then evaluate derivatives);
+    each function's test function follows from its name (:func:`probe_index`, or ``index``)."""
+    index = index or probe_index
     tests = [W_R[0], W_R[1], W_R[0] * S.r, W_R[1] / S.r]
-    sub = {fn(S.r): tests[i % len(tests)] * (1 + i) for i, fn in enumerate(funcs)}
+    sub = {fn(S.r): tests[i % len(tests)] * (1 + i) for fn in funcs for i in [index(fn)]}
     return sp.sympify(expr).subs(sub).doit()
 
 
@@ -145,7 +172,7 @@ def quantities(d: Derivation) -> list[Quantity]:
     # step 3
     for i in range(2):
         for k, c in d.laplace.B[i].items():
-            add(f"B{i + 1}{k}", 3, _functions_to_tests(c, (S.u2, S.v2)))
+            add(f"B{i + 1}{k}", 3, _functions_to_tests(c, (S.u2, S.v2), _B_INDEX.__getitem__))
     # step 4
     for i in range(2):
         for j in range(2):
@@ -164,6 +191,8 @@ def quantities(d: Derivation) -> list[Quantity]:
         u, v = bf.components()
         add(f"basis{j}_u", 5, u)
         add(f"basis{j}_v", 5, v)
+    add("(2.12) u01", 5, d.general[0])  # with the seeded c0k
+    add("(2.12) v01", 5, d.general[1])
     # step 6
     for comp, coeffs in d.coefficients2().items():
         letter = "b" if comp == "u" else "f"
@@ -172,6 +201,10 @@ def quantities(d: Derivation) -> list[Quantity]:
     for fld in d.fields[1:]:  # particular parts, with the previous constants as symbols
         add(f"P{fld.order}_u", 6, fld.particular[0])
         add(f"P{fld.order}_v", 6, fld.particular[1])
+    # step 7: the boundary system, one condition per name: the condition's left-hand side on
+    # the general solution (2.12) (seeded c0k) minus its order-0 unit data
+    for name, row, data in d.boundary:
+        add(name, 7, row - data)
     # steps 7 and 8: nested numeric constants
     for fld in d.fields:
         for s_, c in zip(field_constants(fld.order), fld.constants, strict=True):
@@ -309,6 +342,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--update", metavar="DIR", required=True, help="write DIR/<spec>.json")
     args = ap.parse_args(argv)
     for spec in builtin_specs():
+        if spec.outer != "rigid":  # a two-layer wall: derived by .bone, not fingerprinted here
+            continue
         path = Path(args.update) / f"{spec.name}.json"
         new = compute(derive(spec))
         if path.is_file():

@@ -19,7 +19,14 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from . import symbols as S
-from .boundary import boundary_data, inverse_matrix, solve_constants
+from .boundary import (
+    boundary_data,
+    condition_rows,
+    condition_value,
+    conditions,
+    inverse_matrix,
+    solve_constants,
+)
 from .homogeneous import HomogeneousSolution, apply_C, homogeneous_solution
 from .laplace import Hierarchy, LaplaceSystem, expand_in_eps, laplace_system
 from .motion import DimensionlessMotion, SeparatedMotion, dimensionless_operators, separate
@@ -74,6 +81,10 @@ class Derivation:
     gamma: tuple[sp.Expr, ...]
     fields: tuple[OrderField, ...]
     time_factors: tuple[sp.Expr, ...]  # T_k(p)
+    #: step 7, the boundary system: per condition (:func:`.boundary.conditions`) its name
+    #: ("BC inner: u_r"), its left-hand side on the general solution (2.12) (symbolic c0k) and
+    #: its order-0 unit data
+    boundary: tuple[tuple[str, sp.Expr, sp.Expr], ...] = ()
 
     @property
     def n(self) -> int:
@@ -115,12 +126,25 @@ class Derivation:
 
 
 def unit_fields(spec: Spec, hier: Hierarchy, hom: HomogeneousSolution):
+    """Steps 6-8 of the boundary-value problem: gamma_k, the fields W_k with their constants
+    and stresses, the time factors T_k, and the boundary system (:attr:`Derivation.boundary`).
+
+    The boundary conditions are data (:func:`.boundary.conditions`): each row is the prescribed
+    quantity of the basis functions at its surface, and the higher orders take minus the same
+    quantity of their particular part as data.  For displacement conditions these are the
+    values of u, v at b and b1."""
     n, plane = spec.harmonic, spec.plane
+    conds = conditions(spec.boundary, spec.motion)
+    rows = condition_rows(hom, conds, n, plane)
     R = sp.symbols("R1:5")
-    inv = inverse_matrix(hom)
+    inv = inverse_matrix(hom, rows=rows, conds=conds)
     inverse = solve_constants(hom, sp.Matrix(R), inv)  # M^-1 R, linear in R
-    gamma = tuple(
-        sp.factor(x) for x in solve_constants(hom, boundary_data(spec.boundary, spec.motion), inv)
+    data = boundary_data(spec.boundary, spec.motion)
+    gamma = tuple(sp.factor(x) for x in solve_constants(hom, data, inv))
+    c0 = [S.c(0, k) for k in range(1, 5)]
+    system = tuple(
+        (f"BC {c[0]}: {c[1]}", sum(cj * mj for cj, mj in zip(c0, row, strict=True)), data[i])
+        for i, (c, row) in enumerate(zip(conds, rows, strict=True))
     )
     comps = [bf.components() for bf in hom.basis]
     W = tuple(sum(GAMMA[j] * comps[j][i] for j in range(4)) for i in range(2))
@@ -128,7 +152,7 @@ def unit_fields(spec: Spec, hier: Hierarchy, hom: HomogeneousSolution):
     fields = [OrderField(1, W[0], W[1], gamma, zero, stress_amplitudes(W[0], W[1], n, plane))]
     for k in range(2, spec.orders + 1):
         P = particular_solution(hier.C, hom, (fields[-1].u, fields[-1].v))
-        vals = [P[i].subs(S.r, rad) for rad in (S.b, S.b1) for i in range(2)]
+        vals = [condition_value(P, c, n, plane) for c in conds]
         d = tuple(x.xreplace(dict(zip(R, [-v for v in vals], strict=True))) for x in inverse)
         q = field_constants(k)
         Wk = tuple(P[i] + sum(q[j] * comps[j][i] for j in range(4)) for i in range(2))
@@ -138,7 +162,7 @@ def unit_fields(spec: Spec, hier: Hierarchy, hom: HomogeneousSolution):
         T.append(-(S.p**2 * S.U0hat - S.p * S.U0init) / S.f)
     for _ in range(3, spec.orders + 1):
         T.append(-(S.p**2) * T[-1] / S.f)
-    return gamma, tuple(fields), tuple(T)
+    return gamma, tuple(fields), tuple(T), system
 
 
 @functools.cache
@@ -153,8 +177,8 @@ def derive(spec: Spec = DEFAULT_SPEC) -> Derivation:
     init = tuple(g.subs({S.c(0, k): S.pconst(k) for k in range(1, 5)}) for g in general)
     forcing = tuple(-(S.p**2 * general[i] - S.p * init[i]) / S.f for i in range(2))
     part2 = particular_solution(hier.C, hom, forcing)  # step 6, (2.13)
-    gamma, fields, T = unit_fields(spec, hier, hom)  # steps 6-8 for the BVP
-    return Derivation(spec, motion, sep, lap, hier, hom, general, part2, gamma, fields, T)
+    gamma, fields, T, system = unit_fields(spec, hier, hom)  # steps 6-8 for the BVP
+    return Derivation(spec, motion, sep, lap, hier, hom, general, part2, gamma, fields, T, system)
 
 
 def residual(d: Derivation, X: tuple[sp.Expr, sp.Expr], forcing=(0, 0)) -> tuple[sp.Expr, sp.Expr]:

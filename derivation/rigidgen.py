@@ -11,7 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import symbols as S
-from .boundary import boundary_data
+from .boundary import boundary_data, check_generable, data_comment
 from .emitted import MODEL_NUMERICS
 from .pipeline import derive, field_constants
 from .printing import (
@@ -36,6 +36,8 @@ from .stresses import COMPONENTS
 
 
 def _gamma_comment(boundary: str, motion: str = "translation") -> list[str]:
+    if boundary not in ("rigid", "as-printed"):  # boundary conditions as data
+        return data_comment(boundary)
     if motion == "rotation":
         return [
             "boundary constants gamma_k: the root turned by theta about its axis (harmonic 0)",
@@ -169,6 +171,7 @@ def _inertia(spec: Spec) -> dict | None:
 def build(spec: Spec, jobs: int = 1) -> PrintSpec:
     """The print spec of a rigid-wall ``spec``; ``jobs`` processes run the rewriting
     (:func:`.printing.rewrite_all`)."""
+    check_generable(spec)  # boundary data this family cannot emit, refused by name
     d = derive(spec)
     rewritten = rewrite_all(_rewritten(spec), jobs)
 

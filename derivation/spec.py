@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import tomllib
 from dataclasses import asdict, dataclass, fields
+from math import inf
 from pathlib import Path
 
 PLANES = ("strain", "stress")
@@ -44,6 +45,106 @@ SPEC_DIR = Path(__file__).parent / "specs"
 
 class SpecError(ValueError):
     """A spec file or value that cannot be used; the message names the key."""
+
+
+SURFACES = ("inner", "outer")
+#: the quantities a condition prescribes, by direction (radial, tangential)
+QUANTITIES = {"u_r": 0, "t_rr": 0, "u_phi": 1, "t_rphi": 1}
+DISPLACEMENTS = ("u_r", "u_phi")
+
+#: one condition: (surface, quantity, value per unit load)
+Condition = tuple[str, str, float]
+
+
+class BoundaryError(SpecError):
+    """Boundary conditions that do not define one solution; the message names them."""
+
+
+def _value_text(v: float) -> str:
+    return repr(int(v)) if float(v).is_integer() else repr(float(v))
+
+
+def canonical(conds) -> str:
+    """The canonical text of a condition set (the spec's ``boundary`` for data)."""
+    parts = []
+    for surface in SURFACES:
+        mine = [c for c in conds if c[0] == surface]
+        inner = ", ".join(f"{q} = {_value_text(v)}" for _, q, v in mine)
+        parts.append(f"{surface}: {inner}")
+    return "; ".join(parts)
+
+
+def check(conds, where: str = "boundary") -> tuple[Condition, ...]:
+    """``conds`` in canonical order (inner radial, inner tangential, outer radial, outer
+    tangential), or a :class:`BoundaryError` naming the offending surface or quantity."""
+    out = []
+    for surface in SURFACES:
+        mine = [c for c in conds if c[0] == surface]
+        names = [q for _, q, _ in mine]
+        if len(mine) != 2:
+            raise BoundaryError(
+                f"{where}.{surface} has {len(mine)} condition(s) ({', '.join(names) or 'none'}): "
+                "need exactly 2, one radial (u_r or t_rr) and one tangential (u_phi or t_rphi)"
+            )
+        for q in names:
+            if q not in QUANTITIES:
+                raise BoundaryError(
+                    f"{where}.{surface}.{q} is invalid: need one of {', '.join(QUANTITIES)}"
+                )
+        dirs = sorted(mine, key=lambda c: QUANTITIES[c[1]])
+        if QUANTITIES[dirs[0][1]] == QUANTITIES[dirs[1][1]]:
+            kind = "radial" if QUANTITIES[dirs[0][1]] == 0 else "tangential"
+            raise BoundaryError(
+                f"{where}.{surface} prescribes {names[0]} and {names[1]}, both {kind}: need one "
+                "radial (u_r or t_rr) and one tangential (u_phi or t_rphi) condition"
+            )
+        for _, q, v in dirs:
+            if isinstance(v, bool) or not isinstance(v, int | float) or v != v or abs(v) == inf:
+                raise BoundaryError(f"{where}.{surface}.{q}={v!r} is invalid: need a finite number")
+        out += [(surface, q, v) for _, q, v in dirs]
+    return tuple(out)
+
+
+def parse(text: str, where: str = "boundary") -> tuple[Condition, ...]:
+    """The conditions of a canonical text ("inner: u_r = 1, u_phi = -1; outer: ...")."""
+    conds = []
+    for part in text.split(";"):
+        surface, sep, rest = part.partition(":")
+        surface = surface.strip()
+        if not sep or surface not in SURFACES:
+            raise BoundaryError(
+                f"{where}={text!r} is invalid: need 'rigid', 'as-printed' or conditions "
+                "'inner: u_r = 1, u_phi = -1; outer: u_r = 0, u_phi = 0'"
+            )
+        for item in rest.split(","):
+            q, eq, v = item.partition("=")
+            try:
+                value = float(v)
+            except ValueError:
+                raise BoundaryError(
+                    f"{where}.{surface}: {item.strip()!r} is invalid: need QUANTITY = NUMBER"
+                ) from None
+            if not eq:
+                raise BoundaryError(f"{where}.{surface}: {item.strip()!r} is invalid: need '='")
+            conds.append((surface, q.strip(), int(value) if value.is_integer() else value))
+    return check(conds, where)
+
+
+def _from_tables(tables: dict) -> tuple[Condition, ...]:
+    """The conditions of ``{"inner": {"u_r": 1, ...}, "outer": {...}}``, checked."""
+    for surface, table in tables.items():
+        if surface not in SURFACES:
+            raise BoundaryError(
+                f"boundary.{surface} is invalid: need the tables boundary.inner (r = b) and "
+                "boundary.outer (r = b1)"
+            )
+        if not isinstance(table, dict):
+            raise BoundaryError(
+                f"boundary.{surface}={table!r} is invalid: need a table such as "
+                "{ u_r = 0, t_rphi = 0 }"
+            )
+    conds = [(s_, q, v) for s_, table in tables.items() for q, v in table.items()]
+    return check(conds)
 
 
 @dataclass(frozen=True)
@@ -72,7 +173,21 @@ class Spec:
                 f"harmonic={self.harmonic!r} conflicts with motion='rotation': a rotation about "
                 "the root's axis is the harmonic 0 (torsion); omit harmonic or set it to 0"
             )
-        if rotation and self.boundary != "rigid":
+        if isinstance(self.boundary, dict):  # the TOML tables [boundary.inner], [boundary.outer]
+            object.__setattr__(self, "boundary", canonical(_from_tables(self.boundary)))
+        elif not isinstance(self.boundary, str):
+            raise SpecError(
+                f"boundary={self.boundary!r} is invalid: need one of {', '.join(BOUNDARIES)} or "
+                "the tables [boundary.inner] and [boundary.outer]"
+            )
+        elif self.boundary not in BOUNDARIES:  # a condition text: checked, canonical
+            object.__setattr__(self, "boundary", canonical(parse(self.boundary)))
+        if self.is_data and self.outer != "rigid":
+            raise SpecError(
+                f"boundary={self.boundary!r} conflicts with outer={self.outer!r}: the bone "
+                "layer's interface conditions are its own; boundary data need the rigid wall"
+            )
+        if rotation and not self.is_data and self.boundary != "rigid":
             raise SpecError(
                 f"boundary={self.boundary!r} conflicts with motion='rotation': the as-printed "
                 'conditions (2.14) are the translation\'s; need boundary = "rigid"'
@@ -90,10 +205,6 @@ class Spec:
                 )
         if self.plane not in PLANES:
             raise SpecError(f"plane={self.plane!r} is invalid: need one of {', '.join(PLANES)}")
-        if self.boundary not in BOUNDARIES:
-            raise SpecError(
-                f"boundary={self.boundary!r} is invalid: need one of {', '.join(BOUNDARIES)}"
-            )
         if self.outer not in OUTERS:
             raise SpecError(f"outer={self.outer!r} is invalid: need one of {', '.join(OUTERS)}")
         fixed, why = OUTER_LIMITS[self.outer]
@@ -103,6 +214,11 @@ class Spec:
                     f"{key}={getattr(self, key)!r} is out of range for outer={self.outer!r}: "
                     f"need {key} = {need} ({why})"
                 )
+
+    @property
+    def is_data(self) -> bool:
+        """Boundary conditions written as data (not a named set "rigid", "as-printed")."""
+        return self.boundary not in BOUNDARIES
 
     def as_dict(self) -> dict:
         """The spec's keys; ``motion`` and ``outer`` only when they are not the defaults (a
@@ -120,10 +236,15 @@ class Spec:
         return f"Spec({', '.join(f'{k}={v!r}' for k, v in self.as_dict().items())})"
 
     def to_toml(self) -> str:
-        lines = []
+        lines, tables = [], []
         for k, v in self.as_dict().items():
+            if k == "boundary" and self.is_data:
+                for surface in SURFACES:
+                    tables.append(f"\n[boundary.{surface}]")
+                    tables += [f"{q} = {_value_text(x)}" for s_, q, x in parse(v) if s_ == surface]
+                continue
             lines.append(f"{k} = {v!r}" if isinstance(v, int) else f'{k} = "{v}"')
-        return "\n".join(lines) + "\n"
+        return "\n".join(lines + tables) + "\n"
 
     @classmethod
     def from_dict(cls, data: dict, *, source: str = "spec") -> Spec:

@@ -44,8 +44,9 @@ def test_fingerprints_unchanged(derived, name):
 
 
 def test_one_sign_change_in_the_boundary_data_changes_exactly_steps_7_and_8(derived, monkeypatch):
-    """Flip v1(b) = -u0 to +u0 in the paper's boundary data: the constants, fields and stresses
-    change (steps 7-8), nothing upstream does -- and the result is the as-printed model's."""
+    """Flip v1(b) = -u0 to +u0 in the paper's boundary data: that condition, the constants,
+    fields and stresses change (steps 7-8), the other three conditions and everything upstream
+    do not -- and the result is the as-printed model's."""
     paper = committed("paper")
 
     def flipped(*args: str):
@@ -58,7 +59,11 @@ def test_one_sign_change_in_the_boundary_data_changes_exactly_steps_7_and_8(deri
     d = pipeline.derive.__wrapped__(SPECS["paper"])  # bypass the cache: a new derivation
     new = F.compute(d)
     diff = F.changed(paper, new)
-    downstream = sorted(n for n, q in paper["quantities"].items() if q["step"] >= 7)
+    other_conditions = {"BC inner: u_r", "BC outer: u_r", "BC outer: u_phi"}
+    downstream = sorted(
+        n for n, q in paper["quantities"].items() if q["step"] >= 7 and n not in other_conditions
+    )
+    assert other_conditions < set(paper["quantities"]) and "BC inner: u_phi" in downstream
     assert diff["changed"] == downstream, by_step(paper, diff["changed"])
     assert not diff["added"] and not diff["removed"]
     # the flipped data are the as-printed set: same numbers there, at every point

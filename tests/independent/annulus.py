@@ -78,6 +78,7 @@ __all__ = [
     "reaction_force",
     "solve_chebyshev",
     "solve_exact",
+    "solve_exact_conditions",
     "solve_exact_moduli",
     "solve_scipy",
 ]
@@ -508,6 +509,35 @@ def solve_exact(n, nu, b, b1, Ua, Va, Ub=0, Vb=0, plane="strain", dps=40):
             rows.append([v[0] for v in vals])
             rows.append([v[1] for v in vals])
         coef = mpmath.lu_solve(mpmath.matrix(rows), mpmath.matrix([Ua, Va, Ub, Vb]))
+        return ExactSolution(n, nu, b, b1, plane, dps, lam, mu, basis, list(coef))
+
+
+def solve_exact_conditions(n, nu, b, b1, conditions, plane="strain", dps=40):
+    """:func:`solve_exact` for mixed conditions: ``conditions`` are four ``(surface, quantity,
+    value)`` with surface ``"inner"`` (r = b) or ``"outer"`` (r = b1) and quantity ``u_r``
+    (U), ``u_phi`` (V), ``t_rr`` (S_rr) or ``t_rphi`` (S_rp), the stress amplitudes of
+    :meth:`AnnulusSolution.amplitudes` (per unit E, outward normal +e_r).  Each row is the
+    quantity of one basis function at its surface (the amplitudes of the solution with that
+    basis function alone)."""
+    n = int(n)
+    with mpmath.workdps(dps):
+        b, b1, nu = _mpf(b), _mpf(b1), _mpf(nu)
+        lam, mu = lame_moduli(nu, plane)
+        basis = homogeneous_basis(n, lam, mu)
+        units = [
+            ExactSolution(n, nu, b, b1, plane, dps, lam, mu, basis, [int(j == k) for j in range(4)])
+            for k in range(4)
+        ]
+        rows, rhs = [], []
+        for surface, quantity, value in conditions:
+            r0 = {"inner": b, "outer": b1}[surface]
+            if quantity in ("u_r", "u_phi"):
+                row = [(u.U if quantity == "u_r" else u.V)(r0) for u in units]
+            else:
+                row = [u.amplitudes(r0)[0 if quantity == "t_rr" else 2] for u in units]
+            rows.append(row)
+            rhs.append(_mpf(value))
+        coef = mpmath.lu_solve(mpmath.matrix(rows), mpmath.matrix(rhs))
         return ExactSolution(n, nu, b, b1, plane, dps, lam, mu, basis, list(coef))
 
 
