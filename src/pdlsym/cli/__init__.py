@@ -1,4 +1,4 @@
-"""Command-line interface: ``pdlsym {reproduce,stress,sweep,audit,generate,derivation,tooth,tap,fit,prony}``.
+"""Command-line interface: ``pdlsym {reproduce,stress,sweep,audit,generate,derivation,tooth,tap,fit,prony,diff}``.
 
 Subcommands are registered lazily: ``pdlsym stress ...`` imports only :mod:`pdlsym.cli.stress`.
 A subcommand whose module fails to import is reported as an error (exit 2), never dropped.
@@ -43,6 +43,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "prony": (
         "pdlsym.cli.prony",
         "Prony series of the kernel for FE codes (FEBio, Abaqus, ANSYS)",
+    ),
+    "diff": (
+        "pdlsym.cli.diff",
+        "what changes between two specs: derived quantities and the stresses",
     ),
 }
 
