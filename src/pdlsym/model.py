@@ -23,6 +23,7 @@ import copy
 import dataclasses
 import math
 import types
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -34,7 +35,7 @@ from . import bone, frequency, published, quantities, timefactors, transfer, val
 from .forces import Force
 from .kernels import Kernel, Rabotnov
 from .loads import Load, Step
-from .solution import MOTIONS, Solution, bind, select
+from .solution import MOTIONS, Solution, bind, builtin, select
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
 CREST_RADIUS = published.CREST_RADIUS
@@ -223,6 +224,8 @@ class Model:
         ``"plane_stress"``, ``"harmonic2"``, ``"rotation"``), a generated module file
         (``.py``), a spec file (``.toml``: generated into the user cache on first use, progress
         on stderr) or a module.  Default: the built-in first-harmonic spec with ``plane`` and ``boundary``.
+        A file or module whose highest eps-order is below double precision at these constants
+        warns (:class:`pdlsym.validity.OrdersWarning`, naming eps and the order's size).
     boundary : {"rigid", "as-printed"}, optional
         Without ``spec``: selects the built-in module.  ``"rigid"`` (default):
         u_r(b) = u0 cos(phi), u_phi(b) = -u0 sin(phi) (a rigid translation).  ``"as-printed"``:
@@ -369,6 +372,12 @@ class Model:
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
         object.__setattr__(self, "_memo", {})
+        if self.spec is not None and sol.source not in builtin():  # an edited model
+            msg = validity.orders_warning(
+                sol, self.orders, self.eps, self.t0, self.nu, self.b / self.h, self.b1 / self.h
+            )
+            if msg:
+                warnings.warn(msg, validity.OrdersWarning, stacklevel=3)
 
     def __copy__(self) -> Model:
         """A shallow copy sharing the bound module and the memos (``replace(kernel=...)``'s:

@@ -42,12 +42,15 @@ from numpy.typing import NDArray
 __all__ = [
     "EPS_MAX",
     "ExpansionWarning",
+    "OrdersWarning",
     "check_eps",
     "check_finite",
     "check_geometry",
     "check_t0",
     "in_kink_window",
     "kink_window",
+    "order_sizes",
+    "orders_warning",
     "warn_invalid_expansion",
 ]
 
@@ -62,6 +65,55 @@ THICKNESS_RATIO_MIN = 1e-3
 
 class ExpansionWarning(UserWarning):
     """Results at times where the eps-expansion (2.9) is not valid (see :mod:`pdlsym.validity`)."""
+
+
+class OrdersWarning(UserWarning):
+    """eps-orders of a spec that cannot change a result at the model's constants
+    (:func:`orders_warning`)."""
+
+
+#: relative size below which an eps-order cannot change a double-precision result
+ORDER_NEGLIGIBLE = 2.0**-52
+
+
+def order_sizes(solution, eps: float, nu: float, b: float, b1: float) -> NDArray[np.float64]:
+    """Size of each eps-order's stress relative to order 1, k = 1 .. orders.
+
+    eps^(k-1) max abs(S_k(b)) / max abs(S_1(b)) over the stress components of the unit fields
+    at the root surface (``b``, ``b1`` divided by h): the order's share of the stress
+    eps^(k-1) G_k S_k a time t0 after a kink, where the time factors are of the size of
+    G_1 (closer to a kink the share grows like (t0/s)^(2(k-1)), the module docstring).
+    """
+    _, S = solution.unit_fields(b, nu, b, b1)
+    mag = np.max(np.abs(np.asarray(S).reshape(S.shape[0], -1)), axis=1)
+    return eps ** np.arange(len(mag), dtype=float) * mag / mag[0]
+
+
+def orders_warning(
+    solution, orders: int, eps: float, t0: float, nu: float, b: float, b1: float
+) -> str | None:
+    """A message when the highest of ``orders`` eps-orders is below double precision
+    (:data:`ORDER_NEGLIGIBLE`) at these constants, else None.
+
+    Names eps, the highest order's relative size (:func:`order_sizes`), the number of orders
+    that does matter, and the time after a kink within which the highest order still exceeds
+    double precision.  ``b``, ``b1`` are divided by h.  At the paper's constants
+    (eps = 6.1e-16, t0 = 1 h) the eps^2 term of an orders-3 spec is of order 1e-31.
+    """
+    if orders < 2 or getattr(solution, "outer", "rigid") != "rigid":
+        return None
+    size = order_sizes(solution, eps, nu, b, b1)[:orders]
+    if not size[-1] < ORDER_NEGLIGIBLE:
+        return None
+    keep = max(k + 1 for k in range(orders) if k == 0 or size[k] >= ORDER_NEGLIGIBLE)
+    within = t0 * (size[-1] / ORDER_NEGLIGIBLE) ** (1 / (2 * (orders - 1)))
+    return (
+        f"orders={orders} of spec {solution.name!r} is numerically irrelevant here: at "
+        f"eps={eps:.3g} the eps^{orders - 1} term is {size[-1]:.2g} of the order-1 stress "
+        f"(r = b, a time t0 = {t0:g} s after a kink), below double precision "
+        f"{ORDER_NEGLIGIBLE:.2g}; results equal orders = {keep} except within {within:.2g} s "
+        "of a kink"
+    )
 
 
 def check_eps(rho: float, h: float, nu: float, E0: float, t0: float) -> float:

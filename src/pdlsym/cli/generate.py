@@ -118,4 +118,22 @@ def run(args) -> int:
         f"{out}: {len(changed)} of {len(files)} files changed ({time.perf_counter() - t0:.1f} s)",
         file=sys.stderr,
     )
+    if partial:
+        for spec in specs:
+            warn_orders(out / f"{spec.name}.py")
     return 0
+
+
+def warn_orders(path: Path) -> None:
+    """One line on stderr when the module's highest eps-orders cannot change a result at the
+    paper's constants (:func:`pdlsym.validity.orders_warning`)."""
+    from .. import Model, validity
+    from ..solution import bind
+
+    sol = bind(str(path))
+    if sol.orders < 2 or sol.outer != "rigid":
+        return
+    m = Model.paper()
+    msg = validity.orders_warning(sol, sol.orders, m.eps, m.t0, m.nu, m.b / m.h, m.b1 / m.h)
+    if msg:
+        print(f"pdlsym generate: warning: {msg} (the paper's constants)", file=sys.stderr)

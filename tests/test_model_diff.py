@@ -1,0 +1,142 @@
+"""``pdlsym diff`` and the name-based fingerprints it compares (derivation/diff.py), and the
+warning for eps-orders that cannot change a result (pdlsym.validity.orders_warning).
+
+The committed fingerprints (tests/fingerprints/) give the paper vs plane-stress comparison
+without deriving; adding an order derives once (slow).  The numeric effect the command
+reports is checked against the closed-form elastic annulus of tests/independent/annulus.py.
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+from pathlib import Path
+
+import mpmath
+import numpy as np
+import pytest
+from conftest import SPECS
+from independent.annulus import solve_exact
+
+FP_DIR = Path(__file__).parent / "fingerprints"
+
+
+def committed(name: str) -> dict:
+    return json.loads((FP_DIR / f"{name}.json").read_text())
+
+
+def test_paper_vs_plane_stress_changes_what_lambda_reaches_and_nothing_else():
+    """Plane stress replaces lambda by 2 lambda mu/(lambda + 2 mu) and keeps mu, the inertia
+    term and eps: those three stay, lambda and every operator, basis, boundary row and stress
+    change, and no quantity appears or disappears."""
+    from pdlsym_derivation import diff
+
+    cmp = diff.compare(committed("paper"), committed("plane_stress"))
+    same, changed = set(cmp.names("unchanged")), set(cmp.names("changed"))
+    assert not cmp.names("added") and not cmp.names("removed")
+    assert {"lame_mu", "inertia", "eps_definition"} <= same
+    ops = {f"{x}{i}{j}[w]" for x in "aAC" for i in (1, 2) for j in (1, 2)}
+    stresses = {f"S{k}_{c}" for k in (1, 2) for c in ("rr", "pp", "rp")}
+    assert {"lame_lambda", *ops, *stresses, "gamma1", "W1_u"} <= changed
+    # sigma_zz = 0 in plane stress: its stored values are zero there, and nonzero in plane strain
+    q = committed("plane_stress")["quantities"]
+    assert all(v == "0" or float(v) == 0 for v in q["S1_zz"]["values"])
+    assert "S1_zz" in changed
+    md = diff.render_markdown(cmp)
+    assert "| lame_lambda |" in md and "| lame_mu |" not in md  # only what differs is listed
+
+
+def test_compare_refuses_records_at_different_points():
+    from pdlsym_derivation import diff
+
+    a, b = committed("paper"), committed("plane_stress")
+    b = {**b, "points": b["points"][:1]}
+    with pytest.raises(ValueError, match="different points"):
+        diff.compare(a, b)
+
+
+def test_diff_refuses_an_unknown_spec_in_one_line(capsys):
+    from pdlsym.cli import main
+
+    assert main(["diff", "paper", "no_such_spec"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "B='no_such_spec'" in err and "plane_stress" in err
+
+
+@pytest.mark.slow
+def test_adding_an_order_adds_only_the_new_orders_quantities(derived):
+    """orders 2 -> 3: the eps^2 hierarchy equations, T3, P3, the constants q3_k, W3 and S3 are
+    added; nothing else changes.  (With test functions assigned by position the unknowns u2, v2
+    moved to other test functions and hierarchy eps^1 was reported as changed.)"""
+    from dataclasses import replace
+
+    from pdlsym_derivation import diff
+    from pdlsym_derivation import fingerprints as F
+    from pdlsym_derivation.pipeline import derive
+
+    three = derive(replace(SPECS["paper"], name="paper3", orders=3))
+    cmp = diff.compare(F.compute(derived("paper")), F.compute(three))
+    assert cmp.names("changed") == [] and cmp.names("removed") == []
+    new = {"hierarchy eps^2:eq1", "hierarchy eps^2:eq2", "T3", "P3_u", "P3_v", "W3_u", "W3_v"}
+    new |= {f"q3_{k}" for k in range(1, 5)} | {f"S3_{c}" for c in ("rr", "pp", "rp", "zz")}
+    assert set(cmp.names("added")) == new
+
+
+def _elastic_srr(spec: str, E0: float, nu: float, b: float, b1: float, h: float, u0: float):
+    """sigma_rr(b, phi = 0) at t = 0+ of a step u0: the elastic annulus with the root
+    translated by u0 (u_r = u0 cos phi, u_phi = -u0 sin phi at b, clamped at b1)."""
+    plane = "stress" if spec == "plane_stress" else "strain"
+    sol = solve_exact(1, mpmath.mpf(nu), b / h, b1 / h, u0 / h, -u0 / h, plane=plane)
+    return float(sol.amplitudes(b / h)[0]) * E0
+
+
+@pytest.mark.slow
+def test_diff_paper_plane_stress_writes_markdown_with_the_numeric_effect(derived, tmp_path):
+    from pdlsym import Model
+    from pdlsym.cli import diff as cli_diff
+    from pdlsym.cli import main
+
+    derived("paper"), derived("plane_stress")  # the session's derivations (derive is cached)
+    out = tmp_path / "diff.md"
+    assert main(["diff", "paper", "plane_stress", "--out", str(out)]) == 0
+    text = out.read_text()
+    assert "| lame_lambda |" in text and "## Numeric effect" in text
+    rows = cli_diff.numeric_effect("paper", "plane_stress")
+    m = Model.paper()
+    ref = [
+        _elastic_srr(s, m.E0, m.nu, m.b, m.b1, m.h, cli_diff.U0) for s in ("paper", "plane_stress")
+    ]
+    first = rows[0]  # sigma_rr at r = b, phi = 0, t = 0+
+    assert first["where"] == "r = b, phi = 0, t = 0+"
+    np.testing.assert_allclose([first["a"], first["b"]], ref, rtol=1e-9)
+    np.testing.assert_allclose(first["rel"], (ref[1] - ref[0]) / abs(ref[0]), rtol=1e-8)
+    assert f"{first['a']:.6g}" in text and f"{first['rel']:.3g}" in text
+
+
+def test_orders_warning_names_eps_and_holds_at_the_papers_constants():
+    """The paper's module bound from its file (an edited model's path): at eps = 6.1e-16 the
+    eps^1 term is below double precision, the warning says so, and the displacement under a
+    force -- whose eps-term does not vanish between kinks -- equals orders = 1's to 1 ulp."""
+    import pdlsym_generated.paper as mod
+
+    from pdlsym import Force, Model, Step, validity
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        m = Model(spec=mod.__file__)
+    msgs = [str(w.message) for w in caught if issubclass(w.category, validity.OrdersWarning)]
+    assert len(msgs) == 1, msgs
+    assert f"eps={m.eps:.3g}" in msgs[0] and "orders = 1" in msgs[0]
+    size = validity.order_sizes(m.solution, m.eps, m.nu, m.b / m.h, m.b1 / m.h)
+    assert size[0] == 1 and size[1] < validity.ORDER_NEGLIGIBLE and f"{size[1]:.2g}" in msgs[0]
+    t = np.array([600.0, 3600.0, 18000.0])
+    load = Force(Step(1.0 / m.h))  # 1 N over the root height
+    u2 = m.root_displacement(t, load)
+    u1 = m.replace(orders=1).root_displacement(t, load)
+    np.testing.assert_allclose(u2, u1, rtol=4e-16, atol=0)
+    # a light, fast model (eps = 1e-3): the eps-term matters and nothing is said
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", validity.OrdersWarning)
+        fast = Model(spec=mod.__file__, t0=m.t0 * np.sqrt(m.eps / 1e-3))
+    assert abs(fast.eps - 1e-3) < 1e-12
+    assert validity.order_sizes(fast.solution, fast.eps, m.nu, m.b / m.h, m.b1 / m.h)[1] > 1e-8
