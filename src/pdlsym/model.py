@@ -374,7 +374,7 @@ class Model:
         object.__setattr__(self, "_memo", {})
         if self.spec is not None and sol.source not in builtin():  # an edited model
             msg = validity.orders_warning(
-                sol, self.orders, self.eps, self.t0, self.nu, self.b / self.h, self.b1 / self.h
+                sol, int(o), self.eps, self.t0, self.nu, self.b / self.h, self.b1 / self.h
             )
             if msg:
                 warnings.warn(msg, validity.OrdersWarning, stacklevel=3)
