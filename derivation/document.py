@@ -27,7 +27,14 @@ import mpmath as mp
 import sympy as sp
 
 from . import symbols as S
-from .boundary import V_SIGN, basis_matrix, boundary_data
+from .boundary import (
+    V_SIGN,
+    basis_matrix,
+    boundary_data,
+    condition_rows,
+    condition_value,
+    conditions,
+)
 from .fingerprints import STEP_TITLES, WORK_DPS, nested_point, points, step_digest
 from .homogeneous import apply_C
 from .motion import angular_factors, equilibrium, lame, strains
@@ -503,8 +510,16 @@ def _step6(d: Derivation, res: Residuals) -> Step:
 
 def _step7(d: Derivation, res: Residuals) -> Step:
     hom = d.homogeneous
-    sign = V_SIGN[d.spec.boundary]
-    if d.spec.motion == "rotation":
+    conds = conditions(d.spec.boundary, d.spec.motion)
+    sign = V_SIGN.get(d.spec.boundary, 0)
+    rows = "rows u(b), v(b), u(b₁), v(b₁)"
+    if d.spec.is_data:
+        which = (
+            f"Boundary conditions as data: {d.spec.boundary} (displacements per unit u₀, "
+            "tractions per unit E₀ H[u₀]/h)"
+        )
+        rows = "rows: " + ", ".join(f"{q}({'b' if s_ == 'inner' else 'b₁'})" for s_, q, _ in conds)
+    elif d.spec.motion == "rotation":
         which = (
             "Root turned by θ about its axis: u₁(b) = 0, v₁(b) = b θ, u₁(b₁) = v₁(b₁) = 0; per "
             "unit b θ the order-0 data are (0, 1, 0, 0)"
@@ -519,10 +534,10 @@ def _step7(d: Derivation, res: Residuals) -> Step:
         STEP_TITLES[7],
         "(2.14)",
         which + " and every higher order has zero data.  The constants solve "
-        "M_bc c = data, with M_bc the basis functions at b and b₁ (rows u(b), v(b), u(b₁), v(b₁)).",
+        f"M_bc c = data, with M_bc the basis functions at b and b₁ ({rows}).",
     )
     unit_data = tuple(boundary_data(d.spec.boundary, d.spec.motion))
-    M = basis_matrix(hom)
+    M = basis_matrix(hom, rows=condition_rows(hom, conds, d.n, d.spec.plane))
     st.math.append(Math(rf"M_{{bc}} = {tex(M)}"))
     st.math.append(Math(r"\ell = \ln(b_1/b)", caption="named sub-expression"))
     gam = [with_ell(g) for g in d.gamma]
@@ -552,9 +567,9 @@ def _step7(d: Derivation, res: Residuals) -> Step:
         )
     pairs = []
     for fld in d.fields:
-        data = unit_data[:2] if fld.order == 1 else (0, 0)
-        pairs += [(fld.u.subs(S.r, S.b), data[0]), (fld.v.subs(S.r, S.b), data[1])]
-        pairs += [(fld.u.subs(S.r, S.b1), 0), (fld.v.subs(S.r, S.b1), 0)]
+        for c, data in zip(conds, unit_data, strict=True):
+            value = condition_value((fld.u, fld.v), c, d.n, d.spec.plane)
+            pairs.append((value, data if fld.order == 1 else 0))
     st.checks.append(
         _check(
             "W_k at b and b₁ against the boundary data (derived constants)",
