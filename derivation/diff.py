@@ -93,10 +93,13 @@ def _cell(text: str | None) -> str:
     return "—" if text is None else f"`{text}`"
 
 
-def render_markdown(cmp: Comparison, effect: list[dict] | None = None) -> str:
+def render_markdown(
+    cmp: Comparison, effect: list[dict] | None = None, notes: list[str] | None = None
+) -> str:
     """The comparison as Markdown: per step the quantities that differ, side by side (value at
     the first seeded point), and a count of those that do not; ``effect`` (rows with keys
-    quantity, where, a, b, rel) is the numeric effect at a default point."""
+    quantity, where, a, b, rel = b/a - 1) is the numeric effect at a default point, ``notes``
+    lines below it."""
     na, nb = cmp.spec_a.get("name", "A"), cmp.spec_b.get("name", "B")
     lines = [
         f"# pdlsym diff: {na} → {nb}",
@@ -138,4 +141,6 @@ def render_markdown(cmp: Comparison, effect: list[dict] | None = None) -> str:
             lines.append(
                 f"| {e['quantity']} | {e['where']} | {e['a']:.6g} | {e['b']:.6g} | {e['rel']:.3g} |"
             )
+        for n in notes or ():
+            lines += ["", f"Note: {n}"]
     return "\n".join(lines) + "\n"

@@ -109,7 +109,7 @@ def test_diff_paper_plane_stress_writes_markdown_with_the_numeric_effect(derived
     first = rows[0]  # sigma_rr at r = b, phi = 0, t = 0+
     assert first["where"] == "r = b, phi = 0, t = 0+"
     np.testing.assert_allclose([first["a"], first["b"]], ref, rtol=1e-9)
-    np.testing.assert_allclose(first["rel"], (ref[1] - ref[0]) / abs(ref[0]), rtol=1e-8)
+    np.testing.assert_allclose(first["rel"], ref[1] / ref[0] - 1, rtol=1e-8)
     assert f"{first['a']:.6g}" in text and f"{first['rel']:.3g}" in text
 
 

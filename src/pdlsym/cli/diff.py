@@ -11,8 +11,9 @@ Section 2 the quantities that changed, were added or removed, side by side.  Add
 eps-order lists only the new order's quantities.  The numeric effect is the stress of both
 models at a default point: the paper's constants (:meth:`pdlsym.Model.paper`), a step of the root
 surface by 1 um (a rotation by 1 um / b), sigma_rr at r = b, phi = 0 and sigma_rphi at r = b,
-phi = pi/4, at t = 0+ and t = 1 h, with the relative change (B - A)/abs(A).  A spec TOML is
-generated for this on first use (the render cache, :mod:`pdlsym.solution`).
+phi = pi/4, at t = 0+ and t = 1 h, with the relative change B/A - 1; a model whose highest
+eps-order cannot matter at these constants gets a note (:func:`pdlsym.validity.orders_warning`).
+A spec TOML is generated for this on first use (the render cache, :mod:`pdlsym.solution`).
 
 The Markdown goes to ``--out`` (written atomically) or to stdout; a summary line goes to
 stderr.  A bad spec or an unusable ``--out`` exits 2 with one line, before any deriving.
@@ -67,24 +68,35 @@ def _spec(text: str, option: str):
 TIMES = (0.0, 3600.0)
 POINTS = (("rr", 0.0, "phi = 0"), ("rp", math.pi / 4, "phi = pi/4"))
 U0 = 1e-6  # m at the root surface
+#: the OrdersWarnings of the models bound by numeric_effect (shown as notes)
+NOTES: list[str] = []
 
 
 def numeric_effect(a: str, b: str) -> list[dict]:
     """Rows {quantity, where, a, b, rel} of the stresses of the specs ``a``, ``b`` (names or
     TOML files, bound through :class:`pdlsym.Model`) at the default point (module docstring)."""
-    from .. import Model, Step
+    import warnings
+
+    from .. import Model, Step, validity
 
     rows = []
     vals = []
     for ref in (a, b):
-        m = Model(spec=ref)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", validity.OrdersWarning)
+            m = Model(spec=ref)
+        for w in caught:  # one line each (the Markdown's notes), not a Python warning
+            if issubclass(w.category, validity.OrdersWarning):
+                NOTES.append(str(w.message))
+            else:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         load = Step(U0 / m.b if m.motion == "rotation" else U0)
         s = m.stress(m.b, [[p] for _, p, _ in POINTS], TIMES, load)
         vals.append({key: getattr(s, key)[i] for i, (key, _, _) in enumerate(POINTS)})
     for key, _, where in POINTS:
         for j, t in enumerate(TIMES):
             va, vb = float(vals[0][key][j]), float(vals[1][key][j])
-            rel = (vb - va) / abs(va) if va != 0 else (0.0 if vb == 0 else math.inf)
+            rel = vb / va - 1 if va != 0 else (0.0 if vb == 0 else math.inf)
             when = "t = 0+" if t == 0 else f"t = {t / 3600:g} h"
             rows.append(
                 {
@@ -113,8 +125,11 @@ def run(args) -> int:
     t0 = time.perf_counter()
     rec = [fingerprints.compute(derive(s)) for s in (spec_a, spec_b)]
     cmp = diff.compare(*rec)
+    NOTES.clear()
     effect = None if args.no_numbers else numeric_effect(args.a, args.b)
-    text = diff.render_markdown(cmp, effect)
+    text = diff.render_markdown(cmp, effect, NOTES)
+    for note in NOTES:
+        print(f"pdlsym diff: note: {note}", file=sys.stderr)
     if args.out is None:
         sys.stdout.write(text)
     else:
