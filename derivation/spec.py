@@ -15,6 +15,20 @@ A spec is a frozen dataclass, loadable from a small TOML file::
 be omitted; any other harmonic is an error), and harmonic 0 needs the rotation (a translation is
 the first harmonic).  The "as-printed" boundary conditions are the translation's (2.14).
 ``outer = "bone"`` needs orders = 1 and harmonic = 1 (see :class:`Spec`).
+
+Boundary conditions can also be written as data, two per surface (docs/model_edits.md)::
+
+    [boundary.inner]    # r = b, the root
+    u_r = 1             # u_r, u_phi per unit load; t_rr, t_rphi per unit E0 H[u0]/h
+    u_phi = -1
+    [boundary.outer]    # r = b1: a sliding interface
+    u_r = 0
+    t_rphi = 0
+
+``Spec.boundary`` then holds their canonical text (:func:`canonical`); the named sets are the
+same data (:func:`pdlsym_derivation.boundary.conditions`).  A wrong count, two conditions of
+one direction, an unknown surface or quantity, or a value that is not a finite number raise
+:class:`BoundaryError` naming ``boundary.<surface>.<quantity>``.
 Unknown keys and bad values raise :class:`SpecError` naming the key.
 """
 

@@ -12,6 +12,9 @@ all of them.
 Render-cache entries record the sha256 of their text and are used only if it matches: a
 truncated or damaged entry is discarded (a note on stderr) and rendered again.
 
+With ``--spec``, a written module whose highest eps-order is below double precision at the
+paper's constants gets one warning line (:func:`pdlsym.validity.orders_warning`).
+
 ``--check`` on a warm render cache compares the cached texts without importing SymPy or
 Jinja2 (:mod:`pdlsym_derivation.rendercache`): the same files, so the same verdict, in a
 fraction of the time; on any miss it renders as usual.
