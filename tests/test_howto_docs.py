@@ -78,4 +78,5 @@ def test_tooth_mobility(tmp_path) -> None:
 def test_edit_a_spec(tmp_path) -> None:
     out, _ = run_page("edit_a_spec.md", tmp_path)
     assert (tmp_path / "gen" / "my_model.py").is_file()
-    assert "changed" in out
+    md = (tmp_path / "diff.md").read_text(encoding="utf-8")
+    assert "| lame_lambda |" in md and "changed" in md and "ratio 0.09" in out
