@@ -80,6 +80,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.optimize import brentq
 
@@ -89,6 +90,7 @@ __all__ = [
     "annulus_force_closed",
     "cartesian_check",
     "graded",
+    "laplace_tooth",
     "layer",
     "lame",
     "manufactured",
@@ -985,3 +987,100 @@ def solve_3d(
     return Solution(
         K, ("translation", "tipping"), int(N), time.process_time() - cpu0, {"asymmetry": asym}
     )
+
+
+# ---------------------------------------------------------------------------- complex moduli
+
+
+def _parts(mesh, n: int = 1, intorder: int = 4):
+    """The harmonic-``n`` mixed system split by modulus: the shear energy per unit mu
+    (``A_mu``), the coupling -p div v - q div u (``B``, no modulus) and the pressure mass
+    p q (``M``), so that the system of :func:`solve` is ``mu A_mu + B - M / lam``."""
+    from skfem import Basis, BilinearForm, ElementComposite, ElementTriP1, ElementTriP2, asm
+
+    wc, ws = _weights(n, False)
+    elem = ElementComposite(ElementTriP2(), ElementTriP2(), ElementTriP2(), ElementTriP1())
+    basis = Basis(mesh, elem, intorder=intorder)
+
+    @BilinearForm
+    def shear(u1, u2, u3, p, v1, v2, v3, q, w):
+        cu, su, _ = _strains(n, False, u1, u2, u3, w.x[0])
+        cv, sv, _ = _strains(n, False, v1, v2, v3, w.x[0])
+        e = 2 * (cu[0] * cv[0] + cu[1] * cv[1] + cu[2] * cv[2]) + cu[3] * cv[3]
+        return (wc * e + ws * (su[0] * sv[0] + su[1] * sv[1])) * w.x[0]
+
+    @BilinearForm
+    def coupling(u1, u2, u3, p, v1, v2, v3, q, w):
+        _, _, du = _strains(n, False, u1, u2, u3, w.x[0])
+        _, _, dv = _strains(n, False, v1, v2, v3, w.x[0])
+        return wc * (-p * dv - q * du) * w.x[0]
+
+    @BilinearForm
+    def mass(u1, u2, u3, p, v1, v2, v3, q, w):
+        return wc * p * q * w.x[0]
+
+    return basis, [asm(f, basis).tocsr() for f in (shear, coupling, mass)]
+
+
+def laplace_tooth(layer: Layer, mu, K, *, z_ref: float = 0.0) -> np.ndarray:
+    """The 2x2 stiffness [F, M] = K [u, theta] (about z_ref; N/m, N, N m) of the harmonic-1
+    layer (free crest, free cut end or closed apex) for each pair of (complex) shear and bulk
+    moduli ``mu``, ``K`` (Pa): the Laplace-domain stiffness K*(p) of a viscoelastic ligament
+    at mu = mu0 g_s(p), K = K0 g_b(p) (the correspondence principle, e.g. Christensen,
+    *Theory of Viscoelasticity*, 2nd ed., 1982, Sec. 2.5).  The modulus-free parts are
+    assembled once (:func:`_parts`) and combined per modulus pair, lam = K - 2 mu / 3;
+    each pair is one complex sparse LU.  Returns shape ``(len(mu), 2, 2)``, complex; with
+    real moduli it equals :func:`tooth`'s ``K`` (checked in the tests)."""
+    mu = np.atleast_1d(np.asarray(mu, complex))
+    Kb = np.broadcast_to(np.asarray(K, complex), mu.shape)
+    mesh, idx = layer.mesh()
+    basis, (Amu, B, M) = _parts(mesh)
+    subs, gidx = basis.split_bases(), basis.split_indices()
+    N = Amu.shape[0]
+    f = mesh.boundary_facets()
+
+    def facets_of(nodes):
+        on = np.zeros(mesh.p.shape[1], bool)
+        on[np.asarray(nodes).ravel()] = True
+        return f[on[mesh.facets[0, f]] & on[mesh.facets[1, f]]]
+
+    motions = ("translation", "tipping")
+    fixed: set[int] = set()
+    lifts = np.zeros((2, N))
+    for c in (0, 1, 2):
+        loc = subs[c].get_dofs(facets=facets_of(idx[:, -1])).all()  # the bone: fixed
+        fixed.update(int(g) for g in gidx[c][loc])
+        loc = subs[c].get_dofs(facets=facets_of(idx[:, 0])).all()  # the root: rigid motion
+        g, x = gidx[c][loc], subs[c].doflocs[:, loc]
+        fixed.update(int(d) for d in g)
+        for m, name in enumerate(motions):
+            lifts[m, g] = _motion_data(1, False, name, x, z_ref)[c]
+    if layer.closed:  # single-valuedness on the axis: S = 0, W = 0
+        for c in (0, 2):
+            loc = subs[c].get_dofs(facets=facets_of(idx[-1, :])).all()
+            fixed.update(int(g) for g in gidx[c][loc])
+    D = np.array(sorted(fixed), dtype=np.int64)
+    free = np.setdiff1d(np.arange(N), D)
+    # per part: the free block as COO (one pattern for every modulus pair), its load from
+    # the lifts and the lifts' action (for the reactions); only the free block is refactored
+    blocks = [A[free][:, free].tocoo() for A in (Amu, B, M)]
+    rows = np.concatenate([b.row for b in blocks])
+    cols = np.concatenate([b.col for b in blocks])
+    loads = [-(A[free][:, D] @ lifts[:, D].T) for A in (Amu, B, M)]
+    acts = [lifts @ A for A in (Amu, B, M)]  # (2, N): g_j . A_part
+    out = np.empty((mu.size, 2, 2), complex)
+    for k in range(mu.size):
+        c = (mu[k], 1.0, -1.0 / (Kb[k] - 2.0 * mu[k] / 3.0))  # lam = K - 2 mu / 3
+        data = np.concatenate([ci * b.data for ci, b in zip(c, blocks, strict=True)])
+        AII = sp.csc_matrix((data, (rows, cols)), shape=(free.size, free.size))
+        lu = spla.splu(AII)
+        b = sum(ci * ld for ci, ld in zip(c, loads, strict=True))
+        y = lu.solve(b)
+        for _ in range(2):  # iterative refinement (the saddle point at lam >> mu)
+            y = y + lu.solve(b - AII @ y)
+        X = np.array(lifts, complex)
+        X[:, free] = y.T
+        # K[j, i] = g_j . A x_i (no conjugation: A is complex symmetric)
+        Kk = sum(ci * (a @ X.T) for ci, a in zip(c, acts, strict=True))
+        out[k] = 0.5 * (Kk + Kk.T)
+    return out

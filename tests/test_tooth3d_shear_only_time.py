@@ -1,0 +1,127 @@
+"""The shear-only tooth in time: Tooth3D with a relaxing shear modulus and an elastic bulk
+modulus (``Model(kernel=Rabotnov(...), bulk_kernel=Elastic())``, the engine's coupled
+transfer) against the independent 3-D reference (tests/independent/tooth3d.py, nothing of
+pdlsym) solved with complex moduli mu0 g_s(p), K0 on a fixed Talbot contour written here, at
+three times spanning the kernel's relaxation (10 s, 1 h, 10 h): the creep of the crest under
+a held 1 N crest force (the mobility) and the force holding a bodily translation, within
+0.5 %, at nu = 0.49 (fast) and 0.45, 0.4999 (long).
+
+The Talbot inversion is checked on its own against closed forms and mpmath over the
+kernel's range (gamma from 0.1 to 1, t/tau over six decades)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pdlsym import Elastic, Model, Rabotnov, Root, Step
+from pdlsym.tooth3d import Tooth3D
+
+pytest.importorskip("skfem")
+from independent import tooth3d as ref  # noqa: E402
+
+E0 = 680e3
+GAMMA, TAU = 0.3, 550.0
+TIMES = np.array([10.0, 3600.0, 36000.0])
+#: Talbot nodes per time: the contour's error is about 10^(-0.6 M) (Abate & Valko 2004)
+M_TALBOT = 12
+
+
+def g_shear(p, gamma=GAMMA, tau=TAU):
+    """1 - K*(p) of the Rabotnov kernel with relaxed ratio 0: (tau p)^gamma / (1 + (tau p)^gamma)."""
+    x = (tau * np.asarray(p, complex)) ** gamma
+    return x / (1.0 + x)
+
+
+def talbot(t: float, M: int = M_TALBOT):
+    """Nodes p (M,) and weights w (M,) of the fixed Talbot contour, f(t) = Re sum w F(p)
+    (Abate & Valko, Int. J. Numer. Meth. Eng. 60 (2004) 979, eq. (23)): r = 2M/(5t),
+    p(theta) = r theta (cot theta + i), theta_k = k pi / M."""
+    r = 2.0 * M / (5.0 * t)
+    th = np.pi * np.arange(1, M) / M
+    cot = 1.0 / np.tan(th)
+    p = np.concatenate([[r + 0j], r * th * (cot + 1j)])
+    sigma = th + (th * cot - 1.0) * cot
+    w = np.concatenate([[0.5 * np.exp(r * t)], np.exp(t * p[1:]) * (1.0 + 1j * sigma)]) * r / M
+    return p, w
+
+
+def invert(F, t: float, M: int = M_TALBOT) -> float:
+    p, w = talbot(t, M)
+    return float(np.real(w @ F(p)))
+
+
+def test_talbot_against_closed_forms_and_mpmath() -> None:
+    # creep compliance of the kernel: L^-1[1/(p g)] = 1 + (t/tau)^gamma / Gamma(1 + gamma);
+    # relaxation L^-1[g/p] = E_gamma(-(t/tau)^gamma) (mpmath's Talbot at 20 digits; R <= 1,
+    # so its absolute error: e^(-t/tau) at gamma = 1 is below any relative reach)
+    mpmath = pytest.importorskip("mpmath")
+    mpmath.mp.dps = 20
+    worst_creep = worst_relax = 0.0
+    for gamma in (0.1, 0.3, 0.6, 1.0):
+        for s in np.logspace(-3, 3, 7):
+            t = s * TAU
+            J = invert(lambda p, g=gamma: 1.0 / (p * g_shear(p, g)), t)
+            exact = 1.0 + (t / TAU) ** gamma / math.gamma(1.0 + gamma)
+            worst_creep = max(worst_creep, abs(J / exact - 1.0))
+            R = invert(lambda p, g=gamma: g_shear(p, g) / p, t)
+            Fm = lambda p, g=gamma: (TAU * p) ** g / (p * (1 + (TAU * p) ** g))  # noqa: E731
+            Rm = float(mpmath.invertlaplace(Fm, t, method="talbot"))
+            worst_relax = max(worst_relax, abs(R - Rm))  # R(0+) = 1: absolute
+    assert worst_creep <= 1e-6
+    assert worst_relax <= 1e-6
+
+
+def _reference(nu: float, root: Root):
+    """Crest mobility (m/N) under a held 1 N and the force (N per m) holding a unit bodily
+    translation at TIMES, from the reference's Laplace-domain stiffness at complex moduli."""
+    mu0, K0 = E0 / (2 * (1 + nu)), E0 / (3 * (1 - 2 * nu))
+    lay = ref.slice_layer(root.radius, root.width, root.end, across=4)
+    nodes = [talbot(t) for t in TIMES]
+    p = np.concatenate([n[0] for n in nodes])
+    Kp = ref.laplace_tooth(lay, mu0 * g_shear(p), K0).reshape(TIMES.size, M_TALBOT, 2, 2)
+    e = np.array([1.0, 0.0])  # the force at the crest (z = 0 = z_ref): no couple
+    mobility, force = [], []
+    for (pk, w), K in zip(nodes, Kp, strict=True):
+        u = np.linalg.solve(K, np.broadcast_to(e, (M_TALBOT, 2))[..., None])[:, 0, 0]  # K*^-1 e
+        mobility.append(float(np.real(w @ (u / pk))))
+        force.append(float(np.real(w @ (K[:, 0, 0] / pk))))
+    return np.array(mobility), np.array(force)
+
+
+def _errors(nu: float) -> tuple[np.ndarray, np.ndarray]:
+    root = Root.paraboloid(thickness=0.229e-3)
+    model = Model(E0=E0, nu=nu, kernel=Rabotnov(gamma=GAMMA, tau=TAU), bulk_kernel=Elastic())
+    tooth = Tooth3D(model, root)
+    mob, force = tooth.mobility(0.0, t=TIMES), tooth.force(TIMES, Step(1.0))
+    mob_ref, force_ref = _reference(nu, root)
+    return np.abs(mob / mob_ref - 1.0), np.abs(force / force_ref - 1.0)
+
+
+def test_shear_only_creep_and_relaxation_against_the_reference() -> None:
+    err_mobility, err_force = _errors(0.49)
+    assert np.all(err_mobility <= 5e-3), err_mobility
+    assert np.all(err_force <= 5e-3), err_force
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("nu", [0.45, 0.4999])
+def test_shear_only_in_time_over_nu(nu) -> None:
+    err_mobility, err_force = _errors(nu)
+    assert np.all(err_mobility <= 5e-3), err_mobility
+    assert np.all(err_force <= 5e-3), err_force
+
+
+def test_complex_reference_at_real_moduli_is_the_elastic_reference() -> None:
+    # the split assembly recombined at real moduli reproduces the reference's own solve (a
+    # coarse mesh: the identity is mesh-independent)
+    root = Root.paraboloid(thickness=0.229e-3)
+    lay = ref.slice_layer(root.radius, root.width, root.end, across=2, h=2e-3)
+    E, nu = 300e3, 0.499
+    lam, mu = ref.lame(E, nu)
+    K = ref.laplace_tooth(lay, mu, lam + 2 * mu / 3)[0]
+    K_ref = ref.tooth(lay, E, nu)["K"]
+    assert np.max(np.abs(K.imag)) == 0.0
+    assert np.max(np.abs(K.real / K_ref - 1.0)) <= 1e-9
