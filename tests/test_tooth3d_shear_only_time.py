@@ -3,8 +3,10 @@ modulus (``Model(kernel=Rabotnov(...), bulk_kernel=Elastic())``, the engine's co
 transfer) against the independent 3-D reference (tests/independent/tooth3d.py, nothing of
 pdlsym) solved with complex moduli mu0 g_s(p), K0 on a fixed Talbot contour written here, at
 three times spanning the kernel's relaxation (10 s, 1 h, 10 h): the creep of the crest under
-a held 1 N crest force (the mobility) and the force holding a bodily translation, within
-0.5 %, at nu = 0.49 (fast) and 0.45, 0.4999 (long).
+a held 1 N crest force (the mobility) and the force holding a bodily translation within
+0.5 %, the centre of resistance within 0.002 L: nu = 0.49 on the paraboloid (fast), and
+(long) the map nu in {0.3, 0.45, 0.49, 0.499, 0.4999}, two ligament thicknesses and two root
+shapes.
 
 The Talbot inversion is checked on its own against closed forms and mpmath over the
 kernel's range (gamma from 0.1 to 1, t/tau over six decades)."""
@@ -74,44 +76,67 @@ def test_talbot_against_closed_forms_and_mpmath() -> None:
     assert worst_relax <= 1e-6
 
 
+def _root(shape: str, delta: float) -> Root:
+    if shape == "paraboloid":
+        return Root.paraboloid(thickness=delta)
+    return Root.cone(3.9e-3, 13e-3, delta, apex_radius=1.0e-3)
+
+
 def _reference(nu: float, root: Root):
-    """Crest mobility (m/N) under a held 1 N and the force (N per m) holding a unit bodily
-    translation at TIMES, from the reference's Laplace-domain stiffness at complex moduli."""
+    """At TIMES: the crest mobility (m/N) under a held 1 N, the force (N per m) holding a
+    bodily translation and the centre of resistance (m) under step motions, from the
+    reference's Laplace-domain stiffness K*(p) at complex moduli mu0 g_s(p), K0."""
     mu0, K0 = E0 / (2 * (1 + nu)), E0 / (3 * (1 - 2 * nu))
     lay = ref.slice_layer(root.radius, root.width, root.end, across=4)
     nodes = [talbot(t) for t in TIMES]
     p = np.concatenate([n[0] for n in nodes])
     Kp = ref.laplace_tooth(lay, mu0 * g_shear(p), K0).reshape(TIMES.size, M_TALBOT, 2, 2)
     e = np.array([1.0, 0.0])  # the force at the crest (z = 0 = z_ref): no couple
-    mobility, force = [], []
+    mobility, force, cr = [], [], []
     for (pk, w), K in zip(nodes, Kp, strict=True):
         u = np.linalg.solve(K, np.broadcast_to(e, (M_TALBOT, 2))[..., None])[:, 0, 0]  # K*^-1 e
         mobility.append(float(np.real(w @ (u / pk))))
-        force.append(float(np.real(w @ (K[:, 0, 0] / pk))))
-    return np.array(mobility), np.array(force)
+        Kt = np.real(np.einsum("k,kij->ij", w, K / pk[:, None, None]))  # K(t) of step motions
+        force.append(Kt[0, 0])
+        cr.append(Kt[0, 1] / Kt[0, 0])
+    return np.array(mobility), np.array(force), np.array(cr)
 
 
-def _errors(nu: float) -> tuple[np.ndarray, np.ndarray]:
-    root = Root.paraboloid(thickness=0.229e-3)
+def _errors(nu: float, shape: str = "paraboloid", delta: float = 0.229e-3):
+    """Relative errors of the mobility and the force, and the centre of resistance's error
+    in units of L, at TIMES."""
+    root = _root(shape, delta)
     model = Model(E0=E0, nu=nu, kernel=Rabotnov(gamma=GAMMA, tau=TAU), bulk_kernel=Elastic())
     tooth = Tooth3D(model, root)
     mob, force = tooth.mobility(0.0, t=TIMES), tooth.force(TIMES, Step(1.0))
-    mob_ref, force_ref = _reference(nu, root)
-    return np.abs(mob / mob_ref - 1.0), np.abs(force / force_ref - 1.0)
+    cr = np.array([tooth.centre_of_resistance(t) for t in TIMES])
+    mob_ref, force_ref, cr_ref = _reference(nu, root)
+    return (
+        np.abs(mob / mob_ref - 1.0),
+        np.abs(force / force_ref - 1.0),
+        np.abs(cr - cr_ref) / root.length,
+    )
+
+
+def _check(errors) -> None:
+    err_mobility, err_force, err_cr = errors
+    assert np.all(err_mobility <= 5e-3), err_mobility
+    assert np.all(err_force <= 5e-3), err_force
+    assert np.all(err_cr <= 2e-3), err_cr
 
 
 def test_shear_only_creep_and_relaxation_against_the_reference() -> None:
-    err_mobility, err_force = _errors(0.49)
-    assert np.all(err_mobility <= 5e-3), err_mobility
-    assert np.all(err_force <= 5e-3), err_force
+    _check(_errors(0.49))
 
 
 @pytest.mark.long
-@pytest.mark.parametrize("nu", [0.45, 0.4999])
-def test_shear_only_in_time_over_nu(nu) -> None:
-    err_mobility, err_force = _errors(nu)
-    assert np.all(err_mobility <= 5e-3), err_mobility
-    assert np.all(err_force <= 5e-3), err_force
+@pytest.mark.parametrize("shape", ["paraboloid", "cone"])
+@pytest.mark.parametrize("delta", [0.229e-3, 0.4e-3])
+@pytest.mark.parametrize("nu", [0.3, 0.45, 0.49, 0.499, 0.4999])
+def test_shear_only_in_time_map(shape, delta, nu) -> None:
+    if (shape, delta, nu) == ("paraboloid", 0.229e-3, 0.49):
+        pytest.skip("the fast test's case")
+    _check(_errors(nu, shape, delta))
 
 
 def test_complex_reference_at_real_moduli_is_the_elastic_reference() -> None:
