@@ -102,11 +102,16 @@ def _reference(nu: float, root: Root):
     return np.array(mobility), np.array(force), np.array(cr)
 
 
-def _errors(nu: float, shape: str = "paraboloid", delta: float = 0.229e-3):
+def _errors(nu: float, shape: str = "paraboloid", delta: float = 0.229e-3, one_kernel=False):
     """Relative errors of the mobility and the force, and the centre of resistance's error
-    in units of L, at TIMES."""
+    in units of L, at TIMES (``one_kernel``: the model without the elastic bulk kernel, for contrast)."""
     root = _root(shape, delta)
-    model = Model(E0=E0, nu=nu, kernel=Rabotnov(gamma=GAMMA, tau=TAU), bulk_kernel=Elastic())
+    model = Model(
+        E0=E0,
+        nu=nu,
+        kernel=Rabotnov(gamma=GAMMA, tau=TAU),
+        bulk_kernel=None if one_kernel else Elastic(),
+    )
     tooth = Tooth3D(model, root)
     mob, force = tooth.mobility(0.0, t=TIMES), tooth.force(TIMES, Step(1.0))
     cr = np.array([tooth.centre_of_resistance(t) for t in TIMES])
@@ -127,6 +132,14 @@ def _check(errors) -> None:
 
 def test_shear_only_creep_and_relaxation_against_the_reference() -> None:
     _check(_errors(0.49))
+
+
+@pytest.mark.long
+def test_one_kernel_model_is_not_the_shear_only_reference() -> None:
+    # the comparison resolves the separate kernels: the one-kernel model (the correspondence
+    # shortcut, nu fixed in time) misses the shear-only reference by far more than 0.5 %
+    err_mobility, err_force, _ = _errors(0.49, one_kernel=True)
+    assert np.all(err_mobility >= 0.1) and np.all(err_force >= 0.1)
 
 
 @pytest.mark.long
