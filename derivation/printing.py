@@ -19,6 +19,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.core.exprtools import gcd_terms
 from sympy.core.mul import _keep_coeff
 from sympy.polys.orderings import lex
 from sympy.polys.rings import PolyRing
@@ -73,6 +74,64 @@ def _factor_in_eta(coeffs: tuple[tuple[int, sp.Rational], ...]) -> sp.Expr:
     return _keep_coeff(sp.sympify(content), sp.Mul(*[f.as_expr() ** k for f, k in factors]))
 
 
+def together(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
+    """``sp.together(e)`` (``deep=False, fraction=True``), each distinct subexpression once.
+
+    The same recursion as SymPy's (``gcd_terms`` of every sum, bottom up), with the result of
+    each subexpression kept in ``memo``: the derived fields are trees with few distinct nodes
+    (the paper spec at three orders: 92,000 nodes, 1,600 distinct), which SymPy's ``together``
+    walks in full -- it was half of the rewriting's cost.  ``_together`` is a pure function of
+    its argument, so the result is SymPy's, term for term."""
+    memo = {} if memo is None else memo
+
+    def rec(x):
+        if x.is_Atom or x.is_Function:
+            return x
+        hit = memo.get(x)
+        if hit is not None:
+            return hit
+        if x.is_Add:
+            out = gcd_terms([rec(a) for a in sp.Add.make_args(x)], fraction=True)
+        elif x.is_Pow:
+            out = x.func(rec(x.base), x.exp)
+        else:
+            out = x.func(*[rec(a) for a in x.args])
+        memo[x] = out
+        return out
+
+    return rec(sp.sympify(e))
+
+
+def _ring_element(ring: PolyRing, p: sp.Expr):
+    """``ring.from_expr(p)``, converting each distinct subexpression once (SymPy's
+    ``_rebuild_expr`` walks the whole tree: the other half of the rewriting's cost); the
+    result is the same polynomial."""
+    mapping = dict(zip(ring.symbols, ring.gens, strict=True))
+    memo: dict = {}
+
+    def rec(x):
+        gen = mapping.get(x)
+        if gen is not None:
+            return gen
+        hit = memo.get(x)
+        if hit is not None:
+            return hit
+        if x.is_Add:
+            out = functools.reduce(lambda a, b: a + b, [rec(a) for a in x.args])
+        elif x.is_Mul:
+            out = functools.reduce(lambda a, b: a * b, [rec(a) for a in x.args])
+        else:
+            base, exp = x.as_base_exp()
+            if exp.is_Integer and exp > 1:
+                out = rec(base) ** int(exp)
+            else:
+                out = ring.ground_new(ring.domain.convert(x))
+        memo[x] = out
+        return out
+
+    return ring.ring_new(rec(p))
+
+
 def factored_coefficients(p: sp.Expr) -> sp.Expr:
     """Write a polynomial as sum(monomial * factor(coefficient in eta)).
 
@@ -86,7 +145,7 @@ def factored_coefficients(p: sp.Expr) -> sp.Expr:
         p = sp.expand(p)
         return p if p == 0 else sp.factor(p)
     ring = PolyRing([*gens, ETA], sp.QQ, lex)
-    poly = ring.from_expr(p)
+    poly = _ring_element(ring, p)
     if not poly:
         return sp.Integer(0)
     coeffs: dict[tuple[int, ...], list[tuple[int, sp.Rational]]] = {}
@@ -112,7 +171,7 @@ def stable(e: sp.Expr) -> sp.Expr:
       cancel near nu = 1/2 (measured: 4e-8 relative error of sigma_rr at nu = 0.4999 before).
     """
     e = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
-    num, den = sp.fraction(sp.together(e))
+    num, den = sp.fraction(together(e))
     return factored_coefficients(num) / factored_coefficients(den)
 
 
