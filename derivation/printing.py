@@ -161,7 +161,7 @@ def factored_coefficients(p: sp.Expr) -> sp.Expr:
     )
 
 
-def stable(e: sp.Expr) -> sp.Expr:
+def stable(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
     """Rewrite for accuracy in double precision (thin ligament, near incompressibility).
 
     * log(b1) -> log(b) + L1 with L1 = log1p((b1 - b)/b), cancelling the log(b) terms: the
@@ -169,9 +169,12 @@ def stable(e: sp.Expr) -> sp.Expr:
     * nu -> 1/2 - eta with eta = 0.5 - nu computed exactly, and every coefficient factored as a
       polynomial in eta: expanded polynomials in nu such as 16 nu^2 - 24 nu + 9 = (1 + 4 eta)^2
       cancel near nu = 1/2 (measured: 4e-8 relative error of sigma_rr at nu = 0.4999 before).
+
+    ``memo``: :func:`together`'s results, shared by the calls of one rewriting (the fields and
+    their stresses have subexpressions in common); the result does not depend on it.
     """
     e = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
-    num, den = sp.fraction(together(e))
+    num, den = sp.fraction(together(e, memo))
     return factored_coefficients(num) / factored_coefficients(den)
 
 
@@ -316,7 +319,8 @@ def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
     expressions (the highest order's fields and constants) are the largest: submitted first,
     they do not leave one worker running alone at the end."""
     if jobs <= 1 or len(exprs) < 2:
-        return {e: stable(e) for e in exprs}
+        memo: dict = {}
+        return {e: stable(e, memo) for e in exprs}
     with ProcessPoolExecutor(
         max_workers=jobs, initializer=die_with_parent, initargs=(os.getpid(),)
     ) as pool:
