@@ -82,7 +82,7 @@ class Spec:
                 "harmonic=0 needs motion='rotation': the rigid translation is the first "
                 "harmonic, and harmonic 0 is the torsion of a root turning about its axis"
             )
-        for key, lo, hi in (("harmonic", 0 if rotation else 1, 8), ("orders", 1, 4)):
+        for key, lo, hi in (("harmonic", 0 if rotation else 1, 8), ("orders", 1, 6)):
             val = getattr(self, key)
             if isinstance(val, bool) or not isinstance(val, int) or not lo <= val <= hi:
                 raise SpecError(

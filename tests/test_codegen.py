@@ -576,6 +576,14 @@ def test_generate_rejects_a_bad_spec(tmp_path, toml, key):
     assert not out.exists()
 
 
+def test_orders_up_to_six_are_accepted_and_seven_refused_by_name():
+    """Issue 30: orders 1..6 generate (bench/regen.py times them; README's regeneration table)."""
+    assert [Spec(orders=k).orders for k in range(1, 7)] == list(range(1, 7))
+    for bad in (0, 7):
+        with pytest.raises(ValueError, match=rf"orders={bad} is out of range: .*1 <= orders <= 6"):
+            Spec(orders=bad)
+
+
 def test_builtin_specs_are_the_spec_files():
     """The byte comparison above covers every spec file (and nothing else)."""
     assert sorted(SPECS) == sorted(p.stem for p in SPEC_DIR.glob("*.toml"))
