@@ -122,9 +122,12 @@ def test_a_spec_toml_is_generated_into_the_cache_once(edits, tmp_path, monkeypat
     m = Model(spec=spec)
     err = capsys.readouterr().err
     assert "generating spec second_harmonic.toml" in err
-    cached = list((tmp_path / "cache" / "generated").glob("second_harmonic-*.py"))
-    assert len(cached) == 1
-    assert cached[0].read_bytes() == module.read_bytes()  # the same render as generate --out
+    # one render cache: the module is the entry `pdlsym generate` reads, nothing beside it
+    cached = list((tmp_path / "cache" / "render").glob("second_harmonic-*.py"))
+    assert len(cached) == 1 and not (tmp_path / "cache" / "generated").exists()
+    head, body = cached[0].read_bytes().split(b"\n", 1)
+    assert head.startswith(b"# pdlsym render cache entry")
+    assert body == module.read_bytes()  # the same render as generate --out
     monkeypatch.setattr(solution, "_BOUND", {})  # a fresh process: only the file cache is left
     m2 = Model(spec=spec)
     assert "generating" not in capsys.readouterr().err

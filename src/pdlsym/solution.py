@@ -328,31 +328,37 @@ def _load_file(path: Path) -> types.ModuleType:
 
 
 def _generate(path: Path) -> Path:
-    """Generate the module of a spec TOML into the cache (once) and return its path."""
+    """Generate the module of a spec TOML (once) and return the path to import.
+
+    The module is the render cache's entry (``render/`` in :func:`cache_dir`), the one
+    ``pdlsym generate`` reads and writes: the same spec is rendered once for both, and the
+    entry is imported where it lies (its first line, the text's sha256, is a comment; it is
+    verified before use).  Only where the render cache cannot be written is the text put
+    into ``generated/`` beside it."""
     try:
-        from pdlsym_derivation import codegen
+        from pdlsym_derivation import codegen, rendercache
         from pdlsym_derivation.spec import Spec
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise ValueError(f"spec={str(path)!r}: generating a spec needs {exc}") from None
     spec = Spec.from_file(path)
-    key = hashlib.sha256(
-        (codegen.cache_key(spec) + path.read_text(encoding="utf-8")).encode()
-    ).hexdigest()[:16]
-    target = cache_dir() / "generated" / f"{spec.name}-{key}.py"
-    if target.exists():
-        return target
+    entry = rendercache.spec_entry(spec)
+    if rendercache.read_entry(entry) is not None:
+        return entry
     t0 = time.perf_counter()
     print(
         f"pdlsym: generating spec {path.name} (harmonic={spec.harmonic}, orders={spec.orders}, "
-        f"plane={spec.plane}, boundary={spec.boundary}) into {target.parent} ...",
+        f"plane={spec.plane}, boundary={spec.boundary}) into {entry.parent} ...",
         file=sys.stderr,
         flush=True,
     )
-    text = codegen.render_spec(spec)  # the render cache `pdlsym generate` shares (verified)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, target)  # atomic: a concurrent reader never sees half a module
+    text = codegen.render_spec(spec)  # stores the entry (verified) unless the cache is unwritable
+    target = entry
+    if rendercache.read_entry(entry) != text:  # pragma: no cover - an unwritable render cache
+        target = cache_dir() / "generated" / f"{spec.name}-{entry.stem.rsplit('-', 1)[1][:16]}.py"
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, target)  # atomic: a concurrent reader never sees half a module
     print(f"pdlsym: generated {target.name} in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return target
 
