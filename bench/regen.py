@@ -1,6 +1,6 @@
 """Cold regeneration of one spec as the model grows: ``python bench/regen.py [options]``.
 
-Renders one spec per configuration (orders 1..4 at harmonic 1, harmonics 2..4 at orders 2) in
+Renders one spec per configuration (orders 1..6 at harmonic 1, harmonics 2..4 at orders 2) in
 a fresh process with an empty render cache (``PDLSYM_CACHE_DIR`` set to a new directory), with
 this checkout's derivation and -- in the same run, interleaved -- with a baseline revision's
 (``git archive REV derivation``, put first on ``PYTHONPATH`` as ``pdlsym_derivation``).  Each
@@ -11,8 +11,9 @@ ratios use CPU time as well.
 
 The baseline at orders 3 and 4 costs minutes (~90 s and ~500 s on an idle 2-core machine):
 it runs only for the configurations named in ``--baseline-for`` (default: orders 1 and 2,
-harmonic 2).  Results go to bench/regen.json (atomically).  Targets (issue 19): orders 2 in
-<= 10 s, orders 4 in <= 60 s.
+harmonic 2).  Results go to bench/regen.json (atomically).  Targets: orders 2 in <= 10 s wall,
+orders 4 in <= 60 s wall (issue 19); orders 4 in <= 30 s CPU, orders 6 in <= 120 s CPU
+(issue 30: CPU, which a loaded machine distorts less).
 """
 
 from __future__ import annotations
@@ -36,11 +37,15 @@ CONFIGS = {
     "orders2": ("paper", 2, 1),
     "orders3": ("orders3", 3, 1),
     "orders4": ("orders4", 4, 1),
+    "orders5": ("orders5", 5, 1),
+    "orders6": ("orders6", 6, 1),
     "harmonic2": ("harmonic2", 2, 2),
     "harmonic3": ("harmonic3", 2, 3),
     "harmonic4": ("harmonic4", 2, 4),
 }
 TARGETS = {"orders2": 10.0, "orders4": 60.0}
+#: CPU-time targets (issue 30)
+CPU_TARGETS = {"orders4": 30.0, "orders6": 120.0}
 
 #: run in the child: render one spec cold, print the timing as JSON, the text to a file
 CHILD = r"""
@@ -139,6 +144,9 @@ def main(argv: list[str] | None = None) -> int:
             if config in TARGETS:
                 row["target_wall_s"] = TARGETS[config]
                 row["met"] = new["wall_s"] <= TARGETS[config]
+            if config in CPU_TARGETS:
+                row["target_cpu_s"] = CPU_TARGETS[config]
+                row["cpu_met"] = new["cpu_s"] <= CPU_TARGETS[config]
             results["configs"][config] = row
             print(summary(config, row), flush=True)
     results["load_average"] = os.getloadavg()
@@ -162,6 +170,9 @@ def summary(config: str, row: dict) -> str:
         line += f" | = generated/paper.py {row['identical_to_committed']}"
     if "met" in row:
         line += f" | target <= {row['target_wall_s']:.0f} s {'MET' if row['met'] else 'NOT MET'}"
+    if "cpu_met" in row:
+        verdict = "MET" if row["cpu_met"] else "NOT MET"
+        line += f" | target <= {row['target_cpu_s']:.0f} s cpu {verdict}"
     return line
 
 
