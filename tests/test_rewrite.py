@@ -4,6 +4,9 @@
   structurally equal to the definition it replaced -- ``sp.expand``, ``sp.Poly`` in the same
   generators, ``sp.factor`` of each coefficient in eta -- on random polynomials of the shape
   ``together`` produces (unexpanded products of sums in b, b1, L1, log b, gamma_k and eta);
+* ``printing.together`` (memoised per distinct subexpression, the memo shared across calls) is
+  structurally equal to ``sp.together`` on random rational expressions with shared subtrees,
+  and the ring conversion of ``factored_coefficients`` to ``PolyRing.from_expr``;
 * ``rewrite_all`` on two workers maps every expression to its own ``printing.stable`` result;
 * (slow) the paper spec's module is the same text on two workers as on one (the committed file).
 
@@ -73,6 +76,34 @@ def test_factored_coefficients_of_constants_and_zero():
         assert sp.srepr(printing.factored_coefficients(p)) == sp.srepr(
             reference_factored_coefficients(p)
         )
+
+
+def random_rational(rng: random.Random, shared: list[sp.Expr]) -> sp.Expr:
+    """A sum of quotients of random polynomials, half of them drawn from ``shared`` (the
+    repeated subtrees that the memo of ``printing.together`` serves from its first result)."""
+    terms = []
+    for _ in range(rng.randint(2, 3)):
+        num = rng.choice(shared) if shared and rng.random() < 0.5 else rng.choice(ATOMS) + 1
+        den = rng.choice(ATOMS[:4]) + rng.randint(1, 3) * rng.choice(ATOMS)
+        shared.append(num / den)
+        terms.append(rng.choice((1, -2, sp.Rational(3, 4))) * num / den)
+    return sp.Add(*terms)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_memoised_together_and_ring_conversion_equal_sympys(seed):
+    rng = random.Random(f"together-{seed}")
+    shared: list[sp.Expr] = []
+    memo: dict = {}
+    for _ in range(3):  # one memo across expressions, as in rewrite_all
+        e = random_rational(rng, shared)
+        got, want = printing.together(e, memo), sp.together(e)
+        assert sp.srepr(got) == sp.srepr(want), f"{e}:\n{got}\n!=\n{want}"
+        num = sp.fraction(want)[0]
+        gens = sorted(num.free_symbols - {ETA}, key=str)
+        gens += sorted(num.atoms(sp.log), key=str)
+        ring = printing.PolyRing([*gens, ETA], sp.QQ, printing.lex)
+        assert printing._ring_element(ring, num) == ring.from_expr(num)
 
 
 def test_rewrite_all_maps_each_expression_to_its_own_result():
