@@ -161,6 +161,13 @@ def factored_coefficients(p: sp.Expr) -> sp.Expr:
     )
 
 
+#: results of :func:`stable` in this process (a pure function of its argument): a spec
+#: rendered again in one process -- without the formatter, after a render of all specs, with
+#: the inertia coefficients every first-harmonic plane-strain module shares -- is not
+#: rewritten again
+_STABLE: dict[sp.Expr, sp.Expr] = {}
+
+
 def stable(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
     """Rewrite for accuracy in double precision (thin ligament, near incompressibility).
 
@@ -173,9 +180,13 @@ def stable(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
     ``memo``: :func:`together`'s results, shared by the calls of one rewriting (the fields and
     their stresses have subexpressions in common); the result does not depend on it.
     """
-    e = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
-    num, den = sp.fraction(together(e, memo))
-    return factored_coefficients(num) / factored_coefficients(den)
+    hit = _STABLE.get(e)
+    if hit is not None:
+        return hit
+    x = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
+    num, den = sp.fraction(together(x, memo))
+    out = _STABLE[e] = factored_coefficients(num) / factored_coefficients(den)
+    return out
 
 
 def basis_desc(basis) -> str:
@@ -318,14 +329,16 @@ def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
     result does not depend on the number of workers or on the order they finish in.  The last
     expressions (the highest order's fields and constants) are the largest: submitted first,
     they do not leave one worker running alone at the end."""
-    if jobs <= 1 or len(exprs) < 2:
+    todo = [e for e in exprs if e not in _STABLE]
+    if jobs <= 1 or len(todo) < 2:
         memo: dict = {}
         return {e: stable(e, memo) for e in exprs}
     with ProcessPoolExecutor(
         max_workers=jobs, initializer=die_with_parent, initargs=(os.getpid(),)
     ) as pool:
-        done = list(pool.map(stable, exprs[::-1]))
-    return dict(zip(exprs, done[::-1], strict=True))
+        done = list(pool.map(stable, todo[::-1]))
+    _STABLE.update(zip(todo, done[::-1], strict=True))
+    return {e: _STABLE[e] for e in exprs}
 
 
 def die_with_parent(parent: int) -> None:
