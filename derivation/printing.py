@@ -19,6 +19,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.core.exprtools import gcd_terms
 from sympy.core.mul import _keep_coeff
 from sympy.polys.orderings import lex
 from sympy.polys.rings import PolyRing
@@ -73,6 +74,64 @@ def _factor_in_eta(coeffs: tuple[tuple[int, sp.Rational], ...]) -> sp.Expr:
     return _keep_coeff(sp.sympify(content), sp.Mul(*[f.as_expr() ** k for f, k in factors]))
 
 
+def together(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
+    """``sp.together(e)`` (``deep=False, fraction=True``), each distinct subexpression once.
+
+    The same recursion as SymPy's (``gcd_terms`` of every sum, bottom up), with the result of
+    each subexpression kept in ``memo``: the derived fields are trees with few distinct nodes
+    (the paper spec at three orders: 92,000 nodes, 1,600 distinct), which SymPy's ``together``
+    walks in full -- it was half of the rewriting's cost.  ``_together`` is a pure function of
+    its argument, so the result is SymPy's, term for term."""
+    memo = {} if memo is None else memo
+
+    def rec(x):
+        if x.is_Atom or x.is_Function:
+            return x
+        hit = memo.get(x)
+        if hit is not None:
+            return hit
+        if x.is_Add:
+            out = gcd_terms([rec(a) for a in sp.Add.make_args(x)], fraction=True)
+        elif x.is_Pow:
+            out = x.func(rec(x.base), x.exp)
+        else:
+            out = x.func(*[rec(a) for a in x.args])
+        memo[x] = out
+        return out
+
+    return rec(sp.sympify(e))
+
+
+def _ring_element(ring: PolyRing, p: sp.Expr):
+    """``ring.from_expr(p)``, converting each distinct subexpression once (SymPy's
+    ``_rebuild_expr`` walks the whole tree: the other half of the rewriting's cost); the
+    result is the same polynomial."""
+    mapping = dict(zip(ring.symbols, ring.gens, strict=True))
+    memo: dict = {}
+
+    def rec(x):
+        gen = mapping.get(x)
+        if gen is not None:
+            return gen
+        hit = memo.get(x)
+        if hit is not None:
+            return hit
+        if x.is_Add:
+            out = functools.reduce(lambda a, b: a + b, [rec(a) for a in x.args])
+        elif x.is_Mul:
+            out = functools.reduce(lambda a, b: a * b, [rec(a) for a in x.args])
+        else:
+            base, exp = x.as_base_exp()
+            if exp.is_Integer and exp > 1:
+                out = rec(base) ** int(exp)
+            else:
+                out = ring.ground_new(ring.domain.convert(x))
+        memo[x] = out
+        return out
+
+    return ring.ring_new(rec(p))
+
+
 def factored_coefficients(p: sp.Expr) -> sp.Expr:
     """Write a polynomial as sum(monomial * factor(coefficient in eta)).
 
@@ -86,7 +145,7 @@ def factored_coefficients(p: sp.Expr) -> sp.Expr:
         p = sp.expand(p)
         return p if p == 0 else sp.factor(p)
     ring = PolyRing([*gens, ETA], sp.QQ, lex)
-    poly = ring.from_expr(p)
+    poly = _ring_element(ring, p)
     if not poly:
         return sp.Integer(0)
     coeffs: dict[tuple[int, ...], list[tuple[int, sp.Rational]]] = {}
@@ -102,7 +161,14 @@ def factored_coefficients(p: sp.Expr) -> sp.Expr:
     )
 
 
-def stable(e: sp.Expr) -> sp.Expr:
+#: results of :func:`stable` in this process (a pure function of its argument): a spec
+#: rendered again in one process -- without the formatter, after a render of all specs, with
+#: the inertia coefficients every first-harmonic plane-strain module shares -- is not
+#: rewritten again
+_STABLE: dict[sp.Expr, sp.Expr] = {}
+
+
+def stable(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
     """Rewrite for accuracy in double precision (thin ligament, near incompressibility).
 
     * log(b1) -> log(b) + L1 with L1 = log1p((b1 - b)/b), cancelling the log(b) terms: the
@@ -110,10 +176,17 @@ def stable(e: sp.Expr) -> sp.Expr:
     * nu -> 1/2 - eta with eta = 0.5 - nu computed exactly, and every coefficient factored as a
       polynomial in eta: expanded polynomials in nu such as 16 nu^2 - 24 nu + 9 = (1 + 4 eta)^2
       cancel near nu = 1/2 (measured: 4e-8 relative error of sigma_rr at nu = 0.4999 before).
+
+    ``memo``: :func:`together`'s results, shared by the calls of one rewriting (the fields and
+    their stresses have subexpressions in common); the result does not depend on it.
     """
-    e = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
-    num, den = sp.fraction(sp.together(e))
-    return factored_coefficients(num) / factored_coefficients(den)
+    hit = _STABLE.get(e)
+    if hit is not None:
+        return hit
+    x = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
+    num, den = sp.fraction(together(x, memo))
+    out = _STABLE[e] = factored_coefficients(num) / factored_coefficients(den)
+    return out
 
 
 def basis_desc(basis) -> str:
@@ -256,13 +329,16 @@ def rewrite_all(exprs: list[sp.Expr], jobs: int = 1) -> dict[sp.Expr, sp.Expr]:
     result does not depend on the number of workers or on the order they finish in.  The last
     expressions (the highest order's fields and constants) are the largest: submitted first,
     they do not leave one worker running alone at the end."""
-    if jobs <= 1 or len(exprs) < 2:
-        return {e: stable(e) for e in exprs}
+    todo = [e for e in exprs if e not in _STABLE]
+    if jobs <= 1 or len(todo) < 2:
+        memo: dict = {}
+        return {e: stable(e, memo) for e in exprs}
     with ProcessPoolExecutor(
         max_workers=jobs, initializer=die_with_parent, initargs=(os.getpid(),)
     ) as pool:
-        done = list(pool.map(stable, exprs[::-1]))
-    return dict(zip(exprs, done[::-1], strict=True))
+        done = list(pool.map(stable, todo[::-1]))
+    _STABLE.update(zip(todo, done[::-1], strict=True))
+    return {e: _STABLE[e] for e in exprs}
 
 
 def die_with_parent(parent: int) -> None:
