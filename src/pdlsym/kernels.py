@@ -221,8 +221,9 @@ class Rabotnov(Kernel):
         cls, gamma: ArrayLike, tau: ArrayLike, relaxed_ratio: ArrayLike
     ) -> tuple[Rabotnov, ...]:
         """One kernel per element of the parameter arrays (broadcast), the ranges checked once
-        for all of them: what a sweep of 1e5 kernels needs (one by one, the checks cost more
-        than the evaluation).  The first element out of range raises the constructor's error.
+        for all of them (a sweep's kernels; measured on a 1e5-sample sweep: 1.07x faster than
+        the constructor one by one).  The first element out of range raises the constructor's
+        error.
 
         Parameters
         ----------

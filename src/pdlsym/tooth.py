@@ -524,18 +524,23 @@ class Tooth:
         w, pts = frequency.omega_points(omega)
         return np.asarray(self._k_star(pts)[0]).reshape(*w.shape, 2, 2)
 
-    def _creep(self, T, history: Load, vec, readout=None, **opts: Any) -> NDArray[np.float64]:
+    def _creep(
+        self, T, history: Load, vec, readout=None, k_star=None, **opts: Any
+    ) -> NDArray[np.float64]:
         """[u, theta](t), (2, T), under the generalized force vec F(t) (``history`` in N or
         N m): q*(p) = K*(p)^-1 vec F*(p), solved at every node of the engine and inverted
         (quasi-static; the slices' k*(p) from the transfer, which need not relax alike).
 
         ``readout(plan)`` -> (C, 2, R, N) (``plan=None``: (C, 2) at R(0+)) maps q*(p) to
-        other results at the nodes (a stress on the slices): then (C, T)."""
+        other results at the nodes (a stress on the slices): then (C, T).  ``k_star(nodes)``
+        replaces :meth:`_k_star` (another family of generalized coordinates, m x m with
+        ``vec`` of length m)."""
         m = self.model
         plan, amplitude = engine.plan(Force(history), T, t0=m.t0, **quantities.options(opts))
+        k_of = self._k_star if k_star is None else k_star
 
-        def at(p):  # q* per unit force value, (2,) or (2, R, N), read out
-            K = self._k_star(p)  # (2, 2) or (R, N, 2, 2)
+        def at(p):  # q* per unit force value, (m,) or (m, R, N), read out
+            K = k_of(p)  # (m, m) or (R, N, m, m)
             q = np.linalg.solve(K, np.broadcast_to(vec[:, None], (*K.shape[:-1], 1)))[..., 0]
             q = np.moveaxis(q, -1, 0)
             return q if readout is None else np.einsum("cj...,j...->c...", readout(p), q)

@@ -64,7 +64,6 @@ from threadpoolctl import threadpool_limits
 
 from . import _validate as _v
 from . import engine, quantities
-from .forces import Force
 from .kernels import one_minus_K_star_unchecked
 from .loads import Load, Step
 from .model import Model
@@ -684,9 +683,11 @@ class Tooth3D(Tooth):
         if not isinstance(history, Load):
             raise ValueError(f"force={history!r} is invalid: need a pdlsym load (Step, Ramp, ...)")
         T = _v.times(t).ravel()
-        plan, amp = engine.plan(Force(history), T, t0=self.model.t0, **quantities.options(opts))
-        phi = (1.0 + 0j) / self._k_star(plan, family)[..., 0, 0] if plan.size else None
-        return engine.invert_nodes(plan, amp, phi, 1.0 / self._k_star(None, family)[..., 0, 0])
+
+        def k_star(nodes):  # the family's 1 x 1 K*(p): force control as Tooth.motion's
+            return self._k_star(nodes, family)[..., :1, :1]
+
+        return self._creep(T, history, np.ones(1), k_star=k_star, **opts)[0]
 
     # ------------------------------------------------------------------ along and about the axis
     def axial_force(self, t: ArrayLike, load: Load, **opts: Any) -> NDArray[np.float64]:
