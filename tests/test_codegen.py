@@ -153,10 +153,12 @@ def _normwise_error(got, ref, what):
     return worst
 
 
-#: (spec, index of its random parameter set): the first set of every spec in `make test`, the
-#: second one (the same comparison at other parameters) in `make test-long`
+#: (spec, index of its random parameter set): the first set in `make test` for the specs with
+#: their own equations (paper, harmonic2, rotation); the second set, and plane_stress and
+#: as_printed (the paper's equations with other constants or boundary signs), in `make test-long`
+SHORT_SYMBOLIC = {"paper", "harmonic2", "rotation"}
 SYMBOLIC_CASES = [
-    pytest.param(name, k, marks=() if k == 0 else pytest.mark.long)
+    pytest.param(name, k, marks=() if k == 0 and name in SHORT_SYMBOLIC else pytest.mark.long)
     for name in RIGID
     for k in range(2)
 ]
@@ -489,6 +491,7 @@ def test_generated_files_are_up_to_date(rendered):
         pytest.fail(f"generated/ is stale ({', '.join(stale)}): run `make generate`\n{diffs}")
 
 
+@pytest.mark.long  # a second derivation of the paper spec, in another interpreter (~20 CPU-s)
 def test_render_is_independent_of_hash_seed(hashseed_render, rendered):
     """The paper module rendered (without the cache) in a fresh interpreter with another
     PYTHONHASHSEED is byte for byte this process's fresh render of it."""
@@ -607,6 +610,10 @@ FIELDS_PROBE = (
 )
 
 
+#: the tests of the "extra" spec on one worker: it is derived once per run (derive is cached)
+EXTRA_GROUP = pytest.mark.xdist_group(name="spec:extra")
+
+
 @pytest.fixture(scope="module")
 def extra_spec(tmp_path_factory):
     path = tmp_path_factory.mktemp("specs") / "extra.toml"
@@ -618,6 +625,7 @@ def _snapshot(directory):
     return {p.name: p.read_bytes() for p in sorted(directory.iterdir())}
 
 
+@EXTRA_GROUP
 def test_generate_spec_into_generated_adds_only_its_module(extra_spec, tmp_path, monkeypatch):
     """Without --out, --spec X writes X's module into generated/ and lists it in MODULES next
     to the modules already there (the old behaviour deleted every other module)."""
@@ -662,6 +670,7 @@ def test_generate_spec_refuses_to_replace_a_builtin_module(tmp_path, monkeypatch
     assert _snapshot(gen) == {"paper.py": (GENERATED / "paper.py").read_bytes()}
 
 
+@EXTRA_GROUP
 def test_generate_out_dir_is_a_package_of_its_own(extra_spec, tmp_path):
     """--out DIR: the modules load from DIR (not from pdlsym_generated), a second --spec run
     keeps the first one's module, and a file pdlsym did not write is never overwritten."""
@@ -696,6 +705,7 @@ def test_generate_out_dir_is_a_package_of_its_own(extra_spec, tmp_path):
     assert (out / "__init__.py").read_text() == "# my package\n"
 
 
+@EXTRA_GROUP
 def test_render_without_ruff_is_unformatted_valid_and_says_so(monkeypatch):
     """Without the pinned ruff the output is left unformatted, deterministically, and its
     header says so; the code is the same (the formatter only moves whitespace)."""

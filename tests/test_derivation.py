@@ -295,7 +295,12 @@ def _particular2_residual(d: Derivation):
 # plane stress differs from the paper by its constants only: its exact check in the long runs
 # (the numeric checks of every spec stay in make test)
 @pytest.mark.parametrize(
-    "name", ["paper", pytest.param("plane_stress", marks=pytest.mark.long), "harmonic2"]
+    "name",
+    [
+        "paper",
+        pytest.param("plane_stress", marks=pytest.mark.long),
+        pytest.param("harmonic2", marks=pytest.mark.long),  # its numeric check stays
+    ],
 )
 def test_particular2_symbolically(derived, name):
     """f C(u02, v02) + p^2 (u01, v01) - p (u2, v2) = 0, u2 = general solution with c0k -> p0k."""
@@ -494,7 +499,15 @@ def test_stress_of_W1_is_hookes_law(derived, name):
         assert is_zero(mine[key] - fld.stress[key] * ang[key]), key
 
 
-@pytest.mark.parametrize("name", ALL_SPECS)
+# the paper's exact check (and plane stress's sigma_zz = 0) in make test; the other specs'
+# simplifications (~5 CPU-s each) in make test-long
+SIGMA_ZZ_SHORT = ("paper", "plane_stress")
+
+
+@pytest.mark.parametrize(
+    "name",
+    [n if n in SIGMA_ZZ_SHORT else pytest.param(n, marks=pytest.mark.long) for n in ALL_SPECS],
+)
 def test_sigma_zz(derived, name):
     """sigma_zz = nu (sigma_rr + sigma_pp) in plane strain (e_zz = 0), 0 in plane stress."""
     d = derived(name)

@@ -74,7 +74,7 @@ def test_tooth_mobility(tmp_path) -> None:
     assert "centre of resistance" in out and "mobility" in out
 
 
-@pytest.mark.slow
+@pytest.mark.long  # derives a new spec from scratch in fresh interpreters (~1 min)
 def test_edit_a_spec(tmp_path) -> None:
     out, _ = run_page("edit_a_spec.md", tmp_path)
     assert (tmp_path / "gen" / "my_model.py").is_file()

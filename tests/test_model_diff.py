@@ -63,7 +63,7 @@ def test_diff_refuses_an_unknown_spec_in_one_line(capsys):
     assert len(err.splitlines()) == 1 and "B='no_such_spec'" in err and "plane_stress" in err
 
 
-@pytest.mark.slow
+@pytest.mark.long  # derives the paper spec at orders 3 (~20 CPU-s)
 def test_adding_an_order_adds_only_the_new_orders_quantities(derived):
     """orders 2 -> 3: the eps^2 hierarchy equations, T3, P3, the constants q3_k, W3 and S3 are
     added; nothing else changes.  (With test functions assigned by position the unknowns u2, v2
@@ -91,6 +91,7 @@ def _elastic_srr(spec: str, E0: float, nu: float, b: float, b1: float, h: float,
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group(name="render_all")  # where both specs are derived anyway
 def test_diff_paper_plane_stress_writes_markdown_with_the_numeric_effect(derived, tmp_path):
     from pdlsym import Model
     from pdlsym.cli import diff as cli_diff
