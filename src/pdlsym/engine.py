@@ -373,15 +373,32 @@ class Plan:
     """
 
     __slots__ = (
-        "n", "units", "rows", "starts", "owners", "z", "zt0", "log_zt0", "Q", "Qx", "jump0",
+        "n", "units", "rows", "starts", "owners", "z", "_zt0", "log_zt0", "_Q", "Qx", "jump0",
         "any_jump0", "log_zt0_real_max",
     )  # fmt: skip
 
     def __init__(self, n, units, rows, starts, owners, z, zt0, log_zt0, Q, Qx, jump0,
                  any_jump0, log_zt0_real_max) -> None:  # fmt: skip
+        # zt0 may be a callable and Q None: made on first use (most calls read neither; a
+        # small call pays per array operation)
         self.n, self.units, self.rows, self.starts, self.owners = n, units, rows, starts, owners
-        self.z, self.zt0, self.log_zt0, self.Q, self.Qx = z, zt0, log_zt0, Q, Qx
+        self.z, self._zt0, self.log_zt0, self._Q, self.Qx = z, zt0, log_zt0, Q, Qx
         self.jump0, self.any_jump0, self.log_zt0_real_max = jump0, any_jump0, log_zt0_real_max
+
+    @property
+    def zt0(self) -> NDArray[np.complex128]:
+        """The nodes in 1/s, z/t0 (R, N)."""
+        if callable(self._zt0):
+            self._zt0 = self._zt0()
+        return self._zt0
+
+    @property
+    def Q(self) -> NDArray[np.complex128]:
+        """The summed weights per unit (U, R, N): ``Qx``'s (Im, Re) pairs as complex."""
+        if self._Q is None:
+            pairs = self.Qx.reshape(self.Qx.shape[0], len(self.units), -1, 2).transpose(1, 0, 2, 3)
+            self._Q = pairs[..., 1] + 1j * pairs[..., 0]
+        return self._Q
 
     @property
     def size(self) -> int:
@@ -481,30 +498,27 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     zu, logzu, wu, ewu, qxu = _unit_contour(n, window, delta)
     at_kink = TAU_MIN * t0
     pieces = _pieces(load) if _by_value(load) else load.pieces()
-    lo = float(flat.min()) if flat.size else 0.0
-    if len(pieces) == 1 and pieces[0][0] == 0.0 and flat.size and lo > at_kink:
+    size = flat.size
+    lo = (float(flat[0]) if size == 1 else float(flat.min())) if size else 0.0
+    if len(pieces) == 1 and pieces[0][0] == 0.0 and size and lo > at_kink:
         # one kink at t = 0 seen from every time: one row per time, s = t at the centre of
         # its window 0, so e^{s z} w = e^{zu} w / tau exactly (the unit contour scaled by 1/t)
         _, ji, si = pieces[0]
-        units = tuple(u for u, w in ((0, ji), (1, si)) if w != 0.0)
+        units = (0, 1) if ji != 0.0 and si != 0.0 else (0,) if ji != 0.0 else (1,) if si else ()
         if not units:
             return _empty(flat, n)
         inv = t0 / flat  # 1/tau
-        col = inv[:, None]
-        z = col * zu
-        zt0 = zu / flat[:, None]
+        z = inv[:, None] * zu
         log_zt0 = logzu - np.log(flat)[:, None]
-        w = [ji if u == 0 else si * t0 for u in units]
         if len(units) == 1:
-            Q = (w[0] * col * ewu)[None]
-            Qx = (w[0] * col)[:, :, None] * qxu
+            Qx = ((ji if units[0] == 0 else si * t0) * inv)[:, None, None] * qxu
         else:
-            Q = np.stack([wi * col * ewu for wi in w])
-            Qx = np.concatenate([(wi * col)[:, :, None] * qxu for wi in w], axis=1)
-        rows = np.arange(flat.size)
+            Qx = np.concatenate([((ji * inv)[:, None, None] * qxu),
+                                 ((si * t0) * inv)[:, None, None] * qxu], axis=1)  # fmt: skip
+        rows = np.arange(size)
         bound = _LOGZU_REAL_MAX[n, window, delta] - math.log(lo)
-        return Plan(flat.size, units, rows, rows, rows, z, zt0, log_zt0, Q, Qx,
-                    np.zeros(flat.size), False, bound)  # fmt: skip
+        return Plan(size, units, rows, rows, rows, z, lambda: zu / flat[:, None], log_zt0, None,
+                    Qx, np.zeros(size), False, bound)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
         pieces, load, flat, t0, at_kink, window, zu, wu
     )
@@ -525,8 +539,8 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
     Qx = Qx.reshape(Q.shape[1], -1, 1)
     bound = float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta]
-    return Plan(flat.size, units, rows, starts, rows[starts], z, z * (1.0 / t0), log_zt0, Q, Qx,
-                jump0, bool(jump0.any()), bound)  # fmt: skip
+    return Plan(flat.size, units, rows, starts, rows[starts], z, lambda: z * (1.0 / t0), log_zt0,
+                Q, Qx, jump0, bool(jump0.any()), bound)  # fmt: skip
 
 
 def units(load: Load | Force) -> tuple[int, ...]:

@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as _v
 from . import engine
 from .engine import DEFAULT_DELTA, DEFAULT_N, DEFAULT_WINDOW
-from .kernels import Kernel, one_minus_K_star_unchecked
+from .kernels import Kernel, one_minus_K_star_nodes
 from .loads import Load, Step
 
 __all__ = [
@@ -283,7 +283,7 @@ def response(
         plan, amplitude = engine.plan(load, flat, t0=1.0, N=n, window=w, delta=dl)
         g = plan.jump0 * (kernel.initial * amplitude)
         if plan.size:
-            omk = one_minus_K_star_unchecked((kernel,), plan.zt0, plan.log_zt0)[0]
+            omk = one_minus_K_star_nodes((kernel,), plan)[0]
             H = np.stack([omk / plan.z if u == 0 else omk / (plan.z * plan.z) for u in plan.units])
             g = g + engine.contract(plan, H) * amplitude
     out = g.reshape(x.shape)

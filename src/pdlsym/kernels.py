@@ -494,6 +494,18 @@ def one_minus_K_star_unchecked(
     return out
 
 
+def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.complex128]:
+    """:func:`one_minus_K_star_unchecked` at an engine's nodes (a ``pdlsym.engine.Plan`` or
+    ``Points``: ``log_zt0``, ``log_zt0_real_max`` and ``zt0``, read only where a kernel needs
+    it: one Rabotnov kernel works on the logs alone), shape ``(len(ks), *nodes.log_zt0.shape)``."""
+    if len(ks) == 1 and isinstance(ks[0], Rabotnov):
+        k = ks[0]
+        return rabotnov_one_minus_K_star(
+            k.gamma, k.tau, k.relaxed_ratio, None, nodes.log_zt0, nodes.log_zt0_real_max
+        )[None]
+    return one_minus_K_star_unchecked(ks, nodes.zt0, nodes.log_zt0, nodes.log_zt0_real_max)
+
+
 def one_minus_K_star_rows(
     kernels: Sequence[Kernel], owner: ArrayLike, p: ArrayLike
 ) -> NDArray[np.complex128]:

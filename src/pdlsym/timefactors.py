@@ -65,7 +65,7 @@ from . import _validate as _v
 from . import engine
 from .engine import DEFAULT_DELTA, DEFAULT_WINDOW, TAU_MAX, TAU_MIN
 from .forces import Force
-from .kernels import Kernel, one_minus_K_star_rows, one_minus_K_star_unchecked
+from .kernels import Kernel, one_minus_K_star_nodes, one_minus_K_star_rows
 from .loads import Load
 from .solution import Solution
 
@@ -199,7 +199,9 @@ def evaluate(
             return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
     plan, amplitude = engine.plan(load, flat, t0=t0, N=N, window=window, delta=delta)
     weight = amplitude / scale
-    live = tuple(live_all[units.index(u)] for u in plan.units)  # the units seen from t
+    live = (
+        live_all if plan.units == units else tuple(live_all[units.index(u)] for u in plan.units)
+    )  # the units seen from t
     if not exact_T1 and plan.any_jump0:
         # initial-value theorem: G_1(0+) = J R(0+), T_1(0+) = J; under force control
         # u0(0+) = J / R(0+) and G_1(0+) = J
@@ -216,32 +218,45 @@ def evaluate(
         if own_times:  # kernel j on the rows of time j
             omk = one_minus_K_star_rows(kk, plan.rows, plan.zt0)[None]  # (1, R, N)
         else:
-            omk = one_minus_K_star_unchecked(
-                kk, plan.zt0, plan.log_zt0, plan.log_zt0_real_max
-            )  # (B, R, N)
-        H = np.zeros((nk, omk.shape[0], len(plan.units), *z.shape), dtype=np.complex128)
-        for ui, u in enumerate(plan.units):
-            os = [o for o in live[ui] if o < nk]
-            if not os:
-                continue
-            Fhat = 1.0 / z if u == 0 else 1.0 / (z * z)
-            if os == [0] and t1_is_u0hat and not force:  # (1 - K*) u0hat: no module call
-                np.multiply(omk, Fhat, out=H[0, :, ui])
-                continue
-            with np.errstate(over="ignore", invalid="ignore"):  # the module's p^k / f^k
-                f = -omk  # f = -1 + K*
-                U0hat, U0init = _unit(Fhat, f, u == 0, force, kk)
-                tf = np.asarray(solution.time_factors(z, f, U0hat, U0init))  # (orders, B, R, N)
-                for o in os:
-                    X = U0hat if (o == 0 and t1_is_u0hat) else tf[o]
-                    H[o, :, ui] = omk * X if stress else X
+            omk = one_minus_K_star_nodes(kk, plan)  # (B, R, N)
+        if nk == 1 and len(plan.units) == 1 and t1_is_u0hat and not force and live[0] == (0,):
+            # (1 - K*) u0hat of one unit and one order (a Model's order-0 stress): the
+            # product of _transfers without its zero-filled stack
+            H = (omk * (1.0 / z if plan.units[0] == 0 else 1.0 / (z * z)))[None, :, None]
+        else:
+            H = _transfers(solution, plan, live, nk, omk, kk, stress, force, t1_is_u0hat)
         if own_times:
             out[:, 0] += engine.contract(plan, H)[:, 0] * weight
+        elif len(kk) == K:  # one batch holds every kernel
+            out += engine.contract(plan, H) * weight
         else:
             out[:, k0 : k0 + len(kk)] += engine.contract(plan, H) * weight
     if own_times:
         return out[:, 0]
     return out.reshape(nk, K, *T.shape)
+
+
+def _transfers(solution, plan, live, nk, omk, kk, stress, force, t1_is_u0hat):
+    """H (orders, kernels, units, R, N): the generated T_k (G_k = (1 - K*) T_k for the
+    stress) of every live order and unit on the plan's nodes, zero elsewhere."""
+    z = plan.z
+    H = np.zeros((nk, omk.shape[0], len(plan.units), *z.shape), dtype=np.complex128)
+    for ui, u in enumerate(plan.units):
+        os = [o for o in live[ui] if o < nk]
+        if not os:
+            continue
+        Fhat = 1.0 / z if u == 0 else 1.0 / (z * z)
+        if os == [0] and t1_is_u0hat and not force:  # (1 - K*) u0hat: no module call
+            np.multiply(omk, Fhat, out=H[0, :, ui])
+            continue
+        with np.errstate(over="ignore", invalid="ignore"):  # the module's p^k / f^k
+            f = -omk  # f = -1 + K*
+            U0hat, U0init = _unit(Fhat, f, u == 0, force, kk)
+            tf = np.asarray(solution.time_factors(z, f, U0hat, U0init))  # (orders, B, R, N)
+            for o in os:
+                X = U0hat if (o == 0 and t1_is_u0hat) else tf[o]
+                H[o, :, ui] = omk * X if stress else X
+    return H
 
 
 @functools.lru_cache(maxsize=256)

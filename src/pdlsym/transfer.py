@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 
 from . import engine, timefactors, validity
 from .forces import Force
-from .kernels import Kernel, one_minus_K_star_unchecked
+from .kernels import Kernel, one_minus_K_star_nodes
 from .solution import Solution
 
 __all__ = [
@@ -417,7 +417,7 @@ def _gather(ks: tuple[Kernel, ...], ki, plan: engine.Nodes | None) -> NDArray[An
     for ``plan=None`` (the limit p -> inf)."""
     if plan is None:
         return np.array([complex(k.initial) for k in ks])[ki][:, None, None]
-    return one_minus_K_star_unchecked(ks, plan.zt0, plan.log_zt0)[ki]
+    return one_minus_K_star_nodes(ks, plan)[ki]
 
 
 def _series(fields, factors, scale, eps) -> NDArray[Any]:
