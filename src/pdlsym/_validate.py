@@ -174,13 +174,18 @@ def array(
     if type(value) is float and math.isfinite(value):  # the common scalar: no array checks
         if lower is None or (value > lower if strict else value >= lower):
             return np.asarray(value)
-    if si is None and unit.strip() in SI_UNITS:
-        si = unit.strip()
-    x = real_array(name, magnitude(name, value, si))
-    bound = "" if lower is None else f" {name} {'>' if strict else '>='} {lower:g}"
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"{name} contains non-finite values: need finite{bound or ' ' + name}")
-    if lower is not None and (np.any(x <= lower) if strict else np.any(x < lower)):
+    if type(value) is np.ndarray and value.dtype == np.float64:  # reals by type already
+        x = value
+    else:
+        if si is None and unit.strip() in SI_UNITS:
+            si = unit.strip()
+        x = real_array(name, magnitude(name, value, si))
+    if not np.isfinite(x).all() or (
+        lower is not None and ((x <= lower).any() if strict else (x < lower).any())
+    ):
+        bound = "" if lower is None else f" {name} {'>' if strict else '>='} {lower:g}"
+        if not np.isfinite(x).all():
+            raise ValueError(f"{name} contains non-finite values: need finite{bound or ' ' + name}")
         raise ValueError(f"{name}={float(x.min())!r}{unit} is out of range: need{bound}{hint}")
     return x
 

@@ -617,6 +617,8 @@ class Model:
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
+        if not any(a.ndim for a in arrays):  # scalars: nothing to broadcast
+            return ()
         shapes = {a.shape for a in arrays if a.ndim}
         if len(shapes) <= 1:  # scalars and one shape: nothing to broadcast
             return shapes.pop() if shapes else ()
@@ -812,7 +814,7 @@ class Model:
         T = self._times(t)
         shape = self._shape_check(R, P, T)
         sol, opts = self._solution, quantities.options(inversion_options)
-        au, av = sol.angular_factor("u", P), sol.angular_factor("v", P)
+        au, av = self._angular(("u", "v"), P, P.ndim)
         with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
             X = self._transfer.grid(self._columns(), R, T, load, "displacement", self._orders, opts)
             X = X.reshape(2, *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
@@ -830,9 +832,13 @@ class Model:
                 load, T, validity.kink_window(self.eps, self.t0),
                 np.hypot(U - X1[0] * au, V - X1[1] * av),
             )  # fmt: skip
+        # U and V are fresh (products): copied only to broadcast, made arrays if scalars
+        U, V = (
+            np.broadcast_to(x, shape).copy() if x.shape != shape else np.asarray(x) for x in (U, V)
+        )
         return DisplacementField(
-            ur=np.broadcast_to(U, shape).copy(),
-            uphi=np.broadcast_to(V, shape).copy(),
+            ur=U,
+            uphi=V,
             r=R,
             phi=P,
             t=T,
