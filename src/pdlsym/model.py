@@ -19,7 +19,6 @@ and the same core evaluates everything (:mod:`pdlsym.forces`, :mod:`pdlsym.timef
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import math
 import types
@@ -293,21 +292,7 @@ class Model:
     _memo: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
-            object.__setattr__(self, name, _finite(name, getattr(self, name)))
-        if self.nu >= 0.5 or self.nu <= -1.0:
-            hint = (
-                " (nu = 0.5 is incompressible: the model's lambda is infinite; try 0.4999)"
-                if self.nu == 0.5
-                else ""
-            )
-            raise ValueError(f"nu={self.nu!r} is out of range: need -1 < nu < 0.5{hint}")
-        for name in ("E0", "h", "rho", "t0"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"{name}={getattr(self, name)!r} is out of range: need {name} > 0")
-        validity.check_geometry(self.b, self.b1, self.h)  # docs/evaluation.md: validation rules
-        validity.check_t0(self.t0)
-        validity.check_eps(self.rho, self.h, self.nu, self.E0, self.t0)
+        self._check_numbers()
         if not isinstance(self.kernel, Kernel):
             raise ValueError(
                 f"kernel={self.kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
@@ -372,12 +357,37 @@ class Model:
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
         object.__setattr__(self, "_memo", {})
+        self._warn_orders(stacklevel=4)
+
+    def _check_numbers(self) -> None:
+        """The numeric parameters: finite floats in range (docs/evaluation.md, validation
+        rules); the constructor's and :meth:`replace`'s one check."""
+        for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+        if self.nu >= 0.5 or self.nu <= -1.0:
+            hint = (
+                " (nu = 0.5 is incompressible: the model's lambda is infinite; try 0.4999)"
+                if self.nu == 0.5
+                else ""
+            )
+            raise ValueError(f"nu={self.nu!r} is out of range: need -1 < nu < 0.5{hint}")
+        for name in ("E0", "h", "rho", "t0"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"{name}={getattr(self, name)!r} is out of range: need {name} > 0")
+        validity.check_geometry(self.b, self.b1, self.h)  # docs/evaluation.md: validation rules
+        validity.check_t0(self.t0)
+        validity.check_eps(self.rho, self.h, self.nu, self.E0, self.t0)
+
+    def _warn_orders(self, stacklevel: int) -> None:
+        """OrdersWarning for an edited (non built-in) module whose highest eps-order is below
+        double precision at these constants."""
+        sol = self._solution
         if self.spec is not None and sol.source not in builtin():  # an edited model
             msg = validity.orders_warning(
-                sol, int(o), self.eps, self.t0, self.nu, self.b / self.h, self.b1 / self.h
+                sol, self._orders, self.eps, self.t0, self.nu, self.b / self.h, self.b1 / self.h
             )
             if msg:
-                warnings.warn(msg, validity.OrdersWarning, stacklevel=3)
+                warnings.warn(msg, validity.OrdersWarning, stacklevel=stacklevel)
 
     def __copy__(self) -> Model:
         """A shallow copy sharing the bound module and the memos (``replace(kernel=...)``'s:
@@ -511,7 +521,7 @@ class Model:
         >>> Model.paper().replace(nu=0.45).nu
         0.45
         """
-        names = [f.name for f in dataclasses.fields(self) if f.init]
+        names = _INIT_FIELDS
         for k in changes:
             if k not in names:
                 raise _v.ParameterError(
@@ -533,8 +543,19 @@ class Model:
                 raise ValueError(
                     f"kernel={kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
                 )
-            new = copy.copy(self)  # shares the memos: nothing in them depends on the kernel
+            new = self.__copy__()  # shares the memos: nothing in them depends on the kernel
             object.__setattr__(new, "kernel", kernel)
+            return new
+        if changes and changes.keys() <= _NUMBERS:
+            # numbers only (a loop over nu, b, E0, ...): the bound module, the choices and
+            # the kernels are valid already; the numbers get the constructor's checks
+            new = self.__copy__()
+            for k, v in changes.items():
+                object.__setattr__(new, k, v)
+            new._check_numbers()
+            new._check_bone()
+            object.__setattr__(new, "_memo", {})  # everything in it depends on the numbers
+            new._warn_orders(stacklevel=3)
             return new
         if changes.get("outer", self.outer) != "bone":
             for k in ("E_bone", "nu_bone", "b2"):  # the bone layer goes with the wall
@@ -1064,3 +1085,9 @@ class Model:
         True
         """
         return self.root_displacement(t, Force(Step(1.0 / self.h)), **inversion_options)
+
+
+#: the constructor's parameters, in order (what ``Model.replace`` accepts)
+_INIT_FIELDS = tuple(f.name for f in dataclasses.fields(Model) if f.init)
+#: the numeric parameters, which :meth:`Model.replace` changes without re-binding the module
+_NUMBERS = frozenset(("E0", "nu", "h", "b", "b1", "rho", "t0", "E_bone", "nu_bone", "b2"))

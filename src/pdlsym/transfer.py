@@ -32,7 +32,6 @@ displacement per unit root-surface displacement).
 
 from __future__ import annotations
 
-import dataclasses
 import inspect
 import math
 from dataclasses import dataclass, field
@@ -98,16 +97,25 @@ class Columns:
     def scaled(self, amplitude: NDArray[np.float64]) -> Columns:
         """The same points with other amplitudes (and the same data derived from the
         parameters; what depends on the amplitudes is derived again)."""
-        new = dataclasses.replace(self, amplitude=amplitude)
-        object.__setattr__(new, "cache", self.cache)
+        new = self._copy()
+        object.__setattr__(new, "amplitude", amplitude)
+        object.__setattr__(new, "weights", {})
+        return new
+
+    def _copy(self) -> Columns:
+        """A shallow copy (the fields are validated already: no dataclasses.replace, whose
+        re-initialisation dominates a fit's per-kernel call)."""
+        new = object.__new__(Columns)
+        new.__dict__.update(self.__dict__)
         return new
 
     def with_kernels(self, kernels: tuple[Kernel, ...], kernel_index, bulk=None) -> Columns:
         """The same points with other kernels (and bulk kernels, aligned with ``kernels``; and
         the same data derived from the parameters: nothing in the cache depends on them)."""
-        new = dataclasses.replace(self, kernels=kernels, kernel_index=kernel_index, bulk=bulk)
-        object.__setattr__(new, "cache", self.cache)
-        object.__setattr__(new, "weights", self.weights)
+        new = self._copy()
+        object.__setattr__(new, "kernels", kernels)
+        object.__setattr__(new, "kernel_index", kernel_index)
+        object.__setattr__(new, "bulk", bulk)
         return new
 
 
