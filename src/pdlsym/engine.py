@@ -238,6 +238,15 @@ def check_method(method: Any) -> None:
 # --------------------------------------------------------------------------- pieces
 
 
+def _factorials(order: int) -> NDArray[np.float64]:
+    return np.array([float(math.factorial(k)) for k in range(order + 1)])
+
+
+_FACTORIALS = _factorials(2 * CLUSTER_ORDER)
+_POWERS = np.arange(_FACTORIALS.size)[:, None]
+_FACTORIALS.flags.writeable = _POWERS.flags.writeable = False
+
+
 def clustered_pieces(
     load: Load | Force,
     flat: NDArray[np.float64],
@@ -297,30 +306,32 @@ def clustered_pieces(
         return jump0, idx, s[idx] if G < n else s, np.full((1, G), ji), np.full((1, G), si)
     if not pieces:
         return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
-    fact = np.array([float(math.factorial(k)) for k in range(order + 1)])
+    fact = _FACTORIALS[: order + 1] if order < _FACTORIALS.size else _factorials(order)
     head = np.full(n, np.nan)  # latest kink of the open group, per time
     mj = np.zeros((order + 1, n))
     ms = np.zeros((order + 1, n))
     out_idx, out_s, out_j, out_s_w = [], [], [], []
 
     def close(mask: NDArray[np.bool_]) -> None:
-        sel = np.nonzero(mask & ~np.isnan(head))[0]
+        # a time without an open group (head NaN) has zero moments already: only the open
+        # groups are emitted and reset
+        sel = np.flatnonzero(mask & ~np.isnan(head))
         if sel.size:
             out_idx.append(sel)
             out_s.append(flat[sel] - head[sel])
-            out_j.append(mj[:, sel].copy())
-            out_s_w.append(ms[:, sel].copy())
-        mj[:, mask] = 0.0
-        ms[:, mask] = 0.0
-        head[mask] = np.nan
+            out_j.append(mj[:, sel])  # (fancy indexing copies)
+            out_s_w.append(ms[:, sel])
+            mj[:, sel] = 0.0
+            ms[:, sel] = 0.0
+            head[sel] = np.nan
 
-    powers = np.arange(order + 1)[:, None]
+    powers = _POWERS[: order + 1] if order < _FACTORIALS.size else np.arange(order + 1)[:, None]
     for ti, ji, si in reversed(pieces):
         s = flat - ti
         if ji != 0.0:
             jump0[(s >= 0.0) & (s <= at_kink)] += ji
         live = s > at_kink
-        if not np.any(live):
+        if not live.any():
             continue
         d = head - ti
         join = live & (d <= span * (flat - head))  # False where head is NaN
@@ -328,8 +339,12 @@ def clustered_pieces(
         start = live & ~join
         head[start] = ti
         dk = np.where(start, 0.0, d / unit)[None, :] ** powers / fact[:, None]
-        mj[:, live] += ji * dk[:, live]
-        ms[:, live] += si * dk[:, live]
+        if live.all():  # (every time after the kink: no gathering)
+            mj += ji * dk
+            ms += si * dk
+        else:
+            mj[:, live] += ji * dk[:, live]
+            ms[:, live] += si * dk[:, live]
     close(np.ones(n, dtype=bool))
     if not out_idx:
         return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty

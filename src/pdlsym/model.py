@@ -554,7 +554,9 @@ class Model:
                 object.__setattr__(new, k, v)
             new._check_numbers()
             new._check_bone()
-            object.__setattr__(new, "_memo", {})  # everything in it depends on the numbers
+            # the memo's angular factors depend on phi alone; the rest on the numbers
+            keep = {k: v for k, v in self._memo.items() if type(k) is tuple and k[0] == "angular"}
+            object.__setattr__(new, "_memo", keep)
             new._warn_orders(stacklevel=3)
             return new
         if changes.get("outer", self.outer) != "bone":
