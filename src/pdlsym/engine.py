@@ -294,7 +294,7 @@ def clustered_pieces(
     """
     n = flat.size
     jump0 = np.zeros(n)
-    pieces = load.pieces()
+    pieces = _pieces(load) if _by_value(load) else load.pieces()
     empty = np.zeros((order + 1, 0))
     if len(pieces) == 1:  # one kink: one group per time after it, its moment M_0 = w only
         ti, ji, si = pieces[0]
@@ -307,7 +307,8 @@ def clustered_pieces(
     if not pieces:
         return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
     fact = _FACTORIALS[: order + 1] if order < _FACTORIALS.size else _factorials(order)
-    head = np.full(n, np.nan)  # latest kink of the open group, per time
+    head = np.empty(n)  # latest kink of the open group, per time
+    head.fill(np.nan)
     mj = np.zeros((order + 1, n))
     ms = np.zeros((order + 1, n))
     out_idx, out_s, out_j, out_s_w = [], [], [], []
@@ -561,8 +562,8 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
 def units(load: Load | Force) -> tuple[int, ...]:
     """The units of a load's pieces: 0 if it jumps, 1 if its slope changes (a plan holds those
     seen from its times, a subset)."""
-    if _by_value(load):
-        return _units(load)
+    if _by_value(load):  # the shape's: its pieces are the plan's (one pieces() per shape)
+        return _units(_shape(load)[0])
     return tuple(u for u in (0, 1) if any(p[1 + u] != 0.0 for p in load.pieces()))
 
 
