@@ -389,10 +389,10 @@ def rabotnov_one_minus_K_star(
         log_p_real_max is not None
         and type(gamma) is float
         and type(tau) is float
-        and gamma * (math.log(tau) + log_p_real_max) < _EXP_SAFE
+        and gamma * ((lt := math.log(tau)) + log_p_real_max) < _EXP_SAFE
     ):  # |x| <= e^700: finite, (r + x)/(1 + x) too -- the guard below has nothing to do
-        x = np.exp(gamma * (math.log(tau) + log_p))
-        return (relaxed_ratio + x) / (1.0 + x)
+        x = np.exp(gamma * (lt + log_p))
+        return (x if relaxed_ratio == 0.0 else relaxed_ratio + x) / (1.0 + x)  # (0 + x = x)
     with np.errstate(over="ignore", invalid="ignore"):
         if isinstance(gamma, float) and isinstance(tau, float):  # one kernel: scalar algebra
             x = np.exp(gamma * (math.log(tau) + log_p))

@@ -332,9 +332,15 @@ class Separable(Transfer):
         # the product structure: fields on R's shape, factors on T's, then broadcast
         X = self.factors(cols, load, T.ravel(), kind, orders, opts)[:, 0]  # (k, T.size)
         k = X.shape[0]
-        W, S = self.solution.unit_fields(
-            R / cols.h[0], cols.nu[0], cols.b[0] / cols.h[0], cols.b1[0] / cols.h[0], k
-        )
+        one = cols.cache.get("one column")
+        if one is None:  # the column's numbers as floats, once (h, nu, b/h, b1/h, E0, eps)
+            h = float(cols.h[0])
+            one = cols.cache["one column"] = (
+                h, float(cols.nu[0]), float(cols.b[0] / cols.h[0]), float(cols.b1[0] / cols.h[0]),
+                float(cols.E0[0]), float(cols.eps[0]),
+            )  # fmt: skip
+        h, nu, bh, b1h, E0, eps = one
+        W, S = self.solution.unit_fields(R / h, nu, bh, b1h, k)
         F = S if kind == "stress" else W
         if R.ndim or T.ndim:  # fields on R's axes, factors on T's, broadcast
             nd = len(np.broadcast_shapes(R.shape, T.shape))
@@ -342,8 +348,7 @@ class Separable(Transfer):
             X = X.reshape(k, 1, *(1,) * (nd - T.ndim), *T.shape)
         else:
             X = X.reshape(k, 1)
-        scale = cols.E0[0] if kind == "stress" else cols.h[0]
-        return _series(F, X, float(scale), cols.eps[0])
+        return _series(F, X, E0 if kind == "stress" else h, eps)
 
     def reaction(self, cols, load, t, orders, opts, what):
         sol = self.solution
