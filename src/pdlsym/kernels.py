@@ -347,7 +347,7 @@ def rabotnov_one_minus_K_star(
     gamma: ArrayLike,
     tau: ArrayLike,
     relaxed_ratio: ArrayLike,
-    p: ArrayLike,
+    p: ArrayLike | None,
     log_p: NDArray[np.complex128] | None = None,
     log_p_real_max: float | None = None,
 ):
@@ -370,8 +370,8 @@ def rabotnov_one_minus_K_star(
     gamma, tau, relaxed_ratio : array_like of float
         Rabotnov parameters (exponent, relaxation time in s, E_inf/E0), broadcasting together
         with ``p``.
-    p : array_like of complex
-        Laplace variable in 1/s.
+    p : array_like of complex, or None
+        Laplace variable in 1/s (not read when ``log_p`` is given: None will do).
     log_p : array_like of complex, optional
         ``log(p)`` if already known.
     log_p_real_max : float, optional
