@@ -389,17 +389,18 @@ class Plan:
     """
 
     __slots__ = (
-        "n", "units", "rows", "starts", "owners", "z", "_zt0", "log_zt0", "_Q", "Qx", "jump0",
-        "any_jump0", "log_zt0_real_max",
+        "n", "units", "rows", "starts", "owners", "z", "_zt0", "_log_zt0", "_Q", "Qx", "jump0",
+        "any_jump0", "log_zt0_real_max", "log_row", "log_unit",
     )  # fmt: skip
 
     def __init__(self, n, units, rows, starts, owners, z, zt0, log_zt0, Q, Qx, jump0,
-                 any_jump0, log_zt0_real_max) -> None:  # fmt: skip
-        # zt0 may be a callable and Q None: made on first use (most calls read neither; a
-        # small call pays per array operation)
+                 any_jump0, log_zt0_real_max, log_row=None, log_unit=None) -> None:  # fmt: skip
+        # zt0 and log_zt0 may be callables and Q None: made on first use (most calls read
+        # none of them; a small call pays per array operation)
         self.n, self.units, self.rows, self.starts, self.owners = n, units, rows, starts, owners
-        self.z, self._zt0, self.log_zt0, self._Q, self.Qx = z, zt0, log_zt0, Q, Qx
+        self.z, self._zt0, self._log_zt0, self._Q, self.Qx = z, zt0, log_zt0, Q, Qx
         self.jump0, self.any_jump0, self.log_zt0_real_max = jump0, any_jump0, log_zt0_real_max
+        self.log_row, self.log_unit = log_row, log_unit
 
     @property
     def zt0(self) -> NDArray[np.complex128]:
@@ -407,6 +408,14 @@ class Plan:
         if callable(self._zt0):
             self._zt0 = self._zt0()
         return self._zt0
+
+    @property
+    def log_zt0(self) -> NDArray[np.complex128]:
+        """log(z/t0) (R, N) = ``log_row[:, None] + log_unit``: every row is the unit contour
+        scaled."""
+        if self._log_zt0 is None:
+            self._log_zt0 = self.log_row[:, None] + self.log_unit
+        return self._log_zt0
 
     @property
     def Q(self) -> NDArray[np.complex128]:
@@ -525,7 +534,7 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
             return _empty(flat, n)
         inv = t0 / flat  # 1/tau
         z = inv[:, None] * zu
-        log_zt0 = logzu - np.log(flat)[:, None]
+        log_row = -np.log(flat)  # log(z/t0) = log_row + log(zu)
         if len(units) == 1:
             Qx = ((ji if units[0] == 0 else si * t0) * inv)[:, None, None] * qxu
         else:
@@ -533,8 +542,8 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
                                  ((si * t0) * inv)[:, None, None] * qxu], axis=1)  # fmt: skip
         rows = np.arange(size)
         bound = _LOGZU_REAL_MAX[n, window, delta] - math.log(lo)
-        return Plan(size, units, rows, rows, rows, z, lambda: zu / flat[:, None], log_zt0, None,
-                    Qx, np.zeros(size), False, bound)  # fmt: skip
+        return Plan(size, units, rows, rows, rows, z, lambda: zu / flat[:, None], None, None,
+                    Qx, np.zeros(size), False, bound, log_row, logzu)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
         pieces, load, flat, t0, at_kink, window, zu, wu
     )
@@ -548,15 +557,15 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     else:
         starts = np.zeros(1, dtype=np.intp)
     z = inv[:, None] * zu  # (R, N): the unit contour scaled by 1/tau_a
-    log_zt0 = (log_inv - math.log(t0))[:, None] + logzu
+    log_row = log_inv - math.log(t0)  # log(z/t0) = log_row + log(zu)
     Q = Qs[0][None] if len(Qs) == 1 else np.stack(Qs)
     # (Im Q, Re Q) pairs matching a complex array's float view, per row: (R, U 2N, 1)
     Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
     Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
     Qx = Qx.reshape(Q.shape[1], -1, 1)
     bound = float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta]
-    return Plan(flat.size, units, rows, starts, rows[starts], z, lambda: z * (1.0 / t0), log_zt0,
-                Q, Qx, jump0, bool(jump0.any()), bound)  # fmt: skip
+    return Plan(flat.size, units, rows, starts, rows[starts], z, lambda: z * (1.0 / t0), None,
+                Q, Qx, jump0, bool(jump0.any()), bound, log_row, logzu)  # fmt: skip
 
 
 def units(load: Load | Force) -> tuple[int, ...]:

@@ -14,6 +14,7 @@ require (see ``docs/numerics.md``).
 
 from __future__ import annotations
 
+import functools
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
@@ -496,14 +497,44 @@ def one_minus_K_star_unchecked(
 
 def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.complex128]:
     """:func:`one_minus_K_star_unchecked` at an engine's nodes (a ``pdlsym.engine.Plan`` or
-    ``Points``: ``log_zt0``, ``log_zt0_real_max`` and ``zt0``, read only where a kernel needs
-    it: one Rabotnov kernel works on the logs alone), shape ``(len(ks), *nodes.log_zt0.shape)``."""
-    if len(ks) == 1 and isinstance(ks[0], Rabotnov):
-        k = ks[0]
-        return rabotnov_one_minus_K_star(
-            k.gamma, k.tau, k.relaxed_ratio, None, nodes.log_zt0, nodes.log_zt0_real_max
-        )[None]
+    ``Points``), shape ``(len(ks), R, N)``.
+
+    A plan's rows are the unit contour scaled, log(z/t0) = ``log_row[:, None] + log_unit``,
+    so a Rabotnov kernel's power is a product: (tau z/t0)^gamma = e^(gamma (log tau +
+    log_row)) e^(gamma log_unit), a real exponential per row times a complex one per node
+    (instead of a complex exponential per row and node; no digits of the row's log are lost
+    in the sum).  ``zt0`` is read only where a kernel needs it."""
+    rows = getattr(nodes, "log_row", None)
+    if rows is not None and all(type(k) is Rabotnov for k in ks):
+        if len(ks) == 1:
+            k = ks[0]
+            g, lt, r = k.gamma, math.log(k.tau), k.relaxed_ratio
+            if g * (lt + nodes.log_zt0_real_max) < _EXP_SAFE:  # finite: nothing to guard
+                x = np.exp(g * (lt + rows))[:, None] * _unit_power(g, nodes.log_unit)
+                return ((x if r == 0.0 else r + x) / (1.0 + x))[None]
+        par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in ks])
+        g, lt, r = par[:, 0, None], np.log(par[:, 1])[:, None], par[:, 2, None, None]
+        with np.errstate(over="ignore", invalid="ignore", under="ignore"):
+            u = np.exp(g * nodes.log_unit)  # (K, N)
+            x = np.exp(g * (lt + rows))[:, :, None] * u[:, None, :]
+            out = (r + x) / (1.0 + x)
+        bad = ~np.isfinite(out)
+        if bad.any():  # |x| overflowed: inf/inf; the limit is 1
+            out[bad] = 1.0
+        return out
     return one_minus_K_star_unchecked(ks, nodes.zt0, nodes.log_zt0, nodes.log_zt0_real_max)
+
+
+@functools.lru_cache(maxsize=64)
+def _unit_power_cached(gamma: float, log_unit: bytes) -> NDArray[np.complex128]:
+    u = np.exp(gamma * np.frombuffer(log_unit, dtype=np.complex128))
+    u.flags.writeable = False
+    return u
+
+
+def _unit_power(gamma: float, log_unit: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """e^(gamma log_unit) on a unit contour (kept for the last few gammas: a Model's kernel)."""
+    return _unit_power_cached(gamma, log_unit.tobytes())
 
 
 def one_minus_K_star_rows(
