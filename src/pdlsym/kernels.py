@@ -19,7 +19,7 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -506,13 +506,14 @@ def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.com
     in the sum).  ``zt0`` is read only where a kernel needs it."""
     rows = getattr(nodes, "log_row", None)
     if rows is not None and all(type(k) is Rabotnov for k in ks):
-        if len(ks) == 1:
-            k = ks[0]
+        rks = cast("tuple[Rabotnov, ...]", ks)
+        if len(rks) == 1:
+            k = rks[0]
             g, lt, r = k.gamma, math.log(k.tau), k.relaxed_ratio
             if g * (lt + nodes.log_zt0_real_max) < _EXP_SAFE:  # finite: nothing to guard
                 x = np.exp(g * (lt + rows))[:, None] * _unit_power(g, nodes.log_unit)
                 return ((x if r == 0.0 else r + x) / (1.0 + x))[None]
-        par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in ks])
+        par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in rks])
         g, lt, r = par[:, 0, None], np.log(par[:, 1])[:, None], par[:, 2, None, None]
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):
             u = np.exp(g * nodes.log_unit)  # (K, N)
