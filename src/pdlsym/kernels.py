@@ -509,10 +509,10 @@ def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.com
         rks = cast("tuple[Rabotnov, ...]", ks)
         if len(rks) == 1:
             k = rks[0]
-            g, lt, r = k.gamma, math.log(k.tau), k.relaxed_ratio
-            if g * (lt + nodes.log_zt0_real_max) < _EXP_SAFE:  # finite: nothing to guard
-                x = np.exp(g * (lt + rows))[:, None] * _unit_power(g, nodes.log_unit)
-                return ((x if r == 0.0 else r + x) / (1.0 + x))[None]
+            g1, lt1, r1 = k.gamma, math.log(k.tau), k.relaxed_ratio
+            if g1 * (lt1 + nodes.log_zt0_real_max) < _EXP_SAFE:  # finite: nothing to guard
+                x = np.exp(g1 * (lt1 + rows))[:, None] * _unit_power(g1, nodes.log_unit)
+                return ((x if r1 == 0.0 else r1 + x) / (1.0 + x))[None]
         par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in rks])
         g, lt, r = par[:, 0, None], np.log(par[:, 1])[:, None], par[:, 2, None, None]
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):
