@@ -313,10 +313,11 @@ def clustered_pieces(
     ms = np.zeros((order + 1, n))
     out_idx, out_s, out_j, out_s_w = [], [], [], []
 
-    def close(mask: NDArray[np.bool_]) -> None:
+    def close(mask: NDArray[np.bool_] | None) -> None:
         # a time without an open group (head NaN) has zero moments already: only the open
-        # groups are emitted and reset
-        sel = np.flatnonzero(mask & ~np.isnan(head))
+        # groups (of the times in mask; None: all) are emitted and reset
+        is_open = ~np.isnan(head)
+        sel = np.flatnonzero(is_open if mask is None else mask & is_open)
         if sel.size:
             out_idx.append(sel)
             out_s.append(flat[sel] - head[sel])
@@ -335,18 +336,19 @@ def clustered_pieces(
         if not live.any():
             continue
         d = head - ti
-        join = live & (d <= span * (flat - head))  # False where head is NaN
-        close(live & ~join)
-        start = live & ~join
+        start = live & ~(d <= span * (flat - head))  # a new group (head NaN: no comparison holds)
+        close(start)
         head[start] = ti
         dk = np.where(start, 0.0, d / unit)[None, :] ** powers / fact[:, None]
-        if live.all():  # (every time after the kink: no gathering)
-            mj += ji * dk
-            ms += si * dk
-        else:
-            mj[:, live] += ji * dk[:, live]
-            ms[:, live] += si * dk[:, live]
-    close(np.ones(n, dtype=bool))
+        every = live.all()  # every time after the kink: no gathering
+        for m, w in ((mj, ji), (ms, si)):
+            if w == 0.0:  # (a moment of zero weight adds nothing)
+                continue
+            if every:
+                m += w * dk
+            else:
+                m[:, live] += w * dk[:, live]
+    close(None)
     if not out_idx:
         return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
     return (
