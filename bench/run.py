@@ -121,11 +121,16 @@ def times(n: int) -> np.ndarray:
     return np.logspace(0.0, math.log10(T_END), n)
 
 
+#: the clock of per_call (and so of interleave): wall time, or this process's CPU time
+#: (``--timer cpu``: on a machine shared with other jobs, whose load inflates wall times)
+TIMER: Callable[[], float] = time.perf_counter
+
+
 def per_call(fn: Callable[[], Any], n: int) -> float:
-    t0 = time.perf_counter()
+    t0 = TIMER()
     for _ in range(n):
         fn()
-    return (time.perf_counter() - t0) / n
+    return (TIMER() - t0) / n
 
 
 def calibrate(fn: Callable[[], Any], budget: float) -> int:
@@ -1050,13 +1055,13 @@ def _sweep_and_tooth(cfg: Config) -> dict[str, Any]:
     reps = 1 if cfg.quick else 3
     sp, sl = [], []
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0 = TIMER()
         pd_sweep()
-        sp.append(time.perf_counter() - t0)
+        sp.append(TIMER() - t0)
         args = lean_inputs(last["ds"])  # the lean baseline gets this call's samples
-        t0 = time.perf_counter()
+        t0 = TIMER()
         lean_sweep()
-        sl.append(time.perf_counter() - t0)
+        sl.append(TIMER() - t0)
     res["sweep_samples_issue24"] = n
     res["sweep_pdlsym_s"] = statistics.median(sp)
     res["sweep_lean_s"] = statistics.median(sl)
@@ -1413,7 +1418,14 @@ def main(argv: list[str] | None = None) -> int:
         help="git revision timed as 'the previous pdlsym' in section percall "
         "(default: the merge base with main, else HEAD~1)",
     )  # fmt: skip
+    ap.add_argument(
+        "--timer", choices=("wall", "cpu"), default="wall",
+        help="clock of the interleaved per-call timings: wall time (default) or this "
+        "process's CPU time (a machine loaded by other jobs)",
+    )  # fmt: skip
     args = ap.parse_args(argv)
+    global TIMER
+    TIMER = time.process_time if args.timer == "cpu" else time.perf_counter
     cfg = QUICK if args.quick else FULL
     t_start = time.perf_counter()
     results: dict[str, Any] = {
@@ -1425,6 +1437,7 @@ def main(argv: list[str] | None = None) -> int:
             "machine": platform.machine(),
             "cpus": os.cpu_count(),
             "loadavg_start": list(os.getloadavg()),
+            "timer": args.timer,
             "git_head": _git("rev-parse", "HEAD"),
             "git_dirty_files": len(_git("status", "--porcelain").splitlines()),
             "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(cfg).items()},
