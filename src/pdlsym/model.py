@@ -937,9 +937,9 @@ class Model:
         self._check_load(load)
         opts = quantities.options(opts)
         with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
-            X = quantities.reaction(  # the quasi-static order inside a kink window
-                self._solution, self._columns(), load, T.ravel(), self._orders, opts, what
-            )
+            # quantities.reaction's definition, on this model's transfer: the quasi-static
+            # order inside a kink window
+            X = self._transfer.reaction(self._columns(), load, T.ravel(), self._orders, opts, what)
         return self._finite(f"reaction {what}", X[0].reshape(T.shape), load)
 
     def elastic_stiffness(self) -> float:

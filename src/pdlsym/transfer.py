@@ -150,13 +150,24 @@ def reaction_factor(solution: Solution, b, S_at_b: NDArray[Any], what: str) -> N
     harmonic, translation), ``"moment"`` 2 pi b^2 S_rphi(b) (rotation).  A motion without
     that reaction is a ValueError naming the motion."""
     comps = solution.components
+    check_reaction(solution, what)
+    if what == "moment":
+        return 2.0 * math.pi * np.asarray(b) ** 2 * S_at_b[comps.index("rp")]
+    rr = S_at_b[comps.index("rr")] if solution.angular["rr"] == "cos" else 0.0
+    rp = S_at_b[comps.index("rp")] if solution.angular["rp"] == "sin" else 0.0
+    return math.pi * np.asarray(b) * (rr - rp)
+
+
+def check_reaction(solution: Solution, what: str) -> None:
+    """A ValueError naming the motion (or the harmonic) where the solution exerts no such
+    reaction (``what`` = "force" or "moment") on the root."""
     if what == "moment":
         if solution.motion != "rotation":
             raise ValueError(
                 f"motion={solution.motion!r} (spec {solution.name!r}) exerts no moment about "
                 "the root's axis: reaction_moment needs motion='rotation'; use reaction_force"
             )
-        return 2.0 * math.pi * np.asarray(b) ** 2 * S_at_b[comps.index("rp")]
+        return
     if solution.motion != "translation":
         raise ValueError(
             f"motion={solution.motion!r} (spec {solution.name!r}) exerts no net force on the "
@@ -167,9 +178,6 @@ def reaction_factor(solution: Solution, b, S_at_b: NDArray[Any], what: str) -> N
             f"reaction_force needs the first harmonic (n = 1): spec {solution.name!r} has "
             f"n = {solution.harmonic}, whose net force is zero"
         )
-    rr = S_at_b[comps.index("rr")] if solution.angular["rr"] == "cos" else 0.0
-    rp = S_at_b[comps.index("rp")] if solution.angular["rp"] == "sin" else 0.0
-    return math.pi * np.asarray(b) * (rr - rp)
 
 
 def conjugate(solution: Solution) -> str:
@@ -352,7 +360,7 @@ class Separable(Transfer):
 
     def reaction(self, cols, load, t, orders, opts, what):
         sol = self.solution
-        reaction_factor(sol, cols.b, np.zeros((4, 1)), what)  # the motion's check first
+        check_reaction(sol, what)  # the motion's check first
         force = isinstance(load, Force)
         if force and orders == 1:  # the massless root's equilibrium: -F(t), not inverted
             self.stiffness(cols)  # (force control's check)
@@ -553,7 +561,7 @@ class Coupled(Transfer):
         return self._invert(cols, load, t, opts, transform, ncomp)
 
     def reaction(self, cols, load, t, orders, opts, what):
-        reaction_factor(self.solution, cols.b, np.zeros((4, 1)), what)  # the motion's check
+        check_reaction(self.solution, what)  # the motion's check
         if isinstance(load, Force):  # quasi-static: the root's equilibrium, -F(t)
             self.stiffness(cols)  # (force control's check)
             return _equilibrium(cols, load, t)
