@@ -392,17 +392,19 @@ class Plan:
 
     __slots__ = (
         "n", "units", "rows", "starts", "owners", "z", "_zt0", "_log_zt0", "_Q", "Qx", "jump0",
-        "any_jump0", "log_zt0_real_max", "log_row", "log_unit",
+        "any_jump0", "log_zt0_real_max", "log_row", "log_unit", "log_unit_real_max",
     )  # fmt: skip
 
     def __init__(self, n, units, rows, starts, owners, z, zt0, log_zt0, Q, Qx, jump0,
-                 any_jump0, log_zt0_real_max, log_row=None, log_unit=None) -> None:  # fmt: skip
+                 any_jump0, log_zt0_real_max, log_row=None, log_unit=None,
+                 log_unit_real_max=-math.inf) -> None:  # fmt: skip
         # zt0 and log_zt0 may be callables and Q None: made on first use (most calls read
         # none of them; a small call pays per array operation)
         self.n, self.units, self.rows, self.starts, self.owners = n, units, rows, starts, owners
         self.z, self._zt0, self._log_zt0, self._Q, self.Qx = z, zt0, log_zt0, Q, Qx
         self.jump0, self.any_jump0, self.log_zt0_real_max = jump0, any_jump0, log_zt0_real_max
         self.log_row, self.log_unit = log_row, log_unit
+        self.log_unit_real_max = log_unit_real_max  # max log_unit.real
 
     @property
     def zt0(self) -> NDArray[np.complex128]:
@@ -543,9 +545,10 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
             Qx = np.concatenate([((ji * inv)[:, None, None] * qxu),
                                  ((si * t0) * inv)[:, None, None] * qxu], axis=1)  # fmt: skip
         rows = np.arange(size)
-        bound = _LOGZU_REAL_MAX[n, window, delta] - math.log(lo)
+        umax = _LOGZU_REAL_MAX[n, window, delta]
+        bound = umax - math.log(lo)
         return Plan(size, units, rows, rows, rows, z, lambda: zu / flat[:, None], None, None,
-                    Qx, np.zeros(size), False, bound, log_row, logzu)  # fmt: skip
+                    Qx, np.zeros(size), False, bound, log_row, logzu, umax)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
         pieces, load, flat, t0, at_kink, window, zu, wu
     )
@@ -565,9 +568,10 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
     Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
     Qx = Qx.reshape(Q.shape[1], -1, 1)
-    bound = float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta]
+    umax = _LOGZU_REAL_MAX[n, window, delta]
+    bound = float(np.max(log_inv)) - math.log(t0) + umax
     return Plan(flat.size, units, rows, starts, rows[starts], z, lambda: z * (1.0 / t0), None,
-                Q, Qx, jump0, bool(jump0.any()), bound, log_row, logzu)  # fmt: skip
+                Q, Qx, jump0, bool(jump0.any()), bound, log_row, logzu, umax)  # fmt: skip
 
 
 def units(load: Load | Force) -> tuple[int, ...]:

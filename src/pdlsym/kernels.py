@@ -14,7 +14,6 @@ require (see ``docs/numerics.md``).
 
 from __future__ import annotations
 
-import functools
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
@@ -510,10 +509,9 @@ def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.com
         if len(rks) == 1:
             k = rks[0]
             g1, lt1, r1 = k.gamma, math.log(k.tau), k.relaxed_ratio
-            u1, umax = _unit_power(g1, nodes.log_unit)
             # |x| and the row factor are below e^700: finite, nothing to guard
-            if g1 * (lt1 + nodes.log_zt0_real_max - min(umax, 0.0)) < _EXP_SAFE:
-                x = np.exp(g1 * (lt1 + rows))[:, None] * u1
+            if g1 * (lt1 + nodes.log_zt0_real_max - min(nodes.log_unit_real_max, 0.0)) < _EXP_SAFE:
+                x = np.exp(g1 * (lt1 + rows))[:, None] * np.exp(g1 * nodes.log_unit)
                 return ((x if r1 == 0.0 else r1 + x) / (1.0 + x))[None]
         par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in rks])
         g, lt, r = par[:, 0, None], np.log(par[:, 1])[:, None], par[:, 2, None, None]
@@ -521,28 +519,12 @@ def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.com
             u = np.exp(g * nodes.log_unit)  # (K, N)
             x = np.exp(g * (lt + rows))[:, :, None] * u[:, None, :]
             out = (r + x) / (1.0 + x)
-        umax = min(float(nodes.log_unit.real.max()), 0.0)
+        umax = min(nodes.log_unit_real_max, 0.0)
         if np.max(g * (lt + nodes.log_zt0_real_max - umax)) >= _EXP_SAFE:  # may overflow:
             bad = ~np.isfinite(out)  # inf/inf, whose limit is 1
             out[bad] = 1.0
         return out
     return one_minus_K_star_unchecked(ks, nodes.zt0, nodes.log_zt0, nodes.log_zt0_real_max)
-
-
-@functools.lru_cache(maxsize=64)
-def _unit_power_cached(gamma: float, log_unit: bytes) -> tuple[NDArray[np.complex128], float]:
-    lu = np.frombuffer(log_unit, dtype=np.complex128)
-    u = np.exp(gamma * lu)
-    u.flags.writeable = False
-    return u, float(lu.real.max())
-
-
-def _unit_power(
-    gamma: float, log_unit: NDArray[np.complex128]
-) -> tuple[NDArray[np.complex128], float]:
-    """e^(gamma log_unit) on a unit contour and max Re log_unit (kept for the last few gammas:
-    a Model's kernel)."""
-    return _unit_power_cached(gamma, log_unit.tobytes())
 
 
 def one_minus_K_star_rows(
