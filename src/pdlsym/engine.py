@@ -238,6 +238,15 @@ def check_method(method: Any) -> None:
 # --------------------------------------------------------------------------- pieces
 
 
+def _factorials(order: int) -> NDArray[np.float64]:
+    return np.array([float(math.factorial(k)) for k in range(order + 1)])
+
+
+_FACTORIALS = _factorials(2 * CLUSTER_ORDER)
+_POWERS = np.arange(_FACTORIALS.size)[:, None]
+_FACTORIALS.flags.writeable = _POWERS.flags.writeable = False
+
+
 def clustered_pieces(
     load: Load | Force,
     flat: NDArray[np.float64],
@@ -285,7 +294,7 @@ def clustered_pieces(
     """
     n = flat.size
     jump0 = np.zeros(n)
-    pieces = load.pieces()
+    pieces = _pieces(load) if _by_value(load) else load.pieces()
     empty = np.zeros((order + 1, 0))
     if len(pieces) == 1:  # one kink: one group per time after it, its moment M_0 = w only
         ti, ji, si = pieces[0]
@@ -297,40 +306,49 @@ def clustered_pieces(
         return jump0, idx, s[idx] if G < n else s, np.full((1, G), ji), np.full((1, G), si)
     if not pieces:
         return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
-    fact = np.array([float(math.factorial(k)) for k in range(order + 1)])
-    head = np.full(n, np.nan)  # latest kink of the open group, per time
+    fact = _FACTORIALS[: order + 1] if order < _FACTORIALS.size else _factorials(order)
+    head = np.empty(n)  # latest kink of the open group, per time
+    head.fill(np.nan)
     mj = np.zeros((order + 1, n))
     ms = np.zeros((order + 1, n))
     out_idx, out_s, out_j, out_s_w = [], [], [], []
 
-    def close(mask: NDArray[np.bool_]) -> None:
-        sel = np.nonzero(mask & ~np.isnan(head))[0]
+    def close(mask: NDArray[np.bool_] | None) -> None:
+        # a time without an open group (head NaN) has zero moments already: only the open
+        # groups (of the times in mask; None: all) are emitted and reset
+        is_open = ~np.isnan(head)
+        sel = np.flatnonzero(is_open if mask is None else mask & is_open)
         if sel.size:
             out_idx.append(sel)
             out_s.append(flat[sel] - head[sel])
-            out_j.append(mj[:, sel].copy())
-            out_s_w.append(ms[:, sel].copy())
-        mj[:, mask] = 0.0
-        ms[:, mask] = 0.0
-        head[mask] = np.nan
+            out_j.append(mj[:, sel])  # (fancy indexing copies)
+            out_s_w.append(ms[:, sel])
+            mj[:, sel] = 0.0
+            ms[:, sel] = 0.0
+            head[sel] = np.nan
 
-    powers = np.arange(order + 1)[:, None]
+    powers = _POWERS[: order + 1] if order < _FACTORIALS.size else np.arange(order + 1)[:, None]
     for ti, ji, si in reversed(pieces):
         s = flat - ti
         if ji != 0.0:
             jump0[(s >= 0.0) & (s <= at_kink)] += ji
         live = s > at_kink
-        if not np.any(live):
+        if not live.any():
             continue
         d = head - ti
-        join = live & (d <= span * (flat - head))  # False where head is NaN
-        close(live & ~join)
-        start = live & ~join
+        start = live & ~(d <= span * (flat - head))  # a new group (head NaN: no comparison holds)
+        close(start)
         head[start] = ti
         dk = np.where(start, 0.0, d / unit)[None, :] ** powers / fact[:, None]
-        mj[:, live] += ji * dk[:, live]
-        ms[:, live] += si * dk[:, live]
-    close(np.ones(n, dtype=bool))
+        every = live.all()  # every time after the kink: no gathering
+        for m, w in ((mj, ji), (ms, si)):
+            if w == 0.0:  # (a moment of zero weight adds nothing)
+                continue
+            if every:
+                m += w * dk
+            else:
+                m[:, live] += w * dk[:, live]
+    close(None)
     if not out_idx:
         return jump0, np.zeros(0, dtype=np.intp), np.zeros(0), empty, empty
     return (
@@ -373,15 +391,43 @@ class Plan:
     """
 
     __slots__ = (
-        "n", "units", "rows", "starts", "owners", "z", "zt0", "log_zt0", "Q", "Qx", "jump0",
-        "any_jump0", "log_zt0_real_max",
+        "n", "units", "rows", "starts", "owners", "z", "_zt0", "_log_zt0", "_Q", "Qx", "jump0",
+        "any_jump0", "log_zt0_real_max", "log_row", "log_unit", "log_unit_real_max",
     )  # fmt: skip
 
     def __init__(self, n, units, rows, starts, owners, z, zt0, log_zt0, Q, Qx, jump0,
-                 any_jump0, log_zt0_real_max) -> None:  # fmt: skip
+                 any_jump0, log_zt0_real_max, log_row=None, log_unit=None,
+                 log_unit_real_max=-math.inf) -> None:  # fmt: skip
+        # zt0 and log_zt0 may be callables and Q None: made on first use (most calls read
+        # none of them; a small call pays per array operation)
         self.n, self.units, self.rows, self.starts, self.owners = n, units, rows, starts, owners
-        self.z, self.zt0, self.log_zt0, self.Q, self.Qx = z, zt0, log_zt0, Q, Qx
+        self.z, self._zt0, self._log_zt0, self._Q, self.Qx = z, zt0, log_zt0, Q, Qx
         self.jump0, self.any_jump0, self.log_zt0_real_max = jump0, any_jump0, log_zt0_real_max
+        self.log_row, self.log_unit = log_row, log_unit
+        self.log_unit_real_max = log_unit_real_max  # max log_unit.real
+
+    @property
+    def zt0(self) -> NDArray[np.complex128]:
+        """The nodes in 1/s, z/t0 (R, N)."""
+        if callable(self._zt0):
+            self._zt0 = self._zt0()
+        return self._zt0
+
+    @property
+    def log_zt0(self) -> NDArray[np.complex128]:
+        """log(z/t0) (R, N) = ``log_row[:, None] + log_unit``: every row is the unit contour
+        scaled."""
+        if self._log_zt0 is None:
+            self._log_zt0 = self.log_row[:, None] + self.log_unit
+        return self._log_zt0
+
+    @property
+    def Q(self) -> NDArray[np.complex128]:
+        """The summed weights per unit (U, R, N): ``Qx``'s (Im, Re) pairs as complex."""
+        if self._Q is None:
+            pairs = self.Qx.reshape(self.Qx.shape[0], len(self.units), -1, 2).transpose(1, 0, 2, 3)
+            self._Q = pairs[..., 1] + 1j * pairs[..., 0]
+        return self._Q
 
     @property
     def size(self) -> int:
@@ -481,30 +527,28 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     zu, logzu, wu, ewu, qxu = _unit_contour(n, window, delta)
     at_kink = TAU_MIN * t0
     pieces = _pieces(load) if _by_value(load) else load.pieces()
-    lo = float(flat.min()) if flat.size else 0.0
-    if len(pieces) == 1 and pieces[0][0] == 0.0 and flat.size and lo > at_kink:
+    size = flat.size
+    lo = (float(flat[0]) if size == 1 else float(flat.min())) if size else 0.0
+    if len(pieces) == 1 and pieces[0][0] == 0.0 and size and lo > at_kink:
         # one kink at t = 0 seen from every time: one row per time, s = t at the centre of
         # its window 0, so e^{s z} w = e^{zu} w / tau exactly (the unit contour scaled by 1/t)
         _, ji, si = pieces[0]
-        units = tuple(u for u, w in ((0, ji), (1, si)) if w != 0.0)
+        units = (0, 1) if ji != 0.0 and si != 0.0 else (0,) if ji != 0.0 else (1,) if si else ()
         if not units:
             return _empty(flat, n)
         inv = t0 / flat  # 1/tau
-        col = inv[:, None]
-        z = col * zu
-        zt0 = zu / flat[:, None]
-        log_zt0 = logzu - np.log(flat)[:, None]
-        w = [ji if u == 0 else si * t0 for u in units]
+        z = inv[:, None] * zu
+        log_row = -np.log(flat)  # log(z/t0) = log_row + log(zu)
         if len(units) == 1:
-            Q = (w[0] * col * ewu)[None]
-            Qx = (w[0] * col)[:, :, None] * qxu
+            Qx = ((ji if units[0] == 0 else si * t0) * inv)[:, None, None] * qxu
         else:
-            Q = np.stack([wi * col * ewu for wi in w])
-            Qx = np.concatenate([(wi * col)[:, :, None] * qxu for wi in w], axis=1)
-        rows = np.arange(flat.size)
-        bound = _LOGZU_REAL_MAX[n, window, delta] - math.log(lo)
-        return Plan(flat.size, units, rows, rows, rows, z, zt0, log_zt0, Q, Qx,
-                    np.zeros(flat.size), False, bound)  # fmt: skip
+            Qx = np.concatenate([((ji * inv)[:, None, None] * qxu),
+                                 ((si * t0) * inv)[:, None, None] * qxu], axis=1)  # fmt: skip
+        rows = np.arange(size)
+        umax = _LOGZU_REAL_MAX[n, window, delta]
+        bound = umax - math.log(lo)
+        return Plan(size, units, rows, rows, rows, z, lambda: zu / flat[:, None], None, None,
+                    Qx, np.zeros(size), False, bound, log_row, logzu, umax)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
         pieces, load, flat, t0, at_kink, window, zu, wu
     )
@@ -518,22 +562,23 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     else:
         starts = np.zeros(1, dtype=np.intp)
     z = inv[:, None] * zu  # (R, N): the unit contour scaled by 1/tau_a
-    log_zt0 = (log_inv - math.log(t0))[:, None] + logzu
+    log_row = log_inv - math.log(t0)  # log(z/t0) = log_row + log(zu)
     Q = Qs[0][None] if len(Qs) == 1 else np.stack(Qs)
     # (Im Q, Re Q) pairs matching a complex array's float view, per row: (R, U 2N, 1)
     Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
     Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
     Qx = Qx.reshape(Q.shape[1], -1, 1)
-    bound = float(np.max(log_inv)) - math.log(t0) + _LOGZU_REAL_MAX[n, window, delta]
-    return Plan(flat.size, units, rows, starts, rows[starts], z, z * (1.0 / t0), log_zt0, Q, Qx,
-                jump0, bool(jump0.any()), bound)  # fmt: skip
+    umax = _LOGZU_REAL_MAX[n, window, delta]
+    bound = float(np.max(log_inv)) - math.log(t0) + umax
+    return Plan(flat.size, units, rows, starts, rows[starts], z, lambda: z * (1.0 / t0), None,
+                Q, Qx, jump0, bool(jump0.any()), bound, log_row, logzu, umax)  # fmt: skip
 
 
 def units(load: Load | Force) -> tuple[int, ...]:
     """The units of a load's pieces: 0 if it jumps, 1 if its slope changes (a plan holds those
     seen from its times, a subset)."""
-    if _by_value(load):
-        return _units(load)
+    if _by_value(load):  # the shape's: its pieces are the plan's (one pieces() per shape)
+        return _units(_shape(load)[0])
     return tuple(u for u in (0, 1) if any(p[1 + u] != 0.0 for p in load.pieces()))
 
 

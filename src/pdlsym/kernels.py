@@ -18,7 +18,7 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -347,7 +347,7 @@ def rabotnov_one_minus_K_star(
     gamma: ArrayLike,
     tau: ArrayLike,
     relaxed_ratio: ArrayLike,
-    p: ArrayLike,
+    p: ArrayLike | None,
     log_p: NDArray[np.complex128] | None = None,
     log_p_real_max: float | None = None,
 ):
@@ -370,8 +370,8 @@ def rabotnov_one_minus_K_star(
     gamma, tau, relaxed_ratio : array_like of float
         Rabotnov parameters (exponent, relaxation time in s, E_inf/E0), broadcasting together
         with ``p``.
-    p : array_like of complex
-        Laplace variable in 1/s.
+    p : array_like of complex, or None
+        Laplace variable in 1/s (not read when ``log_p`` is given: None will do).
     log_p : array_like of complex, optional
         ``log(p)`` if already known.
     log_p_real_max : float, optional
@@ -389,10 +389,10 @@ def rabotnov_one_minus_K_star(
         log_p_real_max is not None
         and type(gamma) is float
         and type(tau) is float
-        and gamma * (math.log(tau) + log_p_real_max) < _EXP_SAFE
+        and gamma * ((lt := math.log(tau)) + log_p_real_max) < _EXP_SAFE
     ):  # |x| <= e^700: finite, (r + x)/(1 + x) too -- the guard below has nothing to do
-        x = np.exp(gamma * (math.log(tau) + log_p))
-        return (relaxed_ratio + x) / (1.0 + x)
+        x = np.exp(gamma * (lt + log_p))
+        return (x if relaxed_ratio == 0.0 else relaxed_ratio + x) / (1.0 + x)  # (0 + x = x)
     with np.errstate(over="ignore", invalid="ignore"):
         if isinstance(gamma, float) and isinstance(tau, float):  # one kernel: scalar algebra
             x = np.exp(gamma * (math.log(tau) + log_p))
@@ -492,6 +492,39 @@ def one_minus_K_star_unchecked(
         if not isinstance(k, Rabotnov):
             out[i] = k._one_minus_K_star(z)
     return out
+
+
+def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.complex128]:
+    """:func:`one_minus_K_star_unchecked` at an engine's nodes (a ``pdlsym.engine.Plan`` or
+    ``Points``), shape ``(len(ks), R, N)``.
+
+    A plan's rows are the unit contour scaled, log(z/t0) = ``log_row[:, None] + log_unit``,
+    so a Rabotnov kernel's power is a product: (tau z/t0)^gamma = e^(gamma (log tau +
+    log_row)) e^(gamma log_unit), a real exponential per row times a complex one per node
+    (instead of a complex exponential per row and node; no digits of the row's log are lost
+    in the sum).  ``zt0`` is read only where a kernel needs it."""
+    rows = getattr(nodes, "log_row", None)
+    if rows is not None and all(type(k) is Rabotnov for k in ks):
+        rks = cast("tuple[Rabotnov, ...]", ks)
+        if len(rks) == 1:
+            k = rks[0]
+            g1, lt1, r1 = k.gamma, math.log(k.tau), k.relaxed_ratio
+            # |x| and the row factor are below e^700: finite, nothing to guard
+            if g1 * (lt1 + nodes.log_zt0_real_max - min(nodes.log_unit_real_max, 0.0)) < _EXP_SAFE:
+                x = np.exp(g1 * (lt1 + rows))[:, None] * np.exp(g1 * nodes.log_unit)
+                return ((x if r1 == 0.0 else r1 + x) / (1.0 + x))[None]
+        par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in rks])
+        g, lt, r = par[:, 0, None], np.log(par[:, 1])[:, None], par[:, 2, None, None]
+        with np.errstate(over="ignore", invalid="ignore", under="ignore"):
+            u = np.exp(g * nodes.log_unit)  # (K, N)
+            x = np.exp(g * (lt + rows))[:, :, None] * u[:, None, :]
+            out = (r + x) / (1.0 + x)
+        umax = min(nodes.log_unit_real_max, 0.0)
+        if np.max(g * (lt + nodes.log_zt0_real_max - umax)) >= _EXP_SAFE:  # may overflow:
+            bad = ~np.isfinite(out)  # inf/inf, whose limit is 1
+            out[bad] = 1.0
+        return out
+    return one_minus_K_star_unchecked(ks, nodes.zt0, nodes.log_zt0, nodes.log_zt0_real_max)
 
 
 def one_minus_K_star_rows(

@@ -19,7 +19,6 @@ and the same core evaluates everything (:mod:`pdlsym.forces`, :mod:`pdlsym.timef
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import math
 import types
@@ -293,21 +292,7 @@ class Model:
     _memo: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
-            object.__setattr__(self, name, _finite(name, getattr(self, name)))
-        if self.nu >= 0.5 or self.nu <= -1.0:
-            hint = (
-                " (nu = 0.5 is incompressible: the model's lambda is infinite; try 0.4999)"
-                if self.nu == 0.5
-                else ""
-            )
-            raise ValueError(f"nu={self.nu!r} is out of range: need -1 < nu < 0.5{hint}")
-        for name in ("E0", "h", "rho", "t0"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"{name}={getattr(self, name)!r} is out of range: need {name} > 0")
-        validity.check_geometry(self.b, self.b1, self.h)  # docs/evaluation.md: validation rules
-        validity.check_t0(self.t0)
-        validity.check_eps(self.rho, self.h, self.nu, self.E0, self.t0)
+        self._check_numbers()
         if not isinstance(self.kernel, Kernel):
             raise ValueError(
                 f"kernel={self.kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
@@ -372,12 +357,37 @@ class Model:
         object.__setattr__(self, "spec", keep)
         object.__setattr__(self, "_solution", sol)
         object.__setattr__(self, "_memo", {})
+        self._warn_orders(stacklevel=4)
+
+    def _check_numbers(self) -> None:
+        """The numeric parameters: finite floats in range (docs/evaluation.md, validation
+        rules); the constructor's and :meth:`replace`'s one check."""
+        for name in ("E0", "nu", "h", "b", "b1", "rho", "t0"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+        if self.nu >= 0.5 or self.nu <= -1.0:
+            hint = (
+                " (nu = 0.5 is incompressible: the model's lambda is infinite; try 0.4999)"
+                if self.nu == 0.5
+                else ""
+            )
+            raise ValueError(f"nu={self.nu!r} is out of range: need -1 < nu < 0.5{hint}")
+        for name in ("E0", "h", "rho", "t0"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"{name}={getattr(self, name)!r} is out of range: need {name} > 0")
+        validity.check_geometry(self.b, self.b1, self.h)  # docs/evaluation.md: validation rules
+        validity.check_t0(self.t0)
+        validity.check_eps(self.rho, self.h, self.nu, self.E0, self.t0)
+
+    def _warn_orders(self, stacklevel: int) -> None:
+        """OrdersWarning for an edited (non built-in) module whose highest eps-order is below
+        double precision at these constants."""
+        sol = self._solution
         if self.spec is not None and sol.source not in builtin():  # an edited model
             msg = validity.orders_warning(
-                sol, int(o), self.eps, self.t0, self.nu, self.b / self.h, self.b1 / self.h
+                sol, self._orders, self.eps, self.t0, self.nu, self.b / self.h, self.b1 / self.h
             )
             if msg:
-                warnings.warn(msg, validity.OrdersWarning, stacklevel=3)
+                warnings.warn(msg, validity.OrdersWarning, stacklevel=stacklevel)
 
     def __copy__(self) -> Model:
         """A shallow copy sharing the bound module and the memos (``replace(kernel=...)``'s:
@@ -511,7 +521,7 @@ class Model:
         >>> Model.paper().replace(nu=0.45).nu
         0.45
         """
-        names = [f.name for f in dataclasses.fields(self) if f.init]
+        names = _INIT_FIELDS
         for k in changes:
             if k not in names:
                 raise _v.ParameterError(
@@ -533,8 +543,21 @@ class Model:
                 raise ValueError(
                     f"kernel={kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
                 )
-            new = copy.copy(self)  # shares the memos: nothing in them depends on the kernel
+            new = self.__copy__()  # shares the memos: nothing in them depends on the kernel
             object.__setattr__(new, "kernel", kernel)
+            return new
+        if changes and changes.keys() <= _NUMBERS:
+            # numbers only (a loop over nu, b, E0, ...): the bound module, the choices and
+            # the kernels are valid already; the numbers get the constructor's checks
+            new = self.__copy__()
+            for k, v in changes.items():
+                object.__setattr__(new, k, v)
+            new._check_numbers()
+            new._check_bone()
+            # the memo's angular factors depend on phi alone; the rest on the numbers
+            keep = {k: v for k, v in self._memo.items() if type(k) is tuple and k[0] == "angular"}
+            object.__setattr__(new, "_memo", keep)
+            new._warn_orders(stacklevel=3)
             return new
         if changes.get("outer", self.outer) != "bone":
             for k in ("E_bone", "nu_bone", "b2"):  # the bone layer goes with the wall
@@ -617,6 +640,8 @@ class Model:
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
+        if not any(a.ndim for a in arrays):  # scalars: nothing to broadcast
+            return ()
         shapes = {a.shape for a in arrays if a.ndim}
         if len(shapes) <= 1:  # scalars and one shape: nothing to broadcast
             return shapes.pop() if shapes else ()
@@ -812,7 +837,7 @@ class Model:
         T = self._times(t)
         shape = self._shape_check(R, P, T)
         sol, opts = self._solution, quantities.options(inversion_options)
-        au, av = sol.angular_factor("u", P), sol.angular_factor("v", P)
+        au, av = self._angular(("u", "v"), P, P.ndim)
         with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
             X = self._transfer.grid(self._columns(), R, T, load, "displacement", self._orders, opts)
             X = X.reshape(2, *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
@@ -830,9 +855,13 @@ class Model:
                 load, T, validity.kink_window(self.eps, self.t0),
                 np.hypot(U - X1[0] * au, V - X1[1] * av),
             )  # fmt: skip
+        # U and V are fresh (products): copied only to broadcast, made arrays if scalars
+        U, V = (
+            np.broadcast_to(x, shape).copy() if x.shape != shape else np.asarray(x) for x in (U, V)
+        )
         return DisplacementField(
-            ur=np.broadcast_to(U, shape).copy(),
-            uphi=np.broadcast_to(V, shape).copy(),
+            ur=U,
+            uphi=V,
             r=R,
             phi=P,
             t=T,
@@ -908,9 +937,9 @@ class Model:
         self._check_load(load)
         opts = quantities.options(opts)
         with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
-            X = quantities.reaction(  # the quasi-static order inside a kink window
-                self._solution, self._columns(), load, T.ravel(), self._orders, opts, what
-            )
+            # quantities.reaction's definition, on this model's transfer: the quasi-static
+            # order inside a kink window
+            X = self._transfer.reaction(self._columns(), load, T.ravel(), self._orders, opts, what)
         return self._finite(f"reaction {what}", X[0].reshape(T.shape), load)
 
     def elastic_stiffness(self) -> float:
@@ -1058,3 +1087,9 @@ class Model:
         True
         """
         return self.root_displacement(t, Force(Step(1.0 / self.h)), **inversion_options)
+
+
+#: the constructor's parameters, in order (what ``Model.replace`` accepts)
+_INIT_FIELDS = tuple(f.name for f in dataclasses.fields(Model) if f.init)
+#: the numeric parameters, which :meth:`Model.replace` changes without re-binding the module
+_NUMBERS = frozenset(("E0", "nu", "h", "b", "b1", "rho", "t0", "E_bone", "nu_bone", "b2"))

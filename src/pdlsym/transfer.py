@@ -32,7 +32,6 @@ displacement per unit root-surface displacement).
 
 from __future__ import annotations
 
-import dataclasses
 import inspect
 import math
 from dataclasses import dataclass, field
@@ -43,7 +42,7 @@ from numpy.typing import NDArray
 
 from . import engine, timefactors, validity
 from .forces import Force
-from .kernels import Kernel, one_minus_K_star_unchecked
+from .kernels import Kernel, one_minus_K_star_nodes
 from .solution import Solution
 
 __all__ = [
@@ -98,16 +97,25 @@ class Columns:
     def scaled(self, amplitude: NDArray[np.float64]) -> Columns:
         """The same points with other amplitudes (and the same data derived from the
         parameters; what depends on the amplitudes is derived again)."""
-        new = dataclasses.replace(self, amplitude=amplitude)
-        object.__setattr__(new, "cache", self.cache)
+        new = self._copy()
+        object.__setattr__(new, "amplitude", amplitude)
+        object.__setattr__(new, "weights", {})
+        return new
+
+    def _copy(self) -> Columns:
+        """A shallow copy (the fields are validated already: no dataclasses.replace, whose
+        re-initialisation dominates a fit's per-kernel call)."""
+        new = object.__new__(Columns)
+        new.__dict__.update(self.__dict__)
         return new
 
     def with_kernels(self, kernels: tuple[Kernel, ...], kernel_index, bulk=None) -> Columns:
         """The same points with other kernels (and bulk kernels, aligned with ``kernels``; and
         the same data derived from the parameters: nothing in the cache depends on them)."""
-        new = dataclasses.replace(self, kernels=kernels, kernel_index=kernel_index, bulk=bulk)
-        object.__setattr__(new, "cache", self.cache)
-        object.__setattr__(new, "weights", self.weights)
+        new = self._copy()
+        object.__setattr__(new, "kernels", kernels)
+        object.__setattr__(new, "kernel_index", kernel_index)
+        object.__setattr__(new, "bulk", bulk)
         return new
 
 
@@ -142,13 +150,24 @@ def reaction_factor(solution: Solution, b, S_at_b: NDArray[Any], what: str) -> N
     harmonic, translation), ``"moment"`` 2 pi b^2 S_rphi(b) (rotation).  A motion without
     that reaction is a ValueError naming the motion."""
     comps = solution.components
+    check_reaction(solution, what)
+    if what == "moment":
+        return 2.0 * math.pi * np.asarray(b) ** 2 * S_at_b[comps.index("rp")]
+    rr = S_at_b[comps.index("rr")] if solution.angular["rr"] == "cos" else 0.0
+    rp = S_at_b[comps.index("rp")] if solution.angular["rp"] == "sin" else 0.0
+    return math.pi * np.asarray(b) * (rr - rp)
+
+
+def check_reaction(solution: Solution, what: str) -> None:
+    """A ValueError naming the motion (or the harmonic) where the solution exerts no such
+    reaction (``what`` = "force" or "moment") on the root."""
     if what == "moment":
         if solution.motion != "rotation":
             raise ValueError(
                 f"motion={solution.motion!r} (spec {solution.name!r}) exerts no moment about "
                 "the root's axis: reaction_moment needs motion='rotation'; use reaction_force"
             )
-        return 2.0 * math.pi * np.asarray(b) ** 2 * S_at_b[comps.index("rp")]
+        return
     if solution.motion != "translation":
         raise ValueError(
             f"motion={solution.motion!r} (spec {solution.name!r}) exerts no net force on the "
@@ -159,9 +178,6 @@ def reaction_factor(solution: Solution, b, S_at_b: NDArray[Any], what: str) -> N
             f"reaction_force needs the first harmonic (n = 1): spec {solution.name!r} has "
             f"n = {solution.harmonic}, whose net force is zero"
         )
-    rr = S_at_b[comps.index("rr")] if solution.angular["rr"] == "cos" else 0.0
-    rp = S_at_b[comps.index("rp")] if solution.angular["rp"] == "sin" else 0.0
-    return math.pi * np.asarray(b) * (rr - rp)
 
 
 def conjugate(solution: Solution) -> str:
@@ -324,9 +340,15 @@ class Separable(Transfer):
         # the product structure: fields on R's shape, factors on T's, then broadcast
         X = self.factors(cols, load, T.ravel(), kind, orders, opts)[:, 0]  # (k, T.size)
         k = X.shape[0]
-        W, S = self.solution.unit_fields(
-            R / cols.h[0], cols.nu[0], cols.b[0] / cols.h[0], cols.b1[0] / cols.h[0], k
-        )
+        one = cols.cache.get("one column")
+        if one is None:  # the column's numbers as floats, once (h, nu, b/h, b1/h, E0, eps)
+            h = float(cols.h[0])
+            one = cols.cache["one column"] = (
+                h, float(cols.nu[0]), float(cols.b[0] / cols.h[0]), float(cols.b1[0] / cols.h[0]),
+                float(cols.E0[0]), float(cols.eps[0]),
+            )  # fmt: skip
+        h, nu, bh, b1h, E0, eps = one
+        W, S = self.solution.unit_fields(R / h, nu, bh, b1h, k)
         F = S if kind == "stress" else W
         if R.ndim or T.ndim:  # fields on R's axes, factors on T's, broadcast
             nd = len(np.broadcast_shapes(R.shape, T.shape))
@@ -334,12 +356,11 @@ class Separable(Transfer):
             X = X.reshape(k, 1, *(1,) * (nd - T.ndim), *T.shape)
         else:
             X = X.reshape(k, 1)
-        scale = cols.E0[0] if kind == "stress" else cols.h[0]
-        return _series(F, X, float(scale), cols.eps[0])
+        return _series(F, X, E0 if kind == "stress" else h, eps)
 
     def reaction(self, cols, load, t, orders, opts, what):
         sol = self.solution
-        reaction_factor(sol, cols.b, np.zeros((4, 1)), what)  # the motion's check first
+        check_reaction(sol, what)  # the motion's check first
         force = isinstance(load, Force)
         if force and orders == 1:  # the massless root's equilibrium: -F(t), not inverted
             self.stiffness(cols)  # (force control's check)
@@ -417,7 +438,7 @@ def _gather(ks: tuple[Kernel, ...], ki, plan: engine.Nodes | None) -> NDArray[An
     for ``plan=None`` (the limit p -> inf)."""
     if plan is None:
         return np.array([complex(k.initial) for k in ks])[ki][:, None, None]
-    return one_minus_K_star_unchecked(ks, plan.zt0, plan.log_zt0)[ki]
+    return one_minus_K_star_nodes(ks, plan)[ki]
 
 
 def _series(fields, factors, scale, eps) -> NDArray[Any]:
@@ -540,7 +561,7 @@ class Coupled(Transfer):
         return self._invert(cols, load, t, opts, transform, ncomp)
 
     def reaction(self, cols, load, t, orders, opts, what):
-        reaction_factor(self.solution, cols.b, np.zeros((4, 1)), what)  # the motion's check
+        check_reaction(self.solution, what)  # the motion's check
         if isinstance(load, Force):  # quasi-static: the root's equilibrium, -F(t)
             self.stiffness(cols)  # (force control's check)
             return _equilibrium(cols, load, t)
