@@ -80,6 +80,9 @@ APEX = ("cut", "closed")
 #: convergence in docs/tooth3d.md)
 DEFAULT_THICKNESS = 4
 DEFAULT_REFINE = 1.0
+#: elements through a bone layer (sizes doubling outward; measured against the reference in
+#: docs/tooth3d.md)
+DEFAULT_BONE_ELEMENTS = 4
 
 _GAUSS = np.polynomial.legendre.leggauss(4)
 
@@ -173,45 +176,66 @@ def _edges(pts, h_min: float, h_max: float, growth: float) -> NDArray[np.float64
     return e
 
 
-def _closed_paraboloid(root: Root, thickness: int, refine: float):
-    """Node radii and depths (nz, nx) of the layer of constant thickness delta along the normal
-    that wraps the apex of a paraboloid down to the axis: the root meridian
-    (rho, L (1 - rho^2/R^2)) and its normal offset, the crest on the plane z = 0; nodes at
-    the same fractions of the arclength of both curves, graded toward the crest and the apex,
-    straight lines across."""
+def _closed_paraboloid(
+    root: Root, thickness: int, refine: float, offsets: tuple[float, float] | None = None,
+    across: NDArray[np.float64] | None = None,
+):  # fmt: skip
+    """Node radii and depths (nz, nx) of the layer between the normal offsets ``offsets``
+    (default (0, delta): the ligament) of a paraboloid's meridian (rho, L (1 - rho^2/R^2)),
+    wrapping the apex down to the axis, the crest on the plane z = 0; nodes at the same
+    fractions of the arclength of both curves (the fractions of the root's arclength, so the
+    ligament's outer line and the bone's inner line coincide node by node), graded toward the
+    crest and the apex, straight lines across (node fractions ``across``, default uniform)."""
     from scipy.optimize import brentq
 
     R, L, d = root.crest_radius, root.length, root.thickness
     a = 2.0 * L / R**2
+    d0, d1 = (0.0, d) if offsets is None else offsets
 
     def root_pt(rho):
         return np.stack([rho, L * (1.0 - rho * rho / R**2)], -1)
 
-    def bone_pt(rho):
+    def offset_pt(rho, off):
         g = np.stack([a * rho, np.ones_like(rho)], -1)
-        return root_pt(rho) + d * g / np.linalg.norm(g, axis=-1, keepdims=True)
+        return root_pt(rho) + off * g / np.linalg.norm(g, axis=-1, keepdims=True)
 
-    top = brentq(lambda x: float(bone_pt(np.array(x))[1]), R, R + 2.0 * d)
-
-    def by_arclength(curve, rho_top):
-        rho = rho_top * (1.0 - np.linspace(0.0, 1.0, 40001))
-        P = curve(rho)
+    def by_arclength(off):  # from the crest (s = 0) to the apex
+        top = R if off == 0.0 else brentq(
+            lambda x: float(offset_pt(np.array(x), off)[1]), R, R + 2.0 * off
+        )  # fmt: skip
+        rho = top * (1.0 - np.linspace(0.0, 1.0, 40001))
+        P = offset_pt(rho, off)
         s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(P, axis=0).T))])
-        return rho, s  # from the crest (s = 0) to the apex
+        return rho, s
 
-    rho0, s0 = by_arclength(root_pt, R)
-    rho1, s1 = by_arclength(bone_pt, top)
+    rho0, s0 = by_arclength(0.0)
     edges = _edges([0.0, s0[-1]], d / (4.0 * refine), L / (24.0 * refine), 1.25)
     sn = np.empty(2 * edges.size - 1)
     sn[0::2], sn[1::2] = edges, 0.5 * (edges[:-1] + edges[1:])
     frac = sn / s0[-1]
-    P = root_pt(np.interp(frac * s0[-1], s0, rho0))
-    Q = bone_pt(np.interp(frac * s1[-1], s1, rho1))
-    P[0], Q[0, 1] = (R, 0.0), 0.0
-    P[-1, 0] = Q[-1, 0] = 0.0
-    t = np.linspace(0.0, 1.0, 2 * thickness + 1)
+
+    def line(off):
+        rho, s = (rho0, s0) if off == 0.0 else by_arclength(off)
+        X = offset_pt(np.interp(frac * s[-1], s, rho), off)
+        X[0, 1], X[-1, 0] = 0.0, 0.0
+        if off == 0.0:
+            X[0, 0] = R
+        return X
+
+    P, Q = line(d0), line(d1)
+    t = np.linspace(0.0, 1.0, 2 * thickness + 1) if across is None else across
     X = P[:, None, :] + t[None, :, None] * (Q - P)[:, None, :]
     return X[..., 0], X[..., 1]
+
+
+def _bone_fractions(elements: int) -> NDArray[np.float64]:
+    """Node fractions (2 elements + 1) across the bone layer: element sizes doubling from the
+    ligament outward (the bone's field varies fastest at the interface)."""
+    w = 2.0 ** np.arange(elements)
+    e = np.concatenate([[0.0], np.cumsum(w) / w.sum()])
+    out = np.empty(2 * elements + 1)
+    out[0::2], out[1::2] = e, 0.5 * (e[:-1] + e[1:])
+    return out
 
 
 @dataclass(frozen=True)
@@ -260,6 +284,53 @@ class Mesh:
         if apex == "closed":
             r, z = _closed_paraboloid(root, thickness, refine)
             return cls(z[0::2, 0].copy(), thickness, r, z, True)
+        edges, zn = cls._along(root, refine)
+        xi = np.linspace(0.0, 1.0, 2 * thickness + 1)
+        b, w = root.radius(zn), root.width(zn)
+        r = b[:, None] + xi[None, :] * w[:, None]
+        return cls(edges, thickness, r, np.broadcast_to(zn[:, None], r.shape).copy())
+
+    @classmethod
+    def bone_of(
+        cls, root: Root, thickness: int, refine: float, apex: str, bone: float, elements: int
+    ) -> Mesh:
+        """The mesh of the bone layer outside :meth:`of`'s ligament (its column 0 is the
+        ligament's last column, node by node): the horizontal thickness ``bone`` (m) beyond
+        b1(z) on a cut layer, as the slices' b2 - b1; the normal offset from delta to
+        delta + ``bone`` on a closed one; ``elements`` across, doubling outward.
+
+        Parameters
+        ----------
+        root : Root
+            Shape and layer.
+        thickness : int
+            Elements through the ligament (its mesh's grading along the root).
+        refine : float
+            Density along the root.
+        apex : {"cut", "closed"}
+            As for :meth:`of`.
+        bone : float
+            Thickness of the bone layer, m.
+        elements : int
+            Elements through the bone.
+
+        Returns
+        -------
+        Mesh
+        """
+        xi = _bone_fractions(elements)
+        if apex == "closed":
+            d = root.thickness
+            r, z = _closed_paraboloid(root, thickness, refine, (d, d + bone), xi)
+            return cls(z[0::2, 0].copy(), elements, r, z, True)
+        edges, zn = cls._along(root, refine)
+        b1 = root.radius(zn) + root.width(zn)
+        r = b1[:, None] + xi[None, :] * bone
+        return cls(edges, elements, r, np.broadcast_to(zn[:, None], r.shape).copy())
+
+    @staticmethod
+    def _along(root: Root, refine: float):
+        """Element edges and node depths along a cut layer."""
         w0 = float(np.max(root.width(np.linspace(0.0, root.end, 64))))
         kinks = [z for z in root.breakpoints()[1:-1] if root.shape == "table"]
         pts = [0.0, *kinks, root.end]
@@ -267,10 +338,7 @@ class Mesh:
         zn = np.empty(2 * edges.size - 1)
         zn[0::2] = edges
         zn[1::2] = 0.5 * (edges[:-1] + edges[1:])
-        xi = np.linspace(0.0, 1.0, 2 * thickness + 1)
-        b, w = root.radius(zn), root.width(zn)
-        r = b[:, None] + xi[None, :] * w[:, None]
-        return cls(edges, thickness, r, np.broadcast_to(zn[:, None], r.shape).copy())
+        return edges, zn
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -301,7 +369,13 @@ class _Spectral:
     # on a loaded machine (measured: scipy.linalg.eigh of 1200 x 1200 took 12.7 s CPU with the
     # default threads on 2 busy cores, 0.49 s with one; a Tooth3D 2.7-3.0 s against 0.3-0.4 s)
     @threadpool_limits.wrap(limits=1, user_api="blas")
-    def __init__(self, mesh: Mesh, modes, crest: str, end: str, family: str = "lateral") -> None:
+    def __init__(
+        self, mesh: Mesh, modes, crest: str, end: str, family: str = "lateral",
+        *, inner: str = "modes", outer: str = "fixed",
+    ) -> None:  # fmt: skip
+        """``inner``/``outer``: column 0 / -1 of the mesh moves with the rigid ``modes``
+        (``"modes"``, the root), is prescribed dof by dof (``"interface"``: the bonded
+        wall, identity modes over :func:`_interface_dofs`), or is fixed (``"fixed"``)."""
         import scipy.linalg as sla
         import scipy.sparse as sp
         import scipy.sparse.linalg as spla
@@ -355,8 +429,8 @@ class _Spectral:
         # boundary dofs: the root (xi = 0) moves with the rigid modes, the socket is fixed,
         # a sliding face holds W = 0
         grid = np.arange(nz * nx).reshape(nz, nx)
-        root_nodes = grid[:, 0]
         fixed = np.zeros(nu_, dtype=bool)
+        fixed[3 * grid[:, 0, None] + np.arange(3)] = True
         fixed[3 * grid[:, -1, None] + np.arange(3)] = True
         for comp in unused:  # a field the family does not have
             fixed[comp::3] = True
@@ -365,8 +439,11 @@ class _Spectral:
             if cond == "sliding":
                 fixed[3 * face + 2] = True
         T: Any = None
-        if mesh.closed:  # single-valued on the axis (the last line, r = 0)
-            axis = grid[-1, 1:-1]
+        if mesh.closed:  # single-valued on the axis (the last line, r = 0; a bonded wall's
+            # node there too)
+            axis = grid[
+                -1, (0 if inner == "interface" else 1) : (None if outer == "interface" else -1)
+            ]
             if family == "lateral":  # u_x independent of phi: V = -U; u_z = W cos(phi): W = 0
                 diag = np.ones(nu_)
                 diag[3 * axis + 1] = 0.0
@@ -387,12 +464,19 @@ class _Spectral:
             else:  # axial: u_r = 0; torsion: u_phi = 0
                 fixed[3 * axis + (0 if family == "axial" else 1)] = True
         used = [c for c in range(3) if c not in unused]
-        bdofs = (3 * root_nodes[:, None] + np.array(used)).ravel()
-        fixed[3 * root_nodes[:, None] + np.arange(3)] = True
+        blocks = []  # (dofs, modes) of the moving columns: the root, then a bonded wall
+        for col, kind in ((0, inner), (nx - 1, outer)):
+            if kind == "modes":
+                Phi = modes(mesh.r[:, col], mesh.z[:, col])  # (nz, 3, m) per generalized coord.
+                blocks.append(((3 * grid[:, col, None] + np.array(used)).ravel(),
+                               Phi[:, used].reshape(-1, Phi.shape[-1])))  # fmt: skip
+            elif kind == "interface":
+                d = _interface_dofs(mesh, col, family, crest, end)
+                blocks.append((d, np.eye(d.size)))
+        bdofs = np.concatenate([b for b, _ in blocks])
+        Phi = sla.block_diag(*[p for _, p in blocks])
+        inner_ = inner
         inner = np.flatnonzero(~fixed)
-        rr, zz = mesh.r[:, 0], mesh.z[:, 0]
-        Phi = modes(rr, zz)  # (nz, 3, m): per root node (U, V, W) per generalized coordinate
-        Phi = Phi[:, used].reshape(-1, Phi.shape[-1])
         Aii = A[inner][:, inner].tocsc()
         Aib = A[inner][:, bdofs]
         Abb = A[bdofs][:, bdofs]
@@ -412,22 +496,38 @@ class _Spectral:
             lam, vec = sla.eigh(S, M)
         else:  # torsion: div u = 0, no pressure
             G, lam, vec = np.zeros((npr, Phi.shape[1])), np.zeros(0), np.zeros((npr, 0))
-        if lam.size and not lam.min() > 0:
+        if lam.size and "interface" in (inner_, outer) and lam.min() > -1e-9 * lam.max():
+            # a bonded layer's constant pressure mode is held by the compliant wall
+            lam = np.maximum(lam, 0.0)
+        if (
+            lam.size
+            and not lam.min() > 0
+            and not ("interface" in (inner_, outer) and lam.min() == 0)
+        ):
             raise ValueError(
                 f"the pressure operator is singular (lambda_min={lam.min()!r}): a layer closed "
                 "on every side has a free pressure mode; need a free crest or end"
             )
         self.mesh, self.lam, self.KA = mesh, lam, KA
+        #: generalized coordinates (the root's modes; a bonded wall's dofs follow them)
+        self.m = blocks[0][1].shape[1] if inner_ == "modes" else Phi.shape[1]
         self.h = vec.T @ G  # (npr, m)
         self.vec, self.Xp, self.Xq, self.Phi = vec, Xp, Xq, Phi
         self.inner, self.bdofs, self.nu_, self.npr = inner, bdofs, nu_, npr_
         self.D, self.T = D, T
 
-    def stiffness(self, c: ArrayLike) -> NDArray[Any]:
-        """Khat(c), shape (*c.shape, m, m) (per unit mu)."""
+    def stiffness(self, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """Khat(c), shape (*c.shape, m, m) (per unit mu; ``x`` is a bonded wall's)."""
         cc = np.asarray(c)
         w = 1.0 / (self.lam + cc[..., None])  # (..., npr)
         return self.KA + np.einsum("...i,ia,ib->...ab", w, self.h, self.h, optimize=True)
+
+    def field(self, SA, TT, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """A linear readout (SA (k, M) per unit boundary motion, TT (k, npr) per unit
+        pressure mode; :meth:`readout`) of the unit responses at c: (*c.shape, k, m)."""
+        w = 1.0 / (self.lam + np.asarray(c)[..., None])
+        m = self.m
+        return SA[:, :m] + np.einsum("kp,...p,pm->...km", TT, w, self.h[:, :m], optimize=True)
 
     def readout(self, z: NDArray[np.float64], side: str):
         """Stress amplitudes (rr, tt, zz, rz, rt, tz per unit mu; the angular factors cos,
@@ -475,6 +575,103 @@ class _Spectral:
         tangent = np.stack([drz, dzz], -1)  # d(r, z)/dzeta along the surface
         normal = np.stack([dzz, -drz], -1) / np.linalg.norm(tangent, axis=-1, keepdims=True)
         return sig_q, sig_p @ self.vec, normal
+
+
+def _interface_dofs(mesh: Mesh, col: int, family: str, crest: str, end: str) -> NDArray[np.intp]:
+    """The free dofs of the nodes of column ``col`` (the ligament--bone interface), in the
+    order of the nodes along the wall: the family's fields, without W on a sliding crest or
+    end and without what the axis fixes (the last node of a closed layer); the same list on
+    both sides of the interface."""
+    nz, nx = mesh.shape
+    unused = _FAMILIES[family][2]
+    used = [c for c in range(3) if c not in unused]
+    keep = np.ones((nz, 3), dtype=bool)
+    keep[:, list(unused)] = False
+    if crest == "sliding":
+        keep[0, 2] = False
+    if mesh.closed:  # lateral: V = -U, W = 0; axial: U = 0; torsion: V = 0
+        keep[-1, {"lateral": [1, 2], "axial": [0], "torsion": [1]}[family]] = False
+    elif end == "sliding":
+        keep[-1, 2] = False
+    nodes = np.arange(nz) * nx + col
+    d = 3 * nodes[:, None] + np.arange(3)
+    del used
+    return d[keep]
+
+
+class _Bonded:
+    """The ligament bonded to an elastic bone layer (clamped outside): the ligament's
+    operator with its socket wall prescribed dof by dof (the interface dofs u_I beside the
+    root's q: D(c) = K_A + sum h h^T/(lambda + c) over [q, u_I], per unit mu) and the bone's
+    Dirichlet-to-Neumann map on the same dofs, S_b (per unit mu_b, its pressure eliminated
+    at its own constant c_b).  With x = mu/mu_b the stiffness per unit mu is the Schur
+    complement on q::
+
+        Khat(c, x) = D_qq + D_qI U_I,   U_I = -(x D_II + S_b)^-1 x D_Iq.
+
+    One kernel (c fixed): the pencil D_II v = s S_b v (V^T S_b V = I) diagonalises it once for
+    every x, U_I = -V diag(x/(x s + 1)) V^T D_Iq; x -> 0 (rigid bone) is the rigid socket.
+    Separate kernels (c and x both vary with p): one dense complex solve on the interface per
+    node."""
+
+    def __init__(self, lig: _Spectral, bone: _Spectral, c_bone: float) -> None:
+        self.lig, self.bone = lig, bone
+        self.m, self.mesh = lig.m, lig.mesh
+        self.Sb = np.real(bone.stiffness(c_bone))
+        self.Sb = 0.5 * (self.Sb + self.Sb.T)
+        self._pencils: dict[float, Any] = {}
+
+    def readout(self, z, side: str):
+        return self.lig.readout(z, side)
+
+    @threadpool_limits.wrap(limits=1, user_api="blas")
+    def _pencil(self, c: float):
+        """(V, s, g = V^T D_Iq) of D(c) at a fixed c."""
+        import scipy.linalg as sla
+
+        if c not in self._pencils:
+            m = self.m
+            D = np.real(self.lig.stiffness(c))
+            D = 0.5 * (D + D.T)
+            s, V = sla.eigh(D[m:, m:], self.Sb)
+            self._pencils[c] = (V, s, V.T @ D[m:, :m])
+        return self._pencils[c]
+
+    def interface(self, c: ArrayLike, x: ArrayLike) -> NDArray[Any]:
+        """U_I (*shape, nI, m): the interface's displacement per unit q."""
+        m = self.m
+        xx = np.asarray(x)
+        if np.ndim(c) == 0:  # one kernel
+            V, s, g = self._pencil(float(np.real(c)))
+            w = xx[..., None] / (xx[..., None] * s + 1.0)
+            return -np.einsum("in,...n,nm->...im", V, w, g, optimize=True)
+        cc = np.asarray(c)
+        shape = np.broadcast_shapes(cc.shape, xx.shape)
+        cf, xf = np.broadcast_to(cc, shape).ravel(), np.broadcast_to(xx, shape).ravel()
+        out = np.empty((cf.size, self.Sb.shape[0], m), dtype=complex)
+        for i in range(0, cf.size, 32):  # chunks: D(c) is (k, M, M)
+            D = self.lig.stiffness(cf[i : i + 32])
+            xs = xf[i : i + 32, None, None]
+            out[i : i + 32] = np.linalg.solve(xs * D[:, m:, m:] + self.Sb, -xs * D[:, m:, :m])
+        return out.reshape(*shape, *out.shape[1:])
+
+    def stiffness(self, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """Khat(c, x) (*shape, m, m) per unit mu."""
+        return self.field(self.lig.KA[: self.m], self.lig.h[:, : self.m].T, c, x)
+
+    def field(self, SA, TT, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """A linear readout of the ligament's unit responses (:meth:`_Spectral.field`) with
+        the interface solved: (*shape, k, m)."""
+        lig, m = self.lig, self.m
+        w = 1.0 / (lig.lam + np.asarray(c)[..., None])
+        full = SA + np.einsum("kp,...p,pM->...kM", TT, w, lig.h, optimize=True)  # (..., k, M)
+        if np.ndim(c) == 0:  # one kernel: through the pencil's modes
+            V, s, g = self._pencil(float(np.real(c)))
+            xx = np.asarray(x)[..., None]
+            wx = xx / (xx * s + 1.0)
+            return full[:, :m] - np.einsum("kn,...n,nm->...km", full[:, m:] @ V, wx, g)
+        U = self.interface(c, x)
+        return full[..., :m] + full[..., m:] @ U
 
 
 #: the harmonic families of the rigid motions: harmonic n, angular integrals (of the
@@ -557,6 +754,7 @@ class Tooth3D(Tooth):
         crest: str = "free",
         end: str = "free",
         apex: str = "cut",
+        bone_elements: int = DEFAULT_BONE_ELEMENTS,
     ) -> None:
         super().__init__(model, root, nodes=2, z_ref=z_ref)
         if apex not in APEX:
@@ -572,11 +770,13 @@ class Tooth3D(Tooth):
                 raise ValueError(
                     f"end={end!r} is out of range with apex='closed': the layer has no cut end"
                 )
-        if getattr(model, "outer", "rigid") not in (None, "rigid"):
+        if isinstance(bone_elements, bool) or not isinstance(bone_elements, int | np.integer):
+            raise ValueError(f"bone_elements={bone_elements!r} is invalid: need an integer >= 1")
+        if not 1 <= bone_elements <= 64:
             raise ValueError(
-                f"outer={model.outer!r} is out of range: Tooth3D has a rigid socket; use "
-                "Tooth (the slice stack) for a compliant bone wall"
+                f"bone_elements={bone_elements!r} is out of range: need 1 <= bone_elements <= 64"
             )
+        self.bone_elements = int(bone_elements)
         if model.boundary != "rigid":
             raise ValueError(
                 f"boundary={model.boundary!r} is out of range: Tooth3D moves the root rigidly "
@@ -610,8 +810,32 @@ class Tooth3D(Tooth):
                 mesh = Mesh.of(self.root, self.thickness, self.refine, self.apex)
             modes = {"lateral": _translation_tipping(self.z_ref), "axial": _axial,
                      "torsion": _torsion}[family]  # fmt: skip
-            ops[family] = _Spectral(mesh, modes, self.crest, self.end, family)
+            if self.model.outer != "bone":
+                ops[family] = _Spectral(mesh, modes, self.crest, self.end, family)
+            else:
+                lig = _Spectral(mesh, modes, self.crest, self.end, family, outer="interface")
+                m = self.model
+                bmesh = Mesh.bone_of(
+                    self.root, self.thickness, self.refine, self.apex,
+                    float(m.b2) - float(m.b1), self.bone_elements,
+                )  # fmt: skip
+                bone = _Spectral(bmesh, None, self.crest, self.end, family, inner="interface")
+                ops[family] = _Bonded(lig, bone, self._bone_moduli()[1])
         return ops[family]
+
+    def _bone_moduli(self) -> tuple[float, float]:
+        """(mu_b, c_b = mu_b/K_b) of the bone layer."""
+        E, nu = float(self.model.E_bone), float(self.model.nu_bone)
+        return E / (2.0 * (1.0 + nu)), 3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu))
+
+    def _ratios(self, gs, gb):
+        """(c, x) at the nodes: c = mu/K of the ligament (the scalar c0 for one kernel: the
+        spectral forms' fast path) and x = mu/mu_b (None without bone)."""
+        mu0, c0 = self._moduli()
+        m = self.model
+        c = c0 if m.bulk_kernel is None else c0 * np.asarray(gs) / np.asarray(gb)
+        x = None if m.outer != "bone" else mu0 * np.asarray(gs) / self._bone_moduli()[0]
+        return c, x
 
     @property
     def mesh(self) -> Mesh:
@@ -648,13 +872,11 @@ class Tooth3D(Tooth):
     def _k_star(self, nodes: engine.Nodes | None, family: str = "lateral") -> NDArray[Any]:
         """K*(p) = mu0 g_s Khat(c0 g_s/g_b) (N/m, N, N m) at the nodes, (R, N, 2, 2), or at
         R(0+) for None, (2, 2); (..., 1, 1) for the axial and torsion families."""
-        mu0, c0 = self._moduli()
+        mu0, _ = self._moduli()
         gs, gb = self._g(nodes)
         op = self._family(family)
-        if self.model.bulk_kernel is None:  # one kernel: c = c0 at every node
-            K = mu0 * op.stiffness(c0) * np.asarray(gs)[..., None, None]
-        else:
-            K = mu0 * np.asarray(gs)[..., None, None] * op.stiffness(c0 * gs / gb)
+        c, x = self._ratios(gs, gb)  # one kernel without bone: K = mu0 g_s Khat(c0)
+        K = mu0 * np.asarray(gs)[..., None, None] * op.stiffness(c, x)
         return np.real(K) if nodes is None else K
 
     # ------------------------------------------------------------------ prescribed motion
@@ -889,15 +1111,13 @@ class Tooth3D(Tooth):
             SA, TT = SA[:, i : i + 1], TT[:, i : i + 1]
             ang = np.cos(P) if i < 4 else np.sin(P)
         SA, TT = SA[:, 0], TT[:, 0]  # (nz, m), (nz, npr)
-        mu0, c0 = self._moduli()
-        lam, h = op.lam, op.h
+        mu0, _ = self._moduli()
 
         def sigma(nodes):  # per unit q: (nz, m, R, N) at the nodes, (nz, m) at R(0+)
             gs, gb = (np.asarray(g) for g in self._g(nodes))
-            c = c0 * gs / gb if self.model.bulk_kernel is not None else np.full(gs.shape, c0)
-            w = 1.0 / (lam + c[..., None])  # (..., npr)
-            s = SA.reshape(SA.shape + (1,) * gs.ndim) + np.einsum("zk,...k,km->zm...", TT, w, h)
-            s = mu0 * s * gs
+            c, x = self._ratios(gs, gb)
+            s = mu0 * gs[..., None, None] * op.field(SA, TT, c, x)  # (..., nz, m)
+            s = np.moveaxis(s, (-2, -1), (0, 1))
             return np.real(s) if nodes is None else s
 
         if force is not None:
@@ -933,6 +1153,7 @@ class Tooth3D(Tooth):
         fine = Tooth3D(
             self.model, self.root, z_ref=self.z_ref, thickness=2 * self.thickness,
             refine=2 * self.refine, crest=self.crest, end=self.end, apex=self.apex,
+            bone_elements=2 * self.bone_elements,
         )  # fmt: skip
         K, Kf = self._k_star(None), fine._k_star(None)
         return float(np.max(np.abs(K - Kf)) / np.max(np.abs(Kf)))
@@ -942,5 +1163,6 @@ class Tooth3D(Tooth):
     def __repr__(self) -> str:
         return (
             f"Tooth3D({self.root!r}, thickness={self.thickness}, refine={self.refine!r}, "
-            f"crest={self.crest!r}, end={self.end!r}, apex={self.apex!r}, z_ref={self.z_ref!r})"
+            f"crest={self.crest!r}, end={self.end!r}, apex={self.apex!r}, z_ref={self.z_ref!r}"
+            + (f", bone_elements={self.bone_elements})" if self.model.outer == "bone" else ")")
         )
