@@ -87,7 +87,10 @@ from scipy.optimize import brentq
 __all__ = [
     "Layer",
     "Solution",
+    "Bone",
+    "annulus_force_bonded",
     "annulus_force_closed",
+    "bone_layer",
     "cartesian_check",
     "graded",
     "laplace_tooth",
@@ -114,6 +117,49 @@ def annulus_force_closed(E: float, nu: float, b: float, b1: float) -> float:
     k = 3 - 4 * nu
     s = b * b + b1 * b1
     return 8 * math.pi * mu * (1 - nu) * k * s / (k * k * s * math.log(b1 / b) - (b1 * b1 - b * b))
+
+
+def _harmonic1_basis(lam: float, mu: float, r: float) -> np.ndarray:
+    """The plane-strain harmonic-1 solutions of Navier's equations (u_r = U cos phi,
+    u_phi = V sin phi; found by the power and log ansatz and checked by substitution):
+    (U, V, S_rr, S_rphi) at r of U = (lam - mu) r^2, V = -(3 lam + 5 mu) r^2;
+    U = V = r^-2; U = 1, V = -1; U = ln r, V = -ln r - (lam + mu)/(lam + 3 mu).
+    Returns shape (4, 4): rows (U, V, S_rr, S_rphi), columns the solutions."""
+    q = (lam + mu) / (lam + 3 * mu)
+    return np.array(
+        [
+            [(lam - mu) * r * r, r**-2, 1.0, math.log(r)],
+            [-(3 * lam + 5 * mu) * r * r, r**-2, -1.0, -math.log(r) - q],
+            [-4 * mu * (lam + mu) * r, -4 * mu / r**3, 0.0, 2 * mu * (2 * lam + 3 * mu) / ((lam + 3 * mu) * r)],
+            [-4 * mu * (lam + mu) * r, -4 * mu / r**3, 0.0, -2 * mu * mu / ((lam + 3 * mu) * r)],
+        ]
+    )  # fmt: skip
+
+
+def annulus_force_bonded(
+    E: float, nu: float, b: float, b1: float, E_bone: float, nu_bone: float, b2: float
+) -> float:
+    """Plane-strain force per unit height per unit translation (N/m^2) of a rigid disc b in
+    a ligament annulus b <= r <= b1 bonded (u and the traction continuous) to a bone annulus
+    b1 <= r <= b2 clamped at b2: the 8 constants of :func:`_harmonic1_basis` in the two
+    layers from u = (1, -1) at b, continuity at b1 and u = 0 at b2; the force applied to the
+    disc is -pi b (S_rr - S_rphi) at b."""
+    lam, mu = lame(E, nu)
+    lb, mb = lame(E_bone, nu_bone)
+    Lb, L1, B1, B2 = (
+        _harmonic1_basis(lam, mu, b),
+        _harmonic1_basis(lam, mu, b1),
+        _harmonic1_basis(lb, mb, b1),
+        _harmonic1_basis(lb, mb, b2),
+    )
+    A = np.zeros((8, 8))
+    rhs = np.zeros(8)
+    A[0:2, :4], rhs[0:2] = Lb[:2], (1.0, -1.0)
+    A[2:6, :4], A[2:6, 4:] = L1, -B1
+    A[6:8, 4:] = B2[:2]
+    a = np.linalg.solve(A, rhs)[:4]
+    S = Lb[2:] @ a
+    return float(-math.pi * b * (S[0] - S[1]))
 
 
 # ---------------------------------------------------------------------------- meshes
@@ -286,8 +332,124 @@ def paraboloid_layer(
     r_bone[0] = r_star
     curves = {"root": (r_root, root), "bone": (r_bone, bone)}
     return Layer(
-        X, closed=True, info={"shape": "paraboloid", "R": R, "L": L, "delta": delta}, curves=curves
+        X,
+        closed=True,
+        info={"shape": "paraboloid", "R": R, "L": L, "delta": delta, "frac": frac},
+        curves=curves,
     )
+
+
+@dataclass
+class Bone:
+    """An elastic bone layer bonded to a ligament layer's outer wall (j = -1): its own
+    structured mesh ``layer`` (column 0 is the ligament's outer wall, node by node), Young's
+    modulus ``E`` (Pa) and Poisson's ratio ``nu``; clamped on its outer wall, its top on the
+    crest plane and its cut end under the ligament's face conditions."""
+
+    layer: Layer
+    E: float
+    nu: float
+
+
+def bone_layer(lig: Layer, thickness: float, *, across: int = 6, ratio: float = 1.6) -> Layer:
+    """The bone layer outside ``lig``: on a slice/cylinder layer the horizontal thickness
+    ``thickness`` beyond the ligament's outer radius (as the slices' b2 - b1); on the closed
+    paraboloid the normal offset from delta to delta + ``thickness``, nodes at the same
+    fractions of its arclength.  ``across`` elements, sizes growing by ``ratio`` outward."""
+    w = ratio ** np.arange(across)
+    t = np.concatenate([[0.0], np.cumsum(w) / w.sum()])
+    inner = lig.X[:, -1, :]
+    param, curve = lig.curves["bone"]
+    if lig.info.get("shape") == "paraboloid":
+        R, L, delta = lig.info["R"], lig.info["L"], lig.info["delta"]
+        off = delta + thickness
+        a = 2.0 * L / R**2
+
+        def outer_curve(r):
+            g = np.stack([a * r, np.ones_like(r)], -1)
+            return np.stack([r, L * (1.0 - r * r / R**2)], -1) + off * g / np.linalg.norm(
+                g, axis=-1, keepdims=True
+            )
+
+        r_top = brentq(lambda r: float(outer_curve(np.array(r))[1]), R, R + 2 * off + R)
+        rr = r_top * np.linspace(0.0, 1.0, 40001)
+        P = outer_curve(rr)
+        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))])
+        frac = lig.info["frac"]
+        r_out = np.interp((1.0 - frac) * s[-1], s, rr)
+        Q = outer_curve(r_out)
+        Q[0, 1], Q[-1, 0] = 0.0, 0.0
+        r_out[0] = r_top
+        curves = {"root": (param, curve), "bone": (r_out, outer_curve)}
+    else:
+
+        def outer_curve(q):
+            return np.asarray(curve(q)) + np.array([thickness, 0.0])
+
+        Q = inner + np.array([thickness, 0.0])
+        curves = {"root": (param, curve), "bone": (param, outer_curve)}
+    X = inner[:, None, :] + t[None, :, None] * (Q - inner)[:, None, :]
+    return Layer(X, closed=lig.closed, info={"shape": "bone", "of": lig.info}, curves=curves)
+
+
+def _glue(lig_subs, lig_gidx, lig_mesh, lig_idx, N, bone: Bone, n, torsion, crest, end, intorder):
+    """The bone's mixed system ``Ab`` (its own dofs, its own pressure: discontinuous at the
+    interface) and the map ``P`` (Nb x Ntot) of the global unknowns (the ligament's N, then
+    the bone's own) to the bone's dofs: the bone's inner-wall displacement dofs are the
+    ligament's outer-wall dofs, matched by position per component.  Returns (P, Ab, Ntot,
+    fixed) with ``fixed`` the bone's Dirichlet dofs in global numbers (zero values)."""
+    from scipy.spatial import cKDTree
+
+    bmesh, bidx = bone.layer.mesh()
+    bbasis, Ab, _ = _problem(bmesh, bone.E, bone.nu, n, torsion, intorder)
+    Ab = Ab.tocsr()
+    bsubs, bgidx = bbasis.split_bases(), bbasis.split_indices()
+    Nb = Ab.shape[0]
+
+    def facets(mesh, nodes):
+        on = np.zeros(mesh.p.shape[1], bool)
+        on[np.asarray(nodes).ravel()] = True
+        f = mesh.boundary_facets()
+        return f[on[mesh.facets[0, f]] & on[mesh.facets[1, f]]]
+
+    target = np.full(Nb, -1)
+    for c in (0, 1, 2):
+        lloc = lig_subs[c].get_dofs(facets=facets(lig_mesh, lig_idx[:, -1])).all()
+        bloc = bsubs[c].get_dofs(facets=facets(bmesh, bidx[:, 0])).all()
+        dist, k = cKDTree(lig_subs[c].doflocs[:, lloc].T).query(bsubs[c].doflocs[:, bloc].T)
+        scale = float(np.max(np.abs(bmesh.p)))
+        if lloc.size != bloc.size or np.max(dist) > 1e-9 * scale:
+            raise ValueError("the bone's inner wall does not match the ligament's outer wall")
+        target[bgidx[c][bloc]] = lig_gidx[c][lloc[k]]
+    own = np.flatnonzero(target < 0)
+    target[own] = N + np.arange(own.size)
+    Ntot = N + own.size
+    P = sp.csr_matrix((np.ones(Nb), (np.arange(Nb), target)), shape=(Nb, Ntot))
+    fixed: set[int] = set()
+
+    def fix(c, fac):
+        loc = bsubs[c].get_dofs(facets=fac).all()
+        fixed.update(int(target[g]) for g in bgidx[c][loc])
+
+    for c in (0, 1, 2):
+        fix(c, facets(bmesh, bidx[:, -1]))  # clamped outside
+    if bone.layer.closed:
+        on_axis = (1,) if torsion else {1: (0, 2), 0: (0,)}.get(n, (0, 1, 2))
+        for c in on_axis:
+            fix(c, facets(bmesh, bidx[-1, :]))
+    for face, kind in (("crest", crest), ("end", end)):
+        if face == "end" and bone.layer.closed:
+            continue
+        if kind == "sliding":
+            fix(2, facets(bmesh, bidx[0 if face == "crest" else -1, :]))
+        elif kind == "radial":
+            fix(0, facets(bmesh, bidx[0 if face == "crest" else -1, :]))
+    absent = (0, 2) if torsion else ((1,) if n == 0 else ())
+    for c in absent:
+        fixed.update(int(target[g]) for g in bgidx[c])
+    if torsion:  # the torsion family has no pressure: pinned (its block is -p q / lam)
+        pass
+    return P, Ab, Ntot, fixed
 
 
 # ---------------------------------------------------------------------------- the solver
@@ -409,6 +571,7 @@ def solve(
     body=None,
     exact=None,
     intorder: int = 4,
+    bone: Bone | None = None,
 ) -> Solution:
     """Solve the harmonic-``harmonic`` layer for each rigid root motion in ``motions``.
 
@@ -466,7 +629,8 @@ def solve(
                 fixed[int(gd)] = float(vals[k])
     else:
         for c in comps:
-            fix(c, bone_f)
+            if bone is None:  # the socket: rigid, or bonded to the bone (below)
+                fix(c, bone_f)
         for c in comps:
             g, x = fix(c, root_f)
             for m, name in enumerate(motions):
@@ -497,9 +661,19 @@ def solve(
     for c in absent:
         for gd in gidx[c]:
             fixed[int(gd)] = 0.0
+    NL = N
+    A = A.tocsr()
+    if bone is not None:
+        if exact is not None:
+            raise ValueError("bone= is a tooth problem: no manufactured solution")
+        P, Ab, N, bfixed = _glue(
+            subs, gidx, mesh, idx, NL, bone, n, torsion, crest, end, intorder
+        )
+        A = (sp.block_diag([A, sp.csr_matrix((N - NL, N - NL))]) + P.T @ Ab @ P).tocsr()
+        for d in bfixed:
+            fixed.setdefault(d, 0.0)
     D = np.array(sorted(fixed), dtype=np.int64)
     free = np.setdiff1d(np.arange(N), D)
-    A = A.tocsr()
     AII = A[free][:, free].tocsc()
     AID = A[free][:, D]
     lu = spla.splu(AII)
@@ -554,7 +728,8 @@ def solve(
         cpu,
         {
             "basis": basis,
-            "x": cases,
+            "x": [x[:NL] for x in cases],  # the ligament's part (stresses on the root)
+            "x_all": cases,
             "mesh": mesh,
             "idx": idx,
             "n": n,
