@@ -190,7 +190,6 @@ def test_centre_of_resistance_translates() -> None:
 @pytest.mark.parametrize(
     "make, fragment",
     [
-        (lambda: Tooth3D(Model(outer="bone"), Root.paraboloid()), "outer="),
         (lambda: Tooth3D(Model(boundary="as-printed"), Root.paraboloid()), "boundary="),
         (lambda: Tooth3D(Model(), Root.paraboloid(), thickness=0), "thickness=0"),
         (lambda: Tooth3D(Model(), Root.paraboloid(), thickness=2.5), "thickness=2.5"),
@@ -238,9 +237,17 @@ def test_cli_tooth_model_3d(capsys) -> None:
     assert main(["tooth", "--model", "3d", "--elements", "2", "--t", "1h", "--format", "json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["summary"]["model"] == "3d"
-    assert main(["tooth", "--model", "3d", "--outer", "bone"]) == 2
+    # the bone wall in 3-D (tests/test_tooth3d_bone.py): softer than the rigid socket
+    args = ["tooth", "--model", "3d", "--elements", "2", "--format", "json"]
+    assert main([*args, "--outer", "bone", "--E-bone", "1MPa"]) == 0
+    bone = json.loads(capsys.readouterr().out)
+    assert main(args) == 0
+    rigid = json.loads(capsys.readouterr().out)
+    key = next(k for k in rigid["summary"] if k.startswith("mobility"))
+    assert bone["summary"][key] > 1.5 * rigid["summary"][key]
+    assert main(["tooth", "--model", "3d", "--outer", "bone", "--bone-elements", "0"]) == 2
     err = capsys.readouterr().err
-    assert len(err.strip().splitlines()) == 1 and "outer='bone'" in err
+    assert len(err.strip().splitlines()) == 1 and "bone_elements=0" in err
     assert main(["tooth", "--apex", "closed"]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "apex='closed'" in err

@@ -666,9 +666,7 @@ def solve(
     if bone is not None:
         if exact is not None:
             raise ValueError("bone= is a tooth problem: no manufactured solution")
-        P, Ab, N, bfixed = _glue(
-            subs, gidx, mesh, idx, NL, bone, n, torsion, crest, end, intorder
-        )
+        P, Ab, N, bfixed = _glue(subs, gidx, mesh, idx, NL, bone, n, torsion, crest, end, intorder)
         A = (sp.block_diag([A, sp.csr_matrix((N - NL, N - NL))]) + P.T @ Ab @ P).tocsr()
         for d in bfixed:
             fixed.setdefault(d, 0.0)
@@ -1197,7 +1195,9 @@ def _parts(mesh, n: int = 1, intorder: int = 4):
     return basis, [asm(f, basis).tocsr() for f in (shear, coupling, mass)]
 
 
-def laplace_tooth(layer: Layer, mu, K, *, z_ref: float = 0.0) -> np.ndarray:
+def laplace_tooth(
+    layer: Layer, mu, K, *, z_ref: float = 0.0, bone: Bone | None = None
+) -> np.ndarray:
     """The 2x2 stiffness [F, M] = K [u, theta] (about z_ref; N/m, N, N m) of the harmonic-1
     layer (free crest, free cut end or closed apex) for each pair of (complex) shear and bulk
     moduli ``mu``, ``K`` (Pa): the Laplace-domain stiffness K*(p) of a viscoelastic ligament
@@ -1205,7 +1205,9 @@ def laplace_tooth(layer: Layer, mu, K, *, z_ref: float = 0.0) -> np.ndarray:
     *Theory of Viscoelasticity*, 2nd ed., 1982, Sec. 2.5).  The modulus-free parts are
     assembled once (:func:`_parts`) and combined per modulus pair, lam = K - 2 mu / 3;
     each pair is one complex sparse LU.  Returns shape ``(len(mu), 2, 2)``, complex; with
-    real moduli it equals :func:`tooth`'s ``K`` (checked in the tests)."""
+    real moduli it equals :func:`tooth`'s ``K`` (checked in the tests).  ``bone``: an elastic
+    bone layer bonded at the socket wall (:func:`_glue`; its moduli do not depend on p, so
+    the correspondence principle does not hold for the whole tooth)."""
     mu = np.atleast_1d(np.asarray(mu, complex))
     Kb = np.broadcast_to(np.asarray(K, complex), mu.shape)
     mesh, idx = layer.mesh()
@@ -1222,9 +1224,18 @@ def laplace_tooth(layer: Layer, mu, K, *, z_ref: float = 0.0) -> np.ndarray:
     motions = ("translation", "tipping")
     fixed: set[int] = set()
     lifts = np.zeros((2, N))
+    NL = N
+    parts = [Amu, B, M]
+    if bone is not None:  # the glued bone: a constant fourth part, coefficient 1
+        P, Ab, N, bfixed = _glue(subs, gidx, mesh, idx, NL, bone, 1, False, "free", "free", 4)
+        pad = sp.csr_matrix((N - NL, N - NL))
+        parts = [sp.block_diag([A, pad]).tocsr() for A in parts] + [(P.T @ Ab @ P).tocsr()]
+        fixed.update(bfixed)
+        lifts = np.zeros((2, N))
     for c in (0, 1, 2):
-        loc = subs[c].get_dofs(facets=facets_of(idx[:, -1])).all()  # the bone: fixed
-        fixed.update(int(g) for g in gidx[c][loc])
+        if bone is None:  # the socket: fixed
+            loc = subs[c].get_dofs(facets=facets_of(idx[:, -1])).all()
+            fixed.update(int(g) for g in gidx[c][loc])
         loc = subs[c].get_dofs(facets=facets_of(idx[:, 0])).all()  # the root: rigid motion
         g, x = gidx[c][loc], subs[c].doflocs[:, loc]
         fixed.update(int(d) for d in g)
@@ -1238,14 +1249,14 @@ def laplace_tooth(layer: Layer, mu, K, *, z_ref: float = 0.0) -> np.ndarray:
     free = np.setdiff1d(np.arange(N), D)
     # per part: the free block as COO (one pattern for every modulus pair), its load from
     # the lifts and the lifts' action (for the reactions); only the free block is refactored
-    blocks = [A[free][:, free].tocoo() for A in (Amu, B, M)]
+    blocks = [A[free][:, free].tocoo() for A in parts]
     rows = np.concatenate([b.row for b in blocks])
     cols = np.concatenate([b.col for b in blocks])
-    loads = [-(A[free][:, D] @ lifts[:, D].T) for A in (Amu, B, M)]
-    acts = [lifts @ A for A in (Amu, B, M)]  # (2, N): g_j . A_part
+    loads = [-(A[free][:, D] @ lifts[:, D].T) for A in parts]
+    acts = [lifts @ A for A in parts]  # (2, N): g_j . A_part
     out = np.empty((mu.size, 2, 2), complex)
     for k in range(mu.size):
-        c = (mu[k], 1.0, -1.0 / (Kb[k] - 2.0 * mu[k] / 3.0))  # lam = K - 2 mu / 3
+        c = (mu[k], 1.0, -1.0 / (Kb[k] - 2.0 * mu[k] / 3.0), 1.0)[: len(parts)]  # lam = K - 2mu/3
         data = np.concatenate([ci * b.data for ci, b in zip(c, blocks, strict=True)])
         AII = sp.csc_matrix((data, (rows, cols)), shape=(free.size, free.size))
         lu = spla.splu(AII)

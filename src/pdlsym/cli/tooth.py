@@ -8,6 +8,7 @@ Example::
     pdlsym tooth --model 3d --nu 0.4999 --force 1N
     pdlsym tooth --root my_root.csv --force 0.5N --at=-6mm --format json
     pdlsym tooth --force 1N --outer bone --E-bone 15GPa --nu-bone 0.3
+    pdlsym tooth --model 3d --force 1N --outer bone --E-bone 15GPa
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from ..bone import BONE_THICKNESS
 from ..model import DEFAULT_B
 from ..root import SHAPES, THICKNESS_ALONG, Root
 from ..tooth import DEFAULT_NODES, CrownForce, Tooth
-from ..tooth3d import DEFAULT_THICKNESS, Tooth3D
+from ..tooth3d import DEFAULT_BONE_ELEMENTS, DEFAULT_THICKNESS, Tooth3D
 from . import jsonout
 from .stress import PAPER_TIMES, build_model
 from .units import parse_list, parse_quantity
@@ -189,6 +190,13 @@ def add_model_options(p, prefix: str = "") -> None:
         help=f"{prefix}--model 3d: the layer ends at --apex-cutoff (cut, default) or wraps the "
         "apex of a paraboloid down to the axis (closed)",
     )
+    p.add_argument(
+        "--bone-elements",
+        type=int,
+        default=DEFAULT_BONE_ELEMENTS,
+        help=f"{prefix}--model 3d --outer bone: elements through the bone layer (default "
+        f"{DEFAULT_BONE_ELEMENTS}, sizes doubling outward)",
+    )
 
 
 def build_tooth(args, model, root, nodes=None) -> Tooth:
@@ -197,8 +205,9 @@ def build_tooth(args, model, root, nodes=None) -> Tooth:
         if args.elements < 1:
             raise ValueError(f"elements={args.elements!r} is out of range: need elements >= 1")
         return Tooth3D(
-            model, root, thickness=args.elements, refine=args.elements / 4.0, apex=args.apex
-        )
+            model, root, thickness=args.elements, refine=args.elements / 4.0, apex=args.apex,
+            bone_elements=args.bone_elements,
+        )  # fmt: skip
     if args.apex != "cut":
         raise ValueError(
             f"apex={args.apex!r} is out of range for --model slices: the slice stack ends "
