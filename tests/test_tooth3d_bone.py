@@ -139,8 +139,15 @@ def _check(err) -> None:
     assert err["stress"] <= 1e-2, err
 
 
-def test_paraboloid_with_bone_against_the_reference() -> None:
-    _check(_compare("paraboloid", 0.229e-3, 0.49, 1e3))
+def test_free_cylinder_with_bone_against_the_reference() -> None:
+    # the cheap representative (0.6 s CPU): a cylinder with a free crest and a free end
+    # (measured: force 8.4e-4, crest mobility 1.7e-3); the paraboloid and cone are the map's
+    nu, ratio = 0.49, 1e3
+    lay = ref.slice_layer(lambda z: R_CYL + 0 * z, lambda z: DELTA + 0 * z, L_CYL, across=4)
+    out = ref.tooth(lay, E0, nu, bone=ref.Bone(ref.bone_layer(lay, BONE), ratio * E0, NU_BONE))
+    tooth = Tooth3D(_model(nu, ratio), Root.cylinder(R_CYL, L_CYL, DELTA))
+    assert abs(tooth.stiffness(0.0)[0, 0] / out["K"][0, 0] - 1.0) <= 5e-3
+    assert abs(tooth.mobility(0.0) / out["mobility"] - 1.0) <= 5e-3
 
 
 @pytest.mark.long
@@ -165,12 +172,18 @@ def test_closed_apex_with_bone_against_the_reference(delta, ratio, nu) -> None:
 GAMMA, TAU = 0.3, 550.0
 
 
-def _time_errors(nu: float, ratio: float, shape: str = "paraboloid", delta: float = 0.229e-3):
+def _time_errors(
+    nu: float, ratio: float, shape: str = "paraboloid", delta: float = 0.229e-3,
+    shear_only: bool = False,
+):  # fmt: skip
     """Relative errors of the crest creep under a held 1 N and of the force holding a step
     translation, and the centre of resistance's error in L, at TIMES: the one-kernel model
-    against the reference at mu0 g(p), K0 g(p) with the elastic bone."""
+    against the reference at mu0 g(p), K0 g(p) with the elastic bone (``shear_only``: an
+    elastic bulk modulus, K0)."""
     root = _root(shape, delta)
-    tooth = Tooth3D(_model(nu, ratio, kernel=Rabotnov(gamma=GAMMA, tau=TAU)), root)
+    bulk = Elastic() if shear_only else None
+    kernel = Rabotnov(gamma=GAMMA, tau=TAU)
+    tooth = Tooth3D(_model(nu, ratio, kernel=kernel, bulk_kernel=bulk), root)
     mob, force = tooth.mobility(0.0, t=TIMES), tooth.force(TIMES, Step(1.0))
     cr = np.array([tooth.centre_of_resistance(t) for t in TIMES])
     mu0, K0 = E0 / (2 * (1 + nu)), E0 / (3 * (1 - 2 * nu))
@@ -179,7 +192,8 @@ def _time_errors(nu: float, ratio: float, shape: str = "paraboloid", delta: floa
     nodes = [talbot(t) for t in TIMES]
     p = np.concatenate([n[0] for n in nodes])
     g = g_shear(p, GAMMA, TAU)
-    Kp = ref.laplace_tooth(lay, mu0 * g, K0 * g, bone=bone).reshape(TIMES.size, M_TALBOT, 2, 2)
+    Kp = ref.laplace_tooth(lay, mu0 * g, K0 * (1.0 if shear_only else g), bone=bone)
+    Kp = Kp.reshape(TIMES.size, M_TALBOT, 2, 2)
     e = np.array([1.0, 0.0])
     mob_ref, force_ref, cr_ref = [], [], []
     for (pk, w), K in zip(nodes, Kp, strict=True):
@@ -212,13 +226,38 @@ def test_one_kernel_with_bone_in_time_against_the_reference(nu, ratio) -> None:
         assert np.all(np.abs(force / shortcut - 1.0) >= 1e-2)
 
 
+@pytest.mark.long
+@pytest.mark.parametrize("ratio", [1.0, 1e3])
+@pytest.mark.parametrize("nu", [0.3, 0.49, 0.4999])
+def test_shear_only_with_bone_in_time_against_the_reference(nu, ratio) -> None:
+    err_mob, err_force, err_cr, _, _ = _time_errors(nu, ratio, shear_only=True)
+    assert np.all(err_mob <= 5e-3), err_mob
+    assert np.all(err_force <= 5e-3), err_force
+    assert np.all(err_cr <= 2e-3), err_cr
+
+
+def test_reduced_interface_basis_is_the_exact_solve(monkeypatch) -> None:
+    # separate kernels at many nodes go through the certified reduced basis of the interface;
+    # against the dense solve at every node (the same plan) of force and crest creep
+    import pdlsym.tooth3d as t3
+
+    m = _model(0.49, 1.0, kernel=Rabotnov(gamma=GAMMA, tau=TAU), bulk_kernel=Elastic())
+    tooth = Tooth3D(m, Root.cylinder(R_CYL, L_CYL, DELTA), thickness=1, refine=0.5)
+    T = np.array([60.0, 36000.0])  # 80 nodes: above _RB_MIN
+    F, u = tooth.force(T, Step(1.0)), tooth.mobility(0.0, t=T)
+    assert tooth._ops["lateral"]._basis is not None
+    monkeypatch.setattr(t3, "_RB_MIN", 10**9)
+    assert np.max(np.abs(F / tooth.force(T, Step(1.0)) - 1.0)) <= 1e-9
+    assert np.max(np.abs(u / tooth.mobility(0.0, t=T) - 1.0)) <= 1e-9
+
+
 def test_separate_kernels_path_is_the_one_kernel_spectral_form() -> None:
     # the per-node interface solve (bulk_kernel given) against the pencil's modes (one kernel)
     # with the same kernel twice, at complex points of the frequency axis
     k = Rabotnov(gamma=GAMMA, tau=TAU)
     root = Root.cylinder(R_CYL, L_CYL, DELTA)
-    one = Tooth3D(_model(0.49, 10.0, kernel=k), root)
-    two = Tooth3D(_model(0.49, 10.0, kernel=k, bulk_kernel=k), root)
+    one = Tooth3D(_model(0.49, 10.0, kernel=k), root, thickness=1, refine=0.5)
+    two = Tooth3D(_model(0.49, 10.0, kernel=k, bulk_kernel=k), root, thickness=1, refine=0.5)
     two._ops = one._ops  # the same operators: only the solve path differs
     w = np.array([1e-4, 1e-2, 1.0])
     K1, K2 = one.complex_stiffness(w), two.complex_stiffness(w)

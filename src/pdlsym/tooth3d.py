@@ -9,6 +9,8 @@ elastic body, with a traction-free crest z = 0 and a traction-free cut end at z 
 root's ``apex_cutoff``; ``end="sliding"`` and ``crest="sliding"`` instead hold u_z = 0 with no
 shear, where the slices are exact on a cylinder), or (``apex="closed"``, a paraboloid) with
 the layer of constant thickness along the normal wrapping the apex down to the axis.
+``Model(outer="bone", E_bone=, nu_bone=, b2=)`` bonds an elastic bone layer of the slices'
+thickness b2 - b1 to the socket wall, clamped outside (:class:`_Bonded`).
 docs/tooth3d.md states method, assumptions and measured accuracy.
 
 Method
@@ -37,6 +39,15 @@ Method
 
   (the Schur complement in its spectral form; lambda_i > 0).  One factorisation and one
   eigen-decomposition serve every modulus ratio, real or complex.
+* **Bone** (``outer="bone"``): the elastic bone layer (the same Q2/Q1 elements on its own
+  mesh, its pressure its own, so it may jump at the interface) is condensed once onto the
+  interface dofs u_I, S_b per unit mu_b.  The ligament's operator above is built with u_I
+  prescribed beside q, D(c) over [q, u_I]; with x = mu/mu_b the stiffness per unit mu is
+  the Schur complement D_qq - D_qI (D_II + S_b/x)^-1 D_Iq.  The bone does not relax, so it
+  is no longer of the form mu f(c).  For one kernel (c fixed) the pencil D_II v = s S_b v
+  diagonalises it once for every x: Khat = D_qq - sum_i g_i g_i^T x/(x s_i + 1), exact at
+  every node.  For separate kernels, c and x both vary with p: one dense complex solve of
+  the interface per node (exact; its cost is measured in docs/tooth3d.md).
 
 Time
 ----
@@ -46,7 +57,8 @@ one kernel: g_b = g_s, the paper's (2.1) at constant nu), so K*(p) = mu0 g_s Kha
 is evaluated at the engine's nodes (:meth:`Tooth3D._k_star`) and inverted by the engine's one
 contraction (:func:`pdlsym.engine.invert_nodes`) -- the path :class:`pdlsym.Tooth` uses for
 creep.  With one kernel c is constant and K*(p) = K_el g(p): the correspondence principle
-(forces relax with R(t), the root creeps with J(t)).  Everything of :class:`pdlsym.Tooth` that
+(forces relax with R(t), the root creeps with J(t)); with an elastic bone wall it does not
+(K*(p) = mu0 g Khat(c0, mu0 g/mu_b)).  Everything of :class:`pdlsym.Tooth` that
 is defined by K*(p) -- creep under a :class:`~pdlsym.tooth.CrownForce`, mobility, centre of
 resistance, M/F, the complex stiffness -- is inherited unchanged.
 """
@@ -599,6 +611,17 @@ def _interface_dofs(mesh: Mesh, col: int, family: str, crest: str, end: str) -> 
     return d[keep]
 
 
+#: the separate-kernel interface solve: up to _RB_MIN pairs exactly, more through the
+#: reduced basis, certified to a relative residual _RB_TOL, adding the _RB_ADD worst pairs
+#: per pass (at most _RB_PASSES passes, then the exact solve everywhere)
+_RB_MIN, _RB_TOL, _RB_ADD, _RB_PASSES = 64, 1e-10, 6, 24
+
+
+def _rc(R: NDArray[np.float64], C: NDArray[Any]) -> NDArray[np.complex128]:
+    """R @ C of a real and a complex matrix as two real GEMMs (no complex copy of R)."""
+    return R @ C.real + 1j * (R @ C.imag)
+
+
 class _Bonded:
     """The ligament bonded to an elastic bone layer (clamped outside): the ligament's
     operator with its socket wall prescribed dof by dof (the interface dofs u_I beside the
@@ -620,6 +643,7 @@ class _Bonded:
         self.Sb = np.real(bone.stiffness(c_bone))
         self.Sb = 0.5 * (self.Sb + self.Sb.T)
         self._pencils: dict[float, Any] = {}
+        self._basis: NDArray[np.float64] | None = None  # the reduced interface basis
 
     def readout(self, z, side: str):
         return self.lig.readout(z, side)
@@ -639,7 +663,6 @@ class _Bonded:
 
     def interface(self, c: ArrayLike, x: ArrayLike) -> NDArray[Any]:
         """U_I (*shape, nI, m): the interface's displacement per unit q."""
-        m = self.m
         xx = np.asarray(x)
         if np.ndim(c) == 0:  # one kernel
             V, s, g = self._pencil(float(np.real(c)))
@@ -647,13 +670,82 @@ class _Bonded:
             return -np.einsum("in,...n,nm->...im", V, w, g, optimize=True)
         cc = np.asarray(c)
         shape = np.broadcast_shapes(cc.shape, xx.shape)
-        cf, xf = np.broadcast_to(cc, shape).ravel(), np.broadcast_to(xx, shape).ravel()
+        cf = np.broadcast_to(cc, shape).ravel().astype(complex)
+        xf = np.broadcast_to(xx, shape).ravel().astype(complex)
+        U = self._exact(cf, xf) if cf.size <= _RB_MIN else self._reduced(cf, xf)
+        return U.reshape(*shape, *U.shape[1:])
+
+    def _exact(self, cf, xf) -> NDArray[np.complex128]:
+        """U_I at the parameter pairs (k,): one dense complex solve each, (k, nI, m)."""
+        m = self.m
         out = np.empty((cf.size, self.Sb.shape[0], m), dtype=complex)
         for i in range(0, cf.size, 32):  # chunks: D(c) is (k, M, M)
             D = self.lig.stiffness(cf[i : i + 32])
             xs = xf[i : i + 32, None, None]
             out[i : i + 32] = np.linalg.solve(xs * D[:, m:, m:] + self.Sb, -xs * D[:, m:, :m])
-        return out.reshape(*shape, *out.shape[1:])
+        return out
+
+    @threadpool_limits.wrap(limits=1, user_api="blas")
+    def _reduced(self, cf, xf) -> NDArray[np.complex128]:
+        """U_I at many parameter pairs through a reduced basis of exact interface solutions,
+        certified node by node: a real orthonormal basis Q (the real and imaginary parts of
+        the snapshots), the Galerkin solution y of Q^T A(c, x) Q y = Q^T b, and its residual
+        A Q y - b at *every* pair; while a relative residual exceeds ``_RB_TOL`` the worst
+        pairs are solved exactly and added (greedy).  The basis is kept for later calls."""
+        lig, m = self.lig, self.m
+        KA, h = lig.KA, lig.h
+        KII, KIq = KA[m:, m:], KA[m:, :m]
+        hI, hq = h[:, m:], h[:, :m]
+        k, nI, npr = cf.size, KII.shape[0], hq.shape[0]
+        w = 1.0 / (lig.lam + cf[:, None])  # (k, npr)
+
+        def hT(z):  # hI^T z for z (k, npr, m) -> (k, nI, m): one real-complex GEMM
+            zz = z.transpose(1, 0, 2).reshape(npr, -1)
+            return _rc(hI.T, zz).reshape(nI, k, -1).transpose(1, 0, 2)
+
+        # b = -x D_Iq(c) = -x (K_Iq + hI^T diag(w) hq): (k, nI, m)
+        b = -xf[:, None, None] * (KIq[None] + hT(w[:, :, None] * hq[None]))
+        bn = np.linalg.norm(b, axis=1)  # (k, m)
+        Q = self._basis
+        if Q is None:  # start from a few pairs spread over the range of x
+            pick = np.unique(np.linspace(0, k - 1, 4).round().astype(int))
+            pick = np.argsort(np.abs(xf))[pick]
+            Q = self._extend(None, self._exact(cf[pick], xf[pick]))
+        for _ in range(_RB_PASSES):
+            r_ = Q.shape[1]
+            KQ, SQ, HQ = KII @ Q, self.Sb @ Q, hI @ Q
+            P = (HQ[:, :, None] * HQ[:, None, :]).reshape(npr, r_ * r_)
+            A = xf[:, None, None] * ((Q.T @ KQ)[None] + _rc(P.T, w.T).T.reshape(k, r_, r_))
+            A = A + (Q.T @ SQ)[None]
+            Qb = _rc(Q.T, b.transpose(1, 0, 2).reshape(nI, -1)).reshape(r_, k, m)
+            y = np.linalg.solve(A, Qb.transpose(1, 0, 2))  # (k, r, m)
+            # the residual A(c, x) Q y - b, with D_II(c) = K_II + hI^T diag(w) hI
+            yy = y.transpose(1, 0, 2).reshape(r_, -1)
+            Ky = _rc(KQ, yy).reshape(nI, k, m).transpose(1, 0, 2)
+            Sy = _rc(SQ, yy).reshape(nI, k, m).transpose(1, 0, 2)
+            Hy = _rc(HQ, yy).reshape(npr, k, m).transpose(1, 0, 2)
+            res = xf[:, None, None] * (Ky + hT(w[:, :, None] * Hy)) + Sy - b
+            rel = np.max(np.linalg.norm(res, axis=1) / bn, axis=1)  # (k,)
+            if rel.max() <= _RB_TOL:
+                self._basis = Q
+                return _rc(Q, yy).reshape(nI, k, m).transpose(1, 0, 2)
+            worst = np.argsort(rel)[::-1][:_RB_ADD]
+            worst = worst[rel[worst] > _RB_TOL]
+            Q = self._extend(Q, self._exact(cf[worst], xf[worst]))
+        self._basis = Q
+        return self._exact(cf, xf)  # not converged: the exact solve at every pair
+
+    @staticmethod
+    def _extend(Q, U) -> NDArray[np.float64]:
+        """Q with the real and imaginary parts of the snapshots U (k, nI, m), orthonormal."""
+        new = np.concatenate([U.real, U.imag], axis=0).transpose(1, 0, 2).reshape(U.shape[1], -1)
+        scale = max(float(np.linalg.norm(new, 2)), 1e-300)
+        if Q is not None:  # twice Gram-Schmidt against the basis, then an SVD for the rest
+            for _ in range(2):
+                new = new - Q @ (Q.T @ new)
+        u, sv, _ = np.linalg.svd(new, full_matrices=False)
+        keep = u[:, sv > 1e-12 * scale]
+        return keep if Q is None else np.hstack([Q, keep])
 
     def stiffness(self, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
         """Khat(c, x) (*shape, m, m) per unit mu."""
@@ -663,15 +755,24 @@ class _Bonded:
         """A linear readout of the ligament's unit responses (:meth:`_Spectral.field`) with
         the interface solved: (*shape, k, m)."""
         lig, m = self.lig, self.m
-        w = 1.0 / (lig.lam + np.asarray(c)[..., None])
-        full = SA + np.einsum("kp,...p,pM->...kM", TT, w, lig.h, optimize=True)  # (..., k, M)
         if np.ndim(c) == 0:  # one kernel: through the pencil's modes
+            w = 1.0 / (lig.lam + float(np.real(c)))
+            full = SA + (TT * w) @ lig.h  # (k, M)
             V, s, g = self._pencil(float(np.real(c)))
             xx = np.asarray(x)[..., None]
             wx = xx / (xx * s + 1.0)
             return full[:, :m] - np.einsum("kn,...n,nm->...km", full[:, m:] @ V, wx, g)
-        U = self.interface(c, x)
-        return full[..., :m] + full[..., m:] @ U
+        # separate kernels: SA_q + TT W h_q + SA_I U + TT W h_I U at every node, as GEMMs
+        shape = np.broadcast_shapes(np.shape(c), np.shape(x))
+        U = self.interface(c, x).reshape(-1, SA.shape[1] - m, m)  # (n, nI, m)
+        n, nI = U.shape[:2]
+        Uf = U.transpose(1, 0, 2).reshape(nI, -1)
+        w = 1.0 / (lig.lam + np.broadcast_to(np.asarray(c), shape).reshape(-1, 1))  # (n, npr)
+        hU = _rc(lig.h[:, m:], Uf).reshape(-1, n, m)  # (npr, n, m)
+        z = w.T[:, :, None] * (lig.h[:, None, :m] + hU)
+        out = _rc(TT, z.reshape(z.shape[0], -1)) + _rc(SA[:, m:], Uf)  # (k, n m)
+        out = out.reshape(-1, n, m).transpose(1, 0, 2) + SA[:, :m]
+        return out.reshape(*shape, *out.shape[1:])
 
 
 #: the harmonic families of the rigid motions: harmonic n, angular integrals (of the
@@ -718,8 +819,11 @@ class Tooth3D(Tooth):
     ----------
     model : Model
         The material: E0, nu (the instantaneous values), kernel, bulk_kernel, t0.  Its b, b1
-        and h are not used; a compliant bone wall (``outer="bone"``) and the as-printed
-        boundary conditions are refused.
+        and h are not used.  ``outer="bone"``: an elastic bone layer (E_bone, nu_bone) of
+        the thickness b2 - b1 beyond the socket wall (horizontal on a cut layer, as the
+        slices'; along the normal around a closed apex), bonded to the ligament, clamped on
+        its outer surface, free at the crest and under ``end`` at the cut end.  The
+        as-printed boundary conditions are refused.
     root : Root
         The shape and the layer (b1(z) = b(z) + ``root.width(z)``, as for the slices); the
         layer ends ``apex_cutoff`` above the apex.
@@ -736,6 +840,9 @@ class Tooth3D(Tooth):
         ``"cut"`` (default): the layer ends ``apex_cutoff`` above the apex (a horizontal face,
         ``end``).  ``"closed"``: a paraboloid's layer of constant thickness along the normal
         wraps the apex down to the axis (the root's apex_cutoff is not used).
+    bone_elements : int
+        With ``outer="bone"``: elements through the bone layer, >= 1 (default 4, sizes
+        doubling outward).
 
     Raises
     ------
