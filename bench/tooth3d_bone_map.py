@@ -40,6 +40,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="nu = 0.49 only")
     ap.add_argument("--cost", action="store_true")
+    ap.add_argument("--cost-only", action="store_true", help="skip the map")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     nus = (0.49,) if a.quick else NUS
@@ -48,9 +49,15 @@ def main() -> None:
         "|---|---|---|---|---|---|",
     ]
     cpu = time.process_time()
+    if a.cost_only:
+        a.cost, lines = True, []
     for apex, shapes, deltas in (
-        ("cut", ("paraboloid", "cone"), (0.229e-3, 0.4e-3)),
-        ("closed", ("paraboloid",), (0.229e-3, 0.4e-3)),
+        ()
+        if a.cost_only
+        else (
+            ("cut", ("paraboloid", "cone"), (0.229e-3, 0.4e-3)),
+            ("closed", ("paraboloid",), (0.229e-3, 0.4e-3)),
+        )
     ):
         for ratio in RATIOS:
             rows = [
@@ -67,14 +74,18 @@ def main() -> None:
             print(lines[-1], flush=True)
     lines += [
         "",
-        "| in time (one kernel) ν | E_bone/E0 | creep | force | CR (L) |",
+        "| in time: ν (kernels) | E_bone/E0 | creep | force | CR (L) |",
         "|---|---|---|---|---|",
     ]
-    for nu in (0.49,) if a.quick else (0.3, 0.49, 0.4999):
-        for ratio in (1.0, 1e3):
-            em, ef, ec, _, _ = _time_errors(nu, ratio)
-            lines.append(f"| {nu} | {ratio:g} | {em.max():.1e} | {ef.max():.1e} | {ec.max():.1e} |")
-            print(lines[-1], flush=True)
+    for shear_only in () if a.cost_only else (False, True):
+        for nu in (0.49,) if a.quick else (0.3, 0.49, 0.4999):
+            for ratio in (1.0, 1e3):
+                em, ef, ec, _, _ = _time_errors(nu, ratio, shear_only=shear_only)
+                lines.append(
+                    f"| {nu}{' shear-only' if shear_only else ''} | {ratio:g} | {em.max():.1e} | "
+                    f"{ef.max():.1e} | {ec.max():.1e} |"
+                )
+                print(lines[-1], flush=True)
     lines.append(f"\n(map CPU {time.process_time() - cpu:.0f} s)")
     if a.cost:
         T = np.geomspace(1.0, 1e5, 100)

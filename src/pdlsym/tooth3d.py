@@ -487,12 +487,11 @@ class _Spectral:
                 blocks.append((d, np.eye(d.size)))
         bdofs = np.concatenate([b for b, _ in blocks])
         Phi = sla.block_diag(*[p for _, p in blocks])
-        inner_ = inner
-        inner = np.flatnonzero(~fixed)
-        Aii = A[inner][:, inner].tocsc()
-        Aib = A[inner][:, bdofs]
+        free = np.flatnonzero(~fixed)
+        Aii = A[free][:, free].tocsc()
+        Aib = A[free][:, bdofs]
         Abb = A[bdofs][:, bdofs]
-        Bi = Bm[:, inner]
+        Bi = Bm[:, free]
         Bb = Bm[:, bdofs]
         lu = spla.splu(Aii)
         npr_ = Bi.shape[0] if pressure else 0
@@ -508,13 +507,13 @@ class _Spectral:
             lam, vec = sla.eigh(S, M)
         else:  # torsion: div u = 0, no pressure
             G, lam, vec = np.zeros((npr, Phi.shape[1])), np.zeros(0), np.zeros((npr, 0))
-        if lam.size and "interface" in (inner_, outer) and lam.min() > -1e-9 * lam.max():
+        if lam.size and "interface" in (inner, outer) and lam.min() > -1e-9 * lam.max():
             # a bonded layer's constant pressure mode is held by the compliant wall
             lam = np.maximum(lam, 0.0)
         if (
             lam.size
             and not lam.min() > 0
-            and not ("interface" in (inner_, outer) and lam.min() == 0)
+            and not ("interface" in (inner, outer) and lam.min() == 0)
         ):
             raise ValueError(
                 f"the pressure operator is singular (lambda_min={lam.min()!r}): a layer closed "
@@ -522,10 +521,10 @@ class _Spectral:
             )
         self.mesh, self.lam, self.KA = mesh, lam, KA
         #: generalized coordinates (the root's modes; a bonded wall's dofs follow them)
-        self.m = blocks[0][1].shape[1] if inner_ == "modes" else Phi.shape[1]
+        self.m = blocks[0][1].shape[1] if inner == "modes" else Phi.shape[1]
         self.h = vec.T @ G  # (npr, m)
         self.vec, self.Xp, self.Xq, self.Phi = vec, Xp, Xq, Phi
-        self.inner, self.bdofs, self.nu_, self.npr = inner, bdofs, nu_, npr_
+        self.inner, self.bdofs, self.nu_, self.npr = free, bdofs, nu_, npr_
         self.D, self.T = D, T
 
     def stiffness(self, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
@@ -763,6 +762,7 @@ class _Bonded:
             wx = xx / (xx * s + 1.0)
             return full[:, :m] - np.einsum("kn,...n,nm->...km", full[:, m:] @ V, wx, g)
         # separate kernels: SA_q + TT W h_q + SA_I U + TT W h_I U at every node, as GEMMs
+        assert x is not None
         shape = np.broadcast_shapes(np.shape(c), np.shape(x))
         U = self.interface(c, x).reshape(-1, SA.shape[1] - m, m)  # (n, nI, m)
         n, nI = U.shape[:2]
@@ -901,15 +901,15 @@ class Tooth3D(Tooth):
                 raise ValueError(f"{name}={cond!r} is invalid: need 'free' or 'sliding'")
         self.thickness, self.refine, self.crest, self.end = int(thickness), ref, crest, end
         self.apex = apex
-        self._ops: dict[str, _Spectral] = {}
+        self._ops: dict[str, _Spectral | _Bonded] = {}
 
     # ------------------------------------------------------------------ the operator
     @property
-    def operator(self) -> _Spectral:
+    def operator(self) -> _Spectral | _Bonded:
         """The lateral (harmonic-1: translation and tipping) operator, built on first use."""
         return self._family("lateral")
 
-    def _family(self, family: str) -> _Spectral:
+    def _family(self, family: str) -> _Spectral | _Bonded:
         ops = self._ops
         if family not in ops:
             mesh = ops["lateral"].mesh if "lateral" in ops else None
@@ -922,6 +922,7 @@ class Tooth3D(Tooth):
             else:
                 lig = _Spectral(mesh, modes, self.crest, self.end, family, outer="interface")
                 m = self.model
+                assert m.b2 is not None and m.b1 is not None
                 bmesh = Mesh.bone_of(
                     self.root, self.thickness, self.refine, self.apex,
                     float(m.b2) - float(m.b1), self.bone_elements,
@@ -932,7 +933,8 @@ class Tooth3D(Tooth):
 
     def _bone_moduli(self) -> tuple[float, float]:
         """(mu_b, c_b = mu_b/K_b) of the bone layer."""
-        E, nu = float(self.model.E_bone), float(self.model.nu_bone)
+        E, nu = self.model.E_bone, self.model.nu_bone
+        assert E is not None and nu is not None  # Model(outer="bone") sets them
         return E / (2.0 * (1.0 + nu)), 3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu))
 
     def _ratios(self, gs, gb):
