@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import published
+from .. import bone, published
 from ..loads import Step
 from ..model import Model
 from ..root import Root
@@ -182,6 +182,13 @@ def section(models: dict[str, Model]) -> str:
         "Fourier-reduced mixed finite elements, free crest; no slice assumptions), rigid, t = 0+:",
         "",
         *three_d(m, root),
+        "",
+        'With a compliant bone wall (`outer="bone"`: an elastic layer, E_bone '
+        f"{bone.E_BONE / 1e9:g} GPa, ν_bone {bone.NU_BONE:g}, {bone.BONE_THICKNESS * 1e3:g} mm "
+        "thick, clamped outside), slices and 3-D alike (docs/tooth3d.md, 'A compliant bone "
+        "wall'):",
+        "",
+        *three_d(m.replace(outer="bone"), root),
         "",
         "![whole tooth](tooth.png)",
         "",
