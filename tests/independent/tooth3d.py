@@ -674,12 +674,20 @@ def solve(
     free = np.setdiff1d(np.arange(N), D)
     AII = A[free][:, free].tocsc()
     AID = A[free][:, D]
-    lu = spla.splu(AII)
+    # symmetric equilibration by the rows' largest entries: a bonded bone many orders stiffer
+    # than the ligament spreads the matrix over as many orders (the LU loses them otherwise)
+    if bone is None:  # (the rigid socket's system as before)
+        S = np.ones(AII.shape[0])
+        lu = spla.splu(AII)
+    else:
+        S = 1.0 / np.sqrt(np.asarray(abs(AII).max(axis=1).todense()).ravel())
+        Sd = sp.diags(S)
+        lu = spla.splu((Sd @ AII @ Sd).tocsc())
 
-    def lsolve(b):  # LU with two steps of iterative refinement (the saddle point at lam >> mu)
-        y = lu.solve(b)
-        for _ in range(2):
-            y = y + lu.solve(b - AII @ y)
+    def lsolve(b):  # LU with steps of iterative refinement (the saddle point at lam >> mu)
+        y = S * lu.solve(S * b)
+        for _ in range(3 if bone is not None else 2):
+            y = y + S * lu.solve(S * (b - AII @ y))
         return y
 
     cases = []
@@ -1259,11 +1267,19 @@ def laplace_tooth(
         c = (mu[k], 1.0, -1.0 / (Kb[k] - 2.0 * mu[k] / 3.0), 1.0)[: len(parts)]  # lam = K - 2mu/3
         data = np.concatenate([ci * b.data for ci, b in zip(c, blocks, strict=True)])
         AII = sp.csc_matrix((data, (rows, cols)), shape=(free.size, free.size))
-        lu = spla.splu(AII)
         b = sum(ci * ld for ci, ld in zip(c, loads, strict=True))
-        y = lu.solve(b)
-        for _ in range(2):  # iterative refinement (the saddle point at lam >> mu)
-            y = y + lu.solve(b - AII @ y)
+        if bone is None:
+            lu = spla.splu(AII)
+            y = lu.solve(b)
+            for _ in range(2):  # iterative refinement (the saddle point at lam >> mu)
+                y = y + lu.solve(b - AII @ y)
+        else:  # equilibrated as in solve(): the bone's block may be orders stiffer
+            S = 1.0 / np.sqrt(np.asarray(abs(AII).max(axis=1).todense()).ravel())
+            Sd = sp.diags(S)
+            lu = spla.splu((Sd @ AII @ Sd).tocsc())
+            y = S[:, None] * lu.solve(S[:, None] * b)
+            for _ in range(3):
+                y = y + S[:, None] * lu.solve(S[:, None] * (b - AII @ y))
         X = np.array(lifts, complex)
         X[:, free] = y.T
         # K[j, i] = g_j . A x_i (no conjugation: A is complex symmetric)
