@@ -82,15 +82,29 @@ def _root(shape: str, delta: float) -> Root:
     return Root.cone(3.9e-3, 13e-3, delta, apex_radius=1.0e-3)
 
 
-def _reference(nu: float, root: Root):
+def _depths(root: Root) -> np.ndarray:
+    """Root-stress depths: 1 mm from the crest and from the cut end (the corners)."""
+    return np.linspace(1e-3, root.end - 1e-3, 9)
+
+
+def _reference(nu: float, root: Root, stress: bool = False):
     """At TIMES: the crest mobility (m/N) under a held 1 N, the force (N per m) holding a
     bodily translation and the centre of resistance (m) under step motions, from the
-    reference's Laplace-domain stiffness K*(p) at complex moduli mu0 g_s(p), K0."""
+    reference's Laplace-domain stiffness K*(p) at complex moduli mu0 g_s(p), K0; with
+    ``stress`` also sigma_rr (Pa per m) on the root at :func:`_depths` under the step
+    translation, (len(z), len(TIMES))."""
     mu0, K0 = E0 / (2 * (1 + nu)), E0 / (3 * (1 - 2 * nu))
     lay = ref.slice_layer(root.radius, root.width, root.end, across=4)
     nodes = [talbot(t) for t in TIMES]
     p = np.concatenate([n[0] for n in nodes])
-    Kp = ref.laplace_tooth(lay, mu0 * g_shear(p), K0).reshape(TIMES.size, M_TALBOT, 2, 2)
+    Kp = ref.laplace_tooth(lay, mu0 * g_shear(p), K0, stress_z=_depths(root) if stress else None)
+    if stress:
+        Kp, Sp = Kp
+        Sp = Sp.reshape(TIMES.size, M_TALBOT, -1)
+        sig = np.array(
+            [np.real(w @ (S / pk[:, None])) for (pk, w), S in zip(nodes, Sp, strict=True)]
+        ).T
+    Kp = Kp.reshape(TIMES.size, M_TALBOT, 2, 2)
     e = np.array([1.0, 0.0])  # the force at the crest (z = 0 = z_ref): no couple
     mobility, force, cr = [], [], []
     for (pk, w), K in zip(nodes, Kp, strict=True):
@@ -99,6 +113,8 @@ def _reference(nu: float, root: Root):
         Kt = np.real(np.einsum("k,kij->ij", w, K / pk[:, None, None]))  # K(t) of step motions
         force.append(Kt[0, 0])
         cr.append(Kt[0, 1] / Kt[0, 0])
+    if stress:
+        return np.array(mobility), np.array(force), np.array(cr), sig
     return np.array(mobility), np.array(force), np.array(cr)
 
 
@@ -132,6 +148,27 @@ def _check(errors) -> None:
 
 def test_shear_only_creep_and_relaxation_against_the_reference() -> None:
     _check(_errors(0.49))
+
+
+def _stress_error(nu: float, shape: str = "paraboloid", delta: float = 0.229e-3) -> float:
+    """Worst relative error of sigma_rr on the root (1 mm from the corners) under a held
+    translation at TIMES, the shear-only model against the reference."""
+    root = _root(shape, delta)
+    model = Model(E0=E0, nu=nu, kernel=Rabotnov(gamma=GAMMA, tau=TAU), bulk_kernel=Elastic())
+    z = _depths(root)
+    s = Tooth3D(model, root).surface_stress(z, [0.0], TIMES, Step(1.0))[:, 0, :]
+    s_ref = _reference(nu, root, stress=True)[3]
+    return float(np.max(np.abs(s / s_ref - 1.0)))
+
+
+@pytest.mark.long
+@pytest.mark.parametrize("shape", ["paraboloid", "cone"])
+@pytest.mark.parametrize("delta", [0.229e-3, 0.4e-3])
+@pytest.mark.parametrize("nu", [0.3, 0.45, 0.49, 0.499, 0.4999])
+def test_shear_only_root_stress_in_time(shape, delta, nu) -> None:
+    # sigma_rr versus depth at 10 s, 1 h, 10 h under a held translation: <= 1 % outside the
+    # crest and end corners (the t = 0+ target)
+    assert _stress_error(nu, shape, delta) <= 1e-2
 
 
 @pytest.mark.long

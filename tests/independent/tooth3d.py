@@ -1204,8 +1204,8 @@ def _parts(mesh, n: int = 1, intorder: int = 4):
 
 
 def laplace_tooth(
-    layer: Layer, mu, K, *, z_ref: float = 0.0, bone: Bone | None = None
-) -> np.ndarray:
+    layer: Layer, mu, K, *, z_ref: float = 0.0, bone: Bone | None = None, stress_z=None
+):
     """The 2x2 stiffness [F, M] = K [u, theta] (about z_ref; N/m, N, N m) of the harmonic-1
     layer (free crest, free cut end or closed apex) for each pair of (complex) shear and bulk
     moduli ``mu``, ``K`` (Pa): the Laplace-domain stiffness K*(p) of a viscoelastic ligament
@@ -1215,7 +1215,11 @@ def laplace_tooth(
     each pair is one complex sparse LU.  Returns shape ``(len(mu), 2, 2)``, complex; with
     real moduli it equals :func:`tooth`'s ``K`` (checked in the tests).  ``bone``: an elastic
     bone layer bonded at the socket wall (:func:`_glue`; its moduli do not depend on p, so
-    the correspondence principle does not hold for the whole tooth)."""
+    the correspondence principle does not hold for the whole tooth).  ``stress_z``: depths
+    (m); then also sigma_rr (Pa per m, phi = 0) on the root at them per unit translation for
+    each modulus pair, ``(K, S)`` with S of shape ``(len(mu), len(stress_z))`` (the L2
+    projection onto P2 of 2 mu e_rr - p, as :meth:`Solution.root_stress`, of the real and
+    the imaginary part of the complex solution)."""
     mu = np.atleast_1d(np.asarray(mu, complex))
     Kb = np.broadcast_to(np.asarray(K, complex), mu.shape)
     mesh, idx = layer.mesh()
@@ -1263,6 +1267,9 @@ def laplace_tooth(
     loads = [-(A[free][:, D] @ lifts[:, D].T) for A in parts]
     acts = [lifts @ A for A in parts]  # (2, N): g_j . A_part
     out = np.empty((mu.size, 2, 2), complex)
+    if stress_z is not None:
+        root_fields = _root_fields(basis, mesh, idx)
+        S_out = np.empty((mu.size, np.size(stress_z)), complex)
     for k in range(mu.size):
         c = (mu[k], 1.0, -1.0 / (Kb[k] - 2.0 * mu[k] / 3.0), 1.0)[: len(parts)]  # lam = K - 2mu/3
         data = np.concatenate([ci * b.data for ci, b in zip(c, blocks, strict=True)])
@@ -1285,4 +1292,35 @@ def laplace_tooth(
         # K[j, i] = g_j . A x_i (no conjugation: A is complex symmetric)
         Kk = sum(ci * (a @ X.T) for ci, a in zip(c, acts, strict=True))
         out[k] = 0.5 * (Kk + Kk.T)
-    return out
+        if stress_z is not None:  # the translation's sigma_rr, linear in the solution
+            zz, er_r, p_r = root_fields(X[0, :NL].real)
+            _, er_i, p_i = root_fields(X[0, :NL].imag)
+            sig = 2.0 * mu[k] * (er_r + 1j * er_i) - (p_r + 1j * p_i)
+            S_out[k] = np.interp(stress_z, zz, sig.real) + 1j * np.interp(stress_z, zz, sig.imag)
+    return out if stress_z is None else (out, S_out)
+
+
+def _root_fields(basis, mesh, idx):
+    """x (real, the harmonic-1 unknowns) -> (z, e_rr, p) on the root surface's P2 dofs sorted
+    by depth: the L2 projections onto P2 of the strain e_rr and of the pressure."""
+    from skfem import BilinearForm, LinearForm, asm
+
+    subs = basis.split_bases()
+    b2 = subs[0]
+    Mlu = spla.splu(asm(BilinearForm(lambda u, v, w: u * v), b2).tocsc())
+    root_dofs = b2.get_dofs(facets=_root_facets(mesh, idx)).all()
+    xr = b2.doflocs[:, root_dofs]
+    order = np.argsort(xr[1], kind="stable")
+    root_dofs, zz = root_dofs[order], xr[1, order]
+    r = np.asarray(b2.global_coordinates())[0]
+    proj = LinearForm(lambda v, w: w["f"] * v)
+
+    def fields(x):
+        parts = basis.split(x)
+        f = [subs[k].interpolate(parts[k][0]) for k in range(4)]
+        c, _, _ = _strains(1, False, f[0], f[1], f[2], r)
+        er = Mlu.solve(asm(proj, b2, f=c[0]))[root_dofs]
+        p = Mlu.solve(asm(proj, b2, f=np.asarray(f[3])))[root_dofs]
+        return zz, er, p
+
+    return fields
