@@ -167,6 +167,25 @@ def test_closed_apex_with_bone_against_the_reference(delta, ratio, nu) -> None:
     _check(_compare("paraboloid", delta, nu, ratio, apex="closed"))
 
 
+@pytest.mark.long
+@pytest.mark.parametrize("apex", ["cut", "closed"])
+@pytest.mark.parametrize("ratio", [1.0, 1e3])
+@pytest.mark.parametrize("nu", [0.3, 0.4999])
+def test_intrusion_and_torsion_with_bone_against_the_reference(nu, ratio, apex) -> None:
+    # harmonic 0 with the bone (measured <= 9.1e-4 intrusion, 1.4e-5 torsion)
+    root = Root.paraboloid()
+    d = root.thickness
+    if apex == "closed":
+        lay = ref.paraboloid_layer(root.crest_radius, root.length, d, across=8, h=d / 2)
+    else:
+        lay = ref.slice_layer(root.radius, root.width, root.end, across=4)
+    bone = ref.Bone(ref.bone_layer(lay, BONE), ratio * E0, NU_BONE)
+    out = ref.tooth(lay, E0, nu, axial=True, bone=bone)
+    K4 = Tooth3D(_model(nu, ratio), root, apex=apex).rigid_stiffness(0.0)
+    assert abs(K4[2, 2] / out["axial"] - 1.0) <= 5e-3
+    assert abs(K4[3, 3] / out["torsion"] - 1.0) <= 5e-3
+
+
 # ---------------------------------------------------------------------------- in time
 
 GAMMA, TAU = 0.3, 550.0
