@@ -283,6 +283,34 @@ def test_separate_kernels_path_is_the_one_kernel_spectral_form() -> None:
     assert np.max(np.abs(K2 - K1)) <= 1e-9 * np.max(np.abs(K1))
 
 
+@pytest.mark.long  # ~10 s: a fit of four parameters
+def test_tooth_creep_fit_through_the_3d_model_with_bone() -> None:
+    # the bone does not scale with E0: the fit evaluates the 3-D tooth at each E0 (a crest
+    # creep curve made with the true kernel is fitted back from the paper's)
+    from pdlsym import CrownForce, fit_kernel
+
+    true = Rabotnov(0.5, 200.0, 0.3)
+    force = CrownForce(Step(1.0), at=-2e-3)
+    t = np.geomspace(1.0, 5 * 3600.0, 40)
+    root, coarse = Root.paraboloid(), {"thickness": 2, "refine": 0.5}
+    m = Model(kernel=true, E0=5e5, outer="bone", E_bone=5e6)
+    y = Tooth3D(m, root, **coarse).motion(t, force).displacement(0.0)
+    base = Tooth3D(Model(outer="bone", E_bone=5e6), root, **coarse)
+    r = fit_kernel(t, y * 1e6, kind="tooth-creep", unit="um", tooth=base, force=force, warn=False)
+    for k, v in {"gamma": 0.5, "tau": 200.0, "relaxed_ratio": 0.3, "E0": 5e5}.items():
+        assert r.params[k] == pytest.approx(v, rel=1e-6), k
+
+
+def test_tooth_creep_fit_refuses_the_slices_with_bone() -> None:
+    from pdlsym import CrownForce, Tooth, fit_kernel
+
+    tooth = Tooth(Model(outer="bone"), Root.paraboloid())
+    t = np.geomspace(10.0, 1e4, 8)
+    with pytest.raises(ValueError, match="outer='bone'"):
+        fit_kernel(t, 1.0 + 0.1 * np.log(t), kind="tooth-creep", unit="um", tooth=tooth,
+                   force=CrownForce(Step(1.0)), warn=False)  # fmt: skip
+
+
 def test_bone_elements_is_validated() -> None:
     for bad, frag in ((0, "bone_elements=0"), (2.5, "bone_elements=2.5"), (True, "True")):
         with pytest.raises(ValueError, match=frag):

@@ -305,11 +305,26 @@ def forward(
         # the displacement at the measured depth of the tooth's creeping motion with each
         # kernel (Tooth.motion: K*(p) solved at the engine's nodes), scaled by E0(tooth)/E0
         # (quasi-static: every slice force is proportional to E0)
+        # (quasi-static: every slice force is proportional to E0).  A bone wall is in series
+        # with the ligament and does not scale: the 3-D tooth (modulus-free operators) is
+        # evaluated at each E0 itself; the slice stack's columns are built at its own E0
+        from .tooth3d import Tooth3D
+
+        bone = getattr(tooth.model, "outer", None) == "bone"
+        if bone and not isinstance(tooth, Tooth3D):
+            raise ValueError(
+                "tooth=Tooth(outer='bone') is out of range for tooth-creep: the fit scales the "
+                "creep by E0(tooth)/E0, which a bone wall in series does not follow; use "
+                "Tooth3D (fitted at each E0)"
+            )
         out = np.empty((len(kernels), T.size))
         for i, k in enumerate(kernels):
-            mo = tooth.with_kernel(k).motion(T, force)
+            tk = tooth.with_kernel(k)
+            if bone:
+                tk.model = tk.model.replace(E0=float(E[min(i, E.shape[0] - 1), 0]))
+            mo = tk.motion(T, force)
             out[i] = mo.u + mo.theta * (depth - tooth.z_ref)
-        return (tooth.model.E0 / E) * out
+        return out if bone else (tooth.model.E0 / E) * out
     raise ValueError(f"kind={kind!r} is invalid: need one of {', '.join(AVAILABLE_KINDS)}")
 
 
