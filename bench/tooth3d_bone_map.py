@@ -41,6 +41,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="nu = 0.49 only")
     ap.add_argument("--cost", action="store_true")
     ap.add_argument("--cost-only", action="store_true", help="skip the map")
+    ap.add_argument("--no-time", action="store_true", help="skip the time rows")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     nus = (0.49,) if a.quick else NUS
@@ -77,7 +78,7 @@ def main() -> None:
         "| in time: ν (kernels) | E_bone/E0 | creep | force | CR (L) |",
         "|---|---|---|---|---|",
     ]
-    for shear_only in () if a.cost_only else (False, True):
+    for shear_only in () if a.cost_only or a.no_time else (False, True):
         for nu in (0.49,) if a.quick else (0.3, 0.49, 0.4999):
             for ratio in (1.0, 1e3):
                 em, ef, ec, _, _ = _time_errors(nu, ratio, shear_only=shear_only)
