@@ -1,13 +1,15 @@
 """Tooth3D with a compliant bone wall against the independent 3-D reference: the measured
-table of docs/tooth3d.md ("Bone").
+table of docs/tooth3d.md ("A compliant bone wall").
 
 The cases are the tests' own (tests/test_tooth3d_bone.py: ``_compare`` at t = 0+ over
 nu x E_bone/E0 x ligament thickness x root shape, cut apex; the closed apex on the
-paraboloid; ``_time_errors`` for one kernel in time), with the worst error per quantity and
+paraboloid; ``_time_errors`` in time, one kernel and shear-only), with the worst error per
+quantity and
 E_bone/E0.  ``--cost``: CPU seconds (one BLAS thread, loaded machine) of a new paraboloid
 Tooth3D with bone and of its force at 100 times, one kernel and separate kernels.
 
-Run: ``.venv/bin/python bench/tooth3d_bone_map.py [--quick] [--cost] [--out FILE.md]``.
+Run: ``.venv/bin/python bench/tooth3d_bone_map.py [--quick] [--cost | --cost-only] [--no-time]
+[--out FILE.md]`` (the whole map: about 20 min CPU on the loaded machine).
 """
 
 from __future__ import annotations
