@@ -4,8 +4,7 @@ table of docs/tooth3d.md ("A compliant bone wall").
 The cases are the tests' own (tests/test_tooth3d_bone.py: ``_compare`` at t = 0+ over
 nu x E_bone/E0 x ligament thickness x root shape, cut apex; the closed apex on the
 paraboloid; ``_time_errors`` in time, one kernel and shear-only), with the worst error per
-quantity and
-E_bone/E0.  ``--cost``: CPU seconds (one BLAS thread, loaded machine) of a new paraboloid
+quantity and E_bone/E0.  ``--cost``: CPU seconds (one BLAS thread, loaded machine) of a new paraboloid
 Tooth3D with bone and of its force at 100 times, one kernel and separate kernels.
 
 Run: ``.venv/bin/python bench/tooth3d_bone_map.py [--quick] [--cost | --cost-only] [--no-time]
