@@ -9,6 +9,8 @@ elastic body, with a traction-free crest z = 0 and a traction-free cut end at z 
 root's ``apex_cutoff``; ``end="sliding"`` and ``crest="sliding"`` instead hold u_z = 0 with no
 shear, where the slices are exact on a cylinder), or (``apex="closed"``, a paraboloid) with
 the layer of constant thickness along the normal wrapping the apex down to the axis.
+``Model(outer="bone", E_bone=, nu_bone=, b2=)`` bonds an elastic bone layer of the slices'
+thickness b2 - b1 to the socket wall, clamped outside (:class:`_Bonded`).
 docs/tooth3d.md states method, assumptions and measured accuracy.
 
 Method
@@ -37,6 +39,15 @@ Method
 
   (the Schur complement in its spectral form; lambda_i > 0).  One factorisation and one
   eigen-decomposition serve every modulus ratio, real or complex.
+* **Bone** (``outer="bone"``): the elastic bone layer (the same Q2/Q1 elements on its own
+  mesh, its pressure its own, so it may jump at the interface) is condensed once onto the
+  interface dofs u_I, S_b per unit mu_b.  The ligament's operator above is built with u_I
+  prescribed beside q, D(c) over [q, u_I]; with x = mu/mu_b the stiffness per unit mu is
+  the Schur complement D_qq - D_qI (D_II + S_b/x)^-1 D_Iq.  The bone does not relax, so it
+  is no longer of the form mu f(c).  For one kernel (c fixed) the pencil D_II v = s S_b v
+  diagonalises it once for every x: Khat = D_qq - sum_i g_i g_i^T x/(x s_i + 1), exact at
+  every node.  For separate kernels, c and x both vary with p: one dense complex solve of
+  the interface per node (exact; its cost is measured in docs/tooth3d.md).
 
 Time
 ----
@@ -46,7 +57,8 @@ one kernel: g_b = g_s, the paper's (2.1) at constant nu), so K*(p) = mu0 g_s Kha
 is evaluated at the engine's nodes (:meth:`Tooth3D._k_star`) and inverted by the engine's one
 contraction (:func:`pdlsym.engine.invert_nodes`) -- the path :class:`pdlsym.Tooth` uses for
 creep.  With one kernel c is constant and K*(p) = K_el g(p): the correspondence principle
-(forces relax with R(t), the root creeps with J(t)).  Everything of :class:`pdlsym.Tooth` that
+(forces relax with R(t), the root creeps with J(t)); with an elastic bone wall it does not
+(K*(p) = mu0 g Khat(c0, mu0 g/mu_b)).  Everything of :class:`pdlsym.Tooth` that
 is defined by K*(p) -- creep under a :class:`~pdlsym.tooth.CrownForce`, mobility, centre of
 resistance, M/F, the complex stiffness -- is inherited unchanged.
 """
@@ -80,6 +92,9 @@ APEX = ("cut", "closed")
 #: convergence in docs/tooth3d.md)
 DEFAULT_THICKNESS = 4
 DEFAULT_REFINE = 1.0
+#: elements through a bone layer (sizes doubling outward; measured against the reference in
+#: docs/tooth3d.md)
+DEFAULT_BONE_ELEMENTS = 4
 
 _GAUSS = np.polynomial.legendre.leggauss(4)
 
@@ -173,45 +188,66 @@ def _edges(pts, h_min: float, h_max: float, growth: float) -> NDArray[np.float64
     return e
 
 
-def _closed_paraboloid(root: Root, thickness: int, refine: float):
-    """Node radii and depths (nz, nx) of the layer of constant thickness delta along the normal
-    that wraps the apex of a paraboloid down to the axis: the root meridian
-    (rho, L (1 - rho^2/R^2)) and its normal offset, the crest on the plane z = 0; nodes at
-    the same fractions of the arclength of both curves, graded toward the crest and the apex,
-    straight lines across."""
+def _closed_paraboloid(
+    root: Root, thickness: int, refine: float, offsets: tuple[float, float] | None = None,
+    across: NDArray[np.float64] | None = None,
+):  # fmt: skip
+    """Node radii and depths (nz, nx) of the layer between the normal offsets ``offsets``
+    (default (0, delta): the ligament) of a paraboloid's meridian (rho, L (1 - rho^2/R^2)),
+    wrapping the apex down to the axis, the crest on the plane z = 0; nodes at the same
+    fractions of the arclength of both curves (the fractions of the root's arclength, so the
+    ligament's outer line and the bone's inner line coincide node by node), graded toward the
+    crest and the apex, straight lines across (node fractions ``across``, default uniform)."""
     from scipy.optimize import brentq
 
     R, L, d = root.crest_radius, root.length, root.thickness
     a = 2.0 * L / R**2
+    d0, d1 = (0.0, d) if offsets is None else offsets
 
     def root_pt(rho):
         return np.stack([rho, L * (1.0 - rho * rho / R**2)], -1)
 
-    def bone_pt(rho):
+    def offset_pt(rho, off):
         g = np.stack([a * rho, np.ones_like(rho)], -1)
-        return root_pt(rho) + d * g / np.linalg.norm(g, axis=-1, keepdims=True)
+        return root_pt(rho) + off * g / np.linalg.norm(g, axis=-1, keepdims=True)
 
-    top = brentq(lambda x: float(bone_pt(np.array(x))[1]), R, R + 2.0 * d)
-
-    def by_arclength(curve, rho_top):
-        rho = rho_top * (1.0 - np.linspace(0.0, 1.0, 40001))
-        P = curve(rho)
+    def by_arclength(off):  # from the crest (s = 0) to the apex
+        top = R if off == 0.0 else brentq(
+            lambda x: float(offset_pt(np.array(x), off)[1]), R, R + 2.0 * off
+        )  # fmt: skip
+        rho = top * (1.0 - np.linspace(0.0, 1.0, 40001))
+        P = offset_pt(rho, off)
         s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(P, axis=0).T))])
-        return rho, s  # from the crest (s = 0) to the apex
+        return rho, s
 
-    rho0, s0 = by_arclength(root_pt, R)
-    rho1, s1 = by_arclength(bone_pt, top)
+    rho0, s0 = by_arclength(0.0)
     edges = _edges([0.0, s0[-1]], d / (4.0 * refine), L / (24.0 * refine), 1.25)
     sn = np.empty(2 * edges.size - 1)
     sn[0::2], sn[1::2] = edges, 0.5 * (edges[:-1] + edges[1:])
     frac = sn / s0[-1]
-    P = root_pt(np.interp(frac * s0[-1], s0, rho0))
-    Q = bone_pt(np.interp(frac * s1[-1], s1, rho1))
-    P[0], Q[0, 1] = (R, 0.0), 0.0
-    P[-1, 0] = Q[-1, 0] = 0.0
-    t = np.linspace(0.0, 1.0, 2 * thickness + 1)
+
+    def line(off):
+        rho, s = (rho0, s0) if off == 0.0 else by_arclength(off)
+        X = offset_pt(np.interp(frac * s[-1], s, rho), off)
+        X[0, 1], X[-1, 0] = 0.0, 0.0
+        if off == 0.0:
+            X[0, 0] = R
+        return X
+
+    P, Q = line(d0), line(d1)
+    t = np.linspace(0.0, 1.0, 2 * thickness + 1) if across is None else across
     X = P[:, None, :] + t[None, :, None] * (Q - P)[:, None, :]
     return X[..., 0], X[..., 1]
+
+
+def _bone_fractions(elements: int) -> NDArray[np.float64]:
+    """Node fractions (2 elements + 1) across the bone layer: element sizes doubling from the
+    ligament outward (the bone's field varies fastest at the interface)."""
+    w = 2.0 ** np.arange(elements)
+    e = np.concatenate([[0.0], np.cumsum(w) / w.sum()])
+    out = np.empty(2 * elements + 1)
+    out[0::2], out[1::2] = e, 0.5 * (e[:-1] + e[1:])
+    return out
 
 
 @dataclass(frozen=True)
@@ -260,6 +296,53 @@ class Mesh:
         if apex == "closed":
             r, z = _closed_paraboloid(root, thickness, refine)
             return cls(z[0::2, 0].copy(), thickness, r, z, True)
+        edges, zn = cls._along(root, refine)
+        xi = np.linspace(0.0, 1.0, 2 * thickness + 1)
+        b, w = root.radius(zn), root.width(zn)
+        r = b[:, None] + xi[None, :] * w[:, None]
+        return cls(edges, thickness, r, np.broadcast_to(zn[:, None], r.shape).copy())
+
+    @classmethod
+    def bone_of(
+        cls, root: Root, thickness: int, refine: float, apex: str, bone: float, elements: int
+    ) -> Mesh:
+        """The mesh of the bone layer outside :meth:`of`'s ligament (its column 0 is the
+        ligament's last column, node by node): the horizontal thickness ``bone`` (m) beyond
+        b1(z) on a cut layer, as the slices' b2 - b1; the normal offset from delta to
+        delta + ``bone`` on a closed one; ``elements`` across, doubling outward.
+
+        Parameters
+        ----------
+        root : Root
+            Shape and layer.
+        thickness : int
+            Elements through the ligament (its mesh's grading along the root).
+        refine : float
+            Density along the root.
+        apex : {"cut", "closed"}
+            As for :meth:`of`.
+        bone : float
+            Thickness of the bone layer, m.
+        elements : int
+            Elements through the bone.
+
+        Returns
+        -------
+        Mesh
+        """
+        xi = _bone_fractions(elements)
+        if apex == "closed":
+            d = root.thickness
+            r, z = _closed_paraboloid(root, thickness, refine, (d, d + bone), xi)
+            return cls(z[0::2, 0].copy(), elements, r, z, True)
+        edges, zn = cls._along(root, refine)
+        b1 = root.radius(zn) + root.width(zn)
+        r = b1[:, None] + xi[None, :] * bone
+        return cls(edges, elements, r, np.broadcast_to(zn[:, None], r.shape).copy())
+
+    @staticmethod
+    def _along(root: Root, refine: float):
+        """Element edges and node depths along a cut layer."""
         w0 = float(np.max(root.width(np.linspace(0.0, root.end, 64))))
         kinks = [z for z in root.breakpoints()[1:-1] if root.shape == "table"]
         pts = [0.0, *kinks, root.end]
@@ -267,10 +350,7 @@ class Mesh:
         zn = np.empty(2 * edges.size - 1)
         zn[0::2] = edges
         zn[1::2] = 0.5 * (edges[:-1] + edges[1:])
-        xi = np.linspace(0.0, 1.0, 2 * thickness + 1)
-        b, w = root.radius(zn), root.width(zn)
-        r = b[:, None] + xi[None, :] * w[:, None]
-        return cls(edges, thickness, r, np.broadcast_to(zn[:, None], r.shape).copy())
+        return edges, zn
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -301,7 +381,13 @@ class _Spectral:
     # on a loaded machine (measured: scipy.linalg.eigh of 1200 x 1200 took 12.7 s CPU with the
     # default threads on 2 busy cores, 0.49 s with one; a Tooth3D 2.7-3.0 s against 0.3-0.4 s)
     @threadpool_limits.wrap(limits=1, user_api="blas")
-    def __init__(self, mesh: Mesh, modes, crest: str, end: str, family: str = "lateral") -> None:
+    def __init__(
+        self, mesh: Mesh, modes, crest: str, end: str, family: str = "lateral",
+        *, inner: str = "modes", outer: str = "fixed",
+    ) -> None:  # fmt: skip
+        """``inner``/``outer``: column 0 / -1 of the mesh moves with the rigid ``modes``
+        (``"modes"``, the root), is prescribed dof by dof (``"interface"``: the bonded
+        wall, identity modes over :func:`_interface_dofs`), or is fixed (``"fixed"``)."""
         import scipy.linalg as sla
         import scipy.sparse as sp
         import scipy.sparse.linalg as spla
@@ -355,8 +441,8 @@ class _Spectral:
         # boundary dofs: the root (xi = 0) moves with the rigid modes, the socket is fixed,
         # a sliding face holds W = 0
         grid = np.arange(nz * nx).reshape(nz, nx)
-        root_nodes = grid[:, 0]
         fixed = np.zeros(nu_, dtype=bool)
+        fixed[3 * grid[:, 0, None] + np.arange(3)] = True
         fixed[3 * grid[:, -1, None] + np.arange(3)] = True
         for comp in unused:  # a field the family does not have
             fixed[comp::3] = True
@@ -365,8 +451,11 @@ class _Spectral:
             if cond == "sliding":
                 fixed[3 * face + 2] = True
         T: Any = None
-        if mesh.closed:  # single-valued on the axis (the last line, r = 0)
-            axis = grid[-1, 1:-1]
+        if mesh.closed:  # single-valued on the axis (the last line, r = 0; a bonded wall's
+            # node there too)
+            axis = grid[
+                -1, (0 if inner == "interface" else 1) : (None if outer == "interface" else -1)
+            ]
             if family == "lateral":  # u_x independent of phi: V = -U; u_z = W cos(phi): W = 0
                 diag = np.ones(nu_)
                 diag[3 * axis + 1] = 0.0
@@ -387,16 +476,22 @@ class _Spectral:
             else:  # axial: u_r = 0; torsion: u_phi = 0
                 fixed[3 * axis + (0 if family == "axial" else 1)] = True
         used = [c for c in range(3) if c not in unused]
-        bdofs = (3 * root_nodes[:, None] + np.array(used)).ravel()
-        fixed[3 * root_nodes[:, None] + np.arange(3)] = True
-        inner = np.flatnonzero(~fixed)
-        rr, zz = mesh.r[:, 0], mesh.z[:, 0]
-        Phi = modes(rr, zz)  # (nz, 3, m): per root node (U, V, W) per generalized coordinate
-        Phi = Phi[:, used].reshape(-1, Phi.shape[-1])
-        Aii = A[inner][:, inner].tocsc()
-        Aib = A[inner][:, bdofs]
+        blocks = []  # (dofs, modes) of the moving columns: the root, then a bonded wall
+        for col, kind in ((0, inner), (nx - 1, outer)):
+            if kind == "modes":
+                Phi = modes(mesh.r[:, col], mesh.z[:, col])  # (nz, 3, m) per generalized coord.
+                blocks.append(((3 * grid[:, col, None] + np.array(used)).ravel(),
+                               Phi[:, used].reshape(-1, Phi.shape[-1])))  # fmt: skip
+            elif kind == "interface":
+                d = _interface_dofs(mesh, col, family, crest, end)
+                blocks.append((d, np.eye(d.size)))
+        bdofs = np.concatenate([b for b, _ in blocks])
+        Phi = sla.block_diag(*[p for _, p in blocks])
+        free = np.flatnonzero(~fixed)
+        Aii = A[free][:, free].tocsc()
+        Aib = A[free][:, bdofs]
         Abb = A[bdofs][:, bdofs]
-        Bi = Bm[:, inner]
+        Bi = Bm[:, free]
         Bb = Bm[:, bdofs]
         lu = spla.splu(Aii)
         npr_ = Bi.shape[0] if pressure else 0
@@ -412,22 +507,38 @@ class _Spectral:
             lam, vec = sla.eigh(S, M)
         else:  # torsion: div u = 0, no pressure
             G, lam, vec = np.zeros((npr, Phi.shape[1])), np.zeros(0), np.zeros((npr, 0))
-        if lam.size and not lam.min() > 0:
+        if lam.size and "interface" in (inner, outer) and lam.min() > -1e-9 * lam.max():
+            # a bonded layer's constant pressure mode is held by the compliant wall
+            lam = np.maximum(lam, 0.0)
+        if (
+            lam.size
+            and not lam.min() > 0
+            and not ("interface" in (inner, outer) and lam.min() == 0)
+        ):
             raise ValueError(
                 f"the pressure operator is singular (lambda_min={lam.min()!r}): a layer closed "
                 "on every side has a free pressure mode; need a free crest or end"
             )
         self.mesh, self.lam, self.KA = mesh, lam, KA
+        #: generalized coordinates (the root's modes; a bonded wall's dofs follow them)
+        self.m = blocks[0][1].shape[1] if inner == "modes" else Phi.shape[1]
         self.h = vec.T @ G  # (npr, m)
         self.vec, self.Xp, self.Xq, self.Phi = vec, Xp, Xq, Phi
-        self.inner, self.bdofs, self.nu_, self.npr = inner, bdofs, nu_, npr_
+        self.inner, self.bdofs, self.nu_, self.npr = free, bdofs, nu_, npr_
         self.D, self.T = D, T
 
-    def stiffness(self, c: ArrayLike) -> NDArray[Any]:
-        """Khat(c), shape (*c.shape, m, m) (per unit mu)."""
+    def stiffness(self, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """Khat(c), shape (*c.shape, m, m) (per unit mu; ``x`` is a bonded wall's)."""
         cc = np.asarray(c)
         w = 1.0 / (self.lam + cc[..., None])  # (..., npr)
         return self.KA + np.einsum("...i,ia,ib->...ab", w, self.h, self.h, optimize=True)
+
+    def field(self, SA, TT, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """A linear readout (SA (k, M) per unit boundary motion, TT (k, npr) per unit
+        pressure mode; :meth:`readout`) of the unit responses at c: (*c.shape, k, m)."""
+        w = 1.0 / (self.lam + np.asarray(c)[..., None])
+        m = self.m
+        return SA[:, :m] + np.einsum("kp,...p,pm->...km", TT, w, self.h[:, :m], optimize=True)
 
     def readout(self, z: NDArray[np.float64], side: str):
         """Stress amplitudes (rr, tt, zz, rz, rt, tz per unit mu; the angular factors cos,
@@ -477,6 +588,193 @@ class _Spectral:
         return sig_q, sig_p @ self.vec, normal
 
 
+def _interface_dofs(mesh: Mesh, col: int, family: str, crest: str, end: str) -> NDArray[np.intp]:
+    """The free dofs of the nodes of column ``col`` (the ligament--bone interface), in the
+    order of the nodes along the wall: the family's fields, without W on a sliding crest or
+    end and without what the axis fixes (the last node of a closed layer); the same list on
+    both sides of the interface."""
+    nz, nx = mesh.shape
+    unused = _FAMILIES[family][2]
+    used = [c for c in range(3) if c not in unused]
+    keep = np.ones((nz, 3), dtype=bool)
+    keep[:, list(unused)] = False
+    if crest == "sliding":
+        keep[0, 2] = False
+    if mesh.closed:  # lateral: V = -U, W = 0; axial: U = 0; torsion: V = 0
+        keep[-1, {"lateral": [1, 2], "axial": [0], "torsion": [1]}[family]] = False
+    elif end == "sliding":
+        keep[-1, 2] = False
+    nodes = np.arange(nz) * nx + col
+    d = 3 * nodes[:, None] + np.arange(3)
+    del used
+    return d[keep]
+
+
+#: the separate-kernel interface solve: up to _RB_MIN pairs exactly, more through the
+#: reduced basis, certified to a relative residual _RB_TOL, adding the _RB_ADD worst pairs
+#: per pass (at most _RB_PASSES passes, then the exact solve everywhere)
+_RB_MIN, _RB_TOL, _RB_ADD, _RB_PASSES = 64, 1e-10, 6, 24
+
+
+def _rc(R: NDArray[np.float64], C: NDArray[Any]) -> NDArray[np.complex128]:
+    """R @ C of a real and a complex matrix as two real GEMMs (no complex copy of R)."""
+    return R @ C.real + 1j * (R @ C.imag)
+
+
+class _Bonded:
+    """The ligament bonded to an elastic bone layer (clamped outside): the ligament's
+    operator with its socket wall prescribed dof by dof (the interface dofs u_I beside the
+    root's q: D(c) = K_A + sum h h^T/(lambda + c) over [q, u_I], per unit mu) and the bone's
+    Dirichlet-to-Neumann map on the same dofs, S_b (per unit mu_b, its pressure eliminated
+    at its own constant c_b).  With x = mu/mu_b the stiffness per unit mu is the Schur
+    complement on q::
+
+        Khat(c, x) = D_qq + D_qI U_I,   U_I = -(x D_II + S_b)^-1 x D_Iq.
+
+    One kernel (c fixed): the pencil D_II v = s S_b v (V^T S_b V = I) diagonalises it once for
+    every x, U_I = -V diag(x/(x s + 1)) V^T D_Iq; x -> 0 (rigid bone) is the rigid socket.
+    Separate kernels (c and x both vary with p): one dense complex solve on the interface per
+    node."""
+
+    def __init__(self, lig: _Spectral, bone: _Spectral, c_bone: float) -> None:
+        self.lig, self.bone = lig, bone
+        self.m, self.mesh = lig.m, lig.mesh
+        self.Sb = np.real(bone.stiffness(c_bone))
+        self.Sb = 0.5 * (self.Sb + self.Sb.T)
+        self._pencils: dict[float, Any] = {}
+        self._basis: NDArray[np.float64] | None = None  # the reduced interface basis
+
+    def readout(self, z, side: str):
+        return self.lig.readout(z, side)
+
+    @threadpool_limits.wrap(limits=1, user_api="blas")
+    def _pencil(self, c: float):
+        """(V, s, g = V^T D_Iq) of D(c) at a fixed c."""
+        import scipy.linalg as sla
+
+        if c not in self._pencils:
+            m = self.m
+            D = np.real(self.lig.stiffness(c))
+            D = 0.5 * (D + D.T)
+            s, V = sla.eigh(D[m:, m:], self.Sb)
+            self._pencils[c] = (V, s, V.T @ D[m:, :m])
+        return self._pencils[c]
+
+    def interface(self, c: ArrayLike, x: ArrayLike) -> NDArray[Any]:
+        """U_I (*shape, nI, m): the interface's displacement per unit q."""
+        xx = np.asarray(x)
+        if np.ndim(c) == 0:  # one kernel
+            V, s, g = self._pencil(float(np.real(c)))
+            w = xx[..., None] / (xx[..., None] * s + 1.0)
+            return -np.einsum("in,...n,nm->...im", V, w, g, optimize=True)
+        cc = np.asarray(c)
+        shape = np.broadcast_shapes(cc.shape, xx.shape)
+        cf = np.broadcast_to(cc, shape).ravel().astype(complex)
+        xf = np.broadcast_to(xx, shape).ravel().astype(complex)
+        U = self._exact(cf, xf) if cf.size <= _RB_MIN else self._reduced(cf, xf)
+        return U.reshape(*shape, *U.shape[1:])
+
+    def _exact(self, cf, xf) -> NDArray[np.complex128]:
+        """U_I at the parameter pairs (k,): one dense complex solve each, (k, nI, m)."""
+        m = self.m
+        out = np.empty((cf.size, self.Sb.shape[0], m), dtype=complex)
+        for i in range(0, cf.size, 32):  # chunks: D(c) is (k, M, M)
+            D = self.lig.stiffness(cf[i : i + 32])
+            xs = xf[i : i + 32, None, None]
+            out[i : i + 32] = np.linalg.solve(xs * D[:, m:, m:] + self.Sb, -xs * D[:, m:, :m])
+        return out
+
+    @threadpool_limits.wrap(limits=1, user_api="blas")
+    def _reduced(self, cf, xf) -> NDArray[np.complex128]:
+        """U_I at many parameter pairs through a reduced basis of exact interface solutions,
+        certified node by node: a real orthonormal basis Q (the real and imaginary parts of
+        the snapshots), the Galerkin solution y of Q^T A(c, x) Q y = Q^T b, and its residual
+        A Q y - b at *every* pair; while a relative residual exceeds ``_RB_TOL`` the worst
+        pairs are solved exactly and added (greedy).  The basis is kept for later calls."""
+        lig, m = self.lig, self.m
+        KA, h = lig.KA, lig.h
+        KII, KIq = KA[m:, m:], KA[m:, :m]
+        hI, hq = h[:, m:], h[:, :m]
+        k, nI, npr = cf.size, KII.shape[0], hq.shape[0]
+        w = 1.0 / (lig.lam + cf[:, None])  # (k, npr)
+
+        def hT(z):  # hI^T z for z (k, npr, m) -> (k, nI, m): one real-complex GEMM
+            zz = z.transpose(1, 0, 2).reshape(npr, -1)
+            return _rc(hI.T, zz).reshape(nI, k, -1).transpose(1, 0, 2)
+
+        # b = -x D_Iq(c) = -x (K_Iq + hI^T diag(w) hq): (k, nI, m)
+        b = -xf[:, None, None] * (KIq[None] + hT(w[:, :, None] * hq[None]))
+        bn = np.linalg.norm(b, axis=1)  # (k, m)
+        Q = self._basis
+        if Q is None:  # start from a few pairs spread over the range of x
+            pick = np.unique(np.linspace(0, k - 1, 4).round().astype(int))
+            pick = np.argsort(np.abs(xf))[pick]
+            Q = self._extend(None, self._exact(cf[pick], xf[pick]))
+        for _ in range(_RB_PASSES):
+            r_ = Q.shape[1]
+            KQ, SQ, HQ = KII @ Q, self.Sb @ Q, hI @ Q
+            P = (HQ[:, :, None] * HQ[:, None, :]).reshape(npr, r_ * r_)
+            A = xf[:, None, None] * ((Q.T @ KQ)[None] + _rc(P.T, w.T).T.reshape(k, r_, r_))
+            A = A + (Q.T @ SQ)[None]
+            Qb = _rc(Q.T, b.transpose(1, 0, 2).reshape(nI, -1)).reshape(r_, k, m)
+            y = np.linalg.solve(A, Qb.transpose(1, 0, 2))  # (k, r, m)
+            # the residual A(c, x) Q y - b, with D_II(c) = K_II + hI^T diag(w) hI
+            yy = y.transpose(1, 0, 2).reshape(r_, -1)
+            Ky = _rc(KQ, yy).reshape(nI, k, m).transpose(1, 0, 2)
+            Sy = _rc(SQ, yy).reshape(nI, k, m).transpose(1, 0, 2)
+            Hy = _rc(HQ, yy).reshape(npr, k, m).transpose(1, 0, 2)
+            res = xf[:, None, None] * (Ky + hT(w[:, :, None] * Hy)) + Sy - b
+            rel = np.max(np.linalg.norm(res, axis=1) / bn, axis=1)  # (k,)
+            if rel.max() <= _RB_TOL:
+                self._basis = Q
+                return _rc(Q, yy).reshape(nI, k, m).transpose(1, 0, 2)
+            worst = np.argsort(rel)[::-1][:_RB_ADD]
+            worst = worst[rel[worst] > _RB_TOL]
+            Q = self._extend(Q, self._exact(cf[worst], xf[worst]))
+        self._basis = Q
+        return self._exact(cf, xf)  # not converged: the exact solve at every pair
+
+    @staticmethod
+    def _extend(Q, U) -> NDArray[np.float64]:
+        """Q with the real and imaginary parts of the snapshots U (k, nI, m), orthonormal."""
+        new = np.concatenate([U.real, U.imag], axis=0).transpose(1, 0, 2).reshape(U.shape[1], -1)
+        scale = max(float(np.linalg.norm(new, 2)), 1e-300)
+        if Q is not None:  # twice Gram-Schmidt against the basis, then an SVD for the rest
+            for _ in range(2):
+                new = new - Q @ (Q.T @ new)
+        u, sv, _ = np.linalg.svd(new, full_matrices=False)
+        keep = u[:, sv > 1e-12 * scale]
+        return keep if Q is None else np.hstack([Q, keep])
+
+    def stiffness(self, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """Khat(c, x) (*shape, m, m) per unit mu."""
+        return self.field(self.lig.KA[: self.m], self.lig.h[:, : self.m].T, c, x)
+
+    def field(self, SA, TT, c: ArrayLike, x: ArrayLike | None = None) -> NDArray[Any]:
+        """A linear readout of the ligament's unit responses (:meth:`_Spectral.field`) with
+        the interface solved: (*shape, k, m)."""
+        lig, m = self.lig, self.m
+        if np.ndim(c) == 0:  # one kernel: through the pencil's modes
+            w = 1.0 / (lig.lam + float(np.real(c)))
+            full = SA + (TT * w) @ lig.h  # (k, M)
+            V, s, g = self._pencil(float(np.real(c)))
+            xx = np.asarray(x)[..., None]
+            wx = xx / (xx * s + 1.0)
+            return full[:, :m] - np.einsum("kn,...n,nm->...km", full[:, m:] @ V, wx, g)
+        # separate kernels: SA_q + TT W h_q + SA_I U + TT W h_I U at every node, as GEMMs
+        assert x is not None
+        shape = np.broadcast_shapes(np.shape(c), np.shape(x))
+        U = self.interface(c, x).reshape(-1, SA.shape[1] - m, m)  # (n, nI, m)
+        n, nI = U.shape[:2]
+        Uf = U.transpose(1, 0, 2).reshape(nI, -1)
+        w = 1.0 / (lig.lam + np.broadcast_to(np.asarray(c), shape).reshape(-1, 1))  # (n, npr)
+        hU = _rc(lig.h[:, m:], Uf).reshape(-1, n, m)  # (npr, n, m)
+        z = w.T[:, :, None] * (lig.h[:, None, :m] + hU)
+        out = _rc(TT, z.reshape(z.shape[0], -1)) + _rc(SA[:, m:], Uf)  # (k, n m)
+        out = out.reshape(-1, n, m).transpose(1, 0, 2) + SA[:, :m]
+        return out.reshape(*shape, *out.shape[1:])
+
+
 #: the harmonic families of the rigid motions: harmonic n, angular integrals (of the
 #: components rr, tt, zz, rz and the pressure; of rt, tz), the fields it lacks (0 U, 1 V,
 #: 2 W) and whether it has a pressure (torsion: div u = 0)
@@ -521,8 +819,11 @@ class Tooth3D(Tooth):
     ----------
     model : Model
         The material: E0, nu (the instantaneous values), kernel, bulk_kernel, t0.  Its b, b1
-        and h are not used; a compliant bone wall (``outer="bone"``) and the as-printed
-        boundary conditions are refused.
+        and h are not used.  ``outer="bone"``: an elastic bone layer (E_bone, nu_bone) of
+        the thickness b2 - b1 beyond the socket wall (horizontal on a cut layer, as the
+        slices'; along the normal around a closed apex), bonded to the ligament, clamped on
+        its outer surface, free at the crest and under ``end`` at the cut end.  The
+        as-printed boundary conditions are refused.
     root : Root
         The shape and the layer (b1(z) = b(z) + ``root.width(z)``, as for the slices); the
         layer ends ``apex_cutoff`` above the apex.
@@ -539,6 +840,9 @@ class Tooth3D(Tooth):
         ``"cut"`` (default): the layer ends ``apex_cutoff`` above the apex (a horizontal face,
         ``end``).  ``"closed"``: a paraboloid's layer of constant thickness along the normal
         wraps the apex down to the axis (the root's apex_cutoff is not used).
+    bone_elements : int
+        With ``outer="bone"``: elements through the bone layer, >= 1 (default 4, sizes
+        doubling outward).
 
     Raises
     ------
@@ -557,6 +861,7 @@ class Tooth3D(Tooth):
         crest: str = "free",
         end: str = "free",
         apex: str = "cut",
+        bone_elements: int = DEFAULT_BONE_ELEMENTS,
     ) -> None:
         super().__init__(model, root, nodes=2, z_ref=z_ref)
         if apex not in APEX:
@@ -572,11 +877,13 @@ class Tooth3D(Tooth):
                 raise ValueError(
                     f"end={end!r} is out of range with apex='closed': the layer has no cut end"
                 )
-        if getattr(model, "outer", "rigid") not in (None, "rigid"):
+        if isinstance(bone_elements, bool) or not isinstance(bone_elements, int | np.integer):
+            raise ValueError(f"bone_elements={bone_elements!r} is invalid: need an integer >= 1")
+        if not 1 <= bone_elements <= 64:
             raise ValueError(
-                f"outer={model.outer!r} is out of range: Tooth3D has a rigid socket; use "
-                "Tooth (the slice stack) for a compliant bone wall"
+                f"bone_elements={bone_elements!r} is out of range: need 1 <= bone_elements <= 64"
             )
+        self.bone_elements = int(bone_elements)
         if model.boundary != "rigid":
             raise ValueError(
                 f"boundary={model.boundary!r} is out of range: Tooth3D moves the root rigidly "
@@ -594,15 +901,15 @@ class Tooth3D(Tooth):
                 raise ValueError(f"{name}={cond!r} is invalid: need 'free' or 'sliding'")
         self.thickness, self.refine, self.crest, self.end = int(thickness), ref, crest, end
         self.apex = apex
-        self._ops: dict[str, _Spectral] = {}
+        self._ops: dict[str, _Spectral | _Bonded] = {}
 
     # ------------------------------------------------------------------ the operator
     @property
-    def operator(self) -> _Spectral:
+    def operator(self) -> _Spectral | _Bonded:
         """The lateral (harmonic-1: translation and tipping) operator, built on first use."""
         return self._family("lateral")
 
-    def _family(self, family: str) -> _Spectral:
+    def _family(self, family: str) -> _Spectral | _Bonded:
         ops = self._ops
         if family not in ops:
             mesh = ops["lateral"].mesh if "lateral" in ops else None
@@ -610,8 +917,34 @@ class Tooth3D(Tooth):
                 mesh = Mesh.of(self.root, self.thickness, self.refine, self.apex)
             modes = {"lateral": _translation_tipping(self.z_ref), "axial": _axial,
                      "torsion": _torsion}[family]  # fmt: skip
-            ops[family] = _Spectral(mesh, modes, self.crest, self.end, family)
+            if self.model.outer != "bone":
+                ops[family] = _Spectral(mesh, modes, self.crest, self.end, family)
+            else:
+                lig = _Spectral(mesh, modes, self.crest, self.end, family, outer="interface")
+                m = self.model
+                assert m.b2 is not None and m.b1 is not None
+                bmesh = Mesh.bone_of(
+                    self.root, self.thickness, self.refine, self.apex,
+                    float(m.b2) - float(m.b1), self.bone_elements,
+                )  # fmt: skip
+                bone = _Spectral(bmesh, None, self.crest, self.end, family, inner="interface")
+                ops[family] = _Bonded(lig, bone, self._bone_moduli()[1])
         return ops[family]
+
+    def _bone_moduli(self) -> tuple[float, float]:
+        """(mu_b, c_b = mu_b/K_b) of the bone layer."""
+        E, nu = self.model.E_bone, self.model.nu_bone
+        assert E is not None and nu is not None  # Model(outer="bone") sets them
+        return E / (2.0 * (1.0 + nu)), 3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu))
+
+    def _ratios(self, gs, gb):
+        """(c, x) at the nodes: c = mu/K of the ligament (the scalar c0 for one kernel: the
+        spectral forms' fast path) and x = mu/mu_b (None without bone)."""
+        mu0, c0 = self._moduli()
+        m = self.model
+        c = c0 if m.bulk_kernel is None else c0 * np.asarray(gs) / np.asarray(gb)
+        x = None if m.outer != "bone" else mu0 * np.asarray(gs) / self._bone_moduli()[0]
+        return c, x
 
     @property
     def mesh(self) -> Mesh:
@@ -648,13 +981,11 @@ class Tooth3D(Tooth):
     def _k_star(self, nodes: engine.Nodes | None, family: str = "lateral") -> NDArray[Any]:
         """K*(p) = mu0 g_s Khat(c0 g_s/g_b) (N/m, N, N m) at the nodes, (R, N, 2, 2), or at
         R(0+) for None, (2, 2); (..., 1, 1) for the axial and torsion families."""
-        mu0, c0 = self._moduli()
+        mu0, _ = self._moduli()
         gs, gb = self._g(nodes)
         op = self._family(family)
-        if self.model.bulk_kernel is None:  # one kernel: c = c0 at every node
-            K = mu0 * op.stiffness(c0) * np.asarray(gs)[..., None, None]
-        else:
-            K = mu0 * np.asarray(gs)[..., None, None] * op.stiffness(c0 * gs / gb)
+        c, x = self._ratios(gs, gb)  # one kernel without bone: K = mu0 g_s Khat(c0)
+        K = mu0 * np.asarray(gs)[..., None, None] * op.stiffness(c, x)
         return np.real(K) if nodes is None else K
 
     # ------------------------------------------------------------------ prescribed motion
@@ -889,15 +1220,13 @@ class Tooth3D(Tooth):
             SA, TT = SA[:, i : i + 1], TT[:, i : i + 1]
             ang = np.cos(P) if i < 4 else np.sin(P)
         SA, TT = SA[:, 0], TT[:, 0]  # (nz, m), (nz, npr)
-        mu0, c0 = self._moduli()
-        lam, h = op.lam, op.h
+        mu0, _ = self._moduli()
 
         def sigma(nodes):  # per unit q: (nz, m, R, N) at the nodes, (nz, m) at R(0+)
             gs, gb = (np.asarray(g) for g in self._g(nodes))
-            c = c0 * gs / gb if self.model.bulk_kernel is not None else np.full(gs.shape, c0)
-            w = 1.0 / (lam + c[..., None])  # (..., npr)
-            s = SA.reshape(SA.shape + (1,) * gs.ndim) + np.einsum("zk,...k,km->zm...", TT, w, h)
-            s = mu0 * s * gs
+            c, x = self._ratios(gs, gb)
+            s = mu0 * gs[..., None, None] * op.field(SA, TT, c, x)  # (..., nz, m)
+            s = np.moveaxis(s, (-2, -1), (0, 1))
             return np.real(s) if nodes is None else s
 
         if force is not None:
@@ -933,6 +1262,7 @@ class Tooth3D(Tooth):
         fine = Tooth3D(
             self.model, self.root, z_ref=self.z_ref, thickness=2 * self.thickness,
             refine=2 * self.refine, crest=self.crest, end=self.end, apex=self.apex,
+            bone_elements=2 * self.bone_elements,
         )  # fmt: skip
         K, Kf = self._k_star(None), fine._k_star(None)
         return float(np.max(np.abs(K - Kf)) / np.max(np.abs(Kf)))
@@ -942,5 +1272,6 @@ class Tooth3D(Tooth):
     def __repr__(self) -> str:
         return (
             f"Tooth3D({self.root!r}, thickness={self.thickness}, refine={self.refine!r}, "
-            f"crest={self.crest!r}, end={self.end!r}, apex={self.apex!r}, z_ref={self.z_ref!r})"
+            f"crest={self.crest!r}, end={self.end!r}, apex={self.apex!r}, z_ref={self.z_ref!r}"
+            + (f", bone_elements={self.bone_elements})" if self.model.outer == "bone" else ")")
         )
