@@ -163,3 +163,41 @@ def test_a_free_annulus_is_refused_as_singular():
     free = {"inner": {"t_rr": 1, "t_rphi": -1}, "outer": {"t_rr": 0, "t_rphi": 0}}
     with pytest.raises(BoundaryError, match="singular.*rigid-body"):
         derive(Spec(name="free", boundary=free, orders=1))
+
+
+# ----------------------------------------------------------------------------- the audit
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("example", "tractions"),
+    [("sliding", {"boundary.outer.t_rphi = 0"}), ("root_traction", None)],
+)
+def test_the_audit_of_a_data_spec_pairs_displacements_and_names_tractions(example, tractions):
+    """(2.14) prints four displacement conditions.  The audit pairs the spec's displacement
+    conditions with them (the same pairing as for the named sets: a printed condition equal to
+    a derived one is a match) and gives each printed condition left over "no printed
+    counterpart", naming the traction the spec prescribes in its place."""
+    from pdlsym_audit import run_audit
+    from pdlsym_derivation.boundary import conditions
+    from pdlsym_derivation.paper import load_printed
+    from pdlsym_derivation.pipeline import derive
+
+    from pdlsym.verdicts import MATCH, NOT_CHECKED
+
+    spec = Spec.from_file(EXAMPLES / f"{example}.toml")
+    conds = conditions(spec.boundary)
+    want = {f"boundary.{s_}.{q} = {v}" for s_, q, v in conds if q.startswith("t_")}
+    if tractions is not None:
+        assert want == tractions
+    items = [it for it in load_printed() if it.label.startswith("2.14:")]
+    res = {r.label: r for r in run_audit(items, derive(spec), use_cache=False)}
+    left = [r for r in res.values() if "no printed counterpart" in r.note]
+    assert len(left) == len(want)  # one printed condition per traction, no more
+    assert {r.status for r in left} == {NOT_CHECKED}
+    assert {next(t for t in want if t in r.note) for r in left} == want
+    assert not any("could not be compared" in r.note for r in res.values())
+    # a printed condition the spec shares is judged as for the paper's model: u1(b1) = 0
+    printed = {lab: it for lab, it in ((it.label, it) for it in items)}
+    shared = [lab for lab, it in printed.items() if str(it.lhs) == "u1(b1, 0)"]
+    assert shared and all(res[lab].status == MATCH for lab in shared)
