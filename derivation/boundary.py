@@ -53,25 +53,6 @@ def conditions(boundary: str, motion: str = "translation") -> tuple[Condition, .
     return parse(boundary)
 
 
-def check_generable(spec) -> None:
-    """Refuse, by name, boundary data that code generation cannot take yet: tractions.
-
-    The generated modules evaluate the unit fields by a matrix exponential from r = b to b1
-    (derivation/emitted/propagation.py) that takes displacement data at both surfaces
-    (``_DATA``); traction conditions are derived (:func:`condition_rows`) but not emitted."""
-    if not spec.is_data:
-        return
-    tractions = [
-        f"boundary.{s_}.{q}" for s_, q, _ in parse(spec.boundary) if q not in DISPLACEMENTS
-    ]
-    if tractions:
-        raise BoundaryError(
-            f"spec {spec.name!r}: {', '.join(tractions)} cannot be generated yet: the generated "
-            "unit fields take displacement data (u_r, u_phi) at both surfaces; the derivation "
-            "and `pdlsym diff` take traction conditions"
-        )
-
-
 def data_comment(boundary: str) -> list[str]:
     """The generated code's comment on gamma_k for boundary conditions given as data."""
     return ["boundary constants gamma_k: the spec's boundary conditions (data)", f"({boundary})"]

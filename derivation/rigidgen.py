@@ -11,7 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import symbols as S
-from .boundary import boundary_data, check_generable, data_comment
+from .boundary import boundary_data, conditions, data_comment
 from .emitted import MODEL_NUMERICS
 from .firstorder import spectrum
 from .pipeline import derive, field_constants
@@ -34,6 +34,9 @@ from .printing import (
 from .rendercache import MODEL_TEMPLATES
 from .spec import Spec
 from .stresses import COMPONENTS
+
+#: the component of the Euler-form state z = (U, V, r S_rr, r S_rphi) a condition prescribes
+Z_COMPONENT = {"u_r": 0, "u_phi": 1, "t_rr": 2, "t_rphi": 3}
 
 
 def _gamma_comment(boundary: str, motion: str = "translation") -> list[str]:
@@ -172,7 +175,6 @@ def _inertia(spec: Spec) -> dict | None:
 def build(spec: Spec, jobs: int = 1) -> PrintSpec:
     """The print spec of a rigid-wall ``spec``; ``jobs`` processes run the rewriting
     (:func:`.printing.rewrite_all`)."""
-    check_generable(spec)  # boundary data this family cannot emit, refused by name
     d = derive(spec)
     rewritten = rewrite_all(_rewritten(spec), jobs)
 
@@ -312,6 +314,12 @@ def build(spec: Spec, jobs: int = 1) -> PrintSpec:
         ),
         "boundary_data": ", ".join(
             repr(float(x)) for x in boundary_data(spec.boundary, spec.motion)
+        ),
+        "condition_components": ", ".join(
+            str(Z_COMPONENT[q]) for _, q, _ in conditions(spec.boundary, spec.motion)
+        ),
+        "condition_names": ", ".join(
+            f"{s_} {q}" for s_, q, _ in conditions(spec.boundary, spec.motion)
         ),
         # the forcing of order k + 1 by order k carries r^q (the inertia term of (2.11))
         "euler_power": euler(spec).power,

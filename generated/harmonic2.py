@@ -3,7 +3,7 @@
 # spec: name=harmonic2 harmonic=2 orders=2 plane=strain boundary=rigid
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: a64d494951fecfa1c7d88a1afbe19ad6ef8a380deb926cbb55288930cf756a2a
+# inputs-sha256: 6a0e70a91598de51d554dac79d0f8f564418819f9ca4c48378b31b8c641bedb9
 """Evaluators for the spec ``harmonic2``: harmonic n = 2, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -742,8 +742,12 @@ _SYSTEM_VARIABLE = (
     29,
     30,
 )
-#: unit data (U(b), V(b), U(b1), V(b1)) of W_1: the boundary conditions, cf. (2.14)
+#: unit data of W_1: the values of the four boundary conditions (inner radial, inner
+#: tangential, outer radial, outer tangential), cf. (2.14)
 _DATA = (1.0, -1.0, 0.0, 0.0)
+#: the component of z = (U, V, r S_rr, r S_rphi) each condition prescribes
+#: (inner u_r, inner u_phi, outer u_r, outer u_phi)
+_CONDITIONS = (0, 1, 0, 1)
 #: q: the forcing of W_(k+1) by W_k carries r^q in the Euler form of ``_system``
 _POWER = 2
 #: the eigenvalues of M with multiplicity, the same for every nu (the exponents of r of the
@@ -889,19 +893,33 @@ def _coefficients(
     return K, c, O
 
 
-def _root_state(Phi: np.ndarray) -> np.ndarray:
-    """Z at r = b for each set, shape (P, 4 orders), from Phi = exp(K log(b1/b)): the data
-    (U, V) and the tractions for which Phi Z(b) meets the data at r = b1 (a 2 orders x
-    2 orders solve)."""
+def _root_state(Phi: np.ndarray, b: np.ndarray, b1: np.ndarray) -> np.ndarray:
+    """Z at r = b for each set, shape (P, 4 orders), from Phi = exp(K log(b1/b)).
+
+    Each surface prescribes two components of z = (U, V, r S_rr, r S_rphi) (``_CONDITIONS``,
+    one radial, one tangential; a traction t as r S = r t): W_1 the data ``_DATA``, the
+    higher orders zero (Z_k and z_k differ by a scale, zero stays zero).  The two prescribed
+    components of every order at r = b are set, the other two solved so that Phi Z(b) meets
+    the conditions at r = b1 (a 2 orders x 2 orders solve; for displacement data at both
+    surfaces the unknowns are the tractions at b)."""
     P, n = Phi.shape[:2]
     m = n // 4
-    blocks = Phi.reshape(P, m, 4, m, 4)  # [set, order, component, order, component]
-    target = -(blocks[:, :, :2, 0, 0] * _DATA[0] + blocks[:, :, :2, 0, 1] * _DATA[1])
-    target[:, 0] += _DATA[2:]
+    inner, outer = list(_CONDITIONS[:2]), list(_CONDITIONS[2:])
+    free = [i for i in range(4) if i not in inner]
+    # the values of z_0 (a traction scaled by the radius; a displacement by 1.0, exactly)
+    at_b = [_DATA[j] * (b if inner[j] > 1 else 1.0) for j in range(2)]
+    at_b1 = [_DATA[2 + j] * (b1 if outer[j] > 1 else 1.0) for j in range(2)]
+    blocks = Phi.reshape(P, m, 4, m, 4)[:, :, outer]  # [set, order, condition, order, comp.]
+    target = -(
+        blocks[:, :, :, 0, inner[0]] * np.reshape(at_b[0], (-1, 1, 1))
+        + blocks[:, :, :, 0, inner[1]] * np.reshape(at_b[1], (-1, 1, 1))
+    )
+    target[:, 0, 0] += at_b1[0]
+    target[:, 0, 1] += at_b1[1]
     Z = np.zeros((P, m, 4), dtype=Phi.dtype)
-    Z[:, 0, :2] = _DATA[:2]
-    A = blocks[:, :, :2, :, 2:].reshape(P, 2 * m, 2 * m)  # (U, V) of the tractions at b
-    Z[:, :, 2:] = _solve(A, target.reshape(P, 2 * m, 1)).reshape(P, m, 2)
+    Z[:, 0, inner[0]], Z[:, 0, inner[1]] = at_b
+    A = blocks[..., free].reshape(P, 2 * m, 2 * m)  # the conditions at b1 of the free ones
+    Z[:, :, free] = _solve(A, target.reshape(P, 2 * m, 1)).reshape(P, m, 2)
     return Z.reshape(P, n)
 
 
@@ -935,7 +953,7 @@ def _fields_of_pairs(
         np.concatenate([np.where(ok, L, 1.0), t[moved]]),
         spectrum,
     )
-    z = _root_state(X[:P])[of]  # Z(b), per pair
+    z = _root_state(X[:P], b, b1)[of]  # Z(b), per pair
     z[moved] = (X[P:] @ z[moved][:, :, None])[..., 0]
     z = z.reshape(-1, orders, 4)  # Z(r) per order
     for k in range(1, orders):  # z_k = c^k (r/b)^(q k) Z_k
@@ -948,9 +966,10 @@ def _fields_of_pairs(
         out[far] = np.concatenate([disp[:orders], stress[:orders]], axis=1).transpose(2, 0, 1)
     at_b, at_b1 = x == bp, x == b1[of]
     if np.logical_or.reduce(at_b | at_b1):  # the data, exactly (thick sets: the closed form
-        for at, data in ((at_b, _DATA[:2]), (at_b1, _DATA[2:])):  # is not exact at the ends)
-            out[at, 0, :2] = data
-            out[at, 1:, :2] = 0.0
+        for at, j in ((at_b, 0), (at_b, 1), (at_b1, 2), (at_b1, 3)):  # is not exact there)
+            col = _CONDITIONS[j] + (_CONDITIONS[j] == 3)  # U, V, S_rr, S_rp in out
+            out[at, 0, col] = _DATA[j]
+            out[at, 1:, col] = 0.0
     out[~ok[of]] = np.nan
 
 

@@ -60,14 +60,6 @@ def test_boundary_data_and_the_bone_wall_are_refused_together():
         Spec(boundary=SLIDING, outer="bone", orders=1)
 
 
-def test_generation_refuses_tractions_by_name():
-    from pdlsym_derivation.boundary import check_generable
-
-    with pytest.raises(BoundaryError, match=r"boundary\.outer\.t_rphi cannot be generated"):
-        check_generable(Spec(name="sliding", boundary=SLIDING))
-    check_generable(Spec.from_file(EXAMPLES / "as_printed_data.toml"))  # displacements: fine
-
-
 # ----------------------------------------------------------------------------- derivations
 
 #: exact rational points (nu, b, b1, r); nu near 1/2 as in the paper

@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import numpy as np
 
-#: unit data (U(b), V(b), U(b1), V(b1)) of W_1: the boundary conditions, cf. (2.14)
+#: unit data of W_1: the values of the four boundary conditions (inner radial, inner
+#: tangential, outer radial, outer tangential), cf. (2.14)
 _DATA: tuple[float, float, float, float]
+#: the component of z = (U, V, r S_rr, r S_rphi) each condition prescribes (0 .. 3)
+_CONDITIONS: tuple[int, int, int, int]
 #: q: the forcing of W_(k+1) by W_k carries r^q in the Euler form of ``_system``
 _POWER: int
 #: the eigenvalues of M with multiplicity (the exponents of r of the homogeneous solutions):
