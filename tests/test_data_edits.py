@@ -208,3 +208,113 @@ def test_sliding_model_against_the_annulus(nu):
     assert abs(ref[1, 1]) > 1e-3  # the wall lets it slide
     assert np.abs(slip / (u0 * ref[1, 1]) - 1).max() < 1e-11
     assert np.all(m.displacement(m.b1, 0.0, t, load).ur == 0.0)  # held radially, exactly
+
+
+# ------------------------------------------------------- a combined translation + rotation
+
+
+def _torsion(nu: float, b: float, b1: float, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The elastic annulus twisted by a unit b theta at r = b and clamped at b1 (harmonic 0,
+    written here): u_phi = A r + B/r (u_r = 0; the Navier equation's homogeneous solutions),
+    u_phi(b) = 1, u_phi(b1) = 0; sigma_rphi / E = mu (du_phi/dr - u_phi/r) = -2 mu B / r^2,
+    mu = 1 / (2 (1 + nu)).  Returns (u_phi, sigma_rphi / E) at r."""
+    with mpmath.workdps(40):
+        b, b1 = mpmath.mpf(b), mpmath.mpf(b1)
+        B = 1 / (1 / b - b / b1**2)
+        A = -B / b1**2
+        mu = 1 / (2 * (1 + mpmath.mpf(nu)))
+        u = [float(A * x + B / x) for x in map(mpmath.mpf, r)]
+        s = [float(-2 * mu * B / mpmath.mpf(x) ** 2) for x in r]
+    return np.array(u), np.array(s)
+
+
+@pytest.mark.parametrize("orders", [2, 1])
+def test_combined_translation_and_rotation_is_the_sum_of_two_closed_forms(orders, tmp_path):
+    """derivation/specs/examples/translation_rotation.toml: the root translated by u0 along
+    x and turned by theta = u0/b at once, two load cases superposed (``superpose``).  With an
+    elastic ligament its stress and displacement at every (r, phi) equal the translation's
+    annulus (n = 1, tests/independent/annulus.py) plus the torsion's closed form (above), its
+    reaction force the translation's and its moment the torsion's 2 pi b^2 sigma_rphi(b).
+    Orders 2: the cases are the built-in paper and rotation specs but for their names, so
+    the committed modules are bound; orders 1: both cases are generated (~30 s)."""
+    from pdlsym.solution import superpose
+
+    path = EXAMPLES / "translation_rotation.toml"
+    if orders == 1:
+        text = path.read_text().replace("orders = 2", "orders = 1")
+        path = tmp_path / "combined1.toml"
+        path.write_text(text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", OrdersWarning)
+        for nu in (0.3, 0.45, 0.49, 0.4999) if orders == 2 else (0.49,):
+            sup = superpose(path, kernel=Elastic(), nu=nu)
+            assert sup.names == ("translation", "rotation") and sup.scales == (1.0, 1.0)
+            assert [c.orders for c in sup.models] == [orders, orders]
+            m = sup.models[0]
+            assert [c.motion for c in sup.models] == ["translation", "rotation"]
+            u0 = 1e-6
+            load = Step(u0)
+            b, b1 = m.b / m.h, m.b1 / m.h
+            rs = np.linspace(m.b, m.b1, 4)
+            phi = np.array([0.0, 0.4, np.pi / 2, 2.5])
+            t = np.array([0.0, 3600.0])
+            r_, p_, t_ = rs[:, None, None], phi[None, :, None], t[None, None, :]
+            s = sup.stress(r_, p_, t_, load)
+            d = sup.displacement(r_, p_, t_, load)
+            with mpmath.workdps(40):
+                tr = solve_exact_conditions(
+                    1,
+                    nu,
+                    b,
+                    b1,
+                    [("inner", "u_r", 1), ("inner", "u_phi", -1)]
+                    + [("outer", "u_r", 0), ("outer", "u_phi", 0)],
+                )
+                S = np.array([[float(a) for a in tr.amplitudes(x / m.h)] for x in rs]).T
+                UV = np.array([[float(tr.U(x / m.h)), float(tr.V(x / m.h))] for x in rs]).T
+            tu, ts = _torsion(nu, b, b1, rs / m.h)
+            E = m.E0 * u0 / m.h
+            c, sn = np.cos(phi)[None, :, None], np.sin(phi)[None, :, None]
+            want = {
+                "rr": E * S[0][:, None, None] * c,
+                "pp": E * S[1][:, None, None] * c,
+                "rp": E * (S[2][:, None, None] * sn + ts[:, None, None]),
+                "zz": E * S[3][:, None, None] * c,
+            }
+            scale = E * np.abs(S).max()
+            for k, w in want.items():
+                err = np.abs(getattr(s, k) - w).max() / scale  # w: the same at both times
+                assert getattr(s, k).shape == (4, 4, 2) and err < 1e-12, (nu, k, err)
+            ur = u0 * UV[0][:, None, None] * c
+            uphi = u0 * (UV[1][:, None, None] * sn + tu[:, None, None])
+            assert np.abs(d.ur - ur).max() < 1e-12 * u0
+            assert np.abs(d.uphi - uphi).max() < 1e-12 * u0
+            force = np.pi * m.b * E * (S[0][0] - S[2][0])
+            moment = 2 * np.pi * m.b**2 * E * ts[0]
+            assert np.abs(sup.reaction_force(t, load) / force - 1).max() < 1e-12
+            assert np.abs(sup.reaction_moment(t, load) / moment - 1).max() < 1e-12
+
+
+def test_load_cases_are_refused_by_name(tmp_path):
+    from pdlsym_derivation.spec import SpecError, load_cases
+
+    from pdlsym.solution import superpose
+
+    bad = {
+        "harmonic = 1\n[[case]]\nharmonic = 1\n": "key 'harmonic' beside the load cases",
+        "[[case]]\nname = 'a'\n[[case]]\nname = 'a'\n": r"case\[1\].name='a'",
+        "[[case]]\nscale = 0\n": r"case\[0\].scale=0 is invalid",
+        "[[case]]\norders = 9\n": r"case\[0\]: orders=9 is out of range",
+        "[[case]]\n[[case]]\nplane = 'stress'\nname = 'b'\n": r"case\[1\].plane='stress'",
+    }
+    for i, (text, match) in enumerate(bad.items()):
+        path = tmp_path / f"cases{i}.toml"
+        path.write_text(text)
+        with pytest.raises(SpecError, match=match):
+            load_cases(path)
+        with pytest.raises(ValueError, match=match):
+            superpose(path)
+    with pytest.raises(SpecError, match="holds load cases"):
+        Spec.from_file(EXAMPLES / "translation_rotation.toml")
+    with pytest.raises(ValueError, match="holds load cases"):
+        Model(spec=EXAMPLES / "translation_rotation.toml")

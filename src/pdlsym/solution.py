@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Solution", "bind", "builtin", "cache_dir", "select"]
+__all__ = ["Solution", "Superposition", "bind", "builtin", "cache_dir", "select", "superpose"]
 
 #: names every generated module must define (the manifest and the evaluators used here)
 REQUIRED = (
@@ -336,17 +336,24 @@ def _generate(path: Path) -> Path:
     verified before use).  Only where the render cache cannot be written is the text put
     into ``generated/`` beside it."""
     try:
-        from pdlsym_derivation import codegen, rendercache
         from pdlsym_derivation.spec import Spec
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise ValueError(f"spec={str(path)!r}: generating a spec needs {exc}") from None
-    spec = Spec.from_file(path)
+    return _generate_spec(Spec.from_file(path), path.name)
+
+
+def _generate_spec(spec: Any, label: str) -> Path:
+    """:func:`_generate` for a ``pdlsym_derivation.spec.Spec`` (``label`` for the progress)."""
+    try:
+        from pdlsym_derivation import codegen, rendercache
+    except ImportError as exc:  # pragma: no cover - depends on the installation
+        raise ValueError(f"spec={label!r}: generating a spec needs {exc}") from None
     entry = rendercache.spec_entry(spec)
     if rendercache.read_entry(entry) is not None:
         return entry
     t0 = time.perf_counter()
     print(
-        f"pdlsym: generating spec {path.name} (harmonic={spec.harmonic}, orders={spec.orders}, "
+        f"pdlsym: generating spec {label} (harmonic={spec.harmonic}, orders={spec.orders}, "
         f"plane={spec.plane}, boundary={spec.boundary}) into {entry.parent} ...",
         file=sys.stderr,
         flush=True,
@@ -475,4 +482,131 @@ def select(
         f"plane={plane!r} with boundary={boundary!r}{wall} has no built-in generated module "
         f"(harmonic {harmonic}, motion {motion!r}); available: {avail or 'none'}; generate one "
         "with `pdlsym generate --spec`"
+    )
+
+
+@dataclass(frozen=True)
+class Superposition:
+    """Load cases superposed: one :class:`~pdlsym.Model` per case, each bound to its own
+    generated module, the results summed (the model is linear; :func:`superpose`).
+
+    A load is the common history: case i sees ``load * scale_i`` as its root-surface
+    displacement (a translation's u0 in m; a rotation's b theta, i.e. theta = load *
+    scale_i / b in rad).
+
+    Attributes
+    ----------
+    names : tuple of str
+        The cases' names (the ``name`` of each ``[[case]]``).
+    scales : tuple of float
+        Each case's root-surface displacement per unit load.
+    models : tuple of Model
+        The cases' models (same constants and kernel).
+    """
+
+    names: tuple[str, ...]
+    scales: tuple[float, ...]
+    models: tuple[Any, ...]
+
+    def case_load(self, i: int, load: Any) -> Any:
+        """The load of case ``i``: ``load * scale`` (a rotation's: divided by b, in rad)."""
+        from .loads import Load
+
+        if not isinstance(load, Load):
+            raise ValueError(
+                f"load={load!r} is invalid: need a root displacement (Step, Ramp, History, m); "
+                "superposed cases take one displacement history"
+            )
+        m = self.models[i]
+        return load * (self.scales[i] / m.b if m.motion == "rotation" else self.scales[i])
+
+    def stress(self, r: Any, phi: Any, t: Any, load: Any, **inversion_options: Any) -> Any:
+        """The sum of the cases' :meth:`Model.stress` (a :class:`~pdlsym.model.StressField`)."""
+        from .model import StressField
+
+        parts = [
+            m.stress(r, phi, t, self.case_load(i, load), **inversion_options)
+            for i, m in enumerate(self.models)
+        ]
+        comps = {k: _sum([getattr(p_, k) for p_ in parts]) for k in ("rr", "pp", "rp", "zz")}
+        return StressField(**comps, r=parts[0].r, phi=parts[0].phi, t=parts[0].t)
+
+    def displacement(self, r: Any, phi: Any, t: Any, load: Any, **inversion_options: Any) -> Any:
+        """The sum of the cases' :meth:`Model.displacement` (a
+        :class:`~pdlsym.model.DisplacementField`)."""
+        from .model import DisplacementField
+
+        parts = [
+            m.displacement(r, phi, t, self.case_load(i, load), **inversion_options)
+            for i, m in enumerate(self.models)
+        ]
+        return DisplacementField(
+            ur=_sum([p_.ur for p_ in parts]),
+            uphi=_sum([p_.uphi for p_ in parts]),
+            r=parts[0].r,
+            phi=parts[0].phi,
+            t=parts[0].t,
+        )
+
+    def reaction_force(self, t: Any, load: Any, **inversion_options: Any) -> np.ndarray:
+        """x-force per unit root height (N/m) on the root: the sum over the first-harmonic
+        translations (:meth:`Model.reaction_force`); the other cases' tractions have no net
+        force (their angular integral vanishes)."""
+        return self._resultant("reaction_force", t, load, inversion_options)
+
+    def reaction_moment(self, t: Any, load: Any, **inversion_options: Any) -> np.ndarray:
+        """Moment about the root's axis per unit root height (N m/m): the sum over the
+        rotations (:meth:`Model.reaction_moment`); a translation's shear sin(n phi) has none."""
+        return self._resultant("reaction_moment", t, load, inversion_options)
+
+    def _resultant(self, what: str, t: Any, load: Any, options: dict) -> np.ndarray:
+        total = np.zeros(np.shape(t))
+        for i, m in enumerate(self.models):
+            force = what == "reaction_force"
+            if (m.motion == "translation" and m.harmonic == 1) if force else m.motion == "rotation":
+                total = total + getattr(m, what)(t, self.case_load(i, load), **options)
+        return total
+
+
+def _sum(arrays: list) -> np.ndarray:
+    out = np.broadcast_arrays(*arrays)
+    return np.sum(out, axis=0)
+
+
+def superpose(spec: str | os.PathLike, **model_options: Any) -> Superposition:
+    """The load cases of a spec file (``[[case]]`` tables,
+    ``pdlsym_derivation.spec.load_cases``; docs/model_edits.md), each generated on first use
+    into the render cache like a spec TOML (:func:`bind`), as a :class:`Superposition` of
+    :class:`~pdlsym.Model` (``model_options``: E0, nu, h, b, b1, rho, t0, kernel, ...).
+
+    Raises
+    ------
+    ValueError
+        A file that is not a load-case file, a bad case (the message names
+        ``case[i].key``), a case that cannot be generated, or a bad model option.
+    """
+    from .model import Model
+
+    try:
+        from pdlsym_derivation.spec import SpecError, load_cases
+    except ImportError as exc:  # pragma: no cover - depends on the installation
+        raise ValueError(f"spec={os.fspath(spec)!r}: load cases need {exc}") from None
+    try:
+        cases = load_cases(Path(spec).expanduser())
+    except SpecError as exc:
+        raise ValueError(str(exc)) from None
+    from pdlsym_derivation.spec import builtin_specs
+
+    # a case that is a built-in spec but for its name binds the committed module
+    committed = {repr(s_.as_dict() | {"name": ""}): s_.name for s_ in builtin_specs()}
+    models = []
+    for case in cases:
+        name = committed.get(repr(case.spec.as_dict() | {"name": ""}))
+        if name is None:
+            name = str(_generate_spec(case.spec, f"{Path(spec).name}: {case.spec.name}"))
+        models.append(Model(spec=name, **model_options))
+    return Superposition(
+        tuple(c.spec.name.removeprefix(f"{Path(spec).stem}_") for c in cases),
+        tuple(c.scale for c in cases),
+        tuple(models),
     )
