@@ -140,3 +140,83 @@ def test_orders_warning_names_eps_and_holds_at_the_papers_constants():
         fast = Model(spec=mod.__file__, t0=m.t0 * np.sqrt(m.eps / 1e-3))
     assert abs(fast.eps - 1e-3) < 1e-12
     assert validity.order_sizes(fast.solution, fast.eps, m.nu, m.b / m.h, m.b1 / m.h)[1] > 1e-8
+
+
+class _Rows:
+    """The table rows of an HTML page: (row class, [cell texts]), by html.parser (stdlib)."""
+
+    def __init__(self, text: str):
+        from html.parser import HTMLParser
+
+        self.rows: list[tuple[str, list[str]]] = []
+        rows = self.rows
+
+        class P(HTMLParser):
+            cell: list[str] | None = None
+
+            def handle_starttag(self, tag, attrs):
+                if tag == "tr":
+                    rows.append((dict(attrs).get("class", ""), []))
+                elif tag in ("td", "th"):
+                    self.cell = []
+
+            def handle_endtag(self, tag):
+                if tag in ("td", "th") and self.cell is not None:
+                    rows[-1][1].append("".join(self.cell))
+                    self.cell = None
+
+            def handle_data(self, data):
+                if self.cell is not None:
+                    self.cell.append(data)
+
+        P().feed(text)
+
+
+def test_html_report_lists_the_comparison_side_by_side():
+    """render_html (the page of ``pdlsym diff --html``): one row per quantity that differs,
+    classed by its status, with A's and B's values in two columns; the per-step counts of the
+    summary; the numeric effect's rows; the same quantities as the Markdown."""
+    from pdlsym_derivation import diff
+
+    cmp = diff.compare(committed("paper"), committed("plane_stress"))
+    effect = [{"quantity": "sigma_rr [Pa]", "where": "r = b", "a": -2.0, "b": -1.0, "rel": -0.5}]
+    page = diff.render_html(cmp, effect, ["a <note> & more"])
+    assert page.startswith("<!DOCTYPE html>") and page.rstrip().endswith("</html>")
+    rows = _Rows(page).rows
+    listed = {cells[0]: (cls, cells) for cls, cells in rows if cls}
+    differ = [r for r in cmp.rows if r.status != "unchanged"]
+    assert len(listed) == len(differ) > 0
+    for r in differ:
+        cls, cells = listed[r.name]
+        assert cls == r.status and cells[1:] == [r.a or "—", r.b or "—", r.status]
+    counts = {cells[0]: cells[1:] for _, cells in rows if len(cells) == 5 and cells[0].isdigit()}
+    for step, step_rows in cmp.by_step().items():
+        assert counts[str(step)] == [
+            str(sum(x.status == s for x in step_rows)) for s in diff.STATUSES
+        ]
+    assert ["sigma_rr [Pa]", "r = b", "-2", "-1", "-0.5"] in [c for _, c in rows]
+    assert "a &lt;note&gt; &amp; more" in page  # escaped
+    md = diff.render_markdown(cmp, effect)
+    assert all(f"| {name} |" in md for name in listed)
+
+
+@pytest.mark.slow
+def test_diff_html_paper_vs_plane_stress_is_written_atomically(derived, tmp_path, capsys):
+    from pdlsym_derivation import diff
+
+    from pdlsym.cli import main
+
+    derived("paper"), derived("plane_stress")  # the session's derivations (derive is cached)
+    out = tmp_path / "diff.html"
+    out.write_text("old")
+    capsys.readouterr()
+    assert main(["diff", "paper", "plane_stress", "--html", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == "" and f"-> {out}" in captured.err  # the page only, no Markdown
+    assert [p.name for p in tmp_path.iterdir()] == ["diff.html"]  # no temporary left
+    rows = _Rows(out.read_text()).rows
+    cmp = diff.compare(committed("paper"), committed("plane_stress"))
+    assert {c[0] for cls, c in rows if cls} == {r.name for r in cmp.rows if r.status != "unchanged"}
+    assert any(c[:2] == ["sigma_rr [Pa]", "r = b, phi = 0, t = 0+"] for _, c in rows)
+    assert main(["diff", "paper", "plane_stress", "--html", str(tmp_path)]) == 2
+    assert "--html=" in capsys.readouterr().err

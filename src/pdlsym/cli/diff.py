@@ -2,7 +2,7 @@
 
 Usage::
 
-    pdlsym diff A B [--out diff.md]
+    pdlsym diff A B [--out diff.md] [--html diff.html] [--no-numbers]
 
 ``A`` and ``B`` are built-in spec names (``paper``, ``plane_stress``, ...) or spec TOML files.
 Both are derived (SymPy, ``pdlsym[derive]``) and their derived quantities compared *by name*
@@ -15,8 +15,11 @@ phi = pi/4, at t = 0+ and t = 1 h, with the relative change B/A - 1; a model who
 eps-order cannot matter at these constants gets a note (:func:`pdlsym.validity.orders_warning`).
 A spec TOML is generated for this on first use (the render cache, :mod:`pdlsym.solution`).
 
-The Markdown goes to ``--out`` (written atomically) or to stdout; a summary line goes to
-stderr.  A bad spec or an unusable ``--out`` exits 2 with one line, before any deriving.
+The Markdown goes to ``--out`` (written atomically) or to stdout; ``--html`` writes the same
+report as one self-contained HTML page, A and B side by side, the rows coloured by status
+(atomically; with ``--html`` and no ``--out`` the Markdown is not printed).  A summary line
+goes to stderr.  A bad spec or an unusable ``--out`` or ``--html`` exits 2 with one line,
+before any deriving.
 """
 
 from __future__ import annotations
@@ -34,6 +37,9 @@ def add_parser(sub) -> None:
     p.add_argument("a", metavar="A", help="built-in spec name or spec TOML file")
     p.add_argument("b", metavar="B", help="built-in spec name or spec TOML file")
     p.add_argument("--out", metavar="FILE", help="write the Markdown here (default: stdout)")
+    p.add_argument(
+        "--html", metavar="FILE", help="also write the report as HTML, A and B side by side"
+    )
     p.add_argument(
         "--no-numbers",
         action="store_true",
@@ -114,10 +120,11 @@ def run(args) -> int:
     from .._extras import require
 
     require("derive", "pdlsym diff")
-    if args.out is not None:
-        from .paths import output_file
+    from .paths import output_file
 
-        output_file(args.out, "--out")
+    for option in ("out", "html"):
+        if getattr(args, option) is not None:
+            output_file(getattr(args, option), f"--{option}")
     spec_a, spec_b = _spec(args.a, "A"), _spec(args.b, "B")
     from pdlsym_derivation import diff, fingerprints
     from pdlsym_derivation.pipeline import derive
@@ -130,12 +137,14 @@ def run(args) -> int:
     text = diff.render_markdown(cmp, effect, NOTES)
     for note in NOTES:
         print(f"pdlsym diff: note: {note}", file=sys.stderr)
-    if args.out is None:
-        sys.stdout.write(text)
-    else:
+    if args.html is not None:
+        fingerprints.write_atomic(Path(args.html), diff.render_html(cmp, effect, NOTES))
+    if args.out is not None:
         fingerprints.write_atomic(Path(args.out), text)
+    elif args.html is None:
+        sys.stdout.write(text)
     counts = ", ".join(f"{len(cmp.names(s))} {s}" for s in diff.STATUSES)
-    where = f" -> {args.out}" if args.out else ""
+    where = "".join(f" -> {f}" for f in (args.out, args.html) if f)
     print(
         f"pdlsym diff {spec_a.name} {spec_b.name}: {counts} ({time.perf_counter() - t0:.1f} s)"
         f"{where}",
