@@ -509,7 +509,15 @@ class Superposition:
     models: tuple[Any, ...]
 
     def case_load(self, i: int, load: Any) -> Any:
-        """The load of case ``i``: ``load * scale`` (a rotation's: divided by b, in rad)."""
+        """The load of case ``i``: ``load * scale`` (a rotation's: divided by b, in rad).
+
+        Parameters
+        ----------
+        i : int
+            The case's index in :attr:`models`.
+        load : Load
+            The common root displacement history (Step, Ramp, History; m).
+        """
         from .loads import Load
 
         if not isinstance(load, Load):
@@ -521,7 +529,17 @@ class Superposition:
         return load * (self.scales[i] / m.b if m.motion == "rotation" else self.scales[i])
 
     def stress(self, r: Any, phi: Any, t: Any, load: Any, **inversion_options: Any) -> Any:
-        """The sum of the cases' :meth:`Model.stress` (a :class:`~pdlsym.model.StressField`)."""
+        """The sum of the cases' :meth:`Model.stress` (a :class:`~pdlsym.model.StressField`).
+
+        Parameters
+        ----------
+        r, phi, t : array_like of float
+            Radius (m), polar angle (rad) and time (s), broadcast as in :meth:`Model.stress`.
+        load : Load
+            The common root displacement history (m), scaled per case (:meth:`case_load`).
+        **inversion_options
+            Passed to each case's :meth:`Model.stress` (the Laplace inversion's options).
+        """
         from .model import StressField
 
         parts = [
@@ -533,7 +551,17 @@ class Superposition:
 
     def displacement(self, r: Any, phi: Any, t: Any, load: Any, **inversion_options: Any) -> Any:
         """The sum of the cases' :meth:`Model.displacement` (a
-        :class:`~pdlsym.model.DisplacementField`)."""
+        :class:`~pdlsym.model.DisplacementField`).
+
+        Parameters
+        ----------
+        r, phi, t : array_like of float
+            Radius (m), polar angle (rad) and time (s), broadcast as in :meth:`Model.displacement`.
+        load : Load
+            The common root displacement history (m), scaled per case (:meth:`case_load`).
+        **inversion_options
+            Passed to each case's :meth:`Model.displacement` (the Laplace inversion's options).
+        """
         from .model import DisplacementField
 
         parts = [
@@ -551,12 +579,32 @@ class Superposition:
     def reaction_force(self, t: Any, load: Any, **inversion_options: Any) -> np.ndarray:
         """x-force per unit root height (N/m) on the root: the sum over the first-harmonic
         translations (:meth:`Model.reaction_force`); the other cases' tractions have no net
-        force (their angular integral vanishes)."""
+        force (their angular integral vanishes).
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, ``>= 0``.
+        load : Load
+            The common root displacement history (m), scaled per case (:meth:`case_load`).
+        **inversion_options
+            Passed to each case's model (the Laplace inversion's options).
+        """
         return self._resultant("reaction_force", t, load, inversion_options)
 
     def reaction_moment(self, t: Any, load: Any, **inversion_options: Any) -> np.ndarray:
         """Moment about the root's axis per unit root height (N m/m): the sum over the
-        rotations (:meth:`Model.reaction_moment`); a translation's shear sin(n phi) has none."""
+        rotations (:meth:`Model.reaction_moment`); a translation's shear sin(n phi) has none.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Times in s, ``>= 0``.
+        load : Load
+            The common root displacement history (m), scaled per case (:meth:`case_load`).
+        **inversion_options
+            Passed to each case's model (the Laplace inversion's options).
+        """
         return self._resultant("reaction_moment", t, load, inversion_options)
 
     def _resultant(self, what: str, t: Any, load: Any, options: dict) -> np.ndarray:
@@ -578,6 +626,18 @@ def superpose(spec: str | os.PathLike, **model_options: Any) -> Superposition:
     ``pdlsym_derivation.spec.load_cases``; docs/model_edits.md), each generated on first use
     into the render cache like a spec TOML (:func:`bind`), as a :class:`Superposition` of
     :class:`~pdlsym.Model` (``model_options``: E0, nu, h, b, b1, rho, t0, kernel, ...).
+
+    Parameters
+    ----------
+    spec : str or path
+        The load-case file (TOML with ``[[case]]`` tables).
+    **model_options
+        The :class:`~pdlsym.Model` parameters every case's model takes (not ``spec`` and the
+        keys a module fixes: plane, boundary, motion, outer).
+
+    Returns
+    -------
+    Superposition
 
     Raises
     ------
