@@ -304,7 +304,6 @@ def forward(
     if kind == "tooth-creep":
         # the displacement at the measured depth of the tooth's creeping motion with each
         # kernel (Tooth.motion: K*(p) solved at the engine's nodes), scaled by E0(tooth)/E0
-        # (quasi-static: every slice force is proportional to E0)
         # (quasi-static: every slice force is proportional to E0).  A bone wall is in series
         # with the ligament and does not scale: the 3-D tooth (modulus-free operators) is
         # evaluated at each E0 itself; the slice stack's columns are built at its own E0
