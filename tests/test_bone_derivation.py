@@ -210,6 +210,7 @@ def _printed_matrices(spec):
     return eu, Y, sp.Matrix(4, 4, flat[:16]), sp.Matrix(6, 4, flat[16:])
 
 
+@pytest.mark.long
 def test_printed_decomposition_is_the_euler_form():
     """sum_j f_j C_j is M and Y of euler_form exactly (residual 0), the generated module's
     _functions/_COEFFS evaluate to them, and Y maps z to (U, V, r S_rr, r S_pp, r S_rp, r S_zz)

@@ -207,7 +207,7 @@ def test_tooth_force_rabotnov_ligament():
     assert _rel(got, want) <= TOL
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_tooth_force_rabotnov_ligament_more_times():
     got, want = _tooth_rabotnov(3, [1.0, 3600.0])
     assert _rel(got, want) <= TOL

@@ -110,7 +110,9 @@ def _check_fields(d, conds):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("example", ["sliding", "root_traction"])
+@pytest.mark.parametrize(
+    "example", ["sliding", pytest.param("root_traction", marks=pytest.mark.long)]
+)
 def test_example_fields_solve_their_problem_and_match_the_closed_form(example):
     """The sliding interface and the prescribed root traction, from TOML only: substitution
     residuals 0, and sigma_rr(b)/E0 of W_1 equal to the independent closed form's."""
@@ -134,7 +136,7 @@ def test_example_fields_solve_their_problem_and_match_the_closed_form(example):
         assert err < 1e-25, (example, got, ref)
 
 
-@pytest.mark.slow
+@pytest.mark.long  # derives the as-printed set written as data (~10 CPU-s)
 def test_the_as_printed_set_written_as_data_is_the_built_in_as_printed_model():
     """Fingerprints of derivation/specs/examples/as_printed_data.toml equal the committed
     as_printed ones quantity by quantity: data and the named set are one mechanism."""
@@ -147,7 +149,7 @@ def test_the_as_printed_set_written_as_data_is_the_built_in_as_printed_model():
     assert cmp.names("changed") == [] and not cmp.names("added") and not cmp.names("removed")
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_a_free_annulus_is_refused_as_singular():
     """Tractions at both surfaces leave the rigid translation free: refused, naming the set."""
     from pdlsym_derivation.pipeline import derive
@@ -160,7 +162,7 @@ def test_a_free_annulus_is_refused_as_singular():
 # ----------------------------------------------------------------------------- the audit
 
 
-@pytest.mark.slow
+@pytest.mark.long  # an audit of each data spec (~10-15 CPU-s each)
 @pytest.mark.parametrize(
     ("example", "tractions"),
     [("sliding", {"boundary.outer.t_rphi = 0"}), ("root_traction", None)],

@@ -153,10 +153,10 @@ def _normwise_error(got, ref, what):
     return worst
 
 
-#: (spec, index of its random parameter set): the first set in `make test` for the specs with
-#: their own equations (paper, harmonic2, rotation); the second set, and plane_stress and
-#: as_printed (the paper's equations with other constants or boundary signs), in `make test-long`
-SHORT_SYMBOLIC = {"paper", "harmonic2", "rotation"}
+#: (spec, index of its random parameter set): the first set in `make test` for the paper and
+#: the rotation (the two families of equations); the second set, and the other specs (the
+#: paper's equations with other constants, boundary signs or harmonic), in `make test-long`
+SHORT_SYMBOLIC = {"paper", "rotation"}
 SYMBOLIC_CASES = [
     pytest.param(name, k, marks=() if k == 0 and name in SHORT_SYMBOLIC else pytest.mark.long)
     for name in RIGID
@@ -208,7 +208,15 @@ def test_generated_matches_symbolic(derived, name, sample):
     assert worst <= 1e-12
 
 
-FIELD_CASES = [(name, order) for name in RIGID for order in range(1, SPECS[name].orders + 1)]
+#: plane_stress and as_printed (the paper's fields with other constants or boundary signs, ~20
+#: CPU-s together) in make test-long
+FIELD_CASES = [
+    pytest.param(name, order, marks=pytest.mark.long)
+    if name in ("plane_stress", "as_printed")
+    else (name, order)
+    for name in RIGID
+    for order in range(1, SPECS[name].orders + 1)
+]
 _FIELD_FNS: dict = {}
 
 

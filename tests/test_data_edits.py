@@ -34,7 +34,9 @@ from pdlsym import Model, Step
 from pdlsym.kernels import Elastic
 from pdlsym.validity import OrdersWarning
 
-pytestmark = pytest.mark.slow
+#: every test here derives or generates a data spec: make test-long (CI runs it); make test
+#: keeps one data edit end to end (tests/test_boundary_data.py, the sliding interface)
+pytestmark = [pytest.mark.slow, pytest.mark.long]
 
 EXAMPLES = SPEC_DIR / "examples"
 NAMES = ("root_traction", "sliding")

@@ -34,7 +34,13 @@ def by_step(record: dict, names) -> str:
     return "; ".join(f"step {s}: {', '.join(v)}" for s, v in sorted(steps.items()))
 
 
-@pytest.mark.parametrize("name", sorted(n for n in SPECS if SPECS[n].outer == "rigid"))
+@pytest.mark.parametrize(
+    "name",
+    [
+        n if n in ("paper", "rotation") else pytest.param(n, marks=pytest.mark.long)
+        for n in sorted(n for n in SPECS if SPECS[n].outer == "rigid")
+    ],
+)
 def test_fingerprints_unchanged(derived, name):
     old, new = committed(name), F.compute(derived(name))
     assert old["spec"] == new["spec"] and old["points"] == new["points"]
@@ -43,6 +49,7 @@ def test_fingerprints_unchanged(derived, name):
     assert not diff["added"] and not diff["removed"], f"{name}: {diff} (run `make fingerprints`)"
 
 
+@pytest.mark.long  # derives the paper spec with one sign changed (~10 CPU-s)
 def test_one_sign_change_in_the_boundary_data_changes_exactly_steps_7_and_8(derived, monkeypatch):
     """Flip v1(b) = -u0 to +u0 in the paper's boundary data: that condition, the constants,
     fields and stresses change (steps 7-8), the other three conditions and everything upstream

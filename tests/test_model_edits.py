@@ -27,9 +27,15 @@ LOADS = [Step(2.4e-7), Ramp(2.4e-7, 120.0), History((0.0, 60.0, 900.0), (1e-7, 2
 T = np.array([0.0, 5.0, 60.0, 61.0, 500.0, 3600.0, 18000.0])
 
 
+#: the orders-3 edit derives for ~20-50 CPU-s: its tests run in make test-long
+NAMES = [pytest.param(n, marks=pytest.mark.long) if n == "my_orders3" else n for n in EDITS]
+
+
 @pytest.fixture(scope="session")
 def edits(tmp_path_factory):
-    """name -> (spec TOML, generated module file), generated with the CLI into a temp dir.
+    """name -> (spec TOML, generated module file), each generated with the CLI into a temp dir
+    on first use (so that make test, which runs the second harmonic only, never derives the
+    orders-3 edit).
 
     Each spec is derived here first (``derive`` is cached): the generate's render workers
     (forked) inherit the derivations, and test_a_spec_toml_is_generated_into_the_cache_once,
@@ -39,21 +45,23 @@ def edits(tmp_path_factory):
 
     root = tmp_path_factory.mktemp("edits")
     out = root / "gen"
-    files = {}
-    args = ["generate", "--out", str(out)]
-    for name, text in EDITS.items():
-        spec = root / f"{name}.toml"
-        spec.write_text(text)
-        derive(Spec.from_file(spec))
-        args += ["--spec", str(spec)]
-        files[name] = (spec, out / f"{name}.py")
-    assert cli.main(args) == 0
-    for _, module in files.values():
-        assert module.is_file()
-    return files
+    files: dict = {}
+
+    class Generated(dict):
+        def __missing__(self, name):
+            spec = root / f"{name}.toml"
+            spec.write_text(EDITS[name])
+            derive(Spec.from_file(spec))
+            assert cli.main(["generate", "--out", str(out), "--spec", str(spec)]) == 0
+            module = out / f"{name}.py"
+            assert module.is_file()
+            self[name] = (spec, module)
+            return self[name]
+
+    return Generated(files)
 
 
-@pytest.mark.parametrize("name", list(EDITS))
+@pytest.mark.parametrize("name", NAMES)
 def test_generated_edit_runs_in_model_and_equals_direct_evaluation(edits, name) -> None:
     m = Model(spec=edits[name][1], t0=1.0)  # eps ~ 1e-8 so that order eps shows in the sum
     assert m.orders == m.generated.ORDERS and m.harmonic == m.generated.HARMONIC
@@ -65,6 +73,7 @@ def test_generated_edit_runs_in_model_and_equals_direct_evaluation(edits, name) 
         assert rel(d.ur, ur) < 1e-13, load
 
 
+@pytest.mark.long
 def test_three_orders_equal_two_at_the_papers_eps(edits) -> None:
     m3, m2 = Model(spec=edits["my_orders3"][1]), Model()
     assert (m3.orders, m2.orders) == (3, 2)
@@ -90,7 +99,7 @@ def test_second_harmonic_has_its_angular_factors(edits) -> None:
         m.reaction_force(1.0, Step(2.4e-7))
 
 
-@pytest.mark.parametrize("name", list(EDITS))
+@pytest.mark.parametrize("name", NAMES)
 def test_generated_edit_runs_in_the_sweep(edits, name) -> None:
     pytest.importorskip("xarray")
     base = Model(spec=edits[name][1])
@@ -102,7 +111,7 @@ def test_generated_edit_runs_in_the_sweep(edits, name) -> None:
         assert rel(ds["srr_inner_peak"].values[i], want) < 1e-13
 
 
-@pytest.mark.parametrize("name", list(EDITS))
+@pytest.mark.parametrize("name", NAMES)
 def test_generated_edit_runs_in_pdlsym_stress(edits, name, capsys) -> None:
     path = str(edits[name][1])
     rc = cli.main(["stress", "--spec", path, "--t", "0,1h,5h", "--phi", "0.3", "--format", "json"])

@@ -19,7 +19,8 @@ BLOCKS = re.findall(r"^```python\n(.*?)^```", README.read_text(encoding="utf-8")
 def _params():
     for i, code in enumerate(BLOCKS):
         first = next(line for line in code.splitlines() if line.strip())
-        marks = [pytest.mark.slow] if re.search(r"Model\(spec=\"[^\"]+\.toml\"", code) else []
+        # a block that generates a spec (the orders-3 edit, ~20-50 CPU-s) runs in make test-long
+        marks = [pytest.mark.long] if re.search(r"Model\(spec=\"[^\"]+\.toml\"", code) else []
         yield pytest.param(code, id=f"block{i}-{first[:40]}", marks=marks)
 
 
