@@ -240,10 +240,38 @@ def xdist_group(item) -> str | None:
     return None
 
 
+#: test files whose symbolic checks run for the paper spec in ``make test`` and for the other
+#: built-in specs (the paper's equations with other constants, boundary signs or harmonic) in
+#: ``make test-long`` (CI runs both)
+PAPER_IN_SHORT_FILES = {"test_derivation.py"}
+#: test files that run in ``make test-long`` only: the independent solver's self-verification
+#: (the runtime's comparisons with it stay in the fast suite), the exact derivation checks of
+#: the rotation and bone families beyond their generated modules, the printed-vs-generated and
+#: two-worker render cross-checks
+LONG_FILES = {
+    "test_independent_solver.py",
+    "test_rotation_derivation.py",
+    "test_bone_derivation.py",
+    "test_generated_vs_printed.py",
+}
+
+
+def _long_by_layout(item) -> bool:
+    if item.path.name in LONG_FILES:
+        return True
+    if item.path.name in PAPER_IN_SHORT_FILES:
+        callspec = getattr(item, "callspec", None)
+        name = callspec.params.get("name") if callspec is not None else None
+        return isinstance(name, str) and name in SPECS and name != "paper"
+    return False
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.path.name in SLOW_FILES:
             item.add_marker(pytest.mark.slow)
+        if _long_by_layout(item):
+            item.add_marker(pytest.mark.long)
         group = xdist_group(item)
         if group is not None and item.get_closest_marker("xdist_group") is None:
             item.add_marker(pytest.mark.xdist_group(name=group))

@@ -121,7 +121,7 @@ def test_rewrite_all_maps_each_expression_to_its_own_result():
     assert sp.srepr(printing.rewrite_all(exprs, jobs=1)) == sp.srepr(parallel)
 
 
-@pytest.mark.slow
+@pytest.mark.long  # renders the paper module twice more (~8 CPU-s)
 def test_the_paper_module_renders_the_same_on_two_workers_as_on_one():
     """The paper spec (two orders, 32 blocks rewritten on two workers) rendered on two workers is
     byte for byte the committed generated/paper.py, which is the one-worker render:
