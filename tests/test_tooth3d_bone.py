@@ -301,14 +301,22 @@ def test_tooth_creep_fit_through_the_3d_model_with_bone() -> None:
         assert r.params[k] == pytest.approx(v, rel=1e-6), k
 
 
-def test_tooth_creep_fit_refuses_the_slices_with_bone() -> None:
+@pytest.mark.long  # ~9 s (loaded): a fit of four parameters, columns rebuilt per E0
+def test_tooth_creep_fit_through_the_slices_with_bone() -> None:
+    # the slice stack with a bone wall is evaluated at each E0 as well (its columns rebuilt):
+    # its own creep curve at the true kernel and modulus is fitted back from the paper's
     from pdlsym import CrownForce, Tooth, fit_kernel
 
-    tooth = Tooth(Model(outer="bone"), Root.paraboloid())
-    t = np.geomspace(10.0, 1e4, 8)
-    with pytest.raises(ValueError, match="outer='bone'"):
-        fit_kernel(t, 1.0 + 0.1 * np.log(t), kind="tooth-creep", unit="um", tooth=tooth,
-                   force=CrownForce(Step(1.0)), warn=False)  # fmt: skip
+    true = Rabotnov(0.5, 200.0, 0.3)
+    force = CrownForce(Step(1.0), at=-2e-3)
+    t = np.geomspace(1.0, 5 * 3600.0, 30)
+    root = Root.paraboloid()
+    y = Tooth(Model(kernel=true, E0=5e5, outer="bone", E_bone=5e6), root, nodes=8)
+    y = y.motion(t, force).displacement(0.0)
+    base = Tooth(Model(outer="bone", E_bone=5e6), root, nodes=8)
+    r = fit_kernel(t, y * 1e6, kind="tooth-creep", unit="um", tooth=base, force=force, warn=False)
+    for k, v in {"gamma": 0.5, "tau": 200.0, "relaxed_ratio": 0.3, "E0": 5e5}.items():
+        assert r.params[k] == pytest.approx(v, rel=1e-6), k
 
 
 def test_bone_elements_is_validated() -> None:

@@ -305,22 +305,15 @@ def forward(
         # the displacement at the measured depth of the tooth's creeping motion with each
         # kernel (Tooth.motion: K*(p) solved at the engine's nodes), scaled by E0(tooth)/E0
         # (quasi-static: every slice force is proportional to E0).  A bone wall is in series
-        # with the ligament and does not scale: the 3-D tooth (modulus-free operators) is
-        # evaluated at each E0 itself; the slice stack's columns are built at its own E0
-        from .tooth3d import Tooth3D
-
+        # with the ligament and does not scale: the tooth is evaluated at each E0 itself
+        # (Tooth.with_modulus; the 3-D tooth's operators are modulus-free, the slices' columns
+        # are rebuilt)
         bone = getattr(tooth.model, "outer", None) == "bone"
-        if bone and not isinstance(tooth, Tooth3D):
-            raise ValueError(
-                "tooth=Tooth(outer='bone') is out of range for tooth-creep: the fit scales the "
-                "creep by E0(tooth)/E0, which a bone wall in series does not follow; use "
-                "Tooth3D (fitted at each E0)"
-            )
         out = np.empty((len(kernels), T.size))
         for i, k in enumerate(kernels):
             tk = tooth.with_kernel(k)
             if bone:
-                tk.model = tk.model.replace(E0=float(E[min(i, E.shape[0] - 1), 0]))
+                tk = tk.with_modulus(float(E[min(i, E.shape[0] - 1), 0]))
             mo = tk.motion(T, force)
             out[i] = mo.u + mo.theta * (depth - tooth.z_ref)
         return out if bone else (tooth.model.E0 / E) * out

@@ -211,6 +211,25 @@ class Tooth:
             new._nodes_columns = base.with_kernels((kernel,), base.kernel_index, base.bulk)
         return new
 
+    def with_modulus(self, E0: float) -> Tooth:
+        """The same tooth with another instantaneous ligament modulus (``model.replace(E0=...)``),
+        the slices' columns rebuilt on use.  A fit's loop over E0 needs it where the response
+        does not scale with E0: a bone wall in series with the ligament.
+
+        Parameters
+        ----------
+        E0 : float
+            The ligament's instantaneous Young's modulus (Pa), > 0.
+
+        Returns
+        -------
+        Tooth
+        """
+        new = copy.copy(self)
+        new.model = self.model.replace(E0=E0)
+        new._nodes_columns = None
+        return new
+
     def __getstate__(self) -> dict[str, Any]:
         # pickled / deep-copied without the cache of the nodes' columns (rebuilt on use)
         return {**self.__dict__, "_nodes_columns": None}
