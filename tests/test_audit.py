@@ -246,6 +246,29 @@ def test_cli_json(real, capsys):
         assert obj["label"] == res.label and obj["status"] == res.status
 
 
+def test_cli_spec_paper_is_the_default_audit(real, capsys):
+    assert audit_cli.main(["--spec", "paper", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [(o["label"], o["status"]) for o in data] == [(r.label, r.status) for r in real]
+
+
+def test_cli_bad_spec_exits_2_with_one_line(capsys):
+    assert audit_cli.main(["--spec", "no_such_spec"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--spec='no_such_spec'" in err and "paper" in err
+
+
+@pytest.mark.long  # derives and audits the sliding interface (~15 CPU-s)
+def test_cli_audits_a_data_spec(capsys):
+    from pdlsym_derivation.spec import SPEC_DIR
+
+    sliding = SPEC_DIR / "examples" / "sliding.toml"
+    assert audit_cli.main(["--spec", str(sliding), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    notes = [o["note"] for o in data if "no printed counterpart" in o["note"]]
+    assert notes and all("boundary.outer.t_rphi" in n for n in notes)
+
+
 def test_cli_table_and_markdown(real, tmp_path, capsys):
     md = tmp_path / "report" / "audit.md"
     assert audit_cli.main(["--markdown", str(md)]) == 0

@@ -2,10 +2,13 @@
 
 Usage::
 
-    pdlsym audit [--printed FILE] [--json] [--markdown FILE] [--strict]
+    pdlsym audit [--spec NAME|FILE] [--printed FILE] [--json] [--markdown FILE] [--strict]
     python -m pdlsym.cli.audit [same options]
 
-Default output is a readable table (label, status, note).  ``--json`` prints a list of
+``--spec`` audits another spec's derivation (a built-in name or a TOML file; default the
+paper's): a printed condition whose place the spec's boundary data give to a traction is "not
+checked" with "no printed counterpart".  Default output is a readable table (label, status,
+note).  ``--json`` prints a list of
 ``{"label", "status", "printed", "derived", "note"}`` objects instead; ``--markdown FILE`` also
 writes a GitHub-readable report with every item's printed and derived forms in LaTeX (written
 atomically).  Exit status: 0 when the audit ran, 1 with ``--strict`` if any item is a mismatch,
@@ -36,6 +39,12 @@ DESCRIPTION = "Compare the paper's printed formulas and quoted numbers with the 
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--spec",
+        metavar="NAME|FILE",
+        default=None,
+        help="the derivation to audit: a built-in spec or a spec TOML file (default: the paper)",
+    )
     parser.add_argument(
         "--printed",
         metavar="FILE",
@@ -85,6 +94,16 @@ def run(args: argparse.Namespace) -> int:
             output_file(args.markdown, "--markdown")
         except ValueError as exc:
             return _fail(str(exc))
+    derivation = None
+    if args.spec is not None:  # resolved before the audit: a bad spec must not waste the run
+        from pdlsym_derivation.spec import SpecError
+
+        from .derivation import resolve_spec
+
+        try:
+            spec = resolve_spec(args.spec)
+        except (SpecError, ValueError) as exc:
+            return _fail(str(exc))
     try:
         items = load_printed(args.printed)
         validate_items(items)
@@ -97,7 +116,14 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         return _fail(f"cannot read {source}: {exc.strerror or exc}")
 
-    results = run_audit(items)
+    if args.spec is not None:
+        from pdlsym_derivation.pipeline import derive
+
+        try:
+            derivation = derive(spec)
+        except ValueError as exc:  # an ill-posed boundary table, named by the derivation
+            return _fail(f"--spec={args.spec!r}: {exc}")
+    results = run_audit(items, derivation=derivation, use_cache=True)  # derive(spec): cacheable
 
     if args.json:
         jsonout.dump([r.as_dict() for r in results], sys.stdout, indent=2, ensure_ascii=False)
