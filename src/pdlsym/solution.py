@@ -608,10 +608,15 @@ class Superposition:
         return self._resultant("reaction_moment", t, load, inversion_options)
 
     def _resultant(self, what: str, t: Any, load: Any, options: dict) -> np.ndarray:
+        # the cases with a resultant: first-harmonic translations (force), rotations (moment)
+        def carries(m: Any) -> bool:
+            if what == "reaction_force":
+                return m.motion == "translation" and m.harmonic == 1
+            return m.motion == "rotation"
+
         total = np.zeros(np.shape(t))
         for i, m in enumerate(self.models):
-            force = what == "reaction_force"
-            if (m.motion == "translation" and m.harmonic == 1) if force else m.motion == "rotation":
+            if carries(m):
                 total = total + getattr(m, what)(t, self.case_load(i, load), **options)
         return total
 
