@@ -166,17 +166,27 @@ def unit_fields(spec: Spec, hier: Hierarchy, hom: HomogeneousSolution):
 
 
 @functools.cache
-def derive(spec: Spec = DEFAULT_SPEC) -> Derivation:
-    """Run steps 1-8 of the derivation for ``spec`` (default: the paper's model)."""
-    motion = dimensionless_operators(spec.plane)  # step 1, (2.4)
-    sep = separate(motion, spec.harmonic)  # step 2, (2.6)
+def _operator_steps(plane: str, harmonic: int, orders: int) -> tuple:
+    """Steps 1-6 (2.4)-(2.13): they depend on the plane, the harmonic and the number of
+    eps-orders only, so specs that differ in their name or boundary data share them (an edited
+    spec derives only its boundary value problem again, about 40 % of the paper's derivation)."""
+    motion = dimensionless_operators(plane)  # step 1, (2.4)
+    sep = separate(motion, harmonic)  # step 2, (2.6)
     lap = laplace_system(sep)  # step 3, (2.8)
-    hier = expand_in_eps(lap, max(spec.orders, 2))  # step 4, (2.10)-(2.11)
+    hier = expand_in_eps(lap, orders)  # step 4, (2.10)-(2.11)
     hom = homogeneous_solution(hier.C)  # step 5, (2.12)
     general = hom.general(0)
     init = tuple(g.subs({S.c(0, k): S.pconst(k) for k in range(1, 5)}) for g in general)
     forcing = tuple(-(S.p**2 * general[i] - S.p * init[i]) / S.f for i in range(2))
     part2 = particular_solution(hier.C, hom, forcing)  # step 6, (2.13)
+    return motion, sep, lap, hier, hom, general, part2
+
+
+@functools.cache
+def derive(spec: Spec = DEFAULT_SPEC) -> Derivation:
+    """Run steps 1-8 of the derivation for ``spec`` (default: the paper's model)."""
+    steps = _operator_steps(spec.plane, spec.harmonic, max(spec.orders, 2))
+    motion, sep, lap, hier, hom, general, part2 = steps
     gamma, fields, T, system = unit_fields(spec, hier, hom)  # steps 6-8 for the BVP
     return Derivation(spec, motion, sep, lap, hier, hom, general, part2, gamma, fields, T, system)
 

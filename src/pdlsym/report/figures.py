@@ -30,11 +30,21 @@ def _atomic(path: Path, writer) -> None:
 def save(fig, out: Path, stem: str) -> list[Path]:
     """PNG and SVG of ``fig`` (a SubFigure: its whole figure) as ``out/stem.*``, atomically."""
     fig = getattr(fig, "figure", fig)  # a SubFigure's root Figure (a Figure's is itself)
+    # Lay the figure out once and freeze it: both formats then share one layout, and neither
+    # solves the constrained layout again nor draws a second time for a tight bounding box (the
+    # constrained layout already fits every label, legend and title inside the figure).  This
+    # halves the drawing, which is most of `pdlsym reproduce`'s figure time.
+    fig.draw_without_rendering()
+    engine = fig.get_layout_engine()
+    fig.set_layout_engine("none")
     paths = []
-    for ext in ("png", "svg"):
-        p = out / f"{stem}.{ext}"
-        _atomic(p, lambda tmp, ext=ext: savefig(fig, tmp, ext, dpi=150, bbox_inches="tight"))
-        paths.append(p)
+    try:
+        for ext in ("png", "svg"):
+            p = out / f"{stem}.{ext}"
+            _atomic(p, lambda tmp, ext=ext: savefig(fig, tmp, ext, dpi=150))
+            paths.append(p)
+    finally:
+        fig.set_layout_engine(engine)
     return paths
 
 
