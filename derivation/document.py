@@ -18,6 +18,7 @@ measured by the build.
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -146,6 +147,11 @@ def with_ell(e: sp.Expr) -> sp.Expr:
     return e.xreplace({sp.log(S.b1): sp.log(S.b) + ELL})
 
 
+# The display forms below are pure functions of immutable SymPy expressions, cached: they are
+# most of a document's build (factoring every basis coefficient), and `pdlsym reproduce` builds
+# the paper's document in a process that may have built it already (or another spec's, whose
+# steps 1-6 are the paper's: ``pipeline._operator_steps``).
+@functools.lru_cache(maxsize=4096)
 def tidy(e: sp.Expr) -> sp.Expr:
     """The shortest of a few equivalent forms (factored, collected in ell and log r)."""
     e = sp.sympify(e)
@@ -172,12 +178,18 @@ def _basis_tex(m: sp.Expr, j: int) -> str:
 def basis_math(name: str, e: sp.Expr, prefix: str) -> tuple[str, list[Math]]:
     """``name = sum (coefficient) r^m ln^j r`` in LaTeX, coefficients factored; when long, the
     coefficients' common sub-expressions are named ``prefix``_i."""
+    line, where = _basis_latex(name, e, prefix)
+    return line, [Math(w) for w in where]
+
+
+@functools.lru_cache(maxsize=256)
+def _basis_latex(name: str, e: sp.Expr, prefix: str) -> tuple[str, tuple[str, ...]]:
     items = sorted(collect_basis(e).items(), key=lambda t: (-t[0][0], -t[0][1]))
     coeffs = [tidy(c) for _, c in items]
-    where: list[Math] = []
+    where: tuple[str, ...] = ()
     if sum(len(tex(c)) for c in coeffs) > LONG:
         reps, coeffs = sp.cse(coeffs, symbols=sp.numbered_symbols(prefix), optimizations="basic")
-        where = [Math(f"{tex(s_)} = {tex(tidy(v))}") for s_, v in reps]
+        where = tuple(f"{tex(s_)} = {tex(tidy(v))}" for s_, v in reps)
     terms = []
     for ((m, j), _), c in zip(items, coeffs, strict=True):
         basis = _basis_tex(m, j)

@@ -211,10 +211,13 @@ FILE_GROUPS = {
     "test_devloop_caches.py": "audit:paper",  # its fresh audit of the paper spec (12 CPU-s)
     "test_generated_vs_printed.py": "audit:paper",
     "test_bench_smoke.py": "render_all",
-    "test_model_edits.py": "model_edits",  # the session fixture `edits` (two generated specs)
-    # the README's orders-3 block (~20 s, the longest ungrouped test): scheduled with the model
-    # edits, early, instead of being the last long test on one worker while the other idles
-    "test_readme_examples.py": "model_edits",
+    # specs that share steps 1-6 (``pipeline._operator_steps``) with a built-in one, derived on
+    # the ``rendered`` worker: the edits (the second harmonic shares harmonic2's) and the
+    # boundary-data examples (the paper's); the README's orders-3 block reads the `edits`
+    # fixture's render cache, so it goes with the edits
+    "test_model_edits.py": "render_all",
+    "test_readme_examples.py": "render_all",
+    "test_boundary_data.py": "render_all",
     "test_bone_derivation.py": "spec:bone",
     "test_rotation_derivation.py": "spec:rotation",
     "test_sweep.py": "sweep",  # the module's dask cluster

@@ -618,8 +618,10 @@ FIELDS_PROBE = (
 )
 
 
-#: the tests of the "extra" spec on one worker: it is derived once per run (derive is cached)
-EXTRA_GROUP = pytest.mark.xdist_group(name="spec:extra")
+#: the tests of the "extra" spec on the worker of the ``rendered`` fixture: there the paper
+#: spec is derived already (the extra spec shares its steps 1-6, ``pipeline._operator_steps``),
+#: and the full ``generate --check`` finds every built-in module in the render cache
+EXTRA_GROUP = pytest.mark.xdist_group(name="render_all")
 
 
 @pytest.fixture(scope="module")
@@ -634,7 +636,9 @@ def _snapshot(directory):
 
 
 @EXTRA_GROUP
-def test_generate_spec_into_generated_adds_only_its_module(extra_spec, tmp_path, monkeypatch):
+def test_generate_spec_into_generated_adds_only_its_module(
+    rendered, extra_spec, tmp_path, monkeypatch
+):
     """Without --out, --spec X writes X's module into generated/ and lists it in MODULES next
     to the modules already there (the old behaviour deleted every other module)."""
     from pdlsym import cli

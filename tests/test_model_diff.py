@@ -202,6 +202,7 @@ def test_html_report_lists_the_comparison_side_by_side():
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group(name="render_all")  # where both specs are derived anyway
 def test_diff_html_paper_vs_plane_stress_is_written_atomically(derived, tmp_path, capsys):
     from pdlsym_derivation import diff
 
