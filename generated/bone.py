@@ -3,7 +3,7 @@
 # spec: name=bone harmonic=1 orders=1 plane=strain boundary=rigid outer=bone
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: c4f0b5095abc5319f0f3792ad349ba7b077e5d3d35c4e2e5ef4709d5f2ae064b
+# inputs-sha256: abe39cd7507d9f729a7655aeff0da41028a1e9eb1eba62349e2fa68a87038b43
 """Evaluators for the spec ``bone``: the ligament on compliant alveolar bone
 (harmonic n = 1, quasi-static, plane strain, boundary "rigid", outer "bone").
 
@@ -262,7 +262,7 @@ def _exp(K: np.ndarray, t: np.ndarray, spectrum: tuple[int, ...]) -> np.ndarray:
     estimate: the spectrum is known.  exp(0) = I exactly (c = (1, 0, .., 0) at t = 0).
     """
     P, n = K.shape[0], K.shape[-1]
-    rho = max(abs(x) for x in spectrum)
+    rho = max(map(abs, spectrum))
     s = np.maximum(np.frexp(np.abs(t) * (rho / _THETA))[1], 0)  # rho |t| 2^-s < _THETA
     ts = t * np.ldexp(1.0, -s)
     powers = np.empty((P, 1, _TERMS))  # 1, t, t^2, ..: a running product, per matrix

@@ -3,7 +3,7 @@
 # spec: name=rotation harmonic=0 orders=2 plane=strain boundary=rigid motion=rotation
 # sympy: 1.14.0
 # format: ruff 0.17.7, line-length 100
-# inputs-sha256: a77a44c2f32e6748b08c3798e8bda528e11252a5248230cfee9b2f668bd42fdf
+# inputs-sha256: b0303fc9777019e3138a3537c3759c5516031fe609d51cb23ec1303ee0f96c57
 """Evaluators for the spec ``rotation``: harmonic n = 0, 2 eps-order(s), plane strain,
 boundary conditions "rigid".
 
@@ -531,7 +531,7 @@ def _exp(K: np.ndarray, t: np.ndarray, spectrum: tuple[int, ...]) -> np.ndarray:
     estimate: the spectrum is known.  exp(0) = I exactly (c = (1, 0, .., 0) at t = 0).
     """
     P, n = K.shape[0], K.shape[-1]
-    rho = max(abs(x) for x in spectrum)
+    rho = max(map(abs, spectrum))
     s = np.maximum(np.frexp(np.abs(t) * (rho / _THETA))[1], 0)  # rho |t| 2^-s < _THETA
     ts = t * np.ldexp(1.0, -s)
     powers = np.empty((P, 1, _TERMS))  # 1, t, t^2, ..: a running product, per matrix
@@ -564,6 +564,22 @@ _THICK = 1.3862943611198906
 _STANDIN = np.array([[0.25], [1.0], [2.0]])
 
 
+#: dtype -> the constant entries of ``_coefficients``' layout (``_constants``)
+_CONSTANTS: dict[np.dtype, np.ndarray] = {}
+
+
+def _constants(dtype: np.dtype) -> np.ndarray:
+    """``_SYSTEM_CONSTANT`` (M, G, Ot; 0 where ``_system`` sets an entry) followed by the two
+    rows of the identity that O adds (e_3, e_4: r S_rr = r T_r, r S_rp = r T_phi), as an
+    array of ``dtype``, made once per dtype (read-only)."""
+    hit = _CONSTANTS.get(dtype)
+    if hit is None:
+        hit = np.array((*_SYSTEM_CONSTANT, 0, 0, 1, 0, 0, 0, 0, 1), dtype=dtype)
+        hit.flags.writeable = False
+        _CONSTANTS[dtype] = hit
+    return hit
+
+
 def _coefficients(
     eta: np.ndarray, b: np.ndarray, orders: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -579,13 +595,16 @@ def _coefficients(
     (unbalanced, W_1 of two orders lost four digits at nu = 0.49999).  Scaling by c is exact.
     """
     P, n = eta.shape[0], 4 * orders
-    flat = np.empty((P, len(_SYSTEM_CONSTANT)), dtype=eta.dtype)  # M, G, Ot, row by row
-    flat[:] = _SYSTEM_CONSTANT
-    flat[:, _SYSTEM_VARIABLE] = np.array(_system(eta)).T
+    # M, G, Ot row by row, then the two rows of O from the identity (r S_rr = r T_r, r S_rp =
+    # r T_phi): one array of constants per dtype (made once), the variable entries set in it
+    flat = np.empty((P, len(_SYSTEM_CONSTANT) + 8), dtype=eta.dtype)
+    flat[:] = _constants(eta.dtype)
+    # one real set: its NumPy scalar through the same expressions (each operation rounds
+    # as on an array, a tenth of the overhead of a one-element array's)
+    one = P == 1 and eta.dtype.kind == "f"
+    flat[:, _SYSTEM_VARIABLE] = np.array(_system(eta[0] if one else eta)).T
     M = flat[:, :16].reshape(P, 4, 4)
-    O = np.zeros((P, 4, 4), dtype=eta.dtype)
-    O[:, 0, 2] = O[:, 2, 3] = 1.0  # r S_rr = r T_r, r S_rp = r T_phi
-    O[:, 1::2] = flat[:, 24:].reshape(P, 2, 4)
+    O = flat[:, 24:].reshape(P, 4, 4)[:, [2, 0, 3, 1]]  # rows r (S_rr, S_pp, S_rp, S_zz)
     if orders == 1:
         return M, np.ones(P), O
     G = (b**_POWER)[:, None] * flat[:, 16:24]
@@ -614,18 +633,30 @@ def _root_state(Phi: np.ndarray, b: np.ndarray, b1: np.ndarray) -> np.ndarray:
     m = n // 4
     inner, outer = list(_CONDITIONS[:2]), list(_CONDITIONS[2:])
     free = [i for i in range(4) if i not in inner]
-    # the values of z_0 (a traction scaled by the radius; a displacement by 1.0, exactly)
-    at_b = [_DATA[j] * (b if inner[j] > 1 else 1.0) for j in range(2)]
-    at_b1 = [_DATA[2 + j] * (b1 if outer[j] > 1 else 1.0) for j in range(2)]
     blocks = Phi.reshape(P, m, 4, m, 4)[:, :, outer]  # [set, order, condition, order, comp.]
-    target = -(
-        blocks[:, :, :, 0, inner[0]] * np.reshape(at_b[0], (-1, 1, 1))
-        + blocks[:, :, :, 0, inner[1]] * np.reshape(at_b[1], (-1, 1, 1))
-    )
-    target[:, 0, 0] += at_b1[0]
-    target[:, 0, 1] += at_b1[1]
     Z = np.zeros((P, m, 4), dtype=Phi.dtype)
-    Z[:, 0, inner[0]], Z[:, 0, inner[1]] = at_b
+    # the conditions at b1 less what the prescribed components at b contribute; z_0's values
+    # are a traction scaled by the radius, a displacement as it is (a zero datum adds nothing,
+    # a unit one no product: both exact)
+    target = np.zeros((P, m, 2), dtype=Phi.dtype)
+    for j in range(2):
+        if not _DATA[j]:
+            continue
+        col = blocks[:, :, :, 0, inner[j]]
+        if inner[j] > 1:
+            Z[:, 0, inner[j]] = _DATA[j] * b
+            target -= col * (_DATA[j] * b)[:, None, None]
+        else:
+            Z[:, 0, inner[j]] = _DATA[j]
+            if _DATA[j] == 1.0:
+                target -= col
+            elif _DATA[j] == -1.0:
+                target += col
+            else:
+                target -= col * _DATA[j]
+    for j in range(2):
+        if _DATA[2 + j]:
+            target[:, 0, j] += _DATA[2 + j] * (b1 if outer[j] > 1 else 1.0)
     A = blocks[..., free].reshape(P, 2 * m, 2 * m)  # the conditions at b1 of the free ones
     Z[:, :, free] = _solve(A, target.reshape(P, 2 * m, 1)).reshape(P, m, 2)
     return Z.reshape(P, n)
@@ -640,45 +671,66 @@ def _fields_of_pairs(
 
     One exponential call for the sets' exp(K log(b1/b)) and the pairs' exp(K log(r/b)),
     then the sets' root states and Z(r) = exp(K log(r/b)) Z(b) per pair (exp(0) = I exactly:
-    Z(b) itself at the root).
+    Z(b) itself at the root).  What only bad sets, pairs at the root or the boundary need
+    is done only when there are any, and with one pair per set (a single point) the
+    per-pair copies of the sets' arrays are the arrays themselves: the same operations on
+    the same numbers, so a value does not depend on its neighbours.
     """
     eta = sets[0] + 1j * sets[1] if len(sets) == 4 else sets[0]  # complex: (Re, Im) rows
     b, b1 = sets[-2:]
     L = np.log1p((b1 - b) / b)
     ok = (L > 0) & (L < np.inf) & np.isfinite(eta)
-    eta, b, b1 = (np.where(ok, v, s) for v, s in zip((eta, b, b1), _STANDIN, strict=True))
+    good = bool(ok.all())
+    if not good:
+        eta, b, b1 = (np.where(ok, v, s) for v, s in zip((eta, b, b1), _STANDIN, strict=True))
     K, c, O = _coefficients(eta, b, orders)
     P = K.shape[0]
-    ok &= np.logical_and.reduce(np.isfinite(K).reshape(P, -1), axis=1)  # e.g. nu = 1/2: G
-    K[~ok] = 0.0  # has a pole (which does not enter order 1); no NaN reaches a solve
-    bp = b[of]
+    if not np.isfinite(K).all():  # e.g. nu = 1/2: G has a pole (which does not enter
+        ok &= np.logical_and.reduce(np.isfinite(K).reshape(P, -1), axis=1)  # order 1)
+        K[~ok] = 0.0  # no NaN reaches a solve
+        good = False
+    each = P == x.size  # one pair per set: ``of`` is 0, 1, .., P - 1 (pairs sorted by set)
+
+    def per_pair(v: np.ndarray) -> np.ndarray:
+        return v if each else v[of]
+
+    bp = per_pair(b)
     t = np.log1p((x - bp) / bp)
     moved = t != 0.0  # at r = b, exp(0) = I: only the pairs elsewhere are exponentiated
+    everywhere = bool(moved.all())
     # K's diagonal blocks are M - q k I: its spectrum is M's shifted by -q k per order
-    spectrum = tuple(x - _POWER * k for k in range(orders) for x in _SPECTRUM)
+    spectrum = (
+        tuple(x - _POWER * k for k in range(orders) for x in _SPECTRUM) if orders > 1 else _SPECTRUM
+    )
+    Kp = per_pair(K) if everywhere else per_pair(K)[moved]
     X = _exp(
-        np.concatenate([K, K[of][moved]]),
-        np.concatenate([np.where(ok, L, 1.0), t[moved]]),
+        np.concatenate([K, Kp]),
+        np.concatenate([L if good else np.where(ok, L, 1.0), t if everywhere else t[moved]]),
         spectrum,
     )
-    z = _root_state(X[:P], b, b1)[of]  # Z(b), per pair
-    z[moved] = (X[P:] @ z[moved][:, :, None])[..., 0]
+    z = per_pair(_root_state(X[:P], b, b1))  # Z(b), per pair
+    if everywhere:
+        z = (X[P:] @ z[:, :, None])[..., 0]
+    else:
+        z[moved] = (X[P:] @ z[moved][:, :, None])[..., 0]
     z = z.reshape(-1, orders, 4)  # Z(r) per order
     for k in range(1, orders):  # z_k = c^k (r/b)^(q k) Z_k
-        z[:, k] *= (c[of] ** k * (x / bp) ** (_POWER * k))[:, None]
+        z[:, k] *= (per_pair(c) ** k * (x / bp) ** (_POWER * k))[:, None]
     out[:, :, :2] = z[:, :, :2]
-    out[:, :, 2:] = (z @ O[of].transpose(0, 2, 1)) / x[:, None, None]
-    far = (ok & (L > _THICK))[of]
+    out[:, :, 2:] = (z @ per_pair(O).transpose(0, 2, 1)) / x[:, None, None]
+    far = ok & (L > _THICK)
     if far.any():
-        disp, stress = _closed_form(x[far], 0.5 - eta[of][far], bp[far], b1[of][far])
+        far = per_pair(far)
+        disp, stress = _closed_form(x[far], 0.5 - per_pair(eta)[far], bp[far], per_pair(b1)[far])
         out[far] = np.concatenate([disp[:orders], stress[:orders]], axis=1).transpose(2, 0, 1)
-    at_b, at_b1 = x == bp, x == b1[of]
-    if np.logical_or.reduce(at_b | at_b1):  # the data, exactly (thick sets: the closed form
+    at_b, at_b1 = ~moved, x == per_pair(b1)
+    if not everywhere or at_b1.any():  # the data, exactly (thick sets: the closed form
         for at, j in ((at_b, 0), (at_b, 1), (at_b1, 2), (at_b1, 3)):  # is not exact there)
             col = _CONDITIONS[j] + (_CONDITIONS[j] == 3)  # U, V, S_rr, S_rp in out
             out[at, 0, col] = _DATA[j]
             out[at, 1:, col] = 0.0
-    out[~ok[of]] = np.nan
+    if not good:
+        out[~per_pair(ok)] = np.nan
 
 
 def _propagation(
@@ -707,8 +759,8 @@ def _propagation(
         # eta = 1/2 - nu, or given (a Laplace-domain eta*(p): 1/2 - nu* would lose its digits)
         eta = np.asarray(0.5 - np.asarray(nu) if eta is None else eta)
         cplx = np.iscomplexobj(eta)  # a complex nu (a p-dependent one, nu*(p)): Re and Im rows
-        eta = eta.astype(complex if cplx else float)
-        shape = np.broadcast_shapes(r.shape, eta.shape, b.shape, b1.shape)
+        eta = eta.astype(complex if cplx else float, copy=False)
+        shape = np.broadcast(r, eta, b, b1).shape
         n = 5 if cplx else 4
         keys = np.empty((n, *shape))  # eta (or Re eta, Im eta), b, b1, r of every point
         keys[0], keys[n - 3], keys[n - 2], keys[n - 1] = eta.real, b, b1, r

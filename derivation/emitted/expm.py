@@ -74,7 +74,7 @@ def _exp(K: np.ndarray, t: np.ndarray, spectrum: tuple[int, ...]) -> np.ndarray:
     estimate: the spectrum is known.  exp(0) = I exactly (c = (1, 0, .., 0) at t = 0).
     """
     P, n = K.shape[0], K.shape[-1]
-    rho = max(abs(x) for x in spectrum)
+    rho = max(map(abs, spectrum))
     s = np.maximum(np.frexp(np.abs(t) * (rho / _THETA))[1], 0)  # rho |t| 2^-s < _THETA
     ts = t * np.ldexp(1.0, -s)
     powers = np.empty((P, 1, _TERMS))  # 1, t, t^2, ..: a running product, per matrix
