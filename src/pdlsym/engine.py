@@ -168,6 +168,20 @@ def _unit_contour(n: int, window: float, delta: float):
     return z, logz, w, ew, qx
 
 
+@functools.lru_cache(maxsize=128)
+def _unit_powers(n: int, window: float, delta: float) -> NDArray[np.complex128]:
+    """zu^d of the unit contour's nodes, d = 0 .. 2 CLUSTER_ORDER, shape (D, N), read-only:
+    a row's p^d = zu^d / tau_a^d, so a group's sum_d M_d p^d is one product of its scaled
+    moments M_d / tau_a^d with this table (``_rows``)."""
+    zu = _unit_contour(n, window, delta)[0]
+    out = np.empty((_FACTORIALS.size, n), dtype=np.complex128)
+    out[0] = 1.0
+    for d in range(1, out.shape[0]):
+        out[d] = out[d - 1] * zu
+    out.flags.writeable = False
+    return out
+
+
 class _RealMax(dict):
     """max Re log of the unit contour's nodes, per (N, window, delta)."""
 
@@ -315,10 +329,15 @@ def clustered_pieces(
 
     def close(mask: NDArray[np.bool_] | None) -> None:
         # a time without an open group (head NaN) has zero moments already: only the open
-        # groups (of the times in mask; None: all) are emitted and reset
+        # groups (of the times in mask; None: all, at the end) are emitted and reset
         is_open = ~np.isnan(head)
         sel = np.flatnonzero(is_open if mask is None else mask & is_open)
-        if sel.size:
+        if mask is None and sel.size == n:  # the last groups, open at every time: as they are
+            out_idx.append(sel)
+            out_s.append(flat - head)
+            out_j.append(mj)
+            out_s_w.append(ms)
+        elif sel.size:
             out_idx.append(sel)
             out_s.append(flat[sel] - head[sel])
             out_j.append(mj[:, sel])  # (fancy indexing copies)
@@ -328,21 +347,37 @@ def clustered_pieces(
             head[sel] = np.nan
 
     powers = _POWERS[: order + 1] if order < _FACTORIALS.size else np.arange(order + 1)[:, None]
+    opened = False  # whether any group is open yet
     for ti, ji, si in reversed(pieces):
         s = flat - ti
         if ji != 0.0:
             jump0[(s >= 0.0) & (s <= at_kink)] += ji
         live = s > at_kink
-        if not live.any():
+        every = bool(live.all())  # every time after the kink: no gathering
+        if not (every or live.any()):
+            continue
+        if not opened:  # the latest kink seen from the live times: each opens its group at
+            opened = True  # ti, where d = 0 and the moments are (w, 0, 0, ..)
+            if every:
+                head.fill(ti)
+            else:
+                head[live] = ti
+            for m, w in ((mj, ji), (ms, si)):
+                if w == 0.0:  # (a moment of zero weight adds nothing)
+                    continue
+                if every:
+                    m[0] += w
+                else:
+                    m[0, live] += w
             continue
         d = head - ti
         start = live & ~(d <= span * (flat - head))  # a new group (head NaN: no comparison holds)
-        close(start)
-        head[start] = ti
+        if start.any():
+            close(start)
+            head[start] = ti
         dk = np.where(start, 0.0, d / unit)[None, :] ** powers / fact[:, None]
-        every = live.all()  # every time after the kink: no gathering
         for m, w in ((mj, ji), (ms, si)):
-            if w == 0.0:  # (a moment of zero weight adds nothing)
+            if w == 0.0:
                 continue
             if every:
                 m += w * dk
@@ -550,7 +585,7 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
         return Plan(size, units, rows, rows, rows, z, lambda: zu / flat[:, None], None, None,
                     Qx, np.zeros(size), False, bound, log_row, logzu, umax)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
-        pieces, load, flat, t0, at_kink, window, zu, wu
+        pieces, load, flat, t0, at_kink, window, zu, wu, (n, window, delta)
     )
     if not idx.size or not units:
         return _empty(flat, n, jump0)
@@ -602,10 +637,12 @@ def _empty(flat, n: int, jump0=None) -> Plan:
                 np.zeros((0, 0, 1)), j, bool(j.any()), -math.inf)  # fmt: skip
 
 
-def _rows(pieces, load, flat, t0, at_kink, window, zu, wu):
+def _rows(pieces, load, flat, t0, at_kink, window, zu, wu, contour):
     """The (time, window) rows of a load of several kinks (or a kink after 0): the groups of
     :func:`clustered_pieces`, each in the window of its time centred nearest to it, their
-    weights summed per row."""
+    weights summed per row.  A group's sum_d M_d z^d e^{sz} w is (sum_d (M_d / tau_a^d)
+    zu^d) e^{sz} w: one product of its scaled moments with the unit contour's powers
+    (``contour`` = (N, window, delta) keys them), whatever the number of moments."""
     jump0, idx, s, jumps, slopes = clustered_pieces(load, flat, unit=t0, at_kink=at_kink)
     moments = []  # per unit: its moments (a slope per unit tau is t0 m/s) and the nonzero ones
     for u, w in ((0, jumps), (1, slopes)):
@@ -637,18 +674,20 @@ def _rows(pieces, load, flat, t0, at_kink, window, zu, wu):
     # the anchor of each row, tau_a = (t / t0) window^-j, and its nodes zu / tau_a
     log_inv = jr * lw - np.log(flat[rows] * (1.0 / t0))
     inv = np.exp(log_inv)
-    z = inv[:, None] * zu
     w = inv[:, None] * wu
-    zg, wg, invg = (z, w, inv) if grp is None else (z[grp], w[grp], inv[grp])
+    wg, invg = (w, inv) if grp is None else (w[grp], inv[grp])
     ew = np.exp(((s * (1.0 / t0)) * invg)[:, None] * zu) * wg  # w e^{s z} = w e^{(s/tau_a) zu}
     Qs = []
     for _, mom, nz in moments:
-        q = mom[0][:, None] * ew if nz[0] == 0 else np.zeros_like(ew)
-        for d in nz[1:] if nz[0] == 0 else nz:
-            md = mom[d]
-            with np.errstate(over="ignore", invalid="ignore"):  # p^d only where M_d != 0
-                term = md[:, None] * (zg**d * ew)
-            q = q + (term if md.all() else np.where((md != 0.0)[:, None], term, 0.0))
+        if nz[-1] == 0:  # M_0 only (one kink per group)
+            q = mom[0][:, None] * ew
+        else:
+            D = int(nz[-1]) + 1
+            with np.errstate(over="ignore", invalid="ignore"):  # 1/tau_a^d only where M_d != 0
+                c = mom[:D].T * invg[:, None] ** _POWERS[:D, 0]  # (G, D): M_d / tau_a^d
+            if not np.isfinite(c).all():
+                c = np.where(mom[:D].T != 0.0, c, 0.0)
+            q = (c @ _unit_powers(*contour)[:D]) * ew
         Qs.append(q if grp is None else np.add.reduceat(q, head, axis=0))
     return jump0, idx, s, tuple(u for u, _, _ in moments), Qs, rows, inv, log_inv
 
