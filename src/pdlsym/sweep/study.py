@@ -390,6 +390,22 @@ def compute_chunk(study: Study, i: int) -> np.ndarray:
     return evaluate_chunk(study, P, n)
 
 
+def _unique_rows(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(a, axis=0, return_inverse=True)`` of a float array (n, k): the same
+    rows in the same (lexicographic) order and inverse, by one ``np.lexsort`` of the columns
+    (``np.unique`` with an axis sorts a void view of the rows: 3x slower on 1e5 kernels)."""
+    if not a.shape[0]:
+        return a, np.zeros(0, dtype=np.intp)
+    order = np.lexsort(a.T[::-1])
+    rows = a[order]
+    new = np.empty(a.shape[0], dtype=bool)
+    new[0] = True
+    np.any(rows[1:] != rows[:-1], axis=1, out=new[1:])
+    inverse = np.empty(a.shape[0], dtype=np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    return rows[new], inverse
+
+
 def evaluate_chunk(study: Study, P: Mapping[str, np.ndarray], n: int) -> np.ndarray:
     """The chunk's parameter columns, evaluated by the core (:func:`pdlsym.quantities.evaluate`)."""
     base = study.base
@@ -418,9 +434,8 @@ def evaluate_chunk(study: Study, P: Mapping[str, np.ndarray], n: int) -> np.ndar
                 col("relaxed_ratio", kernel.relaxed_ratio),
             ]
         )
-        uniq, inv = np.unique(kp, axis=0, return_inverse=True)
+        uniq, index = _unique_rows(kp)
         kernels: tuple[Kernel, ...] = Rabotnov.many(uniq[:, 0], uniq[:, 1], uniq[:, 2])
-        index = inv.ravel()
     else:
         kernels, index = (kernel,), np.zeros(n, dtype=np.intp)
     cols = quantities.Columns(
