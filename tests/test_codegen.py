@@ -208,11 +208,12 @@ def test_generated_matches_symbolic(derived, name, sample):
     assert worst <= 1e-12
 
 
-#: plane_stress and as_printed (the paper's fields with other constants or boundary signs, ~20
-#: CPU-s together) in make test-long
+#: plane_stress, as_printed and harmonic2 (the paper's fields with other constants, boundary
+#: signs or harmonic, ~27 CPU-s together; each module's fields meet the closed form in
+#: high precision in make test: test_accuracy.py) in make test-long
 FIELD_CASES = [
     pytest.param(name, order, marks=pytest.mark.long)
-    if name in ("plane_stress", "as_printed")
+    if name in ("plane_stress", "as_printed", "harmonic2")
     else (name, order)
     for name in RIGID
     for order in range(1, SPECS[name].orders + 1)
