@@ -280,7 +280,7 @@ class Spec:
         if "case" in data:
             raise SpecError(
                 f"{path}: holds load cases ([[case]] tables), not one spec: each case is a "
-                "spec of its own (load_cases; pdlsym.solution.superpose superposes them)"
+                "spec of its own (load_cases; pdlsym.Model(spec=this file) superposes them)"
             )
         data.setdefault("name", path.stem)
         return cls.from_dict(data, source=str(path))

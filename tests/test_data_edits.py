@@ -32,6 +32,7 @@ from pdlsym_derivation.spec import SPEC_DIR, Spec
 
 from pdlsym import Model, Step
 from pdlsym.kernels import Elastic
+from pdlsym.solution import bind
 from pdlsym.validity import OrdersWarning
 
 #: every test here derives or generates a data spec: make test-long (CI runs it); make test
@@ -233,13 +234,14 @@ def _torsion(nu: float, b: float, b1: float, r: np.ndarray) -> tuple[np.ndarray,
 @pytest.mark.parametrize("orders", [2, 1])
 def test_combined_translation_and_rotation_is_the_sum_of_two_closed_forms(orders, tmp_path):
     """derivation/specs/examples/translation_rotation.toml: the root translated by u0 along
-    x and turned by theta = u0/b at once, two load cases superposed (``superpose``).  With an
+    x and turned by theta = u0/b at once, two load cases superposed: ``Model(spec=file)``
+    returns ``superpose(file)``'s :class:`Superposition`.  With an
     elastic ligament its stress and displacement at every (r, phi) equal the translation's
     annulus (n = 1, tests/independent/annulus.py) plus the torsion's closed form (above), its
     reaction force the translation's and its moment the torsion's 2 pi b^2 sigma_rphi(b).
     Orders 2: the cases are the built-in paper and rotation specs but for their names, so
     the committed modules are bound; orders 1: both cases are generated (~30 s)."""
-    from pdlsym.solution import superpose
+    from pdlsym.solution import Superposition, superpose
 
     path = EXAMPLES / "translation_rotation.toml"
     if orders == 1:
@@ -249,7 +251,12 @@ def test_combined_translation_and_rotation_is_the_sum_of_two_closed_forms(orders
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", OrdersWarning)
         for nu in (0.3, 0.45, 0.49, 0.4999) if orders == 2 else (0.49,):
-            sup = superpose(path, kernel=Elastic(), nu=nu)
+            sup = Model(spec=path, kernel=Elastic(), nu=nu)
+            assert isinstance(sup, Superposition)
+            direct = superpose(path, kernel=Elastic(), nu=nu)
+            assert [c._solution.source for c in direct.models] == [
+                c._solution.source for c in sup.models
+            ]
             assert sup.names == ("translation", "rotation") and sup.scales == (1.0, 1.0)
             assert [c.orders for c in sup.models] == [orders, orders]
             m = sup.models[0]
@@ -316,7 +323,12 @@ def test_load_cases_are_refused_by_name(tmp_path):
             load_cases(path)
         with pytest.raises(ValueError, match=match):
             superpose(path)
+        with pytest.raises(ValueError, match=match):  # Model(spec=) is superpose for them
+            Model(spec=path)
     with pytest.raises(SpecError, match="holds load cases"):
         Spec.from_file(EXAMPLES / "translation_rotation.toml")
     with pytest.raises(ValueError, match="holds load cases"):
-        Model(spec=EXAMPLES / "translation_rotation.toml")
+        bind(EXAMPLES / "translation_rotation.toml")  # one module cannot hold two cases
+    # options a superposition cannot take are refused by the case's Model, by name
+    with pytest.raises(ValueError, match="plane='stress' conflicts"):
+        Model(spec=EXAMPLES / "translation_rotation.toml", plane="stress")

@@ -34,7 +34,7 @@ from . import bone, frequency, published, quantities, timefactors, transfer, val
 from .forces import Force
 from .kernels import Kernel, Rabotnov
 from .loads import Load, Step
-from .solution import MOTIONS, Solution, bind, builtin, select
+from .solution import MOTIONS, Solution, bind, builtin, load_case_file, select, superpose
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
 CREST_RADIUS = published.CREST_RADIUS
@@ -225,6 +225,8 @@ class Model:
         on stderr) or a module.  Default: the built-in first-harmonic spec with ``plane`` and ``boundary``.
         A file or module whose highest eps-order is below double precision at these constants
         warns (:class:`pdlsym.validity.OrdersWarning`, naming eps and the order's size).
+        A load-case file (``[[case]]`` tables, docs/model_edits.md) gives its cases
+        superposed: a :class:`pdlsym.solution.Superposition` (:func:`pdlsym.solution.superpose`).
     boundary : {"rigid", "as-printed"}, optional
         Without ``spec``: selects the built-in module.  ``"rigid"`` (default):
         u_r(b) = u0 cos(phi), u_phi(b) = -u0 sin(phi) (a rigid translation).  ``"as-printed"``:
@@ -290,6 +292,13 @@ class Model:
     _solution: Solution = field(init=False, repr=False, compare=False)
     #: numbers derived from the parameters alone (eps, k_el), computed once per Model
     _memo: dict = field(init=False, repr=False, compare=False)
+
+    def __new__(cls, *args: Any, **kwargs: Any) -> Any:
+        # a load-case file ([[case]] tables): its cases superposed, by superpose's one sum
+        cases = load_case_file(kwargs.get("spec"))
+        if cases is not None and not args:
+            return superpose(cases, **{k: v for k, v in kwargs.items() if k != "spec"})
+        return super().__new__(cls)
 
     def __post_init__(self) -> None:
         self._check_numbers()

@@ -37,7 +37,16 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Solution", "Superposition", "bind", "builtin", "cache_dir", "select", "superpose"]
+__all__ = [
+    "Solution",
+    "Superposition",
+    "bind",
+    "builtin",
+    "cache_dir",
+    "load_case_file",
+    "select",
+    "superpose",
+]
 
 #: names every generated module must define (the manifest and the evaluators used here)
 REQUIRED = (
@@ -626,11 +635,35 @@ def _sum(arrays: list) -> np.ndarray:
     return np.sum(out, axis=0)
 
 
+def load_case_file(spec: Any) -> Path | None:
+    """The path of ``spec`` if it is a load-case file (a ``.toml`` with ``[[case]]`` tables),
+    else None: :class:`~pdlsym.Model` superposes such a file's cases (:func:`superpose`).
+
+    Parameters
+    ----------
+    spec : object
+        A ``Model(spec=...)`` value; only an existing ``.toml`` file is read.
+    """
+    if not isinstance(spec, str | os.PathLike) or os.fspath(spec) in builtin():
+        return None
+    path = Path(os.fspath(spec)).expanduser()
+    if path.suffix != ".toml" or not path.is_file():
+        return None
+    import tomllib
+
+    try:
+        data = tomllib.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return None  # bind() reports the unreadable file by name
+    return path if "case" in data else None
+
+
 def superpose(spec: str | os.PathLike, **model_options: Any) -> Superposition:
     """The load cases of a spec file (``[[case]]`` tables,
     ``pdlsym_derivation.spec.load_cases``; docs/model_edits.md), each generated on first use
     into the render cache like a spec TOML (:func:`bind`), as a :class:`Superposition` of
     :class:`~pdlsym.Model` (``model_options``: E0, nu, h, b, b1, rho, t0, kernel, ...).
+    ``Model(spec=file, **model_options)`` returns the same.
 
     Parameters
     ----------
