@@ -11,6 +11,7 @@ header and the inputs hash and renders; nothing here depends on it.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import os
 import time
@@ -18,11 +19,10 @@ from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
+import flint
 import sympy as sp
 from sympy.core.exprtools import gcd_terms
 from sympy.core.mul import _keep_coeff
-from sympy.polys.orderings import lex
-from sympy.polys.rings import PolyRing
 
 from . import symbols as S
 from .emitted import verbatim
@@ -62,16 +62,26 @@ class Family:
 
 
 @functools.cache
-def _factor_in_eta(coeffs: tuple[tuple[int, sp.Rational], ...]) -> sp.Expr:
-    """``sp.factor`` of the polynomial sum(c eta^k) over (k, c) in ``coeffs``.
+def _factor_in_eta(coeffs: tuple[tuple[int, int, int], ...]) -> sp.Expr:
+    """``sp.factor`` of the polynomial sum(p/q eta^k) over (k, p, q) in ``coeffs``.
 
-    The expression ``sp.factor`` builds (content times the irreducible factors; SymPy is pinned),
-    from ``Poly.factor_list`` directly: ``factor`` on an expression first re-parses it with
-    ``together`` and a domain search, which was ~4x the factorisation itself.  Cached: the same
-    coefficient recurs across the components of a block."""
-    poly = sp.Poly.from_dict({(k,): c for k, c in coeffs}, ETA, domain=sp.QQ)
-    content, factors = poly.factor_list()
-    return _keep_coeff(sp.sympify(content), sp.Mul(*[f.as_expr() ** k for f, k in factors]))
+    The expression ``sp.factor`` builds: the content times the irreducible factors, primitive
+    over the integers with a positive leading coefficient -- a normalisation that makes them
+    unique, so FLINT's factorisation (``fmpq_poly.factor``) gives SymPy's factors and the
+    same expression; it was ~5x faster than ``Poly.factor_list`` (SymPy's Zassenhaus in
+    Python) at four orders.  Cached: the same coefficient recurs across the components of a
+    block."""
+    dense = [flint.fmpq(0)] * (1 + max(k for k, _, _ in coeffs))
+    for k, num, den in coeffs:
+        dense[k] = flint.fmpq(num, den)
+    content, factors = flint.fmpq_poly(dense).factor()
+    product = sp.Mul(
+        *[
+            sp.Add(*[sp.Integer(int(c)) * ETA**j for j, c in enumerate(f.coeffs()) if c]) ** k
+            for f, k in factors
+        ]
+    )
+    return _keep_coeff(sp.Rational(int(content.p), int(content.q)), product)
 
 
 def together(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
@@ -83,7 +93,36 @@ def together(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
     walks in full -- it was half of the rewriting's cost.  ``_together`` is a pure function of
     its argument, so the result is SymPy's, term for term."""
     memo = {} if memo is None else memo
+    with _dicts_not_sympified():
+        return _together(sp.sympify(e), memo)
 
+
+@contextlib.contextmanager
+def _dicts_not_sympified():
+    """Within: a dict is not converted to a SymPy ``Dict`` (``sympify`` raises).
+
+    ``gcd_terms`` builds its ``Factors`` from dicts, and ``Factors(d)`` first tests
+    ``d in (None, S.One)``: ``S.One == d`` sympifies the whole dict (a sorted ``Dict`` of its
+    items) only to answer False -- half the cost of ``together`` at four orders.  Refused, the
+    comparison is False at once; nothing in ``gcd_terms`` needs a ``Dict``, so the result is
+    the same (``converter`` is SymPy's hook for user converters, consulted first)."""
+    from sympy.core.sympify import SympifyError, converter
+
+    def refuse(d):
+        raise SympifyError(d)
+
+    previous = converter.get(dict)
+    converter[dict] = refuse
+    try:
+        yield
+    finally:
+        if previous is None:
+            del converter[dict]
+        else:
+            converter[dict] = previous
+
+
+def _together(e: sp.Expr, memo: dict) -> sp.Expr:
     def rec(x):
         if x.is_Atom or x.is_Function:
             return x
@@ -99,14 +138,19 @@ def together(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
         memo[x] = out
         return out
 
-    return rec(sp.sympify(e))
+    return rec(e)
 
 
-def _ring_element(ring: PolyRing, p: sp.Expr):
-    """``ring.from_expr(p)``, converting each distinct subexpression once (SymPy's
-    ``_rebuild_expr`` walks the whole tree: the other half of the rewriting's cost); the
-    result is the same polynomial."""
-    mapping = dict(zip(ring.symbols, ring.gens, strict=True))
+def polynomial(gens: list[sp.Expr], p: sp.Expr):
+    """``p`` (a polynomial in ``gens``, rational coefficients, unexpanded) multiplied out as a
+    FLINT ``fmpq_mpoly`` in ``gens`` (lex order), each distinct subexpression converted once.
+
+    FLINT's sparse multiplication in C replaced SymPy's ``PolyRing`` (dict-based, in Python),
+    whose products were a third of the rewriting at four orders; the expanded polynomial is
+    unique, so the result is the same.  A coefficient that is not rational raises (as
+    ``QQ.convert`` did)."""
+    ctx = flint.fmpq_mpoly_ctx.get(tuple(f"x{i}" for i in range(len(gens))), "lex")
+    mapping = dict(zip(gens, ctx.gens(), strict=True))
     memo: dict = {}
 
     def rec(x):
@@ -124,35 +168,37 @@ def _ring_element(ring: PolyRing, p: sp.Expr):
             base, exp = x.as_base_exp()
             if exp.is_Integer and exp > 1:
                 out = rec(base) ** int(exp)
+            elif x.is_Rational:
+                out = ctx.from_dict({(0,) * len(gens): flint.fmpq(int(x.p), int(x.q))})
             else:
-                out = ring.ground_new(ring.domain.convert(x))
+                raise ValueError(f"polynomial: {x} is not a polynomial in {gens}")
         memo[x] = out
         return out
 
-    return ring.ring_new(rec(p))
+    out = rec(p)
+    if not isinstance(out, flint.fmpq_mpoly):  # a generator alone is one already
+        out = ctx.from_dict({(0,) * len(gens): out})
+    return out
 
 
 def factored_coefficients(p: sp.Expr) -> sp.Expr:
     """Write a polynomial as sum(monomial * factor(coefficient in eta)).
 
-    ``p`` (a numerator or denominator from ``together``, unexpanded) is multiplied out in a
-    sparse polynomial ring over QQ in its symbols, its logarithms and eta -- not by
-    ``sp.expand``, which builds every intermediate product as a SymPy expression and was most
-    of the cost of regeneration at three or more orders."""
+    ``p`` (a numerator or denominator from ``together``, unexpanded) is multiplied out in
+    its symbols, its logarithms and eta (:func:`polynomial`) -- not by ``sp.expand``, which
+    builds every intermediate product as a SymPy expression and was most of the cost of
+    regeneration at three or more orders."""
     gens = sorted(p.free_symbols - {ETA}, key=str)
     gens += sorted((a for a in p.atoms(sp.log)), key=str)
     if not gens:
         p = sp.expand(p)
         return p if p == 0 else sp.factor(p)
-    ring = PolyRing([*gens, ETA], sp.QQ, lex)
-    poly = _ring_element(ring, p)
-    if not poly:
+    poly = polynomial([*gens, ETA], p)
+    if poly.is_zero():
         return sp.Integer(0)
-    coeffs: dict[tuple[int, ...], list[tuple[int, sp.Rational]]] = {}
+    coeffs: dict[tuple[int, ...], list[tuple[int, int, int]]] = {}
     for monom, c in poly.terms():
-        coeffs.setdefault(monom[:-1], []).append(
-            (monom[-1], sp.Rational(c.numerator, c.denominator))
-        )
+        coeffs.setdefault(monom[:-1], []).append((monom[-1], int(c.p), int(c.q)))
     return sp.Add(
         *[
             _factor_in_eta(tuple(cs)) * sp.Mul(*[g**k for g, k in zip(gens, m, strict=True)])

@@ -1,12 +1,13 @@
 """The fast rewriting path of the code generator (issue 19) gives the expressions of the plain one.
 
-* ``printing.factored_coefficients`` (sparse-ring expansion, ``Poly.factor_list`` per coefficient) is
+* ``printing.factored_coefficients`` (FLINT expansion and factorisation per coefficient) is
   structurally equal to the definition it replaced -- ``sp.expand``, ``sp.Poly`` in the same
   generators, ``sp.factor`` of each coefficient in eta -- on random polynomials of the shape
   ``together`` produces (unexpanded products of sums in b, b1, L1, log b, gamma_k and eta);
 * ``printing.together`` (memoised per distinct subexpression, the memo shared across calls) is
   structurally equal to ``sp.together`` on random rational expressions with shared subtrees,
-  and the ring conversion of ``factored_coefficients`` to ``PolyRing.from_expr``;
+  and the FLINT polynomial of ``factored_coefficients`` (``printing.polynomial``) has the
+  terms of ``sp.Poly`` of the same expression;
 * ``rewrite_all`` on two workers maps every expression to its own ``printing.stable`` result;
 * (slow) the paper spec's module is the same text on two workers as on one (the committed file).
 
@@ -102,8 +103,10 @@ def test_memoised_together_and_ring_conversion_equal_sympys(seed):
         num = sp.fraction(want)[0]
         gens = sorted(num.free_symbols - {ETA}, key=str)
         gens += sorted(num.atoms(sp.log), key=str)
-        ring = printing.PolyRing([*gens, ETA], sp.QQ, printing.lex)
-        assert printing._ring_element(ring, num) == ring.from_expr(num)
+        poly = printing.polynomial([*gens, ETA], num)
+        want_terms = sp.Poly(num, *gens, ETA).terms()
+        got_terms = [(m, sp.Rational(int(c.p), int(c.q))) for m, c in poly.terms()]
+        assert sorted(got_terms) == sorted(want_terms)
 
 
 def test_rewrite_all_maps_each_expression_to_its_own_result():

@@ -14,7 +14,7 @@ from types import ModuleType
 
 #: extra -> the importable modules it provides (pyproject.toml's optional-dependencies)
 EXTRAS: dict[str, tuple[str, ...]] = {
-    "derive": ("sympy", "jinja2", "mpmath"),
+    "derive": ("sympy", "flint", "jinja2", "mpmath"),
     "plot": ("matplotlib",),
     "sweep": ("xarray", "netCDF4", "dask", "distributed"),
 }
