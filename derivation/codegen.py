@@ -43,7 +43,7 @@ import jinja2
 import sympy as sp
 
 from .families import family
-from .printing import die_with_parent
+from .printing import dicts_not_sympified, die_with_parent
 from .rendercache import (
     DEFAULT_OUT,
     INIT_TEMPLATES,
@@ -167,7 +167,8 @@ def render_spec(spec: Spec, use_cache: bool = True, jobs: int = 1) -> str:
     text = read_entry(cached) if use_cache else None  # verified against its recorded hash
     if text is not None:
         return text
-    printed = family(spec).build(spec, jobs)
+    with dicts_not_sympified():  # gcd_terms (simplify, cancel, together): printing.py
+        printed = family(spec).build(spec, jobs)
     ctx = {**header_context(spec, printed.template), **printed.context}
     ctx["input_hash"] = output_hash(templates=printed.templates, context=ctx)
     text = _finish(environment().get_template(printed.template).render(**ctx))

@@ -93,12 +93,12 @@ def together(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
     walks in full -- it was half of the rewriting's cost.  ``_together`` is a pure function of
     its argument, so the result is SymPy's, term for term."""
     memo = {} if memo is None else memo
-    with _dicts_not_sympified():
+    with dicts_not_sympified():
         return _together(sp.sympify(e), memo)
 
 
 @contextlib.contextmanager
-def _dicts_not_sympified():
+def dicts_not_sympified():
     """Within: a dict is not converted to a SymPy ``Dict`` (``sympify`` raises).
 
     ``gcd_terms`` builds its ``Factors`` from dicts, and ``Factors(d)`` first tests
@@ -229,10 +229,33 @@ def stable(e: sp.Expr, memo: dict | None = None) -> sp.Expr:
     hit = _STABLE.get(e)
     if hit is not None:
         return hit
-    x = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
+    x = _replace(e, {sp.log(S.b1): sp.log(S.b) + L1, S.nu: sp.Rational(1, 2) - ETA})
     num, den = sp.fraction(together(x, memo))
     out = _STABLE[e] = factored_coefficients(num) / factored_coefficients(den)
     return out
+
+
+def _replace(e: sp.Expr, rule: dict) -> sp.Expr:
+    """``e.xreplace(rule)``, each distinct subexpression once (the fields' trees repeat
+    their subexpressions; ``subs``, used before, walked all of them and tried its
+    ``_eval_subs`` rules at each node -- a tenth of the rewriting).  For the atoms replaced
+    here (a symbol, a logarithm) it is ``subs`` of each in turn: none is inside the other's
+    replacement."""
+    memo: dict = {}
+
+    def rec(x):
+        hit = rule.get(x)
+        if hit is not None:
+            return hit
+        if not x.args:
+            return x
+        hit = memo.get(x)
+        if hit is None:
+            args = [rec(a) for a in x.args]
+            hit = memo[x] = x.func(*args) if args != list(x.args) else x
+        return hit
+
+    return rec(sp.sympify(e))
 
 
 def basis_desc(basis) -> str:

@@ -8,6 +8,9 @@
   structurally equal to ``sp.together`` on random rational expressions with shared subtrees,
   and the FLINT polynomial of ``factored_coefficients`` (``printing.polynomial``) has the
   terms of ``sp.Poly`` of the same expression;
+* ``printing._replace`` (memoised) is ``subs`` of log(b1), then of nu; gcd_terms within
+  ``printing.dicts_not_sympified`` gives its usual result, and SymPy's dict conversion is
+  restored after;
 * ``rewrite_all`` on two workers maps every expression to its own ``printing.stable`` result;
 * (slow) the paper spec's module is the same text on two workers as on one (the committed file).
 
@@ -140,3 +143,42 @@ def test_the_paper_module_renders_the_same_on_two_workers_as_on_one():
         "the two-worker render of the paper spec differs from generated/paper.py "
         "(if test_generated_files_are_up_to_date fails too, generated/ is only stale)"
     )
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_memoised_replacement_equals_subs(seed):
+    """``printing._replace`` (one memoised walk) is ``subs`` of log(b1) and then of nu, on
+    random rational expressions in nu, log(b1), b and b1 with shared subtrees."""
+    rng = random.Random(f"replace-{seed}")
+    atoms = (S.nu, sp.log(S.b1), S.b, S.b1, sp.log(S.b), S.nu**2, 1 - 2 * S.nu)
+    shared: list[sp.Expr] = []
+    for _ in range(3):
+        e = sp.Add(
+            *[
+                (rng.choice(shared) if shared and rng.random() < 0.5 else rng.choice(atoms))
+                * rng.choice(atoms) ** rng.randint(1, 2)
+                / (rng.choice(atoms[2:4]) + rng.randint(1, 3) * rng.choice(atoms))
+                for _ in range(rng.randint(2, 4))
+            ]
+        )
+        shared.append(e)
+        want = e.subs(sp.log(S.b1), sp.log(S.b) + L1).subs(S.nu, sp.Rational(1, 2) - ETA)
+        rule = {sp.log(S.b1): sp.log(S.b) + L1, S.nu: sp.Rational(1, 2) - ETA}
+        assert sp.srepr(printing._replace(e, rule)) == sp.srepr(want)
+
+
+def test_gcd_terms_without_dict_sympification_is_unchanged():
+    """Within ``dicts_not_sympified`` gcd_terms gives its usual result, a dict is not
+    sympified, and afterwards SymPy's dict conversion is back."""
+    from sympy.core.exprtools import gcd_terms
+    from sympy.core.sympify import SympifyError
+
+    rng = random.Random("dicts")
+    exprs = [random_rational(rng, []) for _ in range(4)]
+    want = [gcd_terms(sp.Add.make_args(e), fraction=True) for e in exprs]
+    with printing.dicts_not_sympified():
+        got = [gcd_terms(sp.Add.make_args(e), fraction=True) for e in exprs]
+        with pytest.raises(SympifyError):
+            sp.sympify({S.b: 1})
+    assert [sp.srepr(g) for g in got] == [sp.srepr(w) for w in want]
+    assert sp.sympify({S.b: 1}) == sp.Dict({S.b: 1})
