@@ -68,8 +68,8 @@ def _factor_in_eta(coeffs: tuple[tuple[int, int, int], ...]) -> sp.Expr:
     The expression ``sp.factor`` builds: the content times the irreducible factors, primitive
     over the integers with a positive leading coefficient -- a normalisation that makes them
     unique, so FLINT's factorisation (``fmpq_poly.factor``) gives SymPy's factors and the
-    same expression; it was ~5x faster than ``Poly.factor_list`` (SymPy's Zassenhaus in
-    Python) at four orders.  Cached: the same coefficient recurs across the components of a
+    same expression (``Poly.factor_list``, SymPy's Zassenhaus in Python, was a tenth of a
+    profiled orders-4 render).  Cached: the same coefficient recurs across the components of a
     block."""
     dense = [flint.fmpq(0)] * (1 + max(k for k, _, _ in coeffs))
     for k, num, den in coeffs:
@@ -103,7 +103,8 @@ def dicts_not_sympified():
 
     ``gcd_terms`` builds its ``Factors`` from dicts, and ``Factors(d)`` first tests
     ``d in (None, S.One)``: ``S.One == d`` sympifies the whole dict (a sorted ``Dict`` of its
-    items) only to answer False -- half the cost of ``together`` at four orders.  Refused, the
+    items) only to answer False -- two thirds of ``together``'s cost in a profiled orders-4
+    render.  Refused, the
     comparison is False at once; nothing in ``gcd_terms`` needs a ``Dict``, so the result is
     the same (``converter`` is SymPy's hook for user converters, consulted first)."""
     from sympy.core.sympify import SympifyError, converter
@@ -175,10 +176,7 @@ def polynomial(gens: list[sp.Expr], p: sp.Expr):
         memo[x] = out
         return out
 
-    out = rec(p)
-    if not isinstance(out, flint.fmpq_mpoly):  # a generator alone is one already
-        out = ctx.from_dict({(0,) * len(gens): out})
-    return out
+    return rec(p)
 
 
 def factored_coefficients(p: sp.Expr) -> sp.Expr:
