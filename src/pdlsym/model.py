@@ -20,6 +20,7 @@ and the same core evaluates everything (:mod:`pdlsym.forces`, :mod:`pdlsym.timef
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 import types
 import warnings
@@ -1100,5 +1101,10 @@ class Model:
 
 #: the constructor's parameters, in order (what ``Model.replace`` accepts)
 _INIT_FIELDS = tuple(f.name for f in dataclasses.fields(Model) if f.init)
+# Model(...)'s signature is the dataclass's __init__, not __new__'s (*args, **kwargs)
+_INIT_SIGNATURE = inspect.signature(Model.__init__)
+Model.__signature__ = _INIT_SIGNATURE.replace(  # type: ignore[attr-defined]
+    parameters=list(_INIT_SIGNATURE.parameters.values())[1:]
+)
 #: the numeric parameters, which :meth:`Model.replace` changes without re-binding the module
 _NUMBERS = frozenset(("E0", "nu", "h", "b", "b1", "rho", "t0", "E_bone", "nu_bone", "b2"))
