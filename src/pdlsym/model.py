@@ -20,6 +20,7 @@ and the same core evaluates everything (:mod:`pdlsym.forces`, :mod:`pdlsym.timef
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 import types
 import warnings
@@ -34,7 +35,7 @@ from . import bone, frequency, published, quantities, timefactors, transfer, val
 from .forces import Force
 from .kernels import Kernel, Rabotnov
 from .loads import Load, Step
-from .solution import MOTIONS, Solution, bind, builtin, select
+from .solution import MOTIONS, Solution, bind, builtin, load_case_file, select, superpose
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
 CREST_RADIUS = published.CREST_RADIUS
@@ -225,6 +226,8 @@ class Model:
         on stderr) or a module.  Default: the built-in first-harmonic spec with ``plane`` and ``boundary``.
         A file or module whose highest eps-order is below double precision at these constants
         warns (:class:`pdlsym.validity.OrdersWarning`, naming eps and the order's size).
+        A load-case file (``[[case]]`` tables, docs/model_edits.md) gives its cases
+        superposed: a :class:`pdlsym.solution.Superposition` (:func:`pdlsym.solution.superpose`).
     boundary : {"rigid", "as-printed"}, optional
         Without ``spec``: selects the built-in module.  ``"rigid"`` (default):
         u_r(b) = u0 cos(phi), u_phi(b) = -u0 sin(phi) (a rigid translation).  ``"as-printed"``:
@@ -290,6 +293,13 @@ class Model:
     _solution: Solution = field(init=False, repr=False, compare=False)
     #: numbers derived from the parameters alone (eps, k_el), computed once per Model
     _memo: dict = field(init=False, repr=False, compare=False)
+
+    def __new__(cls, *args: Any, **kwargs: Any) -> Any:
+        # a load-case file ([[case]] tables): its cases superposed, by superpose's one sum
+        cases = load_case_file(kwargs.get("spec"))
+        if cases is not None and not args:
+            return superpose(cases, **{k: v for k, v in kwargs.items() if k != "spec"})
+        return super().__new__(cls)
 
     def __post_init__(self) -> None:
         self._check_numbers()
@@ -1091,5 +1101,10 @@ class Model:
 
 #: the constructor's parameters, in order (what ``Model.replace`` accepts)
 _INIT_FIELDS = tuple(f.name for f in dataclasses.fields(Model) if f.init)
+# Model(...)'s signature is the dataclass's __init__, not __new__'s (*args, **kwargs)
+_INIT_SIGNATURE = inspect.signature(Model.__init__)
+Model.__signature__ = _INIT_SIGNATURE.replace(  # type: ignore[attr-defined]
+    parameters=list(_INIT_SIGNATURE.parameters.values())[1:]
+)
 #: the numeric parameters, which :meth:`Model.replace` changes without re-binding the module
 _NUMBERS = frozenset(("E0", "nu", "h", "b", "b1", "rho", "t0", "E_bone", "nu_bone", "b2"))
