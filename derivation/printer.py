@@ -6,6 +6,9 @@ Overrides of SymPy's ``NumPyPrinter``:
 * ``_print_Float``: ``repr(float(x))`` so every float round-trips (never a 15-digit cut);
 * ``_print_Rational``: ``(p/q)`` as a float literal that round-trips, not ``p/q`` integer
   arithmetic (which would be evaluated on every call);
+* ``_print_log``: the logarithm of a rational number as its correctly rounded value (printing
+  ``np.log(p/q)`` would round p/q first: for p/q near 1 that loses digits, e.g. 7e-13 of
+  ``log(6562/6561)``);
 * ``_print_Symbol``: Greek names that clash with Python or read badly (``lambda``, ``epsilon``)
   get short ASCII names;
 * ``_print_Function`` of ``log1p``-marked symbols is not needed: the code generator substitutes
@@ -38,6 +41,12 @@ class PdlsymPrinter(NumPyPrinter):
         if expr.q == 1:
             return f"{expr.p}.0" if abs(expr.p) > 2**53 else str(expr.p)
         return repr(float(expr))
+
+    def _print_log(self, expr):
+        (arg,) = expr.args
+        if arg.is_Rational and arg > 0:
+            return repr(float(sp.log(arg).evalf(30)))
+        return super()._print_log(expr)
 
     def _print_Half(self, expr):
         return "0.5"
