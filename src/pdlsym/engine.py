@@ -74,6 +74,7 @@ __all__ = [
     "check_options",
     "clustered_pieces",
     "contract",
+    "contract_nodes",
     "design",
     "options",
     "plan",
@@ -160,12 +161,21 @@ def _unit_contour(n: int, window: float, delta: float):
         x.flags.writeable = False
     logz = np.log(z)
     ew = np.exp(z) * w  # e^{s z} w at s = 1, the window's centre
-    pairs = np.empty((n, 2))  # ew as (Im, Re) pairs: the contraction's operand of one unit
-    pairs[:, 0], pairs[:, 1] = ew.imag, ew.real
-    qx = pairs.reshape(1, 2 * n, 1)
-    for x in (logz, ew, qx):
+    qx = _pairs(ew[None])  # ew as (Im, Re) pairs: the contraction's operand of one unit
+    # the unit jump's and the unit slope's weights with their load transform 1/zu, 1/zu^2
+    # folded in (a kink at 0 seen from s = 1; ``Plan.Qf``)
+    qf = _pairs((ew / z)[None]), _pairs((ew / (z * z))[None])
+    for x in (logz, ew, qx, *qf):
         x.flags.writeable = False
-    return z, logz, w, ew, qx
+    return z, logz, w, ew, qx, qf
+
+
+def _pairs(q: NDArray[np.complex128]) -> NDArray[np.float64]:
+    """(R, N) complex weights as (Im, Re) pairs per row, (R, 2N, 1): the contraction's
+    operand (Im(H Q) = Re H Im Q + Im H Re Q is one real dot product with H's float view)."""
+    out = np.empty((*q.shape, 2))
+    out[..., 0], out[..., 1] = q.imag, q.real
+    return out.reshape(q.shape[0], -1, 1)
 
 
 @functools.lru_cache(maxsize=128)
@@ -419,27 +429,41 @@ class Plan:
         sum_groups sum_d M_d z^d w e^{s z} of each row, per unit, for amplitude 1.
     Qx : ndarray of float, shape (R, len(units) 2N, 1)
         Q as (Im Q, Re Q) pairs per row: the contraction's operand.
+    Qf : ndarray of float, shape (R, 2N, 1) or (1, 2N, 1)
+        sum_u Q_u / z^(u+1) as (Im, Re) pairs: the weights with the unit load transforms
+        1/p, 1/p^2 folded in, the operand of :func:`invert_nodes` (one row for every row
+        when it does not depend on the row: a jump at 0, e^{s z} w / z = e^{zu} w / zu).
     jump0 : ndarray, shape (n,)
         Jumps at the kink itself (initial-value theorem), for amplitude 1.
     log_zt0_real_max : float
         An upper bound of ``log_zt0.real`` (lets one Rabotnov kernel skip its overflow guard).
+
+    The node and weight arrays are made on first use where the plan was built without them
+    (a call reads few of them, and a small call pays per array operation).
     """
 
     __slots__ = (
-        "n", "units", "rows", "starts", "owners", "z", "_zt0", "_log_zt0", "_Q", "Qx", "jump0",
-        "any_jump0", "log_zt0_real_max", "log_row", "log_unit", "log_unit_real_max",
+        "n", "units", "rows", "starts", "owners", "_z", "_zt0", "_log_zt0", "_Q", "_Qx", "_Qf",
+        "jump0", "any_jump0", "log_zt0_real_max", "log_row", "log_unit", "log_unit_real_max",
     )  # fmt: skip
 
     def __init__(self, n, units, rows, starts, owners, z, zt0, log_zt0, Q, Qx, jump0,
                  any_jump0, log_zt0_real_max, log_row=None, log_unit=None,
-                 log_unit_real_max=-math.inf) -> None:  # fmt: skip
-        # zt0 and log_zt0 may be callables and Q None: made on first use (most calls read
-        # none of them; a small call pays per array operation)
+                 log_unit_real_max=-math.inf, Qf=None) -> None:  # fmt: skip
+        # z, zt0, Q, Qx and Qf may be callables (made on first use), log_zt0, Q, Qx and Qf
+        # None (derived from the others on first use)
         self.n, self.units, self.rows, self.starts, self.owners = n, units, rows, starts, owners
-        self.z, self._zt0, self._log_zt0, self._Q, self.Qx = z, zt0, log_zt0, Q, Qx
+        self._z, self._zt0, self._log_zt0, self._Q, self._Qx, self._Qf = z, zt0, log_zt0, Q, Qx, Qf
         self.jump0, self.any_jump0, self.log_zt0_real_max = jump0, any_jump0, log_zt0_real_max
         self.log_row, self.log_unit = log_row, log_unit
         self.log_unit_real_max = log_unit_real_max  # max log_unit.real
+
+    @property
+    def z(self) -> NDArray[np.complex128]:
+        """The nodes in 1/tau (R, N)."""
+        if callable(self._z):
+            self._z = self._z()
+        return self._z
 
     @property
     def zt0(self) -> NDArray[np.complex128]:
@@ -459,10 +483,40 @@ class Plan:
     @property
     def Q(self) -> NDArray[np.complex128]:
         """The summed weights per unit (U, R, N): ``Qx``'s (Im, Re) pairs as complex."""
-        if self._Q is None:
-            pairs = self.Qx.reshape(self.Qx.shape[0], len(self.units), -1, 2).transpose(1, 0, 2, 3)
+        if callable(self._Q):
+            self._Q = self._Q()
+        elif self._Q is None:
+            Qx = self.Qx
+            pairs = Qx.reshape(Qx.shape[0], len(self.units), -1, 2).transpose(1, 0, 2, 3)
             self._Q = pairs[..., 1] + 1j * pairs[..., 0]
         return self._Q
+
+    @property
+    def Qx(self) -> NDArray[np.float64]:
+        """``Q`` as (Im Q, Re Q) pairs per row (R, U 2N, 1): :func:`contract`'s operand."""
+        if callable(self._Qx):
+            self._Qx = self._Qx()
+        elif self._Qx is None:
+            Q = self.Q
+            Qx = np.empty((Q.shape[1], Q.shape[0], Q.shape[2], 2))
+            Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
+            self._Qx = Qx.reshape(Q.shape[1], -1, 1)
+        return self._Qx
+
+    @property
+    def Qf(self) -> NDArray[np.float64]:
+        """sum_u Q_u / z^(u+1) as (Im, Re) pairs (R or 1, 2N, 1): :func:`invert_nodes`'s
+        operand, the weights of a transfer given per unit load transform."""
+        if callable(self._Qf):
+            self._Qf = self._Qf()
+        elif self._Qf is None:
+            Q, zi = self.Q, 1.0 / self.z
+            acc = None
+            for i, u in enumerate(self.units):
+                q = Q[i] * (zi if u == 0 else zi * zi)
+                acc = q if acc is None else acc + q
+            self._Qf = _pairs(acc) if acc is not None else np.zeros((0, 2 * self.z.shape[1], 1))
+        return self._Qf
 
     @property
     def size(self) -> int:
@@ -548,7 +602,10 @@ def plan(
     every result (``contract``, ``Plan.jump0``)."""
     shape, amplitude = _shape(load)
     n = DEFAULT_N if N is None else N
-    if _by_value(shape) and flat.size * n <= _CACHED_NODES:
+    inner = shape.load if type(shape) is Force else shape  # type: ignore[union-attr]
+    # a step's plan is the unit contour scaled (a few array operations per call): built,
+    # not looked up; other plans of the built-in loads are cached
+    if type(inner) is not Step and _by_value(shape) and flat.size * n <= _CACHED_NODES:
         return _cached(shape, flat.tobytes(), float(t0), n, float(window), float(delta)), amplitude
     return _build(shape, flat, float(t0), n, float(window), float(delta)), amplitude
 
@@ -559,7 +616,7 @@ def _cached(load, times: bytes, t0: float, n: int, window: float, delta: float) 
 
 
 def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
-    zu, logzu, wu, ewu, qxu = _unit_contour(n, window, delta)
+    zu, logzu, wu, ewu, qxu, (qf0, qf1) = _unit_contour(n, window, delta)
     at_kink = TAU_MIN * t0
     pieces = _pieces(load) if _by_value(load) else load.pieces()
     size = flat.size
@@ -567,23 +624,34 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     if len(pieces) == 1 and pieces[0][0] == 0.0 and size and lo > at_kink:
         # one kink at t = 0 seen from every time: one row per time, s = t at the centre of
         # its window 0, so e^{s z} w = e^{zu} w / tau exactly (the unit contour scaled by 1/t)
+        # and, with the jump's load transform 1/z folded in, e^{zu} w / zu for every row
         _, ji, si = pieces[0]
         units = (0, 1) if ji != 0.0 and si != 0.0 else (0,) if ji != 0.0 else (1,) if si else ()
         if not units:
             return _empty(flat, n)
-        inv = t0 / flat  # 1/tau
-        z = inv[:, None] * zu
+
+        def inv() -> NDArray[np.float64]:
+            return t0 / flat  # 1/tau
+
+        def Qx() -> NDArray[np.float64]:
+            i = inv()
+            if len(units) == 1:
+                return ((ji if units[0] == 0 else si * t0) * i)[:, None, None] * qxu
+            return np.concatenate([((ji * i)[:, None, None] * qxu),
+                                   ((si * t0) * i)[:, None, None] * qxu], axis=1)  # fmt: skip
+
+        # Q_0 / z = J e^{zu} w / zu, Q_1 / z^2 = S t0 tau e^{zu} w / zu^2 = S t e^{zu} w / zu^2
+        Qf = (qf0 if ji == 1.0 else ji * qf0) if ji != 0.0 else None
+        if si != 0.0:
+            slope = (si * flat)[:, None, None] * qf1
+            Qf = slope if Qf is None else Qf + slope
         log_row = -np.log(flat)  # log(z/t0) = log_row + log(zu)
-        if len(units) == 1:
-            Qx = ((ji if units[0] == 0 else si * t0) * inv)[:, None, None] * qxu
-        else:
-            Qx = np.concatenate([((ji * inv)[:, None, None] * qxu),
-                                 ((si * t0) * inv)[:, None, None] * qxu], axis=1)  # fmt: skip
         rows = np.arange(size)
         umax = _LOGZU_REAL_MAX[n, window, delta]
         bound = umax - math.log(lo)
-        return Plan(size, units, rows, rows, rows, z, lambda: zu / flat[:, None], None, None,
-                    Qx, np.zeros(size), False, bound, log_row, logzu, umax)  # fmt: skip
+        return Plan(size, units, rows, rows, rows, lambda: inv()[:, None] * zu,
+                    lambda: zu / flat[:, None], None, None, Qx, np.zeros(size), False, bound,
+                    log_row, logzu, umax, Qf)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
         pieces, load, flat, t0, at_kink, window, zu, wu, (n, window, delta)
     )
@@ -599,14 +667,11 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     z = inv[:, None] * zu  # (R, N): the unit contour scaled by 1/tau_a
     log_row = log_inv - math.log(t0)  # log(z/t0) = log_row + log(zu)
     Q = Qs[0][None] if len(Qs) == 1 else np.stack(Qs)
-    # (Im Q, Re Q) pairs matching a complex array's float view, per row: (R, U 2N, 1)
-    Qx = np.empty((Q.shape[1], Q.shape[0], n, 2))
-    Qx[..., 0], Qx[..., 1] = Q.imag.transpose(1, 0, 2), Q.real.transpose(1, 0, 2)
-    Qx = Qx.reshape(Q.shape[1], -1, 1)
     umax = _LOGZU_REAL_MAX[n, window, delta]
     bound = float(np.max(log_inv)) - math.log(t0) + umax
+    # Qx (Q's pairs, for contract) and Qf (for invert_nodes) on first use
     return Plan(flat.size, units, rows, starts, rows[starts], z, lambda: z * (1.0 / t0), None,
-                Q, Qx, jump0, bool(jump0.any()), bound, log_row, logzu, umax)  # fmt: skip
+                Q, None, jump0, bool(jump0.any()), bound, log_row, logzu, umax)  # fmt: skip
 
 
 def units(load: Load | Force) -> tuple[int, ...]:
@@ -722,6 +787,11 @@ def contract(plan: Plan, H: NDArray[np.complex128]) -> NDArray[np.float64]:
     if U > 1:
         Hf = Hf.transpose(0, 2, 1, 3)
     per_row = np.matmul(Hf.reshape(-1, R, 1, U * 2 * N), plan.Qx)[..., 0, 0]  # (B, R)
+    return _per_time(plan, per_row, lead)
+
+
+def _per_time(plan: Plan, per_row: NDArray[np.float64], lead: tuple) -> NDArray[np.float64]:
+    """The rows' values (B, R) summed per time: (*lead, plan.n)."""
     if plan.size == plan.n and plan.starts is plan.rows:  # row i is time i (a kink at 0)
         return per_row.reshape(*lead, plan.n)
     out = np.zeros((*lead, plan.n))
@@ -730,6 +800,32 @@ def contract(plan: Plan, H: NDArray[np.complex128]) -> NDArray[np.float64]:
     else:
         out.reshape(-1, plan.n)[:, plan.owners] = np.add.reduceat(per_row, plan.starts, axis=1)
     return out
+
+
+def contract_nodes(plan: Plan, phi: NDArray[np.complex128]) -> NDArray[np.float64]:
+    """The inversion of a transfer given per unit load transform: Im sum_n phi[..., r, n]
+    Qf(r, n) summed over each time's rows, Qf = sum_u Q_u / z^(u+1) (``Plan.Qf``: the unit
+    jump's 1/p and the unit slope's 1/p^2 are in the weights, so one product serves every
+    unit).
+
+    Parameters
+    ----------
+    plan : Plan
+    phi : ndarray of complex, shape (..., R, N)
+        The transfer at ``plan.z`` (the load's 1/z or 1/z^2 not included).
+
+    Returns
+    -------
+    ndarray of float, shape (..., plan.n)
+        For amplitude 1; the kink's initial value (``plan.jump0``) is not included.
+    """
+    lead = phi.shape[:-2]
+    if not plan.size:
+        return np.zeros((*lead, plan.n))
+    R, N = phi.shape[-2:]
+    Pf = np.ascontiguousarray(phi, dtype=np.complex128).view(np.float64)  # (re, im) pairs
+    per_row = np.matmul(Pf.reshape(-1, R, 1, 2 * N), plan.Qf)[..., 0, 0]  # (B, R)
+    return _per_time(plan, per_row, lead)
 
 
 def invert_nodes(
@@ -744,7 +840,5 @@ def invert_nodes(
     if plan.any_jump0:  # t = t_i: the initial-value theorem
         part = np.asarray(phi0)[..., None] * (plan.jump0 * amplitude)
     if plan.size and phi is not None:
-        z = plan.z
-        H = np.stack([phi / z if u == 0 else phi / (z * z) for u in plan.units], axis=-3)
-        part = part + contract(plan, H) * amplitude
+        part = part + contract_nodes(plan, phi) * amplitude
     return np.asarray(part, dtype=float)

@@ -283,9 +283,8 @@ def response(
         plan, amplitude = engine.plan(load, flat, t0=1.0, N=n, window=w, delta=dl)
         g = plan.jump0 * (kernel.initial * amplitude)
         if plan.size:
-            omk = one_minus_K_star_nodes((kernel,), plan)[0]
-            H = np.stack([omk / plan.z if u == 0 else omk / (plan.z * plan.z) for u in plan.units])
-            g = g + engine.contract(plan, H) * amplitude
+            omk = one_minus_K_star_nodes((kernel,), plan)[0]  # per unit load transform
+            g = g + engine.contract_nodes(plan, omk) * amplitude
     out = g.reshape(x.shape)
     return out[()] if out.ndim == 0 else out
 

@@ -210,27 +210,28 @@ def evaluate(
         out[0] += (at0[:, None] if not own_times else at0) * (plan.jump0 * weight)
     if not plan.size or not any(o < nk for os in live for o in os):
         return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
-    z = plan.z
     t1_is_u0hat = _is_u0hat(solution)
-    step = K if own_times else max(1, _BATCH_NODES // (nk * len(plan.units) * z.size))
+    nodes = plan.size * plan.log_unit.size  # (the plan's z is made only where it is read)
+    step = K if own_times else max(1, _BATCH_NODES // (nk * len(plan.units) * nodes))
     for k0 in range(0, K, step):
         kk = ks[k0 : k0 + step]
         if own_times:  # kernel j on the rows of time j
             omk = one_minus_K_star_rows(kk, plan.rows, plan.zt0)[None]  # (1, R, N)
         else:
             omk = one_minus_K_star_nodes(kk, plan)  # (B, R, N)
-        if nk == 1 and len(plan.units) == 1 and t1_is_u0hat and not force and live[0] == (0,):
-            # (1 - K*) u0hat of one unit and one order (a Model's order-0 stress): the
-            # product of _transfers without its zero-filled stack
-            H = (omk * (1.0 / z if plan.units[0] == 0 else 1.0 / (z * z)))[None, :, None]
+        if nk == 1 and t1_is_u0hat and not force and all(os == (0,) for os in live):
+            # (1 - K*) u0hat of one order (a Model's order-0 stress): 1 - K* per unit load
+            # transform, the plan's weights hold the units' 1/z, 1/z^2
+            X = engine.contract_nodes(plan, omk)[None]
         else:
             H = _transfers(solution, plan, live, nk, omk, kk, stress, force, t1_is_u0hat)
+            X = engine.contract(plan, H)
         if own_times:
-            out[:, 0] += engine.contract(plan, H)[:, 0] * weight
+            out[:, 0] += X[:, 0] * weight
         elif len(kk) == K:  # one batch holds every kernel
-            out += engine.contract(plan, H) * weight
+            out += X * weight
         else:
-            out[:, k0 : k0 + len(kk)] += engine.contract(plan, H) * weight
+            out[:, k0 : k0 + len(kk)] += X * weight
     if own_times:
         return out[:, 0]
     return out.reshape(nk, K, *T.shape)
