@@ -419,6 +419,8 @@ class Plan:
         The units present, in the order of ``Q``'s first axis: 0 the jump, 1 the slope.
     rows : ndarray of int, shape (R,)
         The time of each (time, window) row, non-decreasing.
+    size : int
+        Number of (time, window) rows, R.
     starts, owners : ndarray of int
         First row of each time that has rows, and that time (for ``np.add.reduceat``).
     z : ndarray of complex, shape (R, N)
@@ -443,8 +445,8 @@ class Plan:
     """
 
     __slots__ = (
-        "n", "units", "rows", "starts", "owners", "_z", "_zt0", "_log_zt0", "_Q", "_Qx", "_Qf",
-        "jump0", "any_jump0", "log_zt0_real_max", "log_row", "log_unit", "log_unit_real_max",
+        "n", "units", "rows", "size", "starts", "owners", "_z", "_zt0", "_log_zt0", "_Q", "_Qx",
+        "_Qf", "jump0", "any_jump0", "log_zt0_real_max", "log_row", "log_unit", "log_unit_real_max",
     )  # fmt: skip
 
     def __init__(self, n, units, rows, starts, owners, z, zt0, log_zt0, Q, Qx, jump0,
@@ -453,6 +455,7 @@ class Plan:
         # z, zt0, Q, Qx and Qf may be callables (made on first use), log_zt0, Q, Qx and Qf
         # None (derived from the others on first use)
         self.n, self.units, self.rows, self.starts, self.owners = n, units, rows, starts, owners
+        self.size = int(rows.size)  # number of (time, window) rows
         self._z, self._zt0, self._log_zt0, self._Q, self._Qx, self._Qf = z, zt0, log_zt0, Q, Qx, Qf
         self.jump0, self.any_jump0, self.log_zt0_real_max = jump0, any_jump0, log_zt0_real_max
         self.log_row, self.log_unit = log_row, log_unit
@@ -517,11 +520,6 @@ class Plan:
                 acc = q if acc is None else acc + q
             self._Qf = _pairs(acc) if acc is not None else np.zeros((0, 2 * self.z.shape[1], 1))
         return self._Qf
-
-    @property
-    def size(self) -> int:
-        """Number of (time, window) rows."""
-        return int(self.rows.size)
 
     @property
     def nbytes(self) -> int:

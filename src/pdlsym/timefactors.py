@@ -192,8 +192,10 @@ def evaluate(
     units = engine.units(load)
     exact_T1, live_all, top = _live(solution, units, stress, force, orders)
     nk = top if trimmed else orders
-    out = np.zeros((nk, 1 if own_times else K, n))
+    shape = (nk, 1 if own_times else K, n)
+    out = None  # made where a part is added to it (a lone inversion is the result itself)
     if exact_T1:
+        out = np.zeros(shape)
         out[0] = np.asarray(load.value(flat), dtype=float) / scale
         if not any(o < nk for os in live_all for o in os):  # u0(t) itself: nothing to invert
             return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
@@ -207,31 +209,39 @@ def evaluate(
         # u0(0+) = J / R(0+) and G_1(0+) = J
         initial = np.array([k.initial for k in ks])
         at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
+        out = np.zeros(shape)
         out[0] += (at0[:, None] if not own_times else at0) * (plan.jump0 * weight)
     if not plan.size or not any(o < nk for os in live for o in os):
+        out = np.zeros(shape) if out is None else out
         return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
     t1_is_u0hat = _is_u0hat(solution)
     nodes = plan.size * plan.log_unit.size  # (the plan's z is made only where it is read)
     step = K if own_times else max(1, _BATCH_NODES // (nk * len(plan.units) * nodes))
+    order0 = nk == 1 and t1_is_u0hat and not force and all(os == (0,) for os in live)
     for k0 in range(0, K, step):
         kk = ks[k0 : k0 + step]
         if own_times:  # kernel j on the rows of time j
             omk = one_minus_K_star_rows(kk, plan.rows, plan.zt0)[None]  # (1, R, N)
         else:
             omk = one_minus_K_star_nodes(kk, plan)  # (B, R, N)
-        if nk == 1 and t1_is_u0hat and not force and all(os == (0,) for os in live):
+        if order0:
             # (1 - K*) u0hat of one order (a Model's order-0 stress): 1 - K* per unit load
             # transform, the plan's weights hold the units' 1/z, 1/z^2
             X = engine.contract_nodes(plan, omk)[None]
         else:
             H = _transfers(solution, plan, live, nk, omk, kk, stress, force, t1_is_u0hat)
             X = engine.contract(plan, H)
+        if out is None and len(kk) == K:  # one batch holds every kernel: X is the result
+            out = X * weight
+            continue
+        out = np.zeros(shape) if out is None else out
         if own_times:
             out[:, 0] += X[:, 0] * weight
-        elif len(kk) == K:  # one batch holds every kernel
+        elif len(kk) == K:
             out += X * weight
         else:
             out[:, k0 : k0 + len(kk)] += X * weight
+    assert out is not None
     if own_times:
         return out[:, 0]
     return out.reshape(nk, K, *T.shape)

@@ -295,20 +295,30 @@ class Separable(Transfer):
         (``Model.time_factors``).  A Force is inverted once per kernel for unit k_el and
         divided by each column's length k_el."""
         sol = self.solution
-        weight = cols.weights.get(isinstance(load, Force))
-        if weight is None:  # amplitude / (load length [x k_el]) per column: the parameters'
+        force = isinstance(load, Force)
+        w = cols.weights.get(force)
+        if w is None:  # amplitude / (load length [x k_el]) per column: the parameters'
             length = load_length(sol, cols.h, cols.b) * np.ones(cols.n)
-            scale = length * self.stiffness(cols) if isinstance(load, Force) else length
-            weight = cols.weights[isinstance(load, Force)] = (cols.amplitude / scale)[None, :, None]
+            scale = length * self.stiffness(cols) if force else length
+            # one column: its (load length [x k_el]) / amplitude divides the factors in the
+            # evaluation, no product afterwards
+            one = float(scale[0] / cols.amplitude[0]) if cols.n == 1 and cols.amplitude[0] else None
+            w = cols.weights[force] = ((cols.amplitude / scale)[None, :, None], one)
+        weight, one = w
+        if one is not None and len(cols.kernels) == 1:
+            return self._trim_window(cols, load, t, trimmed, timefactors.evaluate(
+                sol, cols.kernels, load, t, t0=cols.t0, h=1.0, scale=one, kind=kind,
+                orders=orders, trimmed=trimmed, **opts,
+            ))  # fmt: skip
         X = timefactors.evaluate(
             sol, cols.kernels, load, t, t0=cols.t0, h=1.0, scale=1.0, kind=kind,
             orders=orders, trimmed=trimmed, **opts,
         )  # fmt: skip
-        X = (
-            X * weight
-            if len(cols.kernels) == 1 and cols.n == 1
-            else X[:, cols.kernel_index] * weight
-        )
+        return self._trim_window(cols, load, t, trimmed, X[:, cols.kernel_index] * weight)
+
+    @staticmethod
+    def _trim_window(cols: Columns, load, t, trimmed: bool, X: NDArray[Any]) -> NDArray[Any]:
+        """The factors with the order-eps terms zero inside a kink window (``trimmed``)."""
         if trimmed and X.shape[0] > 1:  # inside a kink window only the quasi-static order
             window = (cols.t0 * np.sqrt(np.asarray(cols.eps, dtype=float)))[:, None]
             inside = validity.in_kink_window(load, np.asarray(t, dtype=float)[None, :], window)
