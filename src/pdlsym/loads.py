@@ -48,6 +48,15 @@ def _scalar(x: NDArray[Any]) -> Any:
     return x[()] if x.ndim == 0 else x
 
 
+def values(load: Load, x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """u0 at validated times ``x`` (a float array), as an array: a built-in load's value
+    without its argument's check; a user's subclass through its (maybe overridden)
+    :meth:`Load.value`."""
+    if type(load) in _BUILT_IN:
+        return load._value(x)
+    return np.asarray(load.value(x), dtype=float)
+
+
 def _canonical(pieces: Iterable[Piece]) -> tuple[Piece, ...]:
     """Sort pieces by time, merge equal times, drop pieces that are exactly zero."""
     merged: dict[float, list[float]] = {}
@@ -95,10 +104,13 @@ class Load(ABC):
         t : array_like of float
             Times in s (finite).
         """
-        x = _times(t)
+        return _scalar(self._value(_times(t)))
+
+    def _value(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:meth:`value` at validated times ``x`` (a float array), as an array."""
         pieces = self.pieces()
         if not pieces:
-            return _scalar(np.zeros(x.shape))
+            return np.zeros(x.shape)
         tk, jk, sk = (np.array(c, dtype=np.float64) for c in zip(*pieces, strict=True))
         # Evaluate segment by segment (value and slope at each kink) rather than summing
         # all pieces: the sum cancels like slope * t / value after a hold.
@@ -117,8 +129,7 @@ class Load(ABC):
         start[np.abs(start) <= 8 * np.finfo(np.float64).eps * size] = 0.0
         seg = np.searchsorted(tk, x, side="right") - 1  # the piece each x lies in
         kc = np.maximum(seg, 0)
-        out = np.where(seg >= 0, start[kc] + slope[kc] * (x - tk[kc]), 0.0)
-        return _scalar(out)
+        return np.where(seg >= 0, start[kc] + slope[kc] * (x - tk[kc]), 0.0)
 
     def transform(self, p: ArrayLike) -> Any:
         """Laplace transform :math:`\\hat u_0(p) = \\sum_i e^{-p t_i}(J_i/p + S_i/p^2)`.
@@ -218,8 +229,10 @@ class Step(Load):
         return _canonical([(0.0, self.u0, 0.0)])
 
     def value(self, t: ArrayLike) -> Any:
-        x = _times(t)
-        return _scalar(np.where(x >= 0.0, self.u0, 0.0))
+        return _scalar(self._value(_times(t)))
+
+    def _value(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.where(x >= 0.0, self.u0, 0.0)
 
     def scaled(self, c: float) -> Step:
         return Step(_real("factor", c) * self.u0)
@@ -258,8 +271,10 @@ class Ramp(Load):
         return _canonical([(0.0, 0.0, s), (self.T, 0.0, -s)])
 
     def value(self, t: ArrayLike) -> Any:
-        x = _times(t)
-        return _scalar(self.u0 * np.clip(x / self.T, 0.0, 1.0))
+        return _scalar(self._value(_times(t)))
+
+    def _value(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        return self.u0 * np.clip(x / self.T, 0.0, 1.0)
 
     def scaled(self, c: float) -> Ramp:
         return Ramp(_real("factor", c) * self.u0, self.T)
@@ -336,10 +351,12 @@ class History(Load):
         return _canonical(out)
 
     def value(self, t: ArrayLike) -> Any:
+        return _scalar(self._value(_times(t)))
+
+    def _value(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         # np.interp is exact piecewise-linear interpolation (no cancellation of pieces).
-        x = _times(t)
         out = np.interp(x, self.times, self.values)
-        return _scalar(np.where(x < self.times[0], 0.0, out))
+        return np.where(x < self.times[0], 0.0, out)
 
     def scaled(self, c: float) -> History:
         c = _real("factor", c)
@@ -379,3 +396,7 @@ class Superposition(Load):
 
     def pieces(self) -> tuple[Piece, ...]:
         return self.pieces_
+
+
+#: the built-in loads (frozen, by value), whose ``_value`` is their ``value``
+_BUILT_IN = (Step, Ramp, History, Superposition)

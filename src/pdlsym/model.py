@@ -841,10 +841,8 @@ class Model:
         with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
             X = self._transfer.grid(self._columns(), R, T, load, "displacement", self._orders, opts)
             X = X.reshape(2, *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
-            U, V = (
-                self._finite("displacement", X[0] * au, load),
-                self._finite("displacement", X[1] * av, load),
-            )
+            X = self._finite("displacement", X, load)  # (then so are X cos, X sin)
+            U, V = X[0] * au, X[1] * av
         if (
             self._transfer.separable
             and timefactors.live_orders(sol, load, "displacement", self._orders) > 1

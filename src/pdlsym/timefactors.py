@@ -66,7 +66,7 @@ from . import engine
 from .engine import DEFAULT_DELTA, DEFAULT_WINDOW, TAU_MAX, TAU_MIN
 from .forces import Force
 from .kernels import Kernel, one_minus_K_star_nodes, one_minus_K_star_rows
-from .loads import Load
+from .loads import Load, values
 from .solution import Solution
 
 __all__ = ["KINDS", "TAU_MAX", "TAU_MIN", "evaluate", "time_factors", "trim"]
@@ -196,7 +196,7 @@ def evaluate(
     out = None  # made where a part is added to it (a lone inversion is the result itself)
     if exact_T1:
         out = np.zeros(shape)
-        out[0] = np.asarray(load.value(flat), dtype=float) / scale
+        out[0] = values(load, flat) / scale  # (times validated by the caller)
         if not any(o < nk for os in live_all for o in os):  # u0(t) itself: nothing to invert
             return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
     plan, amplitude = engine.plan(load, flat, t0=t0, N=N, window=window, delta=delta)
