@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike
 from . import _validate as _v
 from . import bone, frequency, published, quantities, timefactors, transfer, validity
 from .forces import Force
-from .kernels import Kernel, Rabotnov
+from .kernels import Elastic, Kernel, Prony, Rabotnov
 from .loads import Load, Step
 from .solution import MOTIONS, Solution, bind, builtin, select
 
@@ -521,6 +521,15 @@ class Model:
         >>> Model.paper().replace(nu=0.45).nu
         0.45
         """
+        if len(changes) == 1 and "kernel" in changes:  # a fit's loop: the rest is valid already
+            kernel = changes["kernel"]
+            if type(kernel) not in _KERNELS and not isinstance(kernel, Kernel):
+                raise ValueError(
+                    f"kernel={kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
+                )
+            new = self.__copy__()  # shares the memos: nothing in them depends on the kernel
+            object.__setattr__(new, "kernel", kernel)
+            return new
         names = _INIT_FIELDS
         for k in changes:
             if k not in names:
@@ -537,15 +546,6 @@ class Model:
         if "bulk_kernel" in changes:  # the orders available change with it (1 with a bulk kernel)
             changes.setdefault("orders", None)
         only_kernel = changes.keys() <= {"kernel"}
-        if only_kernel and "kernel" in changes:  # a fit's loop: the rest is validated already
-            kernel = changes["kernel"]
-            if not isinstance(kernel, Kernel):
-                raise ValueError(
-                    f"kernel={kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
-                )
-            new = self.__copy__()  # shares the memos: nothing in them depends on the kernel
-            object.__setattr__(new, "kernel", kernel)
-            return new
         if changes and changes.keys() <= _NUMBERS:
             # numbers only (a loop over nu, b, E0, ...): the bound module, the choices and
             # the kernels are valid already; the numbers get the constructor's checks
@@ -1090,4 +1090,6 @@ class Model:
 #: the constructor's parameters, in order (what ``Model.replace`` accepts)
 _INIT_FIELDS = tuple(f.name for f in dataclasses.fields(Model) if f.init)
 #: the numeric parameters, which :meth:`Model.replace` changes without re-binding the module
+#: the built-in kernel types (a type check is cheaper than the ABC's isinstance)
+_KERNELS = frozenset((Rabotnov, Prony, Elastic))
 _NUMBERS = frozenset(("E0", "nu", "h", "b", "b1", "rho", "t0", "E_bone", "nu_bone", "b2"))
