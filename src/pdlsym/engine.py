@@ -573,6 +573,7 @@ def _shape(load: Load | Force) -> tuple[Load | Force, float]:
 
 
 _UNIT_STEP = Step(1.0)
+_UNIT_STEP_PIECES = _UNIT_STEP.pieces()
 _M0, _NONE = np.zeros(1, dtype=np.intp), np.zeros(0, dtype=np.intp)
 
 
@@ -600,7 +601,7 @@ def plan(
     every result (``contract``, ``Plan.jump0``)."""
     shape, amplitude = _shape(load)
     n = DEFAULT_N if N is None else N
-    inner = shape.load if type(shape) is Force else shape  # type: ignore[union-attr]
+    inner = shape.load if type(shape) is Force else shape
     # a step's plan is the unit contour scaled (a few array operations per call): built,
     # not looked up; other plans of the built-in loads are cached
     if type(inner) is not Step and _by_value(shape) and flat.size * n <= _CACHED_NODES:
@@ -616,7 +617,10 @@ def _cached(load, times: bytes, t0: float, n: int, window: float, delta: float) 
 def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
     zu, logzu, wu, ewu, qxu, (qf0, qf1) = _unit_contour(n, window, delta)
     at_kink = TAU_MIN * t0
-    pieces = _pieces(load) if _by_value(load) else load.pieces()
+    if load is _UNIT_STEP:  # (every Step's shape)
+        pieces = _UNIT_STEP_PIECES
+    else:
+        pieces = _pieces(load) if _by_value(load) else load.pieces()
     size = flat.size
     lo = (float(flat[0]) if size == 1 else float(flat.min())) if size else 0.0
     if len(pieces) == 1 and pieces[0][0] == 0.0 and size and lo > at_kink:
@@ -628,11 +632,11 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
         if not units:
             return _empty(flat, n)
 
-        def inv() -> NDArray[np.float64]:
+        def inv_tau() -> NDArray[np.float64]:
             return t0 / flat  # 1/tau
 
         def Qx() -> NDArray[np.float64]:
-            i = inv()
+            i = inv_tau()
             if len(units) == 1:
                 return ((ji if units[0] == 0 else si * t0) * i)[:, None, None] * qxu
             return np.concatenate([((ji * i)[:, None, None] * qxu),
@@ -647,7 +651,7 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
         rows = np.arange(size)
         umax = _LOGZU_REAL_MAX[n, window, delta]
         bound = umax - math.log(lo)
-        return Plan(size, units, rows, rows, rows, lambda: inv()[:, None] * zu,
+        return Plan(size, units, rows, rows, rows, lambda: inv_tau()[:, None] * zu,
                     lambda: zu / flat[:, None], None, None, Qx, np.zeros(size), False, bound,
                     log_row, logzu, umax, Qf)  # fmt: skip
     jump0, idx, s, units, Qs, rows, inv, log_inv = _rows(
@@ -675,6 +679,11 @@ def _build(load, flat, t0: float, n: int, window: float, delta: float) -> Plan:
 def units(load: Load | Force) -> tuple[int, ...]:
     """The units of a load's pieces: 0 if it jumps, 1 if its slope changes (a plan holds those
     seen from its times, a subset)."""
+    typ = type(load)
+    if typ is Step:  # (its pieces: a jump u0 at 0, none if u0 = 0)
+        return (0,) if load.u0 != 0.0 else ()  # type: ignore[union-attr]
+    if typ is Ramp:  # (a slope u0/T at 0 and its end at T)
+        return (1,) if load.u0 / load.T != 0.0 else ()  # type: ignore[union-attr]
     if _by_value(load):  # the shape's: its pieces are the plan's (one pieces() per shape)
         return _units(_shape(load)[0])
     return tuple(u for u in (0, 1) if any(p[1 + u] != 0.0 for p in load.pieces()))

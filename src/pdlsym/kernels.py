@@ -504,15 +504,16 @@ def one_minus_K_star_nodes(ks: tuple[Kernel, ...], nodes: Any) -> NDArray[np.com
     (instead of a complex exponential per row and node; no digits of the row's log are lost
     in the sum).  ``zt0`` is read only where a kernel needs it."""
     rows = getattr(nodes, "log_row", None)
-    if rows is not None and all(type(k) is Rabotnov for k in ks):
-        rks = cast("tuple[Rabotnov, ...]", ks)
-        if len(rks) == 1:
-            k = rks[0]
+    one = len(ks) == 1 and type(ks[0]) is Rabotnov
+    if rows is not None and (one or all(type(k) is Rabotnov for k in ks)):
+        if one:
+            k: Rabotnov = ks[0]  # type: ignore[assignment]
             g1, lt1, r1 = k.gamma, math.log(k.tau), k.relaxed_ratio
             # |x| and the row factor are below e^700: finite, nothing to guard
             if g1 * (lt1 + nodes.log_zt0_real_max - min(nodes.log_unit_real_max, 0.0)) < _EXP_SAFE:
                 x = np.exp(g1 * (lt1 + rows))[:, None] * np.exp(g1 * nodes.log_unit)
                 return ((x if r1 == 0.0 else r1 + x) / (1.0 + x))[None]
+        rks = cast("tuple[Rabotnov, ...]", ks)
         par = np.array([(k.gamma, k.tau, k.relaxed_ratio) for k in rks])
         g, lt, r = par[:, 0, None], np.log(par[:, 1])[:, None], par[:, 2, None, None]
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):

@@ -33,7 +33,7 @@ from . import _validate as _v
 from . import bone, frequency, published, quantities, timefactors, transfer, validity
 from .forces import Force
 from .kernels import Elastic, Kernel, Prony, Rabotnov
-from .loads import Load, Step
+from .loads import History, Load, Ramp, Step, Superposition
 from .solution import MOTIONS, Solution, bind, builtin, select
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
@@ -633,14 +633,17 @@ class Model:
         return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load | Force) -> None:
-        if not isinstance(load, (Load, Force)):  # noqa: UP038 - a tuple checks faster
+        if type(load) not in _LOADS and not isinstance(load, (Load, Force)):  # noqa: UP038
             raise ValueError(
                 f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
             )
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
-        if not any(a.ndim for a in arrays):  # scalars: nothing to broadcast
+        for a in arrays:
+            if a.ndim:
+                break
+        else:  # scalars: nothing to broadcast
             return ()
         shapes = {a.shape for a in arrays if a.ndim}
         if len(shapes) <= 1:  # scalars and one shape: nothing to broadcast
@@ -1092,4 +1095,6 @@ _INIT_FIELDS = tuple(f.name for f in dataclasses.fields(Model) if f.init)
 #: the numeric parameters, which :meth:`Model.replace` changes without re-binding the module
 #: the built-in kernel types (a type check is cheaper than the ABC's isinstance)
 _KERNELS = frozenset((Rabotnov, Prony, Elastic))
+#: the built-in load types (likewise)
+_LOADS = frozenset((Step, Ramp, History, Superposition, Force))
 _NUMBERS = frozenset(("E0", "nu", "h", "b", "b1", "rho", "t0", "E_bone", "nu_bone", "b2"))

@@ -196,8 +196,9 @@ def evaluate(
     out = None  # made where a part is added to it (a lone inversion is the result itself)
     if exact_T1:
         out = np.zeros(shape)
-        out[0] = values(load, flat) / scale  # (times validated by the caller)
-        if not any(o < nk for os in live_all for o in os):  # u0(t) itself: nothing to invert
+        # (times validated by the caller; exact_T1: a displacement load, not a Force)
+        out[0] = values(load, flat) / scale  # type: ignore[arg-type]
+        if not any(live_all):  # no live order: u0(t) itself, nothing to invert
             return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
     plan, amplitude = engine.plan(load, flat, t0=t0, N=N, window=window, delta=delta)
     weight = amplitude / scale
@@ -211,13 +212,13 @@ def evaluate(
         at0 = (initial if stress else np.ones(K)) / (initial if force else 1.0)
         out = np.zeros(shape)
         out[0] += (at0[:, None] if not own_times else at0) * (plan.jump0 * weight)
-    if not plan.size or not any(o < nk for os in live for o in os):
+    if not plan.size or not any(live):  # (every live order is below nk)
         out = np.zeros(shape) if out is None else out
         return out.reshape(nk, -1, *T.shape) if not own_times else out[:, 0]
     t1_is_u0hat = _is_u0hat(solution)
     nodes = plan.size * plan.log_unit.size  # (the plan's z is made only where it is read)
     step = K if own_times else max(1, _BATCH_NODES // (nk * len(plan.units) * nodes))
-    order0 = nk == 1 and t1_is_u0hat and not force and all(os == (0,) for os in live)
+    order0 = nk == 1 and t1_is_u0hat and not force and live.count((0,)) == len(live)
     for k0 in range(0, K, step):
         kk = ks[k0 : k0 + step]
         if own_times:  # kernel j on the rows of time j
