@@ -13,7 +13,7 @@ from scipy.integrate import quad
 
 from pdlsym.inversion import DEFAULT_N, invert, invert_mpmath, response
 from pdlsym.kernels import Elastic, Prony, Rabotnov
-from pdlsym.loads import History, Load, Ramp, Step
+from pdlsym.loads import History, Load, Ramp, Step, Superposition
 
 T_FINE = np.logspace(0.0, math.log10(36000.0), 2004)  # 1 s ... 10 h
 RABOTNOV = Rabotnov(gamma=0.3, tau=550.0)
@@ -298,3 +298,30 @@ def test_invert_mpmath_rejects_bad_input() -> None:
         invert_mpmath(lambda p: 1 / p, [0.0])
     with pytest.raises(ValueError, match="dps"):
         invert_mpmath(lambda p: 1 / p, [1.0], dps=5)
+
+
+@pytest.mark.parametrize(
+    "load",
+    [
+        Step(2e-7),
+        Superposition([(0.0, 0.0, 3e-9)]),  # a slope from 0: the unit contour scaled, unit 1
+        Superposition([(0.0, 1e-7, 3e-9)]),  # a jump and a slope at 0: both units, one row
+        Ramp(2e-7, 600.0),
+        History([0.0, 30.0, 900.0, 4000.0], [0.0, 1e-7, 2e-7, 1.5e-7]),
+    ],
+    ids=["step", "slope", "jump+slope", "ramp", "history"],
+)
+def test_folded_weights_contract_as_the_load_transforms(load) -> None:
+    """Plan.Qf = sum_u Q_u / z^(u+1): contracting 1 - K* with it equals contracting the
+    stacked (1 - K*)/z, (1 - K*)/z^2 with Q (the unit jump's and slope's transforms)."""
+    from pdlsym import engine
+    from pdlsym.kernels import one_minus_K_star_nodes
+
+    t = np.concatenate([np.logspace(-1.0, 4.5, 23), [600.0, 900.0]])
+    plan, _ = engine.plan(load, t, t0=3600.0)
+    omk = one_minus_K_star_nodes((Rabotnov(0.4, 300.0),), plan)
+    z = plan.z
+    H = np.stack([omk / z if u == 0 else omk / (z * z) for u in plan.units], axis=-3)
+    want = engine.contract(plan, H[None])[0]
+    got = engine.contract_nodes(plan, omk)
+    assert np.max(np.abs(got - want)) <= 1e-14 * np.max(np.abs(want))

@@ -225,3 +225,27 @@ def test_a_segment_of_a_few_ulps_is_a_jump():
     ):
         np.testing.assert_allclose(f(short), f(ramp), rtol=1e-9, atol=0)
     assert short.value(5e-4 + 1e-19) > 1.0  # the value still interpolates inside the segment
+
+
+def test_values_at_checked_times_are_the_values() -> None:
+    """loads.values (the engine's u0 at validated times) is value() for the built-in loads,
+    and a user's subclass is asked through its own value()."""
+    from pdlsym.loads import values
+
+    t = np.array([0.0, 1e-3, 5.0, 30.0, 600.0, 900.0, 4e3, 1e5])
+    for load in (
+        Step(2e-7),
+        Ramp(2e-7, 600.0),
+        History([0.0, 30.0, 900.0, 4000.0], [0.0, 1e-7, 2e-7, 1.5e-7]),
+        Superposition([(5.0, 1e-7, 0.0), (600.0, 0.0, 3e-9)]),
+    ):
+        assert np.array_equal(values(load, t), load.value(t))
+
+    class Doubled(Load):
+        def pieces(self):
+            return ((0.0, 1.0, 0.0),)
+
+        def value(self, t):
+            return 2.0 * np.ones_like(np.asarray(t, dtype=float))
+
+    assert np.array_equal(values(Doubled(), t), 2.0 * np.ones(t.size))
