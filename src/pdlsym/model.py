@@ -394,6 +394,7 @@ class Model:
         nothing in them depends on the kernel); pickling and deepcopy rebuild instead."""
         new = object.__new__(Model)
         new.__dict__.update(self.__dict__)
+        new.__dict__.pop("_own_columns", None)  # (its numbers or kernel are about to change)
         return new
 
     def __reduce__(self):
@@ -453,27 +454,26 @@ class Model:
         """This model as one parameter column (:class:`pdlsym.transfer.Columns`): the
         kernel-free column is shared by the ``replace(kernel=...)`` copies (with the data the
         transfer derives from it), each with its own kernel."""
-        key = ("columns", self.kernel)
-        cols = self._memo.get(key)
-        if cols is None:
-            base = self._memo.get("columns")
-            if base is None:
-                one = np.ones(1)
-                base = self._memo["columns"] = transfer.Columns(
-                    E0=self.E0 * one, nu=self.nu * one, h=self.h * one, b=self.b * one,
-                    b1=self.b1 * one, eps=self.eps * one, kernels=(self.kernel,),
-                    kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0,
-                    bulk=self._bulk, **transfer.layer_columns(self, self.b1 * one),
-                )  # fmt: skip
-            cols = (
-                base
-                if base.kernels == (self.kernel,)
-                else base.with_kernels((self.kernel,), base.kernel_index, self._bulk)
-            )
-            if len(self._memo) > 256:  # a fit's many kernels: keep the memo small
-                for k in [k for k in self._memo if isinstance(k, tuple) and k[0] == "columns"]:
-                    del self._memo[k]
-            self._memo[key] = cols
+        own = self.__dict__.get("_own_columns")  # (kernel, columns) of this instance
+        if own is not None and own[0] is self.kernel:
+            return own[1]
+        base = self._memo.get("columns")
+        if base is None:
+            one = np.ones(1)
+            base = self._memo["columns"] = transfer.Columns(
+                E0=self.E0 * one, nu=self.nu * one, h=self.h * one, b=self.b * one,
+                b1=self.b1 * one, eps=self.eps * one, kernels=(self.kernel,),
+                kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0,
+                bulk=self._bulk, **transfer.layer_columns(self, self.b1 * one),
+            )  # fmt: skip
+        cols = (
+            base
+            if base.kernels == (self.kernel,)
+            else base.with_kernels((self.kernel,), base.kernel_index, self._bulk)
+        )
+        # kept with this instance, not in the shared memo: a replace(kernel=...) copy (a
+        # fit's loop) makes its own once, and no memo grows with the kernels
+        object.__setattr__(self, "_own_columns", (self.kernel, cols))
         return cols
 
     @property
