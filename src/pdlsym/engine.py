@@ -38,10 +38,12 @@ Plans
 What depends on the load's *shape* and the times but not on the transfer -- nodes, log nodes,
 and per unit (jump, slope) the summed weights Q = sum_groups sum_d M_d z^d w e^{s z} of each
 (time, window) row -- is a :class:`Plan`, cached per (shape, times, options) by
-:func:`plan`.  The response is linear in the load, so amplitudes are weights: ``Step(a)``,
+:func:`plan` (a step's, the unit contour scaled by 1/t, is built per call).  The response is linear in the load, so amplitudes are weights: ``Step(a)``,
 ``Ramp(a, T)`` and their :class:`~pdlsym.forces.Force` share the plan of amplitude 1.  A call
 then evaluates the transfer on the nodes and one contraction: ``contract`` is
-Im sum_u sum_n H_u(z_rn) Q_u(r, n), summed over the rows of each time.
+Im sum_u sum_n H_u(z_rn) Q_u(r, n), summed over the rows of each time, and
+``contract_nodes`` the same for a transfer given per unit load transform, with the units'
+1/p, 1/p^2 folded into the weights (``Plan.Qf``).
 
 t = t_i itself is the initial-value theorem: a jump there contributes J_i lim_{p->oo} p H_J(p)
 (``Plan.jump0`` times the transfer's initial value); shifted times 0 < s <= TAU_MIN t0 count as
