@@ -33,8 +33,8 @@ from numpy.typing import ArrayLike
 from . import _validate as _v
 from . import bone, frequency, published, quantities, timefactors, transfer, validity
 from .forces import Force
-from .kernels import Kernel, Rabotnov
-from .loads import Load, Step
+from .kernels import Elastic, Kernel, Prony, Rabotnov
+from .loads import History, Load, Ramp, Step, Superposition
 from .solution import MOTIONS, Solution, bind, builtin, load_case_file, select, superpose
 
 #: radius of the root at the alveolar crest (Provatidis 2001, as quoted by the paper), m
@@ -404,6 +404,7 @@ class Model:
         nothing in them depends on the kernel); pickling and deepcopy rebuild instead."""
         new = object.__new__(Model)
         new.__dict__.update(self.__dict__)
+        new.__dict__.pop("_own_columns", None)  # (its numbers or kernel are about to change)
         return new
 
     def __reduce__(self):
@@ -463,27 +464,26 @@ class Model:
         """This model as one parameter column (:class:`pdlsym.transfer.Columns`): the
         kernel-free column is shared by the ``replace(kernel=...)`` copies (with the data the
         transfer derives from it), each with its own kernel."""
-        key = ("columns", self.kernel)
-        cols = self._memo.get(key)
-        if cols is None:
-            base = self._memo.get("columns")
-            if base is None:
-                one = np.ones(1)
-                base = self._memo["columns"] = transfer.Columns(
-                    E0=self.E0 * one, nu=self.nu * one, h=self.h * one, b=self.b * one,
-                    b1=self.b1 * one, eps=self.eps * one, kernels=(self.kernel,),
-                    kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0,
-                    bulk=self._bulk, **transfer.layer_columns(self, self.b1 * one),
-                )  # fmt: skip
-            cols = (
-                base
-                if base.kernels == (self.kernel,)
-                else base.with_kernels((self.kernel,), base.kernel_index, self._bulk)
-            )
-            if len(self._memo) > 256:  # a fit's many kernels: keep the memo small
-                for k in [k for k in self._memo if isinstance(k, tuple) and k[0] == "columns"]:
-                    del self._memo[k]
-            self._memo[key] = cols
+        own = self.__dict__.get("_own_columns")  # (kernel, columns) of this instance
+        if own is not None and own[0] is self.kernel:
+            return own[1]
+        base = self._memo.get("columns")
+        if base is None:
+            one = np.ones(1)
+            base = self._memo["columns"] = transfer.Columns(
+                E0=self.E0 * one, nu=self.nu * one, h=self.h * one, b=self.b * one,
+                b1=self.b1 * one, eps=self.eps * one, kernels=(self.kernel,),
+                kernel_index=np.zeros(1, dtype=np.intp), amplitude=one, t0=self.t0,
+                bulk=self._bulk, **transfer.layer_columns(self, self.b1 * one),
+            )  # fmt: skip
+        cols = (
+            base
+            if base.kernels == (self.kernel,)
+            else base.with_kernels((self.kernel,), base.kernel_index, self._bulk)
+        )
+        # kept with this instance, not in the shared memo: a replace(kernel=...) copy (a
+        # fit's loop) makes its own once, and no memo grows with the kernels
+        object.__setattr__(self, "_own_columns", (self.kernel, cols))
         return cols
 
     @property
@@ -531,6 +531,15 @@ class Model:
         >>> Model.paper().replace(nu=0.45).nu
         0.45
         """
+        if len(changes) == 1 and "kernel" in changes:  # a fit's loop: the rest is valid already
+            kernel = changes["kernel"]
+            if type(kernel) not in _KERNELS and not isinstance(kernel, Kernel):
+                raise ValueError(
+                    f"kernel={kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
+                )
+            new = self.__copy__()  # shares the memos: nothing in them depends on the kernel
+            object.__setattr__(new, "kernel", kernel)
+            return new
         names = _INIT_FIELDS
         for k in changes:
             if k not in names:
@@ -547,15 +556,6 @@ class Model:
         if "bulk_kernel" in changes:  # the orders available change with it (1 with a bulk kernel)
             changes.setdefault("orders", None)
         only_kernel = changes.keys() <= {"kernel"}
-        if only_kernel and "kernel" in changes:  # a fit's loop: the rest is validated already
-            kernel = changes["kernel"]
-            if not isinstance(kernel, Kernel):
-                raise ValueError(
-                    f"kernel={kernel!r} is invalid: need a pdlsym Kernel (Rabotnov, Prony, Elastic)"
-                )
-            new = self.__copy__()  # shares the memos: nothing in them depends on the kernel
-            object.__setattr__(new, "kernel", kernel)
-            return new
         if changes and changes.keys() <= _NUMBERS:
             # numbers only (a loop over nu, b, E0, ...): the bound module, the choices and
             # the kernels are valid already; the numbers get the constructor's checks
@@ -643,14 +643,17 @@ class Model:
         return validity.check_finite(what, value, f"load={load!r}, E0={self.E0!r}, h={self.h!r}")
 
     def _check_load(self, load: Load | Force) -> None:
-        if not isinstance(load, (Load, Force)):  # noqa: UP038 - a tuple checks faster
+        if type(load) not in _LOADS and not isinstance(load, (Load, Force)):  # noqa: UP038
             raise ValueError(
                 f"load={load!r} is invalid: need a pdlsym load (Step, Ramp, History) or a Force"
             )
 
     @staticmethod
     def _shape_check(*arrays: np.ndarray) -> tuple[int, ...]:
-        if not any(a.ndim for a in arrays):  # scalars: nothing to broadcast
+        for a in arrays:
+            if a.ndim:
+                break
+        else:  # scalars: nothing to broadcast
             return ()
         shapes = {a.shape for a in arrays if a.ndim}
         if len(shapes) <= 1:  # scalars and one shape: nothing to broadcast
@@ -851,10 +854,8 @@ class Model:
         with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused
             X = self._transfer.grid(self._columns(), R, T, load, "displacement", self._orders, opts)
             X = X.reshape(2, *(1,) * (len(shape) + 1 - X.ndim), *X.shape[1:])
-            U, V = (
-                self._finite("displacement", X[0] * au, load),
-                self._finite("displacement", X[1] * av, load),
-            )
+            X = self._finite("displacement", X, load)  # (then so are X cos, X sin)
+            U, V = X[0] * au, X[1] * av
         if (
             self._transfer.separable
             and timefactors.live_orders(sol, load, "displacement", self._orders) > 1
@@ -1106,5 +1107,9 @@ _INIT_SIGNATURE = inspect.signature(Model.__init__)
 Model.__signature__ = _INIT_SIGNATURE.replace(  # type: ignore[attr-defined]
     parameters=list(_INIT_SIGNATURE.parameters.values())[1:]
 )
+#: the built-in kernel types (a type check is cheaper than the ABC's isinstance)
+_KERNELS = frozenset((Rabotnov, Prony, Elastic))
+#: the built-in load types (likewise)
+_LOADS = frozenset((Step, Ramp, History, Superposition, Force))
 #: the numeric parameters, which :meth:`Model.replace` changes without re-binding the module
 _NUMBERS = frozenset(("E0", "nu", "h", "b", "b1", "rho", "t0", "E_bone", "nu_bone", "b2"))
