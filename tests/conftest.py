@@ -253,6 +253,11 @@ PAPER_IN_SHORT_FILES = {"test_derivation.py"}
 #: two-worker render cross-checks
 LONG_FILES = {
     "test_independent_solver.py",
+    # the other independent references' self-verification (against closed forms, in more
+    # digits, at finer meshes); the runtime's comparisons with them stay in make test
+    "test_shear_bulk_reference.py",
+    "test_tooth3d_reference.py",
+    "test_timefactors_reference.py",
     "test_rotation_derivation.py",
     "test_bone_derivation.py",
     "test_generated_vs_printed.py",

@@ -272,7 +272,7 @@ def test_dense_map_against_the_reference(ratio, kernel, nus):
         assert _rel(u, [ref_creep(nu, ratio, t, kernel) for t in DENSE_TIMES]) <= TOL, nu
 
 
-@pytest.mark.slow
+@pytest.mark.long  # the reference's own convergence in digits (its self-verification)
 def test_reference_precision_is_enough():
     """The reference at 20 digits against 40 digits (Talbot's degree and working precision
     follow the digits)."""

@@ -212,7 +212,9 @@ def test_tap_on_a_fractional_ligament_matches_talbot(kernel, at):
     ],
 )
 @pytest.mark.parametrize(
-    "kernel", [Elastic(), Prony((0.3, 0.2), (1e-4, 1e-3))], ids=["elastic", "prony"]
+    "kernel",
+    [Elastic(), pytest.param(Prony((0.3, 0.2), (1e-4, 1e-3)), marks=pytest.mark.long)],
+    ids=["elastic", "prony"],
 )
 def test_forced_motion_matches_the_ode_reference(kernel, load):
     """The tooth with its mass under a crown force history (kinks at and between the

@@ -21,7 +21,8 @@ def _lines(fig):
     return [ln for ax in fig.axes for ln in ax.get_lines() if ln.get_label()[:1] != "_"]
 
 
-@pytest.mark.parametrize("name", ["figure3", "figure4"])
+# figure 3 in make test-long: the same drawing and saving code, another figure (~4 CPU-s)
+@pytest.mark.parametrize("name", [pytest.param("figure3", marks=pytest.mark.long), "figure4"])
 def test_two_renders_are_byte_identical(name, tmp_path):
     draw = getattr(figures, name)
     a, b = tmp_path / "a", tmp_path / "b"

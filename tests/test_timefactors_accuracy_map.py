@@ -90,7 +90,14 @@ HISTORY = History((0.0, 20.0, 200.0, 2000.0, 9000.0), (0.2, 1.0, 0.7, 0.9, 0.4))
 
 @pytest.mark.parametrize(
     ("load", "curve", "company"),
-    [(RAMP, False, 1), (RAMP, False, 11), (HISTORY, True, 1), (HISTORY, True, 11)],
+    # the history among other times in make test-long (the ramp shows the independence of
+    # the call's other times in make test; the history alone is checked in both)
+    [
+        (RAMP, False, 1),
+        (RAMP, False, 11),
+        (HISTORY, True, 1),
+        pytest.param(HISTORY, True, 11, marks=pytest.mark.long),
+    ],
     ids=["ramp", "ramp-in-grid", "history", "history-in-grid"],
 )
 def test_real_loads_meet_the_target_accuracy(load, curve, company) -> None:
