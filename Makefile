@@ -29,7 +29,7 @@ test-long: $(STAMP)  ## the dense accuracy maps beyond their representative case
 bench-smoke: $(STAMP)  ## every section of bench/run.py --quick runs and reports finite figures
 	$(BIN)/python -m pytest -q -m bench tests/test_bench_smoke.py
 
-test-fast: $(STAMP)  ## runtime and generated-code tests, no symbolic derivation (< 60 s)
+test-fast: $(STAMP)  ## runtime and generated-code tests, no symbolic derivation (~80 s on 2 cores)
 	$(BIN)/python -m pytest -q -n $(TEST_JOBS) --dist loadgroup -m "not slow and not bench and not long"
 
 generate: $(STAMP)  ## regenerate generated/ from the derivation
